@@ -1,0 +1,126 @@
+//! Controllers. Each implements [`Controller`]: `step` is total (never panics, never returns a
+//! non-finite command: a non-finite input or dt ≤ 0 holds the last safe command and says so in
+//! [`Health`]) and allocation-free. A controller sees measurements and a reference, never the
+//! plant.
+
+mod depth_pid;
+mod open_loop;
+
+pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
+pub use open_loop::{OpenLoop, OpenLoopSegment, OPEN_LOOP_MAX_SEGMENTS};
+
+use crate::state::Actuators;
+use nalgebra::Vector6;
+
+/// What the controller is told each control period.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measurement {
+    /// Time of the measurement [s].
+    pub t: f64,
+    /// Measured η [m, rad].
+    pub eta: Vector6<f64>,
+    /// Measured ν [m/s, rad/s].
+    pub nu: Vector6<f64>,
+}
+
+impl Measurement {
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.t.is_finite() && crate::math::all_finite(&self.eta) && crate::math::all_finite(&self.nu)
+    }
+}
+
+/// The desired trajectory at one instant, with the derivatives a backstepping design needs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Reference {
+    /// [z_d, ż_d, z̈_d, z⃛_d] [m, m/s, m/s², m/s³].
+    pub z_d: [f64; 4],
+    /// Desired heading ψ_d [rad].
+    pub psi_d: f64,
+    /// Desired propeller speed [rpm].
+    pub n_d: f64,
+}
+
+impl Reference {
+    /// True when every field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.z_d.iter().all(|v| v.is_finite()) && self.psi_d.is_finite() && self.n_d.is_finite()
+    }
+}
+
+/// Whether the controller trusted its inputs this step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Health {
+    /// Inputs valid; the command is fresh.
+    #[default]
+    Ok,
+    /// A non-finite measurement or reference: the last safe command is held.
+    HeldBadInput,
+    /// dt ≤ 0 or non-finite: the last safe command is held.
+    HeldBadDt,
+}
+
+impl Health {
+    /// Numeric code for recording: 0 ok, 1 bad input, 2 bad dt.
+    pub fn code(self) -> f64 {
+        match self {
+            Self::Ok => 0.0,
+            Self::HeldBadInput => 1.0,
+            Self::HeldBadDt => 2.0,
+        }
+    }
+}
+
+/// Per-step telemetry with fixed names, so the simulator can record it without allocation.
+pub trait Diagnostics: Copy + Default {
+    /// Column names (ASCII, snake case).
+    const NAMES: &'static [&'static str];
+    /// Write `NAMES.len()` values into `out`.
+    fn write_values(&self, out: &mut [f64]);
+}
+
+/// One control period's output.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlOutput<D> {
+    /// Actuator command (stern plane and rudder in rad, propeller in rpm).
+    pub command: Actuators,
+    /// Typed diagnostics.
+    pub diagnostics: D,
+    /// Input health this step.
+    pub health: Health,
+}
+
+/// A depth (and heading) controller.
+pub trait Controller {
+    /// Its diagnostics.
+    type Diagnostics: Diagnostics;
+    /// One control period of length `dt` [s].
+    fn step(
+        &mut self,
+        measurement: &Measurement,
+        reference: &Reference,
+        dt: f64,
+    ) -> ControlOutput<Self::Diagnostics>;
+    /// Back to the state right after construction.
+    fn reset(&mut self);
+}
+
+/// Check a step's inputs; `Some(health)` when they must not be used.
+pub fn check_inputs(measurement: &Measurement, reference: &Reference, dt: f64) -> Option<Health> {
+    if !(dt.is_finite() && dt > 0.0) {
+        Some(Health::HeldBadDt)
+    } else if !(measurement.is_finite() && reference.is_finite()) {
+        Some(Health::HeldBadInput)
+    } else {
+        None
+    }
+}
+
+/// Diagnostics of a controller that has none.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NoDiagnostics;
+
+impl Diagnostics for NoDiagnostics {
+    const NAMES: &'static [&'static str] = &[];
+    fn write_values(&self, _out: &mut [f64]) {}
+}

@@ -1,0 +1,40 @@
+//! The vehicle's surroundings: ocean current and additive disturbances.
+
+use nalgebra::{Vector3, Vector6};
+
+/// The additive pitch-acceleration disturbance Δq of the reduced diving model (eq. 2/40).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PitchDisturbance {
+    /// No Δq.
+    #[default]
+    None,
+    /// Δq = gain·q·cos(ω·t) [rad/s²]; the paper's simulation (sec. 4.2) uses gain = 1, ω = 10.
+    QCos {
+        /// Gain on q [1/s].
+        gain: f64,
+        /// Angular frequency ω [rad/s].
+        omega: f64,
+    },
+}
+
+impl PitchDisturbance {
+    /// Δq [rad/s²] at time `t` [s] and pitch rate `q` [rad/s].
+    pub fn delta_q(&self, t: f64, q: f64) -> f64 {
+        match *self {
+            Self::None => 0.0,
+            Self::QCos { gain, omega } => gain * q * libm::cos(omega * t),
+        }
+    }
+}
+
+/// Everything outside the vehicle that acts on it.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Environment {
+    /// Constant ocean current in NED [m/s] (north, east, down). Irrotational, so the equations
+    /// of motion hold in the relative velocity ν_r = ν − ν_c (Fossen 2021, Property 8.1).
+    pub current_ned: Vector3<f64>,
+    /// Additive generalized force in body axes [N, N, N, N·m, N·m, N·m].
+    pub tau_disturbance: Vector6<f64>,
+    /// Additive pitch-acceleration disturbance Δq.
+    pub pitch_disturbance: PitchDisturbance,
+}

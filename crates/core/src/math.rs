@@ -1,0 +1,169 @@
+//! Small fixed-size math of marine craft (Fossen 2021, ch. 2–3): rotation matrices, the
+//! kinematic transformation J(η), skew matrices, angle wrapping and NaN-aware saturation.
+#![allow(non_snake_case)]
+
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
+
+/// Standard gravity used by every built-in vehicle file [m/s²].
+pub const GRAVITY: f64 = 9.81;
+
+/// Skew-symmetric matrix S(a) with S(a)·b = a × b.
+pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// Rotation body → NED, R_zyx(φ, θ, ψ) (Fossen 2021, eq. 2.18).
+pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
+    let (spsi, cpsi) = libm::sincos(psi);
+    Matrix3::new(
+        cpsi * cth,
+        -spsi * cphi + cpsi * sth * sphi,
+        spsi * sphi + cpsi * cphi * sth,
+        spsi * cth,
+        cpsi * cphi + sphi * sth * spsi,
+        -cpsi * sphi + sth * spsi * cphi,
+        -sth,
+        cth * sphi,
+        cth * cphi,
+    )
+}
+
+/// Euler-angle rate transformation T_zyx(φ, θ) with Θ̇ = T·ω (Fossen 2021, eq. 2.41).
+/// Singular at θ = ±90°: callers keep |θ| inside the envelope (see the executor).
+pub fn tzyx(phi: f64, theta: f64) -> Matrix3<f64> {
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
+    Matrix3::new(
+        1.0,
+        sphi * sth / cth,
+        cphi * sth / cth,
+        0.0,
+        cphi,
+        -sphi,
+        0.0,
+        sphi / cth,
+        cphi / cth,
+    )
+}
+
+/// Kinematics η̇ = J(η)·ν with J = blockdiag(R_zyx, T_zyx) (Fossen 2021, eq. 2.53).
+pub fn eta_dot(eta: &Vector6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+    let R = rzyx(eta[3], eta[4], eta[5]);
+    let T = tzyx(eta[3], eta[4]);
+    let v1 = R * nu.fixed_rows::<3>(0);
+    let v2 = T * nu.fixed_rows::<3>(3);
+    Vector6::new(v1.x, v1.y, v1.z, v2.x, v2.y, v2.z)
+}
+
+/// Coriolis–centripetal matrix of a 6×6 inertia matrix M at velocity ν, in the
+/// linear-velocity-dependent parametrization (Fossen 2021, eq. 3.46). C(ν) is skew-symmetric,
+/// so νᵀC(ν)ν = 0: it does no work.
+pub fn m2c(M: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
+    let M = 0.5 * (M + M.transpose());
+    let v1 = nu.fixed_rows::<3>(0).into_owned();
+    let v2 = nu.fixed_rows::<3>(3).into_owned();
+    let M11 = M.fixed_view::<3, 3>(0, 0);
+    let M12 = M.fixed_view::<3, 3>(0, 3);
+    let M21 = M.fixed_view::<3, 3>(3, 0);
+    let M22 = M.fixed_view::<3, 3>(3, 3);
+    let a1 = M11 * v1 + M12 * v2;
+    let a2 = M21 * v1 + M22 * v2;
+    let s1 = skew(&a1);
+    let s2 = skew(&a2);
+    let mut C = SMatrix::<f64, 6, 6>::zeros();
+    C.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-s1));
+    C.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-s1));
+    C.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-s2));
+    C
+}
+
+/// Smallest signed angle: maps an angle [rad] to [−π, π).
+pub fn ssa(angle: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let a = libm::fmod(angle + core::f64::consts::PI, two_pi);
+    let a = if a < 0.0 { a + two_pi } else { a };
+    a - core::f64::consts::PI
+}
+
+/// Saturation to ±limit that never lets NaN through: a non-finite `x` gives 0 and `None`
+/// would be silent, so callers that need to know check `x.is_finite()` first. (`f64::clamp`
+/// returns NaN for NaN input.)
+pub fn sat(x: f64, limit: f64) -> f64 {
+    if x.is_nan() {
+        0.0
+    } else if x > limit {
+        limit
+    } else if x < -limit {
+        -limit
+    } else {
+        x
+    }
+}
+
+/// Sign with sign(0) = 0.
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// Degrees → radians (user interface only; everything inside is radians).
+pub fn deg2rad(deg: f64) -> f64 {
+    deg * (core::f64::consts::PI / 180.0)
+}
+
+/// Radians → degrees (user interface only).
+pub fn rad2deg(rad: f64) -> f64 {
+    rad * (180.0 / core::f64::consts::PI)
+}
+
+/// True when every entry is finite.
+pub fn all_finite<const N: usize>(v: &nalgebra::SVector<f64, N>) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_is_orthonormal_with_unit_determinant() {
+        let R = rzyx(0.3, -0.4, 2.0);
+        let e = R * R.transpose() - Matrix3::identity();
+        assert!(e.abs().max() < 1e-14);
+        assert!((R.determinant() - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn m2c_does_no_work() {
+        let mut M = Matrix6::<f64>::identity() * 30.0;
+        M[(2, 4)] = 1.9;
+        M[(4, 2)] = 1.9;
+        M[(0, 4)] = 0.6;
+        M[(4, 0)] = 0.6;
+        let nu = Vector6::new(1.5, -0.1, 0.2, 0.05, -0.3, 0.2);
+        let p = nu.dot(&(m2c(&M, &nu) * nu));
+        assert!(p.abs() < 1e-12, "power {p}");
+    }
+
+    #[test]
+    fn ssa_wraps_into_half_open_interval() {
+        assert!((ssa(3.0 * core::f64::consts::PI) + core::f64::consts::PI).abs() < 1e-12);
+        assert!((ssa(0.5) - 0.5).abs() < 1e-15);
+        assert!((ssa(-7.0) - (-7.0 + 2.0 * core::f64::consts::PI)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sat_never_passes_nan() {
+        assert_eq!(sat(f64::NAN, 1.0), 0.0);
+        assert_eq!(sat(5.0, 1.0), 1.0);
+        assert_eq!(sat(-5.0, 1.0), -1.0);
+        assert_eq!(sat(f64::NEG_INFINITY, 2.0), -2.0);
+    }
+}
