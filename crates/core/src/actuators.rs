@@ -67,9 +67,7 @@ impl ActuatorSet {
     /// Advance all three actuators by one plant step `h` [s].
     pub fn step(&self, position: &Actuators, command: &Actuators, h: f64) -> Actuators {
         Actuators {
-            delta_s: self
-                .stern_plane
-                .step(position.delta_s, command.delta_s, h),
+            delta_s: self.stern_plane.step(position.delta_s, command.delta_s, h),
             delta_r: self.rudder.step(position.delta_r, command.delta_r, h),
             n: self.propeller.step(position.n, command.n, h),
         }

@@ -4,11 +4,11 @@
 #![no_std]
 #![allow(unsafe_code)]
 
+use auvdive_core::actuators::{ActuatorParams, ActuatorSet};
 use auvdive_core::controllers::{Controller, DepthPid, DepthPidGains, Measurement, Reference};
 use auvdive_core::environment::Environment;
 use auvdive_core::integrators::Integrator;
 use auvdive_core::state::PlantState;
-use auvdive_core::actuators::{ActuatorParams, ActuatorSet};
 use auvdive_core::vehicles::{Plant, Prestero, PresteroParams, Propulsion, SixDof};
 
 #[panic_handler]
@@ -19,7 +19,7 @@ fn panic(_info: &core::panic::PanicInfo) -> ! {
 /// Exercise the model, the integrator and a controller so the linker keeps them.
 #[unsafe(no_mangle)]
 pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
-    let Ok(vehicle) = Prestero::new(toy_vehicle()) else {
+    let Ok(vehicle) = Prestero::new(toy_vehicle(), toy_actuators()) else {
         return f64::NAN;
     };
     let plant = SixDof::new(vehicle);
@@ -96,10 +96,13 @@ fn toy_vehicle() -> PresteroParams {
             x_prop: 3.9,
             k_prop: -0.5,
         },
-        actuators: ActuatorSet {
-            stern_plane: ActuatorParams::ideal(0.35),
-            rudder: ActuatorParams::ideal(0.35),
-            propeller: ActuatorParams::ideal(1500.0),
-        },
+    }
+}
+
+fn toy_actuators() -> ActuatorSet {
+    ActuatorSet {
+        stern_plane: ActuatorParams::ideal(0.35),
+        rudder: ActuatorParams::ideal(0.35),
+        propeller: ActuatorParams::ideal(1500.0),
     }
 }

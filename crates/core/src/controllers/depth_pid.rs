@@ -2,9 +2,7 @@
 //! inner PD loop with pitch-rate damping turns pitch error into a stern-plane command. Both
 //! integrators are clamped (anti-windup by conditional integration). Heading: a PD on ψ.
 
-use super::{
-    ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
-};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::{sat, ssa};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;

@@ -7,7 +7,7 @@ mod depth_pid;
 mod open_loop;
 
 pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
-pub use open_loop::{OpenLoop, OpenLoopSegment, OPEN_LOOP_MAX_SEGMENTS};
+pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 
 use crate::state::Actuators;
 use nalgebra::Vector6;
@@ -26,7 +26,9 @@ pub struct Measurement {
 impl Measurement {
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
-        self.t.is_finite() && crate::math::all_finite(&self.eta) && crate::math::all_finite(&self.nu)
+        self.t.is_finite()
+            && crate::math::all_finite(&self.eta)
+            && crate::math::all_finite(&self.nu)
     }
 }
 

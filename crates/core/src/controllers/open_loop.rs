@@ -29,7 +29,9 @@ impl OpenLoop {
     pub fn new(segments: &[OpenLoopSegment]) -> Option<Self> {
         if segments.len() > OPEN_LOOP_MAX_SEGMENTS
             || segments.windows(2).any(|w| w[1].t_start <= w[0].t_start)
-            || segments.iter().any(|s| !s.t_start.is_finite() || !s.command.is_finite())
+            || segments
+                .iter()
+                .any(|s| !s.t_start.is_finite() || !s.command.is_finite())
         {
             return None;
         }

@@ -13,7 +13,11 @@ pub struct ParamError {
 
 impl fmt::Display for ParamError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} = {} must be {}", self.name, self.value, self.requirement)
+        write!(
+            f,
+            "{} = {} must be {}",
+            self.name, self.value, self.requirement
+        )
     }
 }
 

@@ -19,6 +19,11 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
 /// How the propeller makes thrust.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum Propulsion {
     /// Prestero's constant propeller force and torque, independent of the rpm command.
     Constant {
@@ -39,6 +44,11 @@ pub enum Propulsion {
 /// What a Prestero-form vehicle is. Names follow SNAME: `m_uw` is M_uw, `x_uu` is X_u|u|,
 /// `z_uu_ds` is Z_uuδs. Body axes, origin at the centre of buoyancy.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(deny_unknown_fields)
+)]
 pub struct PresteroParams {
     /// Weight W [N].
     pub weight: f64,
@@ -118,8 +128,6 @@ pub struct PresteroParams {
     pub n_uu_dr: f64,
     /// Propulsion model.
     pub propulsion: Propulsion,
-    /// Stern plane, rudder and propeller.
-    pub actuators: ActuatorSet,
 }
 
 /// The non-added-mass (lift) parts of the combined coefficients, derived at construction.
@@ -139,6 +147,7 @@ struct Lift {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prestero {
     params: PresteroParams,
+    actuators: ActuatorSet,
     mass: f64,
     m_rb: Matrix6<f64>,
     m_a: Matrix6<f64>,
@@ -150,15 +159,15 @@ pub struct Prestero {
 impl Prestero {
     /// Validate `params` and build the model. Fails on a non-finite coefficient, W, B or an
     /// inertia ≤ 0, or an inertia matrix that is not symmetric positive definite.
-    pub fn new(params: PresteroParams) -> Result<Self, ParamError> {
+    pub fn new(params: PresteroParams, actuators: ActuatorSet) -> Result<Self, ParamError> {
         let p = params;
         ParamError::positive("weight", p.weight)?;
         ParamError::positive("buoyancy", p.buoyancy)?;
         ParamError::positive("gravity", p.gravity)?;
         for (name, v) in [
-            ("inertia[0] (I_xx)", p.inertia[0]),
-            ("inertia[1] (I_yy)", p.inertia[1]),
-            ("inertia[2] (I_zz)", p.inertia[2]),
+            ("inertia[0]", p.inertia[0]),
+            ("inertia[1]", p.inertia[1]),
+            ("inertia[2]", p.inertia[2]),
         ] {
             ParamError::positive(name, v)?;
         }
@@ -169,45 +178,45 @@ impl Prestero {
             ("r_b[0]", p.r_b[0]),
             ("r_b[1]", p.r_b[1]),
             ("r_b[2]", p.r_b[2]),
-            ("X_udot", p.x_udot),
-            ("Y_vdot", p.y_vdot),
-            ("Y_rdot", p.y_rdot),
-            ("Z_wdot", p.z_wdot),
-            ("Z_qdot", p.z_qdot),
-            ("K_pdot", p.k_pdot),
-            ("M_wdot", p.m_wdot),
-            ("M_qdot", p.m_qdot),
-            ("N_vdot", p.n_vdot),
-            ("N_rdot", p.n_rdot),
-            ("X_uu", p.x_uu),
-            ("Y_vv", p.y_vv),
-            ("Y_rr", p.y_rr),
-            ("Z_ww", p.z_ww),
-            ("Z_qq", p.z_qq),
-            ("K_pp", p.k_pp),
-            ("M_ww", p.m_ww),
-            ("M_qq", p.m_qq),
-            ("N_vv", p.n_vv),
-            ("N_rr", p.n_rr),
-            ("Y_uv", p.y_uv),
-            ("Y_ur", p.y_ur),
-            ("Z_uw", p.z_uw),
-            ("Z_uq", p.z_uq),
-            ("M_uw", p.m_uw),
-            ("M_uq", p.m_uq),
-            ("N_uv", p.n_uv),
-            ("N_ur", p.n_ur),
-            ("Z_uu_ds", p.z_uu_ds),
-            ("M_uu_ds", p.m_uu_ds),
-            ("Y_uu_dr", p.y_uu_dr),
-            ("N_uu_dr", p.n_uu_dr),
+            ("x_udot", p.x_udot),
+            ("y_vdot", p.y_vdot),
+            ("y_rdot", p.y_rdot),
+            ("z_wdot", p.z_wdot),
+            ("z_qdot", p.z_qdot),
+            ("k_pdot", p.k_pdot),
+            ("m_wdot", p.m_wdot),
+            ("m_qdot", p.m_qdot),
+            ("n_vdot", p.n_vdot),
+            ("n_rdot", p.n_rdot),
+            ("x_uu", p.x_uu),
+            ("y_vv", p.y_vv),
+            ("y_rr", p.y_rr),
+            ("z_ww", p.z_ww),
+            ("z_qq", p.z_qq),
+            ("k_pp", p.k_pp),
+            ("m_ww", p.m_ww),
+            ("m_qq", p.m_qq),
+            ("n_vv", p.n_vv),
+            ("n_rr", p.n_rr),
+            ("y_uv", p.y_uv),
+            ("y_ur", p.y_ur),
+            ("z_uw", p.z_uw),
+            ("z_uq", p.z_uq),
+            ("m_uw", p.m_uw),
+            ("m_uq", p.m_uq),
+            ("n_uv", p.n_uv),
+            ("n_ur", p.n_ur),
+            ("z_uu_ds", p.z_uu_ds),
+            ("m_uu_ds", p.m_uu_ds),
+            ("y_uu_dr", p.y_uu_dr),
+            ("n_uu_dr", p.n_uu_dr),
         ] {
             ParamError::finite(name, v)?;
         }
         match p.propulsion {
             Propulsion::Constant { x_prop, k_prop } => {
-                ParamError::finite("X_prop", x_prop)?;
-                ParamError::finite("K_prop", k_prop)?;
+                ParamError::finite("x_prop", x_prop)?;
+                ParamError::finite("k_prop", k_prop)?;
             }
             Propulsion::Rpm { c_t, c_q } => {
                 ParamError::finite("c_t", c_t)?;
@@ -251,6 +260,7 @@ impl Prestero {
         };
         Ok(Self {
             params,
+            actuators,
             mass,
             m_rb,
             m_a,
@@ -326,14 +336,26 @@ impl Prestero {
         let ab = libm::fabs;
         Vector6::new(
             p.x_uu * u * ab(u) + x_prop,
-            p.y_vv * v * ab(v) + p.y_rr * r * ab(r) + l.y_uv * u * v + l.y_ur * u * r
+            p.y_vv * v * ab(v)
+                + p.y_rr * r * ab(r)
+                + l.y_uv * u * v
+                + l.y_ur * u * r
                 + p.y_uu_dr * uu * a.delta_r,
-            p.z_ww * w * ab(w) + p.z_qq * q * ab(q) + l.z_uw * u * w + l.z_uq * u * q
+            p.z_ww * w * ab(w)
+                + p.z_qq * q * ab(q)
+                + l.z_uw * u * w
+                + l.z_uq * u * q
                 + p.z_uu_ds * uu * a.delta_s,
             p.k_pp * pr * ab(pr) + k_prop,
-            p.m_ww * w * ab(w) + p.m_qq * q * ab(q) + l.m_uw * u * w + l.m_uq * u * q
+            p.m_ww * w * ab(w)
+                + p.m_qq * q * ab(q)
+                + l.m_uw * u * w
+                + l.m_uq * u * q
                 + p.m_uu_ds * uu * a.delta_s,
-            p.n_vv * v * ab(v) + p.n_rr * r * ab(r) + l.n_uv * u * v + l.n_ur * u * r
+            p.n_vv * v * ab(v)
+                + p.n_rr * r * ab(r)
+                + l.n_uv * u * v
+                + l.n_ur * u * r
                 + p.n_uu_dr * uu * a.delta_r,
         )
     }
@@ -404,7 +426,7 @@ impl RigidBodyModel for Prestero {
     }
 
     fn actuators(&self) -> &ActuatorSet {
-        &self.params.actuators
+        &self.actuators
     }
 
     fn thrust(&self, _u: f64, a: &Actuators) -> f64 {
