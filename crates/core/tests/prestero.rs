@@ -101,9 +101,11 @@ fn unforced_undamped_energy_is_conserved() {
     let v = Prestero::new(p, common::actuators(20.0)).unwrap();
     let energy = |x: &PlantState| v.kinetic_energy(&x.nu) + v.potential_energy(&x.eta);
     let plant = SixDof::new(v.clone());
-    let mut x0 = PlantState::default();
-    x0.eta = Vector6::new(0.0, 0.0, 10.0, 0.2, -0.3, 0.5);
-    x0.nu = Vector6::new(1.5, 0.1, -0.1, 0.3, 0.2, -0.2);
+    let x0 = PlantState {
+        eta: Vector6::new(0.0, 0.0, 10.0, 0.2, -0.3, 0.5),
+        nu: Vector6::new(1.5, 0.1, -0.1, 0.3, 0.2, -0.2),
+        ..PlantState::default()
+    };
     let e0 = energy(&x0);
     let coarse = run(&plant, x0, 0.01, 100.0, Integrator::Rk4);
     let fine = run(&plant, x0, 0.005, 100.0, Integrator::Rk4);
@@ -192,9 +194,11 @@ fn positive_stern_plane_pitches_nose_down() {
 #[test]
 fn integrator_orders() {
     let plant = SixDof::new(common::remus100());
-    let mut x0 = PlantState::default();
+    let mut x0 = PlantState {
+        nu: Vector6::new(1.5, 0.05, 0.05, 0.05, 0.02, 0.03),
+        ..PlantState::default()
+    };
     x0.eta[2] = 10.0;
-    x0.nu = Vector6::new(1.5, 0.05, 0.05, 0.05, 0.02, 0.03);
     x0.actuators.delta_s = deg2rad(3.0);
     x0.actuators.delta_r = deg2rad(2.0);
     let t_end = 10.0;
