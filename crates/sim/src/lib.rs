@@ -1,1 +1,22 @@
-//! placeholder
+//! # auvdive-sim
+//!
+//! Everything around the `no_std` core that needs std: scenario and vehicle files, reference
+//! trajectories, the simulation executor (plant step h, controller period Ts, zero-order hold,
+//! outcomes), recorders, metrics and result files.
+//!
+//! Dependency rule: this crate depends on `auvdive-core` only; plotting and the CLI depend on
+//! it, never the reverse.
+
+pub mod error;
+pub mod reference;
+pub mod toml_input;
+pub mod vehicle;
+
+pub use error::{Error, Result};
+pub mod controller;
+pub mod executor;
+pub mod metrics;
+pub mod output;
+pub mod plant;
+pub mod recorder;
+pub mod scenario;

@@ -9,6 +9,11 @@ use crate::vehicles::ParamError;
 
 /// Gains of [`DepthPid`]. Defaults hold REMUS 100 (Prestero) at 1.5 m/s.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct DepthPidGains {
     /// Depth → pitch proportional gain [rad/m].
     pub kp_z: f64,

@@ -270,6 +270,11 @@ impl Prestero {
         })
     }
 
+    /// Replace the actuators (they do not enter the inertia or the coefficients).
+    pub fn set_actuators(&mut self, actuators: ActuatorSet) {
+        self.actuators = actuators;
+    }
+
     /// The parameters this model was built from.
     pub fn params(&self) -> &PresteroParams {
         &self.params

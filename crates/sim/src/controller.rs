@@ -1,0 +1,60 @@
+//! Dispatch over the controllers a scenario can name.
+
+use auvdive_core::controllers::{
+    Controller, DepthPid, Diagnostics, Health, Measurement, OpenLoop, Reference,
+};
+use auvdive_core::state::Actuators;
+
+/// A controller built from a scenario.
+#[derive(Debug, Clone)]
+pub enum AnyController {
+    /// Open-loop schedule.
+    OpenLoop(OpenLoop),
+    /// Cascaded depth PID.
+    DepthPid(DepthPid),
+}
+
+fn step_typed<C: Controller>(
+    c: &mut C,
+    m: &Measurement,
+    r: &Reference,
+    dt: f64,
+    diagnostics: &mut [f64],
+) -> (Actuators, Health) {
+    let out = c.step(m, r, dt);
+    out.diagnostics.write_values(diagnostics);
+    (out.command, out.health)
+}
+
+impl AnyController {
+    /// The controller's name as written in scenario files.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::OpenLoop(_) => "open-loop",
+            Self::DepthPid(_) => "depth-pid",
+        }
+    }
+
+    /// Names of the diagnostic columns.
+    pub fn diagnostic_names(&self) -> &'static [&'static str] {
+        use auvdive_core::controllers::{DepthPidDiagnostics, NoDiagnostics};
+        match self {
+            Self::OpenLoop(_) => NoDiagnostics::NAMES,
+            Self::DepthPid(_) => DepthPidDiagnostics::NAMES,
+        }
+    }
+
+    /// One control period; diagnostics go to `diagnostics` (len = `diagnostic_names().len()`).
+    pub fn step(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+        diagnostics: &mut [f64],
+    ) -> (Actuators, Health) {
+        match self {
+            Self::OpenLoop(c) => step_typed(c, m, r, dt, diagnostics),
+            Self::DepthPid(c) => step_typed(c, m, r, dt, diagnostics),
+        }
+    }
+}

@@ -1,0 +1,84 @@
+//! Errors: bad input (a file, a key, a value) and I/O. A simulation that diverges is not an
+//! error: it is an [`crate::executor::Outcome`].
+
+use std::path::PathBuf;
+
+/// Where in an input file a problem sits.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    /// The file (or `<built-in NAME>` for embedded files).
+    pub file: String,
+    /// 1-based line and column, when known.
+    pub line_col: Option<(usize, usize)>,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.line_col {
+            Some((l, c)) => write!(f, "{}:{}:{}", self.file, l, c),
+            None => write!(f, "{}", self.file),
+        }
+    }
+}
+
+/// Everything that can go wrong before or around a run.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The file is not valid TOML or does not fit the schema (unknown key, wrong type, …).
+    #[error("{location}: {message}")]
+    Parse {
+        /// Where.
+        location: Location,
+        /// The parser's message, with the offending key.
+        message: String,
+    },
+    /// A key parsed but its value is out of range.
+    #[error("{location}: key `{key}` = {value}: {message}")]
+    Invalid {
+        /// Where.
+        location: Location,
+        /// Dotted key path.
+        key: String,
+        /// The value as written (or computed).
+        value: String,
+        /// What it must be.
+        message: String,
+    },
+    /// The output directory already holds results.
+    #[error("{}: already holds results ({file}); pass --force to overwrite", dir.display())]
+    OutputExists {
+        /// The directory.
+        dir: PathBuf,
+        /// The first result file found.
+        file: String,
+    },
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The path.
+        path: PathBuf,
+        /// The cause.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// Exit code for the CLI: 2 bad input, 4 I/O.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Self::Parse { .. } | Self::Invalid { .. } | Self::OutputExists { .. } => 2,
+            Self::Io { .. } => 4,
+        }
+    }
+
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        Self::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}
+
+/// Result with [`Error`].
+pub type Result<T> = std::result::Result<T, Error>;

@@ -1,0 +1,284 @@
+//! The executor: owns time. Each plant step h it records, lets the controller act every
+//! Ts = k·h (zero-order hold between), moves the actuators and integrates the plant; after
+//! each step it checks the envelope. A run that leaves its envelope is a result (an
+//! [`Outcome`]), not an error, and no non-finite value ever reaches an observer.
+
+use crate::controller::AnyController;
+use crate::scenario::Scenario;
+use auvdive_core::controllers::{Health, Measurement, Reference};
+use auvdive_core::state::{Actuators, PlantState};
+use auvdive_core::vehicles::Plant;
+use serde::Serialize;
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Outcome {
+    /// Ran to t_final inside the envelope.
+    Completed,
+    /// A variable grew past its divergence limit.
+    Diverged {
+        /// Time [s].
+        t: f64,
+        /// Which variable (a timeseries column name).
+        variable: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The vehicle left its operating envelope.
+    EnvelopeViolated {
+        /// Time [s].
+        t: f64,
+        /// What happened.
+        what: Violation,
+    },
+}
+
+impl Outcome {
+    /// Short name: `completed`, `diverged`, `envelope-violated`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Self::Completed => "completed",
+            Self::Diverged { .. } => "diverged",
+            Self::EnvelopeViolated { .. } => "envelope-violated",
+        }
+    }
+
+    /// One human sentence.
+    pub fn describe(&self) -> String {
+        match self {
+            Self::Completed => "completed".into(),
+            Self::Diverged { t, variable, value } => {
+                format!("diverged at t = {t:.3} s: {variable} = {value:.6e}")
+            }
+            Self::EnvelopeViolated { t, what } => {
+                format!("envelope violated at t = {t:.3} s: {}", what.describe())
+            }
+        }
+    }
+}
+
+/// Envelope violations.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Violation {
+    /// A state or diagnostic became NaN or infinite.
+    NonFinite {
+        /// Which variable.
+        variable: &'static str,
+    },
+    /// z < min_z.
+    Surfaced {
+        /// z [m].
+        z: f64,
+    },
+    /// |θ| > max_pitch.
+    PitchLimit {
+        /// θ [rad].
+        theta: f64,
+    },
+    /// z > max_z.
+    DepthLimit {
+        /// z [m].
+        z: f64,
+    },
+}
+
+impl Violation {
+    /// One phrase.
+    pub fn describe(&self) -> String {
+        match self {
+            Self::NonFinite { variable } => format!("{variable} became non-finite"),
+            Self::Surfaced { z } => format!("surfaced (z = {z:.3} m)"),
+            Self::PitchLimit { theta } => {
+                format!("pitch limit exceeded (theta = {:.2} deg)", theta.to_degrees())
+            }
+            Self::DepthLimit { z } => format!("depth limit exceeded (z = {z:.3} m)"),
+        }
+    }
+}
+
+/// Everything known at one plant step.
+#[derive(Debug, Clone, Copy)]
+pub struct Row<'a> {
+    /// Step index k (t = k·h).
+    pub step: u64,
+    /// Time [s].
+    pub t: f64,
+    /// Plant state at t.
+    pub state: &'a PlantState,
+    /// Command held at t.
+    pub command: &'a Actuators,
+    /// Propeller thrust [N].
+    pub thrust: f64,
+    /// Reference at t.
+    pub reference: &'a Reference,
+    /// Controller health at its last update.
+    pub health: Health,
+    /// Controller diagnostics at its last update.
+    pub diagnostics: &'a [f64],
+}
+
+/// Receives every plant step of a run (recorders and metrics are observers).
+pub trait Observer {
+    /// Called once per plant step, in order, with finite values only.
+    fn observe(&mut self, row: &Row<'_>);
+}
+
+impl<A: Observer, B: Observer> Observer for (A, B) {
+    fn observe(&mut self, row: &Row<'_>) {
+        self.0.observe(row);
+        self.1.observe(row);
+    }
+}
+
+/// What a run returns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunReport {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Plant steps taken.
+    pub steps: u64,
+    /// Time of the last observed row [s].
+    pub t_end: f64,
+}
+
+/// Column names of the state part of a row, for error reporting.
+const ETA_NAMES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
+const NU_NAMES: [&str; 6] = ["u", "v", "w", "p", "q", "r"];
+
+fn first_non_finite(x: &PlantState, diag: &[f64], diag_names: &[&'static str]) -> Option<&'static str> {
+    for i in 0..6 {
+        if !x.eta[i].is_finite() {
+            return Some(ETA_NAMES[i]);
+        }
+        if !x.nu[i].is_finite() {
+            return Some(NU_NAMES[i]);
+        }
+    }
+    if !x.actuators.delta_s.is_finite() {
+        return Some("delta_s");
+    }
+    if !x.actuators.delta_r.is_finite() {
+        return Some("delta_r");
+    }
+    if !x.actuators.n.is_finite() {
+        return Some("n");
+    }
+    diag.iter()
+        .zip(diag_names)
+        .find(|(v, _)| !v.is_finite())
+        .map(|(_, n)| *n)
+}
+
+fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outcome> {
+    let e = &s.settings.envelope;
+    let z = x.eta[2];
+    let violated = |what| Some(Outcome::EnvelopeViolated { t, what });
+    if x.eta[4].abs() > e.max_pitch {
+        return violated(Violation::PitchLimit { theta: x.eta[4] });
+    }
+    if z < e.min_z {
+        return violated(Violation::Surfaced { z });
+    }
+    if z > e.max_z {
+        return violated(Violation::DepthLimit { z });
+    }
+    let diverged = |variable, value| Some(Outcome::Diverged { t, variable, value });
+    if (z - z_d).abs() > e.max_depth_error {
+        return diverged("depth_error", z - z_d);
+    }
+    for i in 0..3 {
+        if x.nu[i].abs() > e.max_speed {
+            return diverged(NU_NAMES[i], x.nu[i]);
+        }
+        if x.nu[i + 3].abs() > e.max_rate {
+            return diverged(NU_NAMES[i + 3], x.nu[i + 3]);
+        }
+    }
+    None
+}
+
+/// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
+/// comparisons). `progress` is called with the step index every 10,000 steps.
+pub fn run_with(
+    scenario: &Scenario,
+    mut controller: AnyController,
+    observer: &mut impl Observer,
+    progress: &mut dyn FnMut(u64),
+) -> RunReport {
+    let st = &scenario.settings;
+    let plant = &scenario.plant;
+    let env = &scenario.environment;
+    let names = controller.diagnostic_names();
+    let mut diagnostics = vec![0.0; names.len()];
+    let mut x = scenario.initial;
+    let mut command = Actuators::default();
+    let mut health = Health::Ok;
+    let mut outcome = Outcome::Completed;
+    let mut t_end = 0.0;
+    let mut k = 0u64;
+    loop {
+        let t = k as f64 * st.h;
+        let reference = scenario.reference.sample(t);
+        if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
+            outcome = Outcome::EnvelopeViolated {
+                t,
+                what: Violation::NonFinite { variable },
+            };
+            break;
+        }
+        let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
+        if stop.is_none() && k % st.control_every == 0 {
+            let m = Measurement {
+                t,
+                eta: x.eta,
+                nu: x.nu,
+            };
+            (command, health) = controller.step(&m, &reference, st.ts, &mut diagnostics);
+            if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
+                outcome = Outcome::EnvelopeViolated {
+                    t,
+                    what: Violation::NonFinite { variable },
+                };
+                break;
+            }
+        }
+        observer.observe(&Row {
+            step: k,
+            t,
+            state: &x,
+            command: &command,
+            thrust: plant.thrust(&x),
+            reference: &reference,
+            health,
+            diagnostics: &diagnostics,
+        });
+        t_end = t;
+        if let Some(o) = stop {
+            outcome = o;
+            break;
+        }
+        if k == st.steps {
+            break;
+        }
+        if k % 10_000 == 0 {
+            progress(k);
+        }
+        x.actuators = plant.actuators().step(&x.actuators, &command, st.h);
+        x = st
+            .integrator
+            .step(|tt, s| plant.derivative(tt, s, env), t, &x, st.h);
+        k += 1;
+    }
+    RunReport {
+        outcome,
+        steps: k,
+        t_end,
+    }
+}
+
+/// Run `scenario` with its own controller.
+pub fn run(scenario: &Scenario, observer: &mut impl Observer, progress: &mut dyn FnMut(u64)) -> RunReport {
+    run_with(scenario, scenario.controller.clone(), observer, progress)
+}

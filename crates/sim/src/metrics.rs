@@ -1,0 +1,102 @@
+//! Run metrics, accumulated step by step (an [`Observer`]), so they need no stored series.
+
+use crate::executor::{Observer, Row};
+use auvdive_core::actuators::ActuatorParams;
+use serde::Serialize;
+
+/// The metrics of one run. Depth-error metrics start at `transient`; the others cover the run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Start of the depth-error window [s].
+    pub transient: f64,
+    /// RMS of z − z_d over t ≥ transient [m].
+    pub rms_depth_error: f64,
+    /// max |z − z_d| over t ≥ transient [m].
+    pub max_depth_error: f64,
+    /// max |θ| [rad].
+    pub max_abs_theta: f64,
+    /// Fraction of plant steps with the stern plane at its limit.
+    pub saturation_fraction: f64,
+    /// RMS stern-plane angle [rad] (control effort).
+    pub control_effort: f64,
+    /// Total variation Σ|Δδs| of the stern-plane angle [rad].
+    pub delta_s_total_variation: f64,
+    /// max |δs| [rad].
+    pub max_abs_delta_s: f64,
+}
+
+/// Accumulates [`Metrics`].
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    transient: f64,
+    stern_plane: ActuatorParams,
+    n_err: u64,
+    sum_e2: f64,
+    max_e: f64,
+    n: u64,
+    max_theta: f64,
+    saturated: u64,
+    sum_ds2: f64,
+    tv: f64,
+    last_ds: Option<f64>,
+    max_ds: f64,
+}
+
+impl MetricsAccumulator {
+    /// Metrics with the depth-error window from `transient` [s]; saturation against
+    /// `stern_plane`'s limit.
+    pub fn new(transient: f64, stern_plane: ActuatorParams) -> Self {
+        Self {
+            transient,
+            stern_plane,
+            n_err: 0,
+            sum_e2: 0.0,
+            max_e: 0.0,
+            n: 0,
+            max_theta: 0.0,
+            saturated: 0,
+            sum_ds2: 0.0,
+            tv: 0.0,
+            last_ds: None,
+            max_ds: 0.0,
+        }
+    }
+
+    /// The metrics so far.
+    pub fn metrics(&self) -> Metrics {
+        let div = |a: f64, n: u64| if n == 0 { 0.0 } else { a / n as f64 };
+        Metrics {
+            transient: self.transient,
+            rms_depth_error: div(self.sum_e2, self.n_err).sqrt(),
+            max_depth_error: self.max_e,
+            max_abs_theta: self.max_theta,
+            saturation_fraction: div(self.saturated as f64, self.n),
+            control_effort: div(self.sum_ds2, self.n).sqrt(),
+            delta_s_total_variation: self.tv,
+            max_abs_delta_s: self.max_ds,
+        }
+    }
+}
+
+impl Observer for MetricsAccumulator {
+    fn observe(&mut self, row: &Row<'_>) {
+        let e = row.state.eta[2] - row.reference.z_d[0];
+        if row.t >= self.transient - 1e-12 {
+            self.n_err += 1;
+            self.sum_e2 += e * e;
+            self.max_e = self.max_e.max(e.abs());
+        }
+        let ds = row.state.actuators.delta_s;
+        self.n += 1;
+        self.max_theta = self.max_theta.max(row.state.eta[4].abs());
+        if self.stern_plane.is_saturated(ds) {
+            self.saturated += 1;
+        }
+        self.sum_ds2 += ds * ds;
+        self.max_ds = self.max_ds.max(ds.abs());
+        if let Some(last) = self.last_ds {
+            self.tv += (ds - last).abs();
+        }
+        self.last_ds = Some(ds);
+    }
+}

@@ -1,0 +1,70 @@
+//! Result files, written atomically: each file goes to a temporary name in the output
+//! directory and is renamed into place only when complete, so a killed run never leaves a
+//! truncated result, and an existing result is never overwritten without `force`.
+
+use crate::error::{Error, Result};
+use crate::recorder::TimeSeries;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Fail if `dir` already holds any of `files` (unless `force`); create it otherwise.
+pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<()> {
+    if !force
+        && let Some(f) = files.iter().find(|f| dir.join(f).exists())
+    {
+        return Err(Error::OutputExists {
+            dir: dir.to_path_buf(),
+            file: (*f).to_owned(),
+        });
+    }
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+}
+
+/// Write `bytes` to `path` atomically (temporary file in the same directory, fsync, rename).
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(Error::io(path, e));
+    }
+    Ok(())
+}
+
+/// Shortest round-trip text of a finite f64 (deterministic across platforms).
+pub fn fmt_f64(v: f64, buf: &mut ryu::Buffer) -> &str {
+    if v == 0.0 {
+        // One spelling of zero, whatever its sign.
+        "0"
+    } else {
+        buf.format_finite(v)
+    }
+}
+
+/// `series` as CSV text (header + one line per row).
+pub fn timeseries_csv(series: &TimeSeries) -> Vec<u8> {
+    let mut out = Vec::with_capacity(series.data.len() * 20 + 256);
+    out.extend_from_slice(series.columns.join(",").as_bytes());
+    out.push(b'\n');
+    let mut buf = ryu::Buffer::new();
+    for i in 0..series.rows() {
+        for (j, v) in series.row(i).iter().enumerate() {
+            if j > 0 {
+                out.push(b',');
+            }
+            out.extend_from_slice(fmt_f64(*v, &mut buf).as_bytes());
+        }
+        out.push(b'\n');
+    }
+    out
+}

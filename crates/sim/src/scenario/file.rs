@@ -1,0 +1,336 @@
+//! The scenario file schema (TOML). Every table denies unknown keys; every optional key has a
+//! documented default. Angles are in degrees where the key says `_deg`, radians elsewhere.
+
+use crate::reference::DepthTrajectory;
+use auvdive_core::controllers::DepthPidGains;
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Scenario name; the default output directory is `out/<name>/`.
+    pub name: String,
+    /// One paragraph on what the scenario shows.
+    #[serde(default)]
+    pub description: String,
+    /// Master seed for anything random (sensor noise, dispersions). Default 0.
+    #[serde(default)]
+    pub seed: u64,
+    /// The vehicle and the plant model.
+    pub vehicle: VehicleSection,
+    /// Initial state (zeros by default).
+    #[serde(default)]
+    pub initial: InitialSection,
+    /// The controller.
+    pub controller: ControllerSection,
+    /// The desired trajectory.
+    pub reference: ReferenceSection,
+    /// Current and disturbances (none by default).
+    #[serde(default)]
+    pub environment: EnvironmentSection,
+    /// Timing.
+    pub timing: TimingSection,
+    /// Output decimation.
+    #[serde(default)]
+    pub output: OutputSection,
+    /// Limits that end a run.
+    #[serde(default)]
+    pub envelope: EnvelopeSection,
+    /// Metric settings.
+    #[serde(default)]
+    pub metrics: MetricsSection,
+}
+
+/// Which plant equations to integrate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PlantKind {
+    /// All six equations of motion.
+    #[default]
+    SixDof,
+    /// The reduced diving model (paper eq. 2/40).
+    Diving,
+}
+
+/// Surge, heave and kinematics of the reduced model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DivingSection {
+    /// `held` (u = u(0), the paper) or `dynamic`. Default `held`.
+    #[serde(default = "held")]
+    pub surge: Mode,
+    /// `held` (w = w(0), the paper) or `dynamic`. Default `held`.
+    #[serde(default = "held")]
+    pub heave: Mode,
+    /// `paper` (ż = −u·sinθ) or `full` (ż = −u·sinθ + w·cosθ). Default `paper`.
+    #[serde(default = "paper_kinematics")]
+    pub kinematics: KinematicsKind,
+}
+
+impl Default for DivingSection {
+    fn default() -> Self {
+        Self {
+            surge: Mode::Held,
+            heave: Mode::Held,
+            kinematics: KinematicsKind::Paper,
+        }
+    }
+}
+
+fn held() -> Mode {
+    Mode::Held
+}
+
+fn paper_kinematics() -> KinematicsKind {
+    KinematicsKind::Paper
+}
+
+/// Held or dynamic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// Held at the initial value.
+    Held,
+    /// Integrated from its equation of motion.
+    Dynamic,
+}
+
+/// Depth kinematics of the reduced model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum KinematicsKind {
+    /// ż = −u·sinθ.
+    Paper,
+    /// ż = −u·sinθ + w·cosθ.
+    Full,
+}
+
+/// A scenario's overrides of one fin of the vehicle file.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinOverride {
+    /// Amplitude limit [deg].
+    pub limit_deg: Option<f64>,
+    /// `true` removes the amplitude limit (the paper states none).
+    #[serde(default)]
+    pub unlimited: bool,
+    /// Rate limit [deg/s].
+    pub rate_limit_deg_s: Option<f64>,
+    /// First-order lag [s].
+    pub time_constant_s: Option<f64>,
+}
+
+/// The vehicle and its plant model.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSection {
+    /// A built-in vehicle name (`auvdive list`), or …
+    pub builtin: Option<String>,
+    /// … a vehicle file, relative to the scenario file.
+    pub file: Option<String>,
+    /// `six-dof` (default) or `diving`.
+    #[serde(default)]
+    pub plant: PlantKind,
+    /// Options of the reduced diving model (with `plant = "diving"`).
+    pub diving: Option<DivingSection>,
+    /// Buoyancy minus weight [N] added to the vehicle file's B (a ballast error). Default 0.
+    #[serde(default)]
+    pub buoyancy_error_n: f64,
+    /// Stern-plane overrides.
+    #[serde(default)]
+    pub stern_plane: FinOverride,
+    /// Rudder overrides.
+    #[serde(default)]
+    pub rudder: FinOverride,
+}
+
+/// The initial state; every key defaults to 0.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialSection {
+    /// North [m].
+    pub x: f64,
+    /// East [m].
+    pub y: f64,
+    /// Depth, positive down [m].
+    pub z: f64,
+    /// Roll [deg].
+    pub phi_deg: f64,
+    /// Pitch, nose up positive [deg].
+    pub theta_deg: f64,
+    /// Heading [deg].
+    pub psi_deg: f64,
+    /// Surge [m/s].
+    pub u: f64,
+    /// Sway [m/s].
+    pub v: f64,
+    /// Heave [m/s].
+    pub w: f64,
+    /// Roll rate [deg/s].
+    pub p_deg_s: f64,
+    /// Pitch rate [deg/s].
+    pub q_deg_s: f64,
+    /// Yaw rate [deg/s].
+    pub r_deg_s: f64,
+    /// Stern plane [deg].
+    pub delta_s_deg: f64,
+    /// Rudder [deg].
+    pub delta_r_deg: f64,
+    /// Propeller [rpm].
+    pub n_rpm: f64,
+}
+
+/// One open-loop segment: from `t` on, command these.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SegmentFile {
+    /// Start time [s].
+    pub t: f64,
+    /// Stern plane [deg].
+    #[serde(default)]
+    pub delta_s_deg: f64,
+    /// Rudder [deg].
+    #[serde(default)]
+    pub delta_r_deg: f64,
+    /// Propeller [rpm].
+    #[serde(default)]
+    pub rpm: f64,
+}
+
+/// The controller, by kind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum ControllerSection {
+    /// A schedule of commands.
+    OpenLoop {
+        /// Segments sorted by `t`.
+        schedule: Vec<SegmentFile>,
+    },
+    /// Cascaded depth PID (pitch-command cascade).
+    DepthPid {
+        /// Gains (defaults hold REMUS at 1.5 m/s).
+        #[serde(default)]
+        gains: DepthPidGains,
+    },
+}
+
+/// The desired trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSection {
+    /// Desired depth z_d(t).
+    pub depth: DepthTrajectory,
+    /// Desired heading [deg]. Default 0.
+    #[serde(default)]
+    pub psi_deg: f64,
+    /// Propeller speed command [rpm]. Default 0 (constant-thrust vehicles ignore it).
+    #[serde(default)]
+    pub rpm: f64,
+}
+
+/// Additive pitch-acceleration disturbance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum PitchDisturbanceFile {
+    /// Δq = gain·q·cos(ω t) [rad/s²] (the paper: gain 1, ω 10 rad/s).
+    QCos {
+        /// Gain [1/s].
+        gain: f64,
+        /// ω [rad/s].
+        omega: f64,
+    },
+}
+
+/// Current and disturbances.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvironmentSection {
+    /// Constant current in NED [m/s].
+    pub current_ned: [f64; 3],
+    /// Additive body-axis force [N].
+    pub force_body: [f64; 3],
+    /// Additive body-axis moment [N·m].
+    pub moment_body: [f64; 3],
+    /// Additive Δq.
+    pub pitch_disturbance: Option<PitchDisturbanceFile>,
+}
+
+/// The integration method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Classic RK4 (default).
+    #[default]
+    Rk4,
+    /// Forward Euler.
+    Euler,
+}
+
+/// Timing.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimingSection {
+    /// Simulated duration [s].
+    pub t_final: f64,
+    /// Plant step h [s].
+    pub h: f64,
+    /// Controller period Ts [s]; Ts/h must be an integer. Default h.
+    pub ts: Option<f64>,
+    /// `rk4` (default) or `euler`.
+    #[serde(default)]
+    pub integrator: IntegratorKind,
+}
+
+/// Output decimation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSection {
+    /// Record every k-th plant step (default 10).
+    pub every: u64,
+}
+
+impl Default for OutputSection {
+    fn default() -> Self {
+        Self { every: 10 }
+    }
+}
+
+/// Limits that end a run with an outcome.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvelopeSection {
+    /// |θ| above this ends the run [deg] (Euler angles are singular at 90°). Default 80.
+    pub max_pitch_deg: f64,
+    /// z below this is "surfaced" [m] (z is positive down). Default −1.
+    pub min_z: f64,
+    /// z above this is the depth limit [m]. Default 500.
+    pub max_z: f64,
+    /// |z − z_d| above this is divergence [m]. Default 50.
+    pub max_depth_error: f64,
+    /// |u|, |v| or |w| above this is divergence [m/s]. Default 10.
+    pub max_speed: f64,
+    /// |p|, |q| or |r| above this is divergence [deg/s]. Default 600.
+    pub max_rate_deg_s: f64,
+}
+
+impl Default for EnvelopeSection {
+    fn default() -> Self {
+        Self {
+            max_pitch_deg: 80.0,
+            min_z: -1.0,
+            max_z: 500.0,
+            max_depth_error: 50.0,
+            max_speed: 10.0,
+            max_rate_deg_s: 600.0,
+        }
+    }
+}
+
+/// Metric settings.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MetricsSection {
+    /// Metrics "after the transient" start here [s]. Default 0.
+    pub transient: f64,
+}

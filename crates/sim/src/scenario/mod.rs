@@ -1,0 +1,570 @@
+//! Scenarios: how a run is set up, parsed from TOML and validated before anything runs.
+
+pub mod file;
+
+use crate::controller::AnyController;
+use crate::error::Result;
+use crate::plant::AnyPlant;
+use crate::reference::DepthTrajectory;
+use crate::toml_input::{TomlSource, parse_toml};
+use crate::vehicle::{FinFile, Vehicle, VehicleFile};
+use auvdive_core::controllers::{DepthPid, OpenLoop, OpenLoopSegment, Reference};
+use auvdive_core::environment::{Environment, PitchDisturbance};
+use auvdive_core::integrators::Integrator;
+use auvdive_core::math::deg2rad;
+use auvdive_core::nalgebra::{Vector3, Vector6};
+use auvdive_core::state::{Actuators, PlantState};
+use auvdive_core::vehicles::{
+    DivingModel, DivingOptions, HeaveMode, Kinematics, SixDof, SurgeMode,
+};
+use file::{
+    ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode, PitchDisturbanceFile,
+    PlantKind, ScenarioFile,
+};
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// The built-in scenarios, embedded in the binary: (name, file text). The first is the default
+/// of `auvdive run`.
+pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
+    ("depth-pid-step", include_str!("../../../../scenarios/depth-pid-step.toml")),
+    ("open-loop-stern-step", include_str!("../../../../scenarios/open-loop-stern-step.toml")),
+];
+
+/// Largest number of plant steps one run may take (10⁹ ≈ 116 days at h = 0.01 s).
+pub const MAX_STEPS: u64 = 1_000_000_000;
+/// Coarsest plant step accepted [s]: REMUS's fastest mode (roll, ≈ 5 rad/s) needs h ≪ 0.2 s.
+pub const MAX_H: f64 = 0.1;
+
+/// Limits that end a run, in SI units and radians.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Envelope {
+    /// |θ| limit [rad].
+    pub max_pitch: f64,
+    /// Shallowest z [m].
+    pub min_z: f64,
+    /// Deepest z [m].
+    pub max_z: f64,
+    /// |z − z_d| limit [m].
+    pub max_depth_error: f64,
+    /// Linear speed limit [m/s].
+    pub max_speed: f64,
+    /// Angular rate limit [rad/s].
+    pub max_rate: f64,
+}
+
+/// How a run is done.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunSettings {
+    /// Duration [s].
+    pub t_final: f64,
+    /// Plant step h [s].
+    pub h: f64,
+    /// Controller period Ts [s].
+    pub ts: f64,
+    /// Ts/h.
+    pub control_every: u64,
+    /// Number of plant steps.
+    pub steps: u64,
+    /// Integration method.
+    pub integrator: Integrator,
+    /// Record every k-th plant step.
+    pub record_every: u64,
+    /// Limits.
+    pub envelope: Envelope,
+    /// Start of the "after transient" metrics [s].
+    pub transient: f64,
+}
+
+/// The desired trajectory and set-points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReferenceSpec {
+    /// z_d(t).
+    pub depth: DepthTrajectory,
+    /// ψ_d [rad].
+    pub psi_d: f64,
+    /// Propeller command [rpm].
+    pub n_d: f64,
+}
+
+impl ReferenceSpec {
+    /// The reference at time `t`.
+    pub fn sample(&self, t: f64) -> Reference {
+        Reference {
+            z_d: self.depth.sample(t),
+            psi_d: self.psi_d,
+            n_d: self.n_d,
+        }
+    }
+}
+
+/// A validated scenario, ready to run any number of times.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file as parsed.
+    pub file: ScenarioFile,
+    /// Where it came from.
+    pub source: String,
+    /// SHA-256 of the scenario text and the vehicle text (hex).
+    pub hash: String,
+    /// The vehicle after the scenario's overrides.
+    pub vehicle: Vehicle,
+    /// The plant.
+    pub plant: AnyPlant,
+    /// Initial state.
+    pub initial: PlantState,
+    /// Controller template (cloned fresh for each run).
+    pub controller: AnyController,
+    /// Reference.
+    pub reference: ReferenceSpec,
+    /// Environment.
+    pub environment: Environment,
+    /// Settings.
+    pub settings: RunSettings,
+}
+
+impl Scenario {
+    /// Load and validate a scenario file; a vehicle `file` is relative to its directory.
+    pub fn load(path: &Path) -> Result<Self> {
+        let src = TomlSource::read(path)?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::from_source(&src, &dir)
+    }
+
+    /// A built-in scenario by name.
+    pub fn builtin(name: &str) -> Option<Result<Self>> {
+        BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == name).map(|(n, text)| {
+            let src = TomlSource::new(format!("<built-in scenario {n}>"), *text);
+            Self::from_source(&src, Path::new("."))
+        })
+    }
+
+    /// Parse and validate scenario text; `dir` resolves relative vehicle files.
+    pub fn from_source(src: &TomlSource, dir: &Path) -> Result<Self> {
+        let file: ScenarioFile = parse_toml(src)?;
+        Self::from_file(src, dir, file)
+    }
+
+    /// Validate a parsed scenario file (also used by sweeps after they set values).
+    pub fn from_file(src: &TomlSource, dir: &Path, file: ScenarioFile) -> Result<Self> {
+        if file.name.is_empty()
+            || !file
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+            || file.name.starts_with('.')
+        {
+            return Err(src.invalid(
+                "name",
+                format!("{:?}", file.name),
+                "must be non-empty, of letters, digits, '-', '_' or '.', and not start with '.'",
+            ));
+        }
+        let settings = settings(src, &file)?;
+        let (vehicle, vehicle_text) = vehicle(src, dir, &file)?;
+        let plant = match (file.vehicle.plant, file.vehicle.diving) {
+            (PlantKind::SixDof, Some(_)) => {
+                return Err(src.invalid(
+                    "vehicle.diving",
+                    "{..}",
+                    "is only allowed with plant = \"diving\"",
+                ));
+            }
+            (PlantKind::SixDof, None) => AnyPlant::SixDof(SixDof::new(vehicle.model.clone())),
+            (PlantKind::Diving, d) => {
+                let d = d.unwrap_or_default();
+                AnyPlant::Diving(DivingModel::new(
+                    vehicle.model.clone(),
+                    DivingOptions {
+                        surge: match d.surge {
+                            Mode::Held => SurgeMode::Held,
+                            Mode::Dynamic => SurgeMode::Dynamic,
+                        },
+                        heave: match d.heave {
+                            Mode::Held => HeaveMode::Held,
+                            Mode::Dynamic => HeaveMode::Dynamic,
+                        },
+                        kinematics: match d.kinematics {
+                            KinematicsKind::Paper => Kinematics::Paper,
+                            KinematicsKind::Full => Kinematics::Full,
+                        },
+                    },
+                ))
+            }
+        };
+        let initial = initial(src, &file, &settings.envelope)?;
+        let controller = controller(src, &file.controller)?;
+        let reference = reference(src, &file)?;
+        let environment = environment(src, &file)?;
+        let mut hasher = Sha256::new();
+        hasher.update(src.text.as_bytes());
+        hasher.update([0u8]);
+        hasher.update(vehicle_text.as_bytes());
+        let hash = hasher
+            .finalize()
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        Ok(Self {
+            file,
+            source: src.name.clone(),
+            hash,
+            vehicle,
+            plant,
+            initial,
+            controller,
+            reference,
+            environment,
+            settings,
+        })
+    }
+
+    /// The scenario's name.
+    pub fn name(&self) -> &str {
+        &self.file.name
+    }
+}
+
+fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
+    let t = &f.timing;
+    let t_final = src.positive("timing.t_final", t.t_final)?;
+    let h = src.positive("timing.h", t.h)?;
+    if h > MAX_H {
+        return Err(src.invalid(
+            "timing.h",
+            h,
+            &format!("must be <= {MAX_H} s (coarser steps do not resolve the vehicle's dynamics)"),
+        ));
+    }
+    if t_final < h {
+        return Err(src.invalid("timing.t_final", t_final, &format!("must be >= h = {h}")));
+    }
+    let steps_f = (t_final / h).round();
+    if (steps_f * h - t_final).abs() > 1e-9 * t_final {
+        return Err(src.invalid(
+            "timing.t_final",
+            t_final,
+            &format!("must be a whole number of plant steps h = {h}"),
+        ));
+    }
+    if steps_f > MAX_STEPS as f64 {
+        return Err(src.invalid(
+            "timing.t_final",
+            t_final,
+            &format!("needs {steps_f} steps; at most {MAX_STEPS} are allowed"),
+        ));
+    }
+    let ts = match t.ts {
+        Some(ts) => src.positive("timing.ts", ts)?,
+        None => h,
+    };
+    let ratio_f = (ts / h).round();
+    if ratio_f < 1.0 || (ratio_f * h - ts).abs() > 1e-9 * ts {
+        return Err(src.invalid(
+            "timing.ts",
+            ts,
+            &format!("must be a whole multiple (>= 1) of h = {h}"),
+        ));
+    }
+    if f.output.every == 0 {
+        return Err(src.invalid("output.every", 0, "must be >= 1"));
+    }
+    let e = &f.envelope;
+    let envelope = Envelope {
+        max_pitch: deg2rad(src.in_range("envelope.max_pitch_deg", e.max_pitch_deg, 1.0, 89.0)?),
+        min_z: src.finite("envelope.min_z", e.min_z)?,
+        max_z: src.finite("envelope.max_z", e.max_z)?,
+        max_depth_error: src.positive("envelope.max_depth_error", e.max_depth_error)?,
+        max_speed: src.positive("envelope.max_speed", e.max_speed)?,
+        max_rate: deg2rad(src.positive("envelope.max_rate_deg_s", e.max_rate_deg_s)?),
+    };
+    if envelope.max_z <= envelope.min_z {
+        return Err(src.invalid(
+            "envelope.max_z",
+            envelope.max_z,
+            &format!("must be > envelope.min_z = {}", envelope.min_z),
+        ));
+    }
+    let transient = src.non_negative("metrics.transient", f.metrics.transient)?;
+    if transient >= t_final {
+        return Err(src.invalid(
+            "metrics.transient",
+            transient,
+            &format!("must be < timing.t_final = {t_final}"),
+        ));
+    }
+    Ok(RunSettings {
+        t_final,
+        h,
+        ts,
+        control_every: ratio_f as u64,
+        steps: steps_f as u64,
+        integrator: match t.integrator {
+            IntegratorKind::Rk4 => Integrator::Rk4,
+            IntegratorKind::Euler => Integrator::Euler,
+        },
+        record_every: f.output.every,
+        envelope,
+        transient,
+    })
+}
+
+fn apply_fin_override(
+    src: &TomlSource,
+    key: &str,
+    fin: &mut FinFile,
+    o: &FinOverride,
+) -> Result<()> {
+    if o.unlimited && o.limit_deg.is_some() {
+        return Err(src.invalid(
+            &format!("{key}.unlimited"),
+            true,
+            "cannot be combined with limit_deg",
+        ));
+    }
+    if let Some(l) = o.limit_deg {
+        fin.limit_deg = src.in_range(&format!("{key}.limit_deg"), l, 1e-3, 90.0)?;
+    }
+    if let Some(r) = o.rate_limit_deg_s {
+        fin.rate_limit_deg_s = Some(src.positive(&format!("{key}.rate_limit_deg_s"), r)?);
+    }
+    if let Some(t) = o.time_constant_s {
+        fin.time_constant_s = Some(src.positive(&format!("{key}.time_constant_s"), t)?);
+    }
+    Ok(())
+}
+
+/// The vehicle with the scenario's overrides, and the vehicle file's text (for the hash).
+fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, String)> {
+    let v = &f.vehicle;
+    let vsrc = match (&v.builtin, &v.file) {
+        (Some(name), None) => {
+            let Some((n, text)) = crate::vehicle::BUILTIN_VEHICLES
+                .iter()
+                .find(|(n, _)| n == name)
+            else {
+                let known: Vec<_> = crate::vehicle::BUILTIN_VEHICLES.iter().map(|v| v.0).collect();
+                return Err(src.invalid(
+                    "vehicle.builtin",
+                    format!("{name:?}"),
+                    &format!("is not a built-in vehicle (known: {})", known.join(", ")),
+                ));
+            };
+            TomlSource::new(format!("<built-in vehicle {n}>"), *text)
+        }
+        (None, Some(path)) => {
+            let p: PathBuf = dir.join(path);
+            TomlSource::read(&p)?
+        }
+        _ => {
+            return Err(src.invalid(
+                "vehicle",
+                "{..}",
+                "needs exactly one of `builtin` or `file`",
+            ));
+        }
+    };
+    let mut vfile: VehicleFile = parse_toml(&vsrc)?;
+    let buoyancy_error = src.finite("vehicle.buoyancy_error_n", v.buoyancy_error_n)?;
+    match &mut vfile {
+        VehicleFile::Prestero {
+            hydrodynamics,
+            actuators,
+            ..
+        } => {
+            if buoyancy_error.abs() >= hydrodynamics.weight {
+                return Err(src.invalid(
+                    "vehicle.buoyancy_error_n",
+                    buoyancy_error,
+                    &format!("must be smaller in magnitude than the weight {} N", hydrodynamics.weight),
+                ));
+            }
+            hydrodynamics.buoyancy += buoyancy_error;
+            apply_fin_override(src, "vehicle.stern_plane", &mut actuators.stern_plane, &v.stern_plane)?;
+            apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
+        }
+    }
+    // An unlimited fin is a scenario's choice (the paper states no limit); vehicle files
+    // must give finite limits, so validate with the file's limits and then lift them.
+    let mut vehicle = Vehicle::from_file(&vsrc, vfile)?;
+    let mut set = *auvdive_core::vehicles::RigidBodyModel::actuators(&vehicle.model);
+    if v.stern_plane.unlimited {
+        set.stern_plane.limit = f64::INFINITY;
+    }
+    if v.rudder.unlimited {
+        set.rudder.limit = f64::INFINITY;
+    }
+    vehicle.model.set_actuators(set);
+    Ok((vehicle, vsrc.text))
+}
+
+fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantState> {
+    let i = &f.initial;
+    let k = |name: &str| format!("initial.{name}");
+    let mut x = PlantState {
+        eta: Vector6::new(
+            src.finite(&k("x"), i.x)?,
+            src.finite(&k("y"), i.y)?,
+            src.finite(&k("z"), i.z)?,
+            deg2rad(src.in_range(&k("phi_deg"), i.phi_deg, -180.0, 180.0)?),
+            deg2rad(src.finite(&k("theta_deg"), i.theta_deg)?),
+            deg2rad(src.finite(&k("psi_deg"), i.psi_deg)?),
+        ),
+        nu: Vector6::new(
+            src.finite(&k("u"), i.u)?,
+            src.finite(&k("v"), i.v)?,
+            src.finite(&k("w"), i.w)?,
+            deg2rad(src.finite(&k("p_deg_s"), i.p_deg_s)?),
+            deg2rad(src.finite(&k("q_deg_s"), i.q_deg_s)?),
+            deg2rad(src.finite(&k("r_deg_s"), i.r_deg_s)?),
+        ),
+        actuators: Actuators {
+            delta_s: deg2rad(src.finite(&k("delta_s_deg"), i.delta_s_deg)?),
+            delta_r: deg2rad(src.finite(&k("delta_r_deg"), i.delta_r_deg)?),
+            n: src.finite(&k("n_rpm"), i.n_rpm)?,
+        },
+    };
+    if x.eta[4].abs() >= env.max_pitch {
+        return Err(src.invalid(
+            "initial.theta_deg",
+            i.theta_deg,
+            &format!("must be inside the pitch envelope ±{} deg", f.envelope.max_pitch_deg),
+        ));
+    }
+    if x.eta[2] < env.min_z || x.eta[2] > env.max_z {
+        return Err(src.invalid(
+            "initial.z",
+            i.z,
+            &format!("must be inside the depth envelope [{}, {}] m", env.min_z, env.max_z),
+        ));
+    }
+    for (j, name) in ["u", "v", "w"].iter().enumerate() {
+        if x.nu[j].abs() > env.max_speed {
+            return Err(src.invalid(&k(name), x.nu[j], "must be inside envelope.max_speed"));
+        }
+    }
+    x.actuators.n = x.actuators.n.clamp(-1e6, 1e6);
+    Ok(x)
+}
+
+fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
+    match c {
+        ControllerSection::OpenLoop { schedule } => {
+            if schedule.is_empty() || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS {
+                return Err(src.invalid(
+                    "controller.schedule",
+                    schedule.len(),
+                    &format!(
+                        "must hold 1 to {} segments",
+                        auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
+                    ),
+                ));
+            }
+            let mut segs = Vec::with_capacity(schedule.len());
+            for (i, s) in schedule.iter().enumerate() {
+                let k = |n: &str| format!("controller.schedule.{i}.{n}");
+                let t = src.non_negative(&k("t"), s.t)?;
+                if let Some(prev) = segs.last().map(|p: &OpenLoopSegment| p.t_start)
+                    && t <= prev
+                {
+                    return Err(src.invalid(&k("t"), t, &format!("must be > the previous segment's t = {prev}")));
+                }
+                segs.push(OpenLoopSegment {
+                    t_start: t,
+                    command: Actuators {
+                        delta_s: deg2rad(src.in_range(&k("delta_s_deg"), s.delta_s_deg, -90.0, 90.0)?),
+                        delta_r: deg2rad(src.in_range(&k("delta_r_deg"), s.delta_r_deg, -90.0, 90.0)?),
+                        n: src.in_range(&k("rpm"), s.rpm, -1e5, 1e5)?,
+                    },
+                });
+            }
+            // Checked above, so construction cannot fail.
+            let ol = OpenLoop::new(&segs).ok_or_else(|| {
+                src.invalid("controller.schedule", segs.len(), "is not a valid schedule")
+            })?;
+            Ok(AnyController::OpenLoop(ol))
+        }
+        ControllerSection::DepthPid { gains } => DepthPid::new(*gains)
+            .map(AnyController::DepthPid)
+            .map_err(|e| src.param_error("controller.gains", &e)),
+    }
+}
+
+fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
+    let r = &f.reference;
+    match &r.depth {
+        DepthTrajectory::Constant { z } => {
+            src.finite("reference.depth.z", *z)?;
+        }
+        DepthTrajectory::Step { z0, z1, t_step } => {
+            src.finite("reference.depth.z0", *z0)?;
+            src.finite("reference.depth.z1", *z1)?;
+            src.non_negative("reference.depth.t_step", *t_step)?;
+        }
+        DepthTrajectory::Ramp {
+            z0,
+            z_end,
+            rate,
+            t_start,
+        } => {
+            src.finite("reference.depth.z0", *z0)?;
+            src.finite("reference.depth.z_end", *z_end)?;
+            src.positive("reference.depth.rate", *rate)?;
+            src.non_negative("reference.depth.t_start", *t_start)?;
+        }
+        DepthTrajectory::Sines { offset, terms } => {
+            src.finite("reference.depth.offset", *offset)?;
+            for (i, s) in terms.iter().enumerate() {
+                src.finite(&format!("reference.depth.terms.{i}.amplitude"), s.amplitude)?;
+                src.non_negative(&format!("reference.depth.terms.{i}.omega"), s.omega)?;
+                src.finite(&format!("reference.depth.terms.{i}.phase"), s.phase)?;
+            }
+        }
+        DepthTrajectory::Paper => {}
+    }
+    let (shallowest, _) = r.depth.extreme_depths();
+    if shallowest < 0.0 {
+        return Err(src.invalid(
+            "reference.depth",
+            shallowest,
+            "reaches above the surface (z_d < 0; z is positive down)",
+        ));
+    }
+    Ok(ReferenceSpec {
+        depth: r.depth.clone(),
+        psi_d: deg2rad(src.finite("reference.psi_deg", r.psi_deg)?),
+        n_d: src.in_range("reference.rpm", r.rpm, -1e5, 1e5)?,
+    })
+}
+
+fn environment(src: &TomlSource, f: &ScenarioFile) -> Result<Environment> {
+    let e = &f.environment;
+    let vec3 = |key: &str, v: [f64; 3]| -> Result<Vector3<f64>> {
+        for (i, x) in v.iter().enumerate() {
+            src.finite(&format!("environment.{key}.{i}"), *x)?;
+        }
+        Ok(Vector3::from(v))
+    };
+    let current = vec3("current_ned", e.current_ned)?;
+    if current.norm() > 5.0 {
+        return Err(src.invalid(
+            "environment.current_ned",
+            current.norm(),
+            "has a speed above 5 m/s",
+        ));
+    }
+    let force = vec3("force_body", e.force_body)?;
+    let moment = vec3("moment_body", e.moment_body)?;
+    let pitch_disturbance = match e.pitch_disturbance {
+        None => PitchDisturbance::None,
+        Some(PitchDisturbanceFile::QCos { gain, omega }) => PitchDisturbance::QCos {
+            gain: src.finite("environment.pitch_disturbance.gain", gain)?,
+            omega: src.non_negative("environment.pitch_disturbance.omega", omega)?,
+        },
+    };
+    Ok(Environment {
+        current_ned: current,
+        tau_disturbance: Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z),
+        pitch_disturbance,
+    })
+}
