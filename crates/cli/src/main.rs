@@ -1,1 +1,137 @@
-fn main() {}
+//! `auvdive`: simulate AUV depth control from scenario files.
+//!
+//! Exit codes: 0 completed, 3 diverged or envelope violated (results still written),
+//! 2 bad input, 4 I/O error.
+
+mod bench;
+mod figures;
+mod run;
+
+use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser, Debug)]
+#[command(name = "auvdive", version, about = "Simulate AUVs and control their depth", long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scenario (the built-in default when none is given) and write its results.
+    Run {
+        /// Scenario file, or the name of a built-in scenario (see `auvdive list`).
+        scenario: Option<String>,
+        /// Output directory [default: out/<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overwrite existing results in the output directory.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Validate scenario files without running them.
+    Check {
+        /// Scenario files.
+        #[arg(required = true)]
+        scenarios: Vec<String>,
+    },
+    /// List the built-in vehicles, controllers and scenarios.
+    List,
+    /// Measure the speed of the plant derivative, the RK4 step and a whole scenario.
+    Bench {
+        /// Scenario to time [default: the built-in default].
+        scenario: Option<String>,
+        /// Repetitions of the whole-scenario timing.
+        #[arg(long, default_value_t = 5)]
+        repeat: u32,
+    },
+}
+
+/// The scenario `auvdive run` uses when given none.
+pub const DEFAULT_SCENARIO: &str = BUILTIN_SCENARIOS[0].0;
+
+/// A scenario from a path, or a built-in name when no such file exists.
+pub fn load_scenario(arg: Option<&str>) -> Result<Scenario, auvdive_sim::Error> {
+    let arg = arg.unwrap_or(DEFAULT_SCENARIO);
+    let path = PathBuf::from(arg);
+    if !path.exists()
+        && let Some(s) = Scenario::builtin(arg)
+    {
+        return s;
+    }
+    Scenario::load(&path)
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let code = match cli.command {
+        Command::Run {
+            scenario,
+            out,
+            force,
+        } => run::run(scenario.as_deref(), out, force),
+        Command::Check { scenarios } => check(&scenarios),
+        Command::List => {
+            list();
+            0
+        }
+        Command::Bench { scenario, repeat } => bench::bench(scenario.as_deref(), repeat),
+    };
+    ExitCode::from(code as u8)
+}
+
+fn check(paths: &[String]) -> i32 {
+    let mut code = 0;
+    for p in paths {
+        match Scenario::load(&PathBuf::from(p)) {
+            Ok(s) => println!(
+                "{p}: ok ({}, {} steps of {} s, controller {})",
+                s.name(),
+                s.settings.steps,
+                s.settings.h,
+                s.controller.kind()
+            ),
+            Err(e) => {
+                eprintln!("error: {e}");
+                code = code.max(e.exit_code());
+            }
+        }
+    }
+    code
+}
+
+fn list() {
+    println!("vehicles:");
+    for (name, text) in auvdive_sim::vehicle::BUILTIN_VEHICLES {
+        let desc = text
+            .lines()
+            .find_map(|l| l.strip_prefix("description = "))
+            .unwrap_or("")
+            .trim_matches('"');
+        println!("  {name:<24} {desc}");
+    }
+    println!(
+        "plants:\n  six-dof                  all six equations of motion\n  diving                   reduced diving model (paper eq. 2/40)"
+    );
+    println!("controllers:");
+    for (name, desc) in auvdive_sim::controller::CONTROLLERS {
+        println!("  {name:<24} {desc}");
+    }
+    println!("scenarios (built in; `auvdive run NAME`):");
+    for (name, text) in BUILTIN_SCENARIOS {
+        let desc = text
+            .lines()
+            .find_map(|l| l.strip_prefix("description = "))
+            .unwrap_or("")
+            .trim_matches('"');
+        let default = if *name == DEFAULT_SCENARIO {
+            " [default]"
+        } else {
+            ""
+        };
+        println!("  {name:<24} {desc}{default}");
+    }
+}

@@ -5,6 +5,15 @@ use auvdive_core::controllers::{
 };
 use auvdive_core::state::Actuators;
 
+/// The controllers a scenario can name: (kind, one line).
+pub const CONTROLLERS: &[(&str, &str)] = &[
+    ("open-loop", "a schedule of fin and propeller commands"),
+    (
+        "depth-pid",
+        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane",
+    ),
+];
+
 /// A controller built from a scenario.
 #[derive(Debug, Clone)]
 pub enum AnyController {

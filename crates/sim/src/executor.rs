@@ -91,7 +91,10 @@ impl Violation {
             Self::NonFinite { variable } => format!("{variable} became non-finite"),
             Self::Surfaced { z } => format!("surfaced (z = {z:.3} m)"),
             Self::PitchLimit { theta } => {
-                format!("pitch limit exceeded (theta = {:.2} deg)", theta.to_degrees())
+                format!(
+                    "pitch limit exceeded (theta = {:.2} deg)",
+                    theta.to_degrees()
+                )
             }
             Self::DepthLimit { z } => format!("depth limit exceeded (z = {z:.3} m)"),
         }
@@ -147,7 +150,11 @@ pub struct RunReport {
 const ETA_NAMES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
 const NU_NAMES: [&str; 6] = ["u", "v", "w", "p", "q", "r"];
 
-fn first_non_finite(x: &PlantState, diag: &[f64], diag_names: &[&'static str]) -> Option<&'static str> {
+fn first_non_finite(
+    x: &PlantState,
+    diag: &[f64],
+    diag_names: &[&'static str],
+) -> Option<&'static str> {
     for i in 0..6 {
         if !x.eta[i].is_finite() {
             return Some(ETA_NAMES[i]);
@@ -279,6 +286,10 @@ pub fn run_with(
 }
 
 /// Run `scenario` with its own controller.
-pub fn run(scenario: &Scenario, observer: &mut impl Observer, progress: &mut dyn FnMut(u64)) -> RunReport {
+pub fn run(
+    scenario: &Scenario,
+    observer: &mut impl Observer,
+    progress: &mut dyn FnMut(u64),
+) -> RunReport {
     run_with(scenario, scenario.controller.clone(), observer, progress)
 }

@@ -9,9 +9,7 @@ use std::path::{Path, PathBuf};
 
 /// Fail if `dir` already holds any of `files` (unless `force`); create it otherwise.
 pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<()> {
-    if !force
-        && let Some(f) = files.iter().find(|f| dir.join(f).exists())
-    {
+    if !force && let Some(f) = files.iter().find(|f| dir.join(f).exists()) {
         return Err(Error::OutputExists {
             dir: dir.to_path_buf(),
             file: (*f).to_owned(),

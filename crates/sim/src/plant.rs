@@ -4,9 +4,9 @@
 use crate::vehicle::VehicleModel;
 use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::environment::Environment;
+use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
 use auvdive_core::vehicles::{DivingModel, Plant, RigidBodyModel, SixDof};
-use auvdive_core::nalgebra::{Matrix6, Vector6};
 
 impl RigidBodyModel for VehicleModel {
     fn mass_matrix(&self) -> &Matrix6<f64> {

@@ -4,8 +4,29 @@ use crate::executor::{Observer, Row};
 
 /// The fixed leading columns of `timeseries.csv` (SI units, radians; see the README).
 pub const STATE_COLUMNS: &[&str] = &[
-    "t", "x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r", "delta_s_cmd",
-    "delta_s", "delta_r_cmd", "delta_r", "n_cmd", "n", "thrust", "z_d", "z_d_dot", "health",
+    "t",
+    "x",
+    "y",
+    "z",
+    "phi",
+    "theta",
+    "psi",
+    "u",
+    "v",
+    "w",
+    "p",
+    "q",
+    "r",
+    "delta_s_cmd",
+    "delta_s",
+    "delta_r_cmd",
+    "delta_r",
+    "n_cmd",
+    "n",
+    "thrust",
+    "z_d",
+    "z_d_dot",
+    "health",
 ];
 
 /// A recorded time series: column names and row-major values.

@@ -88,7 +88,9 @@ impl DepthTrajectory {
     pub fn extreme_depths(&self) -> (f64, f64) {
         match self {
             Self::Constant { z } => (*z, *z),
-            Self::Step { z0, z1, .. } | Self::Ramp { z0, z_end: z1, .. } => (z0.min(*z1), z0.max(*z1)),
+            Self::Step { z0, z1, .. } | Self::Ramp { z0, z_end: z1, .. } => {
+                (z0.min(*z1), z0.max(*z1))
+            }
             Self::Sines { offset, terms } => {
                 let a: f64 = terms.iter().map(|s| s.amplitude.abs()).sum();
                 (offset - a, offset + a)
@@ -138,9 +140,14 @@ mod tests {
         // Central differences of each derivative.
         let e = 1e-5;
         for k in 0..3 {
-            let fd = (DepthTrajectory::Paper.sample(t + e)[k] - DepthTrajectory::Paper.sample(t - e)[k])
+            let fd = (DepthTrajectory::Paper.sample(t + e)[k]
+                - DepthTrajectory::Paper.sample(t - e)[k])
                 / (2.0 * e);
-            assert!((fd - s[k + 1]).abs() < 1e-8, "derivative {k}: {fd} vs {}", s[k + 1]);
+            assert!(
+                (fd - s[k + 1]).abs() < 1e-8,
+                "derivative {k}: {fd} vs {}",
+                s[k + 1]
+            );
         }
         assert_eq!(DepthTrajectory::Paper.sample(0.0)[0], 7.0);
     }

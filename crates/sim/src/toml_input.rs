@@ -30,7 +30,20 @@ impl TomlSource {
     /// Read a file: missing, unreadable, too large or non-UTF-8 files are errors naming it.
     pub fn read(path: &Path) -> Result<Self> {
         let name = path.display().to_string();
-        let meta = std::fs::metadata(path).map_err(|e| Error::io(path, e))?;
+        let meta = std::fs::metadata(path).map_err(|e| {
+            if e.kind() == std::io::ErrorKind::NotFound {
+                // A missing input is bad input (exit 2), not an I/O failure.
+                Error::Parse {
+                    location: Location {
+                        file: name.clone(),
+                        line_col: None,
+                    },
+                    message: "no such file".to_owned(),
+                }
+            } else {
+                Error::io(path, e)
+            }
+        })?;
         if meta.len() > MAX_INPUT_BYTES {
             return Err(Error::Parse {
                 location: Location {
@@ -57,7 +70,10 @@ impl TomlSource {
     fn line_col(&self, offset: usize) -> (usize, usize) {
         let before = &self.text[..offset.min(self.text.len())];
         let line = before.matches('\n').count() + 1;
-        let col = before.rfind('\n').map_or(before.len(), |i| before.len() - i - 1) + 1;
+        let col = before
+            .rfind('\n')
+            .map_or(before.len(), |i| before.len() - i - 1)
+            + 1;
         (line, col)
     }
 
@@ -158,7 +174,10 @@ impl<'a> Node<'a> {
             (Node::Item(Item::Table(t)) | Node::Table(t), None) => t
                 .get_key_value(part)
                 .map(|(k, v)| (Node::Item(v), k.span())),
-            (Node::Item(Item::Value(Value::InlineTable(t))) | Node::Value(Value::InlineTable(t)), None) => t
+            (
+                Node::Item(Item::Value(Value::InlineTable(t))) | Node::Value(Value::InlineTable(t)),
+                None,
+            ) => t
                 .get_key_value(part)
                 .and_then(|(k, v)| v.as_value().map(|v| (Node::Value(v), k.span()))),
             (Node::Item(Item::ArrayOfTables(a)), Some(i)) => {
@@ -174,12 +193,23 @@ impl<'a> Node<'a> {
 
 /// Deserialize `src` into `T`; schema errors carry the parser's line, column and message.
 pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
-    toml::from_str(&src.text).map_err(|e| Error::Parse {
-        location: Location {
-            file: src.name.clone(),
-            line_col: e.span().map(|s| src.line_col(s.start)),
-        },
-        message: e.message().trim().to_owned(),
+    toml::from_str(&src.text).map_err(|e| {
+        let line_col = e.span().map(|s| src.line_col(s.start));
+        let mut message = e.message().trim().to_owned();
+        // Quote the offending line, so the message shows the key and value as written.
+        if let Some((line, _)) = line_col
+            && let Some(text) = src.text.lines().nth(line - 1)
+            && !text.trim().is_empty()
+        {
+            message.push_str(&format!(" (at `{}`)", text.trim()));
+        }
+        Error::Parse {
+            location: Location {
+                file: src.name.clone(),
+                line_col,
+            },
+            message,
+        }
     })
 }
 

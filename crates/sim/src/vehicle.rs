@@ -8,10 +8,8 @@ use auvdive_core::vehicles::{Prestero, PresteroParams};
 use serde::{Deserialize, Serialize};
 
 /// The built-in vehicle files, embedded in the binary: (name, file text).
-pub const BUILTIN_VEHICLES: &[(&str, &str)] = &[(
-    "remus100",
-    include_str!("../../../vehicles/remus100.toml"),
-)];
+pub const BUILTIN_VEHICLES: &[(&str, &str)] =
+    &[("remus100", include_str!("../../../vehicles/remus100.toml"))];
 
 /// One fin (stern plane or rudder) as written in a vehicle file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -95,7 +93,10 @@ fn fin(src: &TomlSource, key: &str, f: &FinFile) -> Result<ActuatorParams> {
     let limit = src.positive(&format!("{key}.limit_deg"), f.limit_deg)?;
     let rate = f
         .rate_limit_deg_s
-        .map(|r| src.positive(&format!("{key}.rate_limit_deg_s"), r).map(deg2rad))
+        .map(|r| {
+            src.positive(&format!("{key}.rate_limit_deg_s"), r)
+                .map(deg2rad)
+        })
         .transpose()?;
     let tc = f
         .time_constant_s
@@ -163,6 +164,8 @@ impl Vehicle {
         BUILTIN_VEHICLES
             .iter()
             .find(|(n, _)| *n == name)
-            .map(|(n, text)| Self::from_source(&TomlSource::new(format!("<built-in vehicle {n}>"), *text)))
+            .map(|(n, text)| {
+                Self::from_source(&TomlSource::new(format!("<built-in vehicle {n}>"), *text))
+            })
     }
 }

@@ -71,16 +71,13 @@ pub struct DepthPidDiagnostics {
     pub theta_cmd: f64,
     /// Depth-error integral [m·s].
     pub z_int: f64,
-    /// Health code (see [`Health::code`]).
-    pub health: f64,
 }
 
 impl Diagnostics for DepthPidDiagnostics {
-    const NAMES: &'static [&'static str] = &["theta_cmd", "z_int", "health"];
+    const NAMES: &'static [&'static str] = &["theta_cmd", "z_int"];
     fn write_values(&self, out: &mut [f64]) {
         out[0] = self.theta_cmd;
         out[1] = self.z_int;
-        out[2] = self.health;
     }
 }
 
@@ -116,7 +113,6 @@ impl Controller for DepthPid {
         if let Some(health) = check_inputs(m, r, dt) {
             let mut held = self.last;
             held.health = health;
-            held.diagnostics.health = health.code();
             return held;
         }
         let g = &self.gains;
@@ -146,7 +142,6 @@ impl Controller for DepthPid {
             diagnostics: DepthPidDiagnostics {
                 theta_cmd,
                 z_int: self.z_int,
-                health: 0.0,
             },
             health: Health::Ok,
         };

@@ -27,8 +27,14 @@ use std::path::{Path, PathBuf};
 /// The built-in scenarios, embedded in the binary: (name, file text). The first is the default
 /// of `auvdive run`.
 pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
-    ("depth-pid-step", include_str!("../../../../scenarios/depth-pid-step.toml")),
-    ("open-loop-stern-step", include_str!("../../../../scenarios/open-loop-stern-step.toml")),
+    (
+        "depth-pid-step",
+        include_str!("../../../../scenarios/depth-pid-step.toml"),
+    ),
+    (
+        "open-loop-stern-step",
+        include_str!("../../../../scenarios/open-loop-stern-step.toml"),
+    ),
 ];
 
 /// Largest number of plant steps one run may take (10⁹ ≈ 116 days at h = 0.01 s).
@@ -133,10 +139,13 @@ impl Scenario {
 
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Option<Result<Self>> {
-        BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == name).map(|(n, text)| {
-            let src = TomlSource::new(format!("<built-in scenario {n}>"), *text);
-            Self::from_source(&src, Path::new("."))
-        })
+        BUILTIN_SCENARIOS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, text)| {
+                let src = TomlSource::new(format!("<built-in scenario {n}>"), *text);
+                Self::from_source(&src, Path::new("."))
+            })
     }
 
     /// Parse and validate scenario text; `dir` resolves relative vehicle files.
@@ -343,7 +352,10 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
                 .iter()
                 .find(|(n, _)| n == name)
             else {
-                let known: Vec<_> = crate::vehicle::BUILTIN_VEHICLES.iter().map(|v| v.0).collect();
+                let known: Vec<_> = crate::vehicle::BUILTIN_VEHICLES
+                    .iter()
+                    .map(|v| v.0)
+                    .collect();
                 return Err(src.invalid(
                     "vehicle.builtin",
                     format!("{name:?}"),
@@ -354,6 +366,13 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
         }
         (None, Some(path)) => {
             let p: PathBuf = dir.join(path);
+            if !p.exists() {
+                return Err(src.invalid(
+                    "vehicle.file",
+                    format!("{path:?}"),
+                    &format!("no such file ({})", p.display()),
+                ));
+            }
             TomlSource::read(&p)?
         }
         _ => {
@@ -365,6 +384,8 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
         }
     };
     let mut vfile: VehicleFile = parse_toml(&vsrc)?;
+    // The vehicle file on its own first, so its errors name it rather than an override.
+    Vehicle::from_file(&vsrc, vfile.clone())?;
     let buoyancy_error = src.finite("vehicle.buoyancy_error_n", v.buoyancy_error_n)?;
     match &mut vfile {
         VehicleFile::Prestero {
@@ -376,11 +397,19 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
                 return Err(src.invalid(
                     "vehicle.buoyancy_error_n",
                     buoyancy_error,
-                    &format!("must be smaller in magnitude than the weight {} N", hydrodynamics.weight),
+                    &format!(
+                        "must be smaller in magnitude than the weight {} N",
+                        hydrodynamics.weight
+                    ),
                 ));
             }
             hydrodynamics.buoyancy += buoyancy_error;
-            apply_fin_override(src, "vehicle.stern_plane", &mut actuators.stern_plane, &v.stern_plane)?;
+            apply_fin_override(
+                src,
+                "vehicle.stern_plane",
+                &mut actuators.stern_plane,
+                &v.stern_plane,
+            )?;
             apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
         }
     }
@@ -428,14 +457,20 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
         return Err(src.invalid(
             "initial.theta_deg",
             i.theta_deg,
-            &format!("must be inside the pitch envelope ±{} deg", f.envelope.max_pitch_deg),
+            &format!(
+                "must be inside the pitch envelope ±{} deg",
+                f.envelope.max_pitch_deg
+            ),
         ));
     }
     if x.eta[2] < env.min_z || x.eta[2] > env.max_z {
         return Err(src.invalid(
             "initial.z",
             i.z,
-            &format!("must be inside the depth envelope [{}, {}] m", env.min_z, env.max_z),
+            &format!(
+                "must be inside the depth envelope [{}, {}] m",
+                env.min_z, env.max_z
+            ),
         ));
     }
     for (j, name) in ["u", "v", "w"].iter().enumerate() {
@@ -450,7 +485,9 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
     match c {
         ControllerSection::OpenLoop { schedule } => {
-            if schedule.is_empty() || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS {
+            if schedule.is_empty()
+                || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
+            {
                 return Err(src.invalid(
                     "controller.schedule",
                     schedule.len(),
@@ -467,13 +504,27 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
                 if let Some(prev) = segs.last().map(|p: &OpenLoopSegment| p.t_start)
                     && t <= prev
                 {
-                    return Err(src.invalid(&k("t"), t, &format!("must be > the previous segment's t = {prev}")));
+                    return Err(src.invalid(
+                        &k("t"),
+                        t,
+                        &format!("must be > the previous segment's t = {prev}"),
+                    ));
                 }
                 segs.push(OpenLoopSegment {
                     t_start: t,
                     command: Actuators {
-                        delta_s: deg2rad(src.in_range(&k("delta_s_deg"), s.delta_s_deg, -90.0, 90.0)?),
-                        delta_r: deg2rad(src.in_range(&k("delta_r_deg"), s.delta_r_deg, -90.0, 90.0)?),
+                        delta_s: deg2rad(src.in_range(
+                            &k("delta_s_deg"),
+                            s.delta_s_deg,
+                            -90.0,
+                            90.0,
+                        )?),
+                        delta_r: deg2rad(src.in_range(
+                            &k("delta_r_deg"),
+                            s.delta_r_deg,
+                            -90.0,
+                            90.0,
+                        )?),
                         n: src.in_range(&k("rpm"), s.rpm, -1e5, 1e5)?,
                     },
                 });

@@ -1,0 +1,166 @@
+//! `auvdive run`: one scenario, its time series, summary and plots.
+
+use crate::figures;
+use auvdive_core::vehicles::Plant;
+use auvdive_sim::executor::{self, Outcome, RunReport};
+use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
+use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
+use auvdive_sim::recorder::TimeSeries;
+use auvdive_sim::scenario::Scenario;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The result files of a run, in the order they are written.
+pub const RESULT_FILES: &[&str] = &[
+    "timeseries.csv",
+    "summary.json",
+    "depth.png",
+    "depth.svg",
+    "pitch.png",
+    "pitch.svg",
+    "fins.png",
+    "fins.svg",
+];
+
+/// `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct Summary<'a> {
+    /// Scenario name.
+    pub scenario: &'a str,
+    /// Scenario file (or built-in name).
+    pub source: &'a str,
+    /// SHA-256 of the scenario and vehicle texts.
+    pub scenario_hash: &'a str,
+    /// Master seed.
+    pub seed: u64,
+    /// auvdive version.
+    pub auvdive_version: &'static str,
+    /// Vehicle name.
+    pub vehicle: &'a str,
+    /// Controller kind.
+    pub controller: &'static str,
+    /// How the run ended.
+    pub outcome: &'a Outcome,
+    /// One sentence on the outcome.
+    pub outcome_description: String,
+    /// Metrics.
+    pub metrics: Metrics,
+    /// Simulated time reached [s].
+    pub simulated_time_s: f64,
+    /// Plant steps taken.
+    pub steps: u64,
+    /// Rows in timeseries.csv.
+    pub rows: usize,
+    /// Wall time of the simulation [s].
+    pub wall_time_s: f64,
+}
+
+/// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
+/// time. Shows a progress bar on a terminal for runs longer than 100,000 steps.
+pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
+    let names = scenario.controller.diagnostic_names();
+    let series = TimeSeries::new(scenario.settings.record_every, names);
+    let metrics = MetricsAccumulator::new(
+        scenario.settings.transient,
+        scenario.plant.actuators().stern_plane,
+    );
+    let mut observers = (series, metrics);
+    let bar = if scenario.settings.steps > 100_000 {
+        indicatif::ProgressBar::new(scenario.settings.steps)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% simulated, ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let start = Instant::now();
+    let report = executor::run(scenario, &mut observers, &mut |k| bar.set_position(k));
+    let wall = start.elapsed().as_secs_f64();
+    bar.finish_and_clear();
+    let (mut series, metrics) = observers;
+    series.finish();
+    (series, metrics.metrics(), report, wall)
+}
+
+/// Write the result files of a run into `dir` (already prepared).
+pub fn write_results(
+    dir: &Path,
+    scenario: &Scenario,
+    series: &TimeSeries,
+    metrics: Metrics,
+    report: &RunReport,
+    wall: f64,
+) -> Result<(), auvdive_sim::Error> {
+    write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(series))?;
+    let summary = Summary {
+        scenario: scenario.name(),
+        source: &scenario.source,
+        scenario_hash: &scenario.hash,
+        seed: scenario.file.seed,
+        auvdive_version: env!("CARGO_PKG_VERSION"),
+        vehicle: &scenario.vehicle.name,
+        controller: scenario.controller.kind(),
+        outcome: &report.outcome,
+        outcome_description: report.outcome.describe(),
+        metrics,
+        simulated_time_s: report.t_end,
+        steps: report.steps,
+        rows: series.rows(),
+        wall_time_s: wall,
+    };
+    let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
+    json.push(b'\n');
+    write_atomic(&dir.join("summary.json"), &json)?;
+    figures::write_run_figures(dir, scenario, series)
+}
+
+/// `auvdive run`; returns the exit code.
+pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool) -> i32 {
+    let scenario = match crate::load_scenario(arg) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+    };
+    let dir = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.name()));
+    if let Err(e) = prepare_dir(&dir, RESULT_FILES, force) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    eprintln!(
+        "running {} ({} s, h = {} s, Ts = {} s, {} on {})",
+        scenario.name(),
+        scenario.settings.t_final,
+        scenario.settings.h,
+        scenario.settings.ts,
+        scenario.controller.kind(),
+        scenario.vehicle.name
+    );
+    let (series, metrics, report, wall) = simulate(&scenario);
+    if let Err(e) = write_results(&dir, &scenario, &series, metrics, &report, wall) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    println!("outcome: {}", report.outcome.describe());
+    println!(
+        "rms depth error after {} s: {:.4} m, max {:.4} m; max |theta| {:.2} deg; fin saturated {:.1} % of the time",
+        metrics.transient,
+        metrics.rms_depth_error,
+        metrics.max_depth_error,
+        metrics.max_abs_theta.to_degrees(),
+        100.0 * metrics.saturation_fraction
+    );
+    println!(
+        "wrote {} ({} rows) in {:.3} s of simulation",
+        dir.display(),
+        series.rows(),
+        wall
+    );
+    match report.outcome {
+        Outcome::Completed => 0,
+        _ => 3,
+    }
+}

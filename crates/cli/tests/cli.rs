@@ -1,0 +1,356 @@
+//! End-to-end tests of the `auvdive` binary: exit codes, result files, determinism and the
+//! bad inputs of `shared/design/testing.md` (each must name the key and value and leave the
+//! output directory untouched).
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn auvdive(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run auvdive")
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+const BASE: &str = r#"
+name = "t"
+[vehicle]
+builtin = "remus100"
+[initial]
+z = 10.0
+u = 1.5
+[controller]
+kind = "depth-pid"
+[reference]
+depth = { kind = "constant", z = 10.0 }
+[timing]
+t_final = 2.0
+h = 0.01
+"#;
+
+/// Run `text` as a scenario into a fresh output directory.
+fn run_text(text: &[u8]) -> (Output, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.toml"), text).unwrap();
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    (o, dir)
+}
+
+#[test]
+fn default_run_writes_results_and_completes() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(&["run", "--out", "res"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for f in ["timeseries.csv", "summary.json"] {
+        assert!(dir.path().join("res").join(f).exists(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(dir.path().join("res/timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with(
+            "t,x,y,z,phi,theta,psi,u,v,w,p,q,r,delta_s_cmd,delta_s,delta_r_cmd,delta_r,"
+        )
+    );
+    assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("res/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["outcome"]["kind"], "completed");
+    assert!(summary["metrics"]["rms_depth_error"].as_f64().unwrap() < 0.5);
+    assert_eq!(summary["scenario_hash"].as_str().unwrap().len(), 64);
+}
+
+#[test]
+fn same_scenario_twice_gives_identical_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    for out in ["a", "b"] {
+        let o = auvdive(&["run", "--out", out], dir.path());
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    let a = std::fs::read(dir.path().join("a/timeseries.csv")).unwrap();
+    let b = std::fs::read(dir.path().join("b/timeseries.csv")).unwrap();
+    assert!(a == b, "timeseries.csv differs between two identical runs");
+}
+
+#[test]
+fn existing_results_are_kept_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(&["run", "--out", "res"], dir.path());
+    assert_eq!(o.status.code(), Some(0));
+    let path = dir.path().join("res/timeseries.csv");
+    std::fs::write(&path, "mine").unwrap();
+    let o = auvdive(&["run", "--out", "res"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), "mine");
+    let o = auvdive(&["run", "--out", "res", "--force"], dir.path());
+    assert_eq!(o.status.code(), Some(0));
+    assert_ne!(std::fs::read_to_string(&path).unwrap(), "mine");
+}
+
+#[test]
+fn a_pitch_runaway_exits_3_with_data_and_no_nan() {
+    let text = BASE
+        .replace(
+            "kind = \"depth-pid\"",
+            "kind = \"open-loop\"\nschedule = [{ t = 0.0, delta_s_deg = 20.0 }]",
+        )
+        .replace("t_final = 2.0", "t_final = 60.0")
+        .replace("z = 10.0\nu", "z = 100.0\nu")
+        .replace(
+            "{ kind = \"constant\", z = 10.0 }",
+            "{ kind = \"constant\", z = 100.0 }",
+        );
+    let (o, dir) = run_text(text.as_bytes());
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("out/timeseries.csv")).unwrap();
+    assert!(!csv.to_lowercase().contains("nan") && !csv.contains("inf"));
+    assert!(csv.lines().count() > 10);
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(summary["outcome"]["kind"], "envelope-violated", "{summary}");
+    assert_eq!(summary["outcome"]["what"]["kind"], "pitch-limit");
+    assert!(summary["outcome"]["t"].as_f64().unwrap() > 0.0);
+}
+
+/// (what, scenario text, words the message must contain).
+fn bad_cases() -> Vec<(&'static str, Vec<u8>, Vec<&'static str>)> {
+    let r = |from: &str, to: &str| BASE.replace(from, to).into_bytes();
+    vec![
+        ("h = 0", r("h = 0.01", "h = 0.0"), vec!["timing.h", "0"]),
+        (
+            "h < 0",
+            r("h = 0.01", "h = -0.01"),
+            vec!["timing.h", "-0.01"],
+        ),
+        ("h = nan", r("h = 0.01", "h = nan"), vec!["timing.h", "NaN"]),
+        (
+            "h too coarse",
+            r("h = 0.01", "h = 0.5"),
+            vec!["timing.h", "0.5"],
+        ),
+        (
+            "t_final = inf",
+            r("t_final = 2.0", "t_final = inf"),
+            vec!["timing.t_final", "inf"],
+        ),
+        (
+            "t_final < h",
+            r("t_final = 2.0", "t_final = 0.001"),
+            vec!["timing.t_final", "0.001"],
+        ),
+        (
+            "ts not a multiple",
+            r("h = 0.01", "h = 0.01\nts = 0.015"),
+            vec!["timing.ts", "0.015"],
+        ),
+        (
+            "unknown key",
+            r("h = 0.01", "h = 0.01\nstep = 3"),
+            vec!["step", "s.toml:15:"],
+        ),
+        (
+            "misspelled key",
+            r("t_final = 2.0", "t_fianl = 2.0"),
+            vec!["t_fianl"],
+        ),
+        (
+            "duplicate key",
+            r("h = 0.01", "h = 0.01\nh = 0.02"),
+            vec!["duplicate", "h"],
+        ),
+        (
+            "missing table",
+            r("[timing]\nt_final = 2.0\nh = 0.01\n", ""),
+            vec!["timing"],
+        ),
+        ("wrong type", r("h = 0.01", "h = \"fast\""), vec!["fast"]),
+        ("empty file", Vec::new(), vec!["missing"]),
+        ("not UTF-8", vec![0xff, 0xfe, 0x00, 0x41], vec!["UTF-8"]),
+        (
+            "unknown vehicle",
+            r("builtin = \"remus100\"", "builtin = \"remus9000\""),
+            vec!["vehicle.builtin", "remus9000"],
+        ),
+        (
+            "missing vehicle file",
+            r("builtin = \"remus100\"", "file = \"nope.toml\""),
+            vec!["nope.toml"],
+        ),
+        (
+            "negative gain",
+            r(
+                "kind = \"depth-pid\"",
+                "kind = \"depth-pid\"\ngains = { kp_z = -1.0 }",
+            ),
+            vec!["controller.gains.kp_z", "-1"],
+        ),
+        (
+            "fin limit 0",
+            r("[initial]", "stern_plane = { limit_deg = 0.0 }\n[initial]"),
+            vec!["vehicle.stern_plane.limit_deg", "0"],
+        ),
+        (
+            "rate limit < 0",
+            r(
+                "[initial]",
+                "stern_plane = { rate_limit_deg_s = -5.0 }\n[initial]",
+            ),
+            vec!["vehicle.stern_plane.rate_limit_deg_s", "-5"],
+        ),
+        (
+            "reference above surface",
+            r(
+                "{ kind = \"constant\", z = 10.0 }",
+                "{ kind = \"constant\", z = -3.0 }",
+            ),
+            vec!["reference.depth", "-3", "surface"],
+        ),
+        (
+            "initial pitch outside envelope",
+            r("z = 10.0\nu = 1.5", "z = 10.0\nu = 1.5\ntheta_deg = 95.0"),
+            vec!["initial.theta_deg", "95"],
+        ),
+        (
+            "every = 0",
+            r("[timing]", "[output]\nevery = 0\n[timing]"),
+            vec!["output.every", "0"],
+        ),
+        (
+            "bad name",
+            r("name = \"t\"", "name = \"../evil\""),
+            vec!["name", "evil"],
+        ),
+        (
+            "buoyancy error too large",
+            r(
+                "builtin = \"remus100\"",
+                "builtin = \"remus100\"\nbuoyancy_error_n = 1000.0",
+            ),
+            vec!["vehicle.buoyancy_error_n", "1000"],
+        ),
+    ]
+}
+
+#[test]
+fn bad_inputs_exit_2_name_key_and_value_and_write_nothing() {
+    for (what, text, words) in bad_cases() {
+        let (o, dir) = run_text(&text);
+        let err = stderr(&o);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{what}: exit {:?}, stderr {err}",
+            o.status.code()
+        );
+        assert!(
+            err.contains("s.toml"),
+            "{what}: message does not name the file: {err}"
+        );
+        for w in words {
+            assert!(err.contains(w), "{what}: message lacks {w:?}: {err}");
+        }
+        assert!(
+            !dir.path().join("out").exists(),
+            "{what}: output directory was created"
+        );
+    }
+}
+
+#[test]
+fn bad_vehicle_files_are_refused_with_file_and_key() {
+    let base = std::fs::read_to_string(repo().join("vehicles/remus100.toml")).unwrap();
+    let cases = [
+        ("weight = 299.0 ", "weight = 0.0 ", "hydrodynamics.weight"),
+        ("z_wdot = -35.5", "z_wdot = 100.0", "positive definite"),
+        ("m_uw = 24.0", "m_uw = nan", "hydrodynamics.m_uw"),
+        (
+            "limit_deg = 20.0        # amplitude limit [deg] (MSS",
+            "limit_deg = -1.0 # (MSS",
+            "actuators.stern_plane.limit_deg",
+        ),
+    ];
+    for (from, to, key) in cases {
+        assert!(
+            base.contains(from),
+            "fixture text {from:?} not in vehicle file"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("v.toml"), base.replacen(from, to, 1)).unwrap();
+        let s = BASE.replace("builtin = \"remus100\"", "file = \"v.toml\"");
+        std::fs::write(dir.path().join("s.toml"), s).unwrap();
+        let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{to}: {err}");
+        assert!(err.contains("v.toml") && err.contains(key), "{to}: {err}");
+        assert!(!dir.path().join("out").exists());
+    }
+}
+
+#[test]
+fn huge_file_is_refused() {
+    let mut text = BASE.as_bytes().to_vec();
+    text.extend(std::iter::repeat_n(b'#', 5 * 1024 * 1024));
+    let (o, dir) = run_text(&text);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("limited"), "{}", stderr(&o));
+    assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn check_accepts_every_example_scenario_and_each_runs() {
+    let mut n = 0;
+    for entry in std::fs::read_dir(repo().join("scenarios")).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            n += 1;
+            let o = auvdive(&["check", p.to_str().unwrap()], &repo());
+            assert_eq!(o.status.code(), Some(0), "{}: {}", p.display(), stderr(&o));
+            let out = tempfile::tempdir().unwrap();
+            let o = auvdive(
+                &[
+                    "run",
+                    p.to_str().unwrap(),
+                    "--out",
+                    out.path().to_str().unwrap(),
+                    "--force",
+                ],
+                &repo(),
+            );
+            assert!(
+                matches!(o.status.code(), Some(0) | Some(3)),
+                "{}: {}",
+                p.display(),
+                stderr(&o)
+            );
+        }
+    }
+    assert!(n >= 2, "expected example scenarios, found {n}");
+}
+
+#[test]
+fn list_names_vehicles_controllers_and_scenarios() {
+    let o = auvdive(&["list"], &repo());
+    let s = String::from_utf8_lossy(&o.stdout);
+    for w in [
+        "remus100",
+        "depth-pid",
+        "open-loop",
+        "depth-pid-step",
+        "[default]",
+    ] {
+        assert!(s.contains(w), "list lacks {w}: {s}");
+    }
+}
