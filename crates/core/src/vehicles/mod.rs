@@ -5,11 +5,13 @@
 
 mod diving;
 mod error;
+mod fossen;
 mod prestero;
 mod six_dof;
 
 pub use diving::{DivingModel, DivingOptions, HeaveMode, Kinematics, SurgeMode};
 pub use error::ParamError;
+pub use fossen::{Fossen, FossenCurrent, FossenParams, hoerner, peer_attitude_euler};
 pub use prestero::{Prestero, PresteroParams, Propulsion};
 pub use six_dof::SixDof;
 
