@@ -5,9 +5,11 @@
 
 mod depth_pid;
 mod open_loop;
+mod pvs_autopilot;
 
 pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
 pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
+pub use pvs_autopilot::{PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains};
 
 use crate::state::Actuators;
 use nalgebra::Vector6;
