@@ -4,10 +4,14 @@
 //! plant.
 
 mod depth_pid;
+pub mod nn_backstepping;
 mod open_loop;
 mod pvs_autopilot;
 
 pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
+pub use nn_backstepping::{
+    NnBackstepping, NnBacksteppingDiagnostics, NnBacksteppingGains, NnBacksteppingOptions,
+};
 pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 pub use pvs_autopilot::{PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains};
 

@@ -1,0 +1,362 @@
+//! The basis function vector Φ(v, v̇, b₃) of the linearly parameterized network (eq. 41), as a
+//! list of named blocks in a fixed-capacity structure (no allocation).
+//!
+//! Eq. (41) prints Φ = [vᵀ, v̇ᵀ, (v⊗v)ᵀ, Gᵀ, (G⊗G)ᵀ, b₃]ᵀ with G = [sinφ, sinθ, cosφ, cosθ]ᵀ:
+//! 6 + 6 + 36 + 4 + 16 + 1 = 69 entries, while eq. (43) uses Γ ∈ R³⁴ˣ³⁴ (paper-notes §3.7).
+//! The presets:
+//! - [`BasisPreset::Paper69`] (`paper-69`): eq. (41) literally, 69 entries.
+//! - [`BasisPreset::Unique34`] (`unique-34`): [v, v̇, the 21 unique products vᵢvⱼ (i ≤ j), b₃]
+//!   = 6 + 6 + 21 + 1 = 34. This is eq. (41) with the Kronecker square replaced by its 21
+//!   distinct monomials (v⊗v lists vᵢvⱼ and vⱼvᵢ twice) and G, G⊗G dropped; it matches the
+//!   paper's Γ size with the second-order velocity terms of the hydrodynamics kept whole.
+//! - [`BasisPreset::Diving`] (`diving`): the 28 entries of `paper-69` that are not identically
+//!   zero in pure diving (v = p = r = φ = 0): (u, w, q), (u̇, ẇ, q̇), their 9 Kronecker
+//!   products, (sinθ, cosφ, cosθ), their 9 Kronecker products, and b₃.
+//!
+//! v̇ is the one-step-old (optionally filtered) difference quotient of the measured ν: the
+//! current v̇ depends on the current δs through the plant, so using it would make Φ, and so
+//! τ_q, depend on τ_q (an algebraic loop, paper-notes §3.8). With the delay, the weight on q̇
+//! feeds the previous τ_q back: the loop is unstable once |Ŵ_q̇| exceeds I_yy − M_q̇
+//! (8.33 kg·m² on REMUS), so watch that weight when v̇ is in the basis.
+
+use crate::vehicles::ParamError;
+
+/// Largest basis size the controller can hold.
+pub const N_MAX: usize = 96;
+/// Most blocks a basis can list.
+pub const MAX_BLOCKS: usize = 12;
+
+/// One named group of basis entries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BasisBlock {
+    /// v = [u, v, w, p, q, r] (6) [m/s, rad/s].
+    V,
+    /// v̇ (6) [m/s², rad/s²], one step old (see the module doc).
+    VDot,
+    /// v ⊗ v, the Kronecker square in row-major order vᵢvⱼ, i, j = 0..6 (36).
+    VKronV,
+    /// The unique products vᵢvⱼ, i ≤ j, in row-major order (21).
+    VUnique,
+    /// G = [sinφ, sinθ, cosφ, cosθ] (4).
+    G,
+    /// G ⊗ G (16).
+    GKronG,
+    /// b₃, the known part of α̇₂ (1) [rad/s²].
+    B3,
+    /// A constant 1 (1).
+    Bias,
+    /// w|w| (1) [m²/s²].
+    WAbsW,
+    /// q|q| (1) [rad²/s²].
+    QAbsQ,
+    /// The longitudinal velocities (u, w, q) (3).
+    VLon,
+    /// (u̇, ẇ, q̇) (3), one step old.
+    VDotLon,
+    /// (u, w, q) ⊗ (u, w, q) (9).
+    VLonKronVLon,
+    /// (sinθ, cosφ, cosθ) (3): G without sinφ.
+    GLon,
+    /// (sinθ, cosφ, cosθ) ⊗ (sinθ, cosφ, cosθ) (9).
+    GLonKronGLon,
+}
+
+impl BasisBlock {
+    /// Number of entries.
+    pub const fn size(self) -> usize {
+        match self {
+            Self::V | Self::VDot => 6,
+            Self::VKronV => 36,
+            Self::VUnique => 21,
+            Self::G => 4,
+            Self::GKronG => 16,
+            Self::B3 | Self::Bias | Self::WAbsW | Self::QAbsQ => 1,
+            Self::VLon | Self::VDotLon | Self::GLon => 3,
+            Self::VLonKronVLon | Self::GLonKronGLon => 9,
+        }
+    }
+
+    /// Name for files and plots.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::V => "v",
+            Self::VDot => "v_dot",
+            Self::VKronV => "v_kron_v",
+            Self::VUnique => "v_unique",
+            Self::G => "g",
+            Self::GKronG => "g_kron_g",
+            Self::B3 => "b3",
+            Self::Bias => "bias",
+            Self::WAbsW => "w_abs_w",
+            Self::QAbsQ => "q_abs_q",
+            Self::VLon => "v_lon",
+            Self::VDotLon => "v_dot_lon",
+            Self::VLonKronVLon => "v_lon_kron_v_lon",
+            Self::GLon => "g_lon",
+            Self::GLonKronGLon => "g_lon_kron_g_lon",
+        }
+    }
+
+    /// Whether the block needs v̇.
+    pub const fn uses_nu_dot(self) -> bool {
+        matches!(self, Self::VDot | Self::VDotLon)
+    }
+}
+
+/// The shipped bases.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BasisPreset {
+    /// `paper-69`: eq. (41) literally, [v, v̇, v⊗v, G, G⊗G, b₃], 69 entries.
+    #[default]
+    Paper69,
+    /// `unique-34`: [v, v̇, unique vᵢvⱼ, b₃], 34 entries (the paper's Γ size).
+    Unique34,
+    /// `diving`: the 28 entries of `paper-69` not identically zero in pure diving.
+    Diving,
+}
+
+impl BasisPreset {
+    /// Every preset.
+    pub const ALL: [Self; 3] = [Self::Paper69, Self::Unique34, Self::Diving];
+
+    /// The preset's name.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Paper69 => "paper-69",
+            Self::Unique34 => "unique-34",
+            Self::Diving => "diving",
+        }
+    }
+
+    /// The preset called `name`, if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|p| p.name() == name)
+    }
+
+    /// The preset's blocks.
+    pub const fn blocks(self) -> &'static [BasisBlock] {
+        use BasisBlock::*;
+        match self {
+            Self::Paper69 => &[V, VDot, VKronV, G, GKronG, B3],
+            Self::Unique34 => &[V, VDot, VUnique, B3],
+            Self::Diving => &[VLon, VDotLon, VLonKronVLon, GLon, GLonKronGLon, B3],
+        }
+    }
+}
+
+/// What the basis is evaluated at.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BasisInputs {
+    /// ν = [u, v, w, p, q, r] [m/s, rad/s].
+    pub nu: [f64; 6],
+    /// v̇ estimate [m/s², rad/s²].
+    pub nu_dot: [f64; 6],
+    /// Roll φ [rad].
+    pub roll: f64,
+    /// Pitch θ [rad].
+    pub theta: f64,
+    /// b₃ [rad/s²].
+    pub b3: f64,
+}
+
+/// A basis: up to [`MAX_BLOCKS`] blocks with at most [`N_MAX`] entries in total.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Basis {
+    blocks: [BasisBlock; MAX_BLOCKS],
+    len: usize,
+    size: usize,
+}
+
+impl Default for Basis {
+    fn default() -> Self {
+        Self::preset(BasisPreset::default())
+    }
+}
+
+impl Basis {
+    /// A shipped preset.
+    pub fn preset(preset: BasisPreset) -> Self {
+        // The presets are within capacity (checked by a unit test).
+        Self::from_blocks(preset.blocks()).unwrap_or(Self {
+            blocks: [BasisBlock::Bias; MAX_BLOCKS],
+            len: 1,
+            size: 1,
+        })
+    }
+
+    /// A basis from a list of blocks: 1 to [`MAX_BLOCKS`] blocks, at most [`N_MAX`] entries.
+    pub fn from_blocks(blocks: &[BasisBlock]) -> Result<Self, ParamError> {
+        if blocks.is_empty() || blocks.len() > MAX_BLOCKS {
+            return Err(ParamError {
+                name: "basis",
+                value: blocks.len() as f64,
+                requirement: "a list of 1 to 12 blocks",
+            });
+        }
+        let size: usize = blocks.iter().map(|b| b.size()).sum();
+        if size > N_MAX {
+            return Err(ParamError {
+                name: "basis",
+                value: size as f64,
+                requirement: "at most 96 entries",
+            });
+        }
+        let mut arr = [BasisBlock::Bias; MAX_BLOCKS];
+        arr[..blocks.len()].copy_from_slice(blocks);
+        Ok(Self {
+            blocks: arr,
+            len: blocks.len(),
+            size,
+        })
+    }
+
+    /// The blocks, in order.
+    pub fn blocks(&self) -> &[BasisBlock] {
+        &self.blocks[..self.len]
+    }
+
+    /// Number of entries N.
+    pub fn size(&self) -> usize {
+        self.size
+    }
+
+    /// Whether any block needs v̇.
+    pub fn uses_nu_dot(&self) -> bool {
+        self.blocks().iter().any(|b| b.uses_nu_dot())
+    }
+
+    /// Evaluate Φ into `out[..self.size()]`; returns the size.
+    pub fn eval(&self, x: &BasisInputs, out: &mut [f64; N_MAX]) -> usize {
+        let v = &x.nu;
+        let (s_phi, c_phi) = libm::sincos(x.roll);
+        let (s_th, c_th) = libm::sincos(x.theta);
+        let g = [s_phi, s_th, c_phi, c_th];
+        let g_lon = [s_th, c_phi, c_th];
+        let v_lon = [v[0], v[2], v[4]];
+        let mut k = 0;
+        let mut push = |val: f64| {
+            out[k] = val;
+            k += 1;
+        };
+        for block in self.blocks() {
+            match block {
+                BasisBlock::V => v.iter().for_each(|&a| push(a)),
+                BasisBlock::VDot => x.nu_dot.iter().for_each(|&a| push(a)),
+                BasisBlock::VKronV => kron(v, v, &mut push),
+                BasisBlock::VUnique => {
+                    for i in 0..6 {
+                        for j in i..6 {
+                            push(v[i] * v[j]);
+                        }
+                    }
+                }
+                BasisBlock::G => g.iter().for_each(|&a| push(a)),
+                BasisBlock::GKronG => kron(&g, &g, &mut push),
+                BasisBlock::B3 => push(x.b3),
+                BasisBlock::Bias => push(1.0),
+                BasisBlock::WAbsW => push(v[2] * v[2].abs()),
+                BasisBlock::QAbsQ => push(v[4] * v[4].abs()),
+                BasisBlock::VLon => v_lon.iter().for_each(|&a| push(a)),
+                BasisBlock::VDotLon => [x.nu_dot[0], x.nu_dot[2], x.nu_dot[4]]
+                    .iter()
+                    .for_each(|&a| push(a)),
+                BasisBlock::VLonKronVLon => kron(&v_lon, &v_lon, &mut push),
+                BasisBlock::GLon => g_lon.iter().for_each(|&a| push(a)),
+                BasisBlock::GLonKronGLon => kron(&g_lon, &g_lon, &mut push),
+            }
+        }
+        k
+    }
+}
+
+/// a ⊗ b in row-major order.
+fn kron(a: &[f64], b: &[f64], push: &mut impl FnMut(f64)) {
+    for &ai in a {
+        for &bj in b {
+            push(ai * bj);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn preset_sizes() {
+        assert_eq!(Basis::preset(BasisPreset::Paper69).size(), 69);
+        assert_eq!(Basis::preset(BasisPreset::Unique34).size(), 34);
+        assert_eq!(Basis::preset(BasisPreset::Diving).size(), 28);
+        for p in BasisPreset::ALL {
+            assert_eq!(BasisPreset::from_name(p.name()), Some(p));
+            assert_eq!(
+                Basis::from_blocks(p.blocks()).unwrap().size(),
+                p.blocks().iter().map(|b| b.size()).sum::<usize>()
+            );
+        }
+        assert!(BasisPreset::from_name("paper-34").is_none());
+    }
+
+    #[test]
+    fn bad_block_lists_are_refused() {
+        assert_eq!(Basis::from_blocks(&[]).unwrap_err().name, "basis");
+        let many = [BasisBlock::VKronV; 3];
+        assert!(Basis::from_blocks(&many).is_err());
+        assert!(Basis::from_blocks(&[BasisBlock::Bias; 13]).is_err());
+    }
+
+    /// The diving preset is exactly the entries of paper-69 that are not identically zero in
+    /// pure diving: compare on a random pure-diving state.
+    #[test]
+    fn diving_preset_is_the_nonzero_part_of_paper69() {
+        let x = BasisInputs {
+            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
+            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
+            roll: 0.0,
+            theta: 0.3,
+            b3: 0.7,
+        };
+        let mut full = [0.0; N_MAX];
+        let n = Basis::preset(BasisPreset::Paper69).eval(&x, &mut full);
+        let mut dive = [0.0; N_MAX];
+        let m = Basis::preset(BasisPreset::Diving).eval(&x, &mut dive);
+        let nonzero: [f64; N_MAX] = {
+            let mut a = [0.0; N_MAX];
+            let mut k = 0;
+            for &f in &full[..n] {
+                if f != 0.0 {
+                    a[k] = f;
+                    k += 1;
+                }
+            }
+            assert_eq!(k, 28);
+            a
+        };
+        assert_eq!(m, 28);
+        assert_eq!(&dive[..m], &nonzero[..m]);
+    }
+
+    #[test]
+    fn unique_products_are_the_upper_triangle_of_the_kronecker_square() {
+        let x = BasisInputs {
+            nu: [1.0, 2.0, 3.0, 5.0, 7.0, 11.0],
+            ..BasisInputs::default()
+        };
+        let mut k = [0.0; N_MAX];
+        Basis::from_blocks(&[BasisBlock::VKronV])
+            .unwrap()
+            .eval(&x, &mut k);
+        let mut u = [0.0; N_MAX];
+        Basis::from_blocks(&[BasisBlock::VUnique])
+            .unwrap()
+            .eval(&x, &mut u);
+        let mut n = 0;
+        for i in 0..6 {
+            for j in i..6 {
+                assert_eq!(u[n], k[6 * i + j]);
+                n += 1;
+            }
+        }
+        assert_eq!(n, 21);
+    }
+}

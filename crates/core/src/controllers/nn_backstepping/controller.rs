@@ -1,0 +1,343 @@
+//! The controller: measurement → errors → α₁, α₂, b₃ → Φ → τ_q → δs, then one forward-Euler
+//! step of the adaptive states.
+
+use super::basis::{BasisInputs, N_MAX};
+use super::diagnostics::{HEALTH_CODE_NON_FINITE_RESULT, NnBacksteppingDiagnostics};
+use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
+use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
+use super::partials::{self, B3Rates, Var};
+use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
+use crate::math::sat;
+use crate::state::Actuators;
+use crate::vehicles::ParamError;
+
+/// The adaptive states, integrated by forward Euler at the controller period.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Adaptive {
+    w_hat: [f64; N_MAX],
+    c_hat_z: f64,
+    c_hat_z2: f64,
+    c_hat_b: f64,
+    c_hat_q: f64,
+}
+
+/// The memory of the v̇ estimate.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct NuDotMemory {
+    /// (t, ν) of the last committed step.
+    prev: Option<(f64, [f64; 6])>,
+    /// The (filtered) estimate used at that step.
+    nu_dot: [f64; 6],
+}
+
+/// The neural-network adaptive backstepping depth controller of Li, Lee & Jun (2004).
+/// Outputs δs (eq. 42), δr = 0 (depth only) and n = n_d.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NnBackstepping {
+    gains: NnBacksteppingGains,
+    options: NnBacksteppingOptions,
+    params: StabilizerParams,
+    w0: [f64; N_MAX],
+    state: Adaptive,
+    memory: NuDotMemory,
+    phi: [f64; N_MAX],
+    last: ControlOutput<NnBacksteppingDiagnostics>,
+}
+
+impl NnBackstepping {
+    /// Build with validated gains; W₀ = 0, Ŵ(0) = W₀, ĉ(0) = c₀.
+    pub fn new(
+        gains: NnBacksteppingGains,
+        options: NnBacksteppingOptions,
+    ) -> Result<Self, ParamError> {
+        gains.validate()?;
+        let mut c = Self {
+            gains,
+            options,
+            params: StabilizerParams::from(&gains),
+            w0: [0.0; N_MAX],
+            state: Adaptive {
+                w_hat: [0.0; N_MAX],
+                c_hat_z: 0.0,
+                c_hat_z2: 0.0,
+                c_hat_b: 0.0,
+                c_hat_q: 0.0,
+            },
+            memory: NuDotMemory::default(),
+            phi: [0.0; N_MAX],
+            last: ControlOutput::default(),
+        };
+        c.reset();
+        Ok(c)
+    }
+
+    /// Set the weight prior W₀ (eq. 30), which is also Ŵ(0); `w0.len()` must be the basis
+    /// size and every entry finite.
+    pub fn with_w0(mut self, w0: &[f64]) -> Result<Self, ParamError> {
+        let n = self.basis_size();
+        if w0.len() != n {
+            return Err(ParamError {
+                name: "w0",
+                value: w0.len() as f64,
+                requirement: "of the basis size",
+            });
+        }
+        for &v in w0 {
+            ParamError::finite("w0", v)?;
+        }
+        self.w0[..n].copy_from_slice(w0);
+        self.reset();
+        Ok(self)
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &NnBacksteppingGains {
+        &self.gains
+    }
+
+    /// The options.
+    pub fn options(&self) -> &NnBacksteppingOptions {
+        &self.options
+    }
+
+    /// N, the number of basis entries.
+    pub fn basis_size(&self) -> usize {
+        self.options.basis.size()
+    }
+
+    /// The weight estimate Ŵ (Figure 6), length N.
+    pub fn w_hat(&self) -> &[f64] {
+        &self.state.w_hat[..self.basis_size()]
+    }
+
+    /// The prior W₀, length N.
+    pub fn w0(&self) -> &[f64] {
+        &self.w0[..self.basis_size()]
+    }
+
+    /// Φ of the last committed step, length N.
+    pub fn phi(&self) -> &[f64] {
+        &self.phi[..self.basis_size()]
+    }
+
+    /// ĉ_z.
+    pub fn c_hat_z(&self) -> f64 {
+        self.state.c_hat_z
+    }
+
+    /// ĉ_z2.
+    pub fn c_hat_z2(&self) -> f64 {
+        self.state.c_hat_z2
+    }
+
+    /// ĉ_b.
+    pub fn c_hat_b(&self) -> f64 {
+        self.state.c_hat_b
+    }
+
+    /// ĉ_q.
+    pub fn c_hat_q(&self) -> f64 {
+        self.state.c_hat_q
+    }
+
+    /// The v̇ estimate of the last committed step [m/s², rad/s²].
+    pub fn nu_dot_estimate(&self) -> [f64; 6] {
+        self.memory.nu_dot
+    }
+
+    /// The last output (what a bad frame holds).
+    pub fn last_output(&self) -> &ControlOutput<NnBacksteppingDiagnostics> {
+        &self.last
+    }
+
+    fn held(&self, health: Health, code: f64) -> ControlOutput<NnBacksteppingDiagnostics> {
+        let mut out = self.last;
+        out.health = health;
+        out.diagnostics.health = code;
+        out
+    }
+
+    /// v̇ from the one-step-old difference quotient of ν over the timestamps (dt when the
+    /// timestamps do not advance), through the optional first-order low-pass.
+    fn nu_dot(&self, t: f64, nu: &[f64; 6], dt: f64) -> [f64; 6] {
+        if !self.options.basis.uses_nu_dot() {
+            return [0.0; 6];
+        }
+        let Some((t0, nu0)) = self.memory.prev else {
+            return [0.0; 6];
+        };
+        let elapsed = if t - t0 > 0.0 { t - t0 } else { dt };
+        let tc = self.gains.nu_dot_filter_tc;
+        let blend = if tc > 0.0 {
+            elapsed / (tc + elapsed)
+        } else {
+            1.0
+        };
+        let mut out = [0.0; 6];
+        for i in 0..6 {
+            let raw = (nu[i] - nu0[i]) / elapsed;
+            out[i] = self.memory.nu_dot[i] + blend * (raw - self.memory.nu_dot[i]);
+        }
+        out
+    }
+}
+
+impl Controller for NnBackstepping {
+    type Diagnostics = NnBacksteppingDiagnostics;
+
+    fn step(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+    ) -> ControlOutput<NnBacksteppingDiagnostics> {
+        if let Some(health) = check_inputs(m, r, dt) {
+            return self.held(health, health.code());
+        }
+        let g = self.gains;
+        let opt = self.options;
+        let st = &self.state;
+        let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
+        let (u, q) = (m.nu[0], m.nu[4]);
+        let nu: [f64; 6] = core::array::from_fn(|i| m.nu[i]);
+        let nu_dot = self.nu_dot(m.t, &nu, dt);
+
+        // Steps 1 and 2: errors, α₁, α₂ and the ĉ_z, ĉ_z2 rates.
+        let inputs = StabilizerInputs {
+            z,
+            theta,
+            q,
+            z_d: r.z_d[0],
+            z_d1: r.z_d[1],
+            z_d2: r.z_d[2],
+            c_hat_z: st.c_hat_z,
+            c_hat_z2: st.c_hat_z2,
+            u,
+        };
+        let s = eq::stabilizers(&inputs, &self.params, opt.mode, opt.bounding);
+        let parts =
+            partials::stabilizer_partials(&inputs, &s, &self.params, opt.mode, opt.bounding);
+        let b3 = partials::b3(
+            &parts.alpha2,
+            &B3Rates {
+                theta,
+                q,
+                z_d1: r.z_d[1],
+                z_d2: r.z_d[2],
+                z_d3: r.z_d[3],
+                c_hat_z_dot: s.c_hat_z_dot,
+                c_hat_z2_dot: s.c_hat_z2_dot,
+            },
+            g.u0,
+            opt.mode,
+        );
+        let phi_q = eq::phi_q(parts.alpha2[Var::Z as usize], s.phi_dz, opt.bounding);
+        let x3 = eq::x3(q, s.alpha2);
+
+        // Step 3: Φ, τ_q (28), δs (42).
+        let mut phi = [0.0; N_MAX];
+        let n = opt.basis.eval(
+            &BasisInputs {
+                nu,
+                nu_dot,
+                roll,
+                theta,
+                b3,
+            },
+            &mut phi,
+        );
+        let w_phi: f64 = st.w_hat[..n]
+            .iter()
+            .zip(&phi[..n])
+            .map(|(w, p)| w * p)
+            .sum();
+        let tau = eq::tau_q(s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &g);
+        let delta_s_unsat = eq::delta_s(tau, g.m_uu_delta_s, u, g.u_floor);
+        let (delta_s, saturated) = match g.fin_limit {
+            Some(limit) => (sat(delta_s_unsat, limit), delta_s_unsat.abs() > limit),
+            None => (delta_s_unsat, false),
+        };
+
+        // Adaptation laws (17), (25), (30), one forward-Euler step of length dt.
+        let mut next = Adaptive {
+            w_hat: st.w_hat,
+            c_hat_z: eq::euler(st.c_hat_z, s.c_hat_z_dot, dt),
+            c_hat_z2: eq::euler(st.c_hat_z2, s.c_hat_z2_dot, dt),
+            c_hat_b: eq::euler(st.c_hat_b, eq::c_hat_b_dot(x3, g.phi_b, st.c_hat_b, &g), dt),
+            c_hat_q: eq::euler(st.c_hat_q, eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, &g), dt),
+        };
+        let mut finite = next.c_hat_z.is_finite()
+            && next.c_hat_z2.is_finite()
+            && next.c_hat_b.is_finite()
+            && next.c_hat_q.is_finite();
+        let mut w_sq = 0.0;
+        for (((next_w, &w), &phi_i), &w0_i) in next.w_hat[..n]
+            .iter_mut()
+            .zip(&st.w_hat[..n])
+            .zip(&phi[..n])
+            .zip(&self.w0[..n])
+        {
+            w_sq += w * w;
+            *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, &g), dt);
+            finite &= next_w.is_finite();
+        }
+
+        let diagnostics = NnBacksteppingDiagnostics {
+            x1: s.x1,
+            x2: s.x2,
+            x3,
+            alpha1: s.alpha1,
+            alpha2: s.alpha2,
+            b3,
+            tau_q: tau,
+            w_phi,
+            c_hat_z: st.c_hat_z,
+            c_hat_z2: st.c_hat_z2,
+            c_hat_b: st.c_hat_b,
+            c_hat_q: st.c_hat_q,
+            w_hat_norm: libm::sqrt(w_sq),
+            saturated: if saturated { 1.0 } else { 0.0 },
+            health: Health::Ok.code(),
+            v_err: 0.5 * (s.x1 * s.x1 + s.x2 * s.x2 + x3 * x3),
+            phi_dz: s.phi_dz,
+            phi_q,
+            delta_s_unsat,
+        };
+        finite &= delta_s.is_finite() && diagnostics.values().iter().all(|v| v.is_finite());
+        if !finite {
+            // Overflow inside the law (finite but extreme inputs, or a runaway estimate):
+            // hold the last command and leave every state as it was.
+            return self.held(Health::HeldBadInput, HEALTH_CODE_NON_FINITE_RESULT);
+        }
+
+        self.state = next;
+        self.phi = phi;
+        self.memory = NuDotMemory {
+            prev: Some((m.t, nu)),
+            nu_dot,
+        };
+        self.last = ControlOutput {
+            command: Actuators {
+                delta_s,
+                delta_r: 0.0,
+                n: r.n_d,
+            },
+            diagnostics,
+            health: Health::Ok,
+        };
+        self.last
+    }
+
+    fn reset(&mut self) {
+        self.state = Adaptive {
+            w_hat: self.w0,
+            c_hat_z: self.gains.c_z0,
+            c_hat_z2: self.gains.c_z0,
+            c_hat_b: self.gains.c_b0,
+            c_hat_q: self.gains.c_q0,
+        };
+        self.memory = NuDotMemory::default();
+        self.phi = [0.0; N_MAX];
+        self.last = ControlOutput::default();
+    }
+}

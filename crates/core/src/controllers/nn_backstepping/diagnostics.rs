@@ -1,0 +1,128 @@
+//! Per-step telemetry of [`super::NnBackstepping`].
+
+use crate::controllers::Diagnostics;
+
+/// Health code for a step whose own result was non-finite (command held). Codes 0–2 are
+/// [`crate::controllers::Health::code`].
+pub const HEALTH_CODE_NON_FINITE_RESULT: f64 = 3.0;
+
+/// What one step computed. Estimates are the ones the command used (before the step's
+/// Euler update).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NnBacksteppingDiagnostics {
+    /// x₁ = z − z_d [m].
+    pub x1: f64,
+    /// x₂ = θ − α₁ [rad].
+    pub x2: f64,
+    /// x₃ = q − α₂ [rad/s].
+    pub x3: f64,
+    /// α₁, eq. (11) [rad].
+    pub alpha1: f64,
+    /// α₂, eq. (20) [rad/s].
+    pub alpha2: f64,
+    /// b₃, eq. (5) [rad/s²].
+    pub b3: f64,
+    /// τ_q, eq. (28) [N·m].
+    pub tau_q: f64,
+    /// ŴᵀΦ [N·m].
+    pub w_phi: f64,
+    /// ĉ_z.
+    pub c_hat_z: f64,
+    /// ĉ_z2.
+    pub c_hat_z2: f64,
+    /// ĉ_b.
+    pub c_hat_b: f64,
+    /// ĉ_q.
+    pub c_hat_q: f64,
+    /// ‖Ŵ‖₂.
+    pub w_hat_norm: f64,
+    /// 1 when the optional fin limit clipped δs, else 0.
+    pub saturated: f64,
+    /// 0 ok, 1 bad input, 2 bad dt ([`crate::controllers::Health::code`]), 3 own result
+    /// non-finite ([`HEALTH_CODE_NON_FINITE_RESULT`]); on 1–3 the last command is held.
+    pub health: f64,
+    /// The computable error part of V₃ (eq. 31): ½(x₁² + x₂² + x₃²). (V₃ itself weighs x₃²
+    /// by the unknown b⁻¹ and adds the estimation errors of unknown constants.)
+    pub v_err: f64,
+    /// φ_Δz [m/s].
+    pub phi_dz: f64,
+    /// φ_q = (∂α₂/∂z)φ_Δz.
+    pub phi_q: f64,
+    /// δs before the optional fin limit, eq. (42) [rad].
+    pub delta_s_unsat: f64,
+}
+
+impl Diagnostics for NnBacksteppingDiagnostics {
+    const NAMES: &'static [&'static str] = &[
+        "x1",
+        "x2",
+        "x3",
+        "alpha1",
+        "alpha2",
+        "b3",
+        "tau_q",
+        "w_phi",
+        "c_hat_z",
+        "c_hat_z2",
+        "c_hat_b",
+        "c_hat_q",
+        "w_hat_norm",
+        "saturated",
+        "health",
+        "v_err",
+        "phi_dz",
+        "phi_q",
+        "delta_s_unsat",
+    ];
+
+    fn write_values(&self, out: &mut [f64]) {
+        let v = self.values();
+        out[..v.len()].copy_from_slice(&v);
+    }
+}
+
+impl NnBacksteppingDiagnostics {
+    /// The values in the order of [`Diagnostics::NAMES`].
+    pub fn values(&self) -> [f64; 19] {
+        [
+            self.x1,
+            self.x2,
+            self.x3,
+            self.alpha1,
+            self.alpha2,
+            self.b3,
+            self.tau_q,
+            self.w_phi,
+            self.c_hat_z,
+            self.c_hat_z2,
+            self.c_hat_b,
+            self.c_hat_q,
+            self.w_hat_norm,
+            self.saturated,
+            self.health,
+            self.v_err,
+            self.phi_dz,
+            self.phi_q,
+            self.delta_s_unsat,
+        ]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_match_values() {
+        let d = NnBacksteppingDiagnostics {
+            x3: 3.0,
+            delta_s_unsat: 19.0,
+            ..Default::default()
+        };
+        let mut out = [0.0; 19];
+        d.write_values(&mut out);
+        assert_eq!(NnBacksteppingDiagnostics::NAMES.len(), out.len());
+        assert_eq!(out[2], 3.0);
+        assert_eq!(out[18], 19.0);
+    }
+}
