@@ -1,0 +1,226 @@
+//! Controller invariants: finite in → finite out over 100,000 random cases (random gains,
+//! preset, mode, bounding, fin limit, two consecutive frames); a NaN or ±inf in any single
+//! input field (or a bad dt) gives the held command with the Health flag and leaves the state
+//! alone, and one bad frame does not poison later outputs; an overflow inside the law is held
+//! and flagged too.
+
+use auvdive_core::controllers::nn_backstepping::{
+    Basis, BasisPreset, Bounding, DerivativeMode, HEALTH_CODE_NON_FINITE_RESULT, NnBackstepping,
+    NnBacksteppingGains, NnBacksteppingOptions,
+};
+use auvdive_core::controllers::{Controller, Health, Measurement, Reference};
+use auvdive_core::nalgebra::Vector6;
+use proptest::prelude::*;
+
+/// Mostly physical values, sometimes any finite f64 (including ±1e308 and subnormals).
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -20.0..20.0f64,
+        1 => proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO,
+    ]
+}
+
+fn frame() -> impl Strategy<Value = (Measurement, Reference)> {
+    (
+        finite(),
+        proptest::array::uniform6(finite()),
+        proptest::array::uniform6(finite()),
+        proptest::array::uniform4(finite()),
+        finite(),
+        finite(),
+    )
+        .prop_map(|(t, eta, nu, z_d, psi_d, n_d)| {
+            (
+                Measurement {
+                    t,
+                    eta: Vector6::from(eta),
+                    nu: Vector6::from(nu),
+                },
+                Reference { z_d, psi_d, n_d },
+            )
+        })
+}
+
+fn controller(choice: u8, k: f64, sigma: f64, limit: Option<f64>) -> NnBackstepping {
+    let gains = NnBacksteppingGains {
+        k1: k,
+        k2: 2.0 * k,
+        k3: 3.0 * k,
+        sigma_z: sigma,
+        sigma_z2: sigma,
+        sigma_b: sigma,
+        sigma_q: sigma,
+        fin_limit: limit,
+        nu_dot_filter_tc: if choice & 16 != 0 { 0.1 } else { 0.0 },
+        ..NnBacksteppingGains::default()
+    };
+    let options = NnBacksteppingOptions {
+        mode: DerivativeMode::ALL[(choice & 1) as usize],
+        bounding: if choice & 2 != 0 {
+            Bounding::Abs
+        } else {
+            Bounding::Paper
+        },
+        basis: Basis::preset(BasisPreset::ALL[((choice >> 2) % 3) as usize]),
+    };
+    NnBackstepping::new(gains, options).unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100_000))]
+
+    #[test]
+    fn finite_in_finite_out(
+        choice in any::<u8>(),
+        k in 0.01..10.0f64,
+        sigma in 1e-4..10.0f64,
+        limit in proptest::option::of(0.01..1.0f64),
+        f1 in frame(),
+        f2 in frame(),
+        dt1 in 1e-4..1.0f64,
+        dt2 in 1e-4..1.0f64,
+    ) {
+        let mut c = controller(choice, k, sigma, limit);
+        for ((m, r), dt) in [(f1, dt1), (f2, dt2)] {
+            let o = c.step(&m, &r, dt);
+            prop_assert!(o.command.is_finite(), "{o:?}");
+            let mut d = [0.0; 19];
+            auvdive_core::controllers::Diagnostics::write_values(&o.diagnostics, &mut d);
+            prop_assert!(d.iter().all(|v| v.is_finite()), "{d:?}");
+            if let Some(l) = limit {
+                prop_assert!(o.command.delta_s.abs() <= l);
+            }
+            prop_assert!(c.w_hat().iter().all(|w| w.is_finite()));
+            prop_assert!(c.c_hat_z().is_finite() && c.c_hat_q().is_finite());
+        }
+    }
+}
+
+/// A smooth, physical frame sequence.
+fn good(k: usize) -> (Measurement, Reference, f64) {
+    let t = 0.01 * k as f64;
+    (
+        Measurement {
+            t,
+            eta: Vector6::new(
+                t,
+                0.0,
+                7.0 + 0.3 * (0.2 * t).sin(),
+                0.01,
+                0.05 * (0.5 * t).cos(),
+                0.0,
+            ),
+            nu: Vector6::new(1.5, 0.0, 0.01, 0.0, 0.02 * (0.5 * t).sin(), 0.0),
+        },
+        Reference {
+            z_d: [
+                7.0 + (0.3 * t).sin(),
+                0.3 * (0.3 * t).cos(),
+                -0.09 * (0.3 * t).sin(),
+                -0.027,
+            ],
+            psi_d: 0.0,
+            n_d: 1500.0,
+        },
+        0.01,
+    )
+}
+
+/// Set input field `i` (0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 dt) to `v`.
+fn poison(i: usize, v: f64, m: &mut Measurement, r: &mut Reference, dt: &mut f64) {
+    match i {
+        0 => m.t = v,
+        1..=6 => m.eta[i - 1] = v,
+        7..=12 => m.nu[i - 7] = v,
+        13..=16 => r.z_d[i - 13] = v,
+        17 => r.psi_d = v,
+        18 => r.n_d = v,
+        _ => *dt = v,
+    }
+}
+
+#[test]
+fn a_bad_field_holds_flags_and_does_not_poison() {
+    let mut cases = 0;
+    for preset in BasisPreset::ALL {
+        for mode in DerivativeMode::ALL {
+            let options = NnBacksteppingOptions {
+                mode,
+                basis: Basis::preset(preset),
+                ..NnBacksteppingOptions::default()
+            };
+            for field in 0..20 {
+                let bads: &[f64] = if field == 19 {
+                    &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.01]
+                } else {
+                    &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
+                };
+                for &bad in bads {
+                    cases += 1;
+                    let mut a =
+                        NnBackstepping::new(NnBacksteppingGains::default(), options).unwrap();
+                    let mut b = a.clone();
+                    let mut last = None;
+                    for k in 0..30 {
+                        let (m, r, dt) = good(k);
+                        let oa = a.step(&m, &r, dt);
+                        assert_eq!(oa, b.step(&m, &r, dt));
+                        last = Some(oa);
+                    }
+                    let last = last.unwrap();
+                    let before = a.clone();
+                    // The bad frame: only `a` sees it.
+                    let (mut m, mut r, mut dt) = good(30);
+                    poison(field, bad, &mut m, &mut r, &mut dt);
+                    let o = a.step(&m, &r, dt);
+                    let expect = if field == 19 {
+                        Health::HeldBadDt
+                    } else {
+                        Health::HeldBadInput
+                    };
+                    assert_eq!(o.health, expect, "field {field} = {bad}");
+                    assert_eq!(o.diagnostics.health, expect.code());
+                    assert_eq!(
+                        o.command, last.command,
+                        "field {field} = {bad}: command not held"
+                    );
+                    assert_eq!(a, before, "field {field} = {bad}: state touched");
+                    // Afterwards `a` behaves exactly like `b`, which never saw the bad frame.
+                    for k in 31..80 {
+                        let (m, r, dt) = good(k);
+                        let oa = a.step(&m, &r, dt);
+                        assert_eq!(oa.health, Health::Ok);
+                        assert_eq!(oa, b.step(&m, &r, dt), "field {field} = {bad}: poisoned");
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 6 * (19 * 3 + 5));
+}
+
+/// Finite but extreme inputs that overflow inside the law: held, flagged (code 3), state
+/// untouched, and the next sane frame is served normally.
+#[test]
+fn an_overflow_inside_the_law_is_held() {
+    let mut c = NnBackstepping::new(
+        NnBacksteppingGains::default(),
+        NnBacksteppingOptions::default(),
+    )
+    .unwrap();
+    let (m, r, dt) = good(0);
+    let first = c.step(&m, &r, dt);
+    let before = c.clone();
+    let (mut m1, r1, dt1) = good(1);
+    m1.nu[0] = 1e300; // u: v⊗v overflows
+    m1.eta[4] = 1e200;
+    let o = c.step(&m1, &r1, dt1);
+    assert_ne!(o.health, Health::Ok);
+    assert_eq!(o.diagnostics.health, HEALTH_CODE_NON_FINITE_RESULT);
+    assert_eq!(o.command, first.command);
+    assert_eq!(c, before);
+    let (m2, r2, dt2) = good(2);
+    let o = c.step(&m2, &r2, dt2);
+    assert_eq!(o.health, Health::Ok);
+    assert!(o.command.is_finite());
+}
