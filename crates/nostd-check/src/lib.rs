@@ -5,7 +5,10 @@
 #![allow(unsafe_code)]
 
 use auvdive_core::actuators::{ActuatorParams, ActuatorSet};
-use auvdive_core::controllers::{Controller, DepthPid, DepthPidGains, Measurement, Reference};
+use auvdive_core::controllers::{
+    Controller, DepthPid, DepthPidGains, Measurement, NnBackstepping, NnBacksteppingGains,
+    NnBacksteppingOptions, Reference,
+};
 use auvdive_core::environment::Environment;
 use auvdive_core::integrators::Integrator;
 use auvdive_core::state::PlantState;
@@ -47,7 +50,24 @@ pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
         x.actuators = plant.actuators().step(&x.actuators, &out.command, 0.01);
         x = Integrator::Rk4.step(|t, s| plant.derivative(t, s, &env), t, &x, 0.01);
     }
-    x.eta[2]
+    // The neural-network backstepping controller (paper-69 basis, both derivative modes via
+    // the default options) must link without std too.
+    let Ok(mut nn) = NnBackstepping::new(
+        NnBacksteppingGains::default(),
+        NnBacksteppingOptions::default(),
+    ) else {
+        return f64::NAN;
+    };
+    let out = nn.step(
+        &Measurement {
+            t: 1.0,
+            eta: x.eta,
+            nu: x.nu,
+        },
+        &reference,
+        0.01,
+    );
+    x.eta[2] + out.command.delta_s
 }
 
 /// A small made-up vehicle: this crate proves linking, not physics (the real coefficients live
