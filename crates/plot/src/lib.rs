@@ -1,1 +1,206 @@
-//! placeholder
+//! # auvdive-plot
+//!
+//! PNG and SVG plots of auvdive results. Plain data in, bytes out: every plot renders to an SVG
+//! `String` or an encoded PNG `Vec<u8>` in memory, so callers decide where (and how atomically)
+//! to write files.
+//!
+//! - [`Figure`]: time-series panels stacked vertically with a shared x range, e.g. depth and
+//!   reference over time above fin angle with its limits ([`Panel::hlines`]).
+//! - [`HeatMap`]: a value over an (x, y) grid with a colour bar; non-finite cells are drawn in a
+//!   "failed" colour with a legend entry (sweep results).
+//! - [`Histogram`]: counts of a sample in equal bins.
+//!
+//! Text in PNGs is rendered with DejaVu Sans embedded in the binary (the `dejavu` crate through
+//! plotters' `ab_glyph` font table): no system font is needed. SVGs name the `sans-serif`
+//! family and leave glyphs to the viewer.
+//!
+//! Bad data never panics: non-finite samples are gaps, empty or all-NaN series are listed in the
+//! legend as "(no data)", constant series get a non-degenerate range, and structural problems
+//! (mismatched lengths, zero size, invalid ranges) are [`PlotError`]s. Series longer than
+//! [`DECIMATE_THRESHOLD`] points are reduced to min/max per pixel column before drawing, so
+//! peaks survive.
+
+mod data;
+mod encode;
+mod figure;
+mod heatmap;
+mod histogram;
+mod style;
+
+pub use data::DECIMATE_THRESHOLD;
+pub use style::PALETTE;
+
+/// Largest accepted width or height in pixels.
+pub const MAX_SIDE: u32 = 16_384;
+
+/// Why a plot could not be rendered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlotError {
+    /// `x` and `y` (or grid and values) lengths disagree.
+    #[error("{what}: lengths differ ({left} vs {right})")]
+    LengthMismatch {
+        what: String,
+        left: usize,
+        right: usize,
+    },
+    /// Width or height is zero, too small for the layout, or larger than [`MAX_SIDE`].
+    #[error("invalid image size {width}x{height}: {reason}")]
+    InvalidSize {
+        width: u32,
+        height: u32,
+        reason: String,
+    },
+    /// Other invalid input (empty figure, zero bins, non-increasing grid, bad range, ...).
+    #[error("invalid input: {0}")]
+    InvalidInput(String),
+    /// The embedded font could not be registered.
+    #[error("font registration failed: {0}")]
+    Font(String),
+    /// The drawing backend failed.
+    #[error("drawing failed: {0}")]
+    Backend(String),
+    /// PNG encoding failed.
+    #[error("PNG encoding failed: {0}")]
+    Encode(String),
+}
+
+/// How a [`Series`] is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesStyle {
+    /// Solid line; non-finite samples leave gaps.
+    #[default]
+    Line,
+    /// Dashed line, e.g. a reference signal.
+    Dashed,
+    /// Markers only.
+    Points,
+}
+
+/// One curve of a [`Panel`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Series {
+    /// Legend text; an empty label keeps the series out of the legend.
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub style: SeriesStyle,
+    /// Index into [`PALETTE`] (wraps); `None` takes the series' position in its panel.
+    pub color: Option<usize>,
+}
+
+impl Series {
+    /// A solid line with an automatic colour.
+    pub fn line(label: impl Into<String>, x: Vec<f64>, y: Vec<f64>) -> Self {
+        Self {
+            label: label.into(),
+            x,
+            y,
+            style: SeriesStyle::Line,
+            color: None,
+        }
+    }
+
+    /// Same series, another style.
+    pub fn with_style(mut self, style: SeriesStyle) -> Self {
+        self.style = style;
+        self
+    }
+
+    /// Same series, a fixed palette colour.
+    pub fn with_color(mut self, color: usize) -> Self {
+        self.color = Some(color);
+        self
+    }
+}
+
+/// One chart of a [`Figure`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Panel {
+    pub title: String,
+    /// Axis descriptions with units, e.g. `"time t [s]"`, `"depth z [m]"`. When every panel has
+    /// the same `x_label` it is printed once, under the bottom panel.
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    /// Fixed y range `(min, max)`; `None` fits the data (and the `hlines`) with a small margin.
+    /// Data outside a fixed range is clipped at the frame.
+    pub y_range: Option<(f64, f64)>,
+    /// Horizontal reference lines `(y, label)`, e.g. fin limits; equal labels share one legend
+    /// entry.
+    pub hlines: Vec<(f64, String)>,
+}
+
+/// Panels stacked vertically over one shared x range, a title on top and a legend to the
+/// right of each panel (outside the data).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Figure {
+    pub title: String,
+    pub panels: Vec<Panel>,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// A value over a rectangular grid: `values[j * x.len() + i]` belongs to `(x[i], y[j])`
+/// (row-major, one row per y). `x` and `y` are cell centres, strictly increasing. Non-finite
+/// values are drawn in a "failed" colour with a legend entry.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HeatMap {
+    pub title: String,
+    pub x_label: String,
+    pub y_label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub values: Vec<f64>,
+    /// Colour-bar description with units.
+    pub value_label: String,
+    pub width: u32,
+    pub height: u32,
+}
+
+/// Counts of `values` in `bins` equal bins over their finite range; non-finite values are
+/// counted and reported in the legend, not binned.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Histogram {
+    pub title: String,
+    pub x_label: String,
+    pub values: Vec<f64>,
+    pub bins: usize,
+    pub width: u32,
+    pub height: u32,
+}
+
+impl Figure {
+    /// Renders the figure as an SVG document.
+    pub fn render_svg(&self) -> Result<String, PlotError> {
+        encode::svg(self, self.width, self.height)
+    }
+
+    /// Renders the figure as an encoded PNG file (8-bit RGB).
+    pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
+        encode::png(self, self.width, self.height)
+    }
+}
+
+impl HeatMap {
+    /// Renders the heat map as an SVG document.
+    pub fn render_svg(&self) -> Result<String, PlotError> {
+        encode::svg(self, self.width, self.height)
+    }
+
+    /// Renders the heat map as an encoded PNG file (8-bit RGB).
+    pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
+        encode::png(self, self.width, self.height)
+    }
+}
+
+impl Histogram {
+    /// Renders the histogram as an SVG document.
+    pub fn render_svg(&self) -> Result<String, PlotError> {
+        encode::svg(self, self.width, self.height)
+    }
+
+    /// Renders the histogram as an encoded PNG file (8-bit RGB).
+    pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
+        encode::png(self, self.width, self.height)
+    }
+}

@@ -1,0 +1,205 @@
+//! Values over an (x, y) grid with a colour bar; non-finite cells in a "failed" colour.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::data::{MAX_AXIS, MIN_SPAN, finite_range, pad_range, tick_label, usable};
+use crate::encode::{Draw, Target, backend};
+use crate::figure::{LegendEntry, Sample, draw_legend, legend_width, tick_width};
+use crate::style::{FAILED, Sizes, viridis};
+use crate::{HeatMap, PlotError};
+
+/// Colour-bar resolution (bands drawn).
+const BANDS: usize = 128;
+
+impl Draw for HeatMap {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _target: Target,
+    ) -> Result<(), PlotError> {
+        draw(self, root)
+    }
+}
+
+fn check_axis(name: &str, c: &[f64]) -> Result<(), PlotError> {
+    if c.is_empty() {
+        return Err(PlotError::InvalidInput(format!(
+            "heat map: {name} is empty"
+        )));
+    }
+    if c.iter().any(|v| !v.is_finite()) {
+        return Err(PlotError::InvalidInput(format!(
+            "heat map: {name} has non-finite values"
+        )));
+    }
+    if c.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(PlotError::InvalidInput(format!(
+            "heat map: {name} must be strictly increasing"
+        )));
+    }
+    Ok(())
+}
+
+/// Cell edges around centres `c` (strictly increasing, non-empty).
+fn edges(c: &[f64]) -> Vec<f64> {
+    if c.len() == 1 {
+        let (a, b) = pad_range(Some((c[0], c[0])), 0.0);
+        return vec![a, b];
+    }
+    let n = c.len();
+    let mut e = Vec::with_capacity(n + 1);
+    e.push(c[0] - 0.5 * (c[1] - c[0]));
+    e.extend(c.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+    e.push(c[n - 1] + 0.5 * (c[n - 1] - c[n - 2]));
+    e
+}
+
+pub fn draw<DB: DrawingBackend>(
+    hm: &HeatMap,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), PlotError> {
+    check_axis("x", &hm.x)?;
+    check_axis("y", &hm.y)?;
+    let cells = hm.x.len().saturating_mul(hm.y.len());
+    if hm.values.len() != cells {
+        return Err(PlotError::LengthMismatch {
+            what: "heat map: values vs x.len() * y.len()".into(),
+            left: hm.values.len(),
+            right: cells,
+        });
+    }
+    let sz = Sizes::new(hm.width, hm.height);
+    let body = if hm.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&hm.title, sz.bold(20.0)).map_err(backend)?
+    };
+    let (bw, bh) = body.dim_in_pixel();
+    if bw < 260 || bh < 120 {
+        return Err(PlotError::InvalidSize {
+            width: hm.width,
+            height: hm.height,
+            reason: "too small for a heat map".into(),
+        });
+    }
+
+    let (ex, ey) = (edges(&hm.x), edges(&hm.y));
+    let (x0, x1) = (ex[0], ex[ex.len() - 1]);
+    let (y0, y1) = (ey[0], ey[ey.len() - 1]);
+    for (name, a, b) in [("x", x0, x1), ("y", y0, y1)] {
+        if !(b - a >= MIN_SPAN && a.abs().max(b.abs()) <= MAX_AXIS) {
+            return Err(PlotError::InvalidInput(format!(
+                "heat map: {name} cells span {a}..{b}, outside ±1e300 or too narrow"
+            )));
+        }
+    }
+    let (v0, v1) = pad_range(finite_range(hm.values.iter().copied()), 0.0);
+    let failed = hm.values.iter().filter(|v| !usable(**v)).count();
+
+    let tick_font = sz.font(13.0);
+    let desc_font = sz.font(15.0);
+    let text_h = root
+        .estimate_text_size("Ag[0-9]", &desc_font)
+        .map_err(backend)?
+        .1;
+    let x_area = 2 * text_h + sz.px(18.0);
+    let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
+    let cb_labels = tick_width(root, v0, v1, &tick_font)? + text_h + sz.px(22.0);
+    let failed_entry = LegendEntry {
+        sample: Sample::Box(FAILED),
+        label: format!("failed ({failed})"),
+    };
+    let legend_w = if failed > 0 {
+        legend_width(root, &[failed_entry.label.as_str()], &sz, bw / 3)?
+    } else {
+        0
+    };
+    let cb_w = (sz.px(30.0) + cb_labels).max(legend_w);
+    let (main, column) = body.split_horizontally(bw.saturating_sub(cb_w + sz.px(10.0)));
+
+    let mut chart = ChartBuilder::on(&main)
+        .margin(sz.px(10.0))
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(backend)?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let fx = move |v: &f64| tick_label(*v, x0, x1);
+    let fy = move |v: &f64| tick_label(*v, y0, y1);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_labels((pw / sz.px(90.0)).clamp(2, 12) as usize)
+        .y_labels((ph / sz.px(45.0)).clamp(2, 10) as usize)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(tick_font.clone())
+        .axis_desc_style(desc_font.clone())
+        .x_desc(&hm.x_label)
+        .y_desc(&hm.y_label)
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(backend)?;
+    let nx = hm.x.len();
+    chart
+        .draw_series(hm.values.iter().enumerate().map(|(k, &v)| {
+            let (i, j) = (k % nx, k / nx);
+            let color = if usable(v) {
+                viridis((v - v0) / (v1 - v0))
+            } else {
+                FAILED
+            };
+            Rectangle::new([(ex[i], ey[j]), (ex[i + 1], ey[j + 1])], color.filled())
+        }))
+        .map_err(backend)?;
+
+    // Colour bar, its top aligned with the map; the failed legend underneath.
+    let (_, py) = chart.plotting_area().get_pixel_range();
+    let base = column.get_base_pixel();
+    let top = py.start - base.1;
+    let legend_h = if failed > 0 {
+        sz.px(20.0) as i32 + sz.px(24.0) as i32
+    } else {
+        0
+    };
+    let cb_bottom = (py.end - base.1 - legend_h).max(top + 20);
+    let (cb_area, legend_area) = column.split_vertically(cb_bottom);
+    let mut cb = ChartBuilder::on(&cb_area)
+        .margin_top(top.max(0) as u32)
+        .margin_bottom(0)
+        .margin_right(sz.px(4.0))
+        .right_y_label_area_size(cb_labels)
+        .build_cartesian_2d(0.0..1.0, v0..v1)
+        .map_err(backend)?;
+    let fv = move |v: &f64| tick_label(*v, v0, v1);
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(((cb_bottom - top).max(0) as u32 / sz.px(40.0)).clamp(2, 10) as usize)
+        .y_label_formatter(&fv)
+        .label_style(tick_font.clone())
+        .axis_desc_style(desc_font.clone())
+        .y_desc(&hm.value_label)
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(backend)?;
+    let step = (v1 - v0) / BANDS as f64;
+    cb.draw_series((0..BANDS).map(|b| {
+        let a = v0 + step * b as f64;
+        let color = viridis((b as f64 + 0.5) / BANDS as f64);
+        Rectangle::new([(0.0, a), (1.0, a + step)], color.filled())
+    }))
+    .map_err(backend)?;
+    if failed > 0 {
+        let (_, lh) = legend_area.dim_in_pixel();
+        draw_legend(
+            &legend_area,
+            &[failed_entry],
+            sz.px(4.0) as i32,
+            lh as i32,
+            &sz,
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,166 @@
+//! Counts of a sample in equal bins.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::data::{finite_range, pad_range, tick_label, usable};
+use crate::encode::{Draw, Target, backend};
+use crate::figure::{LegendEntry, Sample, draw_legend, legend_width, tick_width};
+use crate::style::{GRID_BOLD, Sizes, palette};
+use crate::{Histogram, PlotError};
+
+/// Most bins accepted.
+pub const MAX_BINS: usize = 10_000;
+
+impl Draw for Histogram {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        _target: Target,
+    ) -> Result<(), PlotError> {
+        draw(self, root)
+    }
+}
+
+/// Bin edges and counts of the finite values; `None` when there is none.
+fn bin(values: &[f64], bins: usize) -> Option<((f64, f64), Vec<u64>)> {
+    let (lo, hi) = pad_range(Some(finite_range(values.iter().copied())?), 0.0);
+    let mut counts = vec![0u64; bins];
+    for v in values.iter().filter(|v| usable(**v)) {
+        let t = (v - lo) / (hi - lo) * bins as f64;
+        let i = (t.floor().max(0.0) as usize).min(bins - 1);
+        counts[i] += 1;
+    }
+    Some(((lo, hi), counts))
+}
+
+pub fn draw<DB: DrawingBackend>(
+    h: &Histogram,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), PlotError> {
+    if h.bins == 0 || h.bins > MAX_BINS {
+        return Err(PlotError::InvalidInput(format!(
+            "histogram: bins must be 1..={MAX_BINS}, got {}",
+            h.bins
+        )));
+    }
+    let sz = Sizes::new(h.width, h.height);
+    let body = if h.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&h.title, sz.bold(20.0)).map_err(backend)?
+    };
+    let (bw, bh) = body.dim_in_pixel();
+    if bw < 200 || bh < 100 {
+        return Err(PlotError::InvalidSize {
+            width: h.width,
+            height: h.height,
+            reason: "too small for a histogram".into(),
+        });
+    }
+
+    let binned = bin(&h.values, h.bins);
+    let finite = h.values.iter().filter(|v| usable(**v)).count();
+    let skipped = h.values.len() - finite;
+    let (x0, x1) = match &binned {
+        Some(((lo, hi), _)) => pad_range(Some((*lo, *hi)), 0.02),
+        None => (0.0, 1.0),
+    };
+    let max_count = binned
+        .as_ref()
+        .and_then(|(_, c)| c.iter().max().copied())
+        .unwrap_or(0);
+    let (y0, y1) = (0.0, (max_count.max(1) as f64) * 1.08);
+
+    let color = palette(0);
+    let mut entries = vec![LegendEntry {
+        sample: Sample::Box(color),
+        label: format!("n = {finite}, {} bins", h.bins),
+    }];
+    if skipped > 0 {
+        entries.push(LegendEntry {
+            sample: Sample::None,
+            label: format!("{skipped} non-finite skipped"),
+        });
+    }
+    if binned.is_none() {
+        entries.push(LegendEntry {
+            sample: Sample::None,
+            label: "no finite values".into(),
+        });
+    }
+    let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
+    let legend_w = legend_width(root, &labels, &sz, bw * 2 / 5)?;
+    let (plot_area, legend_area) = body.split_horizontally(bw.saturating_sub(legend_w));
+
+    let tick_font = sz.font(13.0);
+    let desc_font = sz.font(15.0);
+    let text_h = root
+        .estimate_text_size("Ag[0-9]", &desc_font)
+        .map_err(backend)?
+        .1;
+    let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(sz.px(10.0))
+        .x_label_area_size(2 * text_h + sz.px(18.0))
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(backend)?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let fx = move |v: &f64| tick_label(*v, x0, x1);
+    // Counts are integers: no fractional tick labels.
+    let fy = move |v: &f64| {
+        if v.fract().abs() < 1e-9 {
+            format!("{v:.0}")
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
+        .y_labels((ph / sz.px(45.0)).clamp(2, 10) as usize)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(tick_font.clone())
+        .axis_desc_style(desc_font.clone())
+        .x_desc(&h.x_label)
+        .y_desc("count")
+        .bold_line_style(GRID_BOLD.stroke_width(1))
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(backend)?;
+
+    if let Some(((lo, hi), counts)) = &binned {
+        let w = (hi - lo) / h.bins as f64;
+        let bars = counts.iter().enumerate().filter(|(_, c)| **c > 0);
+        chart
+            .draw_series(bars.clone().map(|(i, &c)| {
+                let a = lo + w * i as f64;
+                Rectangle::new([(a, 0.0), (a + w, c as f64)], color.filled())
+            }))
+            .map_err(backend)?;
+        // Thin white outlines separate adjacent bars (skipped when bars are under ~3 px).
+        if pw as usize >= 3 * h.bins {
+            chart
+                .draw_series(bars.map(|(i, &c)| {
+                    let a = lo + w * i as f64;
+                    Rectangle::new([(a, 0.0), (a + w, c as f64)], WHITE.stroke_width(1))
+                }))
+                .map_err(backend)?;
+        }
+    }
+
+    let (_, py) = chart.plotting_area().get_pixel_range();
+    let base = legend_area.get_base_pixel();
+    draw_legend(
+        &legend_area,
+        &entries,
+        py.start - base.1,
+        py.end - py.start,
+        &sz,
+    )?;
+    Ok(())
+}
