@@ -1,8 +1,11 @@
-//! `auvdive bench`: speed figures, single thread.
+//! `auvdive bench`: speed figures, single thread. Prints; asserts nothing (speed is shown by
+//! a benchmark, never by a timed test).
 
 use auvdive_core::controllers::Measurement;
+use auvdive_core::integrators::Integrator;
 use auvdive_core::vehicles::Plant;
 use auvdive_sim::executor::{self, Observer, Row};
+use auvdive_sim::scenario::{Scenario, Stepping};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -14,7 +17,7 @@ impl Observer for Discard {
     }
 }
 
-/// Time `f` over `n` calls, best of 5 batches; ns per call.
+/// Best of 5 batches of `n` calls of `f`: ns per call.
 fn ns_per_call(n: u64, mut f: impl FnMut(u64)) -> f64 {
     let mut best = f64::INFINITY;
     for _ in 0..5 {
@@ -25,6 +28,27 @@ fn ns_per_call(n: u64, mut f: impl FnMut(u64)) -> f64 {
         best = best.min(start.elapsed().as_secs_f64() * 1e9 / n as f64);
     }
     best
+}
+
+/// Whole-scenario speed over `repeat` runs: (min, median, max) plant steps per second.
+fn scenario_rate(s: &Scenario, repeat: u32) -> (f64, f64, f64) {
+    let mut rates: Vec<f64> = (0..repeat.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            let report = executor::run(s, &mut Discard, &mut |_| {});
+            report.steps as f64 / start.elapsed().as_secs_f64()
+        })
+        .collect();
+    rates.sort_by(f64::total_cmp);
+    (rates[0], rates[rates.len() / 2], rates[rates.len() - 1])
+}
+
+fn print_rate(label: &str, s: &Scenario, repeat: u32) {
+    let (min, median, max) = scenario_rate(s, repeat);
+    println!(
+        "  {label:<44} {median:>12.0} steps/s median ({min:.0} min, {max:.0} max, {repeat} runs of {} steps)",
+        s.settings.steps
+    );
 }
 
 /// Run the benchmark; returns the exit code.
@@ -41,19 +65,25 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
     let mut x = scenario.initial;
     x.nu[0] = x.nu[0].max(1.0);
     let h = scenario.settings.h;
+    println!(
+        "auvdive bench (single thread, release build recommended: cargo run --release -- bench)"
+    );
+    println!("scenario {} ({}):", scenario.name(), scenario.vehicle.name);
     let deriv = ns_per_call(200_000, |i| {
         let mut s = x;
         s.eta[2] += (i % 7) as f64 * 1e-3;
         black_box(plant.derivative(black_box(i as f64 * h), black_box(&s), env));
     });
+    println!("  {:<44} {deriv:>12.1} ns", "plant derivative");
     let rk4 = ns_per_call(100_000, |i| {
-        black_box(scenario.settings.integrator.step(
+        black_box(Integrator::Rk4.step(
             |t, s| plant.derivative(t, s, env),
             i as f64 * h,
             black_box(&x),
             h,
         ));
     });
+    println!("  {:<44} {rk4:>12.1} ns", "RK4 step (4 derivatives)");
     let mut controller = scenario.controller.clone();
     let mut diag = vec![0.0; controller.diagnostic_names().len()];
     let reference = scenario.reference.sample(0.0);
@@ -65,31 +95,26 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
         };
         black_box(controller.step(black_box(&m), &reference, scenario.settings.ts, &mut diag));
     });
-    let mut rates = Vec::new();
-    for _ in 0..repeat.max(1) {
-        let start = Instant::now();
-        let report = executor::run(&scenario, &mut Discard, &mut |_| {});
-        rates.push(report.steps as f64 / start.elapsed().as_secs_f64());
+    println!(
+        "  {:<44} {ctrl:>12.1} ns",
+        format!("controller step ({})", scenario.controller.kind())
+    );
+    print_rate("whole scenario", &scenario, repeat);
+    if arg.is_none() {
+        // The peer-equivalent work of issue #3: PVS REMUS 100 with its depth and heading
+        // autopilots, forward Euler at 0.02 s in the peer's order, 10,000 steps; and RK4.
+        if let Some(Ok(pvs)) = Scenario::builtin("pvs-remus100-depth") {
+            println!(
+                "peer-equivalent work (PythonVehicleSimulator's bare loop: ~11,000 steps/s on these machines):"
+            );
+            print_rate("pvs-remus100-depth, peer Euler h = 0.02 s", &pvs, repeat);
+            let mut rk = pvs.clone();
+            rk.settings.stepping = Stepping::Integrate(Integrator::Rk4);
+            rk.settings.h = 0.01;
+            rk.settings.ts = 0.01;
+            rk.settings.t_final = 0.01 * pvs.settings.steps as f64;
+            print_rate("pvs-remus100-depth, RK4 h = 0.01 s", &rk, repeat);
+        }
     }
-    rates.sort_by(f64::total_cmp);
-    println!(
-        "auvdive bench: scenario {} ({} steps, {:?}), single thread",
-        scenario.name(),
-        scenario.settings.steps,
-        scenario.settings.integrator
-    );
-    println!("  plant derivative            {deriv:>10.1} ns");
-    println!("  integrator step (plant)     {rk4:>10.1} ns");
-    println!(
-        "  controller step ({})  {ctrl:>10.1} ns",
-        scenario.controller.kind()
-    );
-    println!(
-        "  whole scenario              {:>10.0} steps/s median, {:.0} min, {:.0} max over {} runs",
-        rates[rates.len() / 2],
-        rates[0],
-        rates[rates.len() - 1],
-        rates.len()
-    );
     0
 }

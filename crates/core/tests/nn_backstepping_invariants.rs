@@ -5,8 +5,8 @@
 //! and flagged too.
 
 use auvdive_core::controllers::nn_backstepping::{
-    Basis, BasisPreset, Bounding, DerivativeMode, HEALTH_CODE_NON_FINITE_RESULT, NnBackstepping,
-    NnBacksteppingGains, NnBacksteppingOptions,
+    Basis, BasisPreset, Bounding, DerivativeMode, NnBackstepping, NnBacksteppingGains,
+    NnBacksteppingOptions,
 };
 use auvdive_core::controllers::{Controller, Health, Measurement, Reference};
 use auvdive_core::nalgebra::Vector6;
@@ -179,7 +179,6 @@ fn a_bad_field_holds_flags_and_does_not_poison() {
                         Health::HeldBadInput
                     };
                     assert_eq!(o.health, expect, "field {field} = {bad}");
-                    assert_eq!(o.diagnostics.health, expect.code());
                     assert_eq!(
                         o.command, last.command,
                         "field {field} = {bad}: command not held"
@@ -215,8 +214,7 @@ fn an_overflow_inside_the_law_is_held() {
     m1.nu[0] = 1e300; // u: v⊗v overflows
     m1.eta[4] = 1e200;
     let o = c.step(&m1, &r1, dt1);
-    assert_ne!(o.health, Health::Ok);
-    assert_eq!(o.diagnostics.health, HEALTH_CODE_NON_FINITE_RESULT);
+    assert_eq!(o.health, Health::HeldBadOutput);
     assert_eq!(o.command, first.command);
     assert_eq!(c, before);
     let (m2, r2, dt2) = good(2);

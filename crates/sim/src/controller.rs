@@ -1,7 +1,8 @@
 //! Dispatch over the controllers a scenario can name.
 
 use auvdive_core::controllers::{
-    Controller, DepthPid, Diagnostics, Health, Measurement, OpenLoop, Reference,
+    Controller, DepthPid, Diagnostics, Health, Measurement, NnBackstepping, OpenLoop, PvsAutopilot,
+    Reference,
 };
 use auvdive_core::state::Actuators;
 
@@ -12,6 +13,14 @@ pub const CONTROLLERS: &[(&str, &str)] = &[
         "depth-pid",
         "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane",
     ),
+    (
+        "nn-backstepping",
+        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)",
+    ),
+    (
+        "pvs-autopilot",
+        "PythonVehicleSimulator's depth + heading autopilot (Fossen)",
+    ),
 ];
 
 /// A controller built from a scenario.
@@ -21,6 +30,10 @@ pub enum AnyController {
     OpenLoop(OpenLoop),
     /// Cascaded depth PID.
     DepthPid(DepthPid),
+    /// The paper's controller.
+    NnBackstepping(Box<NnBackstepping>),
+    /// The peer's autopilot.
+    PvsAutopilot(PvsAutopilot),
 }
 
 fn step_typed<C: Controller>(
@@ -41,15 +54,21 @@ impl AnyController {
         match self {
             Self::OpenLoop(_) => "open-loop",
             Self::DepthPid(_) => "depth-pid",
+            Self::NnBackstepping(_) => "nn-backstepping",
+            Self::PvsAutopilot(_) => "pvs-autopilot",
         }
     }
 
     /// Names of the diagnostic columns.
     pub fn diagnostic_names(&self) -> &'static [&'static str] {
-        use auvdive_core::controllers::{DepthPidDiagnostics, NoDiagnostics};
+        use auvdive_core::controllers::{
+            DepthPidDiagnostics, NnBacksteppingDiagnostics, NoDiagnostics, PvsAutopilotDiagnostics,
+        };
         match self {
             Self::OpenLoop(_) => NoDiagnostics::NAMES,
             Self::DepthPid(_) => DepthPidDiagnostics::NAMES,
+            Self::NnBackstepping(_) => NnBacksteppingDiagnostics::NAMES,
+            Self::PvsAutopilot(_) => PvsAutopilotDiagnostics::NAMES,
         }
     }
 
@@ -64,6 +83,8 @@ impl AnyController {
         match self {
             Self::OpenLoop(c) => step_typed(c, m, r, dt, diagnostics),
             Self::DepthPid(c) => step_typed(c, m, r, dt, diagnostics),
+            Self::NnBackstepping(c) => step_typed(c.as_mut(), m, r, dt, diagnostics),
+            Self::PvsAutopilot(c) => step_typed(c, m, r, dt, diagnostics),
         }
     }
 }

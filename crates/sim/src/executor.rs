@@ -4,7 +4,7 @@
 //! [`Outcome`]), not an error, and no non-finite value ever reaches an observer.
 
 use crate::controller::AnyController;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, Stepping};
 use auvdive_core::controllers::{Health, Measurement, Reference};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
@@ -206,6 +206,20 @@ fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outc
     None
 }
 
+/// Advance the plant of `scenario` one step h from `x` at time `t` under `command` held.
+pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f64) -> PlantState {
+    let (plant, env, h) = (&scenario.plant, &scenario.environment, scenario.settings.h);
+    match scenario.settings.stepping {
+        Stepping::Integrate(integrator) => {
+            let mut x0 = *x;
+            x0.actuators = plant.actuators().step(&x.actuators, command, h);
+            integrator.step(|tt, s| plant.derivative(tt, s, env), t, &x0, h)
+        }
+        // Validated at load: peer stepping only exists for the fossen six-dof plant.
+        Stepping::PeerEuler => plant.peer_step(x, command, env, h).unwrap_or(*x),
+    }
+}
+
 /// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
 /// comparisons). `progress` is called with the step index every 10,000 steps.
 pub fn run_with(
@@ -216,7 +230,6 @@ pub fn run_with(
 ) -> RunReport {
     let st = &scenario.settings;
     let plant = &scenario.plant;
-    let env = &scenario.environment;
     let names = controller.diagnostic_names();
     let mut diagnostics = vec![0.0; names.len()];
     let mut x = scenario.initial;
@@ -272,10 +285,7 @@ pub fn run_with(
         if k % 10_000 == 0 {
             progress(k);
         }
-        x.actuators = plant.actuators().step(&x.actuators, &command, st.h);
-        x = st
-            .integrator
-            .step(|tt, s| plant.derivative(tt, s, env), t, &x, st.h);
+        x = step_plant(scenario, &x, &command, t);
         k += 1;
     }
     RunReport {

@@ -6,18 +6,22 @@ use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::environment::Environment;
 use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
-use auvdive_core::vehicles::{DivingModel, Plant, RigidBodyModel, SixDof};
+use auvdive_core::vehicles::{
+    DivingModel, FossenCurrent, Plant, RigidBodyModel, SixDof, peer_attitude_euler,
+};
 
 impl RigidBodyModel for VehicleModel {
     fn mass_matrix(&self) -> &Matrix6<f64> {
         match self {
             Self::Prestero(v) => v.mass_matrix(),
+            Self::Fossen(v) => v.mass_matrix(),
         }
     }
 
     fn mass_matrix_inv(&self) -> &Matrix6<f64> {
         match self {
             Self::Prestero(v) => v.mass_matrix_inv(),
+            Self::Fossen(v) => v.mass_matrix_inv(),
         }
     }
 
@@ -29,24 +33,28 @@ impl RigidBodyModel for VehicleModel {
     ) -> Vector6<f64> {
         match self {
             Self::Prestero(v) => v.generalized_force(eta, nu_r, actuators),
+            Self::Fossen(v) => v.generalized_force(eta, nu_r, actuators),
         }
     }
 
     fn actuators(&self) -> &ActuatorSet {
         match self {
             Self::Prestero(v) => RigidBodyModel::actuators(v),
+            Self::Fossen(v) => RigidBodyModel::actuators(v),
         }
     }
 
     fn thrust(&self, u: f64, a: &Actuators) -> f64 {
         match self {
             Self::Prestero(v) => v.thrust(u, a),
+            Self::Fossen(v) => v.thrust(u, a),
         }
     }
 
     fn m_uu_delta_s(&self) -> f64 {
         match self {
             Self::Prestero(v) => v.m_uu_delta_s(),
+            Self::Fossen(v) => v.m_uu_delta_s(),
         }
     }
 }
@@ -56,6 +64,7 @@ impl VehicleModel {
     pub fn set_actuators(&mut self, a: ActuatorSet) {
         match self {
             Self::Prestero(v) => v.set_actuators(a),
+            Self::Fossen(v) => v.set_actuators(a),
         }
     }
 }
@@ -76,6 +85,47 @@ impl AnyPlant {
             Self::SixDof(p) => &p.vehicle,
             Self::Diving(p) => &p.vehicle,
         }
+    }
+}
+
+impl AnyPlant {
+    /// One step of Fossen's PythonVehicleSimulator in its own order of operations: ν and
+    /// the actuator lags by forward Euler from the saturated actuator state, then η from the
+    /// updated ν. `None` unless the plant is the six-dof `fossen` vehicle. The current is the
+    /// horizontal part of `env.current_ned` (the peer has no vertical current).
+    pub fn peer_step(
+        &self,
+        x: &PlantState,
+        command: &Actuators,
+        env: &Environment,
+        h: f64,
+    ) -> Option<PlantState> {
+        let Self::SixDof(p) = self else { return None };
+        let VehicleModel::Fossen(f) = &p.vehicle else {
+            return None;
+        };
+        let current = FossenCurrent {
+            speed: env.current_ned.x.hypot(env.current_ned.y),
+            direction: env.current_ned.y.atan2(env.current_ned.x),
+        };
+        let a = &x.actuators;
+        let (nu, act) = f.peer_step(
+            &x.eta,
+            &x.nu,
+            &[a.delta_r, a.delta_s, a.n],
+            &[command.delta_r, command.delta_s, command.n],
+            &current,
+            h,
+        );
+        Some(PlantState {
+            eta: peer_attitude_euler(&x.eta, &nu, h),
+            nu,
+            actuators: Actuators {
+                delta_r: act[0],
+                delta_s: act[1],
+                n: act[2],
+            },
+        })
     }
 }
 

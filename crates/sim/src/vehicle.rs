@@ -4,12 +4,17 @@ use crate::error::Result;
 use crate::toml_input::{TomlSource, parse_toml};
 use auvdive_core::actuators::{ActuatorParams, ActuatorSet};
 use auvdive_core::math::deg2rad;
-use auvdive_core::vehicles::{Prestero, PresteroParams};
+use auvdive_core::vehicles::{Fossen, FossenParams, Prestero, PresteroParams};
 use serde::{Deserialize, Serialize};
 
 /// The built-in vehicle files, embedded in the binary: (name, file text).
-pub const BUILTIN_VEHICLES: &[(&str, &str)] =
-    &[("remus100", include_str!("../../../vehicles/remus100.toml"))];
+pub const BUILTIN_VEHICLES: &[(&str, &str)] = &[
+    ("remus100", include_str!("../../../vehicles/remus100.toml")),
+    (
+        "remus100-fossen",
+        include_str!("../../../vehicles/remus100-fossen.toml"),
+    ),
+];
 
 /// One fin (stern plane or rudder) as written in a vehicle file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -67,6 +72,27 @@ pub enum VehicleFile {
         /// Actuators.
         actuators: ActuatorsFile,
     },
+    /// Fossen's PythonVehicleSimulator REMUS 100 (see docs/fossen-remus100.md).
+    Fossen {
+        /// Vehicle name.
+        name: String,
+        /// One line on what it is.
+        #[serde(default)]
+        description: String,
+        /// Physical constants.
+        parameters: FossenParams,
+        /// Actuators.
+        actuators: ActuatorsFile,
+    },
+}
+
+impl VehicleFile {
+    /// The actuator section, whatever the model.
+    pub fn actuators_mut(&mut self) -> &mut ActuatorsFile {
+        match self {
+            Self::Prestero { actuators, .. } | Self::Fossen { actuators, .. } => actuators,
+        }
+    }
 }
 
 /// The hydrodynamics of a loaded vehicle.
@@ -74,6 +100,8 @@ pub enum VehicleFile {
 pub enum VehicleModel {
     /// A Prestero-form vehicle.
     Prestero(Prestero),
+    /// Fossen's PythonVehicleSimulator REMUS 100.
+    Fossen(Fossen),
 }
 
 /// A loaded, validated vehicle.
@@ -153,6 +181,23 @@ impl Vehicle {
                     name: name.clone(),
                     description: description.clone(),
                     model: VehicleModel::Prestero(model),
+                    file: file.clone(),
+                })
+            }
+            VehicleFile::Fossen {
+                name,
+                description,
+                parameters,
+                actuators,
+            } => {
+                let set = actuator_set(src, "actuators", actuators)?;
+                let mut model =
+                    Fossen::new(*parameters).map_err(|e| src.param_error("parameters", &e))?;
+                model.set_actuators(set);
+                Ok(Self {
+                    name: name.clone(),
+                    description: description.clone(),
+                    model: VehicleModel::Fossen(model),
                     file: file.clone(),
                 })
             }

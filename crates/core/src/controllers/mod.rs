@@ -66,20 +66,25 @@ pub enum Health {
     HeldBadInput,
     /// dt ≤ 0 or non-finite: the last safe command is held.
     HeldBadDt,
+    /// The law's own result was non-finite (overflow on extreme but finite inputs): the last
+    /// safe command is held and the controller's state is left as it was.
+    HeldBadOutput,
 }
 
 impl Health {
-    /// Numeric code for recording: 0 ok, 1 bad input, 2 bad dt.
+    /// Numeric code for recording: 0 ok, 1 bad input, 2 bad dt, 3 bad output.
     pub fn code(self) -> f64 {
         match self {
             Self::Ok => 0.0,
             Self::HeldBadInput => 1.0,
             Self::HeldBadDt => 2.0,
+            Self::HeldBadOutput => 3.0,
         }
     }
 }
 
 /// Per-step telemetry with fixed names, so the simulator can record it without allocation.
+/// The simulator records [`Health`] in its own `health` column: do not repeat it here.
 pub trait Diagnostics: Copy + Default {
     /// Column names (ASCII, snake case).
     const NAMES: &'static [&'static str];

@@ -40,7 +40,7 @@ use crate::vehicles::ParamError;
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
-    serde(deny_unknown_fields)
+    serde(default, deny_unknown_fields)
 )]
 pub struct PvsAutopilotGains {
     /// Natural frequency of the depth low-pass reference ω_z [rad/s]. PVS `wn_d_z = 0.02`.
@@ -150,13 +150,12 @@ pub struct PvsAutopilotDiagnostics {
     /// Stern-plane angle δs [rad] of the peer's control law *before* the sign flip (the
     /// command is −δs).
     pub delta_s_law: f64,
-    /// Health code (see [`Health::code`]).
-    pub health: f64,
 }
 
 impl Diagnostics for PvsAutopilotDiagnostics {
+    // `z_d_lp`, not `z_d`: the simulator already records the reference z_d.
     const NAMES: &'static [&'static str] = &[
-        "z_d",
+        "z_d_lp",
         "theta_d",
         "z_int",
         "theta_int",
@@ -166,7 +165,6 @@ impl Diagnostics for PvsAutopilotDiagnostics {
         "e_psi_int",
         "sigma",
         "delta_s_law",
-        "health",
     ];
     fn write_values(&self, out: &mut [f64]) {
         out[0] = self.z_d;
@@ -179,7 +177,6 @@ impl Diagnostics for PvsAutopilotDiagnostics {
         out[7] = self.e_psi_int;
         out[8] = self.sigma;
         out[9] = self.delta_s_law;
-        out[10] = self.health;
     }
 }
 
@@ -225,7 +222,6 @@ impl PvsAutopilot {
     fn held(&self, health: Health) -> ControlOutput<PvsAutopilotDiagnostics> {
         let mut held = self.last;
         held.health = health;
-        held.diagnostics.health = health.code();
         held
     }
 }
@@ -325,7 +321,6 @@ impl Controller for PvsAutopilot {
                 e_psi_int: s.e_psi_int,
                 sigma,
                 delta_s_law: delta_s,
-                health: 0.0,
             },
             health: Health::Ok,
         };

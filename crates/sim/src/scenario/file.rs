@@ -2,7 +2,8 @@
 //! documented default. Angles are in degrees where the key says `_deg`, radians elsewhere.
 
 use crate::reference::DepthTrajectory;
-use auvdive_core::controllers::DepthPidGains;
+use auvdive_core::controllers::nn_backstepping::{Bounding, DerivativeMode};
+use auvdive_core::controllers::{DepthPidGains, NnBacksteppingGains, PvsAutopilotGains};
 use serde::{Deserialize, Serialize};
 
 /// A whole scenario file.
@@ -213,6 +214,44 @@ pub enum ControllerSection {
         #[serde(default)]
         gains: DepthPidGains,
     },
+    /// The paper's neural-network adaptive backstepping (Li, Lee & Jun 2004, eqs. 11–42).
+    NnBackstepping {
+        /// Design parameters (defaults: eq. 43, REMUS M_uuδs, u₀ = 1.5 m/s).
+        #[serde(default)]
+        gains: NnBacksteppingGains,
+        /// `paper` (the printed terms, default) or `complete`.
+        #[serde(default)]
+        mode: DerivativeMode,
+        /// `paper` (signed bounding functions, default) or `abs`.
+        #[serde(default)]
+        bounding: Bounding,
+        /// A preset name (`paper-69`, `unique-34`, `diving`) or a list of block names.
+        #[serde(default)]
+        basis: BasisSpec,
+    },
+    /// Fossen's PythonVehicleSimulator depth (successive loop closure) and heading (integral
+    /// sliding mode) autopilot, with the peer's gains as defaults.
+    PvsAutopilot {
+        /// Gains.
+        #[serde(default)]
+        gains: PvsAutopilotGains,
+    },
+}
+
+/// The basis Φ of the network: a preset name or a list of named blocks.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum BasisSpec {
+    /// A preset: `paper-69` (eq. 41 literally), `unique-34`, `diving`.
+    Preset(String),
+    /// Block names, e.g. `["v", "v_dot", "v_unique", "b3"]`.
+    Blocks(Vec<String>),
+}
+
+impl Default for BasisSpec {
+    fn default() -> Self {
+        Self::Preset("paper-69".into())
+    }
 }
 
 /// The desired trajectory.
@@ -265,6 +304,9 @@ pub enum IntegratorKind {
     Rk4,
     /// Forward Euler.
     Euler,
+    /// Fossen's PythonVehicleSimulator order of operations (forward Euler for ν and the
+    /// actuator lags, then η with the updated ν); only with the `fossen` vehicle, six-dof.
+    PeerEuler,
 }
 
 /// Timing.

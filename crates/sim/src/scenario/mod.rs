@@ -8,7 +8,11 @@ use crate::plant::AnyPlant;
 use crate::reference::DepthTrajectory;
 use crate::toml_input::{TomlSource, parse_toml};
 use crate::vehicle::{FinFile, Vehicle, VehicleFile};
-use auvdive_core::controllers::{DepthPid, OpenLoop, OpenLoopSegment, Reference};
+use auvdive_core::controllers::nn_backstepping::{Basis, BasisBlock, BasisPreset};
+use auvdive_core::controllers::{
+    DepthPid, NnBackstepping, NnBacksteppingOptions, OpenLoop, OpenLoopSegment, PvsAutopilot,
+    Reference,
+};
 use auvdive_core::environment::{Environment, PitchDisturbance};
 use auvdive_core::integrators::Integrator;
 use auvdive_core::math::deg2rad;
@@ -18,8 +22,8 @@ use auvdive_core::vehicles::{
     DivingModel, DivingOptions, HeaveMode, Kinematics, SixDof, SurgeMode,
 };
 use file::{
-    ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode, PitchDisturbanceFile,
-    PlantKind, ScenarioFile,
+    BasisSpec, ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode,
+    PitchDisturbanceFile, PlantKind, ScenarioFile,
 };
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -34,6 +38,18 @@ pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
     (
         "open-loop-stern-step",
         include_str!("../../../../scenarios/open-loop-stern-step.toml"),
+    ),
+    (
+        "pvs-remus100-step",
+        include_str!("../../../../scenarios/pvs-remus100-step.toml"),
+    ),
+    (
+        "pvs-remus100-depth",
+        include_str!("../../../../scenarios/pvs-remus100-depth.toml"),
+    ),
+    (
+        "pvs-remus100-demo",
+        include_str!("../../../../scenarios/pvs-remus100-demo.toml"),
     ),
 ];
 
@@ -59,6 +75,16 @@ pub struct Envelope {
     pub max_rate: f64,
 }
 
+/// How the plant advances one step h.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stepping {
+    /// Actuators by their exact zero-order-hold update, then the ODE by an integrator.
+    Integrate(Integrator),
+    /// Fossen's PythonVehicleSimulator's own forward-Euler order (see
+    /// [`crate::plant::AnyPlant::peer_step`]).
+    PeerEuler,
+}
+
 /// How a run is done.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
@@ -72,8 +98,8 @@ pub struct RunSettings {
     pub control_every: u64,
     /// Number of plant steps.
     pub steps: u64,
-    /// Integration method.
-    pub integrator: Integrator,
+    /// How the plant is stepped.
+    pub stepping: Stepping,
     /// Record every k-th plant step.
     pub record_every: u64,
     /// Limits.
@@ -156,6 +182,17 @@ impl Scenario {
 
     /// Validate a parsed scenario file (also used by sweeps after they set values).
     pub fn from_file(src: &TomlSource, dir: &Path, file: ScenarioFile) -> Result<Self> {
+        Self::from_file_with_vehicle(src, dir, file, None)
+    }
+
+    /// [`Self::from_file`] with the vehicle file's text given instead of read from the
+    /// scenario's `vehicle.builtin`/`vehicle.file` (sweeps that perturb vehicle coefficients).
+    pub fn from_file_with_vehicle(
+        src: &TomlSource,
+        dir: &Path,
+        file: ScenarioFile,
+        vehicle_src: Option<&TomlSource>,
+    ) -> Result<Self> {
         if file.name.is_empty()
             || !file
                 .name
@@ -170,7 +207,7 @@ impl Scenario {
             ));
         }
         let settings = settings(src, &file)?;
-        let (vehicle, vehicle_text) = vehicle(src, dir, &file)?;
+        let (vehicle, vehicle_text) = vehicle(src, dir, &file, vehicle_src)?;
         let plant = match (file.vehicle.plant, file.vehicle.diving) {
             (PlantKind::SixDof, Some(_)) => {
                 return Err(src.invalid(
@@ -201,6 +238,23 @@ impl Scenario {
                 ))
             }
         };
+        if settings.stepping == Stepping::PeerEuler {
+            let fossen = matches!(vehicle.model, crate::vehicle::VehicleModel::Fossen(_));
+            if !fossen || !matches!(plant, AnyPlant::SixDof(_)) || settings.control_every != 1 {
+                return Err(src.invalid(
+                    "timing.integrator",
+                    "\"peer-euler\"",
+                    "needs the fossen vehicle, plant = \"six-dof\" and ts = h",
+                ));
+            }
+            if file.environment.current_ned[2] != 0.0 {
+                return Err(src.invalid(
+                    "environment.current_ned.2",
+                    file.environment.current_ned[2],
+                    "must be 0 with integrator = \"peer-euler\" (the peer has no vertical current)",
+                ));
+            }
+        }
         let initial = initial(src, &file, &settings.envelope)?;
         let controller = controller(src, &file.controller)?;
         let reference = reference(src, &file)?;
@@ -308,9 +362,10 @@ fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
         ts,
         control_every: ratio_f as u64,
         steps: steps_f as u64,
-        integrator: match t.integrator {
-            IntegratorKind::Rk4 => Integrator::Rk4,
-            IntegratorKind::Euler => Integrator::Euler,
+        stepping: match t.integrator {
+            IntegratorKind::Rk4 => Stepping::Integrate(Integrator::Rk4),
+            IntegratorKind::Euler => Stepping::Integrate(Integrator::Euler),
+            IntegratorKind::PeerEuler => Stepping::PeerEuler,
         },
         record_every: f.output.every,
         envelope,
@@ -344,9 +399,15 @@ fn apply_fin_override(
 }
 
 /// The vehicle with the scenario's overrides, and the vehicle file's text (for the hash).
-fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, String)> {
+fn vehicle(
+    src: &TomlSource,
+    dir: &Path,
+    f: &ScenarioFile,
+    given: Option<&TomlSource>,
+) -> Result<(Vehicle, String)> {
     let v = &f.vehicle;
     let vsrc = match (&v.builtin, &v.file) {
+        _ if let Some(g) = given => g.clone(),
         (Some(name), None) => {
             let Some((n, text)) = crate::vehicle::BUILTIN_VEHICLES
                 .iter()
@@ -388,11 +449,7 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
     Vehicle::from_file(&vsrc, vfile.clone())?;
     let buoyancy_error = src.finite("vehicle.buoyancy_error_n", v.buoyancy_error_n)?;
     match &mut vfile {
-        VehicleFile::Prestero {
-            hydrodynamics,
-            actuators,
-            ..
-        } => {
+        VehicleFile::Prestero { hydrodynamics, .. } => {
             if buoyancy_error.abs() >= hydrodynamics.weight {
                 return Err(src.invalid(
                     "vehicle.buoyancy_error_n",
@@ -404,15 +461,25 @@ fn vehicle(src: &TomlSource, dir: &Path, f: &ScenarioFile) -> Result<(Vehicle, S
                 ));
             }
             hydrodynamics.buoyancy += buoyancy_error;
-            apply_fin_override(
-                src,
-                "vehicle.stern_plane",
-                &mut actuators.stern_plane,
-                &v.stern_plane,
-            )?;
-            apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
+        }
+        VehicleFile::Fossen { .. } => {
+            if buoyancy_error != 0.0 {
+                return Err(src.invalid(
+                    "vehicle.buoyancy_error_n",
+                    buoyancy_error,
+                    "is not supported by the fossen model (it has W = B by construction)",
+                ));
+            }
         }
     }
+    let actuators = vfile.actuators_mut();
+    apply_fin_override(
+        src,
+        "vehicle.stern_plane",
+        &mut actuators.stern_plane,
+        &v.stern_plane,
+    )?;
+    apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
     // An unlimited fin is a scenario's choice (the paper states no limit); vehicle files
     // must give finite limits, so validate with the file's limits and then lift them.
     let mut vehicle = Vehicle::from_file(&vsrc, vfile)?;
@@ -538,6 +605,57 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
         ControllerSection::DepthPid { gains } => DepthPid::new(*gains)
             .map(AnyController::DepthPid)
             .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::NnBackstepping {
+            gains,
+            mode,
+            bounding,
+            basis,
+        } => {
+            let basis = nn_basis(src, basis)?;
+            let options = NnBacksteppingOptions {
+                mode: *mode,
+                bounding: *bounding,
+                basis,
+            };
+            NnBackstepping::new(*gains, options)
+                .map(|c| AnyController::NnBackstepping(Box::new(c)))
+                .map_err(|e| src.param_error("controller.gains", &e))
+        }
+        ControllerSection::PvsAutopilot { gains } => PvsAutopilot::new(*gains)
+            .map(AnyController::PvsAutopilot)
+            .map_err(|e| src.param_error("controller.gains", &e)),
+    }
+}
+
+fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
+    match spec {
+        BasisSpec::Preset(name) => {
+            BasisPreset::from_name(name)
+                .map(Basis::preset)
+                .ok_or_else(|| {
+                    let known: Vec<_> = BasisPreset::ALL.iter().map(|p| p.name()).collect();
+                    src.invalid(
+                        "controller.basis",
+                        format!("{name:?}"),
+                        &format!("is not a basis preset (known: {})", known.join(", ")),
+                    )
+                })
+        }
+        BasisSpec::Blocks(names) => {
+            let mut blocks = Vec::with_capacity(names.len());
+            for (i, n) in names.iter().enumerate() {
+                let b = BasisBlock::from_name(n).ok_or_else(|| {
+                    let known: Vec<_> = BasisBlock::ALL.iter().map(|b| b.name()).collect();
+                    src.invalid(
+                        &format!("controller.basis.{i}"),
+                        format!("{n:?}"),
+                        &format!("is not a basis block (known: {})", known.join(", ")),
+                    )
+                })?;
+                blocks.push(b);
+            }
+            Basis::from_blocks(&blocks).map_err(|e| src.param_error("controller.basis", &e))
+        }
     }
 }
 

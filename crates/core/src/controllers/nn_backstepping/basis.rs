@@ -62,6 +62,30 @@ pub enum BasisBlock {
 }
 
 impl BasisBlock {
+    /// Every block.
+    pub const ALL: [Self; 15] = [
+        Self::V,
+        Self::VDot,
+        Self::VKronV,
+        Self::VUnique,
+        Self::G,
+        Self::GKronG,
+        Self::B3,
+        Self::Bias,
+        Self::WAbsW,
+        Self::QAbsQ,
+        Self::VLon,
+        Self::VDotLon,
+        Self::VLonKronVLon,
+        Self::GLon,
+        Self::GLonKronGLon,
+    ];
+
+    /// The block called `name` (see [`Self::name`]), if any.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|b| b.name() == name)
+    }
+
     /// Number of entries.
     pub const fn size(self) -> usize {
         match self {

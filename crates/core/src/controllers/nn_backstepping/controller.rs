@@ -2,7 +2,7 @@
 //! step of the adaptive states.
 
 use super::basis::{BasisInputs, N_MAX};
-use super::diagnostics::{HEALTH_CODE_NON_FINITE_RESULT, NnBacksteppingDiagnostics};
+use super::diagnostics::NnBacksteppingDiagnostics;
 use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
@@ -150,10 +150,9 @@ impl NnBackstepping {
         &self.last
     }
 
-    fn held(&self, health: Health, code: f64) -> ControlOutput<NnBacksteppingDiagnostics> {
+    fn held(&self, health: Health) -> ControlOutput<NnBacksteppingDiagnostics> {
         let mut out = self.last;
         out.health = health;
-        out.diagnostics.health = code;
         out
     }
 
@@ -192,7 +191,7 @@ impl Controller for NnBackstepping {
         dt: f64,
     ) -> ControlOutput<NnBacksteppingDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            return self.held(health, health.code());
+            return self.held(health);
         }
         let g = self.gains;
         let opt = self.options;
@@ -297,7 +296,6 @@ impl Controller for NnBackstepping {
             c_hat_q: st.c_hat_q,
             w_hat_norm: libm::sqrt(w_sq),
             saturated: if saturated { 1.0 } else { 0.0 },
-            health: Health::Ok.code(),
             v_err: 0.5 * (s.x1 * s.x1 + s.x2 * s.x2 + x3 * x3),
             phi_dz: s.phi_dz,
             phi_q,
@@ -307,7 +305,7 @@ impl Controller for NnBackstepping {
         if !finite {
             // Overflow inside the law (finite but extreme inputs, or a runaway estimate):
             // hold the last command and leave every state as it was.
-            return self.held(Health::HeldBadInput, HEALTH_CODE_NON_FINITE_RESULT);
+            return self.held(Health::HeldBadOutput);
         }
 
         self.state = next;

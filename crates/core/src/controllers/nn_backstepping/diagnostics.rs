@@ -2,10 +2,6 @@
 
 use crate::controllers::Diagnostics;
 
-/// Health code for a step whose own result was non-finite (command held). Codes 0–2 are
-/// [`crate::controllers::Health::code`].
-pub const HEALTH_CODE_NON_FINITE_RESULT: f64 = 3.0;
-
 /// What one step computed. Estimates are the ones the command used (before the step's
 /// Euler update).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -38,9 +34,6 @@ pub struct NnBacksteppingDiagnostics {
     pub w_hat_norm: f64,
     /// 1 when the optional fin limit clipped δs, else 0.
     pub saturated: f64,
-    /// 0 ok, 1 bad input, 2 bad dt ([`crate::controllers::Health::code`]), 3 own result
-    /// non-finite ([`HEALTH_CODE_NON_FINITE_RESULT`]); on 1–3 the last command is held.
-    pub health: f64,
     /// The computable error part of V₃ (eq. 31): ½(x₁² + x₂² + x₃²). (V₃ itself weighs x₃²
     /// by the unknown b⁻¹ and adds the estimation errors of unknown constants.)
     pub v_err: f64,
@@ -68,7 +61,6 @@ impl Diagnostics for NnBacksteppingDiagnostics {
         "c_hat_q",
         "w_hat_norm",
         "saturated",
-        "health",
         "v_err",
         "phi_dz",
         "phi_q",
@@ -83,7 +75,7 @@ impl Diagnostics for NnBacksteppingDiagnostics {
 
 impl NnBacksteppingDiagnostics {
     /// The values in the order of [`Diagnostics::NAMES`].
-    pub fn values(&self) -> [f64; 19] {
+    pub fn values(&self) -> [f64; 18] {
         [
             self.x1,
             self.x2,
@@ -99,7 +91,6 @@ impl NnBacksteppingDiagnostics {
             self.c_hat_q,
             self.w_hat_norm,
             self.saturated,
-            self.health,
             self.v_err,
             self.phi_dz,
             self.phi_q,

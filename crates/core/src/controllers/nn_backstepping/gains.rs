@@ -6,6 +6,11 @@ use crate::vehicles::ParamError;
 
 /// Which terms of the stabilizing-function derivatives α̇₁, α̇₂ the law uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum DerivativeMode {
     /// Exactly the printed terms: α̇₁ ≈ (∂α₁/∂z_d)ż_d − (∂α₁/∂z)u₀θ in α₂ (eq. 20) and
     /// b₃ = (∂α₂/∂z_d)ż_d − (∂α₂/∂z)u₀θ + (∂α₂/∂θ)q (eq. 5).
@@ -32,6 +37,11 @@ impl DerivativeMode {
 /// The form of the bounding functions φ_Δz and φ_q (φ_b is the constant
 /// [`NnBacksteppingGains::phi_b`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Bounding {
     /// The paper's choices (sec. 4.2): φ_Δz = u₀θ − u·sinθ, φ_q = (∂α₂/∂z)φ_Δz (signed).
     #[default]
@@ -44,6 +54,11 @@ pub enum Bounding {
 /// Numbers of the law. `Default` is eq. (43) with the REMUS 100 fin coefficient and the
 /// paper's u₀; every departure from eq. (43) is a field documented as not in the paper.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct NnBacksteppingGains {
     /// k₁ > 0, eq. (11) [1/s]. Eq. (43): 0.3.
     pub k1: f64,

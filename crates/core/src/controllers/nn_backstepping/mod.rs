@@ -63,7 +63,7 @@ mod scalar;
 
 pub use basis::{Basis, BasisBlock, BasisInputs, BasisPreset, MAX_BLOCKS, N_MAX};
 pub use controller::NnBackstepping;
-pub use diagnostics::{HEALTH_CODE_NON_FINITE_RESULT, NnBacksteppingDiagnostics};
+pub use diagnostics::NnBacksteppingDiagnostics;
 pub use equations::{
     StabilizerInputs, StabilizerParams, Stabilizers, alpha1, alpha1_dot_known, alpha2, c_hat_b_dot,
     c_hat_q_dot, c_hat_z_dot, c_hat_z2_dot, dalpha1_dc_hat_z, dalpha1_dtheta, dalpha1_dz, delta_s,
