@@ -1,14 +1,145 @@
-//! The standard figures of a run: depth, pitch and fins.
+//! Figures: the standard depth, pitch and fin plots of a run, and the helpers every figure
+//! of the CLI uses to turn recorded columns into PNG + SVG files (written atomically).
 
+use auvdive_plot::{Figure, Panel, Series, SeriesStyle};
+use auvdive_sim::output::write_atomic;
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::Scenario;
 use std::path::Path;
 
+/// Default figure size [px].
+pub const WIDTH: u32 = 1100;
+/// Height of one panel [px].
+pub const PANEL_HEIGHT: u32 = 330;
+
+/// A recorded column (zeros if absent, which cannot happen for the fixed columns).
+pub fn col(series: &TimeSeries, name: &str) -> Vec<f64> {
+    series
+        .column(name)
+        .unwrap_or_else(|| vec![0.0; series.rows()])
+}
+
+/// A column in degrees (for display only).
+pub fn col_deg(series: &TimeSeries, name: &str) -> Vec<f64> {
+    col(series, name).into_iter().map(f64::to_degrees).collect()
+}
+
+/// A panel over time.
+pub fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.to_owned(),
+        x_label: "time t [s]".to_owned(),
+        y_label: y_label.to_owned(),
+        series,
+        ..Panel::default()
+    }
+}
+
+/// Render `panels` stacked and write `dir/name.png` and `dir/name.svg`.
+pub fn write_figure(
+    dir: &Path,
+    name: &str,
+    title: &str,
+    panels: Vec<Panel>,
+) -> Result<(), auvdive_sim::Error> {
+    let height = PANEL_HEIGHT * panels.len() as u32 + 60;
+    let fig = Figure {
+        title: title.to_owned(),
+        panels,
+        width: WIDTH,
+        height,
+    };
+    let to_io = |e: auvdive_plot::PlotError| {
+        auvdive_sim::Error::io(dir.join(name), std::io::Error::other(e.to_string()))
+    };
+    let png = fig.render_png().map_err(to_io)?;
+    let svg = fig.render_svg().map_err(to_io)?;
+    write_atomic(&dir.join(format!("{name}.png")), &png)?;
+    write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())
+}
+
+/// The fin limit of the stern plane in degrees, if finite (for limit lines).
+fn stern_limit_deg(scenario: &Scenario) -> Option<f64> {
+    use auvdive_core::vehicles::Plant;
+    let l = scenario.plant.actuators().stern_plane.limit;
+    l.is_finite().then(|| l.to_degrees())
+}
+
 /// Write depth, pitch and fins as PNG and SVG into `dir`.
 pub fn write_run_figures(
-    _dir: &Path,
-    _scenario: &Scenario,
-    _series: &TimeSeries,
+    dir: &Path,
+    scenario: &Scenario,
+    series: &TimeSeries,
 ) -> Result<(), auvdive_sim::Error> {
-    Ok(())
+    let t = col(series, "t");
+    let z = col(series, "z");
+    let z_d = col(series, "z_d");
+    let err: Vec<f64> = z.iter().zip(&z_d).map(|(a, b)| a - b).collect();
+    let name = scenario.name();
+    write_figure(
+        dir,
+        "depth",
+        &format!("{name}: depth"),
+        vec![
+            panel(
+                "Depth (z positive down)",
+                "depth z [m]",
+                vec![
+                    Series::line("z", t.clone(), z),
+                    Series::line("z_d (reference)", t.clone(), z_d).with_style(SeriesStyle::Dashed),
+                ],
+            ),
+            panel(
+                "Depth error",
+                "z - z_d [m]",
+                vec![Series::line("z - z_d", t.clone(), err)],
+            ),
+        ],
+    )?;
+    write_figure(
+        dir,
+        "pitch",
+        &format!("{name}: pitch"),
+        vec![
+            panel(
+                "Pitch angle (nose up positive)",
+                "theta [deg]",
+                vec![Series::line("theta", t.clone(), col_deg(series, "theta"))],
+            ),
+            panel(
+                "Pitch rate",
+                "q [deg/s]",
+                vec![Series::line("q", t.clone(), col_deg(series, "q"))],
+            ),
+        ],
+    )?;
+    let mut stern = panel(
+        "Stern plane (delta_s > 0 pitches nose down)",
+        "delta_s [deg]",
+        vec![
+            Series::line("command", t.clone(), col_deg(series, "delta_s_cmd"))
+                .with_style(SeriesStyle::Dashed),
+            Series::line("actual", t.clone(), col_deg(series, "delta_s")),
+        ],
+    );
+    if let Some(l) = stern_limit_deg(scenario) {
+        stern.hlines = vec![(l, "fin limit".into()), (-l, "fin limit".into())];
+    }
+    write_figure(
+        dir,
+        "fins",
+        &format!("{name}: fins"),
+        vec![
+            stern,
+            panel(
+                "Rudder",
+                "delta_r [deg]",
+                vec![
+                    Series::line("command", t.clone(), col_deg(series, "delta_r_cmd"))
+                        .with_style(SeriesStyle::Dashed),
+                    Series::line("actual", t, col_deg(series, "delta_r")),
+                ],
+            ),
+        ],
+    )
 }

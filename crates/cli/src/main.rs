@@ -5,7 +5,9 @@
 
 mod bench;
 mod figures;
+mod reproduce;
 mod run;
+mod sweep;
 
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use clap::{Parser, Subcommand};
@@ -26,6 +28,42 @@ enum Command {
         /// Scenario file, or the name of a built-in scenario (see `auvdive list`).
         scenario: Option<String>,
         /// Output directory [default: out/<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overwrite existing results in the output directory.
+        #[arg(long)]
+        force: bool,
+        /// Replay one run of the sweep in this directory (with --run) instead of a scenario
+        /// [default output: DIR/replay/run-NNNNNN/].
+        #[arg(
+            long,
+            value_name = "DIR",
+            requires = "run",
+            conflicts_with = "scenario"
+        )]
+        from_sweep: Option<PathBuf>,
+        /// The run index to replay (with --from-sweep).
+        #[arg(long, value_name = "I", requires = "from_sweep")]
+        run: Option<u64>,
+    },
+    /// Run a Monte Carlo or parameter sweep (see docs/sweeps.md).
+    Sweep(sweep::SweepArgs),
+    /// Merge sweep shard directories into the results of one unsharded sweep.
+    Merge {
+        /// Shard directories (each from `auvdive sweep --shard I/N`).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory [default: out/sweep-<name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overwrite existing results in the output directory.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Reproduce the paper: its scenario, Figures 3-6, the theorem's bounds, the same
+    /// controller on the full 6-DOF REMUS, and the basis/derivative-mode comparison.
+    Reproduce {
+        /// Output directory [default: out/paper-reproduction/].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Overwrite existing results in the output directory.
@@ -72,7 +110,15 @@ fn main() -> ExitCode {
             scenario,
             out,
             force,
-        } => run::run(scenario.as_deref(), out, force),
+            from_sweep,
+            run,
+        } => match (from_sweep, run) {
+            (Some(dir), Some(i)) => sweep::replay(&dir, i, out, force),
+            _ => run::run(scenario.as_deref(), out, force),
+        },
+        Command::Sweep(args) => sweep::sweep(args),
+        Command::Merge { dirs, out, force } => sweep::merge(&dirs, out, force),
+        Command::Reproduce { out, force } => reproduce::reproduce(out, force),
         Command::Check { scenarios } => check(&scenarios),
         Command::List => {
             list();

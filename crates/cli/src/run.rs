@@ -116,6 +116,26 @@ pub fn write_results(
     figures::write_run_figures(dir, scenario, series)
 }
 
+/// One line of the headline metrics.
+pub fn metrics_line(m: &Metrics) -> String {
+    let depth = match (m.rms_depth_error, m.max_depth_error) {
+        (Some(rms), Some(max)) => format!(
+            "rms depth error after {} s: {rms:.4} m, max {max:.4} m",
+            m.transient
+        ),
+        _ => format!(
+            "no depth-error metrics (the run ended before t = {} s)",
+            m.transient
+        ),
+    };
+    format!(
+        "{depth}; max |theta| {:.2} deg; max |delta_s| {:.2} deg; fin saturated {:.1} % of the time",
+        m.max_abs_theta.to_degrees(),
+        m.max_abs_delta_s.to_degrees(),
+        100.0 * m.saturation_fraction
+    )
+}
+
 /// `auvdive run`; returns the exit code.
 pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool) -> i32 {
     let scenario = match crate::load_scenario(arg) {
@@ -145,14 +165,7 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool) -> i32 {
         return e.exit_code();
     }
     println!("outcome: {}", report.outcome.describe());
-    println!(
-        "rms depth error after {} s: {:.4} m, max {:.4} m; max |theta| {:.2} deg; fin saturated {:.1} % of the time",
-        metrics.transient,
-        metrics.rms_depth_error,
-        metrics.max_depth_error,
-        metrics.max_abs_theta.to_degrees(),
-        100.0 * metrics.saturation_fraction
-    );
+    println!("{}", metrics_line(&metrics));
     println!(
         "wrote {} ({} rows) in {:.3} s of simulation",
         dir.display(),

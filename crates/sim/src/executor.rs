@@ -120,6 +120,9 @@ pub struct Row<'a> {
     pub health: Health,
     /// Controller diagnostics at its last update.
     pub diagnostics: &'a [f64],
+    /// The controller after its last update (for analyses that need its internals, such as
+    /// the network weights of the paper's Figure 6).
+    pub controller: &'a AnyController,
 }
 
 /// Receives every plant step of a run (recorders and metrics are observers).
@@ -273,6 +276,7 @@ pub fn run_with(
             reference: &reference,
             health,
             diagnostics: &diagnostics,
+            controller: &controller,
         });
         t_end = t;
         if let Some(o) = stop {

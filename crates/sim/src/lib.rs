@@ -17,6 +17,7 @@ pub mod controller;
 pub mod executor;
 pub mod metrics;
 pub mod output;
+pub mod paper;
 pub mod plant;
 pub mod recorder;
 pub mod scenario;

@@ -9,10 +9,10 @@ use serde::Serialize;
 pub struct Metrics {
     /// Start of the depth-error window [s].
     pub transient: f64,
-    /// RMS of z − z_d over t ≥ transient [m].
-    pub rms_depth_error: f64,
-    /// max |z − z_d| over t ≥ transient [m].
-    pub max_depth_error: f64,
+    /// RMS of z − z_d over t ≥ transient [m]; `None` when the run ended before it.
+    pub rms_depth_error: Option<f64>,
+    /// max |z − z_d| over t ≥ transient [m]; `None` when the run ended before it.
+    pub max_depth_error: Option<f64>,
     /// max |θ| [rad].
     pub max_abs_theta: f64,
     /// Fraction of plant steps with the stern plane at its limit.
@@ -67,8 +67,8 @@ impl MetricsAccumulator {
         let div = |a: f64, n: u64| if n == 0 { 0.0 } else { a / n as f64 };
         Metrics {
             transient: self.transient,
-            rms_depth_error: div(self.sum_e2, self.n_err).sqrt(),
-            max_depth_error: self.max_e,
+            rms_depth_error: (self.n_err > 0).then(|| div(self.sum_e2, self.n_err).sqrt()),
+            max_depth_error: (self.n_err > 0).then_some(self.max_e),
             max_abs_theta: self.max_theta,
             saturation_fraction: div(self.saturated as f64, self.n),
             control_effort: div(self.sum_ds2, self.n).sqrt(),

@@ -31,6 +31,15 @@ use std::path::{Path, PathBuf};
 /// The built-in scenarios, embedded in the binary: (name, file text). The first is the default
 /// of `auvdive run`.
 pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
+    ("paper", include_str!("../../../../scenarios/paper.toml")),
+    (
+        "paper-6dof-level",
+        include_str!("../../../../scenarios/paper-6dof-level.toml"),
+    ),
+    (
+        "paper-6dof-on-reference",
+        include_str!("../../../../scenarios/paper-6dof-on-reference.toml"),
+    ),
     (
         "depth-pid-step",
         include_str!("../../../../scenarios/depth-pid-step.toml"),
