@@ -3,17 +3,28 @@
 //! [`Health`]) and allocation-free. A controller sees measurements and a reference, never the
 //! plant.
 
+mod backstepping;
 mod depth_pid;
 pub mod nn_backstepping;
+pub mod nn_backstepping_robust;
 mod open_loop;
 mod pvs_autopilot;
+mod sliding_mode;
 
+pub use backstepping::{
+    Backstepping, BacksteppingDiagnostics, BacksteppingGains, NominalPitchModel,
+};
 pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
 pub use nn_backstepping::{
     NnBackstepping, NnBacksteppingDiagnostics, NnBacksteppingGains, NnBacksteppingOptions,
 };
+pub use nn_backstepping_robust::{
+    NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NnBacksteppingRobustGains,
+    NnBacksteppingRobustOptions,
+};
 pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 pub use pvs_autopilot::{PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains};
+pub use sliding_mode::{SlidingMode, SlidingModeDiagnostics, SlidingModeGains};
 
 use crate::state::Actuators;
 use nalgebra::Vector6;

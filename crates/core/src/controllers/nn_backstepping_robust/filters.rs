@@ -1,0 +1,214 @@
+//! The small dynamic elements of the robust law: the smooth saturation, the second-order
+//! command filter and the reference prefilter. All discretized so that they are stable for
+//! any dt > 0.
+
+/// Smooth, odd, monotone saturation S(x) = x/(1 + (x/L)^p)^{1/p}, p even: |S| < L, S′(0) = 1,
+/// S(x) − x = O(x^{p+1}) (so the limit does not distort small commands the way L·tanh(x/L)
+/// does: at x = L/2, p = 6 loses 0.26 %, tanh 7.6 %). Non-finite x gives 0.
+pub fn smooth_sat(x: f64, limit: f64, p: u32) -> f64 {
+    if !x.is_finite() {
+        return if x.is_nan() { 0.0 } else { limit * x.signum() };
+    }
+    let r = x / limit;
+    // Beyond |r| = 1e6 the result is ±L to round-off; avoid overflowing r^p.
+    if r.abs() > 1e6 {
+        return limit * r.signum();
+    }
+    let rp = libm::pow(r.abs(), f64::from(p));
+    x / libm::pow(1.0 + rp, 1.0 / f64::from(p))
+}
+
+/// dS/dx = (1 + (x/L)^p)^{−(p+1)/p} ∈ (0, 1].
+pub fn smooth_sat_slope(x: f64, limit: f64, p: u32) -> f64 {
+    let r = (x / limit).abs();
+    if !r.is_finite() || r > 1e6 {
+        return 0.0;
+    }
+    let rp = libm::pow(r, f64::from(p));
+    libm::pow(1.0 + rp, -(f64::from(p) + 1.0) / f64::from(p))
+}
+
+/// Second-order command filter (Farrell et al. 2009) with input-derivative feedforward:
+/// ẍ_c = ω²(x⁰ − x_c) + 2ζω(ẋ⁰ − ẋ_c), output (x_c, ẋ_c), an amplitude clamp on x_c and an
+/// optional rate clamp on ẋ_c. With the known ẋ⁰ fed forward the filter follows a ramp
+/// without lag (x_c − x⁰ obeys the homogeneous filter equation), so unsaturated it is nearly
+/// transparent and ξ only sees the limits; ẋ⁰ = 0 gives Farrell's filter. Discretization:
+/// backward Euler of the linear part (A-stable: stable for any ωdt), then the clamps.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CommandFilter {
+    /// x_c.
+    pub x: f64,
+    /// ẋ_c.
+    pub v: f64,
+}
+
+impl CommandFilter {
+    /// Start at `x0` moving at `v0`.
+    pub fn at(x0: f64, v0: f64) -> Self {
+        Self { x: x0, v: v0 }
+    }
+
+    /// Advance by `dt` with input `input` (already inside ±`limit`) and its rate `input_dot`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step(
+        &self,
+        input: f64,
+        input_dot: f64,
+        dt: f64,
+        omega: f64,
+        zeta: f64,
+        limit: f64,
+        rate: Option<f64>,
+    ) -> Self {
+        let w2dt = omega * omega * dt;
+        let tzw = 2.0 * zeta * omega;
+        let mut v = (self.v + w2dt * (input - self.x) + tzw * dt * input_dot)
+            / (1.0 + tzw * dt + w2dt * dt);
+        if let Some(r) = rate {
+            v = crate::math::sat(v, r);
+        }
+        let x = crate::math::sat(self.x + dt * v, limit);
+        Self { x, v }
+    }
+}
+
+/// Reference prefilter: (z_r, ż_r, z̈_r) converges to (z_d, ż_d, z̈_d) from wherever it starts
+/// (the measured depth, depth rate and zero acceleration), by the cascade
+/// v* = ż_d − sat(ω·e, v_max), a* = z̈_d + sat(a·(v* − ż_r), a_max), z⃛_r = z⃛_d + j·(a* − z̈_r),
+/// e = z_r − z_d. Unsaturated the error obeys e⃛ + j·ë + j·a·ė + j·a·ω·e = 0 (stable for
+/// j, a, ω > 0 with j > ω, Routh); saturated, the depth rate exceeds ż_d by at most v_max and the
+/// acceleration z̈_d by at most a_max. Acceleration by backward Euler, then velocity and
+/// position by the new values.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Prefilter {
+    /// z_r [m].
+    pub z: f64,
+    /// ż_r [m/s].
+    pub z_dot: f64,
+    /// z̈_r [m/s²].
+    pub z_ddot: f64,
+}
+
+/// The prefilter's gains.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PrefilterGains {
+    /// ω [1/s].
+    pub omega: f64,
+    /// a [1/s].
+    pub accel: f64,
+    /// j [1/s].
+    pub jerk: f64,
+    /// v_max [m/s].
+    pub max_rate: f64,
+    /// a_max [m/s²].
+    pub max_accel: f64,
+}
+
+impl Prefilter {
+    /// Advance by `dt` toward the reference `z_d = [z_d, ż_d, z̈_d, z⃛_d]`.
+    pub fn step(&self, z_d: &[f64; 4], dt: f64, g: &PrefilterGains) -> Self {
+        let e = self.z - z_d[0];
+        let v_target = z_d[1] - crate::math::sat(g.omega * e, g.max_rate);
+        let a_target = z_d[2] + crate::math::sat(g.accel * (v_target - self.z_dot), g.max_accel);
+        let z_ddot = (self.z_ddot + dt * (z_d[3] + g.jerk * a_target)) / (1.0 + g.jerk * dt);
+        let z_dot = self.z_dot + dt * z_ddot;
+        Self {
+            z: self.z + dt * z_dot,
+            z_dot,
+            z_ddot,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn smooth_sat_is_bounded_monotone_and_nearly_identity_inside() {
+        let l = 0.4;
+        let mut prev = f64::NEG_INFINITY;
+        for i in -2000..=2000 {
+            let x = i as f64 * 0.005;
+            let s = smooth_sat(x, l, 6);
+            assert!(s.abs() < l + 1e-15 && s >= prev);
+            prev = s;
+            // slope matches a central difference
+            let h = 1e-6;
+            let fd = (smooth_sat(x + h, l, 6) - smooth_sat(x - h, l, 6)) / (2.0 * h);
+            assert!((fd - smooth_sat_slope(x, l, 6)).abs() < 1e-6, "x = {x}");
+        }
+        assert!((smooth_sat(0.2, l, 6) - 0.2).abs() / 0.2 < 0.003);
+        assert_eq!(smooth_sat(f64::NAN, l, 6), 0.0);
+        assert_eq!(smooth_sat(f64::INFINITY, l, 6), l);
+        assert_eq!(smooth_sat(-1e300, l, 6), -l);
+    }
+
+    #[test]
+    fn command_filter_converges_and_is_stable_for_huge_steps() {
+        let mut f = CommandFilter::at(0.0, 0.0);
+        for _ in 0..2000 {
+            f = f.step(0.3, 0.0, 0.01, 10.0, 1.0, 1.0, None);
+        }
+        assert!((f.x - 0.3).abs() < 1e-9 && f.v.abs() < 1e-8);
+        // A ramp with its rate fed forward is followed without lag.
+        let mut r = CommandFilter::at(0.0, 0.1);
+        for k in 1..=1000 {
+            r = r.step(0.1 * k as f64 * 0.01, 0.1, 0.01, 10.0, 1.0, 10.0, None);
+        }
+        assert!((r.x - 1.0).abs() < 1e-9 && (r.v - 0.1).abs() < 1e-9);
+        let mut g = CommandFilter::at(0.0, 0.0);
+        for _ in 0..50 {
+            g = g.step(0.3, 0.0, 10.0, 10.0, 1.0, 1.0, Some(0.5));
+            assert!(g.x.abs() <= 1.0 && g.v.abs() <= 0.5);
+        }
+        assert!((g.x - 0.3).abs() < 1e-3);
+    }
+
+    #[test]
+    fn prefilter_reaches_the_reference_with_a_limited_rate() {
+        let g = PrefilterGains {
+            omega: 0.2,
+            accel: 0.8,
+            jerk: 3.0,
+            max_rate: 0.3,
+            max_accel: 0.05,
+        };
+        let mut p = Prefilter::default();
+        let zd = [50.0, 0.0, 0.0, 0.0];
+        let (mut max_rate, mut max_acc): (f64, f64) = (0.0, 0.0);
+        for _ in 0..100_000 {
+            p = p.step(&zd, 0.01, &g);
+            max_rate = max_rate.max(p.z_dot.abs());
+            max_acc = max_acc.max(p.z_ddot.abs());
+        }
+        assert!((p.z - 50.0).abs() < 1e-6, "{p:?}");
+        assert!(
+            max_rate <= 0.3 + 1e-3 && max_acc <= 0.05 + 1e-9,
+            "{max_rate} {max_acc}"
+        );
+        // Started off a sinusoid, it locks on to it (and its derivatives).
+        let zs = |t: f64| {
+            [
+                (0.3 * t).sin(),
+                0.3 * (0.3 * t).cos(),
+                -0.09 * (0.3 * t).sin(),
+                -0.027 * (0.3 * t).cos(),
+            ]
+        };
+        let mut p = Prefilter {
+            z: 2.0,
+            z_dot: 0.0,
+            z_ddot: 0.0,
+        };
+        for k in 1..=20_000 {
+            p = p.step(&zs(k as f64 * 0.01), 0.01, &g);
+        }
+        let r = zs(200.0);
+        // O(dt) discretization lag: about 4 mm at dt = 0.01 on this 0.3 rad/s sinusoid.
+        assert!(
+            (p.z - r[0]).abs() < 1e-2 && (p.z_dot - r[1]).abs() < 1e-2,
+            "{p:?} {r:?}"
+        );
+    }
+}

@@ -1,0 +1,353 @@
+//! Gains and options of [`super::NnBacksteppingRobust`].
+
+use crate::controllers::nn_backstepping::{Basis, BasisBlock, NnBacksteppingGains};
+use crate::vehicles::ParamError;
+
+/// Numbers of the saturation-aware law. Defaults hold REMUS 100 (Prestero) at 1.5 m/s with a
+/// 20° stern plane; every field says what it is for and its unit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
+pub struct NnBacksteppingRobustGains {
+    /// k₁ > 0, depth error feedback [1/s]. Default 0.6 (eq. 43: 0.3).
+    pub k1: f64,
+    /// k₂ > 0, pitch error feedback [1/s]. Default 2 (eq. 43: 0.5).
+    pub k2: f64,
+    /// k₃ > 0, pitch-rate error feedback [N·m·s/rad]. Default 20 (eq. 43: 0.5, which gives
+    /// b·k₃ = 0.06 s⁻¹ on REMUS; 20 gives 2.4 s⁻¹).
+    pub k3: f64,
+    /// u₀ > 0, design forward speed [m/s]. Default 1.5.
+    pub u0: f64,
+    /// Use the measured surge speed max(u, u_floor) as u₀ each step (gain scheduling), so the
+    /// kinematic residual u₀θ − u sinθ stays O(θ³). Default true.
+    pub schedule_speed: bool,
+    /// Floor on u in δs = τ_q/(M_uuδs·u²) [m/s]. Default 0.5.
+    pub u_floor: f64,
+    /// M_uuδs ≠ 0, stern-plane moment coefficient [kg/rad]. Default −6.15 (REMUS 100).
+    pub m_uu_delta_s: f64,
+    /// Nominal pitch inertia 1/b̂ = I_yy − M_q̇ > 0 [kg·m²]. Used by the fin-saturation
+    /// compensator ξ₃ and as the prior W₀ of the b₃ weight (−1/b̂). Default 8.33 (REMUS 100).
+    pub inertia_nominal: f64,
+    /// Stern-plane limit the design knows [rad]; the command never exceeds it. Default 20°.
+    pub fin_limit: f64,
+    /// Optional stern-plane rate limit [rad/s] the design knows. Default `None`.
+    pub fin_rate_limit: Option<f64>,
+    /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) [rad]. Default 0.5 (28.6°).
+    pub theta_max: f64,
+    /// Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s]. Default 0.5.
+    pub q_max: f64,
+    /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
+    pub sat_order: u32,
+    /// Natural frequency of the θ command filter [rad/s]. Default 10.
+    pub filter_omega_theta: f64,
+    /// Natural frequency of the q command filter [rad/s]. Default 20.
+    pub filter_omega_q: f64,
+    /// Damping ratio of both command filters. Default 1.
+    pub filter_zeta: f64,
+    /// Compensated tracking errors (command-filter/saturation compensation ξ). Default true;
+    /// false is the ablation that shows windup (ξ ≡ 0, adaptation driven by raw errors).
+    pub saturation_compensation: bool,
+    /// Smooth start: prefilter the reference from the measured initial depth. Default true.
+    pub reference_prefilter: bool,
+    /// Prefilter position gain ω_r > 0 [1/s]. Default 0.2.
+    pub prefilter_omega: f64,
+    /// Prefilter velocity gain a_r > 0 [1/s] (critically damped at 4ω_r). Default 0.8.
+    pub prefilter_accel: f64,
+    /// Prefilter acceleration-smoothing gain j > prefilter_omega [1/s]. Default 3.
+    pub prefilter_jerk: f64,
+    /// Largest depth rate the prefilter adds to ż_d while converging [m/s]. Default 0.3.
+    pub prefilter_max_rate: f64,
+    /// Largest acceleration the prefilter adds to z̈_d while converging [m/s²]. Default 0.05.
+    pub prefilter_max_accel: f64,
+    /// Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward
+    /// in α₁. Default 1.
+    pub heave_feedforward: f64,
+    /// Time constant of the low-pass on the measured heave term [s] (0 = none). Default 1.
+    pub heave_filter_tc: f64,
+    /// Constant part φ_z0 ≥ 0 of the depth bounding function φ_Δz [m/s]. Default 0.01.
+    pub phi_z0: f64,
+    /// γ_z > 0 (eq. 17). Default 1.
+    pub gamma_z: f64,
+    /// a_z ≥ 0, σ-modification of ĉ_z. Default 0.3.
+    pub a_z: f64,
+    /// σ_z > 0 in tanh(v̄₁φ_Δz/σ_z) [m²/s]. Default 0.01 (eq. 43: 5, which makes the term
+    /// inert at centimetre errors).
+    pub sigma_z: f64,
+    /// c_z0 ≥ 0, prior and initial ĉ_z. Default 0.
+    pub c_z0: f64,
+    /// Upper bound of ĉ_z (projection onto [0, c_z_max]). Default 5.
+    pub c_z_max: f64,
+    /// γ_b > 0. Default 1.
+    pub gamma_b: f64,
+    /// a_b ≥ 0. Default 0.3.
+    pub a_b: f64,
+    /// σ_b > 0. Default 5.
+    pub sigma_b: f64,
+    /// φ_b > 0 (constant bounding function of d(b⁻¹)/dt). Default 1.
+    pub phi_b: f64,
+    /// c_b0 ≥ 0. Default 0.
+    pub c_b0: f64,
+    /// Upper bound of ĉ_b. Default 5.
+    pub c_b_max: f64,
+    /// γ_q > 0. Default 1.
+    pub gamma_q: f64,
+    /// a_q ≥ 0. Default 0.3.
+    pub a_q: f64,
+    /// σ_q > 0. Default 0.05.
+    pub sigma_q: f64,
+    /// Constant part φ_q0 > 0 of φ_q = φ_q0 + |q| (Assumption 3's bounding function).
+    /// Default 1.
+    pub phi_q0: f64,
+    /// c_q0 ≥ 0. Default 0.
+    pub c_q0: f64,
+    /// Upper bound of ĉ_q. Default 10.
+    pub c_q_max: f64,
+    /// Γ = γ_W·I > 0. Default 20 (eq. 43).
+    pub gamma_w: f64,
+    /// a_W ≥ 0, σ-modification of Ŵ. Default 0.005 (eq. 43).
+    pub a_w: f64,
+    /// Radius W_max > 0 of the projection ball ‖Ŵ‖ ≤ W_max. Must exceed the prior's norm.
+    /// Default 40.
+    pub w_max: f64,
+}
+
+impl Default for NnBacksteppingRobustGains {
+    fn default() -> Self {
+        Self {
+            k1: 0.6,
+            k2: 2.0,
+            k3: 20.0,
+            u0: 1.5,
+            schedule_speed: true,
+            u_floor: 0.5,
+            m_uu_delta_s: -6.15,
+            inertia_nominal: 8.33,
+            fin_limit: crate::math::deg2rad(20.0),
+            fin_rate_limit: None,
+            theta_max: 0.5,
+            q_max: 0.5,
+            sat_order: 6,
+            filter_omega_theta: 10.0,
+            filter_omega_q: 20.0,
+            filter_zeta: 1.0,
+            saturation_compensation: true,
+            reference_prefilter: true,
+            prefilter_omega: 0.2,
+            prefilter_accel: 0.8,
+            prefilter_jerk: 3.0,
+            prefilter_max_rate: 0.3,
+            prefilter_max_accel: 0.05,
+            heave_feedforward: 1.0,
+            heave_filter_tc: 1.0,
+            phi_z0: 0.01,
+            gamma_z: 1.0,
+            a_z: 0.3,
+            sigma_z: 0.01,
+            c_z0: 0.0,
+            c_z_max: 5.0,
+            gamma_b: 1.0,
+            a_b: 0.3,
+            sigma_b: 5.0,
+            phi_b: 1.0,
+            c_b0: 0.0,
+            c_b_max: 5.0,
+            gamma_q: 1.0,
+            a_q: 0.3,
+            sigma_q: 0.05,
+            phi_q0: 1.0,
+            c_q0: 0.0,
+            c_q_max: 10.0,
+            gamma_w: 20.0,
+            a_w: 0.005,
+            w_max: 40.0,
+        }
+    }
+}
+
+impl NnBacksteppingRobustGains {
+    /// Check every value finite and in range; the error names the field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        for (name, v) in [
+            ("k1", self.k1),
+            ("k2", self.k2),
+            ("k3", self.k3),
+            ("u0", self.u0),
+            ("u_floor", self.u_floor),
+            ("inertia_nominal", self.inertia_nominal),
+            ("fin_limit", self.fin_limit),
+            ("theta_max", self.theta_max),
+            ("q_max", self.q_max),
+            ("filter_omega_theta", self.filter_omega_theta),
+            ("filter_omega_q", self.filter_omega_q),
+            ("filter_zeta", self.filter_zeta),
+            ("prefilter_omega", self.prefilter_omega),
+            ("prefilter_accel", self.prefilter_accel),
+            ("prefilter_jerk", self.prefilter_jerk),
+            ("prefilter_max_rate", self.prefilter_max_rate),
+            ("prefilter_max_accel", self.prefilter_max_accel),
+            ("gamma_z", self.gamma_z),
+            ("sigma_z", self.sigma_z),
+            ("c_z_max", self.c_z_max),
+            ("gamma_b", self.gamma_b),
+            ("sigma_b", self.sigma_b),
+            ("phi_b", self.phi_b),
+            ("c_b_max", self.c_b_max),
+            ("gamma_q", self.gamma_q),
+            ("sigma_q", self.sigma_q),
+            ("phi_q0", self.phi_q0),
+            ("c_q_max", self.c_q_max),
+            ("gamma_w", self.gamma_w),
+            ("w_max", self.w_max),
+        ] {
+            ParamError::positive(name, v)?;
+        }
+        for (name, v) in [
+            ("heave_filter_tc", self.heave_filter_tc),
+            ("phi_z0", self.phi_z0),
+            ("a_z", self.a_z),
+            ("c_z0", self.c_z0),
+            ("a_b", self.a_b),
+            ("c_b0", self.c_b0),
+            ("a_q", self.a_q),
+            ("c_q0", self.c_q0),
+            ("a_w", self.a_w),
+        ] {
+            ParamError::non_negative(name, v)?;
+        }
+        if !(0.0..=1.0).contains(&self.heave_feedforward) {
+            return Err(ParamError {
+                name: "heave_feedforward",
+                value: self.heave_feedforward,
+                requirement: "in [0, 1]",
+            });
+        }
+        ParamError::finite("m_uu_delta_s", self.m_uu_delta_s)?;
+        if self.m_uu_delta_s == 0.0 {
+            return Err(ParamError {
+                name: "m_uu_delta_s",
+                value: self.m_uu_delta_s,
+                requirement: "finite and != 0",
+            });
+        }
+        if let Some(rate) = self.fin_rate_limit {
+            ParamError::positive("fin_rate_limit", rate)?;
+        }
+        if self.sat_order < 2 || !self.sat_order.is_multiple_of(2) || self.sat_order > 16 {
+            return Err(ParamError {
+                name: "sat_order",
+                value: f64::from(self.sat_order),
+                requirement: "even, in 2..=16",
+            });
+        }
+        for (name, prior, max) in [
+            ("c_z0", self.c_z0, self.c_z_max),
+            ("c_b0", self.c_b0, self.c_b_max),
+            ("c_q0", self.c_q0, self.c_q_max),
+        ] {
+            if prior > max {
+                return Err(ParamError {
+                    name,
+                    value: prior,
+                    requirement: "<= its upper bound (c_*_max)",
+                });
+            }
+        }
+        if self.w_max <= self.inertia_nominal {
+            return Err(ParamError {
+                name: "w_max",
+                value: self.w_max,
+                requirement: "> inertia_nominal (the norm of the b3 prior)",
+            });
+        }
+        Ok(())
+    }
+
+    /// The paper's gains struct carrying the values the reused final-step functions
+    /// (`tau_q`, `c_hat_b_dot`, `c_hat_q_dot`, `w_hat_dot`) read. k₃ is 0 there: the robust law
+    /// adds −k₃x̃₃ on the raw error itself (see the module doc).
+    pub(super) fn paper_view(&self) -> NnBacksteppingGains {
+        NnBacksteppingGains {
+            k1: self.k1,
+            k2: self.k2,
+            k3: 0.0,
+            gamma_z: self.gamma_z,
+            gamma_b: self.gamma_b,
+            gamma_q: self.gamma_q,
+            gamma_w: self.gamma_w,
+            a_z: self.a_z,
+            a_b: self.a_b,
+            a_q: self.a_q,
+            a_w: self.a_w,
+            sigma_z: self.sigma_z,
+            sigma_b: self.sigma_b,
+            sigma_q: self.sigma_q,
+            c_z0: self.c_z0,
+            c_b0: self.c_b0,
+            c_q0: self.c_q0,
+            phi_b: self.phi_b,
+            u0: self.u0,
+            u_floor: self.u_floor,
+            m_uu_delta_s: self.m_uu_delta_s,
+            fin_limit: Some(self.fin_limit),
+            ..NnBacksteppingGains::default()
+        }
+    }
+}
+
+/// Structural choices: the basis Φ of the network.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NnBacksteppingRobustOptions {
+    /// The basis. Default [`Self::default_basis`].
+    pub basis: Basis,
+}
+
+impl NnBacksteppingRobustOptions {
+    /// The longitudinal basis without v̇ (no algebraic loop, paper-notes §3.8) and with the
+    /// quadratic drag terms: [(u, w, q), (u, w, q)⊗(u, w, q), (sinθ, cosφ, cosθ), w|w|, q|q|,
+    /// b₃] — 18 entries that span Prestero's pitch equation in pure diving except the
+    /// δs-coupled heave force.
+    pub fn default_basis() -> Basis {
+        use BasisBlock::*;
+        Basis::from_blocks(&[VLon, VLonKronVLon, GLon, WAbsW, QAbsQ, B3]).unwrap_or_default()
+    }
+}
+
+impl Default for NnBacksteppingRobustOptions {
+    fn default() -> Self {
+        Self {
+            basis: Self::default_basis(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_each_bad_field_is_named() {
+        NnBacksteppingRobustGains::default().validate().unwrap();
+        assert_eq!(NnBacksteppingRobustOptions::default().basis.size(), 18);
+        type Case = (&'static str, fn(&mut NnBacksteppingRobustGains));
+        let cases: [Case; 10] = [
+            ("k1", |g| g.k1 = 0.0),
+            ("fin_limit", |g| g.fin_limit = -0.1),
+            ("theta_max", |g| g.theta_max = f64::NAN),
+            ("a_w", |g| g.a_w = -1e-3),
+            ("w_max", |g| g.w_max = 1.0),
+            ("m_uu_delta_s", |g| g.m_uu_delta_s = 0.0),
+            ("fin_rate_limit", |g| g.fin_rate_limit = Some(0.0)),
+            ("sat_order", |g| g.sat_order = 3),
+            ("heave_feedforward", |g| g.heave_feedforward = 1.5),
+            ("c_q0", |g| g.c_q0 = 11.0),
+        ];
+        for (name, set) in cases {
+            let mut g = NnBacksteppingRobustGains::default();
+            set(&mut g);
+            assert_eq!(g.validate().unwrap_err().name, name);
+        }
+    }
+}

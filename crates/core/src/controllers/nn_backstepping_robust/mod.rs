@@ -1,0 +1,26 @@
+//! `nn-backstepping-robust`: the neural-network adaptive backstepping depth controller of
+//! Li, Lee & Jun (2004) made to survive a real vehicle (docs/robust-controller.md).
+//!
+//! The paper's form ([`crate::controllers::NnBackstepping`]) is untouched; this law reuses its
+//! equation functions (α₁ eq. 11, the adaptation laws 17 and 30, τ_q eq. 28, δs eq. 42, the
+//! basis Φ) and adds:
+//! - command-filtered backstepping with compensated tracking errors v̄ᵢ = x̃ᵢ − ξᵢ (Farrell,
+//!   Polycarpou, Sharma & Dong 2009): the fin limit (and optional rate limit), the pitch
+//!   limit and the filter lag drive ξ, the adaptation sees only v̄, so it does not wind up;
+//! - a smooth pitch limit θ_c = S(α₁⁰) ≤ θ_max, its derivative supplied by the θ filter;
+//! - projection of Ŵ onto ‖Ŵ‖ ≤ W_max and of each ĉ onto [0, c_max], beside σ-modification;
+//! - a depth bounding function φ_Δz = |u₀θ − u sinθ| + |w_z − λ_h ŵ_z| + φ_z0 that covers the
+//!   heave term of ż = −u sinθ + (v sinφ + w cosφ)cosθ, with the measured heave fed forward;
+//! - a reference prefilter from the measured initial depth (smooth start);
+//! - non-finite input / dt ≤ 0 / own overflow: held command, frozen state, `Health` flag
+//!   (`HeldBadInput`, `HeldBadDt`, `HeldBadOutput`).
+
+mod controller;
+mod diagnostics;
+mod filters;
+mod gains;
+
+pub use controller::NnBacksteppingRobust;
+pub use diagnostics::NnBacksteppingRobustDiagnostics;
+pub use filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+pub use gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
