@@ -1,0 +1,251 @@
+//! Invariants of the new controllers (`nn-backstepping-robust`, `sliding-mode`,
+//! `backstepping`): finite in → finite, in-limit out over 100,000 random cases each (random
+//! gains, two frames of any finite values); a NaN/±inf in any single input field, or a bad dt,
+//! gives the held command with the Health flag; one bad frame does not poison later outputs
+//! (bit-identical to a twin that never saw it).
+
+use auvdive_core::controllers::{
+    Backstepping, BacksteppingGains, Controller, Diagnostics, Health, Measurement,
+    NnBacksteppingRobust, NnBacksteppingRobustGains, NnBacksteppingRobustOptions, Reference,
+    SlidingMode, SlidingModeGains,
+};
+use auvdive_core::nalgebra::Vector6;
+use proptest::prelude::*;
+
+fn finite() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        6 => -20.0..20.0f64,
+        1 => proptest::num::f64::NORMAL | proptest::num::f64::SUBNORMAL | proptest::num::f64::ZERO,
+    ]
+}
+
+fn frame() -> impl Strategy<Value = (Measurement, Reference)> {
+    (
+        finite(),
+        proptest::array::uniform6(finite()),
+        proptest::array::uniform6(finite()),
+        proptest::array::uniform4(finite()),
+        finite(),
+        finite(),
+    )
+        .prop_map(|(t, eta, nu, z_d, psi_d, n_d)| {
+            (
+                Measurement {
+                    t,
+                    eta: Vector6::from(eta),
+                    nu: Vector6::from(nu),
+                },
+                Reference { z_d, psi_d, n_d },
+            )
+        })
+}
+
+fn robust(choice: u8, k: f64, sigma: f64, limit: f64) -> NnBacksteppingRobust {
+    let g = NnBacksteppingRobustGains {
+        k1: k,
+        k2: 2.0 * k,
+        k3: 30.0 * k,
+        sigma_z: sigma,
+        sigma_q: sigma,
+        sigma_b: sigma,
+        fin_limit: limit,
+        fin_rate_limit: if choice & 1 != 0 { Some(0.5) } else { None },
+        saturation_compensation: choice & 2 == 0,
+        reference_prefilter: choice & 4 == 0,
+        schedule_speed: choice & 8 == 0,
+        heave_filter_tc: if choice & 16 != 0 { 0.0 } else { 1.0 },
+        ..Default::default()
+    };
+    NnBacksteppingRobust::new(g, NnBacksteppingRobustOptions::default()).unwrap()
+}
+
+fn sliding(k: f64, sigma: f64, limit: f64) -> SlidingMode {
+    SlidingMode::new(SlidingModeGains {
+        k_z: k,
+        lambda: 3.0 * k,
+        boundary_layer: sigma,
+        fin_limit: limit,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+fn backstepping(k: f64, limit: f64) -> Backstepping {
+    Backstepping::new(BacksteppingGains {
+        k1: k,
+        k2: 2.0 * k,
+        k3: 3.0 * k,
+        fin_limit: limit,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+fn check<C: Controller>(
+    c: &mut C,
+    frames: [((Measurement, Reference), f64); 2],
+    limit: f64,
+) -> Result<(), TestCaseError> {
+    for ((m, r), dt) in frames {
+        let o = c.step(&m, &r, dt);
+        prop_assert!(o.command.is_finite(), "{:?}", o.command);
+        prop_assert!(o.command.delta_s.abs() <= limit, "{:?}", o.command);
+        let mut d = [0.0; 64];
+        o.diagnostics.write_values(&mut d);
+        prop_assert!(d.iter().all(|v| v.is_finite()), "{d:?}");
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(100_000))]
+
+    #[test]
+    fn finite_in_finite_in_limit_out(
+        choice in any::<u8>(),
+        k in 0.01..10.0f64,
+        sigma in 1e-4..10.0f64,
+        limit in 0.01..1.0f64,
+        f1 in frame(),
+        f2 in frame(),
+        dt1 in 1e-4..1.0f64,
+        dt2 in 1e-4..1.0f64,
+    ) {
+        let frames = [(f1, dt1), (f2, dt2)];
+        let mut r = robust(choice, k, sigma, limit);
+        check(&mut r, frames, limit)?;
+        prop_assert!(r.w_hat().iter().all(|w| w.is_finite()));
+        prop_assert!(r.w_hat_norm() <= r.gains().w_max + 1e-9);
+        let g = *r.gains();
+        prop_assert!((0.0..=g.c_z_max).contains(&r.c_hat_z()));
+        prop_assert!((0.0..=g.c_b_max).contains(&r.c_hat_b()));
+        prop_assert!((0.0..=g.c_q_max).contains(&r.c_hat_q()));
+        check(&mut sliding(k, sigma, limit), frames, limit)?;
+        check(&mut backstepping(k, limit), frames, limit)?;
+    }
+}
+
+/// A smooth, physical frame sequence.
+fn good(k: usize) -> (Measurement, Reference, f64) {
+    let t = 0.01 * k as f64;
+    (
+        Measurement {
+            t,
+            eta: Vector6::new(
+                t,
+                0.0,
+                7.0 + 0.3 * (0.2 * t).sin(),
+                0.01,
+                0.05 * (0.5 * t).cos(),
+                0.0,
+            ),
+            nu: Vector6::new(1.5, 0.0, 0.01, 0.0, 0.02 * (0.5 * t).sin(), 0.0),
+        },
+        Reference {
+            z_d: [
+                7.0 + (0.3 * t).sin(),
+                0.3 * (0.3 * t).cos(),
+                -0.09 * (0.3 * t).sin(),
+                -0.027,
+            ],
+            psi_d: 0.0,
+            n_d: 1500.0,
+        },
+        0.01,
+    )
+}
+
+/// Frame `k` with field `field` (0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 dt) set to
+/// `bad`.
+fn poisoned(k: usize, field: usize, bad: f64) -> (Measurement, Reference, f64) {
+    let (mut m, mut r, mut dt) = good(k);
+    match field {
+        0 => m.t = bad,
+        1..=6 => m.eta[field - 1] = bad,
+        7..=12 => m.nu[field - 7] = bad,
+        13..=16 => r.z_d[field - 13] = bad,
+        17 => r.psi_d = bad,
+        18 => r.n_d = bad,
+        _ => dt = bad,
+    }
+    (m, r, dt)
+}
+
+fn bad_frames_are_held_flagged_and_forgotten<C: Controller + Clone>(make: impl Fn() -> C) {
+    let mut cases = 0;
+    for field in 0..20 {
+        let bads: &[f64] = if field == 19 {
+            &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.01]
+        } else {
+            &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
+        };
+        for &bad in bads {
+            let mut c = make();
+            let mut twin = make();
+            let mut last = None;
+            for k in 0..100 {
+                let (m, r, dt) = good(k);
+                last = Some(c.step(&m, &r, dt));
+                twin.step(&m, &r, dt);
+            }
+            let last = last.unwrap();
+            let (m, r, dt) = poisoned(100, field, bad);
+            let o = c.step(&m, &r, dt);
+            let expect = if field == 19 {
+                Health::HeldBadDt
+            } else {
+                Health::HeldBadInput
+            };
+            assert_eq!(o.health, expect, "field {field} = {bad}");
+            assert_eq!(o.command, last.command, "field {field} = {bad}: not held");
+            assert!(o.command.is_finite());
+            // Recovery: the next 50 outputs equal the twin's, which never saw the bad frame.
+            for k in 101..151 {
+                let (m, r, dt) = good(k);
+                let a = c.step(&m, &r, dt);
+                let b = twin.step(&m, &r, dt);
+                assert_eq!(a.health, Health::Ok);
+                assert_eq!(
+                    a.command, b.command,
+                    "field {field} = {bad}: poisoned at {k}"
+                );
+            }
+            cases += 1;
+        }
+    }
+    assert_eq!(cases, 19 * 3 + 5);
+}
+
+#[test]
+fn robust_bad_frames() {
+    bad_frames_are_held_flagged_and_forgotten(|| {
+        NnBacksteppingRobust::new(Default::default(), NnBacksteppingRobustOptions::default())
+            .unwrap()
+    });
+}
+
+#[test]
+fn sliding_mode_bad_frames() {
+    bad_frames_are_held_flagged_and_forgotten(|| SlidingMode::new(Default::default()).unwrap());
+}
+
+#[test]
+fn backstepping_bad_frames() {
+    bad_frames_are_held_flagged_and_forgotten(|| Backstepping::new(Default::default()).unwrap());
+}
+
+#[test]
+fn robust_overflow_inside_the_law_is_held() {
+    let mut c =
+        NnBacksteppingRobust::new(Default::default(), NnBacksteppingRobustOptions::default())
+            .unwrap();
+    let (m, r, dt) = good(0);
+    let first = c.step(&m, &r, dt);
+    assert_eq!(first.health, Health::Ok);
+    let mut m2 = m;
+    m2.nu[0] = 1e300; // u² overflows inside the basis
+    m2.nu[2] = 1e300;
+    let o = c.step(&m2, &r, dt);
+    assert_eq!(o.health, Health::HeldBadOutput);
+    assert_eq!(o.command, first.command);
+}
