@@ -7,7 +7,8 @@
 use auvdive_core::actuators::{ActuatorParams, ActuatorSet};
 use auvdive_core::controllers::{
     Controller, DepthPid, DepthPidGains, Measurement, NnBackstepping, NnBacksteppingGains,
-    NnBacksteppingOptions, Reference,
+    NnBacksteppingOptions, NnBacksteppingRobust, NnBacksteppingRobustGains,
+    NnBacksteppingRobustOptions, Reference,
 };
 use auvdive_core::environment::Environment;
 use auvdive_core::integrators::Integrator;
@@ -67,7 +68,23 @@ pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
         &reference,
         0.01,
     );
-    x.eta[2] + out.command.delta_s
+    // The saturation-aware robust form must link without std too.
+    let Ok(mut robust) = NnBacksteppingRobust::new(
+        NnBacksteppingRobustGains::default(),
+        NnBacksteppingRobustOptions::default(),
+    ) else {
+        return f64::NAN;
+    };
+    let robust_out = robust.step(
+        &Measurement {
+            t: 1.0,
+            eta: x.eta,
+            nu: x.nu,
+        },
+        &reference,
+        0.01,
+    );
+    x.eta[2] + out.command.delta_s + robust_out.command.delta_s
 }
 
 /// A small made-up vehicle: this crate proves linking, not physics (the real coefficients live
