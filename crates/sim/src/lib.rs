@@ -21,3 +21,4 @@ pub mod paper;
 pub mod plant;
 pub mod recorder;
 pub mod scenario;
+pub mod sweep;

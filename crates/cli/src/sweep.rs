@@ -1,0 +1,530 @@
+//! `auvdive sweep`, `auvdive merge` and `auvdive run --from-sweep`: Monte Carlo runs and
+//! parameter sweeps (see docs/sweeps.md).
+
+use auvdive_plot::{Figure, HeatMap, Histogram, Panel, Series, SeriesStyle};
+use auvdive_sim::output::{prepare_dir, write_atomic};
+use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
+use auvdive_sim::sweep::plan::{Distribution, Plan};
+use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
+use auvdive_sim::sweep::runner::run_sweep;
+use auvdive_sim::sweep::store::{self, RUNS_CSV, SUMMARY, Shard};
+use auvdive_sim::sweep::{Keep, RunConfig};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// `--keep-timeseries`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum KeepArg {
+    /// Runs that diverged or left the envelope.
+    Failed,
+    /// Every run.
+    All,
+    /// None.
+    None,
+}
+
+/// Options of `auvdive sweep`.
+#[derive(Debug, clap::Args)]
+pub struct SweepArgs {
+    /// Sweep file (see docs/sweeps.md).
+    pub sweep: PathBuf,
+    /// Output directory [default: out/sweep-<name>/, or out/sweep-<name>/shard-I-of-N/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads [default: the number of cores].
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Run only the indices i with i % N == I.
+    #[arg(long, value_name = "I/N", value_parser = parse_shard)]
+    pub shard: Option<Shard>,
+    /// Which runs keep their time series in DIR/runs/run-NNNNNN/.
+    #[arg(long, value_enum, default_value_t = KeepArg::Failed)]
+    pub keep_timeseries: KeepArg,
+    /// Continue an interrupted sweep in DIR without redoing finished runs.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Overwrite existing results in DIR.
+    #[arg(long)]
+    pub force: bool,
+    /// Stop after this many runs (the sweep stays resumable).
+    #[arg(long)]
+    pub max_runs: Option<u64>,
+}
+
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    Shard::parse(s)
+}
+
+fn fail(e: &auvdive_sim::Error) -> i32 {
+    eprintln!("error: {e}");
+    e.exit_code()
+}
+
+#[derive(Debug, Serialize)]
+struct AxisInfo<'a> {
+    key: &'a str,
+    values: &'a [toml::Value],
+}
+
+#[derive(Debug, Serialize)]
+struct DispersionInfo {
+    key: String,
+    distribution: String,
+}
+
+#[derive(Debug, Serialize)]
+struct Timing {
+    /// Wall time of this invocation [s] (of the runs it did, when resumed).
+    wall_time_s: Option<f64>,
+    /// Runs done by this invocation.
+    runs_timed: Option<u64>,
+    runs_per_second: Option<f64>,
+    threads: Option<usize>,
+    /// Shard directories merged.
+    merged_shards: Option<usize>,
+}
+
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    sweep: &'a str,
+    description: &'a str,
+    base_scenario: &'a str,
+    base_source: &'a str,
+    auvdive_version: &'static str,
+    seed: u64,
+    runs_in_sweep: u64,
+    runs_per_point: u64,
+    shard: String,
+    grid: Vec<AxisInfo<'a>>,
+    dispersions: Vec<DispersionInfo>,
+    #[serde(flatten)]
+    aggregate: &'a Aggregate,
+    timing: Timing,
+}
+
+fn describe(d: &Distribution) -> String {
+    match d {
+        Distribution::Uniform { lo, hi } => format!("uniform [{lo}, {hi})"),
+        Distribution::Normal { mean, std } => format!("normal mean {mean} std {std}"),
+        Distribution::Horizontal { lo, hi } => {
+            format!("horizontal vector, speed uniform [{lo}, {hi}) m/s, direction uniform")
+        }
+    }
+}
+
+fn write_summary(
+    dir: &Path,
+    plan: &Plan,
+    shard: Shard,
+    agg: &Aggregate,
+    timing: Timing,
+) -> Result<(), auvdive_sim::Error> {
+    let s = Summary {
+        sweep: &plan.name,
+        description: &plan.description,
+        base_scenario: plan.base.name(),
+        base_source: &plan.base_src.name,
+        auvdive_version: env!("CARGO_PKG_VERSION"),
+        seed: plan.seed,
+        runs_in_sweep: plan.total,
+        runs_per_point: plan.runs_per_point,
+        shard: shard.to_string(),
+        grid: plan
+            .axes
+            .iter()
+            .map(|a| AxisInfo {
+                key: &a.key.full,
+                values: &a.values,
+            })
+            .collect(),
+        dispersions: plan
+            .draws
+            .iter()
+            .map(|d| DispersionInfo {
+                key: d.key.full.clone(),
+                distribution: describe(&d.dist),
+            })
+            .collect(),
+        aggregate: agg,
+        timing,
+    };
+    let mut json = serde_json::to_vec_pretty(&s).unwrap_or_default();
+    json.push(b'\n');
+    write_atomic(&dir.join(SUMMARY), &json)
+}
+
+/// Numeric, strictly increasing axis values, else their indices (and whether they are).
+fn axis_coords(values: &[toml::Value]) -> (Vec<f64>, bool) {
+    let nums: Option<Vec<f64>> = values
+        .iter()
+        .map(|v| match v {
+            toml::Value::Float(f) => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        })
+        .collect();
+    match nums {
+        Some(n) if n.windows(2).all(|w| w[1] > w[0]) => (n, true),
+        _ => ((0..values.len()).map(|i| i as f64).collect(), false),
+    }
+}
+
+fn save(
+    dir: &Path,
+    stem: &str,
+    png: Result<Vec<u8>, auvdive_plot::PlotError>,
+    svg: Result<String, auvdive_plot::PlotError>,
+) -> Result<(), auvdive_sim::Error> {
+    match (png, svg) {
+        (Ok(p), Ok(s)) => {
+            write_atomic(&dir.join(format!("{stem}.png")), &p)?;
+            write_atomic(&dir.join(format!("{stem}.svg")), s.as_bytes())
+        }
+        (Err(e), _) | (_, Err(e)) => {
+            eprintln!("warning: {stem} not plotted: {e}");
+            Ok(())
+        }
+    }
+}
+
+/// The sweep figures: heat maps for 2-D grids, RMS-vs-value for 1-D grids, histogram and
+/// depth-error envelope for dispersions.
+fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_sim::Error> {
+    if let Some(g) = &agg.grid {
+        if plan.axes.len() == 2 {
+            let (x, xn) = axis_coords(&plan.axes[1].values);
+            let (y, yn) = axis_coords(&plan.axes[0].values);
+            let label = |k: &str, n: bool| {
+                if n {
+                    k.to_owned()
+                } else {
+                    format!("index of {k}")
+                }
+            };
+            let x_label = label(&plan.axes[1].key.full, xn);
+            let y_label = label(&plan.axes[0].key.full, yn);
+            for (stem, title, values, vlabel) in [
+                (
+                    "heatmap_outcome",
+                    "Fraction of runs completed",
+                    &g.fraction_bounded,
+                    "completed fraction",
+                ),
+                (
+                    "heatmap_rms",
+                    "RMS depth error (failed runs blank)",
+                    &g.mean_rms,
+                    "RMS z - z_d [m]",
+                ),
+            ] {
+                let hm = HeatMap {
+                    title: format!("{}: {title}", plan.name),
+                    x_label: x_label.clone(),
+                    y_label: y_label.clone(),
+                    x: x.clone(),
+                    y: y.clone(),
+                    values: values.clone(),
+                    value_label: vlabel.into(),
+                    width: 900,
+                    height: 650,
+                };
+                save(dir, stem, hm.render_png(), hm.render_svg())?;
+            }
+        } else if plan.axes.len() == 1 {
+            let (x, xn) = axis_coords(&plan.axes[0].values);
+            let k = &plan.axes[0].key.full;
+            let fig = Figure {
+                title: format!("{}: RMS depth error over {k}", plan.name),
+                panels: vec![
+                    Panel {
+                        title: "mean RMS depth error of completed runs".into(),
+                        x_label: if xn {
+                            k.clone()
+                        } else {
+                            format!("index of {k}")
+                        },
+                        y_label: "RMS z - z_d [m]".into(),
+                        series: vec![
+                            Series::line("RMS", x.clone(), g.mean_rms.clone())
+                                .with_style(SeriesStyle::Points),
+                        ],
+                        ..Panel::default()
+                    },
+                    Panel {
+                        title: "fraction of runs completed".into(),
+                        x_label: if xn {
+                            k.clone()
+                        } else {
+                            format!("index of {k}")
+                        },
+                        y_label: "fraction".into(),
+                        series: vec![
+                            Series::line("completed", x, g.fraction_bounded.clone())
+                                .with_style(SeriesStyle::Points),
+                        ],
+                        y_range: Some((0.0, 1.05)),
+                        ..Panel::default()
+                    },
+                ],
+                width: 900,
+                height: 700,
+            };
+            save(dir, "grid_rms", fig.render_png(), fig.render_svg())?;
+        }
+    }
+    if !plan.draws.is_empty() {
+        let h = Histogram {
+            title: format!("{}: RMS depth error of completed runs", plan.name),
+            x_label: "RMS z - z_d [m]".into(),
+            values: agg.rms_sample.clone(),
+            bins: 40,
+            width: 900,
+            height: 550,
+        };
+        save(dir, "rms_histogram", h.render_png(), h.render_svg())?;
+        let e = &agg.envelope;
+        let s = |label: &str, y: &Vec<f64>, c: usize, st: SeriesStyle| {
+            Series::line(label, e.t.clone(), y.clone())
+                .with_color(c)
+                .with_style(st)
+        };
+        let fig = Figure {
+            title: format!("{}: depth error across runs", plan.name),
+            panels: vec![Panel {
+                title: format!("z - z_d over {} runs", agg.runs),
+                x_label: "time t [s]".into(),
+                y_label: "z - z_d [m]".into(),
+                series: vec![
+                    s("min / max", &e.min, 2, SeriesStyle::Dashed),
+                    s("", &e.max, 2, SeriesStyle::Dashed),
+                    s("5 % / 95 %", &e.p5, 1, SeriesStyle::Line),
+                    s("", &e.p95, 1, SeriesStyle::Line),
+                    s("median", &e.p50, 0, SeriesStyle::Line),
+                ],
+                ..Panel::default()
+            }],
+            width: 1000,
+            height: 550,
+        };
+        save(
+            dir,
+            "depth_error_envelope",
+            fig.render_png(),
+            fig.render_svg(),
+        )?;
+    }
+    Ok(())
+}
+
+fn report(agg: &Aggregate) {
+    let o = &agg.outcomes;
+    println!(
+        "outcomes: {} completed, {} diverged, {} envelope-violated, {} invalid; fraction bounded {:.4}",
+        o.completed, o.diverged, o.envelope_violated, o.invalid, agg.fraction_bounded
+    );
+    if let Some(Some(s)) = agg.metrics.get("rms_depth_error") {
+        println!(
+            "rms depth error of completed runs: p5 {:.4} m, p50 {:.4} m, p95 {:.4} m (max {:.4} m)",
+            s.p5, s.p50, s.p95, s.max
+        );
+    }
+    if let Some(i) = agg.failed_runs.first() {
+        println!("first failed run: {i} (replay: auvdive run --from-sweep DIR --run {i})");
+    }
+}
+
+/// `auvdive sweep`; returns the exit code.
+pub fn sweep(a: SweepArgs) -> i32 {
+    let plan = match Plan::load(&a.sweep) {
+        Ok(p) => p,
+        Err(e) => return fail(&e),
+    };
+    let shard = a.shard.unwrap_or(Shard::ALL);
+    let threads = a
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads == 0 || threads > 1024 {
+        eprintln!("error: --threads {threads}: must be in [1, 1024]");
+        return 2;
+    }
+    let dir = a.out.unwrap_or_else(|| {
+        let d = PathBuf::from("out").join(format!("sweep-{}", plan.name));
+        if shard.count > 1 {
+            d.join(format!("shard-{}-of-{}", shard.index, shard.count))
+        } else {
+            d
+        }
+    });
+    let prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
+        Ok(p) => p,
+        Err(e) => return fail(&e),
+    };
+    let shard_total = shard.len(plan.total);
+    eprintln!(
+        "sweep {}: {} runs ({}{} per point) on base {}; shard {shard}: {} runs, {} done; {threads} threads -> {}",
+        plan.name,
+        plan.total,
+        plan.axes
+            .iter()
+            .map(|x| format!("{} x ", x.values.len()))
+            .collect::<String>(),
+        plan.runs_per_point,
+        plan.base.name(),
+        shard_total,
+        prepared.done,
+        dir.display()
+    );
+    let bar = indicatif::ProgressBar::new(shard_total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_position(prepared.done);
+    let cfg = RunConfig {
+        threads,
+        shard,
+        keep: match a.keep_timeseries {
+            KeepArg::Failed => Keep::Failed,
+            KeepArg::All => Keep::All,
+            KeepArg::None => Keep::None,
+        },
+        max_runs: a.max_runs,
+    };
+    let stats = match run_sweep(&plan, &dir, prepared, cfg, &mut |done, _| {
+        bar.set_position(done)
+    }) {
+        Ok(s) => s,
+        Err(e) => {
+            bar.abandon();
+            return fail(&e);
+        }
+    };
+    bar.finish_and_clear();
+    let rate = stats.ran as f64 / stats.wall_time_s.max(1e-9);
+    println!(
+        "ran {} runs in {:.3} s: {:.1} runs/s on {threads} threads",
+        stats.ran, stats.wall_time_s, rate
+    );
+    if !stats.complete() {
+        println!(
+            "stopped with {} of {} runs done; continue with --resume",
+            stats.done, stats.shard_total
+        );
+        return 0;
+    }
+    let agg = match aggregate(&dir, &plan) {
+        Ok(a) => a,
+        Err(e) => return fail(&e),
+    };
+    let timing = Timing {
+        wall_time_s: Some(stats.wall_time_s),
+        runs_timed: Some(stats.ran),
+        runs_per_second: Some(rate),
+        threads: Some(threads),
+        merged_shards: None,
+    };
+    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing)
+        .and_then(|()| write_plots(&dir, &plan, &agg))
+    {
+        return fail(&e);
+    }
+    report(&agg);
+    println!("wrote {}", dir.display());
+    0
+}
+
+/// `auvdive merge`; returns the exit code.
+pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
+    let out = match out {
+        Some(o) => o,
+        None => match dirs
+            .first()
+            .and_then(|d| Plan::load(&d.join(store::SWEEP_FILE)).ok())
+        {
+            Some(p) => PathBuf::from("out").join(format!("sweep-{}", p.name)),
+            None => PathBuf::from("out").join("sweep-merged"),
+        },
+    };
+    let plan = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
+        Ok(p) => p,
+        Err(e) => return fail(&e),
+    };
+    let agg = match aggregate(&out, &plan) {
+        Ok(a) => a,
+        Err(e) => return fail(&e),
+    };
+    let timing = Timing {
+        wall_time_s: None,
+        runs_timed: None,
+        runs_per_second: None,
+        threads: None,
+        merged_shards: Some(dirs.len()),
+    };
+    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing)
+        .and_then(|()| write_plots(&out, &plan, &agg))
+    {
+        return fail(&e);
+    }
+    report(&agg);
+    println!("merged {} shards into {}", dirs.len(), out.display());
+    0
+}
+
+/// `auvdive run --from-sweep DIR --run I`: run `I` alone, with the time series, summary
+/// and plots of `auvdive run`, plus `row.csv` (its runs.csv line, recomputed).
+pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 {
+    let plan = match Plan::load(&dir.join(store::SWEEP_FILE)) {
+        Ok(p) => p,
+        Err(e) => return fail(&e),
+    };
+    if index >= plan.total {
+        eprintln!(
+            "error: --run {index}: the sweep in {} has runs 0 to {}",
+            dir.display(),
+            plan.total - 1
+        );
+        return 2;
+    }
+    let scenario = match plan.scenario(index) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("run {index} is invalid: {e}");
+            return e.exit_code();
+        }
+    };
+    let out = out.unwrap_or_else(|| dir.join("replay").join(format!("run-{index:06}")));
+    let mut files = crate::run::RESULT_FILES.to_vec();
+    files.push("row.csv");
+    if let Err(e) = prepare_dir(&out, &files, force) {
+        return fail(&e);
+    }
+    let (series, metrics, rep, wall) = crate::run::simulate(&scenario);
+    let line = run_line(&plan, index, RunResult::Ran(&rep, &metrics));
+    let row = format!("{}{line}", runs_header(&plan));
+    if let Err(e) = crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
+        .and_then(|()| write_atomic(&out.join("row.csv"), row.as_bytes()))
+    {
+        return fail(&e);
+    }
+    let stored = std::fs::read_to_string(dir.join(RUNS_CSV))
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .skip(1)
+                .find(|l| l.split(',').next() == Some(index.to_string().as_str()))
+                .map(|l| format!("{l}\n"))
+        });
+    println!("run {index}: {}", rep.outcome.describe());
+    match stored {
+        Some(s) if s == line => println!("identical to its line in runs.csv"),
+        Some(_) => {
+            eprintln!("warning: differs from its line in runs.csv (another auvdive version?)")
+        }
+        None => {}
+    }
+    println!("wrote {}", out.display());
+    match rep.outcome {
+        auvdive_sim::executor::Outcome::Completed => 0,
+        _ => 3,
+    }
+}

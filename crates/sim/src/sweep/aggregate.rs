@@ -1,0 +1,538 @@
+//! Summaries of a sweep directory, computed by streaming `runs.csv` and `depth_error.csv`
+//! from disk (a few passes, memory flat in the number of runs), so a finished sweep, a
+//! resumed one and merged shards give the same figures.
+//!
+//! Metric percentiles are exact (numpy's default linear interpolation between order
+//! statistics): a histogram pass finds the bins holding the wanted order statistics and a
+//! last pass collects only those bins' values. The depth-error envelope's percentiles are
+//! interpolated inside [`ENVELOPE_BINS`] bins between each time's min and max.
+
+use super::plan::Plan;
+use super::row::{INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS};
+use super::store::{ERRORS_CSV, RUNS_CSV, bad};
+use crate::error::{Error, Result};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The percentiles reported.
+pub const PERCENTILES: [f64; 3] = [0.05, 0.5, 0.95];
+/// Histogram bins of the exact metric percentiles.
+pub const METRIC_BINS: usize = 4096;
+/// Histogram bins per time of the envelope percentiles.
+pub const ENVELOPE_BINS: usize = 512;
+/// Most values handed to the RMS histogram (every k-th completed run beyond this).
+pub const MAX_HISTOGRAM_SAMPLE: u64 = 100_000;
+/// Most failed run indices listed in the summary.
+pub const MAX_LISTED_FAILURES: usize = 100;
+
+/// Percentiles of one metric over the completed runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Stats {
+    /// Runs counted.
+    pub n: u64,
+    /// Smallest.
+    pub min: f64,
+    /// 5th percentile.
+    pub p5: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95th percentile.
+    pub p95: f64,
+    /// Largest.
+    pub max: f64,
+    /// Mean (summed in run order).
+    pub mean: f64,
+}
+
+/// Runs per outcome.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct Counts {
+    /// Ran to the end inside the envelope.
+    pub completed: u64,
+    /// Diverged.
+    pub diverged: u64,
+    /// Left the envelope.
+    #[serde(rename = "envelope-violated")]
+    pub envelope_violated: u64,
+    /// Drawn scenario rejected by validation.
+    pub invalid: u64,
+}
+
+/// Per grid point: fraction of completed runs and mean RMS depth error over them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GridCells {
+    /// Axis sizes (slowest first).
+    pub shape: Vec<usize>,
+    /// Runs seen per cell.
+    pub runs: Vec<u64>,
+    /// Fraction completed per cell (NaN without runs).
+    pub fraction_bounded: Vec<f64>,
+    /// Mean RMS depth error of the completed runs (NaN when none completed).
+    pub mean_rms: Vec<f64>,
+}
+
+/// The depth-error band over time.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EnvelopeBand {
+    /// Times [s].
+    pub t: Vec<f64>,
+    /// Runs with a sample at each time.
+    pub n: Vec<u64>,
+    /// Smallest z − z_d [m] (NaN without samples).
+    pub min: Vec<f64>,
+    /// 5th percentile.
+    pub p5: Vec<f64>,
+    /// Median.
+    pub p50: Vec<f64>,
+    /// 95th percentile.
+    pub p95: Vec<f64>,
+    /// Largest.
+    pub max: Vec<f64>,
+}
+
+/// What a sweep directory's runs add up to.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Aggregate {
+    /// Rows in runs.csv.
+    pub runs: u64,
+    /// Runs per outcome.
+    pub outcomes: Counts,
+    /// Completed / runs.
+    pub fraction_bounded: f64,
+    /// Metric percentiles over the completed runs, by runs.csv column.
+    pub metrics: BTreeMap<&'static str, Option<Stats>>,
+    /// The first failed runs (replay: `auvdive run --from-sweep DIR --run I`).
+    pub failed_runs: Vec<u64>,
+    /// Grid cells (with a grid).
+    #[serde(skip)]
+    pub grid: Option<GridCells>,
+    /// RMS depth errors of (a deterministic subsample of) the completed runs.
+    #[serde(skip)]
+    pub rms_sample: Vec<f64>,
+    /// Depth-error band.
+    #[serde(skip)]
+    pub envelope: EnvelopeBand,
+}
+
+/// Exact or binned percentiles of several channels, over repeated passes of the same data.
+struct Quantiles {
+    bins: usize,
+    n: Vec<u64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    sum: Vec<f64>,
+    hist: Vec<u64>,
+    /// Per channel: bins whose values pass 3 collects.
+    wanted: Vec<Vec<usize>>,
+    collected: Vec<BTreeMap<usize, Vec<f64>>>,
+}
+
+impl Quantiles {
+    fn new(channels: usize, bins: usize) -> Self {
+        Self {
+            bins,
+            n: vec![0; channels],
+            lo: vec![f64::INFINITY; channels],
+            hi: vec![f64::NEG_INFINITY; channels],
+            sum: vec![0.0; channels],
+            hist: Vec::new(),
+            wanted: vec![Vec::new(); channels],
+            collected: vec![BTreeMap::new(); channels],
+        }
+    }
+
+    fn bin(&self, c: usize, v: f64) -> usize {
+        let (lo, hi) = (self.lo[c], self.hi[c]);
+        if hi <= lo {
+            return 0;
+        }
+        (((v - lo) / (hi - lo) * self.bins as f64) as usize).min(self.bins - 1)
+    }
+
+    fn pass1(&mut self, c: usize, v: f64) {
+        self.n[c] += 1;
+        self.lo[c] = self.lo[c].min(v);
+        self.hi[c] = self.hi[c].max(v);
+        self.sum[c] += v;
+    }
+
+    fn start_pass2(&mut self) {
+        self.hist = vec![0; self.n.len() * self.bins];
+    }
+
+    fn pass2(&mut self, c: usize, v: f64) {
+        let b = self.bin(c, v);
+        self.hist[c * self.bins + b] += 1;
+    }
+
+    /// Ranks wanted for percentile `p` of `n` values: (floor, ceil, fraction).
+    fn ranks(n: u64, p: f64) -> (u64, u64, f64) {
+        let r = p * (n - 1) as f64;
+        (r.floor() as u64, r.ceil() as u64, r - r.floor())
+    }
+
+    /// Bin holding order statistic `rank` of channel `c`, and the count before it.
+    fn locate(&self, c: usize, rank: u64) -> (usize, u64) {
+        let h = &self.hist[c * self.bins..(c + 1) * self.bins];
+        let mut before = 0;
+        for (b, &k) in h.iter().enumerate() {
+            if rank < before + k {
+                return (b, before);
+            }
+            before += k;
+        }
+        (self.bins - 1, before)
+    }
+
+    fn start_pass3(&mut self) {
+        for c in 0..self.n.len() {
+            if self.n[c] == 0 {
+                continue;
+            }
+            let mut w = Vec::new();
+            for p in PERCENTILES {
+                let (a, b, _) = Self::ranks(self.n[c], p);
+                w.push(self.locate(c, a).0);
+                w.push(self.locate(c, b).0);
+            }
+            w.sort_unstable();
+            w.dedup();
+            self.wanted[c] = w;
+        }
+    }
+
+    fn pass3(&mut self, c: usize, v: f64) {
+        let b = self.bin(c, v);
+        if self.wanted[c].contains(&b) {
+            self.collected[c].entry(b).or_default().push(v);
+        }
+    }
+
+    /// Exact percentiles (after pass 3).
+    fn exact(&mut self, c: usize) -> Option<Stats> {
+        let n = self.n[c];
+        if n == 0 {
+            return None;
+        }
+        for v in self.collected[c].values_mut() {
+            v.sort_by(f64::total_cmp);
+        }
+        let stat = |q: &Self, rank: u64| {
+            let (b, before) = q.locate(c, rank);
+            q.collected[c]
+                .get(&b)
+                .and_then(|v| v.get((rank - before) as usize))
+                .copied()
+                .unwrap_or(f64::NAN)
+        };
+        let p = PERCENTILES.map(|p| {
+            let (a, b, f) = Self::ranks(n, p);
+            let (va, vb) = (stat(self, a), stat(self, b));
+            va + (vb - va) * f
+        });
+        Some(Stats {
+            n,
+            min: self.lo[c],
+            p5: p[0],
+            p50: p[1],
+            p95: p[2],
+            max: self.hi[c],
+            mean: self.sum[c] / n as f64,
+        })
+    }
+
+    /// Percentiles interpolated inside bins (after pass 2).
+    fn binned(&self, c: usize) -> [f64; 3] {
+        let n = self.n[c];
+        if n == 0 {
+            return [f64::NAN; 3];
+        }
+        let (lo, hi) = (self.lo[c], self.hi[c]);
+        let w = (hi - lo) / self.bins as f64;
+        PERCENTILES.map(|p| {
+            let r = p * (n - 1) as f64;
+            let (b, before) = self.locate(c, r.floor() as u64);
+            let k = self.hist[c * self.bins + b].max(1) as f64;
+            let frac = ((r - before as f64 + 0.5) / k).clamp(0.0, 1.0);
+            (lo + w * (b as f64 + frac)).clamp(lo, hi)
+        })
+    }
+}
+
+/// Stream the records of a CSV file (after its header) through `f`.
+fn each_record(path: &Path, f: &mut dyn FnMut(&csv::StringRecord) -> Result<()>) -> Result<()> {
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_path(path)
+        .map_err(|e| bad(path, &e.to_string()))?;
+    let mut rec = csv::StringRecord::new();
+    loop {
+        match r.read_record(&mut rec) {
+            Ok(true) => f(&rec)?,
+            Ok(false) => return Ok(()),
+            Err(e) => return Err(bad(path, &e.to_string())),
+        }
+    }
+}
+
+fn num(path: &Path, s: &str) -> Result<Option<f64>> {
+    if s.is_empty() {
+        return Ok(None);
+    }
+    s.parse::<f64>()
+        .map(Some)
+        .map_err(|_| bad(path, &format!("`{s}` is not a number")))
+}
+
+/// Aggregate `dir`'s runs.csv and depth_error.csv.
+pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
+    let runs_p = dir.join(RUNS_CSV);
+    let nv = plan.value_columns().len();
+    let c_outcome = 1 + nv;
+    let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
+    let rms_col = c_metrics;
+    let shape: Vec<usize> = plan.axes.iter().map(|a| a.values.len()).collect();
+    let cells: usize = shape.iter().product();
+    let with_grid = !plan.axes.is_empty();
+    let mut grid_runs = vec![0u64; if with_grid { cells } else { 0 }];
+    let mut grid_ok = grid_runs.clone();
+    let mut grid_rms = vec![0.0f64; grid_runs.len()];
+    let mut counts = Counts::default();
+    let mut failed_runs = Vec::new();
+    let mut rows = 0u64;
+    let mut q = Quantiles::new(METRIC_COLUMNS.len(), METRIC_BINS);
+
+    // Pass 1: counts, grid cells, min/max of each metric over completed runs.
+    each_record(&runs_p, &mut |rec| {
+        rows += 1;
+        let i: u64 = rec[0]
+            .parse()
+            .map_err(|_| bad(&runs_p, &format!("`{}` is not a run index", &rec[0])))?;
+        if i >= plan.total {
+            return Err(bad(
+                &runs_p,
+                &format!("run {i} is beyond the sweep's {} runs", plan.total),
+            ));
+        }
+        let kind = &rec[c_outcome];
+        match kind {
+            "completed" => counts.completed += 1,
+            "diverged" => counts.diverged += 1,
+            "envelope-violated" => counts.envelope_violated += 1,
+            k if k == INVALID => counts.invalid += 1,
+            other => return Err(bad(&runs_p, &format!("unknown outcome `{other}`"))),
+        }
+        let ok = kind == "completed";
+        if !ok && failed_runs.len() < MAX_LISTED_FAILURES {
+            failed_runs.push(i);
+        }
+        if with_grid {
+            let cell = (i / plan.runs_per_point) as usize;
+            grid_runs[cell] += 1;
+            if ok {
+                grid_ok[cell] += 1;
+                grid_rms[cell] += num(&runs_p, &rec[rms_col])?.unwrap_or(f64::NAN);
+            }
+        }
+        if ok {
+            for c in 0..METRIC_COLUMNS.len() {
+                if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+                    q.pass1(c, v);
+                }
+            }
+        }
+        Ok(())
+    })?;
+    // Pass 2: histograms, and the RMS sample.
+    q.start_pass2();
+    let stride = q.n[0].div_ceil(MAX_HISTOGRAM_SAMPLE).max(1);
+    let mut rms_sample = Vec::new();
+    let mut seen_ok = 0u64;
+    each_record(&runs_p, &mut |rec| {
+        if &rec[c_outcome] != "completed" {
+            return Ok(());
+        }
+        for c in 0..METRIC_COLUMNS.len() {
+            if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+                q.pass2(c, v);
+                if c == 0 {
+                    if seen_ok.is_multiple_of(stride) {
+                        rms_sample.push(v);
+                    }
+                    seen_ok += 1;
+                }
+            }
+        }
+        Ok(())
+    })?;
+    // Pass 3: the values of the bins holding the wanted order statistics.
+    q.start_pass3();
+    each_record(&runs_p, &mut |rec| {
+        if &rec[c_outcome] != "completed" {
+            return Ok(());
+        }
+        for c in 0..METRIC_COLUMNS.len() {
+            if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+                q.pass3(c, v);
+            }
+        }
+        Ok(())
+    })?;
+    let metrics = METRIC_COLUMNS
+        .iter()
+        .enumerate()
+        .map(|(c, name)| (*name, q.exact(c)))
+        .collect();
+    let grid = with_grid.then(|| GridCells {
+        shape,
+        fraction_bounded: grid_runs
+            .iter()
+            .zip(&grid_ok)
+            .map(|(&n, &k)| {
+                if n == 0 {
+                    f64::NAN
+                } else {
+                    k as f64 / n as f64
+                }
+            })
+            .collect(),
+        mean_rms: grid_ok
+            .iter()
+            .zip(&grid_rms)
+            .map(|(&k, &s)| if k == 0 { f64::NAN } else { s / k as f64 })
+            .collect(),
+        runs: grid_runs,
+    });
+    Ok(Aggregate {
+        runs: rows,
+        fraction_bounded: if rows == 0 {
+            f64::NAN
+        } else {
+            counts.completed as f64 / rows as f64
+        },
+        outcomes: counts,
+        metrics,
+        failed_runs,
+        grid,
+        rms_sample,
+        envelope: envelope(dir, plan)?,
+    })
+}
+
+/// The depth-error band of `dir`'s depth_error.csv (two passes).
+pub fn envelope(dir: &Path, plan: &Plan) -> Result<EnvelopeBand> {
+    let p = dir.join(ERRORS_CSV);
+    let nt = plan.envelope_times.len();
+    let mut q = Quantiles::new(nt, ENVELOPE_BINS);
+    let check = |rec: &csv::StringRecord| -> Result<()> {
+        if rec.len() != nt + 1 {
+            return Err(bad(
+                &p,
+                &format!("a line has {} fields, expected {}", rec.len(), nt + 1),
+            ));
+        }
+        Ok(())
+    };
+    each_record(&p, &mut |rec| {
+        check(rec)?;
+        for c in 0..nt {
+            if let Some(v) = num(&p, &rec[c + 1])? {
+                q.pass1(c, v);
+            }
+        }
+        Ok(())
+    })?;
+    q.start_pass2();
+    each_record(&p, &mut |rec| {
+        for c in 0..nt {
+            if let Some(v) = num(&p, &rec[c + 1])? {
+                q.pass2(c, v);
+            }
+        }
+        Ok(())
+    })?;
+    let mut band = EnvelopeBand {
+        t: plan.envelope_times.clone(),
+        ..EnvelopeBand::default()
+    };
+    for c in 0..nt {
+        let has = q.n[c] > 0;
+        let [p5, p50, p95] = q.binned(c);
+        band.n.push(q.n[c]);
+        band.min.push(if has { q.lo[c] } else { f64::NAN });
+        band.max.push(if has { q.hi[c] } else { f64::NAN });
+        band.p5.push(p5);
+        band.p50.push(p50);
+        band.p95.push(p95);
+    }
+    Ok(band)
+}
+
+/// An [`Error`] for CLI use when a directory holds no sweep.
+pub fn not_a_sweep(dir: &Path) -> Error {
+    bad(dir, "holds no sweep (no runs.csv)")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// numpy.percentile's default (linear) method, by sorting.
+    fn reference(v: &[f64], p: f64) -> f64 {
+        let mut s = v.to_vec();
+        s.sort_by(f64::total_cmp);
+        let r = p * (s.len() - 1) as f64;
+        let (a, b) = (r.floor() as usize, r.ceil() as usize);
+        s[a] + (s[b] - s[a]) * (r - r.floor())
+    }
+
+    #[test]
+    fn exact_percentiles_match_sorting() {
+        // A skewed sample with an outlier that stretches the histogram range.
+        let mut x = 0.123_f64;
+        let mut v: Vec<f64> = (0..5000)
+            .map(|_| {
+                x = (x * 3.7 + 0.31).fract();
+                x * x * 0.1
+            })
+            .collect();
+        v.push(1e3);
+        v.push(0.05);
+        let mut q = Quantiles::new(1, 64);
+        v.iter().for_each(|&y| q.pass1(0, y));
+        q.start_pass2();
+        v.iter().for_each(|&y| q.pass2(0, y));
+        q.start_pass3();
+        v.iter().for_each(|&y| q.pass3(0, y));
+        let s = q.exact(0).unwrap();
+        assert_eq!(s.p5, reference(&v, 0.05));
+        assert_eq!(s.p50, reference(&v, 0.5));
+        assert_eq!(s.p95, reference(&v, 0.95));
+        assert_eq!(s.max, 1e3);
+        assert_eq!(s.n, v.len() as u64);
+        // Binned percentiles land within one bin width of the exact ones.
+        let b = q.binned(0);
+        let w = (s.max - s.min) / 64.0;
+        assert!((b[1] - s.p50).abs() <= w, "{b:?} vs {s:?}");
+    }
+
+    #[test]
+    fn single_and_constant_samples() {
+        let mut q = Quantiles::new(2, 16);
+        q.pass1(0, 2.5);
+        for _ in 0..3 {
+            q.pass1(1, -1.0);
+        }
+        q.start_pass2();
+        q.pass2(0, 2.5);
+        (0..3).for_each(|_| q.pass2(1, -1.0));
+        q.start_pass3();
+        q.pass3(0, 2.5);
+        (0..3).for_each(|_| q.pass3(1, -1.0));
+        assert_eq!(q.exact(0).unwrap().p50, 2.5);
+        assert_eq!(q.exact(1).unwrap().p95, -1.0);
+        assert_eq!(q.binned(1), [-1.0; 3]);
+    }
+}

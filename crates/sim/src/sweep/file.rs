@@ -1,0 +1,91 @@
+//! The sweep file schema (TOML). Every table denies unknown keys; ranges are checked in
+//! [`super::plan`], where errors can name the file, line, key and value.
+
+use serde::Deserialize;
+
+/// A whole sweep file.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Sweep name; the default output directory is `out/sweep-<name>/`.
+    pub name: String,
+    /// One paragraph on what the sweep shows.
+    #[serde(default)]
+    pub description: String,
+    /// The base scenario: a path relative to the sweep file, or a built-in scenario name.
+    pub base: String,
+    /// Master seed of the dispersions. Default 0.
+    #[serde(default)]
+    pub seed: u64,
+    /// Runs per grid point (the N of a Monte Carlo sweep). Default 1 with a grid; required
+    /// without one.
+    pub runs: Option<u64>,
+    /// Points of the coarse time grid of the depth-error envelope (t = 0 … t_final).
+    /// Default 201.
+    #[serde(default = "default_envelope_points")]
+    pub envelope_points: u64,
+    /// Grid axes; the runs cover their Cartesian product, the last axis fastest.
+    #[serde(default)]
+    pub grid: Vec<GridAxis>,
+    /// Random dispersions, drawn per run in the order written.
+    #[serde(default)]
+    pub dispersion: Vec<Dispersion>,
+}
+
+fn default_envelope_points() -> u64 {
+    201
+}
+
+/// One grid axis: a key path and its values (exactly one of `values` or `linspace`).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridAxis {
+    /// Dotted key path into the scenario (`controller.gains.kp_z`) or, with the prefix
+    /// `vehicle_file.`, into its vehicle file.
+    pub key: String,
+    /// The values, as TOML scalars (floats, integers, strings or booleans).
+    pub values: Option<Vec<toml::Value>>,
+    /// `n` evenly spaced floats from `start` to `stop` (inclusive).
+    pub linspace: Option<Linspace>,
+}
+
+/// Evenly spaced values.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Linspace {
+    /// First value.
+    pub start: f64,
+    /// Last value.
+    pub stop: f64,
+    /// Number of values (≥ 1; 1 gives `start`).
+    pub n: u64,
+}
+
+/// One random dispersion: key path(s) and exactly one distribution.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dispersion {
+    /// A dotted key path (see [`GridAxis::key`]), or …
+    pub key: Option<String>,
+    /// … several, each drawn independently from the same distribution.
+    pub keys: Option<Vec<String>>,
+    /// Uniform in `[lo, hi]`.
+    pub uniform: Option<[f64; 2]>,
+    /// Normal with `mean` (default: the base scenario's value) and standard deviation `std`.
+    pub normal: Option<Normal>,
+    /// Uniform within ± this many percent of the base scenario's value (0 < x < 100).
+    pub relative: Option<f64>,
+    /// For a 3-vector key (`environment.current_ned`): a horizontal vector with speed
+    /// uniform in `[lo, hi]` [m/s] and direction uniform in [0, 360) deg; the third entry is 0.
+    pub horizontal_speed: Option<[f64; 2]>,
+}
+
+/// A normal distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Normal {
+    /// Mean; default: the base scenario's value.
+    pub mean: Option<f64>,
+    /// Standard deviation (> 0).
+    pub std: f64,
+}

@@ -1,0 +1,901 @@
+//! A validated sweep: the base scenario and vehicle as TOML values, the grid axes and the
+//! dispersions, and the expansion of a run index into its values and its [`Scenario`].
+//!
+//! Run `i` is a pure function of (sweep, seed, i): grid point `i / runs_per_point` (the last
+//! axis fastest) and, for the dispersions, a ChaCha8 stream keyed by the master seed with
+//! stream number `i`. Thread count, sharding and resumption cannot change it.
+
+use super::file::{Dispersion, GridAxis, SweepFile};
+use crate::error::{Error, Result};
+use crate::output::fmt_f64;
+use crate::scenario::file::ScenarioFile;
+use crate::scenario::{BUILTIN_SCENARIOS, Scenario};
+use crate::toml_input::{TomlSource, parse_toml};
+use crate::vehicle::{BUILTIN_VEHICLES, VehicleFile};
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use std::path::{Path, PathBuf};
+
+/// Most runs one sweep may hold.
+pub const MAX_RUNS: u64 = 10_000_000;
+/// Key paths with this prefix address the base scenario's vehicle file.
+pub const VEHICLE_PREFIX: &str = "vehicle_file.";
+/// Most points of the envelope's time grid.
+pub const MAX_ENVELOPE_POINTS: u64 = 100_001;
+
+/// Which file a key path addresses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Target {
+    /// The scenario file.
+    Scenario,
+    /// The scenario's vehicle file (`vehicle_file.` prefix).
+    Vehicle,
+}
+
+/// A dotted key path as written in the sweep file.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct KeyPath {
+    /// As written (the runs.csv column name).
+    pub full: String,
+    /// The file it addresses.
+    pub target: Target,
+    /// Its parts below that file's root.
+    pub parts: Vec<String>,
+}
+
+impl KeyPath {
+    fn parse(s: &str) -> std::result::Result<Self, String> {
+        let (target, rest) = match s.strip_prefix(VEHICLE_PREFIX) {
+            Some(r) => (Target::Vehicle, r),
+            None => (Target::Scenario, s),
+        };
+        let parts: Vec<String> = rest.split('.').map(str::to_owned).collect();
+        if rest.is_empty() || parts.iter().any(|p| p.is_empty()) {
+            return Err("must be a dotted key path such as `controller.gains.kp_z`".into());
+        }
+        if let Some(p) = parts.iter().find(|p| {
+            !p.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+        }) {
+            return Err(format!(
+                "part `{p}` must be of ASCII letters, digits, '_' or '-'"
+            ));
+        }
+        Ok(Self {
+            full: s.to_owned(),
+            target,
+            parts,
+        })
+    }
+
+    fn child(&self, i: usize) -> Self {
+        let mut k = self.clone();
+        k.full = format!("{}.{i}", self.full);
+        k.parts.push(i.to_string());
+        k
+    }
+}
+
+/// A dispersion's distribution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Distribution {
+    /// Uniform in [lo, hi).
+    Uniform {
+        /// Lower end.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
+    /// Normal (Box–Muller).
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation.
+        std: f64,
+    },
+    /// A horizontal 3-vector: speed uniform in [lo, hi), direction uniform in [0, 2π).
+    Horizontal {
+        /// Slowest.
+        lo: f64,
+        /// Fastest.
+        hi: f64,
+    },
+}
+
+/// One grid axis, validated.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axis {
+    /// Where it applies.
+    pub key: KeyPath,
+    /// Its values (TOML scalars).
+    pub values: Vec<toml::Value>,
+}
+
+/// One dispersed key, validated (a `keys = [...]` entry gives one per key).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Draw {
+    /// Where it applies.
+    pub key: KeyPath,
+    /// What it draws.
+    pub dist: Distribution,
+    /// The `dispersion.N` entry it came from (for error locations).
+    pub entry: usize,
+}
+
+/// A loaded, validated sweep.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// Sweep name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// The sweep file's text.
+    pub sweep_src: TomlSource,
+    /// The base scenario's text (its `source` name says where it came from).
+    pub base_src: TomlSource,
+    /// The vehicle file's text.
+    pub vehicle_src: TomlSource,
+    /// Whether the base scenario names its vehicle by `vehicle.file` (else `builtin`).
+    pub vehicle_is_file: bool,
+    /// The validated base scenario.
+    pub base: Scenario,
+    /// Master seed.
+    pub seed: u64,
+    /// Runs per grid point.
+    pub runs_per_point: u64,
+    /// Grid axes (slowest first).
+    pub axes: Vec<Axis>,
+    /// Dispersions, in drawing order.
+    pub draws: Vec<Draw>,
+    /// Number of runs.
+    pub total: u64,
+    /// Times of the depth-error envelope [s].
+    pub envelope_times: Vec<f64>,
+    base_dir: PathBuf,
+    base_value: toml::Value,
+    vehicle_value: toml::Value,
+}
+
+/// What one run sets: (key, value) pairs.
+pub type Assignments = Vec<(KeyPath, toml::Value)>;
+
+fn is_scalar(v: &toml::Value) -> bool {
+    !matches!(v, toml::Value::Table(_) | toml::Value::Array(_))
+}
+
+/// The value at `parts`, if present.
+pub fn get<'a>(root: &'a toml::Value, parts: &[String]) -> Option<&'a toml::Value> {
+    let mut node = root;
+    for p in parts {
+        node = match node {
+            toml::Value::Table(t) => t.get(p)?,
+            toml::Value::Array(a) => a.get(p.parse::<usize>().ok()?)?,
+            _ => return None,
+        };
+    }
+    Some(node)
+}
+
+/// Set the scalar at `parts` to `value`, creating missing tables; unknown keys are left for the
+/// schema (`deny_unknown_fields`) to reject.
+pub fn set(
+    root: &mut toml::Value,
+    parts: &[String],
+    value: toml::Value,
+) -> std::result::Result<(), String> {
+    let mut node = root;
+    for (k, part) in parts.iter().enumerate() {
+        let last = k + 1 == parts.len();
+        let here = || parts[..k].join(".");
+        match node {
+            toml::Value::Table(t) => {
+                if last {
+                    if let Some(old) = t.get(part)
+                        && !is_scalar(old)
+                    {
+                        return Err(format!(
+                            "`{}` is a {}, not a scalar",
+                            parts.join("."),
+                            old.type_str()
+                        ));
+                    }
+                    t.insert(part.clone(), value);
+                    return Ok(());
+                }
+                node = t
+                    .entry(part.clone())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            }
+            toml::Value::Array(a) => {
+                let Ok(i) = part.parse::<usize>() else {
+                    return Err(format!(
+                        "`{}` is an array: `{part}` is not an index",
+                        here()
+                    ));
+                };
+                let len = a.len();
+                let Some(n) = a.get_mut(i) else {
+                    return Err(format!(
+                        "`{}` has {len} entries: index {i} is out of range",
+                        here()
+                    ));
+                };
+                if last {
+                    if !is_scalar(n) {
+                        return Err(format!(
+                            "`{}` is a {}, not a scalar",
+                            parts.join("."),
+                            n.type_str()
+                        ));
+                    }
+                    *n = value;
+                    return Ok(());
+                }
+                node = n;
+            }
+            other => {
+                return Err(format!(
+                    "`{}` is a {}, not a table",
+                    here(),
+                    other.type_str()
+                ));
+            }
+        }
+    }
+    Err("empty key path".into())
+}
+
+/// A TOML scalar as a runs.csv cell.
+pub fn cell(v: &toml::Value, buf: &mut ryu::Buffer) -> String {
+    match v {
+        toml::Value::Float(f) if f.is_finite() => fmt_f64(*f, buf).to_owned(),
+        toml::Value::Integer(i) => i.to_string(),
+        toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// Uniform in [0, 1) from the top 53 bits.
+fn unit(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+fn check_name(src: &TomlSource, name: &str) -> Result<()> {
+    if name.is_empty()
+        || name.starts_with('.')
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+    {
+        return Err(src.invalid(
+            "name",
+            format!("{name:?}"),
+            "must be non-empty, of letters, digits, '-', '_' or '.', and not start with '.'",
+        ));
+    }
+    Ok(())
+}
+
+/// The base scenario's text: a file relative to the sweep file, else a built-in name.
+fn base_source(src: &TomlSource, dir: &Path, base: &str) -> Result<(TomlSource, PathBuf)> {
+    let path = dir.join(base);
+    if path.is_file() {
+        let s = TomlSource::read(&path)?;
+        let bdir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        return Ok((s, bdir));
+    }
+    if let Some((n, text)) = BUILTIN_SCENARIOS.iter().find(|(n, _)| *n == base) {
+        return Ok((
+            TomlSource::new(format!("<built-in scenario {n}>"), *text),
+            PathBuf::from("."),
+        ));
+    }
+    let known: Vec<_> = BUILTIN_SCENARIOS.iter().map(|b| b.0).collect();
+    Err(src.invalid(
+        "base",
+        format!("{base:?}"),
+        &format!(
+            "is neither a file ({}) nor a built-in scenario ({})",
+            path.display(),
+            known.join(", ")
+        ),
+    ))
+}
+
+impl Plan {
+    /// Load and validate a sweep file, its base scenario and vehicle; the first grid point,
+    /// every grid value and run 0 are validated as scenarios, so a key path outside the
+    /// schema fails here, before any run.
+    pub fn load(path: &Path) -> Result<Self> {
+        let src = TomlSource::read(path)?;
+        let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        Self::from_source(src, &dir)
+    }
+
+    /// [`Self::load`] from text; `dir` resolves the base path.
+    pub fn from_source(src: TomlSource, dir: &Path) -> Result<Self> {
+        let f: SweepFile = parse_toml(&src)?;
+        check_name(&src, &f.name)?;
+        let (base_src, base_dir) = base_source(&src, dir, &f.base)?;
+        let base = Scenario::from_source(&base_src, &base_dir)?;
+        let (vehicle_src, vehicle_is_file) =
+            match (&base.file.vehicle.builtin, &base.file.vehicle.file) {
+                (_, Some(p)) => (TomlSource::read(&base_dir.join(p))?, true),
+                (Some(n), None) => {
+                    let text = BUILTIN_VEHICLES
+                        .iter()
+                        .find(|(b, _)| b == n)
+                        .map(|b| b.1)
+                        .unwrap_or_default();
+                    (
+                        TomlSource::new(format!("<built-in vehicle {n}>"), text),
+                        false,
+                    )
+                }
+                (None, None) => unreachable!("validated by Scenario::from_source"),
+            };
+        let vfile: VehicleFile = parse_toml(&vehicle_src)?;
+        let materialize = |what: &str, r: std::result::Result<toml::Value, toml::ser::Error>| {
+            r.map_err(|e| src.invalid("base", what, &format!("cannot be re-encoded: {e}")))
+        };
+        let base_value = materialize("scenario", toml::Value::try_from(&base.file))?;
+        let vehicle_value = materialize("vehicle", toml::Value::try_from(&vfile))?;
+
+        let axes = f
+            .grid
+            .iter()
+            .enumerate()
+            .map(|(a, g)| axis(&src, a, g))
+            .collect::<Result<Vec<_>>>()?;
+        let mut draws = Vec::new();
+        for (d, disp) in f.dispersion.iter().enumerate() {
+            draws.extend(dispersion(&src, d, disp, &base_value, &vehicle_value)?);
+        }
+        if axes.is_empty() && draws.is_empty() {
+            return Err(src.invalid(
+                "grid",
+                "[]",
+                "a sweep needs at least one [[grid]] axis or [[dispersion]]",
+            ));
+        }
+        let mut seen: Vec<&str> = Vec::new();
+        for (k, where_) in axes
+            .iter()
+            .enumerate()
+            .map(|(a, x)| (&x.key.full, format!("grid.{a}.key")))
+            .chain(
+                draws
+                    .iter()
+                    .map(|d| (&d.key.full, format!("dispersion.{}", d.entry))),
+            )
+        {
+            if seen.contains(&k.as_str()) {
+                return Err(src.invalid(
+                    &where_,
+                    format!("{k:?}"),
+                    "is varied twice (each key may appear in one grid axis or dispersion)",
+                ));
+            }
+            seen.push(k);
+        }
+        let runs_per_point = match (f.runs, axes.is_empty()) {
+            (None, false) => 1,
+            (None, true) => {
+                return Err(src.invalid(
+                    "runs",
+                    "(missing)",
+                    "is required for a sweep without a grid (the number of random runs)",
+                ));
+            }
+            (Some(0), _) => return Err(src.invalid("runs", 0, "must be >= 1")),
+            (Some(n), _) if n > MAX_RUNS => {
+                return Err(src.invalid("runs", n, &format!("must be <= {MAX_RUNS}")));
+            }
+            (Some(n), _) if n > 1 && draws.is_empty() => {
+                return Err(src.invalid(
+                    "runs",
+                    n,
+                    "repeats identical runs: runs > 1 needs a [[dispersion]]",
+                ));
+            }
+            (Some(n), _) => n,
+        };
+        let total = axes
+            .iter()
+            .try_fold(runs_per_point, |acc, a| {
+                acc.checked_mul(a.values.len() as u64)
+            })
+            .filter(|t| *t <= MAX_RUNS)
+            .ok_or_else(|| {
+                src.invalid(
+                    "runs",
+                    runs_per_point,
+                    &format!(
+                        "times the grid size ({}) exceeds {MAX_RUNS} runs",
+                        axes.iter()
+                            .map(|a| a.values.len().to_string())
+                            .collect::<Vec<_>>()
+                            .join(" x ")
+                    ),
+                )
+            })?;
+        if !(2..=MAX_ENVELOPE_POINTS).contains(&f.envelope_points) {
+            return Err(src.invalid(
+                "envelope_points",
+                f.envelope_points,
+                &format!("must be in [2, {MAX_ENVELOPE_POINTS}]"),
+            ));
+        }
+        let tf = base.settings.t_final;
+        let np = f.envelope_points;
+        let envelope_times = (0..np).map(|k| tf * k as f64 / (np - 1) as f64).collect();
+        let plan = Self {
+            name: f.name,
+            description: f.description,
+            sweep_src: src,
+            base_src,
+            vehicle_src,
+            vehicle_is_file,
+            base,
+            seed: f.seed,
+            runs_per_point,
+            axes,
+            draws,
+            total,
+            envelope_times,
+            base_dir,
+            base_value,
+            vehicle_value,
+        };
+        plan.check_upfront()?;
+        Ok(plan)
+    }
+
+    /// Validate every grid value (the other axes at their first value, dispersions as drawn
+    /// for run 0) and run 0 itself.
+    fn check_upfront(&self) -> Result<()> {
+        let first: Vec<usize> = vec![0; self.axes.len()];
+        let draws = self.draw_values(0);
+        for (a, axis) in self.axes.iter().enumerate() {
+            for j in 0..axis.values.len() {
+                let mut idx = first.clone();
+                idx[a] = j;
+                let assign = self.grid_assignments(&idx).into_iter().chain(draws.clone());
+                if let Err(e) = self.build(assign.collect(), "check") {
+                    let key = if self
+                        .sweep_src
+                        .locate(&format!("grid.{a}.values.{j}"))
+                        .is_some()
+                    {
+                        format!("grid.{a}.values.{j}")
+                    } else {
+                        format!("grid.{a}.key")
+                    };
+                    let mut buf = ryu::Buffer::new();
+                    return Err(self.sweep_src.invalid(
+                        &key,
+                        format!("{} = {}", axis.key.full, cell(&axis.values[j], &mut buf)),
+                        &format!("the base scenario rejects it: {e}"),
+                    ));
+                }
+            }
+        }
+        if let Err(e) = self.scenario(0) {
+            let entry = self.draws.first().map_or(0, |d| d.entry);
+            return Err(self.sweep_src.invalid(
+                &format!("dispersion.{entry}"),
+                "(run 0)",
+                &format!("the base scenario rejects run 0's draws: {e}"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Directory the base scenario's relative paths resolve against.
+    pub fn base_dir(&self) -> &Path {
+        &self.base_dir
+    }
+
+    /// The runs.csv columns of the varied values, in order.
+    pub fn value_columns(&self) -> Vec<String> {
+        let mut cols: Vec<String> = self.axes.iter().map(|a| a.key.full.clone()).collect();
+        for d in &self.draws {
+            match d.dist {
+                Distribution::Horizontal { .. } => {
+                    cols.push(d.key.child(0).full);
+                    cols.push(d.key.child(1).full);
+                }
+                _ => cols.push(d.key.full.clone()),
+            }
+        }
+        cols
+    }
+
+    /// Grid index of each axis for run `i`.
+    pub fn grid_index(&self, i: u64) -> Vec<usize> {
+        let mut g = i / self.runs_per_point;
+        let mut idx = vec![0; self.axes.len()];
+        for (a, axis) in self.axes.iter().enumerate().rev() {
+            let n = axis.values.len() as u64;
+            idx[a] = (g % n) as usize;
+            g /= n;
+        }
+        idx
+    }
+
+    fn grid_assignments(&self, idx: &[usize]) -> Assignments {
+        self.axes
+            .iter()
+            .zip(idx)
+            .map(|(a, &j)| (a.key.clone(), a.values[j].clone()))
+            .collect()
+    }
+
+    /// The dispersed values of run `i`, drawn from stream `i` of the master seed.
+    pub fn draw_values(&self, i: u64) -> Assignments {
+        if self.draws.is_empty() {
+            return Vec::new();
+        }
+        let mut key = [0u8; 32];
+        key[..8].copy_from_slice(&self.seed.to_le_bytes());
+        let mut rng = ChaCha8Rng::from_seed(key);
+        rng.set_stream(i);
+        let mut out = Vec::with_capacity(self.draws.len());
+        for d in &self.draws {
+            match d.dist {
+                Distribution::Uniform { lo, hi } => {
+                    let u = unit(&mut rng);
+                    out.push((d.key.clone(), toml::Value::Float(lo + (hi - lo) * u)));
+                }
+                Distribution::Normal { mean, std } => {
+                    let u1 = 1.0 - unit(&mut rng);
+                    let u2 = unit(&mut rng);
+                    let z = libm::sqrt(-2.0 * libm::log(u1))
+                        * libm::cos(2.0 * std::f64::consts::PI * u2);
+                    out.push((d.key.clone(), toml::Value::Float(mean + std * z)));
+                }
+                Distribution::Horizontal { lo, hi } => {
+                    let s = lo + (hi - lo) * unit(&mut rng);
+                    let a = 2.0 * std::f64::consts::PI * unit(&mut rng);
+                    out.push((d.key.child(0), toml::Value::Float(s * libm::cos(a))));
+                    out.push((d.key.child(1), toml::Value::Float(s * libm::sin(a))));
+                    out.push((d.key.child(2), toml::Value::Float(0.0)));
+                }
+            }
+        }
+        out
+    }
+
+    /// Everything run `i` sets: grid values, then dispersions.
+    pub fn assignments(&self, i: u64) -> Assignments {
+        let mut a = self.grid_assignments(&self.grid_index(i));
+        a.extend(self.draw_values(i));
+        a
+    }
+
+    /// The runs.csv cells of run `i`'s varied values (see [`Self::value_columns`]).
+    pub fn value_cells(&self, i: u64) -> Vec<String> {
+        let mut buf = ryu::Buffer::new();
+        let mut cells: Vec<String> = self
+            .grid_assignments(&self.grid_index(i))
+            .iter()
+            .map(|(_, v)| cell(v, &mut buf))
+            .collect();
+        let draws = self.draw_values(i);
+        // Horizontal vectors contribute their first two entries (the third is always 0).
+        let mut k = 0;
+        for d in &self.draws {
+            let n = if matches!(d.dist, Distribution::Horizontal { .. }) {
+                cells.push(cell(&draws[k].1, &mut buf));
+                cells.push(cell(&draws[k + 1].1, &mut buf));
+                3
+            } else {
+                cells.push(cell(&draws[k].1, &mut buf));
+                1
+            };
+            k += n;
+        }
+        cells
+    }
+
+    /// The scenario of run `i`.
+    pub fn scenario(&self, i: u64) -> Result<Scenario> {
+        self.build(self.assignments(i), &format!("run {i}"))
+    }
+
+    fn build(&self, assign: Assignments, label: &str) -> Result<Scenario> {
+        let mut scen = self.base_value.clone();
+        let mut veh: Option<toml::Value> = None;
+        for (k, v) in assign {
+            let root = match k.target {
+                Target::Scenario => &mut scen,
+                Target::Vehicle => veh.get_or_insert_with(|| self.vehicle_value.clone()),
+            };
+            set(root, &k.parts, v).map_err(|m| Error::Invalid {
+                location: self.sweep_src.location(""),
+                key: k.full.clone(),
+                value: "(varied)".into(),
+                message: m,
+            })?;
+        }
+        let encode = |v: &toml::Value, what: &str| {
+            toml::to_string(v).map_err(|e| Error::Invalid {
+                location: self.sweep_src.location(""),
+                key: what.into(),
+                value: label.into(),
+                message: format!("cannot be encoded: {e}"),
+            })
+        };
+        let vsrc = match veh {
+            Some(v) => TomlSource::new(
+                format!("<vehicle of sweep {} {label}>", self.name),
+                encode(&v, "vehicle_file")?,
+            ),
+            None => self.vehicle_src.clone(),
+        };
+        let src = TomlSource::new(
+            format!("<scenario of sweep {} {label}>", self.name),
+            encode(&scen, "scenario")?,
+        );
+        let file: ScenarioFile = parse_toml(&src)?;
+        Scenario::from_file_with_vehicle(&src, &self.base_dir, file, Some(&vsrc))
+    }
+}
+
+fn axis(src: &TomlSource, a: usize, g: &GridAxis) -> Result<Axis> {
+    let key = KeyPath::parse(&g.key)
+        .map_err(|m| src.invalid(&format!("grid.{a}.key"), format!("{:?}", g.key), &m))?;
+    let values = match (&g.values, &g.linspace) {
+        (Some(v), None) => {
+            if v.is_empty() {
+                return Err(src.invalid(&format!("grid.{a}.values"), "[]", "must not be empty"));
+            }
+            for (j, x) in v.iter().enumerate() {
+                let k = format!("grid.{a}.values.{j}");
+                match x {
+                    toml::Value::Float(f) => {
+                        src.finite(&k, *f)?;
+                    }
+                    toml::Value::Integer(_) | toml::Value::String(_) | toml::Value::Boolean(_) => {}
+                    other => {
+                        return Err(src.invalid(
+                            &k,
+                            other,
+                            "must be a float, integer, string or boolean",
+                        ));
+                    }
+                }
+                if v[..j].contains(x) {
+                    return Err(src.invalid(&k, x, "appears twice in this axis"));
+                }
+            }
+            v.clone()
+        }
+        (None, Some(l)) => {
+            let k = format!("grid.{a}.linspace");
+            src.finite(&format!("{k}.start"), l.start)?;
+            src.finite(&format!("{k}.stop"), l.stop)?;
+            if l.n == 0 || l.n > MAX_RUNS {
+                return Err(src.invalid(
+                    &format!("{k}.n"),
+                    l.n,
+                    &format!("must be in [1, {MAX_RUNS}]"),
+                ));
+            }
+            if l.n > 1 && l.start == l.stop {
+                return Err(src.invalid(
+                    &format!("{k}.stop"),
+                    l.stop,
+                    "must differ from start when n > 1",
+                ));
+            }
+            (0..l.n)
+                .map(|j| {
+                    let v = if l.n == 1 {
+                        l.start
+                    } else if j + 1 == l.n {
+                        l.stop
+                    } else {
+                        l.start + (l.stop - l.start) * j as f64 / (l.n - 1) as f64
+                    };
+                    toml::Value::Float(v)
+                })
+                .collect()
+        }
+        _ => {
+            return Err(src.invalid(
+                &format!("grid.{a}"),
+                format!("{:?}", g.key),
+                "needs exactly one of `values` or `linspace`",
+            ));
+        }
+    };
+    Ok(Axis { key, values })
+}
+
+fn dispersion(
+    src: &TomlSource,
+    d: usize,
+    disp: &Dispersion,
+    scen: &toml::Value,
+    veh: &toml::Value,
+) -> Result<Vec<Draw>> {
+    let here = format!("dispersion.{d}");
+    let keys: Vec<(String, String)> = match (&disp.key, &disp.keys) {
+        (Some(k), None) => vec![(format!("{here}.key"), k.clone())],
+        (None, Some(ks)) if !ks.is_empty() => ks
+            .iter()
+            .enumerate()
+            .map(|(j, k)| (format!("{here}.keys.{j}"), k.clone()))
+            .collect(),
+        _ => {
+            return Err(src.invalid(
+                &here,
+                "{..}",
+                "needs exactly one of `key` or a non-empty `keys`",
+            ));
+        }
+    };
+    let n_dist = [
+        disp.uniform.is_some(),
+        disp.normal.is_some(),
+        disp.relative.is_some(),
+        disp.horizontal_speed.is_some(),
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    if n_dist != 1 {
+        return Err(src.invalid(
+            &here,
+            format!("{n_dist} distributions"),
+            "needs exactly one of `uniform`, `normal`, `relative` or `horizontal_speed`",
+        ));
+    }
+    let mut out = Vec::with_capacity(keys.len());
+    for (where_, k) in keys {
+        let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
+        let root = match key.target {
+            Target::Scenario => scen,
+            Target::Vehicle => veh,
+        };
+        let base = get(root, &key.parts);
+        let base_float = || match base {
+            Some(toml::Value::Float(f)) => Ok(*f),
+            Some(other) => Err(src.invalid(
+                &where_,
+                format!("{k:?}"),
+                &format!(
+                    "is a {} in the base scenario; dispersions need a float",
+                    other.type_str()
+                ),
+            )),
+            None => Err(src.invalid(
+                &where_,
+                format!("{k:?}"),
+                "has no value in the base scenario (a misspelt key, or an optional key: \
+                 give it a value in the base or use `uniform`)",
+            )),
+        };
+        let dist = if let Some([lo, hi]) = disp.uniform {
+            src.finite(&format!("{here}.uniform.0"), lo)?;
+            src.finite(&format!("{here}.uniform.1"), hi)?;
+            if lo >= hi {
+                return Err(src.invalid(
+                    &format!("{here}.uniform.1"),
+                    hi,
+                    &format!("must be > lo = {lo}"),
+                ));
+            }
+            Distribution::Uniform { lo, hi }
+        } else if let Some(n) = disp.normal {
+            let std = src.positive(&format!("{here}.normal.std"), n.std)?;
+            let mean = match n.mean {
+                Some(m) => src.finite(&format!("{here}.normal.mean"), m)?,
+                None => base_float()?,
+            };
+            Distribution::Normal { mean, std }
+        } else if let Some(pct) = disp.relative {
+            let pct = src.finite(&format!("{here}.relative"), pct)?;
+            if pct <= 0.0 || pct >= 100.0 {
+                return Err(src.invalid(
+                    &format!("{here}.relative"),
+                    pct,
+                    "must be a percentage in (0, 100): 100 % or more can flip a coefficient's sign",
+                ));
+            }
+            let b = base_float()?;
+            if b == 0.0 {
+                return Err(src.invalid(
+                    &where_,
+                    format!("{k:?}"),
+                    "is 0 in the base scenario: a relative dispersion cannot vary it",
+                ));
+            }
+            let (lo, hi) = (b * (1.0 - pct / 100.0), b * (1.0 + pct / 100.0));
+            Distribution::Uniform {
+                lo: lo.min(hi),
+                hi: lo.max(hi),
+            }
+        } else if let Some([lo, hi]) = disp.horizontal_speed {
+            let k0 = format!("{here}.horizontal_speed.0");
+            let lo = src.in_range(&k0, lo, 0.0, 5.0)?;
+            let hi = src.in_range(&format!("{here}.horizontal_speed.1"), hi, 0.0, 5.0)?;
+            if lo >= hi {
+                return Err(src.invalid(
+                    &format!("{here}.horizontal_speed.1"),
+                    hi,
+                    &format!("must be > {lo}"),
+                ));
+            }
+            match base {
+                Some(toml::Value::Array(a)) if a.len() == 3 => {}
+                _ => {
+                    return Err(src.invalid(
+                        &where_,
+                        format!("{k:?}"),
+                        "horizontal_speed needs a 3-vector key such as `environment.current_ned`",
+                    ));
+                }
+            }
+            Distribution::Horizontal { lo, hi }
+        } else {
+            unreachable!("exactly one distribution checked above")
+        };
+        out.push(Draw {
+            key,
+            dist,
+            entry: d,
+        });
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn value(text: &str) -> toml::Value {
+        toml::from_str(text).unwrap()
+    }
+
+    #[test]
+    fn set_creates_tables_and_refuses_non_scalars_and_bad_indices() {
+        let mut v = value("a = [1.0, 2.0]\n[t]\nx = 1.0\n");
+        let p = |s: &str| s.split('.').map(str::to_owned).collect::<Vec<_>>();
+        set(&mut v, &p("t.x"), toml::Value::Float(3.0)).unwrap();
+        set(&mut v, &p("a.1"), toml::Value::Float(5.0)).unwrap();
+        set(&mut v, &p("n.m.k"), toml::Value::Integer(1)).unwrap();
+        assert_eq!(get(&v, &p("t.x")), Some(&toml::Value::Float(3.0)));
+        assert_eq!(get(&v, &p("a.1")), Some(&toml::Value::Float(5.0)));
+        assert_eq!(get(&v, &p("n.m.k")), Some(&toml::Value::Integer(1)));
+        assert!(
+            set(&mut v, &p("a.2"), toml::Value::Float(0.0))
+                .unwrap_err()
+                .contains("out of range")
+        );
+        assert!(
+            set(&mut v, &p("t"), toml::Value::Float(0.0))
+                .unwrap_err()
+                .contains("not a scalar")
+        );
+        assert!(
+            set(&mut v, &p("t.x.y"), toml::Value::Float(0.0))
+                .unwrap_err()
+                .contains("not a table")
+        );
+    }
+
+    #[test]
+    fn key_paths_parse_their_target() {
+        let k = KeyPath::parse("vehicle_file.hydrodynamics.m_uw").unwrap();
+        assert_eq!(k.target, Target::Vehicle);
+        assert_eq!(k.parts, ["hydrodynamics", "m_uw"]);
+        assert_eq!(KeyPath::parse("timing.h").unwrap().target, Target::Scenario);
+        assert!(KeyPath::parse("a..b").is_err());
+        assert!(KeyPath::parse("").is_err());
+        assert!(KeyPath::parse("vehicle_file.").is_err());
+        assert!(KeyPath::parse("a.b c").is_err());
+    }
+}

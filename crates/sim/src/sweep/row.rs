@@ -1,0 +1,188 @@
+//! The lines of `runs.csv` and `depth_error.csv`: one run each, formatted with the shortest
+//! round-trip text of every float, so a line is a pure function of the run.
+
+use super::plan::Plan;
+use crate::error::Error;
+use crate::executor::{Observer, Outcome, Row, RunReport, Violation};
+use crate::metrics::Metrics;
+use crate::output::fmt_f64;
+
+/// The metric columns of `runs.csv`, in order.
+pub const METRIC_COLUMNS: [&str; 7] = [
+    "rms_depth_error",
+    "max_depth_error",
+    "max_abs_theta",
+    "saturation_fraction",
+    "control_effort",
+    "delta_s_total_variation",
+    "max_abs_delta_s",
+];
+
+/// The outcome columns of `runs.csv`, after the varied values.
+pub const OUTCOME_COLUMNS: [&str; 4] = ["outcome", "detail", "event_t", "t_end"];
+
+/// Outcome kind of a run whose drawn scenario failed validation.
+pub const INVALID: &str = "invalid";
+
+/// How a run ended, for its line.
+#[derive(Debug)]
+pub enum RunResult<'a> {
+    /// It ran.
+    Ran(&'a RunReport, &'a Metrics),
+    /// Its scenario was rejected.
+    Invalid(&'a Error),
+}
+
+/// The values of one metrics record, in [`METRIC_COLUMNS`] order.
+pub fn metric_values(m: &Metrics) -> [f64; 7] {
+    [
+        // None (the run ended before the transient) is written as an empty cell.
+        m.rms_depth_error.unwrap_or(f64::NAN),
+        m.max_depth_error.unwrap_or(f64::NAN),
+        m.max_abs_theta,
+        m.saturation_fraction,
+        m.control_effort,
+        m.delta_s_total_variation,
+        m.max_abs_delta_s,
+    ]
+}
+
+/// A CSV field, quoted when it must be (messages of invalid runs).
+pub fn csv_field(s: &str) -> String {
+    let s = s.replace(['\n', '\r'], " ");
+    if s.contains([',', '"']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s
+    }
+}
+
+fn push_f64(line: &mut String, v: f64, buf: &mut ryu::Buffer) {
+    if v.is_finite() {
+        line.push_str(fmt_f64(v, buf));
+    }
+}
+
+/// The `runs.csv` header line (with its newline).
+pub fn runs_header(plan: &Plan) -> String {
+    let mut cols = vec!["run".to_owned()];
+    cols.extend(plan.value_columns().into_iter().map(|c| csv_field(&c)));
+    cols.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
+    cols.extend(METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
+    let mut s = cols.join(",");
+    s.push('\n');
+    s
+}
+
+/// Short name of what ended a run early.
+pub fn detail(o: &Outcome) -> String {
+    match o {
+        Outcome::Completed => String::new(),
+        Outcome::Diverged { variable, .. } => (*variable).to_owned(),
+        Outcome::EnvelopeViolated { what, .. } => match what {
+            Violation::NonFinite { variable } => format!("non-finite-{variable}"),
+            Violation::Surfaced { .. } => "surfaced".into(),
+            Violation::PitchLimit { .. } => "pitch-limit".into(),
+            Violation::DepthLimit { .. } => "depth-limit".into(),
+        },
+    }
+}
+
+/// Run `i`'s `runs.csv` line (with its newline).
+pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
+    let mut buf = ryu::Buffer::new();
+    let mut line = i.to_string();
+    for c in plan.value_cells(i) {
+        line.push(',');
+        line.push_str(&csv_field(&c));
+    }
+    match result {
+        RunResult::Ran(report, metrics) => {
+            line.push(',');
+            line.push_str(report.outcome.kind());
+            line.push(',');
+            line.push_str(&detail(&report.outcome));
+            line.push(',');
+            match report.outcome {
+                Outcome::Completed => {}
+                Outcome::Diverged { t, .. } | Outcome::EnvelopeViolated { t, .. } => {
+                    push_f64(&mut line, t, &mut buf)
+                }
+            }
+            line.push(',');
+            push_f64(&mut line, report.t_end, &mut buf);
+            for v in metric_values(metrics) {
+                line.push(',');
+                push_f64(&mut line, v, &mut buf);
+            }
+        }
+        RunResult::Invalid(e) => {
+            line.push(',');
+            line.push_str(INVALID);
+            line.push(',');
+            line.push_str(&csv_field(&e.to_string()));
+            line.push_str(",,");
+            for _ in METRIC_COLUMNS {
+                line.push(',');
+            }
+        }
+    }
+    line.push('\n');
+    line
+}
+
+/// The `depth_error.csv` header: `run` and the envelope times.
+pub fn errors_header(plan: &Plan) -> String {
+    let mut buf = ryu::Buffer::new();
+    let mut s = "run".to_owned();
+    for t in &plan.envelope_times {
+        s.push(',');
+        push_f64(&mut s, *t, &mut buf);
+    }
+    s.push('\n');
+    s
+}
+
+/// Run `i`'s `depth_error.csv` line: z − z_d at the envelope times (empty after the run ended).
+pub fn errors_line(i: u64, samples: &[f64]) -> String {
+    let mut buf = ryu::Buffer::new();
+    let mut s = i.to_string();
+    for v in samples {
+        s.push(',');
+        push_f64(&mut s, *v, &mut buf);
+    }
+    s.push('\n');
+    s
+}
+
+/// Samples z − z_d at the envelope times (the first plant step at or past each, within h/2).
+#[derive(Debug, Clone)]
+pub struct ErrorSampler<'a> {
+    times: &'a [f64],
+    half_h: f64,
+    next: usize,
+    /// The samples; NaN where the run never got.
+    pub values: Vec<f64>,
+}
+
+impl<'a> ErrorSampler<'a> {
+    /// A sampler at `times` for a run with plant step `h`.
+    pub fn new(times: &'a [f64], h: f64) -> Self {
+        Self {
+            times,
+            half_h: 0.5 * h,
+            next: 0,
+            values: vec![f64::NAN; times.len()],
+        }
+    }
+}
+
+impl Observer for ErrorSampler<'_> {
+    fn observe(&mut self, row: &Row<'_>) {
+        let e = row.state.eta[2] - row.reference.z_d[0];
+        while self.next < self.times.len() && row.t >= self.times[self.next] - self.half_h {
+            self.values[self.next] = e;
+            self.next += 1;
+        }
+    }
+}
