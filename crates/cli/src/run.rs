@@ -54,6 +54,11 @@ pub struct Summary<'a> {
     pub rows: usize,
     /// Wall time of the simulation [s].
     pub wall_time_s: f64,
+    /// Fault starts/ends and controller fallbacks, with their times.
+    pub events: &'a [auvdive_sim::faults::Event],
+    /// With faults: tolerated, degraded (which fallback, when) or aborted (why).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault_outcome: Option<auvdive_sim::faults::FaultOutcome>,
 }
 
 /// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
@@ -109,6 +114,14 @@ pub fn write_results(
         steps: report.steps,
         rows: series.rows(),
         wall_time_s: wall,
+        events: &report.events.events,
+        fault_outcome: (!scenario.faults.is_empty()).then(|| {
+            report.events.classify(
+                &report.outcome,
+                metrics.max_depth_error,
+                scenario.file.metrics.tolerated_depth_error,
+            )
+        }),
     };
     let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     json.push(b'\n');

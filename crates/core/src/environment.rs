@@ -37,4 +37,18 @@ pub struct Environment {
     pub tau_disturbance: Vector6<f64>,
     /// Additive pitch-acceleration disturbance Δq.
     pub pitch_disturbance: PitchDisturbance,
+    /// Extra buoyancy [N] beyond the vehicle's B (positive = more buoyant), acting at the
+    /// body origin (the centre of buoyancy of the built-in vehicles), e.g. a ballast change.
+    pub buoyancy_delta: f64,
+}
+
+impl Environment {
+    /// The body-axis force of [`Self::buoyancy_delta`] at attitude η: Rᵀ(Θ)·[0, 0, −ΔB].
+    pub fn buoyancy_force(&self, eta: &nalgebra::Vector6<f64>) -> Vector3<f64> {
+        if self.buoyancy_delta == 0.0 {
+            return Vector3::zeros();
+        }
+        let r = crate::math::rzyx(eta[3], eta[4], eta[5]);
+        r.transpose() * Vector3::new(0.0, 0.0, -self.buoyancy_delta)
+    }
 }

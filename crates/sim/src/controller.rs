@@ -1,26 +1,22 @@
-//! Dispatch over the controllers a scenario can name.
+//! Dispatch over the controllers a scenario can name: the one `match` over controller kinds.
 
 use auvdive_core::controllers::{
-    Controller, DepthPid, Diagnostics, Health, Measurement, NnBackstepping, OpenLoop, PvsAutopilot,
-    Reference,
+    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics,
+    Diagnostics, Health, Measurement, NnBackstepping, NnBacksteppingDiagnostics,
+    NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NoDiagnostics, OpenLoop, PvsAutopilot,
+    PvsAutopilotDiagnostics, Reference, SlidingMode, SlidingModeDiagnostics,
 };
 use auvdive_core::state::Actuators;
 
 /// The controllers a scenario can name: (kind, one line).
 pub const CONTROLLERS: &[(&str, &str)] = &[
     ("open-loop", "a schedule of fin and propeller commands"),
-    (
-        "depth-pid",
-        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane",
-    ),
-    (
-        "nn-backstepping",
-        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)",
-    ),
-    (
-        "pvs-autopilot",
-        "PythonVehicleSimulator's depth + heading autopilot (Fossen)",
-    ),
+    ("depth-pid", "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane"),
+    ("nn-backstepping", "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)"),
+    ("nn-backstepping-robust", "the paper's design made saturation-aware (docs/robust-controller.md)"),
+    ("sliding-mode", "sliding-mode depth controller (baseline)"),
+    ("backstepping", "plain backstepping on the nominal model (baseline)"),
+    ("pvs-autopilot", "PythonVehicleSimulator's depth + heading autopilot (Fossen)"),
 ];
 
 /// A controller built from a scenario.
@@ -32,6 +28,12 @@ pub enum AnyController {
     DepthPid(DepthPid),
     /// The paper's controller.
     NnBackstepping(Box<NnBackstepping>),
+    /// The saturation-aware form of the paper's controller.
+    NnBacksteppingRobust(Box<NnBacksteppingRobust>),
+    /// Sliding-mode baseline.
+    SlidingMode(SlidingMode),
+    /// Plain backstepping baseline.
+    Backstepping(Backstepping),
     /// The peer's autopilot.
     PvsAutopilot(PvsAutopilot),
 }
@@ -55,19 +57,22 @@ impl AnyController {
             Self::OpenLoop(_) => "open-loop",
             Self::DepthPid(_) => "depth-pid",
             Self::NnBackstepping(_) => "nn-backstepping",
+            Self::NnBacksteppingRobust(_) => "nn-backstepping-robust",
+            Self::SlidingMode(_) => "sliding-mode",
+            Self::Backstepping(_) => "backstepping",
             Self::PvsAutopilot(_) => "pvs-autopilot",
         }
     }
 
     /// Names of the diagnostic columns.
     pub fn diagnostic_names(&self) -> &'static [&'static str] {
-        use auvdive_core::controllers::{
-            DepthPidDiagnostics, NnBacksteppingDiagnostics, NoDiagnostics, PvsAutopilotDiagnostics,
-        };
         match self {
             Self::OpenLoop(_) => NoDiagnostics::NAMES,
             Self::DepthPid(_) => DepthPidDiagnostics::NAMES,
             Self::NnBackstepping(_) => NnBacksteppingDiagnostics::NAMES,
+            Self::NnBacksteppingRobust(_) => NnBacksteppingRobustDiagnostics::NAMES,
+            Self::SlidingMode(_) => SlidingModeDiagnostics::NAMES,
+            Self::Backstepping(_) => BacksteppingDiagnostics::NAMES,
             Self::PvsAutopilot(_) => PvsAutopilotDiagnostics::NAMES,
         }
     }
@@ -84,6 +89,9 @@ impl AnyController {
             Self::OpenLoop(c) => step_typed(c, m, r, dt, diagnostics),
             Self::DepthPid(c) => step_typed(c, m, r, dt, diagnostics),
             Self::NnBackstepping(c) => step_typed(c.as_mut(), m, r, dt, diagnostics),
+            Self::NnBacksteppingRobust(c) => step_typed(c.as_mut(), m, r, dt, diagnostics),
+            Self::SlidingMode(c) => step_typed(c, m, r, dt, diagnostics),
+            Self::Backstepping(c) => step_typed(c, m, r, dt, diagnostics),
             Self::PvsAutopilot(c) => step_typed(c, m, r, dt, diagnostics),
         }
     }

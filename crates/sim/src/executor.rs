@@ -4,8 +4,11 @@
 //! [`Outcome`]), not an error, and no non-finite value ever reaches an observer.
 
 use crate::controller::AnyController;
+use crate::faults;
 use crate::scenario::{Scenario, Stepping};
-use auvdive_core::controllers::{Health, Measurement, Reference};
+use crate::sensors::Sensors;
+use auvdive_core::controllers::guard::InputGuard;
+use auvdive_core::controllers::{Health, Reference};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
 use serde::Serialize;
@@ -147,6 +150,8 @@ pub struct RunReport {
     pub steps: u64,
     /// Time of the last observed row [s].
     pub t_end: f64,
+    /// Fault starts and ends and the controller's fallbacks, with their times.
+    pub events: faults::EventLog,
 }
 
 /// Column names of the state part of a row, for error reporting.
@@ -212,11 +217,31 @@ fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outc
 /// Advance the plant of `scenario` one step h from `x` at time `t` under `command` held.
 pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f64) -> PlantState {
     let (plant, env, h) = (&scenario.plant, &scenario.environment, scenario.settings.h);
+    let faults = &scenario.faults;
     match scenario.settings.stepping {
-        Stepping::Integrate(integrator) => {
+        Stepping::Integrate(integrator) if faults.is_empty() => {
             let mut x0 = *x;
             x0.actuators = plant.actuators().step(&x.actuators, command, h);
             integrator.step(|tt, s| plant.derivative(tt, s, env), t, &x0, h)
+        }
+        Stepping::Integrate(integrator) => {
+            // Faults act on the plant only (the controller sees their effect): on the
+            // actuator positions, on the positions the forces see, and on the environment.
+            let mut x0 = *x;
+            x0.actuators = plant.actuators().step(&x.actuators, command, h);
+            faults::apply_actuator_faults(faults, t, h, x, &mut x0, plant.actuators());
+            if faults::propeller_lost(faults, t) {
+                x0.actuators.n = 0.0;
+            }
+            let mut stopped = x0;
+            stopped.actuators.n = 0.0;
+            let env = faults::effective_environment(faults, t, env, plant.thrust(&stopped));
+            integrator.step(
+                |tt, s| plant.derivative(tt, &faults::effective_actuators(faults, t, s), &env),
+                t,
+                &x0,
+                h,
+            )
         }
         // Validated at load: peer stepping only exists for the fossen six-dof plant.
         Stepping::PeerEuler => plant.peer_step(x, command, env, h).unwrap_or(*x),
@@ -235,6 +260,10 @@ pub fn run_with(
     let plant = &scenario.plant;
     let names = controller.diagnostic_names();
     let mut diagnostics = vec![0.0; names.len()];
+    let mut sensors = Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed);
+    // Validated at load, so construction cannot fail; a failure would mean no guard at all.
+    let mut guard = InputGuard::new(scenario.guard, st.ts).ok();
+    let mut events = faults::EventLog::new(&scenario.faults);
     let mut x = scenario.initial;
     let mut command = Actuators::default();
     let mut health = Health::Ok;
@@ -253,12 +282,14 @@ pub fn run_with(
         }
         let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
         if stop.is_none() && k % st.control_every == 0 {
-            let m = Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            };
-            (command, health) = controller.step(&m, &reference, st.ts, &mut diagnostics);
+            let m = sensors.measure(t, &x);
+            match guard.as_mut().and_then(|g| g.check(&m, &reference, st.ts)) {
+                // The controller is not called: its adaptation is frozen, the command held.
+                Some(h) => health = h,
+                None => {
+                    (command, health) = controller.step(&m, &reference, st.ts, &mut diagnostics);
+                }
+            }
             if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
                 outcome = Outcome::EnvelopeViolated {
                     t,
@@ -267,6 +298,7 @@ pub fn run_with(
                 break;
             }
         }
+        events.record(t, health);
         observer.observe(&Row {
             step: k,
             t,
@@ -296,6 +328,7 @@ pub fn run_with(
         outcome,
         steps: k,
         t_end,
+        events,
     }
 }
 

@@ -5,6 +5,7 @@
 
 mod backstepping;
 mod depth_pid;
+pub mod guard;
 pub mod nn_backstepping;
 pub mod nn_backstepping_robust;
 mod open_loop;
@@ -80,16 +81,20 @@ pub enum Health {
     /// The law's own result was non-finite (overflow on extreme but finite inputs): the last
     /// safe command is held and the controller's state is left as it was.
     HeldBadOutput,
+    /// A measurement has not changed for an implausible time (a frozen sensor): the last safe
+    /// command is held.
+    HeldStaleInput,
 }
 
 impl Health {
-    /// Numeric code for recording: 0 ok, 1 bad input, 2 bad dt, 3 bad output.
+    /// Numeric code for recording: 0 ok, 1 bad input, 2 bad dt, 3 bad output, 4 stale input.
     pub fn code(self) -> f64 {
         match self {
             Self::Ok => 0.0,
             Self::HeldBadInput => 1.0,
             Self::HeldBadDt => 2.0,
             Self::HeldBadOutput => 3.0,
+            Self::HeldStaleInput => 4.0,
         }
     }
 }

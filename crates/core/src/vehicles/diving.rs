@@ -106,7 +106,10 @@ impl<V: RigidBodyModel> Plant for DivingModel<V> {
         let current = Vector3::new(env.current_ned.x, 0.0, env.current_ned.z);
         let nu_c = current_in_body(&eta, &current);
         let nu_r = nu - nu_c;
-        let f = self.vehicle.generalized_force(&eta, &nu_r, &x.actuators) + env.tau_disturbance;
+        let mut f = self.vehicle.generalized_force(&eta, &nu_r, &x.actuators) + env.tau_disturbance;
+        let fb = env.buoyancy_force(&eta);
+        f[0] += fb.x;
+        f[2] += fb.z;
         let acc = self.m_free_inv * Vector3::new(f[0], f[2], f[4]);
         let dc = current_rate_in_body(&nu, &nu_c);
         let (u, w, q) = (x.nu[0], x.nu[2], x.nu[4]);

@@ -24,7 +24,12 @@ impl<V: RigidBodyModel> Plant for SixDof<V> {
     fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
         let nu_c = current_in_body(&x.eta, &env.current_ned);
         let nu_r = x.nu - nu_c;
-        let f = self.vehicle.generalized_force(&x.eta, &nu_r, &x.actuators) + env.tau_disturbance;
+        let mut f =
+            self.vehicle.generalized_force(&x.eta, &nu_r, &x.actuators) + env.tau_disturbance;
+        let fb = env.buoyancy_force(&x.eta);
+        f[0] += fb.x;
+        f[1] += fb.y;
+        f[2] += fb.z;
         let mut nu_dot = self.vehicle.mass_matrix_inv() * f + current_rate_in_body(&x.nu, &nu_c);
         nu_dot[4] += env.pitch_disturbance.delta_q(t, x.nu[4]);
         StateDerivative {

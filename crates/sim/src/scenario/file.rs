@@ -3,7 +3,10 @@
 
 use crate::reference::DepthTrajectory;
 use auvdive_core::controllers::nn_backstepping::{Bounding, DerivativeMode};
-use auvdive_core::controllers::{DepthPidGains, NnBacksteppingGains, PvsAutopilotGains};
+use auvdive_core::controllers::{
+    BacksteppingGains, DepthPidGains, NnBacksteppingGains, NnBacksteppingRobustGains,
+    PvsAutopilotGains, SlidingModeGains,
+};
 use serde::{Deserialize, Serialize};
 
 /// A whole scenario file.
@@ -41,6 +44,15 @@ pub struct ScenarioFile {
     /// Metric settings.
     #[serde(default)]
     pub metrics: MetricsSection,
+    /// Sensor models per channel (identity when absent).
+    #[serde(default)]
+    pub sensors: crate::sensors::SensorsSection,
+    /// Scheduled faults.
+    #[serde(default)]
+    pub faults: Vec<crate::faults::Fault>,
+    /// The input guard in front of the controller (frozen sensors, bad dt).
+    #[serde(default)]
+    pub guard: auvdive_core::controllers::guard::GuardSettings,
 }
 
 /// Which plant equations to integrate.
@@ -236,6 +248,27 @@ pub enum ControllerSection {
         #[serde(default)]
         gains: PvsAutopilotGains,
     },
+    /// The paper's design made saturation-aware (docs/robust-controller.md).
+    NnBacksteppingRobust {
+        /// Gains (defaults for REMUS 100 with 20° fins).
+        #[serde(default)]
+        gains: NnBacksteppingRobustGains,
+        /// The basis; default the 18-entry longitudinal basis without v̇.
+        #[serde(default)]
+        basis: Option<BasisSpec>,
+    },
+    /// A sliding-mode depth controller (baseline).
+    SlidingMode {
+        /// Gains.
+        #[serde(default)]
+        gains: SlidingModeGains,
+    },
+    /// Plain (non-adaptive) backstepping on the nominal model (baseline).
+    Backstepping {
+        /// Gains.
+        #[serde(default)]
+        gains: BacksteppingGains,
+    },
 }
 
 /// The basis Φ of the network: a preset name or a list of named blocks.
@@ -370,9 +403,21 @@ impl Default for EnvelopeSection {
 }
 
 /// Metric settings.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MetricsSection {
     /// Metrics "after the transient" start here [s]. Default 0.
     pub transient: f64,
+    /// With faults: the max depth error after the transient [m] up to which a run counts as
+    /// "tolerated". Default 1.
+    pub tolerated_depth_error: f64,
+}
+
+impl Default for MetricsSection {
+    fn default() -> Self {
+        Self {
+            transient: 0.0,
+            tolerated_depth_error: 1.0,
+        }
+    }
 }

@@ -10,8 +10,9 @@ use crate::toml_input::{TomlSource, parse_toml};
 use crate::vehicle::{FinFile, Vehicle, VehicleFile};
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisBlock, BasisPreset};
 use auvdive_core::controllers::{
-    DepthPid, NnBackstepping, NnBacksteppingOptions, OpenLoop, OpenLoopSegment, PvsAutopilot,
-    Reference,
+    Backstepping, DepthPid, NnBackstepping, NnBacksteppingOptions, NnBacksteppingRobust,
+    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, Reference,
+    SlidingMode,
 };
 use auvdive_core::environment::{Environment, PitchDisturbance};
 use auvdive_core::integrators::Integrator;
@@ -162,6 +163,12 @@ pub struct Scenario {
     pub environment: Environment,
     /// Settings.
     pub settings: RunSettings,
+    /// Sensor models.
+    pub sensors: crate::sensors::SensorsSection,
+    /// Scheduled faults.
+    pub faults: Vec<crate::faults::Fault>,
+    /// The input guard's settings.
+    pub guard: auvdive_core::controllers::guard::GuardSettings,
 }
 
 impl Scenario {
@@ -265,9 +272,13 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
-        let controller = controller(src, &file.controller)?;
+        let controller = build_controller(src, &file.controller)?;
         let reference = reference(src, &file)?;
         let environment = environment(src, &file)?;
+        validate_sensors(src, &file.sensors)?;
+        validate_faults(src, &file)?;
+        file.guard.validate().map_err(|e| src.param_error("guard", &e))?;
+        src.positive("metrics.tolerated_depth_error", file.metrics.tolerated_depth_error)?;
         let mut hasher = Sha256::new();
         hasher.update(src.text.as_bytes());
         hasher.update([0u8]);
@@ -278,6 +289,9 @@ impl Scenario {
             .map(|b| format!("{b:02x}"))
             .collect();
         Ok(Self {
+            sensors: file.sensors,
+            faults: file.faults.clone(),
+            guard: file.guard,
             file,
             source: src.name.clone(),
             hash,
@@ -558,6 +572,12 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
     Ok(x)
 }
 
+/// Build and validate the controller of a `[controller]` section on its own, exactly as a
+/// scenario does (for hosts that embed a controller without a scenario: the C ABI).
+pub fn build_controller(src: &TomlSource, section: &ControllerSection) -> Result<AnyController> {
+    controller(src, section)
+}
+
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
     match c {
         ControllerSection::OpenLoop { schedule } => {
@@ -632,6 +652,23 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
         }
         ControllerSection::PvsAutopilot { gains } => PvsAutopilot::new(*gains)
             .map(AnyController::PvsAutopilot)
+            .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::NnBacksteppingRobust { gains, basis } => {
+            let options = match basis {
+                Some(b) => NnBacksteppingRobustOptions {
+                    basis: nn_basis(src, b)?,
+                },
+                None => NnBacksteppingRobustOptions::default(),
+            };
+            NnBacksteppingRobust::new(*gains, options)
+                .map(|c| AnyController::NnBacksteppingRobust(Box::new(c)))
+                .map_err(|e| src.param_error("controller.gains", &e))
+        }
+        ControllerSection::SlidingMode { gains } => SlidingMode::new(*gains)
+            .map(AnyController::SlidingMode)
+            .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::Backstepping { gains } => Backstepping::new(*gains)
+            .map(AnyController::Backstepping)
             .map_err(|e| src.param_error("controller.gains", &e)),
     }
 }
@@ -715,6 +752,68 @@ fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
     })
 }
 
+fn validate_sensors(src: &TomlSource, s: &crate::sensors::SensorsSection) -> Result<()> {
+    for c in crate::faults::Channel::ALL {
+        let Some(spec) = s.get(c) else { continue };
+        let k = |n: &str| format!("sensors.{}.{n}", c.name());
+        src.non_negative(&k("noise_std"), spec.noise_std)?;
+        src.finite(&k("bias"), spec.bias)?;
+        src.finite(&k("drift_per_s"), spec.drift_per_s)?;
+        src.non_negative(&k("quantization"), spec.quantization)?;
+        src.in_range(&k("delay_s"), spec.delay_s, 0.0, 10.0)?;
+        if !(spec.dropout.is_finite() && (0.0..1.0).contains(&spec.dropout)) {
+            return Err(src.invalid(&k("dropout"), spec.dropout, "must be in [0, 1)"));
+        }
+        src.non_negative(&k("rate_hz"), spec.rate_hz)?;
+    }
+    Ok(())
+}
+
+fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
+    use crate::faults::FaultKind as K;
+    if !f.faults.is_empty() && f.timing.integrator == IntegratorKind::PeerEuler {
+        return Err(src.invalid(
+            "faults",
+            f.faults.len(),
+            "cannot be combined with integrator = \"peer-euler\"",
+        ));
+    }
+    for (i, fault) in f.faults.iter().enumerate() {
+        let k = |n: &str| format!("faults.{i}.{n}");
+        src.non_negative(&k("t_start"), fault.t_start)?;
+        if let Some(d) = fault.duration {
+            src.positive(&k("duration"), d)?;
+        }
+        match fault.kind {
+            K::SensorGlitch { offset, .. } => {
+                src.finite(&k("offset"), offset)?;
+            }
+            K::SensorDelayed { delay_s, .. } => {
+                src.in_range(&k("delay_s"), delay_s, 0.0, 10.0)?;
+            }
+            K::FinStuck { angle_deg, .. } => {
+                src.in_range(&k("angle_deg"), angle_deg, -90.0, 90.0)?;
+            }
+            K::FinSlow { rate_deg_s, .. } => {
+                src.positive(&k("rate_deg_s"), rate_deg_s)?;
+            }
+            K::FinWeak { effectiveness, .. } => {
+                src.in_range(&k("effectiveness"), effectiveness, 0.0, 1.0)?;
+            }
+            K::CurrentStep { delta_ned } => {
+                for (j, v) in delta_ned.iter().enumerate() {
+                    src.in_range(&k(&format!("delta_ned.{j}")), *v, -5.0, 5.0)?;
+                }
+            }
+            K::BuoyancyStep { delta_n } => {
+                src.in_range(&k("delta_n"), delta_n, -1000.0, 1000.0)?;
+            }
+            K::SensorOff { .. } | K::SensorStuck { .. } | K::SensorNan { .. } | K::FinJammed { .. } | K::PropellerLoss => {}
+        }
+    }
+    Ok(())
+}
+
 fn environment(src: &TomlSource, f: &ScenarioFile) -> Result<Environment> {
     let e = &f.environment;
     let vec3 = |key: &str, v: [f64; 3]| -> Result<Vector3<f64>> {
@@ -744,5 +843,6 @@ fn environment(src: &TomlSource, f: &ScenarioFile) -> Result<Environment> {
         current_ned: current,
         tau_disturbance: Vector6::new(force.x, force.y, force.z, moment.x, moment.y, moment.z),
         pitch_disturbance,
+        buoyancy_delta: 0.0,
     })
 }

@@ -107,13 +107,13 @@ mod tests {
     fn names_match_values() {
         let d = NnBacksteppingDiagnostics {
             x3: 3.0,
-            delta_s_unsat: 19.0,
+            delta_s_unsat: 18.0,
             ..Default::default()
         };
-        let mut out = [0.0; 19];
+        let mut out = [0.0; 18];
         d.write_values(&mut out);
         assert_eq!(NnBacksteppingDiagnostics::NAMES.len(), out.len());
         assert_eq!(out[2], 3.0);
-        assert_eq!(out[18], 19.0);
+        assert_eq!(out[17], 18.0);
     }
 }

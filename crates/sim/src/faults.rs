@@ -1,0 +1,406 @@
+//! Fault injection, scheduled in the scenario (`[[faults]]`): sensor faults change what the
+//! controller measures, actuator and environment faults change the plant. Controllers never
+//! see a fault, only its effect. After the run each fault scenario gets exactly one
+//! [`FaultOutcome`]: tolerated, degraded (a named fallback engaged, with the time) or aborted.
+
+use crate::executor::Outcome;
+use auvdive_core::actuators::ActuatorSet;
+use auvdive_core::controllers::Health;
+use auvdive_core::environment::Environment;
+use auvdive_core::state::PlantState;
+use serde::{Deserialize, Serialize};
+
+/// A sensor channel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Channel {
+    /// z [m].
+    Depth,
+    /// φ, θ, ψ [rad].
+    Attitude,
+    /// p, q, r [rad/s].
+    Rates,
+    /// u, v, w [m/s].
+    Velocity,
+    /// x, y [m].
+    Position,
+}
+
+impl Channel {
+    /// Every channel, in the order of [`crate::sensors`]' state.
+    pub const ALL: [Self; 5] = [
+        Self::Depth,
+        Self::Attitude,
+        Self::Rates,
+        Self::Velocity,
+        Self::Position,
+    ];
+
+    /// Index in [`Self::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Name as written in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Depth => "depth",
+            Self::Attitude => "attitude",
+            Self::Rates => "rates",
+            Self::Velocity => "velocity",
+            Self::Position => "position",
+        }
+    }
+}
+
+/// A fin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Fin {
+    /// The stern plane δs.
+    SternPlane,
+    /// The rudder δr.
+    Rudder,
+}
+
+/// Which limit a jammed fin sticks at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Side {
+    /// +limit.
+    Positive,
+    /// −limit.
+    Negative,
+}
+
+/// What goes wrong.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum FaultKind {
+    /// The channel delivers no data (NaN).
+    SensorOff {
+        /// Channel.
+        sensor: Channel,
+    },
+    /// The channel repeats the value it had when the fault began.
+    SensorStuck {
+        /// Channel.
+        sensor: Channel,
+    },
+    /// The channel reads `offset` too high (a spike when the duration is one sample).
+    SensorGlitch {
+        /// Channel.
+        sensor: Channel,
+        /// Offset in the channel's SI unit (m, rad, rad/s, m/s).
+        offset: f64,
+    },
+    /// One NaN frame at `t_start`.
+    SensorNan {
+        /// Channel.
+        sensor: Channel,
+    },
+    /// The channel arrives `delay_s` late.
+    SensorDelayed {
+        /// Channel.
+        sensor: Channel,
+        /// Extra delay [s].
+        delay_s: f64,
+    },
+    /// The fin is stuck at `angle_deg`.
+    FinStuck {
+        /// Fin.
+        fin: Fin,
+        /// Angle [deg].
+        angle_deg: f64,
+    },
+    /// The fin is jammed at its limit.
+    FinJammed {
+        /// Fin.
+        fin: Fin,
+        /// Which limit.
+        side: Side,
+    },
+    /// The fin moves at most `rate_deg_s`.
+    FinSlow {
+        /// Fin.
+        fin: Fin,
+        /// Rate limit [deg/s].
+        rate_deg_s: f64,
+    },
+    /// The fin's force is `effectiveness` × nominal.
+    FinWeak {
+        /// Fin.
+        fin: Fin,
+        /// Effectiveness in [0, 1].
+        effectiveness: f64,
+    },
+    /// The propeller stops making thrust.
+    PropellerLoss,
+    /// The current changes by `delta_ned` [m/s].
+    CurrentStep {
+        /// Change of the NED current [m/s].
+        delta_ned: [f64; 3],
+    },
+    /// Buoyancy changes by `delta_n` [N] (positive = more buoyant).
+    BuoyancyStep {
+        /// Change of B [N].
+        delta_n: f64,
+    },
+}
+
+impl FaultKind {
+    /// The kind's name as written in files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Self::SensorOff { .. } => "sensor-off",
+            Self::SensorStuck { .. } => "sensor-stuck",
+            Self::SensorGlitch { .. } => "sensor-glitch",
+            Self::SensorNan { .. } => "sensor-nan",
+            Self::SensorDelayed { .. } => "sensor-delayed",
+            Self::FinStuck { .. } => "fin-stuck",
+            Self::FinJammed { .. } => "fin-jammed",
+            Self::FinSlow { .. } => "fin-slow",
+            Self::FinWeak { .. } => "fin-weak",
+            Self::PropellerLoss => "propeller-loss",
+            Self::CurrentStep { .. } => "current-step",
+            Self::BuoyancyStep { .. } => "buoyancy-step",
+        }
+    }
+}
+
+/// One scheduled fault.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Fault {
+    /// Start [s].
+    pub t_start: f64,
+    /// Duration [s]; permanent when absent.
+    pub duration: Option<f64>,
+    /// What goes wrong.
+    #[serde(flatten)]
+    pub kind: FaultKind,
+}
+
+impl Fault {
+    /// Active at time `t`.
+    pub fn active(&self, t: f64) -> bool {
+        t >= self.t_start && self.duration.is_none_or(|d| t < self.t_start + d)
+    }
+
+    /// One phrase.
+    pub fn describe(&self) -> String {
+        let what = match self.kind {
+            FaultKind::SensorOff { sensor }
+            | FaultKind::SensorStuck { sensor }
+            | FaultKind::SensorGlitch { sensor, .. }
+            | FaultKind::SensorNan { sensor }
+            | FaultKind::SensorDelayed { sensor, .. } => format!("{} sensor", sensor.name()),
+            FaultKind::FinStuck { fin, .. }
+            | FaultKind::FinJammed { fin, .. }
+            | FaultKind::FinSlow { fin, .. }
+            | FaultKind::FinWeak { fin, .. } => format!("{fin:?}").to_lowercase(),
+            _ => String::new(),
+        };
+        format!("{} {what}", self.kind.name()).trim().to_owned()
+    }
+}
+
+/// The plant-side effect of the faults active at `t`: actuator positions after the actuator
+/// update (stuck, jammed, slow), the effective positions the forces see (weak), and the
+/// environment (propeller loss, current and buoyancy steps).
+pub fn apply_actuator_faults(
+    faults: &[Fault],
+    t: f64,
+    h: f64,
+    before: &PlantState,
+    after: &mut PlantState,
+    set: &ActuatorSet,
+) {
+    for f in faults.iter().filter(|f| f.active(t)) {
+        let (fin, limit) = match f.kind {
+            FaultKind::FinStuck { fin, .. }
+            | FaultKind::FinJammed { fin, .. }
+            | FaultKind::FinSlow { fin, .. } => match fin {
+                Fin::SternPlane => (fin, set.stern_plane.limit),
+                Fin::Rudder => (fin, set.rudder.limit),
+            },
+            _ => continue,
+        };
+        let (old, new) = match fin {
+            Fin::SternPlane => (before.actuators.delta_s, &mut after.actuators.delta_s),
+            Fin::Rudder => (before.actuators.delta_r, &mut after.actuators.delta_r),
+        };
+        *new = match f.kind {
+            FaultKind::FinStuck { angle_deg, .. } => angle_deg.to_radians(),
+            FaultKind::FinJammed { side, .. } => {
+                let l = if limit.is_finite() { limit } else { 0.0 };
+                if side == Side::Positive { l } else { -l }
+            }
+            FaultKind::FinSlow { rate_deg_s, .. } => {
+                old + auvdive_core::math::sat(*new - old, rate_deg_s.to_radians() * h)
+            }
+            _ => *new,
+        };
+    }
+}
+
+/// The actuator positions the forces see at `t` (a weak fin acts like a smaller angle).
+pub fn effective_actuators(faults: &[Fault], t: f64, x: &PlantState) -> PlantState {
+    let mut e = *x;
+    for f in faults.iter().filter(|f| f.active(t)) {
+        if let FaultKind::FinWeak { fin, effectiveness } = f.kind {
+            match fin {
+                Fin::SternPlane => e.actuators.delta_s *= effectiveness,
+                Fin::Rudder => e.actuators.delta_r *= effectiveness,
+            }
+        }
+    }
+    e
+}
+
+/// The environment at `t` with the active propeller, current and buoyancy faults.
+/// `thrust_without_propeller` is the thrust [N] the propulsion model gives at n = 0 (a
+/// constant-thrust model keeps its thrust at any n, so the loss removes it).
+pub fn effective_environment(
+    faults: &[Fault],
+    t: f64,
+    env: &Environment,
+    thrust_without_propeller: f64,
+) -> Environment {
+    let mut e = *env;
+    for f in faults.iter().filter(|f| f.active(t)) {
+        match f.kind {
+            FaultKind::PropellerLoss => e.tau_disturbance[0] -= thrust_without_propeller,
+            FaultKind::CurrentStep { delta_ned } => {
+                e.current_ned += auvdive_core::nalgebra::Vector3::from(delta_ned);
+            }
+            FaultKind::BuoyancyStep { delta_n } => e.buoyancy_delta += delta_n,
+            _ => {}
+        }
+    }
+    e
+}
+
+/// Whether any active fault stops the propeller at `t`.
+pub fn propeller_lost(faults: &[Fault], t: f64) -> bool {
+    faults
+        .iter()
+        .any(|f| f.active(t) && matches!(f.kind, FaultKind::PropellerLoss))
+}
+
+/// Something that happened during a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Event {
+    /// Time [s].
+    pub t: f64,
+    /// What happened.
+    pub what: String,
+}
+
+/// How a run with faults ended.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum FaultOutcome {
+    /// The run completed, the controller never fell back and the depth error stayed within
+    /// the tolerated bound after the transient.
+    Tolerated,
+    /// The run completed but a fallback engaged, or the tracking bound was exceeded.
+    Degraded {
+        /// The fallback (or `none` when only the bound was exceeded).
+        fallback: String,
+        /// When it first engaged [s].
+        t: f64,
+    },
+    /// The run ended early.
+    Aborted {
+        /// Why.
+        reason: String,
+    },
+}
+
+/// Records fault starts and ends and the controller's health transitions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventLog {
+    faults: Vec<Fault>,
+    active: Vec<bool>,
+    health: Health,
+    /// Events in time order.
+    pub events: Vec<Event>,
+    /// First time a fallback engaged, and which.
+    pub first_fallback: Option<(f64, String)>,
+}
+
+impl EventLog {
+    /// A log for a scenario's faults.
+    pub fn new(faults: &[Fault]) -> Self {
+        Self {
+            faults: faults.to_vec(),
+            active: vec![false; faults.len()],
+            health: Health::Ok,
+            events: Vec::new(),
+            first_fallback: None,
+        }
+    }
+
+    /// The single outcome of the run.
+    pub fn classify(&self, outcome: &Outcome, max_error_after_transient: Option<f64>, tolerated: f64) -> FaultOutcome {
+        if *outcome != Outcome::Completed {
+            return FaultOutcome::Aborted {
+                reason: outcome.describe(),
+            };
+        }
+        if let Some((t, f)) = &self.first_fallback {
+            return FaultOutcome::Degraded {
+                fallback: f.clone(),
+                t: *t,
+            };
+        }
+        match max_error_after_transient {
+            Some(e) if e > tolerated => FaultOutcome::Degraded {
+                fallback: format!("none: the depth error reached {e:.3} m > {tolerated} m tolerated"),
+                t: self.events.first().map_or(0.0, |e| e.t),
+            },
+            _ => FaultOutcome::Tolerated,
+        }
+    }
+}
+
+fn fallback_name(h: Health) -> &'static str {
+    match h {
+        Health::Ok => "none",
+        Health::HeldBadInput => "hold-last-command (non-finite measurement)",
+        Health::HeldBadDt => "hold-last-command (bad control period)",
+        Health::HeldBadOutput => "hold-last-command (non-finite control law result)",
+        Health::HeldStaleInput => "hold-last-command (frozen depth sensor)",
+    }
+}
+
+impl EventLog {
+    /// Note the state of the run at time `t` with the controller's `health`.
+    pub fn record(&mut self, t: f64, health: Health) {
+        for (i, f) in self.faults.iter().enumerate() {
+            let now = f.active(t);
+            if now != self.active[i] {
+                self.active[i] = now;
+                let edge = if now { "starts" } else { "ends" };
+                self.events.push(Event {
+                    t,
+                    what: format!("fault {edge}: {}", f.describe()),
+                });
+            }
+        }
+        if health != self.health {
+            let what = if health == Health::Ok {
+                "controller recovered: fresh valid input".to_owned()
+            } else {
+                let name = fallback_name(health);
+                if self.first_fallback.is_none() {
+                    self.first_fallback = Some((t, name.to_owned()));
+                }
+                format!("controller fallback engaged: {name}")
+            };
+            self.events.push(Event { t, what });
+            self.health = health;
+        }
+    }
+}
