@@ -89,7 +89,6 @@ struct Summary<'a> {
     sweep: &'a str,
     description: &'a str,
     base_scenario: &'a str,
-    base_source: &'a str,
     auvdive_version: &'static str,
     seed: u64,
     runs_in_sweep: u64,
@@ -105,6 +104,9 @@ struct Summary<'a> {
 fn describe(d: &Distribution) -> String {
     match d {
         Distribution::Uniform { lo, hi } => format!("uniform [{lo}, {hi})"),
+        Distribution::Relative { base, frac } => {
+            format!("uniform within +-{} % of {base}", frac * 100.0)
+        }
         Distribution::Normal { mean, std } => format!("normal mean {mean} std {std}"),
         Distribution::Horizontal { lo, hi } => {
             format!("horizontal vector, speed uniform [{lo}, {hi}) m/s, direction uniform")
@@ -123,7 +125,6 @@ fn write_summary(
         sweep: &plan.name,
         description: &plan.description,
         base_scenario: plan.base.name(),
-        base_source: &plan.base_src.name,
         auvdive_version: env!("CARGO_PKG_VERSION"),
         seed: plan.seed,
         runs_in_sweep: plan.total,
@@ -190,10 +191,12 @@ fn save(
 /// The sweep figures: heat maps for 2-D grids, RMS-vs-value for 1-D grids, histogram and
 /// depth-error envelope for dispersions.
 fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_sim::Error> {
+    // Single-value axes do not change the cells' row-major order: plot over the others.
+    let varied: Vec<_> = plan.axes.iter().filter(|a| a.values.len() > 1).collect();
     if let Some(g) = &agg.grid {
-        if plan.axes.len() == 2 {
-            let (x, xn) = axis_coords(&plan.axes[1].values);
-            let (y, yn) = axis_coords(&plan.axes[0].values);
+        if varied.len() == 2 {
+            let (x, xn) = axis_coords(&varied[1].values);
+            let (y, yn) = axis_coords(&varied[0].values);
             let label = |k: &str, n: bool| {
                 if n {
                     k.to_owned()
@@ -201,8 +204,8 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                     format!("index of {k}")
                 }
             };
-            let x_label = label(&plan.axes[1].key.full, xn);
-            let y_label = label(&plan.axes[0].key.full, yn);
+            let x_label = label(&varied[1].key.full, xn);
+            let y_label = label(&varied[0].key.full, yn);
             for (stem, title, values, vlabel) in [
                 (
                     "heatmap_outcome",
@@ -230,9 +233,9 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                 };
                 save(dir, stem, hm.render_png(), hm.render_svg())?;
             }
-        } else if plan.axes.len() == 1 {
-            let (x, xn) = axis_coords(&plan.axes[0].values);
-            let k = &plan.axes[0].key.full;
+        } else if varied.len() == 1 {
+            let (x, xn) = axis_coords(&varied[0].values);
+            let k = &varied[0].key.full;
             let fig = Figure {
                 title: format!("{}: RMS depth error over {k}", plan.name),
                 panels: vec![

@@ -78,6 +78,10 @@ pub struct Dispersion {
     /// For a 3-vector key (`environment.current_ned`): a horizontal vector with speed
     /// uniform in `[lo, hi]` [m/s] and direction uniform in [0, 360) deg; the third entry is 0.
     pub horizontal_speed: Option<[f64; 2]>,
+    /// With `keys`: one draw shared by all of them (for `relative`, the same factor), e.g. for
+    /// coefficients that must stay equal (Y_rdot = N_vdot). Default false: independent draws.
+    #[serde(default)]
+    pub linked: bool,
 }
 
 /// A normal distribution.

@@ -93,6 +93,13 @@ pub enum Distribution {
         /// Standard deviation.
         std: f64,
     },
+    /// `base`·(1 + `frac`·(2u − 1)), u uniform in [0, 1): within ±`frac` of `base`.
+    Relative {
+        /// The base scenario's value.
+        base: f64,
+        /// Largest relative change (< 1).
+        frac: f64,
+    },
     /// A horizontal 3-vector: speed uniform in [lo, hi), direction uniform in [0, 2π).
     Horizontal {
         /// Slowest.
@@ -120,6 +127,8 @@ pub struct Draw {
     pub dist: Distribution,
     /// The `dispersion.N` entry it came from (for error locations).
     pub entry: usize,
+    /// Reuses the previous draw's random numbers (`linked = true`).
+    pub linked: bool,
 }
 
 /// A loaded, validated sweep.
@@ -259,6 +268,30 @@ pub fn cell(v: &toml::Value, buf: &mut ryu::Buffer) -> String {
 /// Uniform in [0, 1) from the top 53 bits.
 fn unit(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// An error of a generated scenario without its (meaningless) location.
+pub fn inner(e: &Error) -> String {
+    match e {
+        Error::Parse { message, .. } => match message.find(" (at `") {
+            Some(i) => message[..i].to_owned(),
+            None => message.clone(),
+        },
+        Error::Invalid {
+            key,
+            value,
+            message,
+            location,
+        } => {
+            let file = if location.file.starts_with("<vehicle") {
+                "vehicle_file."
+            } else {
+                ""
+            };
+            format!("key `{file}{key}` = {value}: {message}")
+        }
+        other => other.to_string(),
+    }
 }
 
 fn check_name(src: &TomlSource, name: &str) -> Result<()> {
@@ -463,20 +496,21 @@ impl Plan {
                 idx[a] = j;
                 let assign = self.grid_assignments(&idx).into_iter().chain(draws.clone());
                 if let Err(e) = self.build(assign.collect(), "check") {
-                    let key = if self
-                        .sweep_src
-                        .locate(&format!("grid.{a}.values.{j}"))
-                        .is_some()
+                    // A schema error (unknown key, wrong type) is the key's fault; a range
+                    // error the value's.
+                    let values_key = format!("grid.{a}.values.{j}");
+                    let key = if matches!(e, Error::Parse { .. })
+                        || self.sweep_src.locate(&values_key).is_none()
                     {
-                        format!("grid.{a}.values.{j}")
-                    } else {
                         format!("grid.{a}.key")
+                    } else {
+                        values_key
                     };
                     let mut buf = ryu::Buffer::new();
                     return Err(self.sweep_src.invalid(
                         &key,
                         format!("{} = {}", axis.key.full, cell(&axis.values[j], &mut buf)),
-                        &format!("the base scenario rejects it: {e}"),
+                        &format!("the base scenario rejects it: {}", inner(&e)),
                     ));
                 }
             }
@@ -486,7 +520,7 @@ impl Plan {
             return Err(self.sweep_src.invalid(
                 &format!("dispersion.{entry}"),
                 "(run 0)",
-                &format!("the base scenario rejects run 0's draws: {e}"),
+                &format!("the base scenario rejects run 0's draws: {}", inner(&e)),
             ));
         }
         Ok(())
@@ -542,22 +576,27 @@ impl Plan {
         let mut rng = ChaCha8Rng::from_seed(key);
         rng.set_stream(i);
         let mut out = Vec::with_capacity(self.draws.len());
+        let mut u = [0.0; 2];
         for d in &self.draws {
+            if !d.linked {
+                u = [unit(&mut rng), unit(&mut rng)];
+            }
             match d.dist {
                 Distribution::Uniform { lo, hi } => {
-                    let u = unit(&mut rng);
-                    out.push((d.key.clone(), toml::Value::Float(lo + (hi - lo) * u)));
+                    out.push((d.key.clone(), toml::Value::Float(lo + (hi - lo) * u[0])));
+                }
+                Distribution::Relative { base, frac } => {
+                    let v = base * (1.0 + frac * (2.0 * u[0] - 1.0));
+                    out.push((d.key.clone(), toml::Value::Float(v)));
                 }
                 Distribution::Normal { mean, std } => {
-                    let u1 = 1.0 - unit(&mut rng);
-                    let u2 = unit(&mut rng);
-                    let z = libm::sqrt(-2.0 * libm::log(u1))
-                        * libm::cos(2.0 * std::f64::consts::PI * u2);
+                    let z = libm::sqrt(-2.0 * libm::log(1.0 - u[0]))
+                        * libm::cos(2.0 * std::f64::consts::PI * u[1]);
                     out.push((d.key.clone(), toml::Value::Float(mean + std * z)));
                 }
                 Distribution::Horizontal { lo, hi } => {
-                    let s = lo + (hi - lo) * unit(&mut rng);
-                    let a = 2.0 * std::f64::consts::PI * unit(&mut rng);
+                    let s = lo + (hi - lo) * u[0];
+                    let a = 2.0 * std::f64::consts::PI * u[1];
                     out.push((d.key.child(0), toml::Value::Float(s * libm::cos(a))));
                     out.push((d.key.child(1), toml::Value::Float(s * libm::sin(a))));
                     out.push((d.key.child(2), toml::Value::Float(0.0)));
@@ -737,6 +776,13 @@ fn dispersion(
             ));
         }
     };
+    if disp.linked && disp.keys.is_none() {
+        return Err(src.invalid(
+            &format!("{here}.linked"),
+            true,
+            "needs `keys` (several keys sharing one draw)",
+        ));
+    }
     let n_dist = [
         disp.uniform.is_some(),
         disp.normal.is_some(),
@@ -754,7 +800,7 @@ fn dispersion(
         ));
     }
     let mut out = Vec::with_capacity(keys.len());
-    for (where_, k) in keys {
+    for (j, (where_, k)) in keys.into_iter().enumerate() {
         let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
         let root = match key.target {
             Target::Scenario => scen,
@@ -813,10 +859,9 @@ fn dispersion(
                     "is 0 in the base scenario: a relative dispersion cannot vary it",
                 ));
             }
-            let (lo, hi) = (b * (1.0 - pct / 100.0), b * (1.0 + pct / 100.0));
-            Distribution::Uniform {
-                lo: lo.min(hi),
-                hi: lo.max(hi),
+            Distribution::Relative {
+                base: b,
+                frac: pct / 100.0,
             }
         } else if let Some([lo, hi]) = disp.horizontal_speed {
             let k0 = format!("{here}.horizontal_speed.0");
@@ -847,6 +892,7 @@ fn dispersion(
             key,
             dist,
             entry: d,
+            linked: disp.linked && j > 0,
         });
     }
     Ok(out)
@@ -885,6 +931,62 @@ mod tests {
                 .unwrap_err()
                 .contains("not a table")
         );
+    }
+
+    fn plan(body: &str) -> Plan {
+        let text = format!("name = \"u\"\nbase = \"depth-pid-step\"\n{body}");
+        Plan::from_source(TomlSource::new("u.toml", text), Path::new(".")).unwrap()
+    }
+
+    #[test]
+    fn runs_are_pure_functions_of_seed_and_index() {
+        let body = "seed = 3\nruns = 50\n\
+            [[dispersion]]\nkeys = [\"vehicle_file.hydrodynamics.y_rdot\", \"vehicle_file.hydrodynamics.n_vdot\"]\nrelative = 20\nlinked = true\n\
+            [[dispersion]]\nkey = \"environment.current_ned\"\nhorizontal_speed = [0.1, 0.5]\n\
+            [[dispersion]]\nkey = \"initial.theta_deg\"\nnormal = { mean = 1.0, std = 2.0 }\n";
+        let p = plan(body);
+        let q = plan(body);
+        let other = plan(&body.replace("seed = 3", "seed = 4"));
+        assert_eq!(p.total, 50);
+        let mut thetas = Vec::new();
+        for i in (0..50).rev() {
+            let v = p.value_cells(i);
+            assert_eq!(v, q.value_cells(i));
+            assert_ne!(v, other.value_cells(i));
+            let f: Vec<f64> = v.iter().map(|c| c.parse().unwrap()).collect();
+            assert_eq!(f[0], f[1], "linked keys share the draw");
+            assert!((1.93 * 0.8..=1.93 * 1.2).contains(&f[0]), "{f:?}");
+            let speed = f[2].hypot(f[3]);
+            assert!((0.1..=0.5).contains(&speed), "{speed}");
+            thetas.push(f[4]);
+            // The scenario really carries the values.
+            let s = p.scenario(i).unwrap();
+            assert_eq!(s.environment.current_ned.x, f[2]);
+            assert_eq!(s.initial.eta[4], f[4].to_radians());
+        }
+        let mean = thetas.iter().sum::<f64>() / 50.0;
+        let sd = (thetas.iter().map(|t| (t - mean).powi(2)).sum::<f64>() / 49.0).sqrt();
+        assert!(
+            (mean - 1.0).abs() < 1.0 && (sd - 2.0).abs() < 0.8,
+            "{mean} {sd}"
+        );
+    }
+
+    #[test]
+    fn grids_expand_last_axis_fastest() {
+        let p = plan(
+            "[[grid]]\nkey = \"controller.gains.kp_z\"\nvalues = [0.1, 0.2]\n\
+             [[grid]]\nkey = \"timing.integrator\"\nvalues = [\"rk4\", \"euler\"]\n",
+        );
+        assert_eq!(p.total, 4);
+        assert_eq!(p.value_cells(3), ["0.2", "euler"]);
+        assert_eq!(p.grid_index(2), [1, 0]);
+        // "rk4x" is not an integrator: found before any run.
+        let text = "name = \"u\"\nbase = \"depth-pid-step\"\n[[grid]]\nkey = \"timing.integrator\"\nvalues = [\"rk4\", \"rk4x\"]\n";
+        let e = Plan::from_source(TomlSource::new("u.toml", text), Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("u.toml:4:1") && e.contains("rk4x"), "{e}");
     }
 
     #[test]

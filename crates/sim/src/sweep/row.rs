@@ -120,7 +120,7 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             line.push(',');
             line.push_str(INVALID);
             line.push(',');
-            line.push_str(&csv_field(&e.to_string()));
+            line.push_str(&csv_field(&super::plan::inner(e)));
             line.push_str(",,");
             for _ in METRIC_COLUMNS {
                 line.push(',');

@@ -1,0 +1,543 @@
+//! End-to-end tests of `auvdive sweep`, `auvdive merge` and `auvdive run --from-sweep`:
+//! determinism across thread counts, replay of one run, shards merged to the unsharded bytes,
+//! resumption after an interruption, bad sweep files rejected before any run, and the example
+//! sweeps parsed and run at small N. Scenarios are 1–2 s long so the file runs in seconds.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn auvdive(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run auvdive")
+}
+
+fn ok(o: &Output) -> String {
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stdout: {}\nstderr: {}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn read(p: impl AsRef<Path>) -> String {
+    std::fs::read_to_string(p.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", p.as_ref().display()))
+}
+
+const BASE: &str = r#"
+name = "short"
+[vehicle]
+builtin = "remus100"
+[initial]
+z = 10.0
+u = 1.5
+[controller]
+kind = "depth-pid"
+[reference]
+depth = { kind = "sines", offset = 10.0, terms = [{ amplitude = 1.0, omega = 0.3 }] }
+[timing]
+t_final = 2.0
+h = 0.01
+"#;
+
+const DISPERSION: &str = r#"
+name = "disp"
+base = "base.toml"
+seed = 11
+runs = 24
+envelope_points = 21
+[[dispersion]]
+keys = ["vehicle_file.hydrodynamics.m_uw", "vehicle_file.hydrodynamics.z_uw"]
+relative = 30
+[[dispersion]]
+key = "environment.current_ned"
+horizontal_speed = [0.0, 0.5]
+[[dispersion]]
+key = "initial.theta_deg"
+normal = { std = 3.0 }
+[[dispersion]]
+key = "controller.gains.kp_z"
+uniform = [0.05, 0.3]
+"#;
+
+/// A temporary directory with base.toml and `name` = `text`.
+fn setup(name: &str, text: &str) -> tempfile::TempDir {
+    let d = tempfile::tempdir().unwrap();
+    std::fs::write(d.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(d.path().join(name), text).unwrap();
+    d
+}
+
+fn without_timing(summary: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(summary).unwrap();
+    v.as_object_mut().unwrap().remove("timing");
+    v
+}
+
+#[test]
+fn runs_csv_is_byte_identical_for_one_and_two_threads() {
+    let d = setup("s.toml", DISPERSION);
+    ok(&auvdive(
+        &["sweep", "s.toml", "--out", "t1", "--threads", "1"],
+        d.path(),
+    ));
+    ok(&auvdive(
+        &["sweep", "s.toml", "--out", "t2", "--threads", "2"],
+        d.path(),
+    ));
+    let (a, b) = (
+        read(d.path().join("t1/runs.csv")),
+        read(d.path().join("t2/runs.csv")),
+    );
+    assert_eq!(a, b);
+    assert_eq!(a.lines().count(), 25);
+    // The draws really vary: 24 distinct m_uw values within +-30 % of 24.0.
+    let m_uw: Vec<f64> = a
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap().parse().unwrap())
+        .collect();
+    let mut distinct = m_uw.clone();
+    distinct.sort_by(f64::total_cmp);
+    distinct.dedup();
+    assert_eq!(distinct.len(), 24);
+    assert!(m_uw.iter().all(|v| (16.8..=31.2).contains(v)), "{m_uw:?}");
+    assert_eq!(
+        read(d.path().join("t1/depth_error.csv")),
+        read(d.path().join("t2/depth_error.csv"))
+    );
+    assert_eq!(
+        without_timing(&read(d.path().join("t1/summary.json"))),
+        without_timing(&read(d.path().join("t2/summary.json")))
+    );
+    // Another seed gives other runs.
+    std::fs::write(
+        d.path().join("s2.toml"),
+        DISPERSION.replace("seed = 11", "seed = 12"),
+    )
+    .unwrap();
+    ok(&auvdive(&["sweep", "s2.toml", "--out", "t3"], d.path()));
+    assert_ne!(read(d.path().join("t3/runs.csv")), a);
+}
+
+#[test]
+fn a_run_replays_alone_bit_identical_to_its_row() {
+    let d = setup("s.toml", DISPERSION);
+    ok(&auvdive(&["sweep", "s.toml", "--out", "res"], d.path()));
+    let runs = read(d.path().join("res/runs.csv"));
+    // The inputs are stored in the directory: the replay needs nothing else.
+    std::fs::remove_file(d.path().join("base.toml")).unwrap();
+    for i in [0usize, 17] {
+        let out = ok(&auvdive(
+            &[
+                "run",
+                "--from-sweep",
+                "res",
+                "--run",
+                &i.to_string(),
+                "--out",
+                &format!("r{i}"),
+            ],
+            d.path(),
+        ));
+        assert!(out.contains("identical to its line in runs.csv"), "{out}");
+        let row = read(d.path().join(format!("r{i}/row.csv")));
+        assert_eq!(row.lines().next(), runs.lines().next());
+        assert_eq!(row.lines().nth(1), runs.lines().nth(i + 1), "run {i}");
+        assert!(d.path().join(format!("r{i}/timeseries.csv")).exists());
+        // The replay's summary carries the same metric values.
+        let s: serde_json::Value =
+            serde_json::from_str(&read(d.path().join(format!("r{i}/summary.json")))).unwrap();
+        let rms = s["metrics"]["rms_depth_error"].as_f64().unwrap();
+        let col: f64 = runs
+            .lines()
+            .nth(i + 1)
+            .unwrap()
+            .split(',')
+            .nth(11)
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert_eq!(rms.to_bits(), col.to_bits());
+    }
+    let bad = auvdive(&["run", "--from-sweep", "res", "--run", "24"], d.path());
+    assert_eq!(bad.status.code(), Some(2));
+}
+
+#[test]
+fn shards_merge_to_the_unsharded_sweep() {
+    let d = setup("s.toml", DISPERSION);
+    ok(&auvdive(&["sweep", "s.toml", "--out", "all"], d.path()));
+    ok(&auvdive(
+        &["sweep", "s.toml", "--out", "a", "--shard", "0/2"],
+        d.path(),
+    ));
+    ok(&auvdive(
+        &[
+            "sweep",
+            "s.toml",
+            "--out",
+            "b",
+            "--shard",
+            "1/2",
+            "--threads",
+            "1",
+        ],
+        d.path(),
+    ));
+    let a = read(d.path().join("a/runs.csv"));
+    assert_eq!(a.lines().count(), 13);
+    assert!(
+        a.lines()
+            .skip(1)
+            .all(|l| l.split(',').next().unwrap().parse::<u64>().unwrap() % 2 == 0)
+    );
+    ok(&auvdive(&["merge", "b", "a", "--out", "m"], d.path()));
+    for f in ["runs.csv", "depth_error.csv"] {
+        assert_eq!(
+            read(d.path().join("m").join(f)),
+            read(d.path().join("all").join(f)),
+            "{f}"
+        );
+    }
+    assert_eq!(
+        without_timing(&read(d.path().join("m/summary.json"))),
+        without_timing(&read(d.path().join("all/summary.json")))
+    );
+    // A missing shard is an error naming the first absent run.
+    let o = auvdive(&["merge", "a", "--out", "m2"], d.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("run 1 is missing"));
+}
+
+#[test]
+fn resume_completes_an_interrupted_sweep_without_redoing_runs() {
+    let d = setup("s.toml", DISPERSION);
+    ok(&auvdive(&["sweep", "s.toml", "--out", "full"], d.path()));
+    let full = read(d.path().join("full/runs.csv"));
+
+    let out = ok(&auvdive(
+        &["sweep", "s.toml", "--out", "part", "--max-runs", "7"],
+        d.path(),
+    ));
+    assert!(out.contains("7 of 24 runs done"), "{out}");
+    assert!(!d.path().join("part/summary.json").exists());
+    assert_eq!(read(d.path().join("part/runs.csv")).lines().count(), 8);
+    // Without --resume the directory is not overwritten.
+    let o = auvdive(&["sweep", "s.toml", "--out", "part"], d.path());
+    assert_eq!(o.status.code(), Some(2));
+    let out = ok(&auvdive(
+        &["sweep", "s.toml", "--out", "part", "--resume"],
+        d.path(),
+    ));
+    assert!(out.contains("ran 17 runs"), "{out}");
+    assert_eq!(read(d.path().join("part/runs.csv")), full);
+
+    // A kill mid-line: the partial last line is dropped and that run done again.
+    let cut = full.len() - full.lines().last().unwrap().len() / 2;
+    std::fs::write(d.path().join("part/runs.csv"), &full.as_bytes()[..cut]).unwrap();
+    let out = ok(&auvdive(
+        &["sweep", "s.toml", "--out", "part", "--resume"],
+        d.path(),
+    ));
+    assert!(out.contains("ran 1 runs"), "{out}");
+    assert_eq!(read(d.path().join("part/runs.csv")), full);
+    assert_eq!(
+        read(d.path().join("part/depth_error.csv")),
+        read(d.path().join("full/depth_error.csv"))
+    );
+
+    // Resuming with another sweep is refused.
+    std::fs::write(
+        d.path().join("s.toml"),
+        DISPERSION.replace("seed = 11", "seed = 5"),
+    )
+    .unwrap();
+    let o = auvdive(&["sweep", "s.toml", "--out", "part", "--resume"], d.path());
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn a_grid_sweep_marks_failed_cells_keeps_their_series_and_plots() {
+    // A 1 cm divergence limit makes the larger amplitude diverge.
+    let grid = r#"
+name = "grid"
+base = "base.toml"
+[[grid]]
+key = "envelope.max_depth_error"
+values = [0.01, 50.0]
+[[grid]]
+key = "reference.depth.terms.0.amplitude"
+values = [0.0, 2.0]
+"#;
+    let d = setup("g.toml", grid);
+    let out = ok(&auvdive(&["sweep", "g.toml", "--out", "res"], d.path()));
+    assert!(out.contains("3 completed, 1 diverged"), "{out}");
+    let runs = read(d.path().join("res/runs.csv"));
+    let row1: Vec<&str> = runs.lines().nth(2).unwrap().split(',').collect();
+    assert_eq!(
+        &row1[..6],
+        ["1", "0.01", "2.0", "diverged", "depth_error", row1[5]]
+    );
+    assert!(row1[5].parse::<f64>().unwrap() > 0.0);
+    let kept: Vec<_> = std::fs::read_dir(d.path().join("res/runs"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(kept, ["run-000001"]);
+    for f in [
+        "heatmap_outcome.png",
+        "heatmap_outcome.svg",
+        "heatmap_rms.png",
+        "heatmap_rms.svg",
+    ] {
+        assert!(
+            d.path().join("res").join(f).metadata().unwrap().len() > 1000,
+            "{f}"
+        );
+    }
+    let s: serde_json::Value =
+        serde_json::from_str(&read(d.path().join("res/summary.json"))).unwrap();
+    assert_eq!(s["outcomes"]["diverged"], 1);
+    assert_eq!(s["fraction_bounded"], 0.75);
+    assert_eq!(s["failed_runs"], serde_json::json!([1]));
+    assert_eq!(s["metrics"]["rms_depth_error"]["n"], 3);
+
+    ok(&auvdive(
+        &[
+            "sweep",
+            "g.toml",
+            "--out",
+            "all",
+            "--keep-timeseries",
+            "all",
+        ],
+        d.path(),
+    ));
+    assert_eq!(
+        std::fs::read_dir(d.path().join("all/runs"))
+            .unwrap()
+            .count(),
+        4
+    );
+}
+
+#[test]
+fn bad_sweep_files_fail_before_any_run_naming_file_line_key_and_value() {
+    let head = "name = \"b\"\nbase = \"base.toml\"\n";
+    let grid =
+        |key: &str, values: &str| format!("{head}[[grid]]\nkey = \"{key}\"\nvalues = {values}\n");
+    let disp = |body: &str| format!("{head}runs = 4\n[[dispersion]]\n{body}\n");
+    let cases: Vec<(String, &[&str])> = vec![
+        (
+            grid("controller.gains.kp_zz", "[1.0]"),
+            &[
+                "b.toml:4:",
+                "grid.0.key",
+                "controller.gains.kp_zz",
+                "unknown field `kp_zz`",
+            ],
+        ),
+        (
+            grid("reference.depth", "[1.0]"),
+            &["reference.depth", "not a scalar"],
+        ),
+        (
+            grid("timing.h", "[]"),
+            &["b.toml:5:", "grid.0.values", "must not be empty"],
+        ),
+        (
+            grid("timing.h", "[0.01, nan]"),
+            &["grid.0.values.1", "NaN", "finite"],
+        ),
+        (
+            grid("timing.h", "[0.01, -0.01]"),
+            &["grid.0.values.1", "timing.h = -0.01", "timing.h"],
+        ),
+        (
+            grid("reference.depth.terms.3.amplitude", "[1.0]"),
+            &["index 3 is out of range"],
+        ),
+        (
+            disp("key = \"vehicle_file.hydrodynamics.m_uw\"\nrelative = 100"),
+            &["b.toml:6:", "dispersion.0.relative", "= 100", "(0, 100)"],
+        ),
+        (
+            disp("key = \"vehicle_file.hydrodynamics.m_uww\"\nrelative = 10"),
+            &["dispersion.0.key", "m_uww", "no value"],
+        ),
+        (
+            disp("key = \"initial.z\"\nuniform = [5.0, inf]"),
+            &["dispersion.0.uniform.1", "inf"],
+        ),
+        (
+            disp("key = \"initial.z\"\nuniform = [5.0, 4.0]"),
+            &["dispersion.0.uniform.1", "must be >"],
+        ),
+        (
+            disp("key = \"initial.z\"\nnormal = { std = 0.0 }"),
+            &["dispersion.0.normal.std", "> 0"],
+        ),
+        (
+            disp("key = \"initial.z\"\nuniform = [1, 2]\nrelative = 5"),
+            &["exactly one of"],
+        ),
+        (
+            disp("key = \"initial.z\"\nuniform = [-900.0, -800.0]"),
+            &["run 0", "initial.z"],
+        ),
+        (
+            disp("key = \"initial.z\"\nuniform = [1.0, 2.0]\nspread = 3"),
+            &["b.toml:7:", "unknown field `spread`"],
+        ),
+        (
+            format!("{head}runs = 0\n[[dispersion]]\nkey = \"initial.z\"\nuniform = [1.0, 2.0]\n"),
+            &["b.toml:3:", "runs", "= 0"],
+        ),
+        (
+            format!(
+                "{head}runs = 10000001\n[[dispersion]]\nkey = \"initial.z\"\nuniform = [1.0, 2.0]\n"
+            ),
+            &["runs", "10000001", "10000000"],
+        ),
+        (
+            format!("{head}runs = 3\n[[grid]]\nkey = \"timing.h\"\nvalues = [0.01]\n"),
+            &["runs", "identical runs"],
+        ),
+        (
+            format!(
+                "{head}[[grid]]\nkey = \"timing.h\"\nlinspace = {{ start = 0.01, stop = 0.02, n = 4000 }}\n[[grid]]\nkey = \"initial.z\"\nlinspace = {{ start = 1.0, stop = 2.0, n = 4000 }}\n"
+            ),
+            &["exceeds 10000000 runs"],
+        ),
+        (head.to_owned(), &["at least one"]),
+        (
+            "name = \"b\"\nbase = \"nope.toml\"\n[[grid]]\nkey = \"timing.h\"\nvalues = [0.01]\n"
+                .to_owned(),
+            &[
+                "b.toml:2:",
+                "nope.toml",
+                "is neither a file",
+                "built-in scenario",
+            ],
+        ),
+    ];
+    for (text, want) in cases {
+        let d = setup("b.toml", &text);
+        let o = auvdive(&["sweep", "b.toml", "--out", "res"], d.path());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{text}\n{err}");
+        for w in want {
+            assert!(err.contains(w), "missing {w:?} in:\n{err}\nfor:\n{text}");
+        }
+        assert!(!d.path().join("res").exists(), "{text}: output written");
+    }
+}
+
+/// Copy an example sweep (and its base, if a file) into a temporary directory, its text
+/// changed by `edit` (to a few short runs).
+fn small_example(name: &str, edit: impl Fn(&str) -> String) -> tempfile::TempDir {
+    let dir = repo().join("scenarios/sweeps");
+    let text = read(dir.join(name));
+    let d = tempfile::tempdir().unwrap();
+    let base = text
+        .lines()
+        .find_map(|l| l.strip_prefix("base = "))
+        .unwrap()
+        .trim_matches('"');
+    if dir.join(base).exists() {
+        std::fs::copy(dir.join(base), d.path().join(base)).unwrap();
+    }
+    std::fs::write(d.path().join(name), edit(&text)).unwrap();
+    d
+}
+
+/// Two more single-value grid axes: 1 s runs, metrics from t = 0.
+const SHORT: &str = "\n[[grid]]\nkey = \"timing.t_final\"\nvalues = [1.0]\n\
+                     [[grid]]\nkey = \"metrics.transient\"\nvalues = [0.0]\n";
+
+#[test]
+fn the_example_sweeps_parse_and_run_at_small_n() {
+    for name in ["paper-amplitude-frequency.toml", "remus-dispersion.toml"] {
+        // As shipped: validated (every grid value, run 0) and the header written, no run.
+        let d = small_example(name, str::to_owned);
+        let out = ok(&auvdive(
+            &["sweep", name, "--out", "check", "--max-runs", "0"],
+            d.path(),
+        ));
+        assert!(out.contains("0 of"), "{out}");
+        let header = read(d.path().join("check/runs.csv"));
+        assert!(header.starts_with("run,"), "{header}");
+        assert_eq!(header.lines().count(), 1);
+    }
+    let d = small_example("paper-amplitude-frequency.toml", |t| {
+        let lines: Vec<String> = t
+            .lines()
+            .map(|l| match l.strip_prefix("values = [") {
+                // The first two values of each axis.
+                Some(v) => format!(
+                    "values = [{}]",
+                    v.split(',').take(2).collect::<Vec<_>>().join(",")
+                ),
+                None => l.to_owned(),
+            })
+            .collect();
+        lines.join("\n") + SHORT
+    });
+    ok(&auvdive(
+        &["sweep", "paper-amplitude-frequency.toml", "--out", "res"],
+        d.path(),
+    ));
+    let runs = read(d.path().join("res/runs.csv"));
+    assert_eq!(runs.lines().count(), 5, "{runs}");
+    assert!(runs.starts_with(
+        "run,reference.depth.terms.0.amplitude,reference.depth.terms.0.omega,timing.t_final,metrics.transient,outcome"
+    ));
+    assert!(d.path().join("res/heatmap_rms.png").exists());
+
+    let d = small_example("remus-dispersion.toml", |t| {
+        assert!(t.contains("runs = 1000\n"));
+        t.replace("runs = 1000\n", "runs = 3\n") + SHORT
+    });
+    ok(&auvdive(
+        &["sweep", "remus-dispersion.toml", "--out", "res"],
+        d.path(),
+    ));
+    let runs = read(d.path().join("res/runs.csv"));
+    assert_eq!(runs.lines().count(), 4, "{runs}");
+    let header: Vec<&str> = runs.lines().next().unwrap().split(',').collect();
+    assert!(header.contains(&"vehicle_file.hydrodynamics.m_uw"));
+    assert!(header.contains(&"environment.current_ned.1"));
+    // Linked keys share their factor: N_vdot = Y_rdot in every run.
+    let (y, n) = (
+        header
+            .iter()
+            .position(|h| *h == "vehicle_file.hydrodynamics.y_rdot")
+            .unwrap(),
+        header
+            .iter()
+            .position(|h| *h == "vehicle_file.hydrodynamics.n_vdot")
+            .unwrap(),
+    );
+    for l in runs.lines().skip(1) {
+        let f: Vec<&str> = l.split(',').collect();
+        assert_eq!(f[y], f[n]);
+        assert_ne!(f[y], "1.93");
+    }
+    for f in [
+        "rms_histogram.png",
+        "depth_error_envelope.svg",
+        "summary.json",
+    ] {
+        assert!(d.path().join("res").join(f).exists(), "{f}");
+    }
+}
