@@ -4,9 +4,12 @@
 //! 2 bad input, 4 I/O error.
 
 mod bench;
+mod compare;
 mod figures;
+mod report;
 mod reproduce;
 mod run;
+mod soak;
 mod sweep;
 
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
@@ -45,6 +48,15 @@ enum Command {
         /// The run index to replay (with --from-sweep).
         #[arg(long, value_name = "I", requires = "from_sweep")]
         run: Option<u64>,
+        /// Also write report.html: the interactive report of `auvdive report`.
+        #[arg(long, conflicts_with = "from_sweep")]
+        html: bool,
+    },
+    /// Write DIR/report.html: one self-contained interactive HTML page (zoomable time
+    /// series, summary) of the run results in DIR (from `auvdive run`).
+    Report {
+        /// A result directory of `auvdive run`.
+        dir: PathBuf,
     },
     /// Run a Monte Carlo or parameter sweep (see docs/sweeps.md).
     Sweep(sweep::SweepArgs),
@@ -54,6 +66,21 @@ enum Command {
         #[arg(required = true)]
         dirs: Vec<PathBuf>,
         /// Output directory [default: out/sweep-<name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overwrite existing results in the output directory.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Run one scenario with several controllers: a metrics table and overlay plots.
+    Compare {
+        /// Scenario file or built-in name.
+        scenario: String,
+        /// Comma-separated controller kinds (see `auvdive list`); the scenario's own kind runs
+        /// with the scenario's gains, the others with their defaults.
+        #[arg(long)]
+        controllers: String,
+        /// Output directory [default: out/compare-<scenario name>/].
         #[arg(long)]
         out: Option<PathBuf>,
         /// Overwrite existing results in the output directory.
@@ -78,6 +105,9 @@ enum Command {
     },
     /// List the built-in vehicles, controllers and scenarios.
     List,
+    /// Soak: many hours of simulated time; reports non-finite values, the adaptive
+    /// estimates' range and memory at 1 h and at the end.
+    Soak(soak::SoakArgs),
     /// Measure the speed of the plant derivative, the RK4 step and a whole scenario.
     Bench {
         /// Scenario to time [default: the built-in default].
@@ -112,18 +142,27 @@ fn main() -> ExitCode {
             force,
             from_sweep,
             run,
+            html,
         } => match (from_sweep, run) {
             (Some(dir), Some(i)) => sweep::replay(&dir, i, out, force),
-            _ => run::run(scenario.as_deref(), out, force),
+            _ => run::run(scenario.as_deref(), out, force, html),
         },
+        Command::Report { dir } => report::report(&dir),
         Command::Sweep(args) => sweep::sweep(args),
         Command::Merge { dirs, out, force } => sweep::merge(&dirs, out, force),
         Command::Reproduce { out, force } => reproduce::reproduce(out, force),
+        Command::Compare {
+            scenario,
+            controllers,
+            out,
+            force,
+        } => compare::compare(&scenario, &controllers, out, force),
         Command::Check { scenarios } => check(&scenarios),
         Command::List => {
             list();
             0
         }
+        Command::Soak(args) => soak::soak(args),
         Command::Bench { scenario, repeat } => bench::bench(scenario.as_deref(), repeat),
     };
     ExitCode::from(code as u8)

@@ -354,3 +354,47 @@ fn list_names_vehicles_controllers_and_scenarios() {
         assert!(s.contains(w), "list lacks {w}: {s}");
     }
 }
+
+#[test]
+fn compare_writes_a_row_per_controller() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = BASE.replace("t_final = 2.0", "t_final = 5.0");
+    std::fs::write(dir.path().join("s.toml"), text).unwrap();
+    let kinds = "depth-pid,nn-backstepping-robust,sliding-mode,backstepping,nn-backstepping";
+    let o = auvdive(
+        &["compare", "s.toml", "--controllers", kinds, "--out", "cmp"],
+        dir.path(),
+    );
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(3)),
+        "{}",
+        stderr(&o)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("cmp/compare.csv")).unwrap();
+    let md = std::fs::read_to_string(dir.path().join("cmp/compare.md")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + kinds.split(',').count(), "{csv}");
+    for k in kinds.split(',') {
+        assert!(
+            csv.lines().any(|l| l.starts_with(&format!("{k},"))),
+            "no row for {k}: {csv}"
+        );
+        assert!(md.contains(&format!("| {k} |")), "no markdown row for {k}");
+    }
+    for f in ["depth_error.png", "pitch.svg", "fins.png"] {
+        assert!(dir.path().join("cmp").join(f).exists(), "{f} missing");
+    }
+    let o = auvdive(
+        &[
+            "compare",
+            "s.toml",
+            "--controllers",
+            "pid-9000",
+            "--out",
+            "cmp2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("pid-9000"), "{}", stderr(&o));
+    assert!(!dir.path().join("cmp2").exists());
+}

@@ -4,6 +4,9 @@ use crate::executor::{Observer, Row};
 use auvdive_core::actuators::ActuatorParams;
 use serde::Serialize;
 
+/// |z − z_d| band of the settling time [m].
+pub const SETTLING_BAND: f64 = 0.1;
+
 /// The metrics of one run. Depth-error metrics start at `transient`; the others cover the run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Metrics {
@@ -23,12 +26,22 @@ pub struct Metrics {
     pub delta_s_total_variation: f64,
     /// max |δs| [rad].
     pub max_abs_delta_s: f64,
+    /// max |δs command| [rad] (a command beyond the fin limit shows here).
+    pub max_abs_delta_s_cmd: f64,
+    /// The time after which |z − z_d| stays within `settling_band` [s]; `None` if it never
+    /// settles (or the run ended outside the band).
+    pub settling_time: Option<f64>,
 }
 
 /// Accumulates [`Metrics`].
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
     transient: f64,
+    settling_band: f64,
+    last_outside: Option<f64>,
+    first_t: Option<f64>,
+    ended_outside: bool,
+    max_ds_cmd: f64,
     stern_plane: ActuatorParams,
     n_err: u64,
     sum_e2: f64,
@@ -48,6 +61,11 @@ impl MetricsAccumulator {
     pub fn new(transient: f64, stern_plane: ActuatorParams) -> Self {
         Self {
             transient,
+            settling_band: SETTLING_BAND,
+            last_outside: None,
+            first_t: None,
+            ended_outside: false,
+            max_ds_cmd: 0.0,
             stern_plane,
             n_err: 0,
             sum_e2: 0.0,
@@ -74,6 +92,12 @@ impl MetricsAccumulator {
             control_effort: div(self.sum_ds2, self.n).sqrt(),
             delta_s_total_variation: self.tv,
             max_abs_delta_s: self.max_ds,
+            max_abs_delta_s_cmd: self.max_ds_cmd,
+            settling_time: if self.ended_outside || self.first_t.is_none() {
+                None
+            } else {
+                Some(self.last_outside.unwrap_or(self.first_t.unwrap_or(0.0)))
+            },
         }
     }
 }
@@ -86,6 +110,13 @@ impl Observer for MetricsAccumulator {
             self.sum_e2 += e * e;
             self.max_e = self.max_e.max(e.abs());
         }
+        self.first_t.get_or_insert(row.t);
+        let outside = e.abs() > self.settling_band;
+        if outside {
+            self.last_outside = Some(row.t);
+        }
+        self.ended_outside = outside;
+        self.max_ds_cmd = self.max_ds_cmd.max(row.command.delta_s.abs());
         let ds = row.state.actuators.delta_s;
         self.n += 1;
         self.max_theta = self.max_theta.max(row.state.eta[4].abs());

@@ -1,0 +1,217 @@
+//! `auvdive compare SCENARIO --controllers a,b,c`: the same scenario with each controller, a
+//! metrics table (CSV and Markdown) and overlay plots of depth error, pitch and fin angle.
+
+use crate::figures::{col, col_deg, panel, write_figure};
+use auvdive_core::vehicles::Plant;
+use auvdive_plot::Series;
+use auvdive_sim::controller::{AnyController, CONTROLLERS};
+use auvdive_sim::executor;
+use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
+use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
+use auvdive_sim::recorder::TimeSeries;
+use auvdive_sim::scenario::file::ControllerSection;
+use auvdive_sim::scenario::{Scenario, build_controller};
+use auvdive_sim::toml_input::{TomlSource, parse_toml};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// The files `compare` writes.
+pub const COMPARE_FILES: &[&str] = &[
+    "compare.csv",
+    "compare.md",
+    "depth_error.png",
+    "pitch.png",
+    "fins.png",
+];
+
+/// One controller's run.
+struct Entry {
+    kind: String,
+    series: TimeSeries,
+    metrics: Metrics,
+    outcome: String,
+}
+
+/// The controller `kind` for `scenario`: the scenario's own (with its gains) when it names
+/// that kind, otherwise that kind with its default gains.
+fn controller_for(scenario: &Scenario, kind: &str) -> Result<AnyController, auvdive_sim::Error> {
+    if scenario.controller.kind() == kind {
+        return Ok(scenario.controller.clone());
+    }
+    let src = TomlSource::new("--controllers", format!("kind = {kind:?}\n"));
+    if !CONTROLLERS.iter().any(|(k, _)| *k == kind) {
+        let known: Vec<_> = CONTROLLERS.iter().map(|c| c.0).collect();
+        return Err(src.invalid(
+            "controllers",
+            format!("{kind:?}"),
+            &format!("is not a controller (known: {})", known.join(", ")),
+        ));
+    }
+    let section: ControllerSection = parse_toml(&src)?;
+    build_controller(&src, &section)
+}
+
+fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
+    v.map_or("n/a".into(), |v| format!("{:.*}", digits, v * scale))
+}
+
+/// `auvdive compare`; returns the exit code (0 when every run completed, 3 otherwise).
+pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool) -> i32 {
+    let scenario = match crate::load_scenario(Some(arg)) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+    };
+    let kinds: Vec<&str> = controllers
+        .split(',')
+        .map(str::trim)
+        .filter(|k| !k.is_empty())
+        .collect();
+    let mut built = Vec::new();
+    for k in &kinds {
+        match controller_for(&scenario, k) {
+            Ok(c) => built.push((k.to_string(), c)),
+            Err(e) => {
+                eprintln!("error: {e}");
+                return e.exit_code();
+            }
+        }
+    }
+    if built.is_empty() {
+        eprintln!("error: --controllers names no controller");
+        return 2;
+    }
+    let dir =
+        out.unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scenario.name())));
+    if let Err(e) = prepare_dir(&dir, COMPARE_FILES, force) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    let mut entries = Vec::new();
+    for (kind, c) in built {
+        eprintln!("running {} with {kind} ...", scenario.name());
+        let mut obs = (
+            TimeSeries::new(scenario.settings.record_every, c.diagnostic_names()),
+            MetricsAccumulator::new(
+                scenario.settings.transient,
+                scenario.plant.actuators().stern_plane,
+            ),
+        );
+        let report = executor::run_with(&scenario, c, &mut obs, &mut |_| {});
+        let (mut series, m) = obs;
+        series.finish();
+        entries.push(Entry {
+            kind,
+            series,
+            metrics: m.metrics(),
+            outcome: report.outcome.describe(),
+        });
+    }
+    let tr = scenario.settings.transient;
+    let mut csv = String::from(
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd\n",
+    );
+    let mut md = format!(
+        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        scenario.name()
+    );
+    for e in &entries {
+        let m = &e.metrics;
+        let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
+        let _ = writeln!(
+            csv,
+            "{},\"{}\",{},{},{},{},{},{},{},{}",
+            e.kind,
+            e.outcome.replace('"', "'"),
+            cell(m.rms_depth_error),
+            cell(m.max_depth_error),
+            cell(m.settling_time),
+            m.max_abs_theta,
+            m.saturation_fraction,
+            m.control_effort,
+            m.delta_s_total_variation,
+            m.max_abs_delta_s_cmd
+        );
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} |",
+            e.kind,
+            e.outcome,
+            opt(m.rms_depth_error, 1.0, 4),
+            opt(m.max_depth_error, 1.0, 4),
+            opt(m.settling_time, 1.0, 1),
+            m.max_abs_theta.to_degrees(),
+            100.0 * m.saturation_fraction,
+            m.control_effort.to_degrees(),
+            m.delta_s_total_variation,
+            m.max_abs_delta_s_cmd.to_degrees()
+        );
+    }
+    let overlay = |f: &dyn Fn(&TimeSeries) -> Vec<f64>| -> Vec<Series> {
+        entries
+            .iter()
+            .map(|e| Series::line(e.kind.clone(), col(&e.series, "t"), f(&e.series)))
+            .collect()
+    };
+    let depth_err = |s: &TimeSeries| {
+        col(s, "z")
+            .iter()
+            .zip(col(s, "z_d"))
+            .map(|(z, d)| z - d)
+            .collect()
+    };
+    let name = scenario.name();
+    let mut results = vec![
+        write_atomic(&dir.join("compare.csv"), csv.as_bytes()),
+        write_atomic(&dir.join("compare.md"), md.as_bytes()),
+        write_figure(
+            &dir,
+            "depth_error",
+            &format!("{name}: depth error"),
+            vec![panel("Depth error", "z - z_d [m]", overlay(&depth_err))],
+        ),
+        write_figure(
+            &dir,
+            "pitch",
+            &format!("{name}: pitch"),
+            vec![panel(
+                "Pitch angle",
+                "theta [deg]",
+                overlay(&|s| col_deg(s, "theta")),
+            )],
+        ),
+        write_figure(
+            &dir,
+            "fins",
+            &format!("{name}: stern plane"),
+            vec![panel(
+                "Stern plane (actual)",
+                "delta_s [deg]",
+                overlay(&|s| col_deg(s, "delta_s")),
+            )],
+        ),
+    ];
+    for e in &entries {
+        let sub = dir.join(&e.kind);
+        results.push(
+            std::fs::create_dir_all(&sub)
+                .map_err(|err| auvdive_sim::Error::io(&sub, err))
+                .and_then(|_| {
+                    write_atomic(&sub.join("timeseries.csv"), &timeseries_csv(&e.series))
+                }),
+        );
+    }
+    if let Some(e) = results.into_iter().find_map(Result::err) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    println!("{md}");
+    println!("wrote {}", dir.display());
+    if entries.iter().all(|e| e.outcome == "completed") {
+        0
+    } else {
+        3
+    }
+}
