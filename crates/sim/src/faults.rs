@@ -168,9 +168,9 @@ impl FaultKind {
     }
 }
 
-/// One scheduled fault.
+/// One scheduled fault. (Unknown keys are refused by [`FaultKind`], which receives every key
+/// but `t_start` and `duration`; serde cannot deny them on a struct with a flattened field.)
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Fault {
     /// Start [s].
     pub t_start: f64,
