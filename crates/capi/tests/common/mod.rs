@@ -1,0 +1,95 @@
+//! Helpers shared by the integration tests: where cargo put this build's artifacts, and a
+//! recorded run of the paper scenario.
+#![allow(dead_code)]
+
+use auvdive_core::controllers::Reference;
+use auvdive_sim::executor;
+use auvdive_sim::recorder::TimeSeries;
+use auvdive_sim::scenario::Scenario;
+use std::path::PathBuf;
+
+/// `target/<profile>/`: the test executable lives in `target/<profile>/deps/`, whatever the
+/// target directory is (`CARGO_TARGET_DIR`, `--target-dir` or the workspace's `target/`).
+pub fn profile_dir() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let deps = exe.parent().unwrap();
+    assert_eq!(
+        deps.file_name().unwrap(),
+        "deps",
+        "unexpected test location {exe:?}"
+    );
+    deps.parent().unwrap().to_path_buf()
+}
+
+/// The static library built from this crate for this test run.
+pub fn staticlib() -> PathBuf {
+    let p = profile_dir().join("libauvdive_capi.a");
+    assert!(
+        p.is_file(),
+        "{} is missing (cargo builds it with the lib)",
+        p.display()
+    );
+    p
+}
+
+/// An example binary of this crate (cargo test builds the examples).
+pub fn example(name: &str) -> PathBuf {
+    let p = profile_dir().join("examples").join(name);
+    assert!(
+        p.is_file(),
+        "{} is missing: run the whole crate's tests (`cargo test -p auvdive-capi`), which build the examples",
+        p.display()
+    );
+    p
+}
+
+/// One control step of a recorded Rust run.
+#[derive(Debug, Clone)]
+pub struct RecordedStep {
+    pub t: f64,
+    pub eta: [f64; 6],
+    pub nu: [f64; 6],
+    pub reference: Reference,
+    pub dt: f64,
+    pub command: [f64; 3],
+    pub health: i32,
+    pub diagnostics: Vec<f64>,
+}
+
+/// The paper scenario (`auvdive run paper`) run by the simulator library with every plant step
+/// recorded, as the controller's inputs and outputs.
+pub fn record_paper() -> (Scenario, Vec<RecordedStep>) {
+    let scenario = Scenario::builtin("paper").unwrap().unwrap();
+    assert_eq!(
+        scenario.settings.control_every, 1,
+        "the replay needs Ts = h"
+    );
+    let names = scenario.controller.diagnostic_names();
+    let mut ts = TimeSeries::new(1, names);
+    let report = executor::run(&scenario, &mut ts, &mut |_| {});
+    ts.finish();
+    assert_eq!(report.outcome, executor::Outcome::Completed);
+    let col = |n: &str| ts.column_index(n).unwrap();
+    let eta: Vec<usize> = ["x", "y", "z", "phi", "theta", "psi"].map(col).to_vec();
+    let nu: Vec<usize> = ["u", "v", "w", "p", "q", "r"].map(col).to_vec();
+    let cmd = ["delta_s_cmd", "delta_r_cmd", "n_cmd"].map(col);
+    let (t_col, health_col) = (col("t"), col("health"));
+    let diag: Vec<usize> = names.iter().map(|n| col(n)).collect();
+    let steps = (0..ts.rows())
+        .map(|i| {
+            let row = ts.row(i);
+            let t = row[t_col];
+            RecordedStep {
+                t,
+                eta: std::array::from_fn(|j| row[eta[j]]),
+                nu: std::array::from_fn(|j| row[nu[j]]),
+                reference: scenario.reference.sample(t),
+                dt: scenario.settings.ts,
+                command: cmd.map(|j| row[j]),
+                health: row[health_col] as i32,
+                diagnostics: diag.iter().map(|&j| row[j]).collect(),
+            }
+        })
+        .collect();
+    (scenario, steps)
+}
