@@ -509,14 +509,17 @@ pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 
     {
         return fail(&e);
     }
-    let stored = std::fs::read_to_string(dir.join(RUNS_CSV))
-        .ok()
-        .and_then(|t| {
-            t.lines()
-                .skip(1)
-                .find(|l| l.split(',').next() == Some(index.to_string().as_str()))
-                .map(|l| format!("{l}\n"))
-        });
+    // Its stored line, read line by line (runs.csv may be large).
+    let prefix = format!("{index},");
+    let stored = std::fs::File::open(dir.join(RUNS_CSV)).ok().and_then(|f| {
+        use std::io::BufRead;
+        std::io::BufReader::new(f)
+            .lines()
+            .skip(1)
+            .map_while(Result::ok)
+            .find(|l| l.starts_with(&prefix))
+            .map(|l| format!("{l}\n"))
+    });
     println!("run {index}: {}", rep.outcome.describe());
     match stored {
         Some(s) if s == line => println!("identical to its line in runs.csv"),

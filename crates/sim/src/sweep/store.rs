@@ -157,19 +157,19 @@ pub fn stored_inputs(plan: &Plan) -> Result<Vec<(&'static str, String)>> {
     ])
 }
 
-/// Complete lines of `path` (each ending in a newline), their first fields as run indices,
-/// and the byte length they span; a trailing partial line is not counted.
-fn complete_lines(path: &Path) -> Result<(Vec<u8>, Vec<u64>, u64)> {
+/// The header of `path` and the number of complete lines after it (each ending in a
+/// newline; a trailing partial line is not counted), checking that line `k` holds the shard's
+/// `k`-th run.
+fn complete_lines(path: &Path, shard: Shard) -> Result<(Vec<u8>, u64)> {
     let f = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
     let mut r = BufReader::new(f);
     let mut header = Vec::new();
     r.read_until(b'\n', &mut header)
         .map_err(|e| Error::io(path, e))?;
     if !header.ends_with(b"\n") {
-        return Ok((Vec::new(), Vec::new(), 0));
+        return Ok((Vec::new(), 0));
     }
-    let mut len = header.len() as u64;
-    let mut idx = Vec::new();
+    let mut rows = 0u64;
     let mut line = Vec::new();
     loop {
         line.clear();
@@ -177,23 +177,21 @@ fn complete_lines(path: &Path) -> Result<(Vec<u8>, Vec<u64>, u64)> {
             .read_until(b'\n', &mut line)
             .map_err(|e| Error::io(path, e))?;
         if n == 0 || !line.ends_with(b"\n") {
-            break;
+            return Ok((header, rows));
         }
         let first = line.split(|b| *b == b',').next().unwrap_or_default();
         let i = std::str::from_utf8(first)
             .ok()
-            .and_then(|s| s.parse::<u64>().ok())
-            .ok_or_else(|| {
-                bad(
-                    path,
-                    &format!("line {} does not start with a run index", idx.len() + 2),
-                )
-            })?;
-        idx.push(i);
-        len += n as u64;
-        // Keep only the offsets we may truncate to: recompute from counts below.
+            .and_then(|s| s.parse::<u64>().ok());
+        let want = shard.run_index(rows);
+        if i != Some(want) {
+            return Err(bad(
+                path,
+                &format!("line {} does not hold run {want}", rows + 2),
+            ));
+        }
+        rows += 1;
     }
-    Ok((header, idx, len))
 }
 
 /// Byte offset of the end of line `rows` (after the header) in `path`.
@@ -261,28 +259,21 @@ pub fn prepare(
                 &format!("holds shard {stored_shard}, not {shard}"),
             ));
         }
-        let (h1, i1, _) = complete_lines(&runs_p)?;
-        let (h2, i2, _) = if err_p.exists() {
-            complete_lines(&err_p)?
+        let (h1, n1) = complete_lines(&runs_p, shard)?;
+        let (h2, n2) = if err_p.exists() {
+            complete_lines(&err_p, shard)?
         } else {
-            (Vec::new(), Vec::new(), 0)
+            (Vec::new(), 0)
         };
         if h1 != runs_header(plan).as_bytes() {
             return Err(bad(&runs_p, "has another header than this sweep's"));
         }
-        let mut done = i1.len().min(i2.len()) as u64;
-        if h2 != errors_header(plan).as_bytes() {
-            done = 0;
-        }
-        for (k, (a, b)) in i1.iter().zip(&i2).enumerate().take(done as usize) {
-            let want = shard.run_index(k as u64);
-            if *a != want || *b != want {
-                return Err(bad(
-                    &runs_p,
-                    &format!("line {} holds run {a}, expected run {want}", k + 2),
-                ));
-            }
-        }
+        // Rows both files hold (depth_error.csv is written first, runs.csv second).
+        let done = if h2 == errors_header(plan).as_bytes() {
+            n1.min(n2)
+        } else {
+            0
+        };
         if done > shard.len(plan.total) {
             return Err(bad(&runs_p, "holds more runs than the sweep has"));
         }
