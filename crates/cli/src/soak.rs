@@ -139,7 +139,7 @@ pub fn soak(args: SoakArgs) -> i32 {
     let h = scenario.settings.h;
     let t_final = args.hours * 3600.0;
     let steps = (t_final / h).round();
-    if !(args.hours.is_finite() && args.hours > 0.0 && steps >= 1.0 && steps <= 1e10) {
+    if !(args.hours.is_finite() && args.hours > 0.0 && (1.0..=1e10).contains(&steps)) {
         eprintln!(
             "error: --hours {}: must be finite and > 0, and at most 1e10 steps of h = {h} s",
             args.hours

@@ -1,9 +1,9 @@
 //! Dispatch over the controllers a scenario can name: the one `match` over controller kinds.
 
 use auvdive_core::controllers::{
-    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics,
-    Diagnostics, Health, Measurement, NnBackstepping, NnBacksteppingDiagnostics,
-    NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NoDiagnostics, OpenLoop, PvsAutopilot,
+    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics, Diagnostics,
+    Health, Measurement, NnBackstepping, NnBacksteppingDiagnostics, NnBacksteppingRobust,
+    NnBacksteppingRobustDiagnostics, NoDiagnostics, OpenLoop, PvsAutopilot,
     PvsAutopilotDiagnostics, Reference, SlidingMode, SlidingModeDiagnostics,
 };
 use auvdive_core::state::Actuators;
@@ -11,16 +11,33 @@ use auvdive_core::state::Actuators;
 /// The controllers a scenario can name: (kind, one line).
 pub const CONTROLLERS: &[(&str, &str)] = &[
     ("open-loop", "a schedule of fin and propeller commands"),
-    ("depth-pid", "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane"),
-    ("nn-backstepping", "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)"),
-    ("nn-backstepping-robust", "the paper's design made saturation-aware (docs/robust-controller.md)"),
+    (
+        "depth-pid",
+        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane",
+    ),
+    (
+        "nn-backstepping",
+        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)",
+    ),
+    (
+        "nn-backstepping-robust",
+        "the paper's design made saturation-aware (docs/robust-controller.md)",
+    ),
     ("sliding-mode", "sliding-mode depth controller (baseline)"),
-    ("backstepping", "plain backstepping on the nominal model (baseline)"),
-    ("pvs-autopilot", "PythonVehicleSimulator's depth + heading autopilot (Fossen)"),
+    (
+        "backstepping",
+        "plain backstepping on the nominal model (baseline)",
+    ),
+    (
+        "pvs-autopilot",
+        "PythonVehicleSimulator's depth + heading autopilot (Fossen)",
+    ),
 ];
 
-/// A controller built from a scenario.
+/// A controller built from a scenario. (The open-loop schedule is a fixed-capacity array so
+/// the core needs no allocator; the variants stay unboxed where they are stepped hot.)
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 pub enum AnyController {
     /// Open-loop schedule.
     OpenLoop(OpenLoop),

@@ -281,7 +281,7 @@ pub fn run_with(
             break;
         }
         let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
-        if stop.is_none() && k % st.control_every == 0 {
+        if stop.is_none() && k.is_multiple_of(st.control_every) {
             let m = sensors.measure(t, &x);
             match guard.as_mut().and_then(|g| g.check(&m, &reference, st.ts)) {
                 // The controller is not called: its adaptation is frozen, the command held.
@@ -318,7 +318,7 @@ pub fn run_with(
         if k == st.steps {
             break;
         }
-        if k % 10_000 == 0 {
+        if k.is_multiple_of(10_000) {
             progress(k);
         }
         x = step_plant(scenario, &x, &command, t);

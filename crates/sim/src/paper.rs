@@ -66,7 +66,7 @@ fn diag(row: &Row<'_>, name: &str) -> f64 {
 impl Observer for PaperObserver<'_> {
     fn observe(&mut self, row: &Row<'_>) {
         let st = &self.scenario.settings;
-        if row.step % (st.control_every * self.every) != 0 {
+        if !row.step.is_multiple_of(st.control_every * self.every) {
             return;
         }
         let AnyController::NnBackstepping(c) = row.controller else {

@@ -111,7 +111,7 @@ impl TimeSeries {
 impl Observer for TimeSeries {
     fn observe(&mut self, row: &Row<'_>) {
         self.pending.clear();
-        if row.step % self.every == 0 {
+        if row.step.is_multiple_of(self.every) {
             Self::values(row, &mut self.data);
         } else {
             Self::values(row, &mut self.pending);

@@ -253,12 +253,10 @@ impl Sensors {
                             *v += offset;
                         }
                     }
-                    FaultKind::SensorNan { .. } => {
-                        // One frame: the first measurement at or after t_start.
-                        if t >= f.t_start && !self.fired[i] {
-                            self.fired[i] = true;
-                            out = [f64::NAN; 3];
-                        }
+                    // One frame: the first measurement at or after t_start.
+                    FaultKind::SensorNan { .. } if t >= f.t_start && !self.fired[i] => {
+                        self.fired[i] = true;
+                        out = [f64::NAN; 3];
                     }
                     _ => {}
                 }

@@ -57,8 +57,11 @@ fn scenarios_dir() -> PathBuf {
 
 /// (name, text) of every input file under `scenarios/` and every built-in scenario, split
 /// into scenarios and sweep files (those with a top-level `base`).
-fn all_seeds() -> &'static (Vec<(String, String)>, Vec<(String, String)>) {
-    static SEEDS: OnceLock<(Vec<(String, String)>, Vec<(String, String)>)> = OnceLock::new();
+/// (name, text) of every scenario seed and every sweep seed.
+type Seeds = (Vec<(String, String)>, Vec<(String, String)>);
+
+fn all_seeds() -> &'static Seeds {
+    static SEEDS: OnceLock<Seeds> = OnceLock::new();
     SEEDS.get_or_init(|| {
         fn walk(dir: &Path, out: &mut Vec<(String, String)>) {
             let mut entries: Vec<_> = std::fs::read_dir(dir)
