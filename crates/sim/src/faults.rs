@@ -343,7 +343,12 @@ impl EventLog {
     }
 
     /// The single outcome of the run.
-    pub fn classify(&self, outcome: &Outcome, max_error_after_transient: Option<f64>, tolerated: f64) -> FaultOutcome {
+    pub fn classify(
+        &self,
+        outcome: &Outcome,
+        max_error_after_transient: Option<f64>,
+        tolerated: f64,
+    ) -> FaultOutcome {
         if *outcome != Outcome::Completed {
             return FaultOutcome::Aborted {
                 reason: outcome.describe(),
@@ -357,7 +362,9 @@ impl EventLog {
         }
         match max_error_after_transient {
             Some(e) if e > tolerated => FaultOutcome::Degraded {
-                fallback: format!("none: the depth error reached {e:.3} m > {tolerated} m tolerated"),
+                fallback: format!(
+                    "none: the depth error reached {e:.3} m > {tolerated} m tolerated"
+                ),
                 t: self.events.first().map_or(0.0, |e| e.t),
             },
             _ => FaultOutcome::Tolerated,

@@ -49,12 +49,22 @@ const EXPECTED: &[(&str, &str, Option<f64>)] = &[
 fn every_fault_kind_has_a_scenario_with_one_outcome() {
     let mut files: Vec<String> = std::fs::read_dir(dir())
         .unwrap()
-        .map(|e| e.unwrap().path().file_stem().unwrap().to_string_lossy().into_owned())
+        .map(|e| {
+            e.unwrap()
+                .path()
+                .file_stem()
+                .unwrap()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect();
     files.sort();
     let mut expected: Vec<String> = EXPECTED.iter().map(|e| e.0.to_owned()).collect();
     expected.sort();
-    assert_eq!(files, expected, "scenarios/faults/ and this table must list the same faults");
+    assert_eq!(
+        files, expected,
+        "scenarios/faults/ and this table must list the same faults"
+    );
     for (name, kind, detect_within) in EXPECTED {
         let s = Scenario::load(&dir().join(format!("{name}.toml"))).unwrap();
         assert_eq!(s.faults.len(), 1, "{name}");
@@ -92,7 +102,8 @@ fn no_false_alarm_over_an_hour_with_sensor_noise() {
     let text = std::fs::read_to_string(dir().join("sensor-glitch.toml")).unwrap();
     let start = text.find("[[faults]]").unwrap();
     let end = text.find("[timing]").unwrap();
-    let nominal = format!("{}{}", &text[..start], &text[end..]).replace("t_final = 120.0", "t_final = 3600.0");
+    let nominal = format!("{}{}", &text[..start], &text[end..])
+        .replace("t_final = 120.0", "t_final = 3600.0");
     let s = Scenario::from_source(&TomlSource::new("nominal.toml", nominal), &dir()).unwrap();
     assert!(s.faults.is_empty());
     let mut alarms = Alarms(0);

@@ -102,7 +102,9 @@ impl InputGuard {
             let z_dot = -m.nu[0] * sth + m.nu[1] * cth * sphi + m.nu[2] * cth * cphi;
             self.frozen_for += dt;
             self.expected_motion += libm::fabs(z_dot) * dt;
-            if self.frozen_for >= s.frozen_depth_time && self.expected_motion > s.frozen_depth_margin {
+            if self.frozen_for >= s.frozen_depth_time
+                && self.expected_motion > s.frozen_depth_margin
+            {
                 return Some(Health::HeldStaleInput);
             }
         } else {
@@ -140,7 +142,9 @@ mod tests {
         // Pitched 10° at 1.5 m/s the depth must change by 2.6 cm/s: frozen within 0.3–0.5 s.
         let mut caught = None;
         for k in 0..100 {
-            if g.check(&frame(k as f64 * 0.01, 5.0, 0.17), &r, 0.01).is_some() {
+            if g.check(&frame(k as f64 * 0.01, 5.0, 0.17), &r, 0.01)
+                .is_some()
+            {
                 caught = Some(k);
                 break;
             }
@@ -155,9 +159,18 @@ mod tests {
     fn bad_dt_and_nan_are_refused() {
         let r = Reference::default();
         let mut g = InputGuard::new(GuardSettings::default(), 0.01).unwrap();
-        assert_eq!(g.check(&frame(0.0, 1.0, 0.0), &r, 0.0), Some(Health::HeldBadDt));
-        assert_eq!(g.check(&frame(0.0, 1.0, 0.0), &r, 0.5), Some(Health::HeldBadDt));
-        assert_eq!(g.check(&frame(0.0, f64::NAN, 0.0), &r, 0.01), Some(Health::HeldBadInput));
+        assert_eq!(
+            g.check(&frame(0.0, 1.0, 0.0), &r, 0.0),
+            Some(Health::HeldBadDt)
+        );
+        assert_eq!(
+            g.check(&frame(0.0, 1.0, 0.0), &r, 0.5),
+            Some(Health::HeldBadDt)
+        );
+        assert_eq!(
+            g.check(&frame(0.0, f64::NAN, 0.0), &r, 0.01),
+            Some(Health::HeldBadInput)
+        );
         assert_eq!(g.check(&frame(0.0, 1.0, 0.0), &r, 0.01), None);
     }
 }

@@ -11,8 +11,7 @@ use crate::vehicle::{FinFile, Vehicle, VehicleFile};
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisBlock, BasisPreset};
 use auvdive_core::controllers::{
     Backstepping, DepthPid, NnBackstepping, NnBacksteppingOptions, NnBacksteppingRobust,
-    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, Reference,
-    SlidingMode,
+    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, Reference, SlidingMode,
 };
 use auvdive_core::environment::{Environment, PitchDisturbance};
 use auvdive_core::integrators::Integrator;
@@ -277,8 +276,13 @@ impl Scenario {
         let environment = environment(src, &file)?;
         validate_sensors(src, &file.sensors)?;
         validate_faults(src, &file)?;
-        file.guard.validate().map_err(|e| src.param_error("guard", &e))?;
-        src.positive("metrics.tolerated_depth_error", file.metrics.tolerated_depth_error)?;
+        file.guard
+            .validate()
+            .map_err(|e| src.param_error("guard", &e))?;
+        src.positive(
+            "metrics.tolerated_depth_error",
+            file.metrics.tolerated_depth_error,
+        )?;
         let mut hasher = Sha256::new();
         hasher.update(src.text.as_bytes());
         hasher.update([0u8]);
@@ -808,7 +812,11 @@ fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
             K::BuoyancyStep { delta_n } => {
                 src.in_range(&k("delta_n"), delta_n, -1000.0, 1000.0)?;
             }
-            K::SensorOff { .. } | K::SensorStuck { .. } | K::SensorNan { .. } | K::FinJammed { .. } | K::PropellerLoss => {}
+            K::SensorOff { .. }
+            | K::SensorStuck { .. }
+            | K::SensorNan { .. }
+            | K::FinJammed { .. }
+            | K::PropellerLoss => {}
         }
     }
     Ok(())
