@@ -149,8 +149,8 @@ pub fn metrics_line(m: &Metrics) -> String {
     )
 }
 
-/// `auvdive run`; returns the exit code.
-pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool) -> i32 {
+/// `auvdive run` (with `html`, also `report.html`); returns the exit code.
+pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> i32 {
     let scenario = match crate::load_scenario(arg) {
         Ok(s) => s,
         Err(e) => {
@@ -174,6 +174,10 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool) -> i32 {
     );
     let (series, metrics, report, wall) = simulate(&scenario);
     if let Err(e) = write_results(&dir, &scenario, &series, metrics, &report, wall) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    if html && let Err(e) = crate::report::write_report(&dir) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

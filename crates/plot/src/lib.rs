@@ -9,6 +9,8 @@
 //! - [`HeatMap`]: a value over an (x, y) grid with a colour bar; non-finite cells are drawn in a
 //!   "failed" colour with a legend entry (sweep results).
 //! - [`Histogram`]: counts of a sample in equal bins.
+//! - `html` (feature `html`): one self-contained interactive HTML page (plotly.js and the
+//!   data embedded) with zoomable charts and a summary table.
 //!
 //! Text in PNGs is rendered with DejaVu Sans embedded in the binary (the `dejavu` crate through
 //! plotters' `ab_glyph` font table): no system font is needed. SVGs name the `sans-serif`
@@ -25,6 +27,8 @@ mod encode;
 mod figure;
 mod heatmap;
 mod histogram;
+#[cfg(feature = "html")]
+pub mod html;
 mod style;
 
 pub use data::DECIMATE_THRESHOLD;

@@ -1,0 +1,261 @@
+//! Self-contained interactive HTML reports (feature `html`): one file with the plotly.js
+//! library and the data inside it, so it opens without network access. plotly.js comes from
+//! the `plotly` crate (its `plotly_embed_js` feature ships the library in the crate); the page
+//! around it (layout, the metrics table, linked x-zoom and a `data-ok` marker for tests) is
+//! ours.
+//!
+//! After drawing, the page sets `data-ok="1"` and `data-plots="N"` on `<body>` (or
+//! `data-error="..."` when a script failed), so a headless browser's `--dump-dom` shows
+//! whether it rendered.
+
+use plotly::common::{Line, Mode, Title};
+use plotly::layout::{Axis, Layout, Margin};
+use plotly::{Configuration, Plot, Scatter};
+
+/// Most points drawn per trace; longer series are decimated (every k-th point and the last).
+pub const MAX_POINTS: usize = 20_000;
+
+/// One line of a chart.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HtmlSeries {
+    /// Legend entry.
+    pub name: String,
+    /// x values.
+    pub x: Vec<f64>,
+    /// y values (non-finite values are gaps).
+    pub y: Vec<f64>,
+    /// Dashed line.
+    pub dashed: bool,
+}
+
+/// One zoomable chart.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HtmlChart {
+    /// Title above the chart.
+    pub title: String,
+    /// x-axis label.
+    pub x_label: String,
+    /// y-axis label.
+    pub y_label: String,
+    /// Lines.
+    pub series: Vec<HtmlSeries>,
+    /// Draw markers only (scatter plots) instead of lines.
+    pub markers: bool,
+    /// Link the x zoom of this chart with the other linked charts (time series).
+    pub link_x: bool,
+}
+
+/// A report: a title, key/value rows (metrics, outcome) and charts.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HtmlReport {
+    /// Page title.
+    pub title: String,
+    /// One paragraph under the title (plain text).
+    pub subtitle: String,
+    /// Rows of the summary table (plain text).
+    pub table: Vec<(String, String)>,
+    /// Charts, top to bottom.
+    pub charts: Vec<HtmlChart>,
+}
+
+/// Escape text for HTML.
+pub fn escape(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            '\'' => out.push_str("&#39;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+/// Every k-th point (and the last) so that at most `max` remain.
+fn decimate(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = x.len().min(y.len());
+    let k = n.div_ceil(max.max(1)).max(1);
+    let mut xs: Vec<f64> = x[..n].iter().step_by(k).copied().collect();
+    let mut ys: Vec<f64> = y[..n].iter().step_by(k).copied().collect();
+    if n > 0 && !(n - 1).is_multiple_of(k) {
+        xs.push(x[n - 1]);
+        ys.push(y[n - 1]);
+    }
+    (xs, ys)
+}
+
+/// Non-finite values as `None` (JSON `null`, a gap in the line).
+fn gaps(v: Vec<f64>) -> Vec<Option<f64>> {
+    v.into_iter().map(|y| y.is_finite().then_some(y)).collect()
+}
+
+fn chart_plot(c: &HtmlChart) -> Plot {
+    let mut plot = Plot::new();
+    for s in &c.series {
+        let (x, y) = decimate(&s.x, &s.y, MAX_POINTS);
+        let mut line = Line::new().width(1.5);
+        if s.dashed {
+            line = line.dash(plotly::common::DashType::Dash);
+        }
+        let trace = Scatter::new(gaps(x), gaps(y))
+            .name(&s.name)
+            .mode(if c.markers {
+                Mode::Markers
+            } else {
+                Mode::Lines
+            })
+            .line(line);
+        plot.add_trace(trace);
+    }
+    plot.set_layout(
+        Layout::new()
+            .title(Title::with_text(&c.title))
+            .height(320)
+            .margin(Margin::new().left(70).right(20).top(40).bottom(45))
+            .x_axis(Axis::new().title(Title::with_text(&c.x_label)))
+            .y_axis(Axis::new().title(Title::with_text(&c.y_label))),
+    );
+    plot.set_configuration(Configuration::new().responsive(true).display_logo(false));
+    plot
+}
+
+/// The plotly.js `<script>` block of the `plotly` crate, without the MathJax block that
+/// `offline_js_sources` also returns (the report has no LaTeX).
+fn plotly_js() -> String {
+    let all = Plot::offline_js_sources();
+    match all.find("</script>") {
+        Some(i) => all[..i + "</script>".len()].to_owned(),
+        None => all,
+    }
+}
+
+const STYLE: &str = "body{font-family:system-ui,-apple-system,'DejaVu Sans',sans-serif;margin:1.5em auto;max-width:1200px;color:#222;padding:0 1em}\
+h1{font-size:1.5em;margin-bottom:.2em}p.sub{color:#555;margin-top:0}\
+table{border-collapse:collapse;margin:1em 0}td{padding:.2em .8em;border-bottom:1px solid #ddd;font-size:.92em}\
+td:first-child{color:#555}.chart{height:320px;margin:.5em 0 1.2em}p.note{color:#777;font-size:.85em}";
+
+/// The report as one self-contained HTML page.
+pub fn render(report: &HtmlReport) -> String {
+    let mut out = String::with_capacity(5_000_000);
+    out.push_str("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
+    out.push_str(&format!("<title>{}</title>\n", escape(&report.title)));
+    out.push_str(&format!("<style>{STYLE}</style>\n"));
+    // Before anything else runs: record script errors where `--dump-dom` shows them.
+    out.push_str(
+        "<script>window.__errors=[];window.addEventListener('error',function(e){\
+         window.__errors.push(String(e.message));\
+         if(document.body){document.body.setAttribute('data-error',window.__errors.join(' | '));}});</script>\n",
+    );
+    out.push_str(&plotly_js());
+    out.push_str("\n</head>\n<body>\n");
+    out.push_str(&format!("<h1>{}</h1>\n", escape(&report.title)));
+    if !report.subtitle.is_empty() {
+        out.push_str(&format!(
+            "<p class=\"sub\">{}</p>\n",
+            escape(&report.subtitle)
+        ));
+    }
+    if !report.table.is_empty() {
+        out.push_str("<table>\n");
+        for (k, v) in &report.table {
+            out.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td></tr>\n",
+                escape(k),
+                escape(v)
+            ));
+        }
+        out.push_str("</table>\n");
+    }
+    out.push_str(
+        "<p class=\"note\">Drag to zoom (time series zoom together), double-click to reset; \
+         click a legend entry to hide a line.</p>\n",
+    );
+    let mut linked = Vec::new();
+    for (i, c) in report.charts.iter().enumerate() {
+        let id = format!("chart-{i}");
+        out.push_str(&format!("<div class=\"chart\" id=\"{id}-box\">\n"));
+        out.push_str(&chart_plot(c).to_inline_html(Some(&id)));
+        out.push_str("</div>\n");
+        if c.link_x {
+            linked.push(format!("\"{id}\""));
+        }
+    }
+    out.push_str(&format!(
+        "<script>\n(function(){{\nvar linked=[{}];var busy=false;\n\
+linked.forEach(function(id){{var g=document.getElementById(id);if(!g||!g.on)return;\n\
+g.on('plotly_relayout',function(ev){{if(busy)return;var u={{}};\n\
+if(ev['xaxis.range[0]']!==undefined){{u['xaxis.range']=[ev['xaxis.range[0]'],ev['xaxis.range[1]']];}}\n\
+else if(ev['xaxis.autorange']){{u['xaxis.autorange']=true;}}else return;\n\
+busy=true;Promise.all(linked.filter(function(o){{return o!==id;}}).map(function(o){{return Plotly.relayout(o,u);}}))\n\
+.then(function(){{busy=false;}},function(){{busy=false;}});}});}});\n\
+var plots=document.querySelectorAll('.js-plotly-plot .main-svg').length>0?document.querySelectorAll('.js-plotly-plot').length:0;\n\
+document.body.setAttribute('data-plots',String(plots));\n\
+if(window.__errors.length===0&&plots==={}){{document.body.setAttribute('data-ok','1');}}\n\
+}})();\n</script>\n",
+        linked.join(","),
+        report.charts.len()
+    ));
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn report() -> HtmlReport {
+        let x: Vec<f64> = (0..50_001).map(|i| i as f64 * 0.01).collect();
+        let y: Vec<f64> = x.iter().map(|t| t.sin()).collect();
+        HtmlReport {
+            title: "run <a&b>".into(),
+            subtitle: "s".into(),
+            table: vec![("outcome".into(), "completed".into())],
+            charts: vec![HtmlChart {
+                title: "depth".into(),
+                x_label: "t [s]".into(),
+                y_label: "z [m]".into(),
+                series: vec![HtmlSeries {
+                    name: "z".into(),
+                    x,
+                    y,
+                    dashed: false,
+                }],
+                markers: false,
+                link_x: true,
+            }],
+        }
+    }
+
+    #[test]
+    fn page_is_self_contained_and_escaped() {
+        let html = render(&report());
+        assert!(html.starts_with("<!DOCTYPE html>"));
+        assert!(html.contains("<title>run &lt;a&amp;b&gt;</title>"));
+        // The library itself is inside, and nothing is loaded from elsewhere.
+        assert!(html.contains("plotly.js v"), "plotly.js is not embedded");
+        // (plotly.js itself mentions CDN URLs of features the charts do not use.)
+        assert!(!html.contains("<script src="));
+        assert!(!html.contains("<link"));
+        // Error hook, plotly.js (without MathJax), one per chart, the final marker script.
+        assert_eq!(html.matches("<script").count(), 1 + 1 + 1 + 1);
+        assert!(html.contains("Plotly.newPlot(\"chart-0\""));
+        assert!(html.contains("linked=[\"chart-0\"]"));
+    }
+
+    #[test]
+    fn long_series_are_decimated_keeping_the_last_point() {
+        let (x, y) = decimate(&[0.0, 1.0, 2.0, 3.0, 4.0], &[0.0, 1.0, 2.0, 3.0, 4.0], 2);
+        assert_eq!(x, vec![0.0, 3.0, 4.0]);
+        assert_eq!(y, x);
+        let (x, _) = decimate(&[0.0, 1.0, 2.0], &[0.0, 1.0, 2.0], 10);
+        assert_eq!(x, vec![0.0, 1.0, 2.0]);
+        let r = report();
+        let html = render(&r);
+        // 50,001 points -> every 3rd point (16,667 of them) plus the last.
+        assert!(html.contains("500.0]") || html.contains("500]"));
+        assert!(gaps(vec![1.0, f64::NAN]) == vec![Some(1.0), None]);
+    }
+}
