@@ -1,0 +1,80 @@
+"""Bad input raises auvdive.InputError (unreadable files auvdive.IOError) with the CLI's message."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import auvdive
+from conftest import SCENARIOS, run_cli
+
+BAD = {
+    "unknown-key": ("[timing]\n", "[timing]\nbogus = 1\n"),
+    "out-of-range": ("\nh = 0.01\n", "\nh = 0.5\n"),
+    "bad-gain": ('kind = "nn-backstepping"', 'kind = "nn-backstepping"\ngains = { k1 = -2.0 }'),
+    "bad-basis": ('basis = "paper-69"', 'basis = "paper-70"'),
+    "not-toml": ("[timing]\n", "[timing\n"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_file_raises_the_cli_message(cli, tmp_path: Path, case: str) -> None:
+    old, new = BAD[case]
+    text = (SCENARIOS / "paper.toml").read_text()
+    assert old in text
+    f = tmp_path / f"{case}.toml"
+    f.write_text(text.replace(old, new, 1))
+    p = run_cli(cli, ["run", str(f), "--out", str(tmp_path / "out")], cwd=tmp_path)
+    assert p.returncode == 2
+    cli_message = p.stderr.strip().removeprefix("error: ")
+    with pytest.raises(auvdive.InputError) as e:
+        auvdive.run(f)
+    assert str(e.value) == cli_message
+    with pytest.raises(auvdive.InputError) as e2:
+        auvdive.Scenario(str(f))
+    assert str(e2.value) == cli_message
+    assert isinstance(e.value, auvdive.AuvdiveError)
+    assert not (tmp_path / "out").exists()
+
+
+def test_missing_file(cli, tmp_path: Path) -> None:
+    p = run_cli(cli, ["run", "no-such-scenario.toml"], cwd=tmp_path)
+    assert p.returncode == 2
+    with pytest.raises(auvdive.InputError) as e:
+        auvdive.run("no-such-scenario.toml")
+    assert str(e.value) == p.stderr.strip().removeprefix("error: ")
+    assert str(e.value) == "no-such-scenario.toml: no such file"
+
+
+def test_unreadable_file_is_ioerror(cli, tmp_path: Path) -> None:
+    d = tmp_path / "a-directory.toml"
+    d.mkdir()
+    p = run_cli(cli, ["run", str(d), "--out", str(tmp_path / "out")], cwd=tmp_path)
+    assert p.returncode == 4
+    with pytest.raises(auvdive.IOError) as e:
+        auvdive.run(d)
+    assert str(e.value) == p.stderr.strip().removeprefix("error: ")
+
+
+def test_text_and_dict_errors_name_the_key() -> None:
+    text = (SCENARIOS / "paper.toml").read_text().replace("\nh = 0.01\n", "\nh = -1.0\n")
+    with pytest.raises(auvdive.InputError, match=r"^<string>:\d+:\d+: key `timing.h` = -1"):
+        auvdive.run(text)
+    with pytest.raises(auvdive.InputError, match=r"^<dict>:\d+:\d+: .*unknown field `colour`"):
+        auvdive.run({"name": "x", "colour": "red"})
+    with pytest.raises(TypeError, match="scenario must be"):
+        auvdive.run(3.0)
+
+
+def test_controller_and_vehicle_errors() -> None:
+    with pytest.raises(auvdive.InputError, match=r"key `controller.gains.k1` = -1: must be"):
+        auvdive.Controller("nn-backstepping", gains={"k1": -1.0})
+    with pytest.raises(auvdive.InputError, match="unknown field `k99`"):
+        auvdive.Controller("nn-backstepping", gains={"k99": 1.0})
+    with pytest.raises(auvdive.InputError, match="unknown variant `pid`"):
+        auvdive.Controller("pid")
+    with pytest.raises(auvdive.InputError, match="is not a built-in vehicle"):
+        auvdive.Vehicle("remus200")
+    with pytest.raises(auvdive.InputError, match="unknown variant `three-dof`"):
+        auvdive.Vehicle("remus100", plant="three-dof")
