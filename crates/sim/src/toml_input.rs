@@ -44,6 +44,15 @@ impl TomlSource {
                 Error::io(path, e)
             }
         })?;
+        if !meta.is_file() {
+            return Err(Error::Parse {
+                location: Location {
+                    file: name,
+                    line_col: None,
+                },
+                message: "is not a regular file".to_owned(),
+            });
+        }
         if meta.len() > MAX_INPUT_BYTES {
             return Err(Error::Parse {
                 location: Location {
@@ -56,7 +65,16 @@ impl TomlSource {
                 ),
             });
         }
-        let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+        // Read at most the limit, whatever the file claims to be (it may grow meanwhile).
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(
+            &mut std::io::Read::take(
+                std::fs::File::open(path).map_err(|e| Error::io(path, e))?,
+                MAX_INPUT_BYTES + 1,
+            ),
+            &mut bytes,
+        )
+        .map_err(|e| Error::io(path, e))?;
         let text = String::from_utf8(bytes).map_err(|e| Error::Parse {
             location: Location {
                 file: name.clone(),
