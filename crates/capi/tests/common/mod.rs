@@ -23,7 +23,24 @@ pub fn profile_dir() -> PathBuf {
 
 /// The static library built from this crate for this test run.
 pub fn staticlib() -> PathBuf {
-    let p = profile_dir().join("libauvdive_capi.a");
+    let mut p = profile_dir().join("libauvdive_capi.a");
+    if !p.is_file() {
+        // `cargo test` builds only the rlib of this crate; build the staticlib in a target
+        // directory of its own (the test's own is locked by the running cargo).
+        let target = profile_dir().parent().unwrap().join("capi-staticlib");
+        let release = profile_dir().file_name().is_some_and(|n| n == "release");
+        let mut cmd = std::process::Command::new(std::env::var("CARGO").unwrap_or("cargo".into()));
+        cmd.args(["build", "-p", "auvdive-capi", "--lib", "--target-dir"])
+            .arg(&target);
+        if release {
+            cmd.arg("--release");
+        }
+        let status = cmd.status().expect("run cargo to build the staticlib");
+        assert!(status.success(), "building the staticlib failed");
+        p = target
+            .join(if release { "release" } else { "debug" })
+            .join("libauvdive_capi.a");
+    }
     assert!(
         p.is_file(),
         "{} is missing (cargo builds it with the lib)",
