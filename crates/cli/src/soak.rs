@@ -82,7 +82,7 @@ impl Observer for Soak {
             && [s.actuators.delta_s, s.actuators.delta_r, s.actuators.n]
                 .iter()
                 .chain(&[row.command.delta_s, row.command.delta_r, row.command.n])
-                .chain(&[row.thrust, row.reference.psi_d, row.reference.n_d])
+                .chain(&[row.thrust(), row.reference.psi_d, row.reference.n_d])
                 .chain(&row.reference.z_d)
                 .chain(row.diagnostics)
                 .all(|v| v.is_finite());

@@ -43,12 +43,11 @@ pub struct Environment {
 }
 
 impl Environment {
-    /// The body-axis force of [`Self::buoyancy_delta`] at attitude η: Rᵀ(Θ)·[0, 0, −ΔB].
-    pub fn buoyancy_force(&self, eta: &nalgebra::Vector6<f64>) -> Vector3<f64> {
+    /// The body-axis force of [`Self::buoyancy_delta`] at an attitude: Rᵀ(Θ)·[0, 0, −ΔB].
+    pub fn buoyancy_force(&self, attitude: &crate::math::EulerTrig) -> Vector3<f64> {
         if self.buoyancy_delta == 0.0 {
             return Vector3::zeros();
         }
-        let r = crate::math::rzyx(eta[3], eta[4], eta[5]);
-        r.transpose() * Vector3::new(0.0, 0.0, -self.buoyancy_delta)
+        attitude.rzyx().transpose() * Vector3::new(0.0, 0.0, -self.buoyancy_delta)
     }
 }

@@ -12,48 +12,125 @@ pub fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// The sines and cosines of the Euler angles (φ, θ, ψ), computed once per evaluation: R_zyx,
+/// T_zyx and g(η) all need them, and `sincos` is the costliest part of a derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EulerTrig {
+    /// sin φ.
+    pub sphi: f64,
+    /// cos φ.
+    pub cphi: f64,
+    /// sin θ.
+    pub sth: f64,
+    /// cos θ.
+    pub cth: f64,
+    /// sin ψ.
+    pub spsi: f64,
+    /// cos ψ.
+    pub cpsi: f64,
+}
+
+impl EulerTrig {
+    /// The trigonometry of the attitude (φ, θ, ψ) [rad].
+    pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
+        let (sphi, cphi) = libm::sincos(phi);
+        let (sth, cth) = libm::sincos(theta);
+        let (spsi, cpsi) = libm::sincos(psi);
+        Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        }
+    }
+
+    /// The trigonometry of a level, north-pointing attitude (0, θ, 0): the longitudinal plane,
+    /// with the same bits as `new(0.0, theta, 0.0)` (sin 0 = 0, cos 0 = 1 exactly).
+    pub fn pitch_only(theta: f64) -> Self {
+        let (sth, cth) = libm::sincos(theta);
+        Self {
+            sphi: 0.0,
+            cphi: 1.0,
+            sth,
+            cth,
+            spsi: 0.0,
+            cpsi: 1.0,
+        }
+    }
+
+    /// The trigonometry of the attitude part η[3..6] of η.
+    pub fn of(eta: &Vector6<f64>) -> Self {
+        Self::new(eta[3], eta[4], eta[5])
+    }
+
+    /// R_zyx (Fossen 2021, eq. 2.18).
+    pub fn rzyx(&self) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            spsi,
+            cpsi,
+        } = *self;
+        Matrix3::new(
+            cpsi * cth,
+            -spsi * cphi + cpsi * sth * sphi,
+            spsi * sphi + cpsi * cphi * sth,
+            spsi * cth,
+            cpsi * cphi + sphi * sth * spsi,
+            -cpsi * sphi + sth * spsi * cphi,
+            -sth,
+            cth * sphi,
+            cth * cphi,
+        )
+    }
+
+    /// T_zyx (Fossen 2021, eq. 2.41); singular at θ = ±90°.
+    pub fn tzyx(&self) -> Matrix3<f64> {
+        let Self {
+            sphi,
+            cphi,
+            sth,
+            cth,
+            ..
+        } = *self;
+        Matrix3::new(
+            1.0,
+            sphi * sth / cth,
+            cphi * sth / cth,
+            0.0,
+            cphi,
+            -sphi,
+            0.0,
+            sphi / cth,
+            cphi / cth,
+        )
+    }
+}
+
 /// Rotation body → NED, R_zyx(φ, θ, ψ) (Fossen 2021, eq. 2.18).
 pub fn rzyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = libm::sincos(phi);
-    let (sth, cth) = libm::sincos(theta);
-    let (spsi, cpsi) = libm::sincos(psi);
-    Matrix3::new(
-        cpsi * cth,
-        -spsi * cphi + cpsi * sth * sphi,
-        spsi * sphi + cpsi * cphi * sth,
-        spsi * cth,
-        cpsi * cphi + sphi * sth * spsi,
-        -cpsi * sphi + sth * spsi * cphi,
-        -sth,
-        cth * sphi,
-        cth * cphi,
-    )
+    EulerTrig::new(phi, theta, psi).rzyx()
 }
 
 /// Euler-angle rate transformation T_zyx(φ, θ) with Θ̇ = T·ω (Fossen 2021, eq. 2.41).
 /// Singular at θ = ±90°: callers keep |θ| inside the envelope (see the executor).
 pub fn tzyx(phi: f64, theta: f64) -> Matrix3<f64> {
-    let (sphi, cphi) = libm::sincos(phi);
-    let (sth, cth) = libm::sincos(theta);
-    Matrix3::new(
-        1.0,
-        sphi * sth / cth,
-        cphi * sth / cth,
-        0.0,
-        cphi,
-        -sphi,
-        0.0,
-        sphi / cth,
-        cphi / cth,
-    )
+    EulerTrig::new(phi, theta, 0.0).tzyx()
 }
 
 /// Kinematics η̇ = J(η)·ν with J = blockdiag(R_zyx, T_zyx) (Fossen 2021, eq. 2.53).
 pub fn eta_dot(eta: &Vector6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
-    let R = rzyx(eta[3], eta[4], eta[5]);
-    let T = tzyx(eta[3], eta[4]);
-    let v1 = R * nu.fixed_rows::<3>(0);
-    let v2 = T * nu.fixed_rows::<3>(3);
+    eta_dot_with(&EulerTrig::of(eta), nu)
+}
+
+/// η̇ = J(η)·ν from the attitude's trigonometry, for callers that already have it.
+pub fn eta_dot_with(trig: &EulerTrig, nu: &Vector6<f64>) -> Vector6<f64> {
+    let v1 = trig.rzyx() * nu.fixed_rows::<3>(0);
+    let v2 = trig.tzyx() * nu.fixed_rows::<3>(3);
     Vector6::new(v1.x, v1.y, v1.z, v2.x, v2.y, v2.z)
 }
 
@@ -61,7 +138,7 @@ pub fn eta_dot(eta: &Vector6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
 /// linear-velocity-dependent parametrization (Fossen 2021, eq. 3.46). C(ν) is skew-symmetric,
 /// so νᵀC(ν)ν = 0: it does no work.
 pub fn m2c(M: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
-    let M = 0.5 * (M + M.transpose());
+    let M = symmetric_part(M);
     let v1 = nu.fixed_rows::<3>(0).into_owned();
     let v2 = nu.fixed_rows::<3>(3).into_owned();
     let M11 = M.fixed_view::<3, 3>(0, 0);
@@ -77,6 +154,26 @@ pub fn m2c(M: &Matrix6<f64>, nu: &Vector6<f64>) -> Matrix6<f64> {
     C.fixed_view_mut::<3, 3>(3, 0).copy_from(&(-s1));
     C.fixed_view_mut::<3, 3>(3, 3).copy_from(&(-s2));
     C
+}
+
+/// C(ν)·ν of [`m2c`] without forming C: with a₁ = M₁₁v₁ + M₁₂v₂ and a₂ = M₂₁v₁ + M₂₂v₂ of the
+/// symmetric part of M, C(ν)ν = [−a₁ × v₂; −a₁ × v₁ − a₂ × v₂]. It is linear in M, so the
+/// rigid-body and added-mass terms share one call with M_RB + M_A. `m_sym` must already be
+/// symmetric (callers symmetrize once at construction).
+pub fn coriolis_force(m_sym: &Matrix6<f64>, nu: &Vector6<f64>) -> Vector6<f64> {
+    let a = m_sym * nu;
+    let a1 = Vector3::new(a[0], a[1], a[2]);
+    let a2 = Vector3::new(a[3], a[4], a[5]);
+    let v1 = Vector3::new(nu[0], nu[1], nu[2]);
+    let v2 = Vector3::new(nu[3], nu[4], nu[5]);
+    let top = -a1.cross(&v2);
+    let bottom = -a1.cross(&v1) - a2.cross(&v2);
+    Vector6::new(top.x, top.y, top.z, bottom.x, bottom.y, bottom.z)
+}
+
+/// ½(M + Mᵀ): the part of an inertia matrix the Coriolis parametrization uses.
+pub fn symmetric_part(m: &Matrix6<f64>) -> Matrix6<f64> {
+    0.5 * (m + m.transpose())
 }
 
 /// Smallest signed angle: maps an angle [rad] to [−π, π).
@@ -131,6 +228,23 @@ pub fn all_finite<const N: usize>(v: &nalgebra::SVector<f64, N>) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn coriolis_force_equals_the_matrix_form() {
+        // A symmetric M with every off-diagonal coupling present, and a general ν.
+        let mut M = Matrix6::from_fn(|i, j| 0.1 * ((i * 7 + j * 3) % 11) as f64 - 0.4);
+        M = symmetric_part(&M) + 10.0 * Matrix6::identity();
+        let nu = Vector6::new(1.5, -0.2, 0.3, 0.05, -0.1, 0.2);
+        let direct = coriolis_force(&M, &nu);
+        let matrix = m2c(&M, &nu) * nu;
+        assert!((direct - matrix).abs().max() < 1e-14 * matrix.abs().max());
+        // Linear in M: the sum of two inertias' forces is the force of their sum.
+        let M2 = 2.0 * Matrix6::identity();
+        let sum = coriolis_force(&M, &nu) + coriolis_force(&M2, &nu);
+        assert!((sum - coriolis_force(&(M + M2), &nu)).abs().max() < 1e-14);
+        // No work: νᵀC(ν)ν = 0.
+        assert!(nu.dot(&direct).abs() < 1e-13);
+    }
 
     #[test]
     fn rotation_is_orthonormal_with_unit_determinant() {

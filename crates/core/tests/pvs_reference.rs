@@ -292,7 +292,11 @@ fn one_step_derivatives_match_peer() {
         };
         let d = plant.derivative(0.0, &x, &env);
         let (nu_c, dnu_c) = v.peer_current(&eta, &nu, &current);
-        let f = v.generalized_force(&eta, &(nu - nu_c), &x.actuators);
+        let f = v.generalized_force(
+            &auvdive_core::math::EulerTrig::of(&eta),
+            &(nu - nu_c),
+            &x.actuators,
+        );
         let via_force = v.mass_matrix_inv() * f + dnu_c;
         if current.speed == 0.0 {
             for k in 0..6 {

@@ -115,8 +115,6 @@ pub struct Row<'a> {
     pub state: &'a PlantState,
     /// Command held at t.
     pub command: &'a Actuators,
-    /// Propeller thrust [N].
-    pub thrust: f64,
     /// Reference at t.
     pub reference: &'a Reference,
     /// Controller health at its last update.
@@ -126,6 +124,16 @@ pub struct Row<'a> {
     /// The controller after its last update (for analyses that need its internals, such as
     /// the network weights of the paper's Figure 6).
     pub controller: &'a AnyController,
+    /// The plant (for derived outputs such as [`Row::thrust`]).
+    pub plant: &'a crate::plant::AnyPlant,
+}
+
+impl Row<'_> {
+    /// Propeller thrust [N], computed on demand: most observers never ask, and the
+    /// propeller law costs as much as a tenth of a step.
+    pub fn thrust(&self) -> f64 {
+        self.plant.thrust(self.state)
+    }
 }
 
 /// Receives every plant step of a run (recorders and metrics are observers).
@@ -158,11 +166,8 @@ pub struct RunReport {
 const ETA_NAMES: [&str; 6] = ["x", "y", "z", "phi", "theta", "psi"];
 const NU_NAMES: [&str; 6] = ["u", "v", "w", "p", "q", "r"];
 
-fn first_non_finite(
-    x: &PlantState,
-    diag: &[f64],
-    diag_names: &[&'static str],
-) -> Option<&'static str> {
+/// The first non-finite state variable of `x`.
+fn first_non_finite_state(x: &PlantState) -> Option<&'static str> {
     for i in 0..6 {
         if !x.eta[i].is_finite() {
             return Some(ETA_NAMES[i]);
@@ -180,6 +185,11 @@ fn first_non_finite(
     if !x.actuators.n.is_finite() {
         return Some("n");
     }
+    None
+}
+
+/// The first non-finite controller diagnostic.
+fn first_non_finite_diagnostic(diag: &[f64], diag_names: &[&'static str]) -> Option<&'static str> {
     diag.iter()
         .zip(diag_names)
         .find(|(v, _)| !v.is_finite())
@@ -273,7 +283,8 @@ pub fn run_with(
     loop {
         let t = k as f64 * st.h;
         let reference = scenario.reference.sample(t);
-        if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
+        // The diagnostics only change at a controller update and are checked right after it.
+        if let Some(variable) = first_non_finite_state(&x) {
             outcome = Outcome::EnvelopeViolated {
                 t,
                 what: Violation::NonFinite { variable },
@@ -290,7 +301,7 @@ pub fn run_with(
                     (command, health) = controller.step(&m, &reference, st.ts, &mut diagnostics);
                 }
             }
-            if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
+            if let Some(variable) = first_non_finite_diagnostic(&diagnostics, names) {
                 outcome = Outcome::EnvelopeViolated {
                     t,
                     what: Violation::NonFinite { variable },
@@ -304,11 +315,11 @@ pub fn run_with(
             t,
             state: &x,
             command: &command,
-            thrust: plant.thrust(&x),
             reference: &reference,
             health,
             diagnostics: &diagnostics,
             controller: &controller,
+            plant,
         });
         t_end = t;
         if let Some(o) = stop {

@@ -4,6 +4,7 @@
 use crate::vehicle::VehicleModel;
 use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::environment::Environment;
+use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
 use auvdive_core::vehicles::{
@@ -27,13 +28,13 @@ impl RigidBodyModel for VehicleModel {
 
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64> {
         match self {
-            Self::Prestero(v) => v.generalized_force(eta, nu_r, actuators),
-            Self::Fossen(v) => v.generalized_force(eta, nu_r, actuators),
+            Self::Prestero(v) => v.generalized_force(attitude, nu_r, actuators),
+            Self::Fossen(v) => v.generalized_force(attitude, nu_r, actuators),
         }
     }
 

@@ -99,7 +99,7 @@ impl TimeSeries {
             s.actuators.delta_r,
             row.command.n,
             s.actuators.n,
-            row.thrust,
+            row.thrust(),
             row.reference.z_d[0],
             row.reference.z_d[1],
             row.health.code(),

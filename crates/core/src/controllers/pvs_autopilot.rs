@@ -198,6 +198,8 @@ struct State {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PvsAutopilot {
     gains: PvsAutopilotGains,
+    /// ω_ψ³ of the reference model, PVS `wn**3` (C `pow`), evaluated once.
+    omega_psi_cubed: f64,
     state: State,
     last: ControlOutput<PvsAutopilotDiagnostics>,
 }
@@ -209,6 +211,7 @@ impl PvsAutopilot {
         gains.validate()?;
         Ok(Self {
             gains,
+            omega_psi_cubed: libm::pow(gains.omega_psi, 3.0),
             state: State::default(),
             last: ControlOutput::default(),
         })
@@ -274,7 +277,7 @@ impl Controller for PvsAutopilot {
         // Third-order reference model, forward Euler from the old states (PVS `refModel3`).
         let wn = g.omega_psi;
         let zeta2 = 2.0 * g.zeta_psi + 1.0;
-        let j_d = libm::pow(wn, 3.0) * (psi_ref - s.psi_d)
+        let j_d = self.omega_psi_cubed * (psi_ref - s.psi_d)
             - zeta2 * (wn * wn) * s.r_d
             - zeta2 * wn * s.a_d;
         let psi_d = s.psi_d + h * s.r_d;

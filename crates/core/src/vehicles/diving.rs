@@ -10,6 +10,7 @@
 use super::{Plant, RigidBodyModel, current_in_body, current_rate_in_body};
 use crate::actuators::ActuatorSet;
 use crate::environment::Environment;
+use crate::math::EulerTrig;
 use crate::state::{PlantState, StateDerivative};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
@@ -101,19 +102,22 @@ impl<V: RigidBodyModel> DivingModel<V> {
 impl<V: RigidBodyModel> Plant for DivingModel<V> {
     fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
         // The longitudinal plane: φ = ψ = 0 and v = p = r = 0 whatever the state holds.
-        let eta = Vector6::new(x.eta[0], 0.0, x.eta[2], 0.0, x.eta[4], 0.0);
         let nu = Vector6::new(x.nu[0], 0.0, x.nu[2], 0.0, x.nu[4], 0.0);
         let current = Vector3::new(env.current_ned.x, 0.0, env.current_ned.z);
-        let nu_c = current_in_body(&eta, &current);
+        let attitude = EulerTrig::pitch_only(x.eta[4]);
+        let nu_c = current_in_body(&attitude, &current);
         let nu_r = nu - nu_c;
-        let mut f = self.vehicle.generalized_force(&eta, &nu_r, &x.actuators) + env.tau_disturbance;
-        let fb = env.buoyancy_force(&eta);
+        let mut f = self
+            .vehicle
+            .generalized_force(&attitude, &nu_r, &x.actuators)
+            + env.tau_disturbance;
+        let fb = env.buoyancy_force(&attitude);
         f[0] += fb.x;
         f[2] += fb.z;
         let acc = self.m_free_inv * Vector3::new(f[0], f[2], f[4]);
         let dc = current_rate_in_body(&nu, &nu_c);
         let (u, w, q) = (x.nu[0], x.nu[2], x.nu[4]);
-        let (sth, cth) = libm::sincos(x.eta[4]);
+        let (sth, cth) = (attitude.sth, attitude.cth);
         let mut nu_dot = Vector6::zeros();
         nu_dot[0] = if self.options.surge == SurgeMode::Dynamic {
             acc.x + dc[0]

@@ -30,7 +30,7 @@
 
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::{ActuatorParams, ActuatorSet};
-use crate::math::{deg2rad, eta_dot, m2c, sign, skew};
+use crate::math::{EulerTrig, coriolis_force, deg2rad, eta_dot, sign, skew, symmetric_part};
 use crate::state::Actuators;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
@@ -274,6 +274,14 @@ pub struct Fossen {
     m_a: Matrix6<f64>,
     m: Matrix6<f64>,
     m_inv: Matrix6<f64>,
+    /// ½(M_RB + M_RBᵀ) for C_RB(ν)ν.
+    m_rb_sym: Matrix6<f64>,
+    /// Diagonal of M_A (Lamb's added mass is diagonal) for C_A(ν)ν.
+    m_a_diag: Vector6<f64>,
+    /// ρ·D_prop⁴ and ρ·D_prop⁵ of the propeller law [kg/m, kg] (the peer's `rho * D_prop**4`
+    /// evaluated once: a `pow` per step was a fifth of the step's cost).
+    rho_d4: f64,
+    rho_d5: f64,
     /// Linear damping D before the exp(−k·U_r) fade of D11 and D22.
     d_lin: [f64; 6],
     /// Lift/drag reference area S = k·L·D [m²].
@@ -448,6 +456,10 @@ impl Fossen {
             m_a,
             m,
             m_inv,
+            m_rb_sym: symmetric_part(&m_rb),
+            m_a_diag: m_a.diagonal(),
+            rho_d4: p.rho * libm::pow(p.propeller_diameter, 4.0),
+            rho_d5: p.rho * libm::pow(p.propeller_diameter, 5.0),
             d_lin,
             s_lift,
             cd_0,
@@ -513,17 +525,15 @@ impl Fossen {
         let n_rps = n / 60.0;
         let an = libm::fabs(n_rps);
         if n_rps > 0.0 {
-            let x = p.rho
-                * libm::pow(d, 4.0)
+            let x = self.rho_d4
                 * (p.kt_0 * an * n_rps + (p.kt_max - p.kt_0) / p.ja_max * (v_a / d) * an);
-            let k = p.rho
-                * libm::pow(d, 5.0)
+            let k = self.rho_d5
                 * (p.kq_0 * an * n_rps + (p.kq_max - p.kq_0) / p.ja_max * (v_a / d) * an);
             (x, k)
         } else {
             (
-                p.rho * libm::pow(d, 4.0) * p.kt_0 * an * n_rps,
-                p.rho * libm::pow(d, 5.0) * p.kq_0 * an * n_rps,
+                self.rho_d4 * p.kt_0 * an * n_rps,
+                self.rho_d5 * p.kq_0 * an * n_rps,
             )
         }
     }
@@ -540,11 +550,10 @@ impl Fossen {
         let cl_lin = cl_alpha * alpha;
         let cd = self.cd_0 + sq(cl_lin) / (core::f64::consts::PI * p.oswald_efficiency * ar);
         let sigma = p.lift_stall_blend;
-        let cl = (1.0 - sigma) * cl_lin
-            + sigma * 2.0 * sign(alpha) * sq(libm::sin(alpha)) * libm::cos(alpha);
+        let (sa, ca) = libm::sincos(alpha);
+        let cl = (1.0 - sigma) * cl_lin + sigma * 2.0 * sign(alpha) * sq(sa) * ca;
         let f_drag = 1.0 / 2.0 * p.rho * sq(u_r) * s * cd;
         let f_lift = 1.0 / 2.0 * p.rho * sq(u_r) * s * cl;
-        let (sa, ca) = (libm::sin(alpha), libm::cos(alpha));
         Vector6::new(
             ca * (-f_drag) - sa * (-f_lift),
             0.0,
@@ -579,11 +588,11 @@ impl Fossen {
 
     /// Restoring forces g(η) about the CO (PVS `gnc.gvect(W, B, θ, φ, r_bg, r_bb)`, Fossen
     /// 2021 eq. 4.6); enters as −g(η).
-    pub fn restoring(&self, eta: &Vector6<f64>) -> Vector6<f64> {
+    pub fn restoring(&self, attitude: &EulerTrig) -> Vector6<f64> {
         let p = &self.params;
         let (w, b) = (self.weight, self.weight);
-        let (sth, cth) = (libm::sin(eta[4]), libm::cos(eta[4]));
-        let (sphi, cphi) = (libm::sin(eta[3]), libm::cos(eta[3]));
+        let (sth, cth) = (attitude.sth, attitude.cth);
+        let (sphi, cphi) = (attitude.sphi, attitude.cphi);
         let (rg, rb) = (p.r_bg, p.r_bb);
         Vector6::new(
             (w - b) * sth,
@@ -600,7 +609,7 @@ impl Fossen {
     /// Summation order as in PVS `dynamics`.
     fn force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         sat: [f64; 3],
         speed: f64,
@@ -612,36 +621,18 @@ impl Fossen {
 
         let (x_prop, k_prop) = self.propeller(n, p.advance_speed_factor * speed);
 
-        // Coriolis: C_RB + C_A with the Munk/added-mass cross terms of C_A in (5,1), (1,5),
-        // (5,3), (3,5), (6,1), (1,6), (6,2), (2,6) (1-based) set to zero, as PVS does.
-        let c_rb = m2c(&self.m_rb, nu_r);
-        let mut c_a = m2c(&self.m_a, nu_r);
-        for (i, j) in [
-            (4, 0),
-            (0, 4),
-            (4, 2),
-            (2, 4),
-            (5, 0),
-            (0, 5),
-            (5, 1),
-            (1, 5),
-        ] {
-            c_a[(i, j)] = 0.0;
-        }
-        let c = c_rb + c_a;
+        let coriolis =
+            coriolis_force(&self.m_rb_sym, nu_r) + self.added_mass_coriolis_without_munk(nu_r);
 
         // Linear damping; surge and sway fade out with exp(−k·U_r).
         let fade = libm::exp(-p.damping_fade_rate * u_r);
-        let mut dm = Matrix6::zeros();
-        for (i, d) in self.d_lin.iter().enumerate() {
-            dm[(i, i)] = *d;
-        }
-        dm[(0, 0)] *= fade;
-        dm[(1, 1)] *= fade;
+        let mut damping = Vector6::from_fn(|i, _| self.d_lin[i] * nu_r[i]);
+        damping[0] *= fade;
+        damping[1] *= fade;
 
         let tau_liftdrag = self.lift_drag(alpha, u_r);
         let tau_crossflow = self.cross_flow(nu_r);
-        let g = self.restoring(eta);
+        let g = self.restoring(attitude);
 
         // Fins: ½ρU²·A·C_L·δ at x = −L/2, with the horizontal (rudder) and vertical (stern
         // plane) relative speeds; drag −½ρU²·A·C_L·δ².
@@ -660,7 +651,27 @@ impl Fossen {
             -p.x_stern_plane * z_s,
             p.x_rudder * y_r,
         );
-        tau + tau_liftdrag + tau_crossflow - (c + dm) * nu_r - g
+        tau + tau_liftdrag + tau_crossflow - (coriolis + damping) - g
+    }
+
+    /// C_A(ν_r)ν_r of the diagonal M_A with the Munk cross terms of C_A in (5,1), (1,5), (5,3),
+    /// (3,5), (6,1), (1,6), (6,2), (2,6) (1-based) zeroed, as PVS does, written out: with
+    /// a₁ = M_A,11·v₁ and a₂ = M_A,22·v₂ the remaining entries of
+    /// C_A = [0, −S(a₁); −S(a₁), −S(a₂)] give
+    /// [0, −a₁z·p, a₁y·p, a₁z·v − a₁y·w + a₂z·q − a₂y·r, −a₂z·p + a₂x·r, a₂y·p − a₂x·q].
+    pub fn added_mass_coriolis_without_munk(&self, nu_r: &Vector6<f64>) -> Vector6<f64> {
+        let a = self.m_a_diag.component_mul(nu_r);
+        let (a1y, a1z) = (a[1], a[2]);
+        let (a2x, a2y, a2z) = (a[3], a[4], a[5]);
+        let (v, w, p, q, r) = (nu_r[1], nu_r[2], nu_r[3], nu_r[4], nu_r[5]);
+        Vector6::new(
+            0.0,
+            -a1z * p,
+            a1y * p,
+            a1z * v - a1y * w + a2z * q - a2y * r,
+            -a2z * p + a2x * r,
+            a2y * p - a2x * q,
+        )
     }
 
     /// The peer's current in body axes at heading ψ: ν_c = [V_c·cos(β_c − ψ), V_c·sin(β_c − ψ),
@@ -693,7 +704,7 @@ impl Fossen {
         let (nu_c, dnu_c) = self.peer_current(eta, nu, current);
         let nu_r = nu - nu_c;
         let speed = libm::sqrt(sq(nu[0]) + sq(nu[1]) + sq(nu[2]));
-        let f = self.force(eta, &nu_r, self.saturate(u_actual), speed);
+        let f = self.force(&EulerTrig::of(eta), &nu_r, self.saturate(u_actual), speed);
         dnu_c + self.m_inv * f
     }
 
@@ -777,13 +788,13 @@ impl RigidBodyModel for Fossen {
     /// the speed over ground, the same without current).
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64> {
         let sat = self.saturate(&[actuators.delta_r, actuators.delta_s, actuators.n]);
         let u_r = libm::sqrt(sq(nu_r[0]) + sq(nu_r[1]) + sq(nu_r[2]));
-        self.force(eta, nu_r, sat, u_r)
+        self.force(attitude, nu_r, sat, u_r)
     }
 
     fn actuators(&self) -> &ActuatorSet {
@@ -815,6 +826,33 @@ mod tests {
     }
 
     #[test]
+    fn coriolis_without_munk_equals_the_peers_matrix_form() {
+        // The peer builds C_RB and C_A as matrices (m2c), zeroes eight entries of C_A and
+        // multiplies; the written-out form must agree to round-off.
+        let v = remus();
+        let nu = Vector6::new(1.4, 0.12, -0.09, 0.03, -0.05, 0.07);
+        let mut c_a = crate::math::m2c(v.m_a(), &nu);
+        for (i, j) in [
+            (4, 0),
+            (0, 4),
+            (4, 2),
+            (2, 4),
+            (5, 0),
+            (0, 5),
+            (5, 1),
+            (1, 5),
+        ] {
+            c_a[(i, j)] = 0.0;
+        }
+        let matrix = (crate::math::m2c(v.m_rb(), &nu) + c_a) * nu;
+        let direct = coriolis_force(&v.m_rb_sym, &nu) + v.added_mass_coriolis_without_munk(&nu);
+        assert!(
+            (direct - matrix).abs().max() < 1e-13 * matrix.abs().max(),
+            "{direct} vs {matrix}"
+        );
+    }
+
+    #[test]
     fn mass_matrix_is_the_peers() {
         let v = remus();
         // m = 4/3·π·1026·0.8·0.095² = 31.0 kg (the peer's docstring says 31.9 kg: MSS's value).
@@ -842,12 +880,12 @@ mod tests {
         let v = remus();
         let nu = Vector6::new(1.5, 0.0, 0.0, 0.0, 0.0, 0.0);
         let eta = Vector6::zeros();
-        let f0 = v.generalized_force(&eta, &nu, &Actuators::default());
+        let f0 = v.generalized_force(&EulerTrig::of(&eta), &nu, &Actuators::default());
         let a = Actuators {
             delta_s: 0.1,
             ..Actuators::default()
         };
-        let f1 = v.generalized_force(&eta, &nu, &a);
+        let f1 = v.generalized_force(&EulerTrig::of(&eta), &nu, &a);
         assert!(f1[4] - f0[4] < 0.0, "δs > 0 must give a nose-down moment");
         assert!(v.m_uu_delta_s() < 0.0);
     }
@@ -860,7 +898,7 @@ mod tests {
         let lim = deg2rad(15.0);
         let at = |d| {
             v.generalized_force(
-                &eta,
+                &EulerTrig::of(&eta),
                 &nu,
                 &Actuators {
                     delta_s: d,
@@ -894,7 +932,7 @@ mod tests {
         };
         let eta = Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.7);
         let (nu_c, _) = v.peer_current(&eta, &Vector6::zeros(), &c);
-        let ours = super::super::current_in_body(&eta, &c.ned());
+        let ours = super::super::current_in_body(&EulerTrig::of(&eta), &c.ned());
         assert!((nu_c - ours).abs().max() < 1e-15);
     }
 }

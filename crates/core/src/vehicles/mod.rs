@@ -17,6 +17,7 @@ pub use six_dof::SixDof;
 
 use crate::actuators::ActuatorSet;
 use crate::environment::Environment;
+use crate::math::EulerTrig;
 use crate::state::{Actuators, PlantState, StateDerivative};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
@@ -28,9 +29,11 @@ pub trait RigidBodyModel {
     /// M⁻¹, computed once at construction.
     fn mass_matrix_inv(&self) -> &Matrix6<f64>;
     /// f(η, ν_r, δ) = τ(δ) − C(ν_r)ν_r − D(ν_r)ν_r − g(η) [N, N·m]: everything but M·ν̇_r.
+    /// g(η) depends on the attitude only, given as its trigonometry (computed once by the
+    /// plant and shared with the kinematics).
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64>;
@@ -53,9 +56,12 @@ pub trait Plant {
 }
 
 /// The body-frame current velocity ν_c = [Rᵀ(Θ)·V_c, 0] for a constant NED current V_c.
-pub fn current_in_body(eta: &Vector6<f64>, current_ned: &Vector3<f64>) -> Vector6<f64> {
-    let r = crate::math::rzyx(eta[3], eta[4], eta[5]);
-    let vc = r.transpose() * current_ned;
+pub fn current_in_body(attitude: &EulerTrig, current_ned: &Vector3<f64>) -> Vector6<f64> {
+    if *current_ned == Vector3::zeros() {
+        // Still water, the common case: no rotation needed.
+        return Vector6::zeros();
+    }
+    let vc = attitude.rzyx().transpose() * current_ned;
     Vector6::new(vc.x, vc.y, vc.z, 0.0, 0.0, 0.0)
 }
 

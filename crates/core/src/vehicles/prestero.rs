@@ -13,7 +13,7 @@
 
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::ActuatorSet;
-use crate::math::{m2c, skew};
+use crate::math::{EulerTrig, coriolis_force, skew, symmetric_part};
 use crate::state::Actuators;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -153,6 +153,8 @@ pub struct Prestero {
     m_a: Matrix6<f64>,
     m: Matrix6<f64>,
     m_inv: Matrix6<f64>,
+    /// ½(M + Mᵀ): C_RB(ν)ν + C_A(ν)ν is one Coriolis term of it (linear in M).
+    m_coriolis: Matrix6<f64>,
     lift: Lift,
 }
 
@@ -266,6 +268,7 @@ impl Prestero {
             m_a,
             m,
             m_inv,
+            m_coriolis: symmetric_part(&m),
             lift,
         })
     }
@@ -295,11 +298,11 @@ impl Prestero {
         &self.m_a
     }
 
-    /// Restoring forces g(η) (Fossen 2021, eq. 4.6); enters as −g(η).
-    pub fn restoring(&self, eta: &Vector6<f64>) -> Vector6<f64> {
+    /// Restoring forces g(η) (Fossen 2021, eq. 4.6) at an attitude; enters as −g(η).
+    pub fn restoring(&self, attitude: &EulerTrig) -> Vector6<f64> {
         let p = &self.params;
-        let (sphi, cphi) = libm::sincos(eta[3]);
-        let (sth, cth) = libm::sincos(eta[4]);
+        let (sphi, cphi) = (attitude.sphi, attitude.cphi);
+        let (sth, cth) = (attitude.sth, attitude.cth);
         let (w, b) = (p.weight, p.buoyancy);
         let (xg, yg, zg) = (p.r_g[0], p.r_g[1], p.r_g[2]);
         let (xb, yb, zb) = (p.r_b[0], p.r_b[1], p.r_b[2]);
@@ -422,12 +425,12 @@ impl RigidBodyModel for Prestero {
 
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64> {
-        let coriolis = m2c(&self.m_rb, nu_r) * nu_r + m2c(&self.m_a, nu_r) * nu_r;
-        self.hydrodynamic_force(nu_r, actuators) - coriolis - self.restoring(eta)
+        let coriolis = coriolis_force(&self.m_coriolis, nu_r);
+        self.hydrodynamic_force(nu_r, actuators) - coriolis - self.restoring(attitude)
     }
 
     fn actuators(&self) -> &ActuatorSet {

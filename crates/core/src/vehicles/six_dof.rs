@@ -3,7 +3,7 @@
 use super::{Plant, RigidBodyModel, current_in_body, current_rate_in_body};
 use crate::actuators::ActuatorSet;
 use crate::environment::Environment;
-use crate::math::eta_dot;
+use crate::math::{EulerTrig, eta_dot_with};
 use crate::state::{PlantState, StateDerivative};
 
 /// All six nonlinear equations of motion of a vehicle.
@@ -22,18 +22,21 @@ impl<V: RigidBodyModel> SixDof<V> {
 
 impl<V: RigidBodyModel> Plant for SixDof<V> {
     fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
-        let nu_c = current_in_body(&x.eta, &env.current_ned);
+        let attitude = EulerTrig::of(&x.eta);
+        let nu_c = current_in_body(&attitude, &env.current_ned);
         let nu_r = x.nu - nu_c;
-        let mut f =
-            self.vehicle.generalized_force(&x.eta, &nu_r, &x.actuators) + env.tau_disturbance;
-        let fb = env.buoyancy_force(&x.eta);
+        let mut f = self
+            .vehicle
+            .generalized_force(&attitude, &nu_r, &x.actuators)
+            + env.tau_disturbance;
+        let fb = env.buoyancy_force(&attitude);
         f[0] += fb.x;
         f[1] += fb.y;
         f[2] += fb.z;
         let mut nu_dot = self.vehicle.mass_matrix_inv() * f + current_rate_in_body(&x.nu, &nu_c);
         nu_dot[4] += env.pitch_disturbance.delta_q(t, x.nu[4]);
         StateDerivative {
-            eta_dot: eta_dot(&x.eta, &x.nu),
+            eta_dot: eta_dot_with(&attitude, &x.nu),
             nu_dot,
         }
     }
