@@ -178,6 +178,10 @@ pub fn symmetric_part(m: &Matrix6<f64>) -> Matrix6<f64> {
 
 /// Smallest signed angle: maps an angle [rad] to [−π, π).
 pub fn ssa(angle: f64) -> f64 {
+    // Already wrapped, the usual case: `fmod` is the slowest call of an autopilot step.
+    if (-core::f64::consts::PI..core::f64::consts::PI).contains(&angle) {
+        return angle;
+    }
     let two_pi = 2.0 * core::f64::consts::PI;
     let a = libm::fmod(angle + core::f64::consts::PI, two_pi);
     let a = if a < 0.0 { a + two_pi } else { a };

@@ -18,9 +18,7 @@ use auvdive_core::environment::Environment;
 use auvdive_core::integrators::Integrator;
 use auvdive_core::math::deg2rad;
 use auvdive_core::state::{Actuators, PlantState};
-use auvdive_core::vehicles::{
-    Fossen, FossenCurrent, FossenParams, Plant, RigidBodyModel, SixDof, peer_attitude_euler,
-};
+use auvdive_core::vehicles::{Fossen, FossenCurrent, FossenParams, Plant, RigidBodyModel, SixDof};
 use nalgebra::{Vector3, Vector6};
 
 const REFERENCE_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference");
@@ -267,7 +265,7 @@ fn one_step_derivatives_match_peer() {
         let file_dot = vec6(&t, i, dot_names);
 
         let nu_dot = v.peer_nu_dot(&eta, &nu, &u_actual, &current);
-        let (nu_next, act_next) = v.peer_step(&eta, &nu, &u_actual, &u_control, &current, H);
+        let (_, nu_next, act_next) = v.peer_step(&eta, &nu, &u_actual, &u_control, &current, H);
         for k in 0..6 {
             peer_dot.rel(k, i, nu_dot[k], file_dot[k]);
             incr.rel(k, i, (nu_next[k] - nu[k]) / H, file_dot[k]);
@@ -396,10 +394,7 @@ fn run_trajectory(file: &str, mut autopilot: Option<&mut PvsAutopilot>) {
         for (k, (&c, o)) in cols.iter().zip(&ours).enumerate() {
             worst.abs(k, i, *o, t.rows[i][c]);
         }
-        let (nu_next, act_next) = v.peer_step(&eta, &nu, &u_actual, &u_control, &current, H);
-        nu = nu_next;
-        u_actual = act_next;
-        eta = peer_attitude_euler(&eta, &nu, H);
+        (eta, nu, u_actual) = v.peer_step(&eta, &nu, &u_actual, &u_control, &current, H);
     }
     worst.report_and_check(TRAJ_TOL);
 }

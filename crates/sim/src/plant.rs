@@ -7,9 +7,7 @@ use auvdive_core::environment::Environment;
 use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
-use auvdive_core::vehicles::{
-    DivingModel, FossenCurrent, Plant, RigidBodyModel, SixDof, peer_attitude_euler,
-};
+use auvdive_core::vehicles::{DivingModel, FossenCurrent, Plant, RigidBodyModel, SixDof};
 
 impl RigidBodyModel for VehicleModel {
     fn mass_matrix(&self) -> &Matrix6<f64> {
@@ -105,12 +103,16 @@ impl AnyPlant {
         let VehicleModel::Fossen(f) = &p.vehicle else {
             return None;
         };
-        let current = FossenCurrent {
-            speed: env.current_ned.x.hypot(env.current_ned.y),
-            direction: env.current_ned.y.atan2(env.current_ned.x),
+        let current = if env.current_ned.x == 0.0 && env.current_ned.y == 0.0 {
+            FossenCurrent::default()
+        } else {
+            FossenCurrent {
+                speed: env.current_ned.x.hypot(env.current_ned.y),
+                direction: env.current_ned.y.atan2(env.current_ned.x),
+            }
         };
         let a = &x.actuators;
-        let (nu, act) = f.peer_step(
+        let (eta, nu, act) = f.peer_step(
             &x.eta,
             &x.nu,
             &[a.delta_r, a.delta_s, a.n],
@@ -119,7 +121,7 @@ impl AnyPlant {
             h,
         );
         Some(PlantState {
-            eta: peer_attitude_euler(&x.eta, &nu, h),
+            eta,
             nu,
             actuators: Actuators {
                 delta_r: act[0],

@@ -30,7 +30,7 @@
 
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::{ActuatorParams, ActuatorSet};
-use crate::math::{EulerTrig, coriolis_force, deg2rad, eta_dot, sign, skew, symmetric_part};
+use crate::math::{EulerTrig, coriolis_force, deg2rad, eta_dot_with, sign, skew, symmetric_part};
 use crate::state::Actuators;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
@@ -701,10 +701,22 @@ impl Fossen {
         u_actual: &[f64; 3],
         current: &FossenCurrent,
     ) -> Vector6<f64> {
+        self.peer_nu_dot_at(&EulerTrig::of(eta), eta, nu, u_actual, current)
+    }
+
+    /// [`Self::peer_nu_dot`] with the attitude's trigonometry already computed.
+    fn peer_nu_dot_at(
+        &self,
+        attitude: &EulerTrig,
+        eta: &Vector6<f64>,
+        nu: &Vector6<f64>,
+        u_actual: &[f64; 3],
+        current: &FossenCurrent,
+    ) -> Vector6<f64> {
         let (nu_c, dnu_c) = self.peer_current(eta, nu, current);
         let nu_r = nu - nu_c;
         let speed = libm::sqrt(sq(nu[0]) + sq(nu[1]) + sq(nu[2]));
-        let f = self.force(&EulerTrig::of(eta), &nu_r, self.saturate(u_actual), speed);
+        let f = self.force(attitude, &nu_r, self.saturate(u_actual), speed);
         dnu_c + self.m_inv * f
     }
 
@@ -713,8 +725,11 @@ impl Fossen {
     /// 2. ν̇ from the saturated state ([`Self::peer_nu_dot`]);
     /// 3. forward Euler: ν ← ν + h·ν̇; δ ← δ_sat + h·(δ_c − δ_sat)/T_δ; n ← n_sat + h·(n_c − n_sat)/T_n.
     ///
-    /// Returns (ν_{k+1}, u_actual_{k+1}); the returned actuator state is not re-saturated.
-    /// `u_control` is `[δr_c, δs_c, n_c]` (rad, rad, rpm).
+    /// 4. the peer's main loop then moves η with the updated ν ([`peer_attitude_euler`]).
+    ///
+    /// Returns (η_{k+1}, ν_{k+1}, u_actual_{k+1}); the returned actuator state is not
+    /// re-saturated. `u_control` is `[δr_c, δs_c, n_c]` (rad, rad, rpm). Steps 2 and 4 share
+    /// the trigonometry of η_k.
     pub fn peer_step(
         &self,
         eta: &Vector6<f64>,
@@ -723,15 +738,18 @@ impl Fossen {
         u_control: &[f64; 3],
         current: &FossenCurrent,
         h: f64,
-    ) -> (Vector6<f64>, [f64; 3]) {
+    ) -> (Vector6<f64>, Vector6<f64>, [f64; 3]) {
         let p = &self.params;
+        let attitude = EulerTrig::of(eta);
         let sat = self.saturate(u_actual);
-        let nu_dot = self.peer_nu_dot(eta, nu, &sat, current);
+        let nu_dot = self.peer_nu_dot_at(&attitude, eta, nu, &sat, current);
         let nu_next = nu + nu_dot * h;
+        let eta_next = peer_attitude_euler(&attitude, eta, &nu_next, h);
         let dr_dot = (u_control[0] - sat[0]) / p.fin_time_constant;
         let ds_dot = (u_control[1] - sat[1]) / p.fin_time_constant;
         let n_dot = (u_control[2] - sat[2]) / p.propeller_time_constant;
         (
+            eta_next,
             nu_next,
             [sat[0] + h * dr_dot, sat[1] + h * ds_dot, sat[2] + h * n_dot],
         )
@@ -740,9 +758,14 @@ impl Fossen {
 
 /// PVS `gnc.attitudeEuler(eta, nu, h)`: η_{k+1} = η_k + h·J(η_k)·ν with J = blockdiag(R_zyx,
 /// T_zyx). Called with the already-updated ν_{k+1}, this makes the peer's kinematics
-/// semi-implicit (symplectic) Euler.
-pub fn peer_attitude_euler(eta: &Vector6<f64>, nu: &Vector6<f64>, h: f64) -> Vector6<f64> {
-    let d = eta_dot(eta, nu);
+/// semi-implicit (symplectic) Euler. `attitude` is the trigonometry of η_k.
+pub fn peer_attitude_euler(
+    attitude: &EulerTrig,
+    eta: &Vector6<f64>,
+    nu: &Vector6<f64>,
+    h: f64,
+) -> Vector6<f64> {
+    let d = eta_dot_with(attitude, nu);
     let mut next = *eta;
     for i in 0..6 {
         next[i] = eta[i] + h * d[i];
