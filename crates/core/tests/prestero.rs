@@ -215,3 +215,36 @@ fn integrator_orders() {
     assert!((r_rk4 - 16.0).abs() <= 1.5, "RK4 ratio {r_rk4}");
     assert!((r_euler - 2.0).abs() <= 0.2, "Euler ratio {r_euler}");
 }
+
+/// The written-out longitudinal rows equal the full 6-DOF force in the plane, for a
+/// buoyant or heavy vehicle at any pitch, speed and fin angle (the diving model relies on it).
+#[test]
+fn longitudinal_force_equals_the_full_force_in_the_plane() {
+    use auvdive_core::math::EulerTrig;
+    use auvdive_core::state::Actuators;
+    let mut params = *common::remus100().params();
+    params.buoyancy = params.weight + 3.0;
+    let v = Prestero::new(params, *common::remus100().actuators()).unwrap();
+    let mut worst: f64 = 0.0;
+    for k in 0..200 {
+        let s = k as f64;
+        let (u, w, q) = (
+            -0.5 + 0.02 * s,
+            0.3 * (0.7 * s).sin(),
+            0.2 * (1.3 * s).cos(),
+        );
+        let attitude = EulerTrig::new(0.0, 0.8 * (0.37 * s).sin(), 0.0);
+        let a = Actuators {
+            delta_s: 0.3 * (0.11 * s).sin(),
+            delta_r: 0.0,
+            n: 1000.0 + 5.0 * s,
+        };
+        let full = v.generalized_force(&attitude, &Vector6::new(u, 0.0, w, 0.0, q, 0.0), &a);
+        let plane = v.longitudinal_force(&attitude, u, w, q, &a);
+        for (i, row) in [0, 2, 4].into_iter().enumerate() {
+            let scale = full[row].abs().max(1.0);
+            worst = worst.max((plane[i] - full[row]).abs() / scale);
+        }
+    }
+    assert!(worst < 1e-12, "worst relative difference {worst:e}");
+}

@@ -36,6 +36,20 @@ impl RigidBodyModel for VehicleModel {
         }
     }
 
+    fn longitudinal_force(
+        &self,
+        attitude: &EulerTrig,
+        u: f64,
+        w: f64,
+        q: f64,
+        actuators: &Actuators,
+    ) -> [f64; 3] {
+        match self {
+            Self::Prestero(v) => v.longitudinal_force(attitude, u, w, q, actuators),
+            Self::Fossen(v) => v.longitudinal_force(attitude, u, w, q, actuators),
+        }
+    }
+
     fn actuators(&self) -> &ActuatorSet {
         match self {
             Self::Prestero(v) => RigidBodyModel::actuators(v),

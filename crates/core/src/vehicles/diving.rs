@@ -107,14 +107,13 @@ impl<V: RigidBodyModel> Plant for DivingModel<V> {
         let attitude = EulerTrig::pitch_only(x.eta[4]);
         let nu_c = current_in_body(&attitude, &current);
         let nu_r = nu - nu_c;
-        let mut f = self
-            .vehicle
-            .generalized_force(&attitude, &nu_r, &x.actuators)
-            + env.tau_disturbance;
+        let [fx, fz, fm] =
+            self.vehicle
+                .longitudinal_force(&attitude, nu_r[0], nu_r[2], nu_r[4], &x.actuators);
+        let tau = &env.tau_disturbance;
         let fb = env.buoyancy_force(&attitude);
-        f[0] += fb.x;
-        f[2] += fb.z;
-        let acc = self.m_free_inv * Vector3::new(f[0], f[2], f[4]);
+        let acc =
+            self.m_free_inv * Vector3::new(fx + tau[0] + fb.x, fz + tau[2] + fb.z, fm + tau[4]);
         let dc = current_rate_in_body(&nu, &nu_c);
         let (u, w, q) = (x.nu[0], x.nu[2], x.nu[4]);
         let (sth, cth) = (attitude.sth, attitude.cth);

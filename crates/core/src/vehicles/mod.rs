@@ -37,6 +37,22 @@ pub trait RigidBodyModel {
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64>;
+    /// Rows X, Z, M of [`Self::generalized_force`] in the longitudinal plane (φ = ψ = 0 in
+    /// `attitude`, ν_r = (u, 0, w, 0, q, 0)): all the reduced diving model needs, four times per
+    /// RK4 step. The default takes them from the full vector; a model may override it with the
+    /// same equations written for the plane (tested against the default).
+    fn longitudinal_force(
+        &self,
+        attitude: &EulerTrig,
+        u: f64,
+        w: f64,
+        q: f64,
+        actuators: &Actuators,
+    ) -> [f64; 3] {
+        let nu_r = Vector6::new(u, 0.0, w, 0.0, q, 0.0);
+        let f = self.generalized_force(attitude, &nu_r, actuators);
+        [f[0], f[2], f[4]]
+    }
     /// The actuators of this vehicle.
     fn actuators(&self) -> &ActuatorSet;
     /// Propeller thrust [N] at surge speed `u` [m/s] for actuator positions `a` (for recording).

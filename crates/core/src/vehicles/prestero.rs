@@ -433,6 +433,47 @@ impl RigidBodyModel for Prestero {
         self.hydrodynamic_force(nu_r, actuators) - coriolis - self.restoring(attitude)
     }
 
+    /// The rows X, Z, M of f for ν_r = (u, 0, w, 0, q, 0) at φ = 0, written out: with
+    /// a = ½(M + Mᵀ)ν_r, C(ν_r)ν_r = (a_z·q, ·, −a_x·q, ·, a_x·w − a_z·u, ·).
+    fn longitudinal_force(
+        &self,
+        attitude: &EulerTrig,
+        u: f64,
+        w: f64,
+        q: f64,
+        actuators: &Actuators,
+    ) -> [f64; 3] {
+        let p = &self.params;
+        let l = &self.lift;
+        let mc = &self.m_coriolis;
+        let a_x = mc[(0, 0)] * u + mc[(0, 2)] * w + mc[(0, 4)] * q;
+        let a_z = mc[(2, 0)] * u + mc[(2, 2)] * w + mc[(2, 4)] * q;
+        let (x_prop, _) = self.propeller(actuators.n);
+        let ab = libm::fabs;
+        let uu = u * u;
+        let ds = actuators.delta_s;
+        let (sth, cth) = (attitude.sth, attitude.cth);
+        let (w_, b) = (p.weight, p.buoyancy);
+        let (xg, zg) = (p.r_g[0], p.r_g[2]);
+        let (xb, zb) = (p.r_b[0], p.r_b[2]);
+        let x = p.x_uu * u * ab(u) + x_prop - a_z * q - (w_ - b) * sth;
+        let z = p.z_ww * w * ab(w)
+            + p.z_qq * q * ab(q)
+            + l.z_uw * u * w
+            + l.z_uq * u * q
+            + p.z_uu_ds * uu * ds
+            + a_x * q
+            + (w_ - b) * cth;
+        let m = p.m_ww * w * ab(w)
+            + p.m_qq * q * ab(q)
+            + l.m_uw * u * w
+            + l.m_uq * u * q
+            + p.m_uu_ds * uu * ds
+            - (a_x * w - a_z * u)
+            - ((zg * w_ - zb * b) * sth + (xg * w_ - xb * b) * cth);
+        [x, z, m]
+    }
+
     fn actuators(&self) -> &ActuatorSet {
         &self.actuators
     }
