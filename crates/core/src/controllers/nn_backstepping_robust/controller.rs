@@ -2,7 +2,9 @@
 //! → step 3 (Φ, τ_q⁰, δs with fin limits) → compensators ξ and bounded adaptation.
 
 use super::diagnostics::NnBacksteppingRobustDiagnostics;
-use super::filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+use super::filters::{
+    CommandFilter, Prefilter, PrefilterGains, pitch_limit, smooth_sat, smooth_sat_slope,
+};
 use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
 use crate::controllers::nn_backstepping::{
     BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, alpha1, c_hat_b_dot,
@@ -28,6 +30,8 @@ struct State {
     c_hat_q: f64,
     delta_s: f64,
     prev_nu: Option<(f64, [f64; 6])>,
+    u_prev: f64,
+    u_dot: f64,
 }
 
 /// The saturation-aware neural-network adaptive backstepping depth controller: the design
@@ -103,6 +107,8 @@ impl NnBacksteppingRobust {
                 c_hat_q: 0.0,
                 delta_s: 0.0,
                 prev_nu: None,
+                u_prev: 0.0,
+                u_dot: 0.0,
             },
             last: ControlOutput::default(),
         };
@@ -210,6 +216,33 @@ impl Controller for NnBacksteppingRobust {
         }
         let u0 = params.u0;
 
+        // Pitch limit on the measured speed (fin moment ∝ u², and (B − W)·sinθ eats the
+        // thrust of a pitched vehicle that is not neutral); the prefilter dives no faster than
+        // the vehicle can at κ_v of that limit.
+        // Scheduled on the speed expected `pitch_limit_lookahead` ahead when it is falling: a
+        // buoyancy-stalled vehicle loses speed seconds after it pitched, and once u is low the
+        // fin can no longer bring the pitch back, so the limit has to act while u still falls.
+        let u_dot = if first {
+            0.0
+        } else {
+            st.u_dot + dt / (g.speed_filter_tc + dt) * ((u - st.u_prev) / dt - st.u_dot)
+        };
+        let u_sched = u + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 };
+        let theta_lim = pitch_limit(
+            u_sched,
+            g.theta_min,
+            g.theta_max,
+            g.pitch_limit_u_low,
+            g.pitch_limit_u_high,
+        );
+        let u_pos = if u > 0.0 { u } else { 0.0 };
+        let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
+        let max_rate = if dive_rate < g.prefilter_max_rate {
+            dive_rate
+        } else {
+            g.prefilter_max_rate
+        };
+
         // Reference prefilter (smooth start): from the measured depth and depth rate.
         let w_z = (v * s_phi + w * c_phi) * c_th;
         let z_dot_meas = -u * s_th + w_z;
@@ -222,7 +255,7 @@ impl Controller for NnBacksteppingRobust {
         } else if first {
             Prefilter {
                 z,
-                z_dot: sat(z_dot_meas, g.prefilter_max_rate + libm::fabs(r.z_d[1])),
+                z_dot: sat(z_dot_meas, max_rate),
                 z_ddot: 0.0,
             }
         } else {
@@ -233,7 +266,7 @@ impl Controller for NnBacksteppingRobust {
                     omega: g.prefilter_omega,
                     accel: g.prefilter_accel,
                     jerk: g.prefilter_jerk,
-                    max_rate: g.prefilter_max_rate,
+                    max_rate,
                     max_accel: g.prefilter_max_accel,
                 },
             )
@@ -260,7 +293,7 @@ impl Controller for NnBacksteppingRobust {
         let v1 = x1_r - xi[0];
         let alpha1_raw = alpha1(x1_r, pre.z_dot - heave_ff, 0.0, phi_dz, &params)
             + alpha1(v1, 0.0, st.c_hat_z, phi_dz, &params_robust);
-        let alpha1_sat = smooth_sat(alpha1_raw, g.theta_max, g.sat_order);
+        let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.sat_order);
         // The known rate of α₁⁰ (ż measured; z̈_r and ŵ̇_z from their filters; the rates of ĉ_z
         // and u are left out), through the limit: α̇₁ˢ = S′(α₁⁰)·α̇₁⁰.
         let z_r_ddot = pre.z_ddot;
@@ -271,7 +304,7 @@ impl Controller for NnBacksteppingRobust {
         };
         let e1_dot = z_dot_meas - pre.z_dot;
         let alpha1_dot = (-z_r_ddot + g.k1 * e1_dot + g.heave_feedforward * heave_dot) / u0;
-        let alpha1_sat_dot = smooth_sat_slope(alpha1_raw, g.theta_max, g.sat_order) * alpha1_dot;
+        let alpha1_sat_dot = smooth_sat_slope(alpha1_raw, theta_lim, g.sat_order) * alpha1_dot;
         let theta_f = if first {
             CommandFilter::at(alpha1_sat, alpha1_sat_dot)
         } else {
@@ -356,8 +389,9 @@ impl Controller for NnBacksteppingRobust {
             ds = sat(st.delta_s + sat(ds - st.delta_s, rate * dt), g.fin_limit);
         }
         let saturated = ds != delta_s_unsat;
-        let uf = if u > g.u_floor { u } else { g.u_floor };
-        let tau = g.m_uu_delta_s * uf * uf * ds;
+        // What the fin delivers at the true speed (not the floored one of the inversion): below
+        // u_floor the shortfall is a deficit for ξ₃, not an error the weights adapt on.
+        let tau = g.m_uu_delta_s * u * u * ds;
 
         // Compensators (implicit in the decay, so stable for any k·dt):
         // ξ̇₁ = −k₁ξ₁ − u₀(θ_c − α₁⁰ + ξ₂), ξ̇₂ = −k₂ξ₂ + (q_c − α₂⁰) + ξ₃,
@@ -432,6 +466,7 @@ impl Controller for NnBacksteppingRobust {
             xi2: xi[1],
             xi3: xi[2],
             alpha1_raw,
+            theta_lim,
             theta_c,
             theta_c_dot,
             alpha2_raw,
@@ -455,6 +490,7 @@ impl Controller for NnBacksteppingRobust {
             && w_next[..n].iter().all(|x| x.is_finite())
             && xi_next.iter().all(|x| x.is_finite())
             && heave.is_finite()
+            && u_dot.is_finite()
             && pre.z.is_finite()
             && pre.z_dot.is_finite()
             && theta_f.v.is_finite()
@@ -480,6 +516,8 @@ impl Controller for NnBacksteppingRobust {
             c_hat_q,
             delta_s: ds,
             prev_nu: Some((m.t, nu)),
+            u_prev: u,
+            u_dot,
         };
         self.last = ControlOutput {
             command: Actuators {
@@ -508,6 +546,8 @@ impl Controller for NnBacksteppingRobust {
             c_hat_q: g.c_q0,
             delta_s: 0.0,
             prev_nu: None,
+            u_prev: 0.0,
+            u_dot: 0.0,
         };
         self.last = ControlOutput::default();
     }

@@ -58,6 +58,8 @@ diagnostics! {
     xi3,
     /// α₁⁰, the raw virtual pitch (before the pitch limit and filter) [rad].
     alpha1_raw,
+    /// θ_lim(u), the speed-aware pitch limit [rad].
+    theta_lim,
     /// θ_c, the filtered, limited pitch command [rad].
     theta_c,
     /// θ̇_c [rad/s].

@@ -28,6 +28,17 @@ pub fn smooth_sat_slope(x: f64, limit: f64, p: u32) -> f64 {
     libm::pow(1.0 + rp, -(f64::from(p) + 1.0) / f64::from(p))
 }
 
+/// Speed-aware pitch limit θ_lim(u) = θ_min + (θ_max − θ_min)·s(r), r = (u − u_lo)/(u_hi − u_lo)
+/// clamped to [0, 1], s(r) = r²(3 − 2r) (C¹, so θ_c stays smooth while u changes). Below u_lo
+/// the fin has little authority (moment ∝ u²) and a pitched vehicle that is not neutrally
+/// buoyant loses speed to the buoyancy's axial component, (B − W)·sinθ: limiting the pitch as
+/// the speed falls is what keeps the speed (and so the fin) from collapsing.
+pub fn pitch_limit(u: f64, theta_min: f64, theta_max: f64, u_lo: f64, u_hi: f64) -> f64 {
+    let r = (u - u_lo) / (u_hi - u_lo);
+    let r = if r.is_nan() { 0.0 } else { r.clamp(0.0, 1.0) };
+    theta_min + (theta_max - theta_min) * r * r * (3.0 - 2.0 * r)
+}
+
 /// Second-order command filter (Farrell et al. 2009) with input-derivative feedforward:
 /// ẍ_c = ω²(x⁰ − x_c) + 2ζω(ẋ⁰ − ẋ_c), output (x_c, ẋ_c), an amplitude clamp on x_c and an
 /// optional rate clamp on ẋ_c. With the known ẋ⁰ fed forward the filter follows a ramp
@@ -74,11 +85,14 @@ impl CommandFilter {
 
 /// Reference prefilter: (z_r, ż_r, z̈_r) converges to (z_d, ż_d, z̈_d) from wherever it starts
 /// (the measured depth, depth rate and zero acceleration), by the cascade
-/// v* = ż_d − sat(ω·e, v_max), a* = z̈_d + sat(a·(v* − ż_r), a_max), z⃛_r = z⃛_d + j·(a* − z̈_r),
+/// v* = sat(ż_d − ω·e, v_max), a* = sat(z̈_d + a·(v* − ż_r), a_max), z⃛_r = z⃛_d + j·(a* − z̈_r),
 /// e = z_r − z_d. Unsaturated the error obeys e⃛ + j·ë + j·a·ė + j·a·ω·e = 0 (stable for
-/// j, a, ω > 0 with j > ω, Routh); saturated, the depth rate exceeds ż_d by at most v_max and the
-/// acceleration z̈_d by at most a_max. Acceleration by backward Euler, then velocity and
-/// position by the new values.
+/// j, a, ω > 0 with j > ω, Routh). The limits are on the reference's own rate and acceleration
+/// (not on its distance from z_d): |ż_r| ≤ v_max, |z̈_r| ≤ a_max whatever z_d does, so a start far
+/// from z_d never asks for more than the vehicle can dive, and never overshoots away from z_d
+/// (a limit on the deviation alone let z_r follow z̈_d while its rate error was still being
+/// corrected, which took it 2 m above the surface from rest). Tracking needs |ż_d| < v_max and
+/// |z̈_d| < a_max. Acceleration by backward Euler, then velocity and position by the new values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Prefilter {
     /// z_r [m].
@@ -108,8 +122,8 @@ impl Prefilter {
     /// Advance by `dt` toward the reference `z_d = [z_d, ż_d, z̈_d, z⃛_d]`.
     pub fn step(&self, z_d: &[f64; 4], dt: f64, g: &PrefilterGains) -> Self {
         let e = self.z - z_d[0];
-        let v_target = z_d[1] - crate::math::sat(g.omega * e, g.max_rate);
-        let a_target = z_d[2] + crate::math::sat(g.accel * (v_target - self.z_dot), g.max_accel);
+        let v_target = crate::math::sat(z_d[1] - g.omega * e, g.max_rate);
+        let a_target = crate::math::sat(z_d[2] + g.accel * (v_target - self.z_dot), g.max_accel);
         let z_ddot = (self.z_ddot + dt * (z_d[3] + g.jerk * a_target)) / (1.0 + g.jerk * dt);
         let z_dot = self.z_dot + dt * z_ddot;
         Self {
@@ -166,6 +180,60 @@ mod tests {
     }
 
     #[test]
+    fn pitch_limit_is_monotone_between_its_bounds() {
+        let (lo, hi) = (0.05, 0.6);
+        assert_eq!(pitch_limit(0.0, lo, hi, 0.8, 1.3), lo);
+        assert_eq!(pitch_limit(0.8, lo, hi, 0.8, 1.3), lo);
+        assert_eq!(pitch_limit(1.3, lo, hi, 0.8, 1.3), hi);
+        assert_eq!(pitch_limit(5.0, lo, hi, 0.8, 1.3), hi);
+        assert_eq!(pitch_limit(f64::NAN, lo, hi, 0.8, 1.3), lo);
+        let mut prev = 0.0;
+        for i in 0..=300 {
+            let l = pitch_limit(i as f64 * 0.01, lo, hi, 0.8, 1.3);
+            assert!(l >= prev && (lo..=hi).contains(&l));
+            prev = l;
+        }
+        assert!((pitch_limit(1.05, lo, hi, 0.8, 1.3) - 0.5 * (lo + hi)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn prefilter_started_far_below_only_moves_towards_the_reference() {
+        // From rest at the surface toward the paper trajectory (z_d(0) = 7 m, z̈_d down to
+        // −0.11 m/s², more than a_max): with a limit on the deviation from z_d instead of on
+        // the reference itself, z_r followed z̈_d and rose to −2 m (the vehicle surfaced).
+        let g = PrefilterGains {
+            omega: 0.2,
+            accel: 0.8,
+            jerk: 3.0,
+            max_rate: 0.3,
+            max_accel: 0.05,
+        };
+        let zd = |t: f64| {
+            let (s3, c3) = (0.3 * t).sin_cos();
+            let (s1, c1) = (0.1 * t).sin_cos();
+            [
+                5.0 + s3 + 2.0 * c1,
+                0.3 * c3 - 0.2 * s1,
+                -0.09 * s3 - 0.02 * c1,
+                -0.027 * c3 + 0.002 * s1,
+            ]
+        };
+        let mut p = Prefilter::default();
+        let mut min_z: f64 = 0.0;
+        for k in 1..=3000 {
+            p = p.step(&zd(k as f64 * 0.01), 0.01, &g);
+            min_z = min_z.min(p.z);
+            assert!(
+                p.z_dot.abs() <= 0.31 && p.z_ddot.abs() <= 0.05 + 0.03 / 3.0,
+                "{p:?}"
+            );
+        }
+        assert!(min_z > -1e-6, "z_r rose to {min_z} m");
+        // Within a metre of z_d after 30 s (it cannot track exactly: a_max < max |z̈_d|).
+        assert!((p.z - zd(30.0)[0]).abs() < 1.0, "{p:?}");
+    }
+
+    #[test]
     fn prefilter_reaches_the_reference_with_a_limited_rate() {
         let g = PrefilterGains {
             omega: 0.2,
@@ -187,7 +255,13 @@ mod tests {
             max_rate <= 0.3 + 1e-3 && max_acc <= 0.05 + 1e-9,
             "{max_rate} {max_acc}"
         );
-        // Started off a sinusoid, it locks on to it (and its derivatives).
+        // Started off a sinusoid, it locks on to it (and its derivatives) when its limits exceed
+        // the sinusoid's rate and acceleration (0.3 m/s, 0.09 m/s²).
+        let g = PrefilterGains {
+            max_accel: 0.2,
+            max_rate: 1.0,
+            ..g
+        };
         let zs = |t: f64| {
             [
                 (0.3 * t).sin(),

@@ -35,8 +35,22 @@ pub struct NnBacksteppingRobustGains {
     pub fin_limit: f64,
     /// Optional stern-plane rate limit [rad/s] the design knows. Default `None`.
     pub fin_rate_limit: Option<f64>,
-    /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) [rad]. Default 0.5 (28.6°).
+    /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) at full speed [rad].
+    /// Default 0.6 (34.4°).
     pub theta_max: f64,
+    /// Pitch-command limit at and below `pitch_limit_u_low`, 0 < θ_min < θ_max [rad].
+    /// Default 0.05.
+    pub theta_min: f64,
+    /// Speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s]. Default 0.8.
+    pub pitch_limit_u_low: f64,
+    /// Speed u_hi > u_lo from which the pitch limit is θ_max [m/s]; between, a smoothstep.
+    /// Default 1.3.
+    pub pitch_limit_u_high: f64,
+    /// Look-ahead T_p ≥ 0 [s]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
+    /// low-passed measured surge acceleration. Default 5.
+    pub pitch_limit_lookahead: f64,
+    /// Time constant of the low-pass on the measured surge acceleration [s]. Default 1.
+    pub speed_filter_tc: f64,
     /// Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s]. Default 0.5.
     pub q_max: f64,
     /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
@@ -58,9 +72,14 @@ pub struct NnBacksteppingRobustGains {
     pub prefilter_accel: f64,
     /// Prefilter acceleration-smoothing gain j > prefilter_omega [1/s]. Default 3.
     pub prefilter_jerk: f64,
-    /// Largest depth rate the prefilter adds to ż_d while converging [m/s]. Default 0.3.
+    /// Cap on the prefiltered depth rate |ż_r| [m/s]; the rate used is the smaller of this and
+    /// u·sin(κ_v·θ_lim(u)). Default 1.
     pub prefilter_max_rate: f64,
-    /// Largest acceleration the prefilter adds to z̈_d while converging [m/s²]. Default 0.05.
+    /// κ_v ∈ (0, 1]: the prefilter dives at most at u·sin(κ_v·θ_lim(u)), the rate the vehicle
+    /// reaches at κ_v of its pitch limit (the rest is margin for the loop). Default 0.95.
+    pub prefilter_pitch_fraction: f64,
+    /// Limit on the prefiltered acceleration |z̈_r| [m/s²]; must exceed |z̈_d| for tracking
+    /// (0.11 on the paper trajectory). Default 0.2.
     pub prefilter_max_accel: f64,
     /// Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward
     /// in α₁. Default 1.
@@ -127,7 +146,12 @@ impl Default for NnBacksteppingRobustGains {
             inertia_nominal: 8.33,
             fin_limit: crate::math::deg2rad(20.0),
             fin_rate_limit: None,
-            theta_max: 0.5,
+            theta_max: 0.6,
+            theta_min: 0.05,
+            pitch_limit_u_low: 0.8,
+            pitch_limit_u_high: 1.3,
+            pitch_limit_lookahead: 5.0,
+            speed_filter_tc: 1.0,
             q_max: 0.5,
             sat_order: 6,
             filter_omega_theta: 10.0,
@@ -138,8 +162,9 @@ impl Default for NnBacksteppingRobustGains {
             prefilter_omega: 0.2,
             prefilter_accel: 0.8,
             prefilter_jerk: 3.0,
-            prefilter_max_rate: 0.3,
-            prefilter_max_accel: 0.05,
+            prefilter_max_rate: 1.0,
+            prefilter_pitch_fraction: 0.95,
+            prefilter_max_accel: 0.2,
             heave_feedforward: 1.0,
             heave_filter_tc: 1.0,
             phi_z0: 0.01,
@@ -179,6 +204,10 @@ impl NnBacksteppingRobustGains {
             ("inertia_nominal", self.inertia_nominal),
             ("fin_limit", self.fin_limit),
             ("theta_max", self.theta_max),
+            ("theta_min", self.theta_min),
+            ("pitch_limit_u_high", self.pitch_limit_u_high),
+            ("speed_filter_tc", self.speed_filter_tc),
+            ("prefilter_pitch_fraction", self.prefilter_pitch_fraction),
             ("q_max", self.q_max),
             ("filter_omega_theta", self.filter_omega_theta),
             ("filter_omega_q", self.filter_omega_q),
@@ -206,6 +235,8 @@ impl NnBacksteppingRobustGains {
         }
         for (name, v) in [
             ("heave_filter_tc", self.heave_filter_tc),
+            ("pitch_limit_u_low", self.pitch_limit_u_low),
+            ("pitch_limit_lookahead", self.pitch_limit_lookahead),
             ("phi_z0", self.phi_z0),
             ("a_z", self.a_z),
             ("c_z0", self.c_z0),
@@ -222,6 +253,27 @@ impl NnBacksteppingRobustGains {
                 name: "heave_feedforward",
                 value: self.heave_feedforward,
                 requirement: "in [0, 1]",
+            });
+        }
+        if self.theta_min >= self.theta_max {
+            return Err(ParamError {
+                name: "theta_min",
+                value: self.theta_min,
+                requirement: "< theta_max",
+            });
+        }
+        if self.pitch_limit_u_low >= self.pitch_limit_u_high {
+            return Err(ParamError {
+                name: "pitch_limit_u_low",
+                value: self.pitch_limit_u_low,
+                requirement: "< pitch_limit_u_high",
+            });
+        }
+        if self.prefilter_pitch_fraction > 1.0 {
+            return Err(ParamError {
+                name: "prefilter_pitch_fraction",
+                value: self.prefilter_pitch_fraction,
+                requirement: "in (0, 1]",
             });
         }
         ParamError::finite("m_uu_delta_s", self.m_uu_delta_s)?;
@@ -332,7 +384,7 @@ mod tests {
         NnBacksteppingRobustGains::default().validate().unwrap();
         assert_eq!(NnBacksteppingRobustOptions::default().basis.size(), 18);
         type Case = (&'static str, fn(&mut NnBacksteppingRobustGains));
-        let cases: [Case; 10] = [
+        let cases: [Case; 13] = [
             ("k1", |g| g.k1 = 0.0),
             ("fin_limit", |g| g.fin_limit = -0.1),
             ("theta_max", |g| g.theta_max = f64::NAN),
@@ -343,6 +395,11 @@ mod tests {
             ("sat_order", |g| g.sat_order = 3),
             ("heave_feedforward", |g| g.heave_feedforward = 1.5),
             ("c_q0", |g| g.c_q0 = 11.0),
+            ("theta_min", |g| g.theta_min = 0.7),
+            ("pitch_limit_u_low", |g| g.pitch_limit_u_low = 2.0),
+            ("prefilter_pitch_fraction", |g| {
+                g.prefilter_pitch_fraction = 1.5
+            }),
         ];
         for (name, set) in cases {
             let mut g = NnBacksteppingRobustGains::default();

@@ -7,11 +7,14 @@
 //! - command-filtered backstepping with compensated tracking errors v̄ᵢ = x̃ᵢ − ξᵢ (Farrell,
 //!   Polycarpou, Sharma & Dong 2009): the fin limit (and optional rate limit), the pitch
 //!   limit and the filter lag drive ξ, the adaptation sees only v̄, so it does not wind up;
-//! - a smooth pitch limit θ_c = S(α₁⁰) ≤ θ_max, its derivative supplied by the θ filter;
+//! - a smooth pitch limit θ_c = S(α₁⁰) ≤ θ_lim(u) ≤ θ_max, scheduled on the measured speed so a
+//!   slow (or buoyancy-stalled) vehicle is not pitched further, its derivative supplied by the
+//!   θ filter;
 //! - projection of Ŵ onto ‖Ŵ‖ ≤ W_max and of each ĉ onto [0, c_max], beside σ-modification;
 //! - a depth bounding function φ_Δz = |u₀θ − u sinθ| + |w_z − λ_h ŵ_z| + φ_z0 that covers the
 //!   heave term of ż = −u sinθ + (v sinφ + w cosφ)cosθ, with the measured heave fed forward;
-//! - a reference prefilter from the measured initial depth (smooth start);
+//! - a reference prefilter from the measured initial depth whose dive rate is what the
+//!   vehicle can do at its speed and pitch limit, u·sin(κ_v·θ_lim(u)) (smooth start);
 //! - non-finite input / dt ≤ 0 / own overflow: held command, frozen state, `Health` flag
 //!   (`HeldBadInput`, `HeldBadDt`, `HeldBadOutput`).
 
@@ -22,5 +25,7 @@ mod gains;
 
 pub use controller::NnBacksteppingRobust;
 pub use diagnostics::NnBacksteppingRobustDiagnostics;
-pub use filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+pub use filters::{
+    CommandFilter, Prefilter, PrefilterGains, pitch_limit, smooth_sat, smooth_sat_slope,
+};
 pub use gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
