@@ -70,10 +70,19 @@ impl Scenario {
         }
     }
 
+    /// The paper trajectory from rest at the surface (z = 0, u = 0).
+    pub const PAPER_FROM_REST: Self = Self {
+        name: "paper-traj from rest",
+        z0: Some(0.0),
+        u0: 0.0,
+        ..Self::PAPER
+    };
+
     /// Every reported scenario.
-    pub fn all() -> [Self; 8] {
+    pub fn all() -> [Self; 9] {
         [
             Self::PAPER,
+            Self::PAPER_FROM_REST,
             Self::step("step 5 m (rest)", 5.0),
             Self::step("step 20 m (rest)", 20.0),
             Self::step("step 50 m (rest)", 50.0),
@@ -125,6 +134,10 @@ pub struct Outcome {
     pub max_cmd_delta_s_first_s: f64,
     /// Largest |θ| [rad].
     pub max_theta: f64,
+    /// Shallowest depth reached [m] (the scenario files call z < −2 m "surfaced").
+    pub min_z: f64,
+    /// Lowest surge speed after the first 20 s [m/s] (a buoyancy stall sits near 0.3).
+    pub min_u_after_20: f64,
     /// Time of divergence (non-finite state, |θ| > 80°, or |z − z_d| > 100 m), if any.
     pub diverged_at: Option<f64>,
     /// Steps with a non-Ok health.
@@ -178,6 +191,8 @@ pub fn run_with<C: Controller>(
         max_cmd_delta_s: 0.0,
         max_cmd_delta_s_first_s: 0.0,
         max_theta: 0.0,
+        min_z: x.eta[2],
+        min_u_after_20: f64::INFINITY,
         diverged_at: None,
         unhealthy_steps: 0,
         non_finite_command: false,
@@ -198,6 +213,10 @@ pub fn run_with<C: Controller>(
             o.max_after_60 = o.max_after_60.max(e.abs());
         }
         o.max_theta = o.max_theta.max(x.eta[4].abs());
+        o.min_z = o.min_z.min(x.eta[2]);
+        if t >= 20.0 {
+            o.min_u_after_20 = o.min_u_after_20.min(x.nu[0]);
+        }
         let out = ctrl.step(
             &Measurement {
                 t,

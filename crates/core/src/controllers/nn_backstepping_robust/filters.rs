@@ -92,7 +92,9 @@ impl CommandFilter {
 /// from z_d never asks for more than the vehicle can dive, and never overshoots away from z_d
 /// (a limit on the deviation alone let z_r follow z̈_d while its rate error was still being
 /// corrected, which took it 2 m above the surface from rest). Tracking needs |ż_d| < v_max and
-/// |z̈_d| < a_max. Acceleration by backward Euler, then velocity and position by the new values.
+/// |z̈_d| < a_max. z̈_d and z⃛_d are fed forward only while the rate (and acceleration) limit is
+/// inactive, so a held limit is approached, not offset: |ż_r| → ≤ v_max and |z̈_r| ≤ a_max.
+/// Acceleration by backward Euler, then velocity and position by the new values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Prefilter {
     /// z_r [m].
@@ -122,9 +124,21 @@ impl Prefilter {
     /// Advance by `dt` toward the reference `z_d = [z_d, ż_d, z̈_d, z⃛_d]`.
     pub fn step(&self, z_d: &[f64; 4], dt: f64, g: &PrefilterGains) -> Self {
         let e = self.z - z_d[0];
-        let v_target = crate::math::sat(z_d[1] - g.omega * e, g.max_rate);
-        let a_target = crate::math::sat(z_d[2] + g.accel * (v_target - self.z_dot), g.max_accel);
-        let z_ddot = (self.z_ddot + dt * (z_d[3] + g.jerk * a_target)) / (1.0 + g.jerk * dt);
+        // The reference's own acceleration and jerk are fed forward only while its rate
+        // (acceleration) is what the cascade follows: with v* held at v_max, z̈_d would otherwise
+        // settle ż_r at z̈_d/a away from v* (upwards from rest, where v_max = 0).
+        let v_free = z_d[1] - g.omega * e;
+        let v_target = crate::math::sat(v_free, g.max_rate);
+        let rate_free = v_free.abs() < g.max_rate;
+        let ff_a = if rate_free { z_d[2] } else { 0.0 };
+        let a_free = ff_a + g.accel * (v_target - self.z_dot);
+        let a_target = crate::math::sat(a_free, g.max_accel);
+        let ff_j = if rate_free && a_free.abs() < g.max_accel {
+            z_d[3]
+        } else {
+            0.0
+        };
+        let z_ddot = (self.z_ddot + dt * (ff_j + g.jerk * a_target)) / (1.0 + g.jerk * dt);
         let z_dot = self.z_dot + dt * z_ddot;
         Self {
             z: self.z + dt * z_dot,

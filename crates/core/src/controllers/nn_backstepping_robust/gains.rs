@@ -41,13 +41,13 @@ pub struct NnBacksteppingRobustGains {
     /// Pitch-command limit at and below `pitch_limit_u_low`, 0 < θ_min < θ_max [rad].
     /// Default 0.05.
     pub theta_min: f64,
-    /// Speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s]. Default 0.8.
+    /// Speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s]. Default 0.9.
     pub pitch_limit_u_low: f64,
     /// Speed u_hi > u_lo from which the pitch limit is θ_max [m/s]; between, a smoothstep.
     /// Default 1.3.
     pub pitch_limit_u_high: f64,
     /// Look-ahead T_p ≥ 0 [s]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
-    /// low-passed measured surge acceleration. Default 5.
+    /// low-passed measured surge acceleration. Default 3.
     pub pitch_limit_lookahead: f64,
     /// Time constant of the low-pass on the measured surge acceleration [s]. Default 1.
     pub speed_filter_tc: f64,
@@ -148,9 +148,9 @@ impl Default for NnBacksteppingRobustGains {
             fin_rate_limit: None,
             theta_max: 0.6,
             theta_min: 0.05,
-            pitch_limit_u_low: 0.8,
+            pitch_limit_u_low: 0.9,
             pitch_limit_u_high: 1.3,
-            pitch_limit_lookahead: 5.0,
+            pitch_limit_lookahead: 3.0,
             speed_filter_tc: 1.0,
             q_max: 0.5,
             sat_order: 6,

@@ -1,0 +1,119 @@
+//! Issue #5 on the full 6-DOF REMUS 100 (Prestero, 20° stern plane, ideal actuators, 200 s,
+//! h = Ts = 0.01 s RK4): the scenarios the robust controller used to lose. Each runs
+//! `nn-backstepping-robust` and the peer's PID autopilot (`pvs-autopilot`, the reference the
+//! issue sets) in the same harness and asserts that the robust controller completes, stays
+//! below the surface (z ≥ −2 m, the scenario files' "surfaced"), never commands beyond its
+//! fin limit, and has the lower RMS depth error after 60 s. The CLI check of the same
+//! scenarios: `auvdive compare scenarios/robust/NAME.toml --controllers
+//! nn-backstepping-robust,pvs-autopilot` (docs/robust-controller.md).
+mod common;
+mod robust;
+
+use auvdive_core::controllers::{
+    NnBacksteppingRobust, NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PvsAutopilot,
+    PvsAutopilotGains,
+};
+use robust::{Outcome, Scenario};
+
+fn robust_run(s: &Scenario) -> (Outcome, NnBacksteppingRobustGains) {
+    let gains = NnBacksteppingRobustGains {
+        m_uu_delta_s: robust::vehicle(s).params().m_uu_ds,
+        fin_limit: s.fin_limit_deg.to_radians(),
+        ..NnBacksteppingRobustGains::default()
+    };
+    let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
+    (robust::run(s, &mut c), gains)
+}
+
+fn pvs_run(s: &Scenario) -> Outcome {
+    robust::run(
+        s,
+        &mut PvsAutopilot::new(PvsAutopilotGains::default()).unwrap(),
+    )
+}
+
+/// Robust completes below the surface within its fin limit; returns (robust, pvs) RMS.
+fn check(s: &Scenario) -> (Outcome, Outcome) {
+    let (o, gains) = robust_run(s);
+    let p = pvs_run(s);
+    println!(
+        "{}: robust {} RMS {:.4} m, min z {:.2} m, min u (t >= 20 s) {:.2} m/s, max |δs| cmd \
+         {:.2}°, max |θ| {:.1}°; pvs {} RMS {:.4} m, min z {:.2} m",
+        s.name,
+        o.describe(),
+        o.rms_after_60,
+        o.min_z,
+        o.min_u_after_20,
+        o.max_cmd_delta_s.to_degrees(),
+        o.max_theta.to_degrees(),
+        p.describe(),
+        p.rms_after_60,
+        p.min_z,
+    );
+    assert!(
+        o.diverged_at.is_none() && o.unhealthy_steps == 0 && !o.non_finite_command,
+        "{}: {}",
+        s.name,
+        o.describe()
+    );
+    assert!(o.min_z >= -2.0, "{}: surfaced (z = {} m)", s.name, o.min_z);
+    assert!(o.max_cmd_delta_s <= gains.fin_limit);
+    assert!(
+        o.rms_after_60 < p.rms_after_60,
+        "{}: robust RMS {} m, pvs {} m",
+        s.name,
+        o.rms_after_60,
+        p.rms_after_60
+    );
+    (o, p)
+}
+
+#[test]
+fn from_rest_at_the_surface_it_dives_onto_the_paper_trajectory() {
+    let (o, p) = check(&Scenario::PAPER_FROM_REST);
+    // Target of the level start, and the issue's 10x on the paper trajectory.
+    assert!(o.rms_after_60 <= 0.02, "RMS {} m", o.rms_after_60);
+    assert!(o.rms_after_60 * 10.0 < p.rms_after_60);
+    assert!(o.min_z > -0.5, "rose to z = {} m", o.min_z);
+}
+
+#[test]
+fn a_50_m_step_from_rest_dives_at_the_rate_the_pitch_limit_allows() {
+    check(&Scenario::step("step 50 m (rest)", 50.0));
+}
+
+/// The speed below which the pitch limit is at its minimum (the design's own stall line).
+fn stall_speed() -> f64 {
+    NnBacksteppingRobustGains::default().pitch_limit_u_low
+}
+
+#[test]
+fn ten_newton_positive_buoyancy_does_not_stall_and_surface_it() {
+    let (o, _) = check(&Scenario {
+        name: "paper-traj B=W+10",
+        buoyancy_error: 10.0,
+        ..Scenario::PAPER
+    });
+    assert!(
+        o.min_u_after_20 > stall_speed(),
+        "stalled: u = {}",
+        o.min_u_after_20
+    );
+}
+
+#[test]
+fn ten_newton_negative_buoyancy_does_not_stall_it_nose_up() {
+    let (o, p) = check(&Scenario {
+        name: "paper-traj B=W-10",
+        buoyancy_error: -10.0,
+        ..Scenario::PAPER
+    });
+    assert!(
+        o.min_u_after_20 > stall_speed(),
+        "stalled: u = {}",
+        o.min_u_after_20
+    );
+    // The peer stalls here (u ≈ 0.3 m/s, sinking at 0.1 m/s); not stalling is what makes the
+    // difference, so it must show in the error.
+    assert!(o.rms_after_60 * 3.0 < p.rms_after_60);
+}
