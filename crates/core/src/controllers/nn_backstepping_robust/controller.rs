@@ -268,6 +268,7 @@ impl Controller for NnBacksteppingRobust {
                     jerk: g.prefilter_jerk,
                     max_rate,
                     max_accel: g.prefilter_max_accel,
+                    max_correction: g.prefilter_max_correction,
                 },
             )
         };

@@ -118,6 +118,8 @@ pub struct PrefilterGains {
     pub max_rate: f64,
     /// a_max [m/s²].
     pub max_accel: f64,
+    /// Limit on the correction a·(v* − ż_r) [m/s²] (a gentle start when ż_r(0) ≠ ż_d(0)).
+    pub max_correction: f64,
 }
 
 impl Prefilter {
@@ -131,7 +133,7 @@ impl Prefilter {
         let v_target = crate::math::sat(v_free, g.max_rate);
         let rate_free = v_free.abs() < g.max_rate;
         let ff_a = if rate_free { z_d[2] } else { 0.0 };
-        let a_free = ff_a + g.accel * (v_target - self.z_dot);
+        let a_free = ff_a + crate::math::sat(g.accel * (v_target - self.z_dot), g.max_correction);
         let a_target = crate::math::sat(a_free, g.max_accel);
         let ff_j = if rate_free && a_free.abs() < g.max_accel {
             z_d[3]
@@ -221,6 +223,7 @@ mod tests {
             jerk: 3.0,
             max_rate: 0.3,
             max_accel: 0.05,
+            max_correction: 1.0,
         };
         let zd = |t: f64| {
             let (s3, c3) = (0.3 * t).sin_cos();
@@ -255,6 +258,7 @@ mod tests {
             jerk: 3.0,
             max_rate: 0.3,
             max_accel: 0.05,
+            max_correction: 1.0,
         };
         let mut p = Prefilter::default();
         let zd = [50.0, 0.0, 0.0, 0.0];

@@ -81,6 +81,9 @@ pub struct NnBacksteppingRobustGains {
     /// Limit on the prefiltered acceleration |z̈_r| [m/s²]; must exceed |z̈_d| for tracking
     /// (0.11 on the paper trajectory). Default 0.2.
     pub prefilter_max_accel: f64,
+    /// Limit on the prefilter's velocity correction a_r·(v* − ż_r) [m/s²]: how hard the
+    /// reference may accelerate to match a start whose depth rate differs from ż_d. Default 0.1.
+    pub prefilter_max_correction: f64,
     /// Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward
     /// in α₁. Default 1.
     pub heave_feedforward: f64,
@@ -165,6 +168,7 @@ impl Default for NnBacksteppingRobustGains {
             prefilter_max_rate: 1.0,
             prefilter_pitch_fraction: 0.95,
             prefilter_max_accel: 0.2,
+            prefilter_max_correction: 0.1,
             heave_feedforward: 1.0,
             heave_filter_tc: 1.0,
             phi_z0: 0.01,
@@ -217,6 +221,7 @@ impl NnBacksteppingRobustGains {
             ("prefilter_jerk", self.prefilter_jerk),
             ("prefilter_max_rate", self.prefilter_max_rate),
             ("prefilter_max_accel", self.prefilter_max_accel),
+            ("prefilter_max_correction", self.prefilter_max_correction),
             ("gamma_z", self.gamma_z),
             ("sigma_z", self.sigma_z),
             ("c_z_max", self.c_z_max),
