@@ -176,6 +176,13 @@ pub fn symmetric_part(m: &Matrix6<f64>) -> Matrix6<f64> {
     0.5 * (m + m.transpose())
 }
 
+/// Dot product of two slices of equal length, summed in index order: a basis that drops
+/// entries whose weights stay zero then gives bit-identical sums (unrolled partial sums would
+/// group the terms differently for each length).
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).fold(0.0, |acc, (x, y)| acc + x * y)
+}
+
 /// Smallest signed angle: maps an angle [rad] to [−π, π).
 pub fn ssa(angle: f64) -> f64 {
     // Already wrapped, the usual case: `fmod` is the slowest call of an autopilot step.

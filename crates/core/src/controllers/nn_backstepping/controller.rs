@@ -7,7 +7,7 @@ use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
 use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
-use crate::math::sat;
+use crate::math::{dot, sat};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
@@ -245,12 +245,11 @@ impl Controller for NnBackstepping {
             },
             &mut phi,
         );
-        let w_phi: f64 = st.w_hat[..n]
-            .iter()
-            .zip(&phi[..n])
-            .map(|(w, p)| w * p)
-            .sum();
-        let tau = eq::tau_q(s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &g);
+        let w_phi = dot(&st.w_hat[..n], &phi[..n]);
+        let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
+        let tau = eq::tau_q(
+            s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
+        );
         let delta_s_unsat = eq::delta_s(tau, g.m_uu_delta_s, u, g.u_floor);
         let (delta_s, saturated) = match g.fin_limit {
             Some(limit) => (sat(delta_s_unsat, limit), delta_s_unsat.abs() > limit),
@@ -262,24 +261,32 @@ impl Controller for NnBackstepping {
             w_hat: st.w_hat,
             c_hat_z: eq::euler(st.c_hat_z, s.c_hat_z_dot, dt),
             c_hat_z2: eq::euler(st.c_hat_z2, s.c_hat_z2_dot, dt),
-            c_hat_b: eq::euler(st.c_hat_b, eq::c_hat_b_dot(x3, g.phi_b, st.c_hat_b, &g), dt),
-            c_hat_q: eq::euler(st.c_hat_q, eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, &g), dt),
+            c_hat_b: eq::euler(
+                st.c_hat_b,
+                eq::c_hat_b_dot(x3, g.phi_b, st.c_hat_b, &sw, &g),
+                dt,
+            ),
+            c_hat_q: eq::euler(
+                st.c_hat_q,
+                eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, &sw, &g),
+                dt,
+            ),
         };
         let mut finite = next.c_hat_z.is_finite()
             && next.c_hat_z2.is_finite()
             && next.c_hat_b.is_finite()
             && next.c_hat_q.is_finite();
-        let mut w_sq = 0.0;
+        // Separate passes over equal-length slices, so the update vectorizes.
+        let w_sq = dot(&st.w_hat[..n], &st.w_hat[..n]);
         for (((next_w, &w), &phi_i), &w0_i) in next.w_hat[..n]
             .iter_mut()
             .zip(&st.w_hat[..n])
             .zip(&phi[..n])
             .zip(&self.w0[..n])
         {
-            w_sq += w * w;
             *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, &g), dt);
-            finite &= next_w.is_finite();
         }
+        finite &= next.w_hat[..n].iter().all(|w| w.is_finite());
 
         let diagnostics = NnBacksteppingDiagnostics {
             x1: s.x1,

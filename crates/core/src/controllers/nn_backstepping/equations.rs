@@ -3,6 +3,10 @@
 //! the final-step laws are plain `f64`.
 //!
 //! Notation: φ = φ_Δz, s₁ = x₁φ/σ_z, a = ∂α₁/∂z, ψ = a·φ = (∂α₁/∂z)φ_Δz, s₂ = x₂ψ/σ_z2.
+//!
+//! Each robust term's smooth sign tanh(e/σ) ([`switching`]) is computed once by the caller
+//! and passed to every law that uses it (α₁, its partials and ĉ̇_z share tanh s₁; α₂ and
+//! ĉ̇_z2 share tanh s₂; τ_q, ĉ̇_b and ĉ̇_q share theirs): `tanh` was a fifth of a step.
 
 use super::gains::{Bounding, DerivativeMode, NnBacksteppingGains};
 use super::scalar::Scalar;
@@ -101,6 +105,16 @@ pub struct Stabilizers<T> {
     pub alpha2: T,
     /// ĉ̇_z2, eq. (25).
     pub c_hat_z2_dot: T,
+    /// tanh s₁ = tanh(x₁φ_Δz/σ_z).
+    pub tanh_s1: T,
+    /// tanh s₂ = tanh(x₂ψ/σ_z2).
+    pub tanh_s2: T,
+}
+
+/// The smooth sign tanh(e/σ) of a robust term: `e` is x₁φ_Δz (eq. 11, 17), x₂ψ (20, 25),
+/// x₃²φ_b (28, 30) or x₃φ_q (28, 30), σ its σ_z, σ_z2, σ_b or σ_q.
+pub fn switching<T: Scalar>(e: T, sigma: f64) -> T {
+    (e / T::cst(sigma)).tanh()
 }
 
 /// x₁ = z − α₀ = z − z_d (sec. 2).
@@ -143,16 +157,21 @@ pub fn dphi_dz_dtheta<T: Scalar>(theta: T, u: T, u0: f64, bounding: Bounding) ->
 }
 
 /// Stabilizing function α₁, eq. (11):
-/// α₁ = −u₀⁻¹[(ż_d − k₁x₁) − ĉ_z·φ_Δz·tanh(x₁φ_Δz/σ_z)].
-pub fn alpha1<T: Scalar>(x1: T, z_d1: T, c_hat_z: T, phi: T, p: &StabilizerParams) -> T {
-    let s1 = x1 * phi / T::cst(p.sigma_z);
-    -(z_d1 - T::cst(p.k1) * x1 - c_hat_z * phi * s1.tanh()) / T::cst(p.u0)
+/// α₁ = −u₀⁻¹[(ż_d − k₁x₁) − ĉ_z·φ_Δz·tanh(x₁φ_Δz/σ_z)], with `tanh_s1` = tanh(x₁φ_Δz/σ_z).
+pub fn alpha1<T: Scalar>(
+    x1: T,
+    z_d1: T,
+    c_hat_z: T,
+    phi: T,
+    tanh_s1: T,
+    p: &StabilizerParams,
+) -> T {
+    -(z_d1 - T::cst(p.k1) * x1 - c_hat_z * phi * tanh_s1) / T::cst(p.u0)
 }
 
 /// ∂α₁/∂z = u₀⁻¹[k₁ + ĉ_z(φ²/σ_z)·sech²(x₁φ/σ_z)] (and ∂α₁/∂z_d = −∂α₁/∂z).
-pub fn dalpha1_dz<T: Scalar>(x1: T, c_hat_z: T, phi: T, p: &StabilizerParams) -> T {
-    let t = (x1 * phi / T::cst(p.sigma_z)).tanh();
-    let sech2 = T::cst(1.0) - t * t;
+pub fn dalpha1_dz<T: Scalar>(c_hat_z: T, phi: T, tanh_s1: T, p: &StabilizerParams) -> T {
+    let sech2 = T::cst(1.0) - tanh_s1 * tanh_s1;
     (T::cst(p.k1) + c_hat_z * phi * phi / T::cst(p.sigma_z) * sech2) / T::cst(p.u0)
 }
 
@@ -163,23 +182,23 @@ pub fn dalpha1_dtheta<T: Scalar>(
     c_hat_z: T,
     phi: T,
     dphi_dtheta: T,
+    tanh_s1: T,
     p: &StabilizerParams,
 ) -> T {
     let s1 = x1 * phi / T::cst(p.sigma_z);
-    let t = s1.tanh();
+    let t = tanh_s1;
     c_hat_z / T::cst(p.u0) * (t + s1 * (T::cst(1.0) - t * t)) * dphi_dtheta
 }
 
 /// ∂α₁/∂ĉ_z = u₀⁻¹·φ_Δz·tanh(x₁φ_Δz/σ_z).
-pub fn dalpha1_dc_hat_z<T: Scalar>(x1: T, phi: T, p: &StabilizerParams) -> T {
-    phi * (x1 * phi / T::cst(p.sigma_z)).tanh() / T::cst(p.u0)
+pub fn dalpha1_dc_hat_z<T: Scalar>(phi: T, tanh_s1: T, p: &StabilizerParams) -> T {
+    phi * tanh_s1 / T::cst(p.u0)
 }
 
 /// Adaptation law of ĉ_z, eq. (17): ĉ̇_z = γ_z[x₁φ_Δz·tanh(x₁φ_Δz/σ_z) − a_z(ĉ_z − c_z0)].
-pub fn c_hat_z_dot<T: Scalar>(x1: T, phi: T, c_hat_z: T, p: &StabilizerParams) -> T {
+pub fn c_hat_z_dot<T: Scalar>(x1: T, phi: T, c_hat_z: T, tanh_s1: T, p: &StabilizerParams) -> T {
     let e = x1 * phi;
-    T::cst(p.gamma_z)
-        * (e * (e / T::cst(p.sigma_z)).tanh() - T::cst(p.a_z) * (c_hat_z - T::cst(p.c_z0)))
+    T::cst(p.gamma_z) * (e * tanh_s1 - T::cst(p.a_z) * (c_hat_z - T::cst(p.c_z0)))
 }
 
 /// The known part of α̇₁ that α₂ (eq. 20) cancels.
@@ -209,25 +228,25 @@ pub fn alpha1_dot_known<T: Scalar>(
 
 /// Stabilizing function α₂, eq. (20):
 /// α₂ = [(∂α₁/∂z_d)ż_d − (∂α₁/∂z)u₀θ] − k₂x₂ + u₀x₁ − ĉ_z2·ψ·tanh(x₂ψ/σ_z2), ψ = (∂α₁/∂z)φ_Δz,
-/// with the bracket replaced by [`alpha1_dot_known`] (which is the bracket in `Paper` mode).
+/// with the bracket replaced by [`alpha1_dot_known`] (which is the bracket in `Paper` mode)
+/// and `tanh_s2` = tanh(x₂ψ/σ_z2).
 pub fn alpha2<T: Scalar>(
     alpha1_dot_known: T,
     x1: T,
     x2: T,
     c_hat_z2: T,
     psi: T,
+    tanh_s2: T,
     p: &StabilizerParams,
 ) -> T {
-    alpha1_dot_known - T::cst(p.k2) * x2 + T::cst(p.u0) * x1
-        - c_hat_z2 * psi * (x2 * psi / T::cst(p.sigma_z2)).tanh()
+    alpha1_dot_known - T::cst(p.k2) * x2 + T::cst(p.u0) * x1 - c_hat_z2 * psi * tanh_s2
 }
 
 /// Adaptation law of ĉ_z2, eq. (25):
 /// ĉ̇_z2 = γ_z2[x₂ψ·tanh(x₂ψ/σ_z2) − a_z2(ĉ_z2 − c_z0)], ψ = (∂α₁/∂z)φ_Δz.
-pub fn c_hat_z2_dot<T: Scalar>(x2: T, psi: T, c_hat_z2: T, p: &StabilizerParams) -> T {
+pub fn c_hat_z2_dot<T: Scalar>(x2: T, psi: T, c_hat_z2: T, tanh_s2: T, p: &StabilizerParams) -> T {
     let e = x2 * psi;
-    T::cst(p.gamma_z2)
-        * (e * (e / T::cst(p.sigma_z2)).tanh() - T::cst(p.a_z2) * (c_hat_z2 - T::cst(p.c_z0)))
+    T::cst(p.gamma_z2) * (e * tanh_s2 - T::cst(p.a_z2) * (c_hat_z2 - T::cst(p.c_z0)))
 }
 
 /// Steps 1 and 2 at once: everything from φ_Δz to α₂ and the ĉ_z, ĉ_z2 rates.
@@ -240,16 +259,18 @@ pub fn stabilizers<T: Scalar>(
     let phi = phi_dz(x.theta, x.u, p.u0, bounding);
     let dphi = dphi_dz_dtheta(x.theta, x.u, p.u0, bounding);
     let e1 = x1(x.z, x.z_d);
-    let a1 = alpha1(e1, x.z_d1, x.c_hat_z, phi, p);
-    let a = dalpha1_dz(e1, x.c_hat_z, phi, p);
-    let h = dalpha1_dtheta(e1, x.c_hat_z, phi, dphi, p);
-    let m = dalpha1_dc_hat_z(e1, phi, p);
-    let cz_dot = c_hat_z_dot(e1, phi, x.c_hat_z, p);
+    let t1 = switching(e1 * phi, p.sigma_z);
+    let a1 = alpha1(e1, x.z_d1, x.c_hat_z, phi, t1, p);
+    let a = dalpha1_dz(x.c_hat_z, phi, t1, p);
+    let h = dalpha1_dtheta(e1, x.c_hat_z, phi, dphi, t1, p);
+    let m = dalpha1_dc_hat_z(phi, t1, p);
+    let cz_dot = c_hat_z_dot(e1, phi, x.c_hat_z, t1, p);
     let known = alpha1_dot_known(mode, a, x.theta, x.q, x.z_d1, x.z_d2, m, cz_dot, h, p.u0);
     let e2 = x2(x.theta, a1);
     let psi = a * phi;
-    let a2 = alpha2(known, e1, e2, x.c_hat_z2, psi, p);
-    let cz2_dot = c_hat_z2_dot(e2, psi, x.c_hat_z2, p);
+    let t2 = switching(e2 * psi, p.sigma_z2);
+    let a2 = alpha2(known, e1, e2, x.c_hat_z2, psi, t2, p);
+    let cz2_dot = c_hat_z2_dot(e2, psi, x.c_hat_z2, t2, p);
     Stabilizers {
         phi_dz: phi,
         dphi_dz_dtheta: dphi,
@@ -264,6 +285,8 @@ pub fn stabilizers<T: Scalar>(
         psi,
         alpha2: a2,
         c_hat_z2_dot: cz2_dot,
+        tanh_s1: t1,
+        tanh_s2: t2,
     }
 }
 
@@ -273,6 +296,25 @@ pub fn phi_q(dalpha2_dz: f64, phi_dz: f64, bounding: Bounding) -> f64 {
     match bounding {
         Bounding::Paper => v,
         Bounding::Abs => v.abs(),
+    }
+}
+
+/// The two smooth signs of step 3: tanh(x₃²φ_b/σ_b) and tanh(x₃φ_q/σ_q) (eqs. 28, 30).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Step3Switching {
+    /// tanh(x₃²φ_b/σ_b).
+    pub b: f64,
+    /// tanh(x₃φ_q/σ_q).
+    pub q: f64,
+}
+
+impl Step3Switching {
+    /// Both at (x₃, φ_b, φ_q).
+    pub fn new(x3: f64, phi_b: f64, phi_q: f64, g: &NnBacksteppingGains) -> Self {
+        Self {
+            b: switching(x3 * x3 * phi_b, g.sigma_b),
+            q: switching(x3 * phi_q, g.sigma_q),
+        }
     }
 }
 
@@ -287,13 +329,10 @@ pub fn tau_q(
     c_hat_q: f64,
     phi_b: f64,
     phi_q: f64,
+    sw: &Step3Switching,
     g: &NnBacksteppingGains,
 ) -> f64 {
-    -g.k3 * x3
-        - x2
-        - w_phi
-        - 0.5 * c_hat_b * x3 * phi_b * libm::tanh(x3 * x3 * phi_b / g.sigma_b)
-        - c_hat_q * phi_q * libm::tanh(x3 * phi_q / g.sigma_q)
+    -g.k3 * x3 - x2 - w_phi - 0.5 * c_hat_b * x3 * phi_b * sw.b - c_hat_q * phi_q * sw.q
 }
 
 /// Stern-plane angle, eq. (42): δs = τ_q / (M_uuδs·u²) [rad], with u floored at `u_floor`.
@@ -304,16 +343,28 @@ pub fn delta_s(tau_q: f64, m_uu_delta_s: f64, u: f64, u_floor: f64) -> f64 {
 
 /// Adaptation law of ĉ_b, eq. (30):
 /// ĉ̇_b = γ_b[½x₃²φ_b·tanh(x₃²φ_b/σ_b) − a_b(ĉ_b − c_b0)].
-pub fn c_hat_b_dot(x3: f64, phi_b: f64, c_hat_b: f64, g: &NnBacksteppingGains) -> f64 {
+pub fn c_hat_b_dot(
+    x3: f64,
+    phi_b: f64,
+    c_hat_b: f64,
+    sw: &Step3Switching,
+    g: &NnBacksteppingGains,
+) -> f64 {
     let e = x3 * x3 * phi_b;
-    g.gamma_b * (0.5 * e * libm::tanh(e / g.sigma_b) - g.a_b * (c_hat_b - g.c_b0))
+    g.gamma_b * (0.5 * e * sw.b - g.a_b * (c_hat_b - g.c_b0))
 }
 
 /// Adaptation law of ĉ_q, eq. (30):
 /// ĉ̇_q = γ_q[x₃φ_q·tanh(x₃φ_q/σ_q) − a_q(ĉ_q − c_q0)].
-pub fn c_hat_q_dot(x3: f64, phi_q: f64, c_hat_q: f64, g: &NnBacksteppingGains) -> f64 {
+pub fn c_hat_q_dot(
+    x3: f64,
+    phi_q: f64,
+    c_hat_q: f64,
+    sw: &Step3Switching,
+    g: &NnBacksteppingGains,
+) -> f64 {
     let e = x3 * phi_q;
-    g.gamma_q * (e * libm::tanh(e / g.sigma_q) - g.a_q * (c_hat_q - g.c_q0))
+    g.gamma_q * (e * sw.q - g.a_q * (c_hat_q - g.c_q0))
 }
 
 /// Weight update, eq. (30) with Γ = γ_W·I, one entry:

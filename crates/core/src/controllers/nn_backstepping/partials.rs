@@ -137,7 +137,7 @@ pub fn stabilizer_partials(
     let s1 = e1 * phi / sz;
     let g_s1 = lin(phi / sz, &g_x1, e1 / sz, &g_phi);
     // T₁ = tanh s₁, S₁ = sech² s₁:  ∇T₁ = S₁∇s₁,  ∇S₁ = −2T₁S₁∇s₁.
-    let t1 = libm::tanh(s1);
+    let t1 = s.tanh_s1;
     let sech1 = 1.0 - t1 * t1;
     let g_t1 = scale(sech1, &g_s1);
     let g_sech1 = scale(-2.0 * t1 * sech1, &g_s1);
@@ -210,7 +210,7 @@ pub fn stabilizer_partials(
     let g_psi = lin(phi, &g_a, a, &g_phi);
     // s₂ = x₂ψ/σ_z2, T₂ = tanh s₂:  ∇T₂ = (1 − T₂²)(ψ∇x₂ + x₂∇ψ)/σ_z2.
     let e2 = s.x2;
-    let t2 = libm::tanh(e2 * psi / sz2);
+    let t2 = s.tanh_s2;
     let g_t2 = scale((1.0 - t2 * t2) / sz2, &lin(psi, &g_x2, e2, &g_psi));
     // α₂ = A − k₂x₂ + u₀x₁ − ĉ_z2ψT₂:
     // ∇α₂ = ∇A − k₂∇x₂ + u₀∇x₁ − (ψT₂e_ĉz2 + ĉ_z2T₂∇ψ + ĉ_z2ψ∇T₂).

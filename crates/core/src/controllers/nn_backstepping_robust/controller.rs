@@ -7,11 +7,11 @@ use super::filters::{
 };
 use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
 use crate::controllers::nn_backstepping::{
-    BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, alpha1, c_hat_b_dot,
-    c_hat_q_dot, c_hat_z_dot, delta_s, euler, tau_q, w_hat_dot, x1,
+    BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
+    c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
 };
 use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
-use crate::math::sat;
+use crate::math::{dot, sat};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
@@ -292,8 +292,10 @@ impl Controller for NnBacksteppingRobust {
             [0.0; 3]
         };
         let v1 = x1_r - xi[0];
-        let alpha1_raw = alpha1(x1_r, pre.z_dot - heave_ff, 0.0, phi_dz, &params)
-            + alpha1(v1, 0.0, st.c_hat_z, phi_dz, &params_robust);
+        // The first term has no robust part (ĉ_z = 0), the second is the robust part on v₁.
+        let tanh_s1 = switching(v1 * phi_dz, params.sigma_z);
+        let alpha1_raw = alpha1(x1_r, pre.z_dot - heave_ff, 0.0, phi_dz, 0.0, &params)
+            + alpha1(v1, 0.0, st.c_hat_z, phi_dz, tanh_s1, &params_robust);
         let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.sat_order);
         // The known rate of α₁⁰ (ż measured; z̈_r and ŵ̇_z from their filters; the rates of ĉ_z
         // and u are left out), through the limit: α̇₁ˢ = S′(α₁⁰)·α̇₁⁰.
@@ -374,14 +376,13 @@ impl Controller for NnBacksteppingRobust {
             },
             &mut phi,
         );
-        let w_phi: f64 = st.w_hat[..n]
-            .iter()
-            .zip(&phi[..n])
-            .map(|(a, b)| a * b)
-            .sum();
+        let w_phi = dot(&st.w_hat[..n], &phi[..n]);
         let phi_q = g.phi_q0 + libm::fabs(q);
         let p = &self.paper;
-        let tau_raw = tau_q(v2, v3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, p) - g.k3 * x3;
+        let sw = Step3Switching::new(v3, g.phi_b, phi_q, p);
+        let tau_raw = tau_q(
+            v2, v3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, p,
+        ) - g.k3 * x3;
 
         // Fin: amplitude and optional rate limit the design knows.
         let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u, g.u_floor);
@@ -423,30 +424,31 @@ impl Controller for NnBacksteppingRobust {
             }
         };
         let c_hat_z = clamp(
-            euler(st.c_hat_z, c_hat_z_dot(v1, phi_dz, st.c_hat_z, &params), dt),
+            euler(
+                st.c_hat_z,
+                c_hat_z_dot(v1, phi_dz, st.c_hat_z, tanh_s1, &params),
+                dt,
+            ),
             g.c_z_max,
         );
         let c_hat_b = clamp(
-            euler(st.c_hat_b, c_hat_b_dot(v3, g.phi_b, st.c_hat_b, p), dt),
+            euler(st.c_hat_b, c_hat_b_dot(v3, g.phi_b, st.c_hat_b, &sw, p), dt),
             g.c_b_max,
         );
         let c_hat_q = clamp(
-            euler(st.c_hat_q, c_hat_q_dot(v3, phi_q, st.c_hat_q, p), dt),
+            euler(st.c_hat_q, c_hat_q_dot(v3, phi_q, st.c_hat_q, &sw, p), dt),
             g.c_q_max,
         );
         let mut w_next = st.w_hat;
-        let mut norm2 = 0.0;
-        let mut norm2_old = 0.0;
         for i in 0..n {
-            norm2_old += st.w_hat[i] * st.w_hat[i];
             w_next[i] = euler(
                 st.w_hat[i],
                 w_hat_dot(phi[i], v3, st.w_hat[i], self.w0[i], p),
                 dt,
             );
-            norm2 += w_next[i] * w_next[i];
         }
-        let norm = libm::sqrt(norm2);
+        let norm2_old = dot(&st.w_hat[..n], &st.w_hat[..n]);
+        let norm = libm::sqrt(dot(&w_next[..n], &w_next[..n]));
         if norm > g.w_max {
             projected = true;
             let k = g.w_max / norm;
