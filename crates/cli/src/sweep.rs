@@ -63,7 +63,7 @@ fn fail(e: &auvdive_sim::Error) -> i32 {
 #[derive(Debug, Serialize)]
 struct AxisInfo<'a> {
     key: &'a str,
-    values: &'a [toml::Value],
+    values: &'a auvdive_sim::sweep::plan::AxisValues,
 }
 
 #[derive(Debug, Serialize)]
@@ -155,18 +155,17 @@ fn write_summary(
 }
 
 /// Numeric, strictly increasing axis values, else their indices (and whether they are).
-fn axis_coords(values: &[toml::Value]) -> (Vec<f64>, bool) {
-    let nums: Option<Vec<f64>> = values
-        .iter()
-        .map(|v| match v {
-            toml::Value::Float(f) => Some(*f),
-            toml::Value::Integer(i) => Some(*i as f64),
+fn axis_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, bool) {
+    let nums: Option<Vec<f64>> = (0..axis.len())
+        .map(|j| match axis.value(j) {
+            toml::Value::Float(f) => Some(f),
+            toml::Value::Integer(i) => Some(i as f64),
             _ => None,
         })
         .collect();
     match nums {
         Some(n) if n.windows(2).all(|w| w[1] > w[0]) => (n, true),
-        _ => ((0..values.len()).map(|i| i as f64).collect(), false),
+        _ => ((0..axis.len()).map(|i| i as f64).collect(), false),
     }
 }
 
@@ -192,11 +191,11 @@ fn save(
 /// depth-error envelope for dispersions.
 fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_sim::Error> {
     // Single-value axes do not change the cells' row-major order: plot over the others.
-    let varied: Vec<_> = plan.axes.iter().filter(|a| a.values.len() > 1).collect();
+    let varied: Vec<_> = plan.axes.iter().filter(|a| a.len() > 1).collect();
     if let Some(g) = &agg.grid {
         if varied.len() == 2 {
-            let (x, xn) = axis_coords(&varied[1].values);
-            let (y, yn) = axis_coords(&varied[0].values);
+            let (x, xn) = axis_coords(varied[1]);
+            let (y, yn) = axis_coords(varied[0]);
             let label = |k: &str, n: bool| {
                 if n {
                     k.to_owned()
@@ -234,7 +233,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                 save(dir, stem, hm.render_png(), hm.render_svg())?;
             }
         } else if varied.len() == 1 {
-            let (x, xn) = axis_coords(&varied[0].values);
+            let (x, xn) = axis_coords(varied[0]);
             let k = &varied[0].key.full;
             let fig = Figure {
                 title: format!("{}: RMS depth error over {k}", plan.name),
@@ -369,7 +368,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         plan.total,
         plan.axes
             .iter()
-            .map(|x| format!("{} x ", x.values.len()))
+            .map(|x| format!("{} x ", x.len()))
             .collect::<String>(),
         plan.runs_per_point,
         plan.base.name(),

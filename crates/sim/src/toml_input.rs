@@ -9,6 +9,9 @@ use std::path::Path;
 /// Largest input file accepted [bytes]; scenario and vehicle files are a few kB.
 pub const MAX_INPUT_BYTES: u64 = 4 * 1024 * 1024;
 
+/// Most characters of an offending line quoted in a parse error.
+const MAX_QUOTED_CHARS: usize = 160;
+
 /// The text of one input file and the name it is reported under.
 #[derive(Debug, Clone)]
 pub struct TomlSource {
@@ -211,6 +214,21 @@ impl<'a> Node<'a> {
 
 /// Deserialize `src` into `T`; schema errors carry the parser's line, column and message.
 pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
+    // Text handed over directly (the Python package, a sweep's generated scenarios, the
+    // fuzzer) gets the same limit as a file: the TOML parser holds about 50 bytes per input
+    // byte, so a 500 MB text would need 25 GB before any schema check could refuse it.
+    if src.text.len() as u64 > MAX_INPUT_BYTES {
+        return Err(Error::Parse {
+            location: Location {
+                file: src.name.clone(),
+                line_col: None,
+            },
+            message: format!(
+                "text is {} bytes; input files are limited to {MAX_INPUT_BYTES} bytes",
+                src.text.len()
+            ),
+        });
+    }
     toml::from_str(&src.text).map_err(|e| {
         let line_col = e.span().map(|s| src.line_col(s.start));
         let mut message = e.message().trim().to_owned();
@@ -219,7 +237,12 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             && let Some(text) = src.text.lines().nth(line - 1)
             && !text.trim().is_empty()
         {
-            message.push_str(&format!(" (at `{}`)", text.trim()));
+            let text = text.trim();
+            // A data line can be megabytes long; the start shows where it is.
+            match text.char_indices().nth(MAX_QUOTED_CHARS) {
+                Some((cut, _)) => message.push_str(&format!(" (at `{} …`)", &text[..cut])),
+                None => message.push_str(&format!(" (at `{text}`)")),
+            }
         }
         Error::Parse {
             location: Location {

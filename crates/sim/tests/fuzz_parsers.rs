@@ -14,14 +14,19 @@
 //! structured properties too; `SweepFile` has no `Serialize`, so it has no round trip.
 //!
 //! Case counts: `AUVDIVE_FUZZ_CASES` is the total number of parser inputs, split evenly
-//! between the four properties (default 2,000). The long run: `AUVDIVE_FUZZ_CASES=1000000 cargo test -p auvdive-sim --release
-//! --test fuzz_parsers -- --nocapture`, which prints each property's count and time.
+//! between the four properties (default 2,000). The long run: `AUVDIVE_FUZZ_CASES=1000000
+//! cargo test -p auvdive-sim --release --test fuzz_parsers -- --nocapture`, which prints each
+//! property's count and time.
+//!
+//! Memory: a mutated tree is capped at [`MAX_TREE_VALUES`] values per `Repeat` (a huge array
+//! repeated 10,000 times was 10⁹ values, and a run reached 22.7 GB); the capped trees still
+//! serialize past the parser's input limit, which refuses them before parsing.
 
 use auvdive_sim::executor::{self, Observer, Row};
 use auvdive_sim::scenario::file::ScenarioFile;
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use auvdive_sim::sweep::Plan;
-use auvdive_sim::toml_input::TomlSource;
+use auvdive_sim::toml_input::{MAX_INPUT_BYTES, TomlSource};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell;
@@ -163,6 +168,10 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
 
 /// `text` parses to a `ScenarioFile` → serialize → parse gives the same file.
 fn round_trip(text: &str) -> Result<bool, TestCaseError> {
+    // The product never parses a text over the limit (`parse_toml` refuses it unread).
+    if text.len() as u64 > MAX_INPUT_BYTES {
+        return Ok(false);
+    }
     let Ok(f) = toml::from_str::<ScenarioFile>(text) else {
         return Ok(false);
     };
@@ -525,6 +534,19 @@ fn mutation() -> impl Strategy<Value = Mutation> {
         .prop_map(|(path, op)| Mutation { path, op })
 }
 
+/// Most TOML values a mutated tree may grow to by one `Repeat`: about 15 MB of text, beyond
+/// the parser's 4 MiB input limit.
+const MAX_TREE_VALUES: usize = 3_000_000;
+
+/// Number of TOML values in `v` (itself included).
+fn values_in(v: &toml::Value) -> usize {
+    match v {
+        toml::Value::Array(a) => 1 + a.iter().map(values_in).sum::<usize>(),
+        toml::Value::Table(t) => 1 + t.values().map(values_in).sum::<usize>(),
+        _ => 1,
+    }
+}
+
 /// Apply `m` to `doc`: walk `m.path` down tables and arrays, then change what is there.
 fn apply(doc: &mut toml::Value, m: &Mutation) {
     use toml::Value as V;
@@ -554,7 +576,11 @@ fn apply(doc: &mut toml::Value, m: &Mutation) {
                 }
                 (V::Array(a), Op::Repeat(n)) if !a.is_empty() => {
                     let first = a[0].clone();
-                    a.resize(*n, first);
+                    // A 100,000-value array repeated 10,000 times is 10⁹ values (tens of GB
+                    // before the parser sees a byte); capped, the tree still serializes past
+                    // the parser's size limit, so that refusal is exercised.
+                    let n = (*n).min(MAX_TREE_VALUES / values_in(&first).max(1));
+                    a.resize(n.max(1), first);
                 }
                 (V::Array(a), Op::Add(_, v)) => a.push(v.clone()),
                 _ => {}
@@ -599,7 +625,7 @@ fn structured_property(
         .collect();
     let cases = total_cases().div_ceil(4);
     let start = Instant::now();
-    let [n, ok, file_ok, unserializable] = [(); 4].map(|_| Cell::new(0u64));
+    let [n, ok, file_ok, unserializable, oversized] = [(); 5].map(|_| Cell::new(0u64));
     let inc = |c: &Cell<u64>| c.set(c.get() + 1);
     let strategy = (
         any::<prop::sample::Index>(),
@@ -618,6 +644,9 @@ fn structured_property(
                 return Ok(());
             };
             inc(&n);
+            if text.len() as u64 > MAX_INPUT_BYTES {
+                inc(&oversized);
+            }
             if let Some(s) = no_panic(&text, &parse)? {
                 inc(&ok);
                 run_a_little(s, &text)?;
@@ -628,7 +657,8 @@ fn structured_property(
             Ok(())
         })
         .unwrap();
-    let [n, ok, file_ok, unserializable] = [n, ok, file_ok, unserializable].map(Cell::into_inner);
+    let [n, ok, file_ok, unserializable, oversized] =
+        [n, ok, file_ok, unserializable, oversized].map(Cell::into_inner);
     assert!(
         n >= u64::from(cases) * 9 / 10,
         "only {n} of {cases} mutated trees were TOML"
@@ -643,7 +673,7 @@ fn structured_property(
         n,
         &format!(
             " ({ok} validated and ran 20 steps; {file_ok} parsed as ScenarioFile and \
-             round-tripped; {unserializable} trees had no TOML text)"
+             round-tripped; {oversized} over the input limit; {unserializable} trees had no TOML text)"
         ),
         start,
     );

@@ -293,7 +293,7 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
     let c_outcome = 1 + nv;
     let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
     let rms_col = c_metrics;
-    let shape: Vec<usize> = plan.axes.iter().map(|a| a.values.len()).collect();
+    let shape: Vec<usize> = plan.axes.iter().map(|a| a.len() as usize).collect();
     let cells: usize = shape.iter().product();
     let with_grid = !plan.axes.is_empty();
     let mut grid_runs = vec![0u64; if with_grid { cells } else { 0 }];

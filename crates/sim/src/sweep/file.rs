@@ -50,7 +50,7 @@ pub struct GridAxis {
 }
 
 /// Evenly spaced values.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Linspace {
     /// First value.

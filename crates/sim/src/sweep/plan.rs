@@ -109,13 +109,97 @@ pub enum Distribution {
     },
 }
 
+/// The values of a grid axis. A `linspace` is kept as its three numbers and each value computed
+/// when asked for: a 10-million-point axis would otherwise be 10 million `toml::Value`s
+/// (hundreds of MB) before the first run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum AxisValues {
+    /// Written out in the file (TOML scalars).
+    List(Vec<toml::Value>),
+    /// `n` evenly spaced floats from `start` to `stop`, both included.
+    Linspace {
+        /// First value.
+        start: f64,
+        /// Last value.
+        stop: f64,
+        /// Number of values (≥ 1).
+        n: u64,
+    },
+}
+
+impl serde::Serialize for AxisValues {
+    /// A list as its values; a linspace as `{"linspace": {start, stop, n}}` (its values would
+    /// be up to 10 million numbers in summary.json).
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        match self {
+            Self::List(v) => v.serialize(s),
+            Self::Linspace { start, stop, n } => {
+                let mut m = s.serialize_map(Some(1))?;
+                m.serialize_entry(
+                    "linspace",
+                    &super::file::Linspace {
+                        start: *start,
+                        stop: *stop,
+                        n: *n,
+                    },
+                )?;
+                m.end()
+            }
+        }
+    }
+}
+
+/// Most values of one axis validated as scenarios before any run; a longer axis is checked at
+/// this many evenly spaced values, both ends included (each run still validates its own
+/// scenario, so a value that fails later is an `invalid` row, never a bad run).
+pub const MAX_CHECKED_PER_AXIS: u64 = 1_000;
+
 /// One grid axis, validated.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Axis {
     /// Where it applies.
     pub key: KeyPath,
-    /// Its values (TOML scalars).
-    pub values: Vec<toml::Value>,
+    /// Its values.
+    pub values: AxisValues,
+}
+
+impl Axis {
+    /// Number of values.
+    pub fn len(&self) -> u64 {
+        match &self.values {
+            AxisValues::List(v) => v.len() as u64,
+            AxisValues::Linspace { n, .. } => *n,
+        }
+    }
+
+    /// Never true for a validated axis (it has at least one value).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Value `j` (< [`Self::len`]).
+    pub fn value(&self, j: u64) -> toml::Value {
+        match &self.values {
+            AxisValues::List(v) => v[j as usize].clone(),
+            AxisValues::Linspace { start, stop, n } => toml::Value::Float(if *n == 1 {
+                *start
+            } else if j + 1 == *n {
+                // Exactly the written end, not start + (stop − start)·1 rounded.
+                *stop
+            } else {
+                start + (stop - start) * j as f64 / (n - 1) as f64
+            }),
+        }
+    }
+
+    /// The indices validated before any run: all when there are at most
+    /// [`MAX_CHECKED_PER_AXIS`], else that many evenly spaced ones including both ends.
+    pub fn checked_indices(&self) -> impl Iterator<Item = u64> + use<> {
+        let n = self.len();
+        let m = n.min(MAX_CHECKED_PER_AXIS);
+        (0..m).map(move |k| if m == n { k } else { k * (n - 1) / (m - 1) })
+    }
 }
 
 /// One dispersed key, validated (a `keys = [...]` entry gives one per key).
@@ -436,9 +520,7 @@ impl Plan {
         };
         let total = axes
             .iter()
-            .try_fold(runs_per_point, |acc, a| {
-                acc.checked_mul(a.values.len() as u64)
-            })
+            .try_fold(runs_per_point, |acc, a| acc.checked_mul(a.len()))
             .filter(|t| *t <= MAX_RUNS)
             .ok_or_else(|| {
                 src.invalid(
@@ -447,7 +529,7 @@ impl Plan {
                     &format!(
                         "times the grid size ({}) exceeds {MAX_RUNS} runs",
                         axes.iter()
-                            .map(|a| a.values.len().to_string())
+                            .map(|a| a.len().to_string())
                             .collect::<Vec<_>>()
                             .join(" x ")
                     ),
@@ -485,13 +567,14 @@ impl Plan {
         Ok(plan)
     }
 
-    /// Validate every grid value (the other axes at their first value, dispersions as drawn
-    /// for run 0) and run 0 itself.
+    /// Validate the grid values (every one of an axis of at most [`MAX_CHECKED_PER_AXIS`],
+    /// else that many evenly spaced ones; the other axes at their first value, dispersions as
+    /// drawn for run 0) and run 0 itself.
     fn check_upfront(&self) -> Result<()> {
-        let first: Vec<usize> = vec![0; self.axes.len()];
+        let first: Vec<u64> = vec![0; self.axes.len()];
         let draws = self.draw_values(0);
         for (a, axis) in self.axes.iter().enumerate() {
-            for j in 0..axis.values.len() {
+            for j in axis.checked_indices() {
                 let mut idx = first.clone();
                 idx[a] = j;
                 let assign = self.grid_assignments(&idx).into_iter().chain(draws.clone());
@@ -509,7 +592,7 @@ impl Plan {
                     let mut buf = ryu::Buffer::new();
                     return Err(self.sweep_src.invalid(
                         &key,
-                        format!("{} = {}", axis.key.full, cell(&axis.values[j], &mut buf)),
+                        format!("{} = {}", axis.key.full, cell(&axis.value(j), &mut buf)),
                         &format!("the base scenario rejects it: {}", inner(&e)),
                     ));
                 }
@@ -547,22 +630,22 @@ impl Plan {
     }
 
     /// Grid index of each axis for run `i`.
-    pub fn grid_index(&self, i: u64) -> Vec<usize> {
+    pub fn grid_index(&self, i: u64) -> Vec<u64> {
         let mut g = i / self.runs_per_point;
         let mut idx = vec![0; self.axes.len()];
         for (a, axis) in self.axes.iter().enumerate().rev() {
-            let n = axis.values.len() as u64;
-            idx[a] = (g % n) as usize;
+            let n = axis.len();
+            idx[a] = g % n;
             g /= n;
         }
         idx
     }
 
-    fn grid_assignments(&self, idx: &[usize]) -> Assignments {
+    fn grid_assignments(&self, idx: &[u64]) -> Assignments {
         self.axes
             .iter()
             .zip(idx)
-            .map(|(a, &j)| (a.key.clone(), a.values[j].clone()))
+            .map(|(a, &j)| (a.key.clone(), a.value(j)))
             .collect()
     }
 
@@ -709,7 +792,7 @@ fn axis(src: &TomlSource, a: usize, g: &GridAxis) -> Result<Axis> {
                     return Err(src.invalid(&k, x, "appears twice in this axis"));
                 }
             }
-            v.clone()
+            AxisValues::List(v.clone())
         }
         (None, Some(l)) => {
             let k = format!("grid.{a}.linspace");
@@ -729,18 +812,11 @@ fn axis(src: &TomlSource, a: usize, g: &GridAxis) -> Result<Axis> {
                     "must differ from start when n > 1",
                 ));
             }
-            (0..l.n)
-                .map(|j| {
-                    let v = if l.n == 1 {
-                        l.start
-                    } else if j + 1 == l.n {
-                        l.stop
-                    } else {
-                        l.start + (l.stop - l.start) * j as f64 / (l.n - 1) as f64
-                    };
-                    toml::Value::Float(v)
-                })
-                .collect()
+            AxisValues::Linspace {
+                start: l.start,
+                stop: l.stop,
+                n: l.n,
+            }
         }
         _ => {
             return Err(src.invalid(
