@@ -7,6 +7,7 @@ use crate::controller::AnyController;
 use crate::faults;
 use crate::scenario::{Scenario, Stepping};
 use crate::sensors::Sensors;
+use crate::supervisor::Supervisor;
 use auvdive_core::controllers::guard::InputGuard;
 use auvdive_core::controllers::{Health, Reference};
 use auvdive_core::state::{Actuators, PlantState};
@@ -264,6 +265,7 @@ pub fn run_with(
     // Validated at load, so construction cannot fail; a failure would mean no guard at all.
     let mut guard = InputGuard::new(scenario.guard, st.ts).ok();
     let mut events = faults::EventLog::new(&scenario.faults);
+    let mut supervisor = Supervisor::new(scenario.fallbacks, plant.actuators().stern_plane.limit);
     let mut x = scenario.initial;
     let mut command = Actuators::default();
     let mut health = Health::Ok;
@@ -283,13 +285,19 @@ pub fn run_with(
         let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
         if stop.is_none() && k.is_multiple_of(st.control_every) {
             let m = sensors.measure(t, &x);
-            match guard.as_mut().and_then(|g| g.check(&m, &reference, st.ts)) {
-                // The controller is not called: its adaptation is frozen, the command held.
-                Some(h) => health = h,
-                None => {
-                    (command, health) = controller.step(&m, &reference, st.ts, &mut diagnostics);
-                }
-            }
+            // On a refused frame the controller is not called: its adaptation is frozen, the
+            // command held (unless a fallback of the supervisor takes over).
+            (command, health) = supervisor.control(
+                t,
+                m,
+                &x,
+                &reference,
+                st.ts,
+                guard.as_mut(),
+                &mut events,
+                (command, health),
+                |m| controller.step(m, &reference, st.ts, &mut diagnostics),
+            );
             if let Some(variable) = first_non_finite(&x, &diagnostics, names) {
                 outcome = Outcome::EnvelopeViolated {
                     t,

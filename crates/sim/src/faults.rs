@@ -6,6 +6,7 @@
 use crate::executor::Outcome;
 use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::controllers::Health;
+use auvdive_core::controllers::guard::StaleChannel;
 use auvdive_core::environment::Environment;
 use auvdive_core::state::PlantState;
 use serde::{Deserialize, Serialize};
@@ -318,16 +319,20 @@ pub enum FaultOutcome {
     },
 }
 
-/// Records fault starts and ends and the controller's health transitions.
+/// Records fault starts and ends, the controller's health transitions and the supervisor's
+/// fallbacks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventLog {
     faults: Vec<Fault>,
     active: Vec<bool>,
     health: Health,
+    stale: Option<StaleChannel>,
     /// Events in time order.
     pub events: Vec<Event>,
     /// First time a fallback engaged, and which.
     pub first_fallback: Option<(f64, String)>,
+    /// When the supervisor aborted the mission, and why.
+    pub aborted: Option<(f64, String)>,
 }
 
 impl EventLog {
@@ -337,8 +342,41 @@ impl EventLog {
             faults: faults.to_vec(),
             active: vec![false; faults.len()],
             health: Health::Ok,
+            stale: None,
             events: Vec::new(),
             first_fallback: None,
+            aborted: None,
+        }
+    }
+
+    /// The channel the guard found frozen at this control step (names the hold).
+    pub fn note_stale(&mut self, c: Option<StaleChannel>) {
+        self.stale = c;
+    }
+
+    /// A named fallback of the supervisor engaged at `t` because of `why`.
+    pub fn fallback_engaged(&mut self, t: f64, name: &str, why: &str) {
+        if self.first_fallback.is_none() {
+            self.first_fallback = Some((t, name.to_owned()));
+        }
+        self.events.push(Event {
+            t,
+            what: format!("supervisor fallback engaged: {name} ({why})"),
+        });
+    }
+
+    /// A named fallback of the supervisor ended at `t`.
+    pub fn fallback_ended(&mut self, t: f64, name: &str, why: &str) {
+        self.events.push(Event {
+            t,
+            what: format!("supervisor fallback ended: {name} ({why})"),
+        });
+    }
+
+    /// The supervisor gave up the mission at `t`.
+    pub fn abort(&mut self, t: f64, reason: &str) {
+        if self.aborted.is_none() {
+            self.aborted = Some((t, reason.to_owned()));
         }
     }
 
@@ -349,6 +387,13 @@ impl EventLog {
         max_error_after_transient: Option<f64>,
         tolerated: f64,
     ) -> FaultOutcome {
+        if let Some((t, why)) = &self.aborted {
+            let mut reason = format!("{why} (at t = {t:.2} s)");
+            if *outcome != Outcome::Completed {
+                reason.push_str(&format!("; then {}", outcome.describe()));
+            }
+            return FaultOutcome::Aborted { reason };
+        }
         if *outcome != Outcome::Completed {
             return FaultOutcome::Aborted {
                 reason: outcome.describe(),
@@ -372,13 +417,16 @@ impl EventLog {
     }
 }
 
-fn fallback_name(h: Health) -> &'static str {
+fn fallback_name(h: Health, stale: Option<StaleChannel>) -> String {
     match h {
-        Health::Ok => "none",
-        Health::HeldBadInput => "hold-last-command (non-finite measurement)",
-        Health::HeldBadDt => "hold-last-command (bad control period)",
-        Health::HeldBadOutput => "hold-last-command (non-finite control law result)",
-        Health::HeldStaleInput => "hold-last-command (frozen depth sensor)",
+        Health::Ok => "none".into(),
+        Health::HeldBadInput => "hold-last-command (non-finite measurement)".into(),
+        Health::HeldBadDt => "hold-last-command (bad control period)".into(),
+        Health::HeldBadOutput => "hold-last-command (non-finite control law result)".into(),
+        Health::HeldStaleInput => format!(
+            "hold-last-command (frozen {} sensor)",
+            stale.map_or("depth", StaleChannel::name)
+        ),
     }
 }
 
@@ -400,9 +448,9 @@ impl EventLog {
             let what = if health == Health::Ok {
                 "controller recovered: fresh valid input".to_owned()
             } else {
-                let name = fallback_name(health);
+                let name = fallback_name(health, self.stale);
                 if self.first_fallback.is_none() {
-                    self.first_fallback = Some((t, name.to_owned()));
+                    self.first_fallback = Some((t, name.clone()));
                 }
                 format!("controller fallback engaged: {name}")
             };

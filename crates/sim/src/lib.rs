@@ -23,4 +23,5 @@ pub mod plant;
 pub mod recorder;
 pub mod scenario;
 pub mod sensors;
+pub mod supervisor;
 pub mod sweep;

@@ -29,15 +29,48 @@ fn run(s: &Scenario) -> (FaultOutcome, Option<(f64, String)>) {
     (o, report.events.first_fallback.clone())
 }
 
-/// (file, expected outcome kind, fallback must engage within this long after the fault).
-const EXPECTED: &[(&str, &str, Option<f64>)] = &[
-    ("sensor-off", "degraded", Some(0.5)),
-    ("sensor-stuck", "degraded", Some(0.5)),
-    ("sensor-nan", "degraded", Some(0.5)),
+/// (file, expected outcome kind, fallback must engage within this long after the fault, and
+/// its name must start with this).
+type Detection = Option<(f64, &'static str)>;
+const EXPECTED: &[(&str, &str, Detection)] = &[
+    ("sensor-off", "degraded", Some((0.5, "hold-last-command"))),
+    (
+        "sensor-off-dead-reckoning",
+        "degraded",
+        Some((0.0, "depth-dead-reckoning")),
+    ),
+    (
+        "sensor-off-surface",
+        "aborted",
+        Some((0.5, "hold-last-command")),
+    ),
+    ("sensor-stuck", "degraded", Some((0.5, "hold-last-command"))),
+    (
+        "sensor-stuck-dead-reckoning",
+        "degraded",
+        Some((0.5, "depth-dead-reckoning")),
+    ),
+    (
+        "sensor-stuck-attitude",
+        "degraded",
+        Some((1.0, "hold-last-command (frozen attitude")),
+    ),
+    (
+        "sensor-stuck-rates",
+        "degraded",
+        Some((1.0, "hold-last-command (frozen rates")),
+    ),
+    (
+        "sensor-stuck-velocity",
+        "degraded",
+        Some((5.0, "hold-last-command (frozen velocity")),
+    ),
+    ("sensor-nan", "degraded", Some((0.5, "hold-last-command"))),
     ("sensor-glitch", "tolerated", None),
     ("sensor-delayed", "tolerated", None),
     ("fin-stuck", "degraded", None),
     ("fin-jammed", "degraded", None),
+    ("fin-jammed-surface", "aborted", Some((2.5, "surface"))),
     ("fin-slow", "degraded", None),
     ("fin-weak", "tolerated", None),
     ("propeller-loss", "degraded", None),
@@ -75,13 +108,15 @@ fn every_fault_kind_has_a_scenario_with_one_outcome() {
             FaultOutcome::Degraded { .. } => "degraded",
             FaultOutcome::Aborted { .. } => "aborted",
         };
+        eprintln!("{name}: {outcome:?}, first fallback {fallback:?}");
         assert_eq!(got, *kind, "{name}: {outcome:?}");
-        if let Some(limit) = detect_within {
+        if let Some((limit, prefix)) = detect_within {
             let (t, what) = fallback.unwrap_or_else(|| panic!("{name}: no fallback engaged"));
             assert!(
-                t >= t_fault && t - t_fault <= *limit,
+                t >= t_fault && t - t_fault <= *limit + 1e-9,
                 "{name}: detected at {t} s ({what}), fault at {t_fault} s"
             );
+            assert!(what.starts_with(prefix), "{name}: fallback {what}");
         }
     }
 }
@@ -97,18 +132,167 @@ impl Observer for Alarms {
     }
 }
 
+/// The sensor tables of the hour-long nominal runs: noise on every channel; and noise-free
+/// channels quantized and sampled at 10 Hz, so that attitude, rates and velocity repeat their
+/// readings bitwise for 0.1 s and longer and only the consistency checks keep them from
+/// being called frozen.
+const NOMINAL_SENSORS: &[&str] = &[
+    "[sensors]\ndepth = { noise_std = 0.005 }\nattitude = { noise_std = 0.0005 }\n\
+     rates = { noise_std = 0.0005 }\nvelocity = { noise_std = 0.01 }\n",
+    "[sensors]\ndepth = { noise_std = 0.005 }\n\
+     attitude = { quantization = 0.001, rate_hz = 10.0 }\n\
+     rates = { quantization = 0.001, rate_hz = 10.0 }\n\
+     velocity = { quantization = 0.01, rate_hz = 10.0 }\n",
+];
+
 #[test]
 fn no_false_alarm_over_an_hour_with_sensor_noise() {
     let text = std::fs::read_to_string(dir().join("sensor-glitch.toml")).unwrap();
-    let start = text.find("[[faults]]").unwrap();
+    let start = text.find("[sensors]").unwrap();
     let end = text.find("[timing]").unwrap();
-    let nominal = format!("{}{}", &text[..start], &text[end..])
+    for sensors in NOMINAL_SENSORS {
+        // Every fallback armed, so a false engagement would show as an event.
+        let nominal = format!(
+            "{}{sensors}\n[fallbacks]\ndepth_dead_reckoning = {{}}\nsurface = {{}}\n\n{}",
+            &text[..start],
+            &text[end..]
+        )
         .replace("t_final = 120.0", "t_final = 3600.0");
-    let s = Scenario::from_source(&TomlSource::new("nominal.toml", nominal), &dir()).unwrap();
-    assert!(s.faults.is_empty());
+        let s = Scenario::from_source(&TomlSource::new("nominal.toml", nominal), &dir()).unwrap();
+        assert!(s.faults.is_empty());
+        assert!(s.fallbacks.surface.is_some() && s.fallbacks.depth_dead_reckoning.is_some());
+        let mut alarms = Alarms(0);
+        let report = executor::run(&s, &mut alarms, &mut |_| {});
+        assert_eq!(report.outcome, auvdive_sim::executor::Outcome::Completed);
+        assert_eq!(report.steps, 360_000);
+        assert_eq!(
+            alarms.0, 0,
+            "false alarms in an hour of nominal running with\n{sensors}"
+        );
+        assert!(
+            report.events.events.is_empty(),
+            "{:?}\nwith\n{sensors}",
+            report.events.events
+        );
+    }
+}
+
+/// The negative control of the hour above: the quantized 10 Hz channels do repeat themselves
+/// for longer than `frozen_time`, so with the consistency margins near zero the guard calls
+/// them frozen — it is the margins, not a lack of repeated readings, that keep it quiet.
+#[test]
+fn repeated_readings_do_occur_in_the_quantized_hour() {
+    let text = std::fs::read_to_string(dir().join("sensor-glitch.toml")).unwrap();
+    let start = text.find("[sensors]").unwrap();
+    let end = text.find("[timing]").unwrap();
+    let strict = format!(
+        "{}{}\n[guard]\nfrozen_attitude_margin = 1e-9\nfrozen_rates_margin = 1e-9\n\
+         frozen_velocity_margin = 1e-9\n\n{}",
+        &text[..start],
+        NOMINAL_SENSORS[1],
+        &text[end..]
+    )
+    .replace("t_final = 120.0", "t_final = 600.0");
+    let s = Scenario::from_source(&TomlSource::new("strict.toml", strict), &dir()).unwrap();
     let mut alarms = Alarms(0);
-    let report = executor::run(&s, &mut alarms, &mut |_| {});
-    assert_eq!(report.outcome, auvdive_sim::executor::Outcome::Completed);
-    assert_eq!(report.steps, 360_000);
-    assert_eq!(alarms.0, 0, "false alarms in an hour of nominal running");
+    executor::run(&s, &mut alarms, &mut |_| {});
+    assert!(alarms.0 > 0, "no reading repeated for frozen_time");
+}
+
+/// Largest |z − z_d| [m] in [from, to) s.
+struct WindowError {
+    from: f64,
+    to: f64,
+    max: f64,
+}
+
+impl Observer for WindowError {
+    fn observe(&mut self, row: &Row<'_>) {
+        if row.t >= self.from && row.t < self.to {
+            self.max = self
+                .max
+                .max((row.state.eta[2] - row.reference.z_d[0]).abs());
+        }
+    }
+}
+
+fn without_fallbacks(name: &str) -> Scenario {
+    let text = std::fs::read_to_string(dir().join(format!("{name}.toml"))).unwrap();
+    let start = text.find("[fallbacks]").unwrap();
+    let end = text.find("[timing]").unwrap();
+    let plain = format!("{}{}", &text[..start], &text[end..]);
+    let s = Scenario::from_source(&TomlSource::new("plain.toml", plain), &dir()).unwrap();
+    assert_eq!(s.fallbacks, Default::default());
+    s
+}
+
+#[test]
+fn dead_reckoning_keeps_tracking_through_a_lost_depth_sensor() {
+    let name = "sensor-off-dead-reckoning";
+    let with = Scenario::load(&dir().join(format!("{name}.toml"))).unwrap();
+    let mut e_with = WindowError {
+        from: 60.0,
+        to: 90.0,
+        max: 0.0,
+    };
+    let report = executor::run(&with, &mut e_with, &mut |_| {});
+    assert_eq!(report.outcome, executor::Outcome::Completed);
+    let what: Vec<(f64, &str)> = report
+        .events
+        .events
+        .iter()
+        .map(|e| (e.t, e.what.as_str()))
+        .collect();
+    let engaged = what
+        .iter()
+        .find(|(_, w)| w.starts_with("supervisor fallback engaged: depth-dead-reckoning"))
+        .unwrap_or_else(|| panic!("{what:?}"));
+    let ended = what
+        .iter()
+        .find(|(_, w)| w.starts_with("supervisor fallback ended: depth-dead-reckoning"))
+        .unwrap_or_else(|| panic!("{what:?}"));
+    assert_eq!((engaged.0, ended.0), (60.0, 90.0), "{what:?}");
+    // The controller kept running: no held frame in the whole run.
+    assert!(
+        !what.iter().any(|(_, w)| w.contains("hold-last-command")),
+        "{what:?}"
+    );
+    let mut e_without = WindowError {
+        from: 60.0,
+        to: 90.0,
+        max: 0.0,
+    };
+    executor::run(&without_fallbacks(name), &mut e_without, &mut |_| {});
+    eprintln!(
+        "depth sensor lost 60-90 s: max |z - z_d| {:.3} m dead-reckoned, {:.3} m holding the last command",
+        e_with.max, e_without.max
+    );
+    assert!(e_with.max < 0.5, "dead-reckoned error {} m", e_with.max);
+    assert!(
+        e_without.max > 2.0 * e_with.max,
+        "holding: {} m, dead reckoning: {} m",
+        e_without.max,
+        e_with.max
+    );
+}
+
+#[test]
+fn surfacing_aborts_where_holding_would_go_on_forever() {
+    let name = "sensor-off-surface";
+    let s = Scenario::load(&dir().join(format!("{name}.toml"))).unwrap();
+    let (outcome, _) = run(&s);
+    let FaultOutcome::Aborted { reason } = &outcome else {
+        panic!("{outcome:?}");
+    };
+    assert!(
+        reason.starts_with("surface: the controller was held for 5.00 s (at t = 64.99 s)")
+            && reason.contains("surfaced"),
+        "{reason}"
+    );
+    // Without the fallback the vehicle holds its last fin angle to the end of the run.
+    let (outcome, fallback) = run(&without_fallbacks(name));
+    assert!(
+        matches!(outcome, FaultOutcome::Degraded { .. }),
+        "{outcome:?} {fallback:?}"
+    );
 }

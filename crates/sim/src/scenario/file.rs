@@ -53,6 +53,9 @@ pub struct ScenarioFile {
     /// The input guard in front of the controller (frozen sensors, bad dt).
     #[serde(default)]
     pub guard: auvdive_core::controllers::guard::GuardSettings,
+    /// The supervisor's named fallbacks (none by default).
+    #[serde(default)]
+    pub fallbacks: crate::supervisor::FallbacksSection,
 }
 
 /// Which plant equations to integrate.

@@ -168,6 +168,8 @@ pub struct Scenario {
     pub faults: Vec<crate::faults::Fault>,
     /// The input guard's settings.
     pub guard: auvdive_core::controllers::guard::GuardSettings,
+    /// The supervisor's fallbacks.
+    pub fallbacks: crate::supervisor::FallbacksSection,
 }
 
 impl Scenario {
@@ -283,6 +285,7 @@ impl Scenario {
             "metrics.tolerated_depth_error",
             file.metrics.tolerated_depth_error,
         )?;
+        validate_fallbacks(src, &file.fallbacks)?;
         let mut hasher = Sha256::new();
         hasher.update(src.text.as_bytes());
         hasher.update([0u8]);
@@ -296,6 +299,7 @@ impl Scenario {
             sensors: file.sensors,
             faults: file.faults.clone(),
             guard: file.guard,
+            fallbacks: file.fallbacks,
             file,
             source: src.name.clone(),
             hash,
@@ -769,6 +773,26 @@ fn validate_sensors(src: &TomlSource, s: &crate::sensors::SensorsSection) -> Res
             return Err(src.invalid(&k("dropout"), spec.dropout, "must be in [0, 1)"));
         }
         src.non_negative(&k("rate_hz"), spec.rate_hz)?;
+    }
+    Ok(())
+}
+
+fn validate_fallbacks(src: &TomlSource, f: &crate::supervisor::FallbacksSection) -> Result<()> {
+    if let Some(d) = f.depth_dead_reckoning {
+        src.positive(
+            "fallbacks.depth_dead_reckoning.max_duration",
+            d.max_duration,
+        )?;
+    }
+    if let Some(s) = f.surface {
+        let k = |n: &str| format!("fallbacks.surface.{n}");
+        src.positive(&k("after_held"), s.after_held)?;
+        src.in_range(&k("fin_error_deg"), s.fin_error_deg, 0.1, 90.0)?;
+        src.positive(&k("fin_error_time"), s.fin_error_time)?;
+        src.in_range(&k("stern_plane_deg"), s.stern_plane_deg, -90.0, 90.0)?;
+        if let Some(rpm) = s.rpm {
+            src.in_range(&k("rpm"), rpm, -1e5, 1e5)?;
+        }
     }
     Ok(())
 }
