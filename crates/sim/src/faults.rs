@@ -356,6 +356,7 @@ impl EventLog {
 
     /// A named fallback of the supervisor engaged at `t` because of `why`.
     pub fn fallback_engaged(&mut self, t: f64, name: &str, why: &str) {
+        self.fault_edges(t);
         if self.first_fallback.is_none() {
             self.first_fallback = Some((t, name.to_owned()));
         }
@@ -367,6 +368,7 @@ impl EventLog {
 
     /// A named fallback of the supervisor ended at `t`.
     pub fn fallback_ended(&mut self, t: f64, name: &str, why: &str) {
+        self.fault_edges(t);
         self.events.push(Event {
             t,
             what: format!("supervisor fallback ended: {name} ({why})"),
@@ -431,8 +433,9 @@ fn fallback_name(h: Health, stale: Option<StaleChannel>) -> String {
 }
 
 impl EventLog {
-    /// Note the state of the run at time `t` with the controller's `health`.
-    pub fn record(&mut self, t: f64, health: Health) {
+    /// Fault starts and ends at `t`, logged before anything else at `t` (so a fallback a fault
+    /// causes is listed after it).
+    fn fault_edges(&mut self, t: f64) {
         for (i, f) in self.faults.iter().enumerate() {
             let now = f.active(t);
             if now != self.active[i] {
@@ -444,6 +447,11 @@ impl EventLog {
                 });
             }
         }
+    }
+
+    /// Note the state of the run at time `t` with the controller's `health`.
+    pub fn record(&mut self, t: f64, health: Health) {
+        self.fault_edges(t);
         if health != self.health {
             let what = if health == Health::Ok {
                 "controller recovered: fresh valid input".to_owned()

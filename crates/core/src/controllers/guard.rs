@@ -106,6 +106,9 @@ struct Frozen {
     for_s: f64,
     predicted: [f64; 3],
     start: [f64; 3],
+    /// Declared frozen: stays so until the reading changes (a residual near its margin must
+    /// not flap between hold and recovery with the other sensors' noise).
+    stale: bool,
 }
 
 impl Frozen {
@@ -114,6 +117,7 @@ impl Frozen {
         for_s: 0.0,
         predicted: [0.0; 3],
         start: [0.0; 3],
+        stale: false,
     };
 
     /// True while `v` repeats the previous reading bitwise; a new reading restarts the count
@@ -255,7 +259,8 @@ impl InputGuard {
             for (p, di) in f.predicted.iter_mut().zip(d) {
                 *p += di * dt;
             }
-            if f.for_s >= s.frozen_time && max_abs(f.predicted) > s.frozen_attitude_margin {
+            f.stale |= f.for_s >= s.frozen_time && max_abs(f.predicted) > s.frozen_attitude_margin;
+            if f.stale {
                 found = found.or(Some(StaleChannel::Attitude));
             }
         }
@@ -269,7 +274,8 @@ impl InputGuard {
                 f.predicted[i] += d[i] * dt;
                 residual[i] = angle_diff(att[i], f.start[i]) - f.predicted[i];
             }
-            if f.for_s >= s.frozen_time && max_abs(residual) > s.frozen_rates_margin {
+            f.stale |= f.for_s >= s.frozen_time && max_abs(residual) > s.frozen_rates_margin;
+            if f.stale {
                 found = found.or(Some(StaleChannel::Rates));
             }
         }
@@ -279,7 +285,8 @@ impl InputGuard {
             f.for_s += dt;
             f.predicted[0] += depth_rate(att, v) * dt;
             let residual = (z - f.start[0]) - f.predicted[0];
-            if f.for_s >= s.frozen_time && libm::fabs(residual) > s.frozen_velocity_margin {
+            f.stale |= f.for_s >= s.frozen_time && libm::fabs(residual) > s.frozen_velocity_margin;
+            if f.stale {
                 found = found.or(Some(StaleChannel::Velocity));
             }
         }
@@ -416,6 +423,37 @@ mod tests {
             (50..=60).contains(&vel),
             "velocity detected after {vel} steps"
         );
+    }
+
+    #[test]
+    fn a_frozen_channel_stays_refused_until_it_reads_again() {
+        let r = Reference::default();
+        let mut g = InputGuard::new(GuardSettings::default(), 0.01).unwrap();
+        let mut m = moving(0, 0.05);
+        m.nu[4] = 0.0;
+        let mut k = 1;
+        while g.check(&m, &r, 0.01).is_none() {
+            m.t = f64::from(k) * 0.01;
+            m.eta[4] = 0.05 * m.t;
+            m.eta[2] = 5.0 - 0.1 * m.t;
+            m.nu[0] = 1.5 + 1e-9 * m.t;
+            k += 1;
+            assert!(k < 100, "frozen rates not detected");
+        }
+        assert_eq!(g.stale_channel(), Some(StaleChannel::Rates));
+        // The attitude goes back to where the frozen rates (zero) keep it: the residual falls
+        // under the margin, but the rates still repeat themselves.
+        let start = moving(0, 0.05).eta;
+        for _ in 0..50 {
+            m.t += 0.01;
+            m.eta[4] = start[4];
+            m.eta[2] = 5.0 - 0.1 * m.t;
+            m.nu[0] = 1.5 + 1e-9 * m.t;
+            assert_eq!(g.check(&m, &r, 0.01), Some(Health::HeldStaleInput));
+            assert_eq!(g.stale_channel(), Some(StaleChannel::Rates));
+        }
+        m.nu[4] = 1e-3;
+        assert_eq!(g.check(&m, &r, 0.01), None);
     }
 
     #[test]
