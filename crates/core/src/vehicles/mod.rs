@@ -17,6 +17,7 @@ pub use six_dof::SixDof;
 
 use crate::actuators::ActuatorSet;
 use crate::environment::Environment;
+use crate::math::EulerTrig;
 use crate::state::{Actuators, PlantState, StateDerivative};
 use nalgebra::{Matrix6, Vector3, Vector6};
 
@@ -28,12 +29,30 @@ pub trait RigidBodyModel {
     /// M⁻¹, computed once at construction.
     fn mass_matrix_inv(&self) -> &Matrix6<f64>;
     /// f(η, ν_r, δ) = τ(δ) − C(ν_r)ν_r − D(ν_r)ν_r − g(η) [N, N·m]: everything but M·ν̇_r.
+    /// g(η) depends on the attitude only, given as its trigonometry (computed once by the
+    /// plant and shared with the kinematics).
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64>;
+    /// Rows X, Z, M of [`Self::generalized_force`] in the longitudinal plane (φ = ψ = 0 in
+    /// `attitude`, ν_r = (u, 0, w, 0, q, 0)): all the reduced diving model needs, four times per
+    /// RK4 step. The default takes them from the full vector; a model may override it with the
+    /// same equations written for the plane (tested against the default).
+    fn longitudinal_force(
+        &self,
+        attitude: &EulerTrig,
+        u: f64,
+        w: f64,
+        q: f64,
+        actuators: &Actuators,
+    ) -> [f64; 3] {
+        let nu_r = Vector6::new(u, 0.0, w, 0.0, q, 0.0);
+        let f = self.generalized_force(attitude, &nu_r, actuators);
+        [f[0], f[2], f[4]]
+    }
     /// The actuators of this vehicle.
     fn actuators(&self) -> &ActuatorSet;
     /// Propeller thrust [N] at surge speed `u` [m/s] for actuator positions `a` (for recording).
@@ -53,9 +72,12 @@ pub trait Plant {
 }
 
 /// The body-frame current velocity ν_c = [Rᵀ(Θ)·V_c, 0] for a constant NED current V_c.
-pub fn current_in_body(eta: &Vector6<f64>, current_ned: &Vector3<f64>) -> Vector6<f64> {
-    let r = crate::math::rzyx(eta[3], eta[4], eta[5]);
-    let vc = r.transpose() * current_ned;
+pub fn current_in_body(attitude: &EulerTrig, current_ned: &Vector3<f64>) -> Vector6<f64> {
+    if *current_ned == Vector3::zeros() {
+        // Still water, the common case: no rotation needed.
+        return Vector6::zeros();
+    }
+    let vc = attitude.rzyx().transpose() * current_ned;
     Vector6::new(vc.x, vc.y, vc.z, 0.0, 0.0, 0.0)
 }
 

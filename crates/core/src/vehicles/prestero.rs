@@ -13,7 +13,7 @@
 
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::ActuatorSet;
-use crate::math::{m2c, skew};
+use crate::math::{EulerTrig, coriolis_force, skew, symmetric_part};
 use crate::state::Actuators;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -153,6 +153,8 @@ pub struct Prestero {
     m_a: Matrix6<f64>,
     m: Matrix6<f64>,
     m_inv: Matrix6<f64>,
+    /// ½(M + Mᵀ): C_RB(ν)ν + C_A(ν)ν is one Coriolis term of it (linear in M).
+    m_coriolis: Matrix6<f64>,
     lift: Lift,
 }
 
@@ -266,6 +268,7 @@ impl Prestero {
             m_a,
             m,
             m_inv,
+            m_coriolis: symmetric_part(&m),
             lift,
         })
     }
@@ -295,11 +298,11 @@ impl Prestero {
         &self.m_a
     }
 
-    /// Restoring forces g(η) (Fossen 2021, eq. 4.6); enters as −g(η).
-    pub fn restoring(&self, eta: &Vector6<f64>) -> Vector6<f64> {
+    /// Restoring forces g(η) (Fossen 2021, eq. 4.6) at an attitude; enters as −g(η).
+    pub fn restoring(&self, attitude: &EulerTrig) -> Vector6<f64> {
         let p = &self.params;
-        let (sphi, cphi) = libm::sincos(eta[3]);
-        let (sth, cth) = libm::sincos(eta[4]);
+        let (sphi, cphi) = (attitude.sphi, attitude.cphi);
+        let (sth, cth) = (attitude.sth, attitude.cth);
         let (w, b) = (p.weight, p.buoyancy);
         let (xg, yg, zg) = (p.r_g[0], p.r_g[1], p.r_g[2]);
         let (xb, yb, zb) = (p.r_b[0], p.r_b[1], p.r_b[2]);
@@ -422,12 +425,53 @@ impl RigidBodyModel for Prestero {
 
     fn generalized_force(
         &self,
-        eta: &Vector6<f64>,
+        attitude: &EulerTrig,
         nu_r: &Vector6<f64>,
         actuators: &Actuators,
     ) -> Vector6<f64> {
-        let coriolis = m2c(&self.m_rb, nu_r) * nu_r + m2c(&self.m_a, nu_r) * nu_r;
-        self.hydrodynamic_force(nu_r, actuators) - coriolis - self.restoring(eta)
+        let coriolis = coriolis_force(&self.m_coriolis, nu_r);
+        self.hydrodynamic_force(nu_r, actuators) - coriolis - self.restoring(attitude)
+    }
+
+    /// The rows X, Z, M of f for ν_r = (u, 0, w, 0, q, 0) at φ = 0, written out: with
+    /// a = ½(M + Mᵀ)ν_r, C(ν_r)ν_r = (a_z·q, ·, −a_x·q, ·, a_x·w − a_z·u, ·).
+    fn longitudinal_force(
+        &self,
+        attitude: &EulerTrig,
+        u: f64,
+        w: f64,
+        q: f64,
+        actuators: &Actuators,
+    ) -> [f64; 3] {
+        let p = &self.params;
+        let l = &self.lift;
+        let mc = &self.m_coriolis;
+        let a_x = mc[(0, 0)] * u + mc[(0, 2)] * w + mc[(0, 4)] * q;
+        let a_z = mc[(2, 0)] * u + mc[(2, 2)] * w + mc[(2, 4)] * q;
+        let (x_prop, _) = self.propeller(actuators.n);
+        let ab = libm::fabs;
+        let uu = u * u;
+        let ds = actuators.delta_s;
+        let (sth, cth) = (attitude.sth, attitude.cth);
+        let (w_, b) = (p.weight, p.buoyancy);
+        let (xg, zg) = (p.r_g[0], p.r_g[2]);
+        let (xb, zb) = (p.r_b[0], p.r_b[2]);
+        let x = p.x_uu * u * ab(u) + x_prop - a_z * q - (w_ - b) * sth;
+        let z = p.z_ww * w * ab(w)
+            + p.z_qq * q * ab(q)
+            + l.z_uw * u * w
+            + l.z_uq * u * q
+            + p.z_uu_ds * uu * ds
+            + a_x * q
+            + (w_ - b) * cth;
+        let m = p.m_ww * w * ab(w)
+            + p.m_qq * q * ab(q)
+            + l.m_uw * u * w
+            + l.m_uq * u * q
+            + p.m_uu_ds * uu * ds
+            - (a_x * w - a_z * u)
+            - ((zg * w_ - zb * b) * sth + (xg * w_ - xb * b) * cth);
+        [x, z, m]
     }
 
     fn actuators(&self) -> &ActuatorSet {
