@@ -55,8 +55,9 @@ fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
     v.map_or("n/a".into(), |v| format!("{:.*}", digits, v * scale))
 }
 
-/// `auvdive compare`; returns the exit code (0 when every run completed, 3 otherwise).
-pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool) -> i32 {
+/// `auvdive compare` (with `html`, also `report.html`); returns the exit code (0 when every
+/// run completed, 3 otherwise).
+pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, html: bool) -> i32 {
     let scenario = match crate::load_scenario(Some(arg)) {
         Ok(s) => s,
         Err(e) => {
@@ -85,7 +86,11 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool) 
     }
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scenario.name())));
-    if let Err(e) = prepare_dir(&dir, COMPARE_FILES, force) {
+    let mut files = COMPARE_FILES.to_vec();
+    if html {
+        files.push(crate::report::REPORT_FILE);
+    }
+    if let Err(e) = prepare_dir(&dir, &files, force) {
         eprintln!("error: {e}");
         return e.exit_code();
     }
@@ -204,6 +209,11 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool) 
         );
     }
     if let Some(e) = results.into_iter().find_map(Result::err) {
+        eprintln!("error: {e}");
+        return e.exit_code();
+    }
+    // From the files just written, so the page shows exactly what `auvdive report` would.
+    if html && let Err(e) = crate::report::write_report(&dir) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

@@ -52,10 +52,11 @@ enum Command {
         #[arg(long, conflicts_with = "from_sweep")]
         html: bool,
     },
-    /// Write DIR/report.html: one self-contained interactive HTML page (zoomable time
-    /// series, summary) of the run results in DIR (from `auvdive run`).
+    /// Write DIR/report.html: one self-contained interactive HTML page of the results in
+    /// DIR: a run (time series, summary), a comparison (overlays, metrics table) or a sweep
+    /// (outcome and RMS maps, histograms, outcome counts, summary).
     Report {
-        /// A result directory of `auvdive run`.
+        /// A result directory of `auvdive run`, `auvdive compare` or `auvdive sweep`.
         dir: PathBuf,
     },
     /// Run a Monte Carlo or parameter sweep (see docs/sweeps.md).
@@ -86,6 +87,9 @@ enum Command {
         /// Overwrite existing results in the output directory.
         #[arg(long)]
         force: bool,
+        /// Also write report.html: the interactive report of `auvdive report`.
+        #[arg(long)]
+        html: bool,
     },
     /// Reproduce the paper: its scenario, Figures 3-6, the theorem's bounds, the same
     /// controller on the full 6-DOF REMUS, and the basis/derivative-mode comparison.
@@ -156,7 +160,8 @@ fn main() -> ExitCode {
             controllers,
             out,
             force,
-        } => compare::compare(&scenario, &controllers, out, force),
+            html,
+        } => compare::compare(&scenario, &controllers, out, force, html),
         Command::Check { scenarios } => check(&scenarios),
         Command::List => {
             list();

@@ -159,7 +159,11 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
         }
     };
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.name()));
-    if let Err(e) = prepare_dir(&dir, RESULT_FILES, force) {
+    let mut files = RESULT_FILES.to_vec();
+    if html {
+        files.push(crate::report::REPORT_FILE);
+    }
+    if let Err(e) = prepare_dir(&dir, &files, force) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

@@ -49,6 +49,10 @@ pub struct SweepArgs {
     /// Stop after this many runs (the sweep stays resumable).
     #[arg(long)]
     pub max_runs: Option<u64>,
+    /// Also write report.html when the sweep is complete: the interactive report of
+    /// `auvdive report`.
+    #[arg(long)]
+    pub html: bool,
 }
 
 fn parse_shard(s: &str) -> Result<Shard, String> {
@@ -358,10 +362,22 @@ pub fn sweep(a: SweepArgs) -> i32 {
             d
         }
     });
+    let report_path = dir.join(crate::report::REPORT_FILE);
+    if a.html && !a.force && !a.resume && report_path.exists() {
+        return fail(&auvdive_sim::Error::OutputExists {
+            dir: dir.clone(),
+            file: crate::report::REPORT_FILE.to_owned(),
+        });
+    }
     let prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
+    // A page of the runs being replaced or continued would contradict runs.csv until the
+    // sweep completes (resume drops summary.json for the same reason).
+    if a.force || a.resume {
+        let _ = std::fs::remove_file(&report_path);
+    }
     let shard_total = shard.len(plan.total);
     eprintln!(
         "sweep {}: {} runs ({}{} per point) on base {}; shard {shard}: {} runs, {} done; {threads} threads -> {}",
@@ -428,6 +444,11 @@ pub fn sweep(a: SweepArgs) -> i32 {
     };
     if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing)
         .and_then(|()| write_plots(&dir, &plan, &agg))
+    {
+        return fail(&e);
+    }
+    if a.html
+        && let Err(e) = crate::report::write_report(&dir)
     {
         return fail(&e);
     }

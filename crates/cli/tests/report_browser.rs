@@ -1,7 +1,8 @@
-//! `auvdive report` in a real headless browser (Debian's chromium): the page loads with no
-//! script error, draws every chart (the page's own `data-ok`/`data-plots` marker, read with
-//! `--dump-dom`) and the screenshot has coloured plot lines, spread over the page. A copy of
-//! the page without plotly.js is the negative control: no marker, no coloured pixels.
+//! `auvdive report` in a real headless browser (Debian's chromium), for the three kinds of
+//! result directory (a run, a comparison, a sweep): the page loads with no script error,
+//! draws every chart (the page's own `data-ok`/`data-plots` marker, read with `--dump-dom`)
+//! and the screenshot has coloured plot lines, bars or cells, spread over the page. A copy of
+//! the run page without plotly.js is the negative control: no marker, no coloured pixels.
 //!
 //! Opt-in: skipped (with a printed reason) when no `chromium` is on PATH; `.ci/run` installs
 //! it and runs this test.
@@ -77,6 +78,98 @@ fn attr<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
     Some(&body[start..start + body[start..].find('"')?])
 }
 
+/// Window height that shows every chart of a page with `charts` charts (and its tables).
+fn window(charts: usize) -> String {
+    format!("--window-size=1200,{}", 1000 + 380 * charts)
+}
+
+/// Load `page` and check it drew all of its charts without a script error and that its
+/// screenshot has coloured pixels in at least as many 100-px bands as it has charts.
+/// Returns the number of charts.
+fn check_page(chromium: &Path, page: &Path, min_charts: usize) -> usize {
+    let html = std::fs::read_to_string(page).unwrap();
+    assert!(!html.contains("<script src="), "the page loads a script");
+    let charts = html.matches("Plotly.newPlot(\"chart-").count();
+    assert!(charts >= min_charts, "{}: {charts} charts", page.display());
+
+    let profile = tempfile::tempdir().unwrap();
+    let out = browser(chromium, profile.path(), &["--dump-dom"], page);
+    let dom = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(attr(&dom, "data-error"), None, "script error in the page");
+    assert_eq!(
+        attr(&dom, "data-ok"),
+        Some("1"),
+        "{}: page did not finish drawing",
+        page.display()
+    );
+    assert_eq!(attr(&dom, "data-plots"), Some(charts.to_string().as_str()));
+
+    let shot = page.with_extension("png");
+    let profile = tempfile::tempdir().unwrap();
+    let arg = format!("--screenshot={}", shot.display());
+    browser(chromium, profile.path(), &[&arg, &window(charts)], page);
+    let (pixels, bands) = coloured(&shot);
+    println!(
+        "{}: {charts} charts, {pixels} coloured pixels in {bands} bands of 100 px",
+        page.display()
+    );
+    assert!(
+        pixels > 5_000,
+        "{pixels} coloured pixels: the plot areas are blank"
+    );
+    assert!(bands >= charts, "coloured pixels in only {bands} bands");
+    charts
+}
+
+fn auvdive(args: &[&str], cwd: &Path) {
+    let out = Command::new(bin())
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.code().is_some_and(|c| c == 0 || c == 3),
+        "auvdive {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// A 2 s scenario and a sweep over a 2 x 2 grid with 3 dispersed runs per point: both maps,
+/// the histograms and the depth-error band.
+const BASE: &str = r#"
+name = "short"
+[vehicle]
+builtin = "remus100"
+[initial]
+z = 10.0
+u = 1.5
+[controller]
+kind = "depth-pid"
+[reference]
+depth = { kind = "sines", offset = 10.0, terms = [{ amplitude = 1.0, omega = 0.3 }] }
+[timing]
+t_final = 2.0
+h = 0.01
+[metrics]
+transient = 0.0
+"#;
+
+const SWEEP: &str = r#"
+name = "grid"
+base = "base.toml"
+runs = 3
+envelope_points = 21
+[[grid]]
+key = "envelope.max_depth_error"
+values = [0.01, 50.0]
+[[grid]]
+key = "reference.depth.terms.0.amplitude"
+values = [0.0, 2.0]
+[[dispersion]]
+key = "controller.gains.kp_z"
+uniform = [0.1, 0.2]
+"#;
+
 #[test]
 fn report_renders_in_headless_chromium() {
     let Some(chromium) = chromium() else {
@@ -85,45 +178,13 @@ fn report_renders_in_headless_chromium() {
     };
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("paper");
-    let st = Command::new(bin())
-        .args(["run", "paper", "--html", "--out"])
-        .arg(&dir)
-        .status()
-        .unwrap();
-    assert!(st.success());
+    auvdive(
+        &["run", "paper", "--html", "--out", dir.to_str().unwrap()],
+        tmp.path(),
+    );
     let page = dir.join("report.html");
+    check_page(&chromium, &page, 6);
     let html = std::fs::read_to_string(&page).unwrap();
-    assert!(!html.contains("<script src="), "the page loads a script");
-    let charts = html.matches("Plotly.newPlot(\"chart-").count();
-    assert!(charts >= 6, "{charts} charts");
-
-    let profile = tempfile::tempdir().unwrap();
-    let out = browser(&chromium, profile.path(), &["--dump-dom"], &page);
-    let dom = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(attr(&dom, "data-error"), None, "script error in the page");
-    assert_eq!(
-        attr(&dom, "data-ok"),
-        Some("1"),
-        "page did not finish drawing"
-    );
-    assert_eq!(attr(&dom, "data-plots"), Some(charts.to_string().as_str()));
-
-    let shot = tmp.path().join("report.png");
-    let profile = tempfile::tempdir().unwrap();
-    let arg = format!("--screenshot={}", shot.display());
-    browser(
-        &chromium,
-        profile.path(),
-        &[&arg, "--window-size=1200,3400"],
-        &page,
-    );
-    let (pixels, bands) = coloured(&shot);
-    println!("report: {charts} charts, {pixels} coloured pixels in {bands} bands of 100 px");
-    assert!(
-        pixels > 5_000,
-        "{pixels} coloured pixels: the plot areas are blank"
-    );
-    assert!(bands >= charts, "coloured pixels in only {bands} bands");
 
     // Negative control: without plotly.js nothing is drawn and the checks above fail.
     let start = html
@@ -140,14 +201,85 @@ fn report_renders_in_headless_chromium() {
     let shot2 = tmp.path().join("broken.png");
     let arg = format!("--screenshot={}", shot2.display());
     let profile = tempfile::tempdir().unwrap();
-    browser(
-        &chromium,
-        profile.path(),
-        &[&arg, "--window-size=1200,3400"],
-        &broken,
-    );
+    browser(&chromium, profile.path(), &[&arg, &window(6)], &broken);
     let (pixels, _) = coloured(&shot2);
     assert!(pixels < 500, "{pixels} coloured pixels without plotly.js");
+}
+
+#[test]
+fn compare_and_sweep_reports_render_in_headless_chromium() {
+    let Some(chromium) = chromium() else {
+        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(tmp.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(tmp.path().join("grid.toml"), SWEEP).unwrap();
+
+    auvdive(
+        &[
+            "compare",
+            "base.toml",
+            "--controllers",
+            "depth-pid,nn-backstepping",
+            "--out",
+            "cmp",
+            "--html",
+        ],
+        tmp.path(),
+    );
+    let page = tmp.path().join("cmp/report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    for what in [
+        "Depth error",
+        "Pitch angle",
+        "Stern plane",
+        "<h2>Metrics</h2>",
+    ] {
+        assert!(html.contains(what), "compare page without {what}");
+    }
+    // Both controllers in every overlay and in the table.
+    assert!(html.matches("\"name\":\"nn-backstepping\"").count() >= 4);
+    assert!(html.contains("<td>depth-pid</td>"));
+    assert_eq!(check_page(&chromium, &page, 4), 4);
+
+    auvdive(
+        &[
+            "sweep",
+            "grid.toml",
+            "--out",
+            "sw",
+            "--threads",
+            "2",
+            "--html",
+        ],
+        tmp.path(),
+    );
+    let page = tmp.path().join("sw/report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("Outcome map"), "no outcome map");
+    assert_eq!(html.matches("\"type\":\"heatmap\"").count(), 2);
+    assert!(
+        html.matches("\"type\":\"bar\"").count() >= 5,
+        "no histograms"
+    );
+    // The 1 cm limit makes the runs with amplitude 2 diverge: 9 completed of 12.
+    assert!(
+        html.contains("12 runs: 9 completed, 3 diverged"),
+        "outcome counts"
+    );
+    assert!(html.contains("<h2>Outcomes</h2>"));
+    // 2 maps, 7 histograms, the depth-error band.
+    assert_eq!(check_page(&chromium, &page, 10), 10);
+
+    // `auvdive report` on the same directory writes the same page.
+    let again = Command::new(bin())
+        .arg("report")
+        .arg(tmp.path().join("sw"))
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert_eq!(std::fs::read_to_string(&page).unwrap(), html);
 }
 
 #[test]
@@ -161,8 +293,23 @@ fn report_of_a_directory_without_results_is_bad_input() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("timeseries.csv: no such file (not a result directory of `auvdive run`)"),
+        err.contains(&format!(
+            "{}: holds no results: no timeseries.csv (`auvdive run`), compare.csv \
+             (`auvdive compare`) or runs.csv (`auvdive sweep`)",
+            tmp.path().display()
+        )),
         "{err}"
     );
+    assert!(!tmp.path().join("report.html").exists());
+    // A sweep directory missing its sweep.toml is named as such.
+    std::fs::write(tmp.path().join("runs.csv"), "run\n").unwrap();
+    let out = Command::new(bin())
+        .arg("report")
+        .arg(tmp.path())
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("sweep.toml: no such file"), "{err}");
     assert!(!tmp.path().join("report.html").exists());
 }

@@ -8,9 +8,9 @@
 //! `data-error="..."` when a script failed), so a headless browser's `--dump-dom` shows
 //! whether it rendered.
 
-use plotly::common::{Line, Mode, Title};
-use plotly::layout::{Axis, Layout, Margin};
-use plotly::{Configuration, Plot, Scatter};
+use plotly::common::{ColorBar, ColorScale, ColorScalePalette, Line, Mode, Title};
+use plotly::layout::{Axis, AxisType, Layout, Margin};
+use plotly::{Bar, Configuration, HeatMap, Plot, Scatter};
 
 /// Most points drawn per trace; longer series are decimated (every k-th point and the last).
 pub const MAX_POINTS: usize = 20_000;
@@ -28,6 +28,46 @@ pub struct HtmlSeries {
     pub dashed: bool,
 }
 
+/// A grid of values drawn as coloured cells (a sweep's outcome map).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HtmlHeatmap {
+    /// Column labels, left to right (categories: cells are equally wide whatever the values).
+    pub x: Vec<String>,
+    /// Row labels, bottom to top.
+    pub y: Vec<String>,
+    /// `z[row][column]`; non-finite values are blank cells.
+    pub z: Vec<Vec<f64>>,
+    /// Colour bar title.
+    pub value_label: String,
+    /// Fixed colour range (e.g. 0 to 1 for fractions); `None` spans the data.
+    pub range: Option<(f64, f64)>,
+}
+
+/// How a chart draws its data.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum ChartKind {
+    /// `series` as lines.
+    #[default]
+    Lines,
+    /// `series` as markers only (scatter plots).
+    Markers,
+    /// `series` as bars at their x values (histograms binned by the caller, counts).
+    Bars,
+    /// A heat map; `series` is ignored.
+    Heatmap(HtmlHeatmap),
+}
+
+/// A table with a header row (plain text cells).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct HtmlTable {
+    /// Heading above the table.
+    pub caption: String,
+    /// Column names.
+    pub header: Vec<String>,
+    /// Rows (as many cells as the header).
+    pub rows: Vec<Vec<String>>,
+}
+
 /// One zoomable chart.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct HtmlChart {
@@ -39,8 +79,8 @@ pub struct HtmlChart {
     pub y_label: String,
     /// Lines.
     pub series: Vec<HtmlSeries>,
-    /// Draw markers only (scatter plots) instead of lines.
-    pub markers: bool,
+    /// Lines, markers, bars or a heat map.
+    pub kind: ChartKind,
     /// Link the x zoom of this chart with the other linked charts (time series).
     pub link_x: bool,
 }
@@ -54,6 +94,8 @@ pub struct HtmlReport {
     pub subtitle: String,
     /// Rows of the summary table (plain text).
     pub table: Vec<(String, String)>,
+    /// Tables with a header row, after the summary table (a comparison's metrics).
+    pub tables: Vec<HtmlTable>,
     /// Charts, top to bottom.
     pub charts: Vec<HtmlChart>,
 }
@@ -94,33 +136,63 @@ fn gaps(v: Vec<f64>) -> Vec<Option<f64>> {
 
 fn chart_plot(c: &HtmlChart) -> Plot {
     let mut plot = Plot::new();
-    for s in &c.series {
-        let (x, y) = decimate(&s.x, &s.y, MAX_POINTS);
-        let mut line = Line::new().width(1.5);
-        if s.dashed {
-            line = line.dash(plotly::common::DashType::Dash);
+    let mut x_axis = Axis::new().title(Title::with_text(&c.x_label));
+    let mut y_axis = Axis::new().title(Title::with_text(&c.y_label));
+    match &c.kind {
+        ChartKind::Heatmap(h) => {
+            let z: Vec<Vec<Option<f64>>> = h.z.iter().map(|row| gaps(row.clone())).collect();
+            let mut trace = HeatMap::new(h.x.clone(), h.y.clone(), z)
+                .color_scale(ColorScale::Palette(ColorScalePalette::Viridis))
+                .color_bar(ColorBar::new().title(Title::with_text(&h.value_label)))
+                .hover_on_gaps(false);
+            if let Some((lo, hi)) = h.range {
+                trace = trace.zmin(lo).zmax(hi);
+            }
+            plot.add_trace(trace);
+            // Grid values such as 0.25, 0.5, 1, 3 are not evenly spaced: one cell per value.
+            x_axis = x_axis.type_(AxisType::Category);
+            y_axis = y_axis.type_(AxisType::Category);
         }
-        let trace = Scatter::new(gaps(x), gaps(y))
-            .name(&s.name)
-            .mode(if c.markers {
-                Mode::Markers
-            } else {
-                Mode::Lines
-            })
-            .line(line);
-        plot.add_trace(trace);
+        ChartKind::Bars => {
+            for s in &c.series {
+                plot.add_trace(Bar::new(gaps(s.x.clone()), gaps(s.y.clone())).name(&s.name));
+            }
+        }
+        ChartKind::Lines | ChartKind::Markers => {
+            for s in &c.series {
+                let (x, y) = decimate(&s.x, &s.y, MAX_POINTS);
+                let mut line = Line::new().width(1.5);
+                if s.dashed {
+                    line = line.dash(plotly::common::DashType::Dash);
+                }
+                let mode = if c.kind == ChartKind::Markers {
+                    Mode::Markers
+                } else {
+                    Mode::Lines
+                };
+                plot.add_trace(
+                    Scatter::new(gaps(x), gaps(y))
+                        .name(&s.name)
+                        .mode(mode)
+                        .line(line),
+                );
+            }
+        }
     }
     plot.set_layout(
         Layout::new()
             .title(Title::with_text(&c.title))
-            .height(320)
+            .height(CHART_HEIGHT)
             .margin(Margin::new().left(70).right(20).top(40).bottom(45))
-            .x_axis(Axis::new().title(Title::with_text(&c.x_label)))
-            .y_axis(Axis::new().title(Title::with_text(&c.y_label))),
+            .x_axis(x_axis)
+            .y_axis(y_axis),
     );
     plot.set_configuration(Configuration::new().responsive(true).display_logo(false));
     plot
 }
+
+/// Height of every chart [px] (the page's CSS reserves it before plotly draws).
+const CHART_HEIGHT: usize = 320;
 
 /// The plotly.js `<script>` block of the `plotly` crate, without the MathJax block that
 /// `offline_js_sources` also returns (the report has no LaTeX).
@@ -135,7 +207,9 @@ fn plotly_js() -> String {
 const STYLE: &str = "body{font-family:system-ui,-apple-system,'DejaVu Sans',sans-serif;margin:1.5em auto;max-width:1200px;color:#222;padding:0 1em}\
 h1{font-size:1.5em;margin-bottom:.2em}p.sub{color:#555;margin-top:0}\
 table{border-collapse:collapse;margin:1em 0}td{padding:.2em .8em;border-bottom:1px solid #ddd;font-size:.92em}\
-td:first-child{color:#555}.chart{height:320px;margin:.5em 0 1.2em}p.note{color:#777;font-size:.85em}";
+td:first-child{color:#555}h2{font-size:1.15em;margin:1.2em 0 .3em}\
+th{text-align:left;padding:.2em .8em;border-bottom:2px solid #bbb;font-size:.92em}\
+table.grid td:first-child{color:#222;font-weight:600}.chart{height:320px;margin:.5em 0 1.2em}p.note{color:#777;font-size:.85em}";
 
 /// The report as one self-contained HTML page.
 pub fn render(report: &HtmlReport) -> String {
@@ -166,6 +240,24 @@ pub fn render(report: &HtmlReport) -> String {
                 escape(k),
                 escape(v)
             ));
+        }
+        out.push_str("</table>\n");
+    }
+    for t in &report.tables {
+        if !t.caption.is_empty() {
+            out.push_str(&format!("<h2>{}</h2>\n", escape(&t.caption)));
+        }
+        out.push_str("<table class=\"grid\">\n<tr>");
+        for h in &t.header {
+            out.push_str(&format!("<th>{}</th>", escape(h)));
+        }
+        out.push_str("</tr>\n");
+        for row in &t.rows {
+            out.push_str("<tr>");
+            for cell in row {
+                out.push_str(&format!("<td>{}</td>", escape(cell)));
+            }
+            out.push_str("</tr>\n");
         }
         out.push_str("</table>\n");
     }
@@ -223,9 +315,10 @@ mod tests {
                     y,
                     dashed: false,
                 }],
-                markers: false,
+                kind: ChartKind::Lines,
                 link_x: true,
             }],
+            tables: Vec::new(),
         }
     }
 
@@ -257,5 +350,54 @@ mod tests {
         // 50,001 points -> every 3rd point (16,667 of them) plus the last.
         assert!(html.contains("500.0]") || html.contains("500]"));
         assert!(gaps(vec![1.0, f64::NAN]) == vec![Some(1.0), None]);
+    }
+
+    #[test]
+    fn heat_maps_bars_and_tables_render() {
+        let r = HtmlReport {
+            title: "sweep".into(),
+            tables: vec![HtmlTable {
+                caption: "metrics <m>".into(),
+                header: vec!["controller".into(), "rms [m]".into()],
+                rows: vec![vec!["pid".into(), "0.5 & more".into()]],
+            }],
+            charts: vec![
+                HtmlChart {
+                    title: "map".into(),
+                    kind: ChartKind::Heatmap(HtmlHeatmap {
+                        x: vec!["0.25".into(), "0.5".into()],
+                        y: vec!["1".into()],
+                        z: vec![vec![1.0, f64::NAN]],
+                        value_label: "completed fraction".into(),
+                        range: Some((0.0, 1.0)),
+                    }),
+                    ..HtmlChart::default()
+                },
+                HtmlChart {
+                    title: "hist".into(),
+                    kind: ChartKind::Bars,
+                    series: vec![HtmlSeries {
+                        name: "runs".into(),
+                        x: vec![0.5, 1.5],
+                        y: vec![3.0, 4.0],
+                        dashed: false,
+                    }],
+                    ..HtmlChart::default()
+                },
+            ],
+            ..HtmlReport::default()
+        };
+        let html = render(&r);
+        assert!(html.contains("<h2>metrics &lt;m&gt;</h2>"));
+        assert!(html.contains("<th>rms [m]</th>"));
+        assert!(html.contains("<td>0.5 &amp; more</td>"));
+        // A failed cell is blank (null), not NaN, which JSON cannot hold.
+        assert!(html.contains("\"z\":[[1.0,null]]"), "heat map z not found");
+        assert!(html.contains("\"type\":\"heatmap\""));
+        assert!(html.contains("\"type\":\"category\""));
+        assert!(html.contains("\"zmax\":1.0"));
+        assert!(html.contains("\"type\":\"bar\""));
+        assert_eq!(html.matches("Plotly.newPlot(\"chart-").count(), 2);
+        assert!(html.contains("linked=[]"));
     }
 }

@@ -261,7 +261,7 @@ impl Quantiles {
 }
 
 /// Stream the records of a CSV file (after its header) through `f`.
-fn each_record(path: &Path, f: &mut dyn FnMut(&csv::StringRecord) -> Result<()>) -> Result<()> {
+pub fn each_record(path: &Path, f: &mut dyn FnMut(&csv::StringRecord) -> Result<()>) -> Result<()> {
     let mut r = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(false)

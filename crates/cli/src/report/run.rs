@@ -1,14 +1,10 @@
-//! `auvdive report DIR` (and `auvdive run --html`): one self-contained interactive HTML page
-//! (`DIR/report.html`, plotly.js and the data inside) of a run's results: zoomable depth,
-//! depth error, pitch, fins, the controller's errors and adaptation, and the summary.
+//! The report of a run directory (`auvdive run`): zoomable depth, depth error, pitch, fins,
+//! the controller's errors and adaptation, and the summary.
 
-use auvdive_plot::html::{HtmlChart, HtmlReport, HtmlSeries, render};
-use auvdive_sim::error::{Error, Location};
-use auvdive_sim::output::write_atomic;
-use std::path::{Path, PathBuf};
-
-/// The report's file name inside the run directory.
-pub const REPORT_FILE: &str = "report.html";
+use super::{chart, deg, read_json, read_timeseries, series, value_text};
+use auvdive_plot::html::{HtmlReport, HtmlSeries};
+use auvdive_sim::error::Error;
+use std::path::Path;
 
 /// Diagnostics drawn in the "errors" chart: (column, label).
 const ERRORS: &[(&str, &str)] = &[
@@ -18,101 +14,6 @@ const ERRORS: &[(&str, &str)] = &[
 ];
 /// Diagnostics drawn in the "adaptation" chart.
 const ADAPTATION: &[&str] = &["c_hat_z", "c_hat_z2", "c_hat_b", "c_hat_q", "w_hat_norm"];
-
-/// A parsed `timeseries.csv`.
-struct Columns {
-    names: Vec<String>,
-    values: Vec<Vec<f64>>,
-}
-
-impl Columns {
-    fn get(&self, name: &str) -> Option<&[f64]> {
-        let i = self.names.iter().position(|n| n == name)?;
-        Some(&self.values[i])
-    }
-}
-
-fn bad(path: &Path, line_col: Option<(usize, usize)>, message: String) -> Error {
-    Error::Parse {
-        location: Location {
-            file: path.display().to_string(),
-            line_col,
-        },
-        message,
-    }
-}
-
-fn read_timeseries(path: &Path) -> Result<Columns, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        if e.kind() == std::io::ErrorKind::NotFound {
-            bad(
-                path,
-                None,
-                "no such file (not a result directory of `auvdive run`)".into(),
-            )
-        } else {
-            Error::io(path, e)
-        }
-    })?;
-    let mut lines = text.lines();
-    let names: Vec<String> = lines
-        .next()
-        .unwrap_or_default()
-        .split(',')
-        .map(str::to_owned)
-        .collect();
-    if names.first().map(String::as_str) != Some("t") {
-        return Err(bad(
-            path,
-            Some((1, 1)),
-            "the header does not start with `t`".into(),
-        ));
-    }
-    let mut values = vec![Vec::new(); names.len()];
-    for (i, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != names.len() {
-            return Err(bad(
-                path,
-                Some((i + 2, 1)),
-                format!("{} cells, the header has {}", cells.len(), names.len()),
-            ));
-        }
-        let mut col = 1;
-        for (j, c) in cells.iter().enumerate() {
-            let v = c
-                .parse::<f64>()
-                .map_err(|_| bad(path, Some((i + 2, col)), format!("not a number: {c:?}")))?;
-            values[j].push(v);
-            col += c.len() + 1;
-        }
-    }
-    Ok(Columns { names, values })
-}
-
-fn series(name: &str, x: &[f64], y: Vec<f64>, dashed: bool) -> HtmlSeries {
-    HtmlSeries {
-        name: name.to_owned(),
-        x: x.to_vec(),
-        y,
-        dashed,
-    }
-}
-
-fn chart(title: &str, y_label: &str, series: Vec<HtmlSeries>) -> HtmlChart {
-    HtmlChart {
-        title: title.to_owned(),
-        x_label: "time t [s]".to_owned(),
-        y_label: y_label.to_owned(),
-        series,
-        markers: false,
-        link_x: true,
-    }
-}
-
-fn deg(v: &[f64]) -> Vec<f64> {
-    v.iter().map(|x| x.to_degrees()).collect()
-}
 
 /// The summary table rows from `summary.json` (what it has; nothing when absent).
 fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
@@ -144,29 +45,10 @@ fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
     rows
 }
 
-fn value_text(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::String(s) => s.clone(),
-        serde_json::Value::Null => "-".into(),
-        other => other.to_string(),
-    }
-}
-
 /// The report of the run whose results are in `dir`.
 pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let ts = read_timeseries(&dir.join("timeseries.csv"))?;
-    let summary_path = dir.join("summary.json");
-    let summary = match std::fs::read_to_string(&summary_path) {
-        Ok(text) => serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
-            bad(
-                &summary_path,
-                Some((e.line(), e.column())),
-                format!("not valid JSON: {e}"),
-            )
-        })?,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => serde_json::Value::Null,
-        Err(e) => return Err(Error::io(&summary_path, e)),
-    };
+    let summary = read_json(&dir.join("summary.json"))?;
     let t = ts.get("t").unwrap_or_default();
     let col = |n: &str| ts.get(n).map(<[f64]>::to_vec);
     let mut charts = Vec::new();
@@ -262,28 +144,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             .map(|o| format!("Outcome: {o}. {} recorded rows.", t.len()))
             .unwrap_or_default(),
         table: table(&summary),
+        tables: Vec::new(),
         charts,
     })
-}
-
-/// Write `dir/report.html`; returns its path.
-pub fn write_report(dir: &Path) -> Result<PathBuf, Error> {
-    let report = build(dir)?;
-    let path = dir.join(REPORT_FILE);
-    write_atomic(&path, render(&report).as_bytes())?;
-    Ok(path)
-}
-
-/// `auvdive report DIR`; returns the exit code.
-pub fn report(dir: &Path) -> i32 {
-    match write_report(dir) {
-        Ok(p) => {
-            println!("wrote {}", p.display());
-            0
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            e.exit_code()
-        }
-    }
 }

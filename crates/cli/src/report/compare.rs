@@ -1,0 +1,213 @@
+//! The report of a comparison directory (`auvdive compare`): depth, depth error, pitch and
+//! fin angle of every controller overlaid, and the metrics table of `compare.csv`.
+
+use super::{Columns, bad, chart, deg, read_timeseries, series};
+use auvdive_plot::html::{HtmlReport, HtmlSeries, HtmlTable};
+use auvdive_sim::error::Error;
+use std::path::Path;
+
+/// The metrics table `auvdive compare` writes.
+pub const COMPARE_CSV: &str = "compare.csv";
+
+/// `compare.csv` columns shown with a unit and a scale (SI in the file; degrees and percent
+/// on the page, as in `compare.md`); other columns are shown as they are.
+const METRIC_LABELS: &[(&str, &str, f64)] = &[
+    ("rms_depth_error", "RMS depth error [m]", 1.0),
+    ("max_depth_error", "max depth error [m]", 1.0),
+    ("settling_time", "settling time [s]", 1.0),
+    (
+        "max_abs_theta",
+        "max |theta| [deg]",
+        180.0 / std::f64::consts::PI,
+    ),
+    ("saturation_fraction", "fin saturated [%]", 100.0),
+    (
+        "control_effort",
+        "control effort RMS delta_s [deg]",
+        180.0 / std::f64::consts::PI,
+    ),
+    ("delta_s_total_variation", "TV of delta_s [rad]", 1.0),
+    (
+        "max_abs_delta_s_cmd",
+        "max |delta_s command| [deg]",
+        180.0 / std::f64::consts::PI,
+    ),
+];
+
+/// A number to 4 significant digits (the table is for reading; the CSV keeps every digit).
+fn short(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return v.to_string();
+    }
+    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// `compare.csv`: its header and rows (the first cell of each names the controller).
+fn read_table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Error> {
+    let csv_err = |e: csv::Error| {
+        let line = e.position().map(|p| (p.line() as usize, 1));
+        bad(path, line, e.to_string())
+    };
+    let mut r = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(false)
+        .from_path(path)
+        .map_err(|e| match e.kind() {
+            csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::NotFound => bad(
+                path,
+                None,
+                "no such file (written by `auvdive compare`)".into(),
+            ),
+            _ => bad(path, None, e.to_string()),
+        })?;
+    let header: Vec<String> = r
+        .headers()
+        .map_err(csv_err)?
+        .iter()
+        .map(str::to_owned)
+        .collect();
+    if header.first().map(String::as_str) != Some("controller") {
+        return Err(bad(
+            path,
+            Some((1, 1)),
+            "the header does not start with `controller`".into(),
+        ));
+    }
+    let mut rows = Vec::new();
+    for rec in r.records() {
+        let rec = rec.map_err(csv_err)?;
+        let line = rec.position().map_or(0, |p| p.line() as usize);
+        let cells: Vec<String> = rec.iter().map(str::to_owned).collect();
+        // The controller names a subdirectory: refuse anything that would leave DIR.
+        let kind = &cells[0];
+        if kind.is_empty() || kind.contains(['/', '\\']) || kind == "." || kind == ".." {
+            return Err(bad(
+                path,
+                Some((line, 1)),
+                format!("controller {kind:?} is not a controller name"),
+            ));
+        }
+        rows.push(cells);
+    }
+    if rows.is_empty() {
+        return Err(bad(path, None, "no controller rows".into()));
+    }
+    Ok((header, rows))
+}
+
+fn metrics_table(header: &[String], rows: &[Vec<String>]) -> HtmlTable {
+    let label = |h: &str| METRIC_LABELS.iter().find(|(c, _, _)| *c == h);
+    HtmlTable {
+        caption: "Metrics".into(),
+        header: header
+            .iter()
+            .map(|h| label(h).map_or_else(|| h.clone(), |l| l.1.to_owned()))
+            .collect(),
+        rows: rows
+            .iter()
+            .map(|r| {
+                r.iter()
+                    .zip(header)
+                    .map(|(cell, h)| match (label(h), cell.parse::<f64>()) {
+                        (Some(l), Ok(v)) => short(v * l.2),
+                        (Some(_), Err(_)) if cell.is_empty() => "n/a".into(),
+                        _ => cell.clone(),
+                    })
+                    .collect()
+            })
+            .collect(),
+    }
+}
+
+/// The comparison report of `dir`.
+pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
+    let (header, rows) = read_table(&dir.join(COMPARE_CSV))?;
+    let mut runs: Vec<(String, Columns)> = Vec::new();
+    for r in &rows {
+        let kind = r[0].clone();
+        let ts = read_timeseries(&dir.join(&kind).join("timeseries.csv"))?;
+        runs.push((kind, ts));
+    }
+    let overlay = |f: &dyn Fn(&Columns) -> Option<Vec<f64>>| -> Vec<HtmlSeries> {
+        runs.iter()
+            .filter_map(|(k, ts)| Some(series(k, ts.get("t")?, f(ts)?, false)))
+            .collect()
+    };
+    let depth_error = |ts: &Columns| {
+        let (z, z_d) = (ts.get("z")?, ts.get("z_d")?);
+        Some(z.iter().zip(z_d).map(|(a, b)| a - b).collect())
+    };
+    let mut depth = overlay(&|ts| ts.get("z").map(<[f64]>::to_vec));
+    // Every controller follows the same reference: draw it once.
+    if let Some((_, ts)) = runs.first()
+        && let (Some(t), Some(z_d)) = (ts.get("t"), ts.get("z_d"))
+    {
+        depth.push(series("z_d", t, z_d.to_vec(), true));
+    }
+    let charts = vec![
+        chart("Depth", "z [m] (positive down)", depth),
+        chart("Depth error", "z - z_d [m]", overlay(&depth_error)),
+        chart(
+            "Pitch angle",
+            "theta [deg]",
+            overlay(&|ts| ts.get("theta").map(deg)),
+        ),
+        chart(
+            "Stern plane (actual)",
+            "delta_s [deg]",
+            overlay(&|ts| ts.get("delta_s").map(deg)),
+        ),
+    ];
+    // compare.md's first line is "# <scenario> — controller comparison", its third the
+    // transient and settling definitions the metrics use.
+    let md = std::fs::read_to_string(dir.join("compare.md")).unwrap_or_default();
+    let mut md_lines = md.lines();
+    let title = md_lines
+        .next()
+        .and_then(|l| l.strip_prefix("# "))
+        .map_or_else(
+            || format!("auvdive compare: {}", dir.display()),
+            |t| format!("auvdive compare: {t}"),
+        );
+    let note = md_lines.find(|l| !l.trim().is_empty()).unwrap_or_default();
+    Ok(HtmlReport {
+        title,
+        subtitle: format!(
+            "{} controllers: {}. {note}",
+            runs.len(),
+            runs.iter()
+                .map(|r| r.0.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        table: Vec::new(),
+        tables: vec![metrics_table(&header, &rows)],
+        charts,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_are_shown_in_the_units_of_compare_md() {
+        let header: Vec<String> = ["controller", "outcome", "settling_time", "max_abs_theta"]
+            .map(String::from)
+            .into();
+        let rows = vec![
+            ["pid", "completed", "", "0.1"].map(String::from).into(),
+            ["nn", "diverged", "12.5", "1.5707963267948966"]
+                .map(String::from)
+                .into(),
+        ];
+        let t = metrics_table(&header, &rows);
+        assert_eq!(t.header[2], "settling time [s]");
+        assert_eq!(t.header[3], "max |theta| [deg]");
+        assert_eq!(t.rows[0], ["pid", "completed", "n/a", "5.730"]);
+        assert_eq!(t.rows[1], ["nn", "diverged", "12.50", "90.00"]);
+        assert_eq!(short(0.001234567), "0.001235");
+        assert_eq!(short(1234.4), "1234");
+    }
+}

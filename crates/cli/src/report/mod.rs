@@ -1,0 +1,180 @@
+//! `auvdive report DIR` (and `--html` on `run`, `compare` and `sweep`): one self-contained
+//! interactive HTML page (`DIR/report.html`, plotly.js and the data inside) of a result
+//! directory. What the directory holds decides the view: a run (`timeseries.csv`), a
+//! comparison (`compare.csv`) or a sweep (`runs.csv`).
+
+mod compare;
+mod run;
+mod sweep;
+
+use auvdive_plot::html::{ChartKind, HtmlChart, HtmlReport, HtmlSeries, render};
+use auvdive_sim::error::{Error, Location};
+use auvdive_sim::output::write_atomic;
+use std::path::{Path, PathBuf};
+
+/// The report's file name inside the result directory.
+pub const REPORT_FILE: &str = "report.html";
+
+/// A parsed `timeseries.csv`.
+struct Columns {
+    names: Vec<String>,
+    values: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    fn get(&self, name: &str) -> Option<&[f64]> {
+        let i = self.names.iter().position(|n| n == name)?;
+        Some(&self.values[i])
+    }
+}
+
+fn bad(path: &Path, line_col: Option<(usize, usize)>, message: String) -> Error {
+    Error::Parse {
+        location: Location {
+            file: path.display().to_string(),
+            line_col,
+        },
+        message,
+    }
+}
+
+/// The text of `path`; a missing file is bad input naming `what` should have written it.
+fn read_text(path: &Path, what: &str) -> Result<String, Error> {
+    std::fs::read_to_string(path).map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            bad(path, None, format!("no such file (written by {what})"))
+        } else {
+            Error::io(path, e)
+        }
+    })
+}
+
+fn read_timeseries(path: &Path) -> Result<Columns, Error> {
+    let text = read_text(path, "`auvdive run` or `auvdive compare`")?;
+    let mut lines = text.lines();
+    let names: Vec<String> = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    if names.first().map(String::as_str) != Some("t") {
+        return Err(bad(
+            path,
+            Some((1, 1)),
+            "the header does not start with `t`".into(),
+        ));
+    }
+    let mut values = vec![Vec::new(); names.len()];
+    for (i, line) in lines.enumerate() {
+        let cells: Vec<&str> = line.split(',').collect();
+        if cells.len() != names.len() {
+            return Err(bad(
+                path,
+                Some((i + 2, 1)),
+                format!("{} cells, the header has {}", cells.len(), names.len()),
+            ));
+        }
+        let mut col = 1;
+        for (j, c) in cells.iter().enumerate() {
+            let v = c
+                .parse::<f64>()
+                .map_err(|_| bad(path, Some((i + 2, col)), format!("not a number: {c:?}")))?;
+            values[j].push(v);
+            col += c.len() + 1;
+        }
+    }
+    Ok(Columns { names, values })
+}
+
+/// `summary.json`, or JSON null when there is none (the report shows what it has).
+fn read_json(path: &Path) -> Result<serde_json::Value, Error> {
+    match std::fs::read_to_string(path) {
+        Ok(text) => serde_json::from_str::<serde_json::Value>(&text).map_err(|e| {
+            bad(
+                path,
+                Some((e.line(), e.column())),
+                format!("not valid JSON: {e}"),
+            )
+        }),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(serde_json::Value::Null),
+        Err(e) => Err(Error::io(path, e)),
+    }
+}
+
+fn value_text(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::String(s) => s.clone(),
+        serde_json::Value::Null => "-".into(),
+        other => other.to_string(),
+    }
+}
+
+fn series(name: &str, x: &[f64], y: Vec<f64>, dashed: bool) -> HtmlSeries {
+    HtmlSeries {
+        name: name.to_owned(),
+        x: x.to_vec(),
+        y,
+        dashed,
+    }
+}
+
+/// A time-series chart, its x zoom linked with the others.
+fn chart(title: &str, y_label: &str, series: Vec<HtmlSeries>) -> HtmlChart {
+    HtmlChart {
+        title: title.to_owned(),
+        x_label: "time t [s]".to_owned(),
+        y_label: y_label.to_owned(),
+        series,
+        kind: ChartKind::Lines,
+        link_x: true,
+    }
+}
+
+fn deg(v: &[f64]) -> Vec<f64> {
+    v.iter().map(|x| x.to_degrees()).collect()
+}
+
+/// The report of the result directory `dir`, by what it holds.
+pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
+    if !dir.is_dir() {
+        return Err(bad(dir, None, "no such directory".into()));
+    }
+    if dir.join("timeseries.csv").exists() {
+        run::build(dir)
+    } else if dir.join(compare::COMPARE_CSV).exists() {
+        compare::build(dir)
+    } else if dir.join(auvdive_sim::sweep::store::RUNS_CSV).exists() {
+        sweep::build(dir)
+    } else {
+        Err(bad(
+            dir,
+            None,
+            "holds no results: no timeseries.csv (`auvdive run`), compare.csv \
+             (`auvdive compare`) or runs.csv (`auvdive sweep`)"
+                .into(),
+        ))
+    }
+}
+
+/// Write `dir/report.html` (atomically); returns its path.
+pub fn write_report(dir: &Path) -> Result<PathBuf, Error> {
+    let report = build(dir)?;
+    let path = dir.join(REPORT_FILE);
+    write_atomic(&path, render(&report).as_bytes())?;
+    Ok(path)
+}
+
+/// `auvdive report DIR`; returns the exit code.
+pub fn report(dir: &Path) -> i32 {
+    match write_report(dir) {
+        Ok(p) => {
+            println!("wrote {}", p.display());
+            0
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            e.exit_code()
+        }
+    }
+}

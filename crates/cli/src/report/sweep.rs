@@ -1,0 +1,381 @@
+//! The report of a sweep directory (`auvdive sweep`, `auvdive merge`): the outcome and RMS
+//! maps over a 2-D grid (points over a 1-D grid), histograms of the metrics of the completed
+//! runs, the depth-error band across runs, outcome counts and the summary. The figures come
+//! from the same streaming aggregate as `summary.json`, so the page agrees with it and its
+//! size does not grow with the number of runs.
+
+use super::{bad, chart, read_json, value_text};
+use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
+use auvdive_sim::error::Error;
+use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
+use auvdive_sim::sweep::plan::{Plan, cell};
+use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
+use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
+use std::path::Path;
+
+/// Bars per metric histogram.
+const BINS: usize = 40;
+
+const RAD_TO_DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// Each `runs.csv` metric column: axis label, scale from the file's SI units (angles are
+/// shown in degrees on axes that say so).
+const METRIC_AXES: [(&str, f64); 7] = [
+    ("RMS depth error z - z_d [m]", 1.0),
+    ("max depth error |z - z_d| [m]", 1.0),
+    ("max |theta| [deg]", RAD_TO_DEG),
+    ("fin saturation fraction [-]", 1.0),
+    ("control effort RMS delta_s [deg]", RAD_TO_DEG),
+    ("total variation of delta_s [rad]", 1.0),
+    ("max |delta_s| [deg]", RAD_TO_DEG),
+];
+
+fn stats_or_none(agg: &Aggregate, c: usize) -> Option<Stats> {
+    agg.metrics.get(METRIC_COLUMNS[c]).copied().flatten()
+}
+
+/// A histogram: bin centres and counts.
+type Bins = (Vec<f64>, Vec<f64>);
+
+/// Counts of the completed runs' metric values in [`BINS`] equal bins between each metric's
+/// min and max (from the aggregate), by one more pass over `runs.csv`.
+fn histograms(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<Vec<Bins>, Error> {
+    let path = dir.join(RUNS_CSV);
+    let c_outcome = 1 + plan.value_columns().len();
+    let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
+    let ranges: Vec<Option<(f64, f64)>> = (0..METRIC_COLUMNS.len())
+        .map(|c| stats_or_none(agg, c).map(|s| (s.min, s.max)))
+        .collect();
+    let mut counts = vec![vec![0u64; BINS]; METRIC_COLUMNS.len()];
+    each_record(&path, &mut |rec| {
+        if rec.get(c_outcome) != Some("completed") {
+            return Ok(());
+        }
+        for (c, range) in ranges.iter().enumerate() {
+            let (Some((lo, hi)), Some(v)) = (
+                range,
+                rec.get(c_metrics + c).and_then(|s| s.parse::<f64>().ok()),
+            ) else {
+                continue;
+            };
+            let width = hi - lo;
+            let k = if width > 0.0 {
+                (((v - lo) / width * BINS as f64) as usize).min(BINS - 1)
+            } else {
+                0
+            };
+            counts[c][k] += 1;
+        }
+        Ok(())
+    })?;
+    Ok(ranges
+        .iter()
+        .zip(counts)
+        .map(|(range, n)| match range {
+            Some((lo, hi)) if hi > lo => {
+                let w = (hi - lo) / BINS as f64;
+                let x = (0..BINS).map(|k| lo + (k as f64 + 0.5) * w).collect();
+                (x, n.iter().map(|&k| k as f64).collect())
+            }
+            // Every run gave the same value: one bar.
+            Some((lo, _)) => (vec![*lo], vec![n[0] as f64]),
+            None => (Vec::new(), Vec::new()),
+        })
+        .collect())
+}
+
+fn heatmap(title: String, x: (&str, &[String]), y: (&str, &[String]), h: HtmlHeatmap) -> HtmlChart {
+    HtmlChart {
+        title,
+        x_label: x.0.to_owned(),
+        y_label: y.0.to_owned(),
+        series: Vec::new(),
+        kind: ChartKind::Heatmap(HtmlHeatmap {
+            x: x.1.to_vec(),
+            y: y.1.to_vec(),
+            ..h
+        }),
+        link_x: false,
+    }
+}
+
+fn points(
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    name: &str,
+    x: &[f64],
+    y: &[f64],
+) -> HtmlChart {
+    HtmlChart {
+        title: title.to_owned(),
+        x_label: x_label.to_owned(),
+        y_label: y_label.to_owned(),
+        series: vec![HtmlSeries {
+            name: name.to_owned(),
+            x: x.to_vec(),
+            y: y.to_vec(),
+            dashed: false,
+        }],
+        kind: ChartKind::Markers,
+        link_x: false,
+    }
+}
+
+/// The grid charts: two maps over a 2-D grid, points over a 1-D grid, none otherwise (with
+/// the reason for the page's subtitle).
+fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>) {
+    let Some(g) = &agg.grid else {
+        return (Vec::new(), None);
+    };
+    let mut buf = ryu::Buffer::new();
+    // Single-value axes do not change the cells' row-major order: map over the others.
+    let varied: Vec<_> = plan.axes.iter().filter(|a| a.values.len() > 1).collect();
+    match varied.as_slice() {
+        [rows, cols] => {
+            let mut labels = |a: &auvdive_sim::sweep::plan::Axis| -> Vec<String> {
+                a.values.iter().map(|v| cell(v, &mut buf)).collect()
+            };
+            let (y, x) = (labels(rows), labels(cols));
+            let grid =
+                |v: &[f64]| -> Vec<Vec<f64>> { v.chunks(x.len()).map(<[f64]>::to_vec).collect() };
+            let xs = (cols.key.full.as_str(), x.as_slice());
+            let ys = (rows.key.full.as_str(), y.as_slice());
+            let charts = vec![
+                heatmap(
+                    "Outcome map: fraction of runs completed".into(),
+                    xs,
+                    ys,
+                    HtmlHeatmap {
+                        z: grid(&g.fraction_bounded),
+                        value_label: "completed fraction".into(),
+                        range: Some((0.0, 1.0)),
+                        ..HtmlHeatmap::default()
+                    },
+                ),
+                heatmap(
+                    "RMS depth error of the completed runs (blank: none completed)".into(),
+                    xs,
+                    ys,
+                    HtmlHeatmap {
+                        z: grid(&g.mean_rms),
+                        value_label: "RMS z - z_d [m]".into(),
+                        range: None,
+                        ..HtmlHeatmap::default()
+                    },
+                ),
+            ];
+            (charts, None)
+        }
+        [axis] => {
+            // Numeric values on a numeric axis; anything else by index.
+            let nums: Option<Vec<f64>> = axis
+                .values
+                .iter()
+                .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+                .collect();
+            let (x, label) = match nums {
+                Some(n) => (n, axis.key.full.clone()),
+                None => (
+                    (0..axis.values.len()).map(|i| i as f64).collect(),
+                    format!("index of {}", axis.key.full),
+                ),
+            };
+            let charts = vec![
+                points(
+                    "Fraction of runs completed",
+                    &label,
+                    "completed fraction",
+                    "completed",
+                    &x,
+                    &g.fraction_bounded,
+                ),
+                points(
+                    "Mean RMS depth error of the completed runs",
+                    &label,
+                    "RMS z - z_d [m]",
+                    "RMS",
+                    &x,
+                    &g.mean_rms,
+                ),
+            ];
+            (charts, None)
+        }
+        [] => (Vec::new(), None),
+        more => (
+            Vec::new(),
+            Some(format!(
+                "The grid varies {} keys: no map (a map needs exactly 2).",
+                more.len()
+            )),
+        ),
+    }
+}
+
+fn fmt(v: f64) -> String {
+    if v.is_finite() {
+        format!("{v:.6}")
+    } else {
+        "n/a".into()
+    }
+}
+
+/// The sweep report of `dir`.
+pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
+    let plan_path = dir.join(SWEEP_FILE);
+    if !plan_path.exists() {
+        return Err(bad(
+            &plan_path,
+            None,
+            "no such file (runs.csv is here, but a sweep directory also holds the sweep.toml \
+             that `auvdive sweep` copies into it)"
+                .into(),
+        ));
+    }
+    let plan = Plan::load(&plan_path)?;
+    let agg = aggregate(dir, &plan)?;
+    let summary = read_json(&dir.join(SUMMARY))?;
+    let (mut charts, grid_note) = grid_charts(&plan, &agg);
+
+    for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
+        if x.is_empty() {
+            continue;
+        }
+        let (label, scale) = METRIC_AXES[c];
+        charts.push(HtmlChart {
+            title: format!("Histogram of {} (completed runs)", METRIC_COLUMNS[c]),
+            x_label: label.to_owned(),
+            y_label: "runs".into(),
+            series: vec![HtmlSeries {
+                name: "runs".into(),
+                x: x.iter().map(|v| v * scale).collect(),
+                y,
+                dashed: false,
+            }],
+            kind: ChartKind::Bars,
+            link_x: false,
+        });
+    }
+    let e = &agg.envelope;
+    if !e.t.is_empty() {
+        let s = |name: &str, y: &[f64], dashed| HtmlSeries {
+            name: name.to_owned(),
+            x: e.t.clone(),
+            y: y.to_vec(),
+            dashed,
+        };
+        charts.push(chart(
+            &format!("Depth error across the {} runs", agg.runs),
+            "z - z_d [m]",
+            vec![
+                s("max", &e.max, true),
+                s("95 %", &e.p95, false),
+                s("median", &e.p50, false),
+                s("5 %", &e.p5, false),
+                s("min", &e.min, true),
+            ],
+        ));
+    }
+
+    let o = &agg.outcomes;
+    let frac = |n: u64| fmt(n as f64 / agg.runs.max(1) as f64);
+    let outcomes = HtmlTable {
+        caption: "Outcomes".into(),
+        header: vec!["outcome".into(), "runs".into(), "fraction".into()],
+        rows: [
+            ("completed", o.completed),
+            ("diverged", o.diverged),
+            ("envelope-violated", o.envelope_violated),
+            ("invalid (drawn scenario rejected)", o.invalid),
+        ]
+        .iter()
+        .map(|(k, n)| vec![(*k).to_owned(), n.to_string(), frac(*n)])
+        .collect(),
+    };
+    let metrics = HtmlTable {
+        caption: "Metrics of the completed runs (runs.csv units: SI, rad)".into(),
+        header: ["metric", "n", "min", "p5", "median", "p95", "max", "mean"]
+            .map(String::from)
+            .into(),
+        rows: METRIC_COLUMNS
+            .iter()
+            .enumerate()
+            .map(|(c, name)| match stats_or_none(&agg, c) {
+                Some(s) => vec![
+                    (*name).to_owned(),
+                    s.n.to_string(),
+                    fmt(s.min),
+                    fmt(s.p5),
+                    fmt(s.p50),
+                    fmt(s.p95),
+                    fmt(s.max),
+                    fmt(s.mean),
+                ],
+                None => {
+                    let mut r = vec![(*name).to_owned(), "0".into()];
+                    r.extend(std::iter::repeat_n("n/a".to_owned(), 6));
+                    r
+                }
+            })
+            .collect(),
+    };
+
+    let mut buf = ryu::Buffer::new();
+    let mut table = vec![
+        ("sweep".into(), plan.name.clone()),
+        ("description".into(), plan.description.clone()),
+        ("base scenario".into(), plan.base.name().to_owned()),
+        ("seed".into(), plan.seed.to_string()),
+        ("runs in the sweep".into(), plan.total.to_string()),
+        ("runs in runs.csv".into(), agg.runs.to_string()),
+        ("runs per point".into(), plan.runs_per_point.to_string()),
+        ("fraction completed".into(), fmt(agg.fraction_bounded)),
+    ];
+    for a in &plan.axes {
+        let v: Vec<String> = a.values.iter().map(|v| cell(v, &mut buf)).collect();
+        table.push((format!("grid {}", a.key.full), v.join(", ")));
+    }
+    for d in summary
+        .get("dispersions")
+        .and_then(|d| d.as_array())
+        .into_iter()
+        .flatten()
+    {
+        if let (Some(k), Some(dist)) = (d.get("key"), d.get("distribution")) {
+            table.push((format!("dispersion {}", value_text(k)), value_text(dist)));
+        }
+    }
+    if !agg.failed_runs.is_empty() {
+        let listed: Vec<String> = agg.failed_runs.iter().map(u64::to_string).collect();
+        table.push((
+            "failed runs (first 100)".into(),
+            format!(
+                "{} (replay one: auvdive run --from-sweep DIR --run I)",
+                listed.join(", ")
+            ),
+        ));
+    }
+    if let Some(t) = summary.get("timing").and_then(|t| t.as_object()) {
+        for (k, v) in t.iter().filter(|(_, v)| !v.is_null()) {
+            table.push((format!("timing.{k}"), value_text(v)));
+        }
+    }
+    if let Some(v) = summary.get("auvdive_version") {
+        table.push(("auvdive version".into(), value_text(v)));
+    }
+    let mut subtitle = format!(
+        "{} runs: {} completed, {} diverged, {} envelope-violated, {} invalid.",
+        agg.runs, o.completed, o.diverged, o.envelope_violated, o.invalid
+    );
+    if let Some(n) = grid_note {
+        subtitle.push(' ');
+        subtitle.push_str(&n);
+    }
+    Ok(HtmlReport {
+        title: format!("auvdive sweep: {}", plan.name),
+        subtitle,
+        table,
+        tables: vec![outcomes, metrics],
+        charts,
+    })
+}
