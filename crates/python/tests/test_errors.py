@@ -47,13 +47,33 @@ def test_missing_file(cli, tmp_path: Path) -> None:
     assert str(e.value) == "no-such-scenario.toml: no such file"
 
 
-def test_unreadable_file_is_ioerror(cli, tmp_path: Path) -> None:
+def test_a_directory_is_input_error(cli, tmp_path: Path) -> None:
+    # Scenario paths must name regular files (a FIFO or /dev/zero would hang a read): bad
+    # input, exit code 2, as in the CLI.
     d = tmp_path / "a-directory.toml"
     d.mkdir()
     p = run_cli(cli, ["run", str(d), "--out", str(tmp_path / "out")], cwd=tmp_path)
-    assert p.returncode == 4
-    with pytest.raises(auvdive.IOError) as e:
+    assert p.returncode == 2
+    with pytest.raises(auvdive.InputError) as e:
         auvdive.run(d)
+    assert str(e.value) == p.stderr.strip().removeprefix("error: ")
+    assert str(e.value).endswith("is not a regular file")
+
+
+def test_unwritable_output_is_ioerror(cli, tmp_path: Path) -> None:
+    # An output "directory" that is a file cannot be created: an I/O error (exit code 4).
+    # (Tests run as root, so an unreadable input file cannot be made.)
+    sweep = tmp_path / "s.toml"
+    sweep.write_text(
+        f'name = "s"\nbase = "{SCENARIOS / "depth-pid-step.toml"}"\n'
+        '[[grid]]\nkey = "initial.z"\nvalues = [10.0]\n'
+    )
+    out = tmp_path / "a-file"
+    out.write_text("")
+    p = run_cli(cli, ["sweep", str(sweep), "--out", str(out)], cwd=tmp_path)
+    assert p.returncode == 4, p.stderr
+    with pytest.raises(auvdive.IOError) as e:
+        auvdive.sweep(sweep, out=out)
     assert str(e.value) == p.stderr.strip().removeprefix("error: ")
 
 
