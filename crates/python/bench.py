@@ -82,8 +82,13 @@ def bench_run(cli: str | None, repeat: int) -> None:
         return
     print(f"CLI `auvdive run paper`, simulation (summary.json wall_time_s): median "
           f"{med(walls):.4f} s, min {min(walls):.4f} s ({repeat} runs)")
+    # Each auvdive.run and the CLI run after it share the machine's load of that moment, so
+    # the ratio within pairs varies less than the ratio of independent minima.
+    pairs = sorted(p / w for p, w in zip(py, walls))
     print(f"ratio auvdive.run / CLI simulation: min/min {min(py) / min(walls):.3f}, "
-          f"median/median {med(py) / med(walls):.3f}")
+          f"median/median {med(py) / med(walls):.3f}, median of the {len(pairs)} interleaved "
+          f"pairs {med(pairs):.3f} (quartiles {pairs[len(pairs) // 4]:.3f}, "
+          f"{pairs[(3 * len(pairs)) // 4]:.3f})")
 
 
 def main() -> None:
