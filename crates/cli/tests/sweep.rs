@@ -331,6 +331,76 @@ values = [0.0, 2.0]
     );
 }
 
+/// The `data` of every chart in a report page, in page order.
+fn charts(html: &str) -> Vec<Vec<serde_json::Value>> {
+    html.split("Plotly.newPlot(\"chart-")
+        .skip(1)
+        .map(|rest| {
+            let json = &rest[rest.find(", ").unwrap() + 2..];
+            let v: serde_json::Value = serde_json::Deserializer::from_str(json)
+                .into_iter()
+                .next()
+                .unwrap()
+                .unwrap();
+            v["data"].as_array().unwrap().clone()
+        })
+        .collect()
+}
+
+#[test]
+fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
+    let grid = r#"
+name = "grid"
+base = "base.toml"
+[[grid]]
+key = "envelope.max_depth_error"
+values = [0.01, 50.0]
+[[grid]]
+key = "reference.depth.terms.0.amplitude"
+values = [0.0, 2.0]
+"#;
+    let d = setup("g.toml", grid);
+    ok(&auvdive(
+        &["sweep", "g.toml", "--out", "res", "--html"],
+        d.path(),
+    ));
+    let html = read(d.path().join("res/report.html"));
+    let charts = charts(&html);
+    // Rows: max_depth_error (the first axis), columns: amplitude; run 1 (0.01, 2.0) diverged.
+    let map = &charts[0][0];
+    assert_eq!(map["type"], "heatmap");
+    // Labels are the runs.csv cells of the values.
+    assert_eq!(map["x"], serde_json::json!(["0", "2.0"]));
+    assert_eq!(map["y"], serde_json::json!(["0.01", "50.0"]));
+    assert_eq!(map["z"], serde_json::json!([[1.0, 0.0], [1.0, 1.0]]));
+    let rms = &charts[1][0];
+    assert!(rms["z"][0][1].is_null(), "the failed cell is not blank");
+    assert!(rms["z"][1][1].as_f64().unwrap() > 0.0);
+    let bars: Vec<_> = charts
+        .iter()
+        .flatten()
+        .filter(|t| t["type"] == "bar")
+        .collect();
+    assert_eq!(bars.len(), 7, "one histogram per metric");
+    for b in bars {
+        let n: f64 = b["y"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|y| y.as_f64().unwrap())
+            .sum();
+        assert_eq!(n, 3.0, "{b}");
+    }
+    assert!(html.contains("<td>diverged</td><td>1</td>"));
+
+    // An existing page is not overwritten without --force, and `report` rewrites it the same.
+    let o = auvdive(&["sweep", "g.toml", "--out", "res", "--html"], d.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("report.html"));
+    ok(&auvdive(&["report", "res"], d.path()));
+    assert_eq!(read(d.path().join("res/report.html")), html);
+}
+
 #[test]
 fn bad_sweep_files_fail_before_any_run_naming_file_line_key_and_value() {
     let head = "name = \"b\"\nbase = \"base.toml\"\n";
