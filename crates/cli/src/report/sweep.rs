@@ -130,11 +130,11 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
     };
     let mut buf = ryu::Buffer::new();
     // Single-value axes do not change the cells' row-major order: map over the others.
-    let varied: Vec<_> = plan.axes.iter().filter(|a| a.values.len() > 1).collect();
+    let varied: Vec<_> = plan.axes.iter().filter(|a| a.len() > 1).collect();
     match varied.as_slice() {
         [rows, cols] => {
             let mut labels = |a: &auvdive_sim::sweep::plan::Axis| -> Vec<String> {
-                a.values.iter().map(|v| cell(v, &mut buf)).collect()
+                (0..a.len()).map(|j| cell(&a.value(j), &mut buf)).collect()
             };
             let (y, x) = (labels(rows), labels(cols));
             let grid =
@@ -169,15 +169,16 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
         }
         [axis] => {
             // Numeric values on a numeric axis; anything else by index.
-            let nums: Option<Vec<f64>> = axis
-                .values
-                .iter()
-                .map(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            let nums: Option<Vec<f64>> = (0..axis.len())
+                .map(|j| {
+                    let v = axis.value(j);
+                    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+                })
                 .collect();
             let (x, label) = match nums {
                 Some(n) => (n, axis.key.full.clone()),
                 None => (
-                    (0..axis.values.len()).map(|i| i as f64).collect(),
+                    (0..axis.len()).map(|i| i as f64).collect(),
                     format!("index of {}", axis.key.full),
                 ),
             };
@@ -332,7 +333,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         ("fraction completed".into(), fmt(agg.fraction_bounded)),
     ];
     for a in &plan.axes {
-        let v: Vec<String> = a.values.iter().map(|v| cell(v, &mut buf)).collect();
+        let v: Vec<String> = (0..a.len()).map(|j| cell(&a.value(j), &mut buf)).collect();
         table.push((format!("grid {}", a.key.full), v.join(", ")));
     }
     for d in summary
