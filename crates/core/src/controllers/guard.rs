@@ -213,10 +213,16 @@ impl InputGuard {
 
     /// `None` when the frame may be used; otherwise why it must not.
     pub fn check(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Option<Health> {
-        self.stale = self.check_frame(m, r, dt);
-        let verdict = self.stale.map(|_| Health::HeldStaleInput);
-        // A non-finite value or a bad dt outranks a frozen channel.
-        self.pre_check(m, r, dt).or(verdict)
+        // A non-finite value or a bad dt outranks a frozen channel, and such a frame leaves
+        // the frozen-channel counts as they were.
+        if let Some(health) = self.pre_check(m, r, dt) {
+            self.stale = None;
+            return Some(health);
+        }
+        let depth = self.check_depth(m, dt);
+        let others = self.check_others(m, dt);
+        self.stale = depth.or(others);
+        self.stale.map(|_| Health::HeldStaleInput)
     }
 
     fn pre_check(&self, m: &Measurement, r: &Reference, dt: f64) -> Option<Health> {
@@ -231,17 +237,6 @@ impl InputGuard {
             return Some(Health::HeldBadInput);
         }
         None
-    }
-
-    /// The frozen channel of a frame, if any (checked only on frames that pass
-    /// [`Self::pre_check`]: a NaN frame leaves the counts as they were).
-    fn check_frame(&mut self, m: &Measurement, r: &Reference, dt: f64) -> Option<StaleChannel> {
-        if self.pre_check(m, r, dt).is_some() {
-            return None;
-        }
-        let depth = self.check_depth(m, dt);
-        let others = self.check_others(m, dt);
-        depth.or(others)
     }
 
     fn check_others(&mut self, m: &Measurement, dt: f64) -> Option<StaleChannel> {
