@@ -4,8 +4,9 @@
 //! and the screenshot has coloured plot lines, bars or cells, spread over the page. A copy of
 //! the run page without plotly.js is the negative control: no marker, no coloured pixels.
 //!
-//! Opt-in: skipped (with a printed reason) when no `chromium` is on PATH; `.ci/run` installs
-//! it and runs this test.
+//! Skipped (with a printed reason) when no `chromium` is on PATH, unless
+//! `AUVDIVE_REQUIRE_CHROMIUM=1`, which makes a missing browser a failure: `.ci/run` installs
+//! chromium and sets it, so CI never passes on a skipped browser test.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,12 +16,19 @@ fn bin() -> PathBuf {
 }
 
 fn chromium() -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    ["chromium", "chromium-browser"].iter().find_map(|name| {
-        std::env::split_paths(&path)
-            .map(|d| d.join(name))
-            .find(|p| p.is_file())
-    })
+    let found = std::env::var_os("PATH").and_then(|path| {
+        ["chromium", "chromium-browser"].iter().find_map(|name| {
+            std::env::split_paths(&path)
+                .map(|d| d.join(name))
+                .find(|p| p.is_file())
+        })
+    });
+    let required = std::env::var_os("AUVDIVE_REQUIRE_CHROMIUM").is_some_and(|v| v == "1");
+    assert!(
+        found.is_some() || !required,
+        "AUVDIVE_REQUIRE_CHROMIUM=1 but no chromium on PATH"
+    );
+    found
 }
 
 fn browser(chromium: &Path, profile: &Path, args: &[&str], page: &Path) -> std::process::Output {
