@@ -241,9 +241,7 @@ impl Controller for Backstepping {
         dt: f64,
     ) -> ControlOutput<BacksteppingDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            let mut held = self.last;
-            held.health = health;
-            return held;
+            return self.last.held(health);
         }
         let g = &self.gains;
         let (u, z_dot, w_z) = depth_kinematics(m, g.u_floor);
@@ -270,12 +268,8 @@ impl Controller for Backstepping {
             tau_q: tau,
             delta_s_unsat,
         };
-        let mut vals = [0.0; 7];
-        diagnostics.write_values(&mut vals);
-        if !(delta_s_unsat.is_finite() && vals.iter().all(|v| v.is_finite())) {
-            let mut held = self.last;
-            held.health = Health::HeldBadOutput;
-            return held;
+        if !(delta_s_unsat.is_finite() && diagnostics.all_finite()) {
+            return self.last.held(Health::HeldBadOutput);
         }
         self.last = ControlOutput {
             command: Actuators {

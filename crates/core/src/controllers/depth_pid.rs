@@ -111,9 +111,7 @@ impl Controller for DepthPid {
         dt: f64,
     ) -> ControlOutput<DepthPidDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            let mut held = self.last;
-            held.health = health;
-            return held;
+            return self.last.held(health);
         }
         let g = &self.gains;
         let e_z = m.eta[2] - r.z_d[0];

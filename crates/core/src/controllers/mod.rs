@@ -102,11 +102,23 @@ impl Health {
 /// Per-step telemetry with fixed names, so the simulator can record it without allocation.
 /// The simulator records [`Health`] in its own `health` column: do not repeat it here.
 pub trait Diagnostics: Copy + Default {
-    /// Column names (ASCII, snake case).
+    /// Column names (ASCII, snake case); at most [`MAX_DIAGNOSTICS`].
     const NAMES: &'static [&'static str];
     /// Write `NAMES.len()` values into `out`.
     fn write_values(&self, out: &mut [f64]);
+
+    /// Every value finite: a step whose diagnostics overflowed must not be committed.
+    fn all_finite(&self) -> bool {
+        let mut values = [0.0; MAX_DIAGNOSTICS];
+        let n = Self::NAMES.len();
+        self.write_values(&mut values[..n]);
+        values[..n].iter().all(|v| v.is_finite())
+    }
 }
+
+/// The most diagnostic values any controller reports (a stack buffer of this size holds
+/// them all, see [`Diagnostics::all_finite`]).
+pub const MAX_DIAGNOSTICS: usize = 32;
 
 /// One control period's output.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -117,6 +129,14 @@ pub struct ControlOutput<D> {
     pub diagnostics: D,
     /// Input health this step.
     pub health: Health,
+}
+
+impl<D: Copy> ControlOutput<D> {
+    /// This output again with `health`: what a controller returns when it holds its last
+    /// output instead of computing one.
+    pub fn held(self, health: Health) -> Self {
+        Self { health, ..self }
+    }
 }
 
 /// A depth (and heading) controller.
@@ -152,4 +172,68 @@ pub struct NoDiagnostics;
 impl Diagnostics for NoDiagnostics {
     const NAMES: &'static [&'static str] = &[];
     fn write_values(&self, _out: &mut [f64]) {}
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_controllers_diagnostics_fit_the_buffer() {
+        for names in [
+            NnBacksteppingDiagnostics::NAMES,
+            NnBacksteppingRobustDiagnostics::NAMES,
+            DepthPidDiagnostics::NAMES,
+            PvsAutopilotDiagnostics::NAMES,
+            BacksteppingDiagnostics::NAMES,
+            SlidingModeDiagnostics::NAMES,
+            NoDiagnostics::NAMES,
+        ] {
+            assert!(names.len() <= MAX_DIAGNOSTICS, "{names:?}");
+        }
+    }
+
+    #[test]
+    fn all_finite_sees_each_non_finite_value() {
+        assert!(SlidingModeDiagnostics::default().all_finite());
+        assert!(NoDiagnostics.all_finite());
+        let n = BacksteppingDiagnostics::NAMES.len();
+        for i in 0..n {
+            for bad in [f64::NAN, f64::INFINITY] {
+                let mut d = BacksteppingDiagnostics::default();
+                let mut v = [0.0; MAX_DIAGNOSTICS];
+                v[i] = bad;
+                // Field i of the diagnostics, set through the values it writes.
+                match i {
+                    0 => d.x1 = bad,
+                    1 => d.x2 = bad,
+                    2 => d.x3 = bad,
+                    3 => d.alpha1 = bad,
+                    4 => d.alpha2 = bad,
+                    5 => d.tau_q = bad,
+                    _ => d.delta_s_unsat = bad,
+                }
+                let mut written = [0.0; MAX_DIAGNOSTICS];
+                d.write_values(&mut written[..n]);
+                assert_eq!(written[i].to_bits(), v[i].to_bits(), "value {i}");
+                assert!(!d.all_finite(), "value {i} = {bad}");
+            }
+        }
+    }
+
+    #[test]
+    fn held_keeps_the_output_and_sets_the_health() {
+        let out = ControlOutput {
+            command: Actuators {
+                delta_s: 0.1,
+                delta_r: 0.0,
+                n: 1500.0,
+            },
+            diagnostics: NoDiagnostics,
+            health: Health::Ok,
+        };
+        let held = out.held(Health::HeldBadDt);
+        assert_eq!(held.command, out.command);
+        assert_eq!(held.health, Health::HeldBadDt);
+    }
 }

@@ -221,12 +221,6 @@ impl PvsAutopilot {
     pub fn gains(&self) -> &PvsAutopilotGains {
         &self.gains
     }
-
-    fn held(&self, health: Health) -> ControlOutput<PvsAutopilotDiagnostics> {
-        let mut held = self.last;
-        held.health = health;
-        held
-    }
 }
 
 impl Controller for PvsAutopilot {
@@ -239,7 +233,7 @@ impl Controller for PvsAutopilot {
         h: f64,
     ) -> ControlOutput<PvsAutopilotDiagnostics> {
         if let Some(health) = check_inputs(m, reference, h) {
-            return self.held(health);
+            return self.last.held(health);
         }
         let g = &self.gains;
         let s = self.state;
@@ -308,7 +302,7 @@ impl Controller for PvsAutopilot {
             .all(|v| v.is_finite());
         if !(command.is_finite() && next_finite) {
             // Finite inputs so large that the law overflows: refuse them like a bad input.
-            return self.held(Health::HeldBadInput);
+            return self.last.held(Health::HeldBadInput);
         }
         self.state = next;
         self.last = ControlOutput {

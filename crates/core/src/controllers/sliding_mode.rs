@@ -141,9 +141,7 @@ impl Controller for SlidingMode {
         dt: f64,
     ) -> ControlOutput<SlidingModeDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            let mut held = self.last;
-            held.health = health;
-            return held;
+            return self.last.held(health);
         }
         let g = &self.gains;
         let (u, z_dot, w_z) = depth_kinematics(m, g.u_floor);
@@ -169,12 +167,8 @@ impl Controller for SlidingMode {
             tau_q: tau,
             delta_s_unsat,
         };
-        let mut vals = [0.0; 5];
-        diagnostics.write_values(&mut vals);
-        if !vals.iter().all(|v| v.is_finite()) {
-            let mut held = self.last;
-            held.health = Health::HeldBadOutput;
-            return held;
+        if !diagnostics.all_finite() {
+            return self.last.held(Health::HeldBadOutput);
         }
         self.last = ControlOutput {
             command: Actuators {
