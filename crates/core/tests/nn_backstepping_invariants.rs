@@ -12,6 +12,9 @@ use auvdive_core::controllers::{Controller, Health, Measurement, Reference};
 use auvdive_core::nalgebra::Vector6;
 use proptest::prelude::*;
 
+mod frames;
+use frames::{FIELDS, bad_values, good, poisoned};
+
 /// Mostly physical values, sometimes any finite f64 (including ±1e308 and subnormals).
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![
@@ -96,49 +99,6 @@ proptest! {
     }
 }
 
-/// A smooth, physical frame sequence.
-fn good(k: usize) -> (Measurement, Reference, f64) {
-    let t = 0.01 * k as f64;
-    (
-        Measurement {
-            t,
-            eta: Vector6::new(
-                t,
-                0.0,
-                7.0 + 0.3 * (0.2 * t).sin(),
-                0.01,
-                0.05 * (0.5 * t).cos(),
-                0.0,
-            ),
-            nu: Vector6::new(1.5, 0.0, 0.01, 0.0, 0.02 * (0.5 * t).sin(), 0.0),
-        },
-        Reference {
-            z_d: [
-                7.0 + (0.3 * t).sin(),
-                0.3 * (0.3 * t).cos(),
-                -0.09 * (0.3 * t).sin(),
-                -0.027,
-            ],
-            psi_d: 0.0,
-            n_d: 1500.0,
-        },
-        0.01,
-    )
-}
-
-/// Set input field `i` (0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 dt) to `v`.
-fn poison(i: usize, v: f64, m: &mut Measurement, r: &mut Reference, dt: &mut f64) {
-    match i {
-        0 => m.t = v,
-        1..=6 => m.eta[i - 1] = v,
-        7..=12 => m.nu[i - 7] = v,
-        13..=16 => r.z_d[i - 13] = v,
-        17 => r.psi_d = v,
-        18 => r.n_d = v,
-        _ => *dt = v,
-    }
-}
-
 #[test]
 fn a_bad_field_holds_flags_and_does_not_poison() {
     let mut cases = 0;
@@ -149,13 +109,8 @@ fn a_bad_field_holds_flags_and_does_not_poison() {
                 basis: Basis::preset(preset),
                 ..NnBacksteppingOptions::default()
             };
-            for field in 0..20 {
-                let bads: &[f64] = if field == 19 {
-                    &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.01]
-                } else {
-                    &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
-                };
-                for &bad in bads {
+            for field in 0..FIELDS {
+                for &bad in bad_values(field) {
                     cases += 1;
                     let mut a =
                         NnBackstepping::new(NnBacksteppingGains::default(), options).unwrap();
@@ -170,10 +125,9 @@ fn a_bad_field_holds_flags_and_does_not_poison() {
                     let last = last.unwrap();
                     let before = a.clone();
                     // The bad frame: only `a` sees it.
-                    let (mut m, mut r, mut dt) = good(30);
-                    poison(field, bad, &mut m, &mut r, &mut dt);
+                    let (m, r, dt) = poisoned(30, field, bad);
                     let o = a.step(&m, &r, dt);
-                    let expect = if field == 19 {
+                    let expect = if field == FIELDS - 1 {
                         Health::HeldBadDt
                     } else {
                         Health::HeldBadInput

@@ -12,6 +12,9 @@ use auvdive_core::controllers::{
 use auvdive_core::nalgebra::Vector6;
 use proptest::prelude::*;
 
+mod frames;
+use frames::{FIELDS, bad_values, good, poisoned};
+
 fn finite() -> impl Strategy<Value = f64> {
     prop_oneof![
         6 => -20.0..20.0f64,
@@ -125,61 +128,10 @@ proptest! {
     }
 }
 
-/// A smooth, physical frame sequence.
-fn good(k: usize) -> (Measurement, Reference, f64) {
-    let t = 0.01 * k as f64;
-    (
-        Measurement {
-            t,
-            eta: Vector6::new(
-                t,
-                0.0,
-                7.0 + 0.3 * (0.2 * t).sin(),
-                0.01,
-                0.05 * (0.5 * t).cos(),
-                0.0,
-            ),
-            nu: Vector6::new(1.5, 0.0, 0.01, 0.0, 0.02 * (0.5 * t).sin(), 0.0),
-        },
-        Reference {
-            z_d: [
-                7.0 + (0.3 * t).sin(),
-                0.3 * (0.3 * t).cos(),
-                -0.09 * (0.3 * t).sin(),
-                -0.027,
-            ],
-            psi_d: 0.0,
-            n_d: 1500.0,
-        },
-        0.01,
-    )
-}
-
-/// Frame `k` with field `field` (0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 dt) set to
-/// `bad`.
-fn poisoned(k: usize, field: usize, bad: f64) -> (Measurement, Reference, f64) {
-    let (mut m, mut r, mut dt) = good(k);
-    match field {
-        0 => m.t = bad,
-        1..=6 => m.eta[field - 1] = bad,
-        7..=12 => m.nu[field - 7] = bad,
-        13..=16 => r.z_d[field - 13] = bad,
-        17 => r.psi_d = bad,
-        18 => r.n_d = bad,
-        _ => dt = bad,
-    }
-    (m, r, dt)
-}
-
 fn bad_frames_are_held_flagged_and_forgotten<C: Controller + Clone>(make: impl Fn() -> C) {
     let mut cases = 0;
-    for field in 0..20 {
-        let bads: &[f64] = if field == 19 {
-            &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.01]
-        } else {
-            &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
-        };
-        for &bad in bads {
+    for field in 0..FIELDS {
+        for &bad in bad_values(field) {
             let mut c = make();
             let mut twin = make();
             let mut last = None;
@@ -191,7 +143,7 @@ fn bad_frames_are_held_flagged_and_forgotten<C: Controller + Clone>(make: impl F
             let last = last.unwrap();
             let (m, r, dt) = poisoned(100, field, bad);
             let o = c.step(&m, &r, dt);
-            let expect = if field == 19 {
+            let expect = if field == FIELDS - 1 {
                 Health::HeldBadDt
             } else {
                 Health::HeldBadInput
