@@ -1,13 +1,14 @@
-//! Invariants of the new controllers (`nn-backstepping-robust`, `sliding-mode`,
-//! `backstepping`): finite in → finite, in-limit out over 100,000 random cases each (random
-//! gains, two frames of any finite values); a NaN/±inf in any single input field, or a bad dt,
+//! Invariants of the controllers beside the paper's (`nn-backstepping-robust`, `sliding-mode`,
+//! `backstepping`, `depth-pid`, `pvs-autopilot`): finite in → finite, in-limit out over
+//! 100,000 random cases each (random gains, two frames of any finite values; the peer's
+//! autopilot has no fin limit of its own, so only finite); a NaN/±inf in any single input field, or a bad dt,
 //! gives the held command with the Health flag; one bad frame does not poison later outputs
 //! (bit-identical to a twin that never saw it).
 
 use auvdive_core::controllers::{
-    Backstepping, BacksteppingGains, Controller, Diagnostics, Health, Measurement,
-    NnBacksteppingRobust, NnBacksteppingRobustGains, NnBacksteppingRobustOptions, Reference,
-    SlidingMode, SlidingModeGains,
+    Backstepping, BacksteppingGains, Controller, DepthPid, DepthPidGains, Diagnostics, Health,
+    Measurement, NnBacksteppingRobust, NnBacksteppingRobustGains, NnBacksteppingRobustOptions,
+    PvsAutopilot, PvsAutopilotGains, Reference, SlidingMode, SlidingModeGains,
 };
 use auvdive_core::nalgebra::Vector6;
 use proptest::prelude::*;
@@ -84,6 +85,25 @@ fn backstepping(k: f64, limit: f64) -> Backstepping {
     .unwrap()
 }
 
+fn depth_pid(k: f64, limit: f64) -> DepthPid {
+    DepthPid::new(DepthPidGains {
+        kp_z: k,
+        kp_theta: 3.0 * k,
+        fin_limit: limit,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
+fn pvs(k: f64) -> PvsAutopilot {
+    PvsAutopilot::new(PvsAutopilotGains {
+        kp_z: 0.1 * k,
+        kp_theta: 5.0 * k,
+        ..Default::default()
+    })
+    .unwrap()
+}
+
 fn check<C: Controller>(
     c: &mut C,
     frames: [((Measurement, Reference), f64); 2],
@@ -125,6 +145,8 @@ proptest! {
         prop_assert!((0.0..=g.c_q_max).contains(&r.c_hat_q()));
         check(&mut sliding(k, sigma, limit), frames, limit)?;
         check(&mut backstepping(k, limit), frames, limit)?;
+        check(&mut depth_pid(k, limit), frames, limit)?;
+        check(&mut pvs(k), frames, f64::INFINITY)?;
     }
 }
 
@@ -184,6 +206,16 @@ fn sliding_mode_bad_frames() {
 #[test]
 fn backstepping_bad_frames() {
     bad_frames_are_held_flagged_and_forgotten(|| Backstepping::new(Default::default()).unwrap());
+}
+
+#[test]
+fn depth_pid_bad_frames() {
+    bad_frames_are_held_flagged_and_forgotten(|| DepthPid::new(Default::default()).unwrap());
+}
+
+#[test]
+fn pvs_autopilot_bad_frames() {
+    bad_frames_are_held_flagged_and_forgotten(|| PvsAutopilot::new(Default::default()).unwrap());
 }
 
 #[test]
