@@ -7,18 +7,71 @@ use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
 use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
-use crate::math::{dot, sat};
+use crate::math::sat;
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
-/// The adaptive states, integrated by forward Euler at the controller period.
+/// The scalar adaptive states, integrated by forward Euler at the controller period.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Adaptive {
-    w_hat: [f64; N_MAX],
     c_hat_z: f64,
     c_hat_z2: f64,
     c_hat_b: f64,
     c_hat_q: f64,
+}
+
+/// Ŵ and the Φ of the step that produced it, double-buffered: a step writes its Φ and the
+/// next Ŵ into the back pair and commits by flipping `front`, so no N_MAX-long array is
+/// copied per step and a held step leaves the committed pair as it was.
+#[derive(Debug, Clone)]
+struct Weights {
+    w_hat: [[f64; N_MAX]; 2],
+    phi: [[f64; N_MAX]; 2],
+    front: usize,
+}
+
+impl Weights {
+    /// Ŵ = `w0`, Φ = 0.
+    fn new(w0: &[f64; N_MAX]) -> Self {
+        Self {
+            w_hat: [*w0; 2],
+            phi: [[0.0; N_MAX]; 2],
+            front: 0,
+        }
+    }
+
+    /// The committed Ŵ.
+    fn w_hat(&self) -> &[f64; N_MAX] {
+        &self.w_hat[self.front]
+    }
+
+    /// The committed Φ.
+    fn phi(&self) -> &[f64; N_MAX] {
+        &self.phi[self.front]
+    }
+
+    /// (committed Ŵ, back Φ, back Ŵ) for a step to fill the back pair.
+    fn back(&mut self) -> (&[f64; N_MAX], &mut [f64; N_MAX], &mut [f64; N_MAX]) {
+        let [w_a, w_b] = &mut self.w_hat;
+        let (w_hat, w_next) = if self.front == 0 {
+            (&*w_a, w_b)
+        } else {
+            (&*w_b, w_a)
+        };
+        (w_hat, &mut self.phi[1 - self.front], w_next)
+    }
+
+    /// Make the back pair the committed one.
+    fn commit(&mut self) {
+        self.front = 1 - self.front;
+    }
+}
+
+/// Equal when the committed pairs are: the back pair is scratch.
+impl PartialEq for Weights {
+    fn eq(&self, other: &Self) -> bool {
+        self.w_hat() == other.w_hat() && self.phi() == other.phi()
+    }
 }
 
 /// The memory of the v̇ estimate.
@@ -39,8 +92,8 @@ pub struct NnBackstepping {
     params: StabilizerParams,
     w0: [f64; N_MAX],
     state: Adaptive,
+    weights: Weights,
     memory: NuDotMemory,
-    phi: [f64; N_MAX],
     last: ControlOutput<NnBacksteppingDiagnostics>,
 }
 
@@ -57,14 +110,13 @@ impl NnBackstepping {
             params: StabilizerParams::from(&gains),
             w0: [0.0; N_MAX],
             state: Adaptive {
-                w_hat: [0.0; N_MAX],
                 c_hat_z: 0.0,
                 c_hat_z2: 0.0,
                 c_hat_b: 0.0,
                 c_hat_q: 0.0,
             },
+            weights: Weights::new(&[0.0; N_MAX]),
             memory: NuDotMemory::default(),
-            phi: [0.0; N_MAX],
             last: ControlOutput::default(),
         };
         c.reset();
@@ -107,7 +159,7 @@ impl NnBackstepping {
 
     /// The weight estimate Ŵ (Figure 6), length N.
     pub fn w_hat(&self) -> &[f64] {
-        &self.state.w_hat[..self.basis_size()]
+        &self.weights.w_hat()[..self.basis_size()]
     }
 
     /// The prior W₀, length N.
@@ -117,7 +169,7 @@ impl NnBackstepping {
 
     /// Φ of the last committed step, length N.
     pub fn phi(&self) -> &[f64] {
-        &self.phi[..self.basis_size()]
+        &self.weights.phi()[..self.basis_size()]
     }
 
     /// ĉ_z.
@@ -233,8 +285,10 @@ impl Controller for NnBackstepping {
         let phi_q = eq::phi_q(parts.alpha2[Var::Z as usize], s.phi_dz, opt.bounding);
         let x3 = eq::x3(q, s.alpha2);
 
-        // Step 3: Φ, τ_q (28), δs (42).
-        let mut phi = [0.0; N_MAX];
+        // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer, and one pass
+        // over the N weights gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and
+        // the law (30) step of Ŵ.
+        let (w_hat, phi, w_next) = self.weights.back();
         let n = opt.basis.eval(
             &BasisInputs {
                 nu,
@@ -243,9 +297,20 @@ impl Controller for NnBackstepping {
                 theta,
                 b3,
             },
-            &mut phi,
+            phi,
         );
-        let w_phi = dot(&st.w_hat[..n], &phi[..n]);
+        let (mut w_phi, mut w_sq, mut finite) = (0.0, 0.0, true);
+        for (((next_w, &w), &phi_i), &w0_i) in w_next[..n]
+            .iter_mut()
+            .zip(&w_hat[..n])
+            .zip(&phi[..n])
+            .zip(&self.w0[..n])
+        {
+            w_phi += w * phi_i;
+            w_sq += w * w;
+            *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, &g), dt);
+            finite &= next_w.is_finite();
+        }
         let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
         let tau = eq::tau_q(
             s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
@@ -257,8 +322,7 @@ impl Controller for NnBackstepping {
         };
 
         // Adaptation laws (17), (25), (30), one forward-Euler step of length dt.
-        let mut next = Adaptive {
-            w_hat: st.w_hat,
+        let next = Adaptive {
             c_hat_z: eq::euler(st.c_hat_z, s.c_hat_z_dot, dt),
             c_hat_z2: eq::euler(st.c_hat_z2, s.c_hat_z2_dot, dt),
             c_hat_b: eq::euler(
@@ -272,21 +336,10 @@ impl Controller for NnBackstepping {
                 dt,
             ),
         };
-        let mut finite = next.c_hat_z.is_finite()
+        finite &= next.c_hat_z.is_finite()
             && next.c_hat_z2.is_finite()
             && next.c_hat_b.is_finite()
             && next.c_hat_q.is_finite();
-        // Separate passes over equal-length slices, so the update vectorizes.
-        let w_sq = dot(&st.w_hat[..n], &st.w_hat[..n]);
-        for (((next_w, &w), &phi_i), &w0_i) in next.w_hat[..n]
-            .iter_mut()
-            .zip(&st.w_hat[..n])
-            .zip(&phi[..n])
-            .zip(&self.w0[..n])
-        {
-            *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, &g), dt);
-        }
-        finite &= next.w_hat[..n].iter().all(|w| w.is_finite());
 
         let diagnostics = NnBacksteppingDiagnostics {
             x1: s.x1,
@@ -316,7 +369,7 @@ impl Controller for NnBackstepping {
         }
 
         self.state = next;
-        self.phi = phi;
+        self.weights.commit();
         self.memory = NuDotMemory {
             prev: Some((m.t, nu)),
             nu_dot,
@@ -335,14 +388,13 @@ impl Controller for NnBackstepping {
 
     fn reset(&mut self) {
         self.state = Adaptive {
-            w_hat: self.w0,
             c_hat_z: self.gains.c_z0,
             c_hat_z2: self.gains.c_z0,
             c_hat_b: self.gains.c_b0,
             c_hat_q: self.gains.c_q0,
         };
+        self.weights = Weights::new(&self.w0);
         self.memory = NuDotMemory::default();
-        self.phi = [0.0; N_MAX];
         self.last = ControlOutput::default();
     }
 }
