@@ -48,24 +48,33 @@ impl Integrator {
     where
         F: Fn(f64, &PlantState) -> StateDerivative,
     {
-        let tab = match self {
-            Self::Rk4 => &RK4,
-            Self::Euler => &EULER,
-        };
-        let mut k = [StateDerivative::default(); 4];
-        for i in 0..tab.stages {
-            let mut incr = StateDerivative::default();
-            for (j, kj) in k.iter().enumerate().take(i) {
-                if tab.a[i][j] != 0.0 {
-                    incr = incr + *kj * tab.a[i][j];
-                }
-            }
-            k[i] = f(t + tab.c[i] * h, &x.advanced(&incr, h));
+        match self {
+            Self::Rk4 => run(&RK4, f, t, x, h),
+            Self::Euler => run(&EULER, f, t, x, h),
         }
-        let mut sum = StateDerivative::default();
-        for (i, ki) in k.iter().enumerate().take(tab.stages) {
-            sum = sum + *ki * tab.b[i];
-        }
-        x.advanced(&sum, h)
     }
+}
+
+/// One step of `tab`. Inlined into each arm of [`Integrator::step`] so the tableau is a
+/// constant there: the stage loops unroll and the zero coefficients drop out.
+#[inline(always)]
+fn run<F>(tab: &Tableau, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
+where
+    F: Fn(f64, &PlantState) -> StateDerivative,
+{
+    let mut k = [StateDerivative::default(); 4];
+    for i in 0..tab.stages {
+        let mut incr = StateDerivative::default();
+        for (j, kj) in k.iter().enumerate().take(i) {
+            if tab.a[i][j] != 0.0 {
+                incr = incr + *kj * tab.a[i][j];
+            }
+        }
+        k[i] = f(t + tab.c[i] * h, &x.advanced(&incr, h));
+    }
+    let mut sum = StateDerivative::default();
+    for (i, ki) in k.iter().enumerate().take(tab.stages) {
+        sum = sum + *ki * tab.b[i];
+    }
+    x.advanced(&sum, h)
 }
