@@ -104,10 +104,11 @@ struct ChannelState {
 
 impl ChannelState {
     fn gaussian(&mut self) -> f64 {
-        // Box–Muller on two uniforms in (0, 1].
+        // Box–Muller on two uniforms in (0, 1]; libm's log and cos, so the noise has the same
+        // bits on every machine.
         let u1 = ((self.rng.next_u64() >> 11) as f64 + 1.0) / (1u64 << 53) as f64;
         let u2 = (self.rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
-        (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+        (-2.0 * libm::log(u1)).sqrt() * libm::cos(2.0 * std::f64::consts::PI * u2)
     }
 
     fn uniform(&mut self) -> f64 {
