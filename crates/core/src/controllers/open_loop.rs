@@ -74,3 +74,45 @@ impl Controller for OpenLoop {
         self.last = Actuators::default();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(t: f64) -> Measurement {
+        Measurement {
+            t,
+            ..Measurement::default()
+        }
+    }
+
+    #[test]
+    fn plays_the_schedule_and_holds_on_a_non_finite_time() {
+        let step = Actuators {
+            delta_s: 0.1,
+            delta_r: 0.0,
+            n: 1500.0,
+        };
+        let mut c = OpenLoop::new(&[OpenLoopSegment {
+            t_start: 1.0,
+            command: step,
+        }])
+        .unwrap();
+        let r = Reference::default();
+        assert_eq!(c.step(&at(0.5), &r, 0.01).command, Actuators::default());
+        assert_eq!(c.step(&at(1.0), &r, 0.01).command, step);
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let o = c.step(&at(bad), &r, 0.01);
+            assert_eq!(o.health, Health::HeldBadInput);
+            assert_eq!(o.command, step);
+        }
+        assert_eq!(c.step(&at(2.0), &r, 0.01).health, Health::Ok);
+        // Unsorted or non-finite schedules are refused.
+        let seg = |t| OpenLoopSegment {
+            t_start: t,
+            command: step,
+        };
+        assert!(OpenLoop::new(&[seg(2.0), seg(1.0)]).is_none());
+        assert!(OpenLoop::new(&[seg(f64::NAN)]).is_none());
+    }
+}
