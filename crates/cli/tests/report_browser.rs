@@ -8,6 +8,8 @@
 //! `AUVDIVE_REQUIRE_CHROMIUM=1`, which makes a missing browser a failure: `.ci/run` installs
 //! chromium and sets it, so CI never passes on a skipped browser test.
 
+mod common;
+use common::SHORT_BASE;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -142,26 +144,8 @@ fn auvdive(args: &[&str], cwd: &Path) {
     );
 }
 
-/// A 2 s scenario and a sweep over a 2 x 2 grid with 3 dispersed runs per point: both maps,
-/// the histograms and the depth-error band.
-const BASE: &str = r#"
-name = "short"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "sines", offset = 10.0, terms = [{ amplitude = 1.0, omega = 0.3 }] }
-[timing]
-t_final = 2.0
-h = 0.01
-[metrics]
-transient = 0.0
-"#;
-
+/// A sweep over a 2 x 2 grid of the 2 s base with 3 dispersed runs per point: both maps, the
+/// histograms and the depth-error band.
 const SWEEP: &str = r#"
 name = "grid"
 base = "base.toml"
@@ -221,7 +205,11 @@ fn compare_and_sweep_reports_render_in_headless_chromium() {
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
-    std::fs::write(tmp.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(
+        tmp.path().join("base.toml"),
+        format!("{SHORT_BASE}[metrics]\ntransient = 0.0\n"),
+    )
+    .unwrap();
     std::fs::write(tmp.path().join("grid.toml"), SWEEP).unwrap();
 
     auvdive(

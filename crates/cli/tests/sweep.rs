@@ -3,6 +3,8 @@
 //! resumption after an interruption, bad sweep files rejected before any run, and the example
 //! sweeps parsed and run at small N. Scenarios are 1–2 s long so the file runs in seconds.
 
+mod common;
+use common::SHORT_BASE;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -33,22 +35,6 @@ fn read(p: impl AsRef<Path>) -> String {
     std::fs::read_to_string(p.as_ref()).unwrap_or_else(|e| panic!("{}: {e}", p.as_ref().display()))
 }
 
-const BASE: &str = r#"
-name = "short"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "sines", offset = 10.0, terms = [{ amplitude = 1.0, omega = 0.3 }] }
-[timing]
-t_final = 2.0
-h = 0.01
-"#;
-
 const DISPERSION: &str = r#"
 name = "disp"
 base = "base.toml"
@@ -72,7 +58,7 @@ uniform = [0.05, 0.3]
 /// A temporary directory with base.toml and `name` = `text`.
 fn setup(name: &str, text: &str) -> tempfile::TempDir {
     let d = tempfile::tempdir().unwrap();
-    std::fs::write(d.path().join("base.toml"), BASE).unwrap();
+    std::fs::write(d.path().join("base.toml"), SHORT_BASE).unwrap();
     std::fs::write(d.path().join(name), text).unwrap();
     d
 }
