@@ -39,6 +39,8 @@ fn browser(chromium: &Path, profile: &Path, args: &[&str], page: &Path) -> std::
             "--headless",
             "--no-sandbox",
             "--disable-gpu",
+            // A container's small /dev/shm would crash the renderer on the tall screenshots.
+            "--disable-dev-shm-usage",
             "--disable-background-networking",
             "--disable-component-update",
             "--disable-sync",
