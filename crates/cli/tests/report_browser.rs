@@ -9,7 +9,7 @@
 //! chromium and sets it, so CI never passes on a skipped browser test.
 
 mod common;
-use common::SHORT_BASE;
+use common::{FAILING_GRID_AXES, SHORT_BASE};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -148,21 +148,12 @@ fn auvdive(args: &[&str], cwd: &Path) {
 
 /// A sweep over a 2 x 2 grid of the 2 s base with 3 dispersed runs per point: both maps, the
 /// histograms and the depth-error band.
-const SWEEP: &str = r#"
-name = "grid"
-base = "base.toml"
-runs = 3
-envelope_points = 21
-[[grid]]
-key = "envelope.max_depth_error"
-values = [0.01, 50.0]
-[[grid]]
-key = "reference.depth.terms.0.amplitude"
-values = [0.0, 2.0]
-[[dispersion]]
-key = "controller.gains.kp_z"
-uniform = [0.1, 0.2]
-"#;
+fn sweep_file() -> String {
+    format!(
+        "name = \"grid\"\nbase = \"base.toml\"\nruns = 3\nenvelope_points = 21\n\
+         {FAILING_GRID_AXES}[[dispersion]]\nkey = \"controller.gains.kp_z\"\nuniform = [0.1, 0.2]\n"
+    )
+}
 
 #[test]
 fn report_renders_in_headless_chromium() {
@@ -212,7 +203,7 @@ fn compare_and_sweep_reports_render_in_headless_chromium() {
         format!("{SHORT_BASE}[metrics]\ntransient = 0.0\n"),
     )
     .unwrap();
-    std::fs::write(tmp.path().join("grid.toml"), SWEEP).unwrap();
+    std::fs::write(tmp.path().join("grid.toml"), sweep_file()).unwrap();
 
     auvdive(
         &[

@@ -4,7 +4,7 @@
 //! sweeps parsed and run at small N. Scenarios are 1–2 s long so the file runs in seconds.
 
 mod common;
-use common::SHORT_BASE;
+use common::{FAILING_GRID_AXES, SHORT_BASE};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -255,17 +255,8 @@ fn resume_completes_an_interrupted_sweep_without_redoing_runs() {
 #[test]
 fn a_grid_sweep_marks_failed_cells_keeps_their_series_and_plots() {
     // A 1 cm divergence limit makes the larger amplitude diverge.
-    let grid = r#"
-name = "grid"
-base = "base.toml"
-[[grid]]
-key = "envelope.max_depth_error"
-values = [0.01, 50.0]
-[[grid]]
-key = "reference.depth.terms.0.amplitude"
-values = [0.0, 2.0]
-"#;
-    let d = setup("g.toml", grid);
+    let grid = format!("name = \"grid\"\nbase = \"base.toml\"\n{FAILING_GRID_AXES}");
+    let d = setup("g.toml", &grid);
     let out = ok(&auvdive(&["sweep", "g.toml", "--out", "res"], d.path()));
     assert!(out.contains("3 completed, 1 diverged"), "{out}");
     let runs = read(d.path().join("res/runs.csv"));
@@ -335,17 +326,8 @@ fn charts(html: &str) -> Vec<Vec<serde_json::Value>> {
 
 #[test]
 fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
-    let grid = r#"
-name = "grid"
-base = "base.toml"
-[[grid]]
-key = "envelope.max_depth_error"
-values = [0.01, 50.0]
-[[grid]]
-key = "reference.depth.terms.0.amplitude"
-values = [0.0, 2.0]
-"#;
-    let d = setup("g.toml", grid);
+    let grid = format!("name = \"grid\"\nbase = \"base.toml\"\n{FAILING_GRID_AXES}");
+    let d = setup("g.toml", &grid);
     ok(&auvdive(
         &["sweep", "g.toml", "--out", "res", "--html"],
         d.path(),

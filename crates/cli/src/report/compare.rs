@@ -1,7 +1,7 @@
 //! The report of a comparison directory (`auvdive compare`): depth, depth error, pitch and
 //! fin angle of every controller overlaid, and the metrics table of `compare.csv`.
 
-use super::{Columns, bad, chart, deg, read_timeseries, series};
+use super::{Columns, bad, chart, deg, read_text, read_timeseries, series};
 use auvdive_plot::html::{HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use std::path::Path;
@@ -49,18 +49,11 @@ fn read_table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Error> {
         let line = e.position().map(|p| (p.line() as usize, 1));
         bad(path, line, e.to_string())
     };
+    let text = read_text(path, "`auvdive compare`")?;
     let mut r = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(false)
-        .from_path(path)
-        .map_err(|e| match e.kind() {
-            csv::ErrorKind::Io(io) if io.kind() == std::io::ErrorKind::NotFound => bad(
-                path,
-                None,
-                "no such file (written by `auvdive compare`)".into(),
-            ),
-            _ => bad(path, None, e.to_string()),
-        })?;
+        .from_reader(text.as_bytes());
     let header: Vec<String> = r
         .headers()
         .map_err(csv_err)?

@@ -17,3 +17,14 @@ depth = { kind = "sines", offset = 10.0, terms = [{ amplitude = 1.0, omega = 0.3
 t_final = 2.0
 h = 0.01
 "#;
+
+/// A 2 × 2 grid over [`SHORT_BASE`] (the depth-error limit × the sine's amplitude) in which
+/// the 1 cm limit makes the runs with amplitude 2 diverge: failed cells for the maps.
+pub const FAILING_GRID_AXES: &str = r#"
+[[grid]]
+key = "envelope.max_depth_error"
+values = [0.01, 50.0]
+[[grid]]
+key = "reference.depth.terms.0.amplitude"
+values = [0.0, 2.0]
+"#;
