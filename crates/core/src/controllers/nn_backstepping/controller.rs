@@ -202,12 +202,6 @@ impl NnBackstepping {
         &self.last
     }
 
-    fn held(&self, health: Health) -> ControlOutput<NnBacksteppingDiagnostics> {
-        let mut out = self.last;
-        out.health = health;
-        out
-    }
-
     /// v̇ from the one-step-old difference quotient of ν over the timestamps (dt when the
     /// timestamps do not advance), through the optional first-order low-pass.
     fn nu_dot(&self, t: f64, nu: &[f64; 6], dt: f64) -> [f64; 6] {
@@ -243,7 +237,7 @@ impl Controller for NnBackstepping {
         dt: f64,
     ) -> ControlOutput<NnBacksteppingDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            return self.held(health);
+            return self.last.held(health);
         }
         let g = self.gains;
         let opt = self.options;
@@ -365,7 +359,7 @@ impl Controller for NnBackstepping {
         if !finite {
             // Overflow inside the law (finite but extreme inputs, or a runaway estimate):
             // hold the last command and leave every state as it was.
-            return self.held(Health::HeldBadOutput);
+            return self.last.held(Health::HeldBadOutput);
         }
 
         self.state = next;

@@ -179,12 +179,6 @@ impl NnBacksteppingRobust {
     pub fn last_output(&self) -> &ControlOutput<NnBacksteppingRobustDiagnostics> {
         &self.last
     }
-
-    fn held(&self, health: Health) -> ControlOutput<NnBacksteppingRobustDiagnostics> {
-        let mut out = self.last;
-        out.health = health;
-        out
-    }
 }
 
 impl Controller for NnBacksteppingRobust {
@@ -197,7 +191,7 @@ impl Controller for NnBacksteppingRobust {
         dt: f64,
     ) -> ControlOutput<NnBacksteppingRobustDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
-            return self.held(health);
+            return self.last.held(health);
         }
         let g = self.gains;
         let st = &self.state;
@@ -503,7 +497,7 @@ impl Controller for NnBacksteppingRobust {
             && c_hat_q.is_finite();
         if !finite {
             // Overflow inside the law (finite but extreme inputs): hold, commit nothing.
-            return self.held(Health::HeldBadOutput);
+            return self.last.held(Health::HeldBadOutput);
         }
 
         self.state = State {
