@@ -22,16 +22,21 @@ impl Draw for Histogram {
     }
 }
 
+/// The bin of `v` among `bins` equal bins from `lo` to `hi` (`hi > lo`); values outside the
+/// range fall into the first or last bin.
+pub fn bin_index(v: f64, (lo, hi): (f64, f64), bins: usize) -> usize {
+    let t = (v - lo) / (hi - lo) * bins as f64;
+    (t.floor().max(0.0) as usize).min(bins - 1)
+}
+
 /// Bin edges and counts of the finite values; `None` when there is none.
 fn bin(values: &[f64], bins: usize) -> Option<((f64, f64), Vec<u64>)> {
-    let (lo, hi) = pad_range(Some(finite_range(values.iter().copied())?), 0.0);
+    let range = pad_range(Some(finite_range(values.iter().copied())?), 0.0);
     let mut counts = vec![0u64; bins];
     for v in values.iter().filter(|v| usable(**v)) {
-        let t = (v - lo) / (hi - lo) * bins as f64;
-        let i = (t.floor().max(0.0) as usize).min(bins - 1);
-        counts[i] += 1;
+        counts[bin_index(*v, range, bins)] += 1;
     }
-    Some(((lo, hi), counts))
+    Some((range, counts))
 }
 
 pub fn draw<DB: DrawingBackend>(

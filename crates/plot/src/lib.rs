@@ -32,6 +32,7 @@ pub mod html;
 mod style;
 
 pub use data::DECIMATE_THRESHOLD;
+pub use histogram::bin_index;
 pub use style::PALETTE;
 
 /// Largest accepted width or height in pixels.

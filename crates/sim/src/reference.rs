@@ -117,8 +117,8 @@ const PAPER_TERMS: [Sine; 2] = [
 fn sines(offset: f64, terms: &[Sine], t: f64) -> [f64; 4] {
     let mut out = [offset, 0.0, 0.0, 0.0];
     for s in terms {
-        // libm, not the platform's libm: the reference then has the same bits on every
-        // machine, like the plant and the controllers (and it is a little cheaper).
+        // The libm crate, not the platform's C math library: the reference then has the same
+        // bits on every machine, like the plant and the controllers.
         let (sn, cs) = libm::sincos(s.omega * t + s.phase);
         let w = s.omega;
         out[0] += s.amplitude * sn;

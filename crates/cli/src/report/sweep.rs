@@ -58,9 +58,8 @@ fn histograms(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<Vec<Bins>, Err
             ) else {
                 continue;
             };
-            let width = hi - lo;
-            let k = if width > 0.0 {
-                (((v - lo) / width * BINS as f64) as usize).min(BINS - 1)
+            let k = if hi > lo {
+                auvdive_plot::bin_index(v, (*lo, *hi), BINS)
             } else {
                 0
             };
