@@ -361,22 +361,10 @@ pub fn sweep(a: SweepArgs) -> i32 {
             d
         }
     });
-    let report_path = dir.join(crate::report::REPORT_FILE);
-    if a.html && !a.force && !a.resume && report_path.exists() {
-        return fail(&auvdive_sim::Error::OutputExists {
-            dir: dir.clone(),
-            file: crate::report::REPORT_FILE.to_owned(),
-        });
-    }
     let prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
-    // A page of the runs being replaced or continued would contradict runs.csv until the
-    // sweep completes (resume drops summary.json for the same reason).
-    if a.force || a.resume {
-        let _ = std::fs::remove_file(&report_path);
-    }
     let shard_total = shard.len(plan.total);
     eprintln!(
         "sweep {}: {} runs ({}{} per point) on base {}; shard {shard}: {} runs, {} done; {threads} threads -> {}",

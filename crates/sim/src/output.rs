@@ -7,6 +7,10 @@ use crate::recorder::TimeSeries;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+/// The interactive HTML page of a result directory (`auvdive report`, `--html`): a view of
+/// the other files there, so whatever replaces or continues them drops it.
+pub const REPORT_FILE: &str = "report.html";
+
 /// Fail if `dir` already holds any of `files` (unless `force`); create it otherwise.
 pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<()> {
     if !force && let Some(f) = files.iter().find(|f| dir.join(f).exists()) {

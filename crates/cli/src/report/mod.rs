@@ -9,11 +9,9 @@ mod sweep;
 
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlReport, HtmlSeries, render};
 use auvdive_sim::error::{Error, Location};
+pub use auvdive_sim::output::REPORT_FILE;
 use auvdive_sim::output::write_atomic;
 use std::path::{Path, PathBuf};
-
-/// The report's file name inside the result directory.
-pub const REPORT_FILE: &str = "report.html";
 
 /// A parsed `timeseries.csv`.
 struct Columns {

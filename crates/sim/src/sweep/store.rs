@@ -36,8 +36,15 @@ pub const SUMMARY: &str = "summary.json";
 /// Kept time series live under here.
 pub const RUNS_DIR: &str = "runs";
 
-/// Every file a sweep writes (for `--force` and the "already holds results" check).
-pub const SWEEP_FILES: &[&str] = &[RUNS_CSV, ERRORS_CSV, SUMMARY, SHARD_FILE];
+/// Every file a sweep writes (for `--force` and the "already holds results" check), the
+/// report page (`--html`) first so a refusal names the file `--html` would overwrite.
+pub const SWEEP_FILES: &[&str] = &[
+    crate::output::REPORT_FILE,
+    RUNS_CSV,
+    ERRORS_CSV,
+    SUMMARY,
+    SHARD_FILE,
+];
 
 /// Runs `i` with `i % count == index`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -289,7 +296,9 @@ pub fn prepare(
                 f.set_len(off).map_err(|e| Error::io(p, e))?;
             }
         }
+        // Both describe the finished sweep, which the runs now continued are not (yet).
         let _ = std::fs::remove_file(dir.join(SUMMARY));
+        let _ = std::fs::remove_file(dir.join(crate::output::REPORT_FILE));
         return Ok(Prepared {
             done,
             runs: open_append(&runs_p)?,
