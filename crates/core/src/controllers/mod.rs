@@ -108,6 +108,7 @@ pub trait Diagnostics: Copy + Default {
     fn write_values(&self, out: &mut [f64]);
 
     /// Every value finite: a step whose diagnostics overflowed must not be committed.
+    /// (Types that hold their values as an array override this to skip the copy.)
     fn all_finite(&self) -> bool {
         let mut values = [0.0; MAX_DIAGNOSTICS];
         let n = Self::NAMES.len();

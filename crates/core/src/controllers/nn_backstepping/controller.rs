@@ -6,7 +6,9 @@ use super::diagnostics::NnBacksteppingDiagnostics;
 use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
-use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
+use crate::controllers::{
+    ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
+};
 use crate::math::sat;
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
@@ -355,7 +357,7 @@ impl Controller for NnBackstepping {
             phi_q,
             delta_s_unsat,
         };
-        finite &= delta_s.is_finite() && diagnostics.values().iter().all(|v| v.is_finite());
+        finite &= delta_s.is_finite() && diagnostics.all_finite();
         if !finite {
             // Overflow inside the law (finite but extreme inputs, or a runaway estimate):
             // hold the last command and leave every state as it was.

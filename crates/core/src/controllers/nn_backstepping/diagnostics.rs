@@ -71,6 +71,10 @@ impl Diagnostics for NnBacksteppingDiagnostics {
         let v = self.values();
         out[..v.len()].copy_from_slice(&v);
     }
+
+    fn all_finite(&self) -> bool {
+        self.values().iter().all(|v| v.is_finite())
+    }
 }
 
 impl NnBacksteppingDiagnostics {

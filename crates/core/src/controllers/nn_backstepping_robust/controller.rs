@@ -10,7 +10,9 @@ use crate::controllers::nn_backstepping::{
     BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
     c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
 };
-use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
+use crate::controllers::{
+    ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
+};
 use crate::math::{dot, sat};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
@@ -483,7 +485,7 @@ impl Controller for NnBacksteppingRobust {
             projected: if projected { 1.0 } else { 0.0 },
         };
         let finite = ds.is_finite()
-            && diagnostics.values().iter().all(|x| x.is_finite())
+            && diagnostics.all_finite()
             && w_next[..n].iter().all(|x| x.is_finite())
             && xi_next.iter().all(|x| x.is_finite())
             && heave.is_finite()

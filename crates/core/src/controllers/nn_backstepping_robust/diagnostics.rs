@@ -17,6 +17,10 @@ macro_rules! diagnostics {
                 let v = self.values();
                 out[..v.len()].copy_from_slice(&v);
             }
+
+            fn all_finite(&self) -> bool {
+                self.values().iter().all(|v| v.is_finite())
+            }
         }
 
         impl NnBacksteppingRobustDiagnostics {
