@@ -9,10 +9,12 @@ use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::Scenario;
 use std::path::PathBuf;
 
-fn reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/reference")
-        .join(name);
+#[path = "../../core/tests/reference_data/mod.rs"]
+mod reference_data;
+
+/// Header and rows of the reference file `name`; `None` when the runs are absent (skipped).
+fn reference(name: &str) -> Option<(Vec<String>, Vec<Vec<f64>>)> {
+    let path = reference_data::reference_dir()?.join(name);
     let text = std::fs::read_to_string(&path)
         .unwrap_or_else(|e| panic!("reference data {} not readable: {e}", path.display()));
     let mut lines = text.lines();
@@ -25,7 +27,7 @@ fn reference(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let rows = lines
         .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
         .collect();
-    (header, rows)
+    Some((header, rows))
 }
 
 fn check(scenario: &str, reference_file: &str) {
@@ -37,7 +39,9 @@ fn check(scenario: &str, reference_file: &str) {
     let report = executor::run(&s, &mut series, &mut |_| {});
     series.finish();
     assert_eq!(report.outcome, Outcome::Completed);
-    let (header, rows) = reference(reference_file);
+    let Some((header, rows)) = reference(reference_file) else {
+        return;
+    };
     assert_eq!(series.rows(), rows.len(), "row count");
     let mut worst = Vec::new();
     for (j, col) in header.iter().enumerate().skip(1).take(18) {
