@@ -1,6 +1,7 @@
 //! Round-off match of the Fossen (PythonVehicleSimulator) REMUS 100 and its depth/heading
 //! autopilot against the peer's own full-precision runs in `../shared/reference/` (see the
-//! README there for how they were made). The data is read in place, never copied (tests/reference_data).
+//! README there for how they were made). The data is read in place, never copied
+//! (`tests/reference_data`).
 //!
 //! Invariants checked:
 //! * one `dynamics()` step at 1000 random states (half in a current): ν̇ and the stepped ν,
