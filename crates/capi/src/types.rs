@@ -571,11 +571,9 @@ impl From<&AuvdivePvsAutopilotGains> for PvsAutopilotGains {
 
 impl From<&AuvdiveMeasurement> for Measurement {
     fn from(m: &AuvdiveMeasurement) -> Self {
-        Self {
-            t: m.t,
-            eta: Vector6::from(m.eta),
-            nu: Vector6::from(m.nu),
-        }
+        // The C frame has no water-track channel yet: the speed through water is taken as
+        // the surge over ground (exact in still water).
+        Measurement::still_water(m.t, Vector6::from(m.eta), Vector6::from(m.nu))
     }
 }
 
@@ -584,6 +582,7 @@ impl From<&AuvdiveReference> for Reference {
         Self {
             z_d: r.z_d,
             psi_d: r.psi_d,
+            r_d: [0.0; 2],
             n_d: r.n_d,
         }
     }

@@ -88,11 +88,7 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
     let mut diag = vec![0.0; controller.diagnostic_names().len()];
     let reference = scenario.reference.sample(0.0);
     let ctrl = ns_per_call(200_000, |i| {
-        let m = Measurement {
-            t: i as f64 * h,
-            eta: x.eta,
-            nu: x.nu,
-        };
+        let m = Measurement::still_water(i as f64 * h, x.eta, x.nu);
         black_box(controller.step(black_box(&m), &reference, scenario.settings.ts, &mut diag));
     });
     println!(

@@ -34,12 +34,13 @@ fn frame() -> impl Strategy<Value = (Measurement, Reference)> {
     )
         .prop_map(|(t, eta, nu, z_d, psi_d, n_d)| {
             (
-                Measurement {
-                    t,
-                    eta: Vector6::from(eta),
-                    nu: Vector6::from(nu),
+                Measurement::still_water(t, Vector6::from(eta), Vector6::from(nu)),
+                Reference {
+                    z_d,
+                    psi_d,
+                    r_d: [0.0; 2],
+                    n_d,
                 },
-                Reference { z_d, psi_d, n_d },
             )
         })
 }

@@ -32,14 +32,15 @@ fn gains() -> NnBacksteppingGains {
 
 fn frame(k: usize) -> (Measurement, Reference) {
     let t = 0.01 * k as f64;
-    let m = Measurement {
+    let m = Measurement::still_water(
         t,
-        eta: Vector6::new(3.0, 0.2, 7.3 + 0.1 * t, 0.05, 0.5 - 0.2 * t, 0.1),
-        nu: Vector6::new(1.0 + 0.1 * t, 0.03, -0.02, 0.01, -0.15 + 0.5 * t, 0.02),
-    };
+        Vector6::new(3.0, 0.2, 7.3 + 0.1 * t, 0.05, 0.5 - 0.2 * t, 0.1),
+        Vector6::new(1.0 + 0.1 * t, 0.03, -0.02, 0.01, -0.15 + 0.5 * t, 0.02),
+    );
     let r = Reference {
         z_d: [7.0, 0.21, -0.04, 0.003],
         psi_d: 0.0,
+        r_d: [0.0; 2],
         n_d: 1200.0,
     };
     (m, r)
@@ -166,11 +167,11 @@ fn closed_loop(
     let mut outs = Vec::with_capacity(steps);
     for k in 0..steps {
         let t = k as f64 * dt;
-        let m = Measurement {
+        let m = Measurement::still_water(
             t,
-            eta: Vector6::new(0.0, 0.0, z, 0.0, theta, 0.0),
-            nu: Vector6::new(u, 0.0, 0.0, 0.0, q, 0.0),
-        };
+            Vector6::new(0.0, 0.0, z, 0.0, theta, 0.0),
+            Vector6::new(u, 0.0, 0.0, 0.0, q, 0.0),
+        );
         let r = Reference {
             z_d: [
                 7.0 + (0.3 * t).sin(),
@@ -179,6 +180,7 @@ fn closed_loop(
                 -0.027 * (0.3 * t).cos(),
             ],
             psi_d: 0.0,
+            r_d: [0.0; 2],
             n_d: 0.0,
         };
         let o = c.step(&m, &r, dt);

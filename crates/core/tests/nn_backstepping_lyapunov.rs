@@ -234,15 +234,7 @@ fn run(mode: DerivativeMode, pitch_moment: f64) -> Check {
     for k in 0..n {
         let t = k as f64 * h;
         let est = Est::of(&ctrl);
-        let o = ctrl.step(
-            &Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            },
-            &reference(t),
-            h,
-        );
+        let o = ctrl.step(&Measurement::still_water(t, x.eta, x.nu), &reference(t), h);
         assert_eq!(o.health, Health::Ok, "step {k}");
         let d = o.diagnostics;
         let e = [d.x1, d.x2, d.x3];

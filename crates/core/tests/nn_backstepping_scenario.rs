@@ -88,11 +88,7 @@ fn run(preset: BasisPreset, mode: DerivativeMode) -> Run {
     let mut count = 0;
     for k in 0..n {
         let t = k as f64 * h;
-        let m = Measurement {
-            t,
-            eta: x.eta,
-            nu: x.nu,
-        };
+        let m = Measurement::still_water(t, x.eta, x.nu);
         let out = ctrl.step(&m, &reference(t), h);
         r.all_ok &= out.health == Health::Ok;
         r.max_abs_delta_s = r.max_abs_delta_s.max(out.command.delta_s.abs());

@@ -156,11 +156,7 @@ fn constant_thrust_settles_near_trim_speed() {
     let h = 0.01;
     for k in 0..12_000 {
         let t = k as f64 * h;
-        let m = Measurement {
-            t,
-            eta: x.eta,
-            nu: x.nu,
-        };
+        let m = Measurement::still_water(t, x.eta, x.nu);
         let out = pid.step(&m, &reference, h);
         x.actuators = plant.actuators().step(&x.actuators, &out.command, h);
         x = Integrator::Rk4.step(|t, s| plant.derivative(t, s, &env), t, &x, h);

@@ -335,6 +335,7 @@ fn run_trajectory(file: &str, mut autopilot: Option<&mut PvsAutopilot>) {
     let reference = Reference {
         z_d: [30.0, 0.0, 0.0, 0.0],
         psi_d: deg2rad(0.0),
+        r_d: [0.0; 2],
         n_d: 1525.0,
     };
     let extra = [
@@ -371,7 +372,7 @@ fn run_trajectory(file: &str, mut autopilot: Option<&mut PvsAutopilot>) {
         let mut diag = [0.0f64; 8];
         let u_control = match autopilot.as_deref_mut() {
             Some(ap) => {
-                let out = ap.step(&Measurement { t: time, eta, nu }, &reference, H);
+                let out = ap.step(&Measurement::still_water(time, eta, nu), &reference, H);
                 let d = out.diagnostics;
                 diag = [
                     d.z_d,

@@ -76,15 +76,7 @@ fn windup_run(compensation: bool) -> (Windup, NnBacksteppingRobustGains) {
         c.set_fin_limit(if lost { LOW } else { 20.0 }.to_radians())
             .unwrap();
         let reference: Reference = robust::paper_reference(t);
-        let out = c.step(
-            &Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            },
-            &reference,
-            h,
-        );
+        let out = c.step(&Measurement::still_water(t, x.eta, x.nu), &reference, h);
         assert!(out.command.delta_s.abs() <= c.gains().fin_limit);
         if lost && out.command.delta_s.abs() >= LOW.to_radians() * (1.0 - 1e-9) {
             r.saturated_s += h;

@@ -39,15 +39,7 @@ pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
     };
     for k in 0..100 {
         let t = k as f64 * 0.01;
-        let out = pid.step(
-            &Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            },
-            &reference,
-            0.01,
-        );
+        let out = pid.step(&Measurement::still_water(t, x.eta, x.nu), &reference, 0.01);
         x.actuators = plant.actuators().step(&x.actuators, &out.command, 0.01);
         x = Integrator::Rk4.step(|t, s| plant.derivative(t, s, &env), t, &x, 0.01);
     }
@@ -60,11 +52,7 @@ pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
         return f64::NAN;
     };
     let out = nn.step(
-        &Measurement {
-            t: 1.0,
-            eta: x.eta,
-            nu: x.nu,
-        },
+        &Measurement::still_water(1.0, x.eta, x.nu),
         &reference,
         0.01,
     );
@@ -76,11 +64,7 @@ pub extern "C" fn auvdive_nostd_smoke(z_d: f64) -> f64 {
         return f64::NAN;
     };
     let robust_out = robust.step(
-        &Measurement {
-            t: 1.0,
-            eta: x.eta,
-            nu: x.nu,
-        },
+        &Measurement::still_water(1.0, x.eta, x.nu),
         &reference,
         0.01,
     );

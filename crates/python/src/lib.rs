@@ -421,11 +421,11 @@ fn measurement(m: &Bound<'_, PyAny>) -> PyResult<Measurement> {
             "measurement must be (t, eta[6], nu[6]) or a dict with t, eta, nu",
         ));
     };
-    Ok(Measurement {
-        t: t.extract()?,
-        eta: vec6(&eta, "measurement eta")?,
-        nu: vec6(&nu, "measurement nu")?,
-    })
+    Ok(Measurement::still_water(
+        t.extract()?,
+        vec6(&eta, "measurement eta")?,
+        vec6(&nu, "measurement nu")?,
+    ))
 }
 
 fn z_d(v: &Bound<'_, PyAny>) -> PyResult<[f64; 4]> {
@@ -460,6 +460,7 @@ fn reference(r: &Bound<'_, PyAny>) -> PyResult<Reference> {
     Ok(Reference {
         z_d: z_d(&zd)?,
         psi_d: f(psi)?,
+        r_d: [0.0; 2],
         n_d: f(n)?,
     })
 }

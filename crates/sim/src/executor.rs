@@ -295,7 +295,11 @@ pub fn run_with(
         }
         let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
         if stop.is_none() && k.is_multiple_of(st.control_every) {
-            let m = sensors.measure(t, &x);
+            let m = sensors.measure(
+                t,
+                &x,
+                &faults::current_at(&scenario.faults, t, &scenario.environment),
+            );
             // On a refused frame the controller is not called: its adaptation is frozen, the
             // command held (unless a fallback of the supervisor takes over).
             (command, health) = supervisor.control(

@@ -8,6 +8,7 @@ use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::controllers::Health;
 use auvdive_core::controllers::guard::StaleChannel;
 use auvdive_core::environment::Environment;
+use auvdive_core::nalgebra::Vector3;
 use auvdive_core::state::PlantState;
 use serde::{Deserialize, Serialize};
 
@@ -272,14 +273,23 @@ pub fn effective_environment(
     for f in faults.iter().filter(|f| f.active(t)) {
         match f.kind {
             FaultKind::PropellerLoss => e.tau_disturbance[0] -= thrust_without_propeller,
-            FaultKind::CurrentStep { delta_ned } => {
-                e.current_ned += auvdive_core::nalgebra::Vector3::from(delta_ned);
-            }
+            FaultKind::CurrentStep { delta_ned } => e.current_ned += Vector3::from(delta_ned),
             FaultKind::BuoyancyStep { delta_n } => e.buoyancy_delta += delta_n,
             _ => {}
         }
     }
     e
+}
+
+/// The NED current at `t` [m/s]: the environment's plus any active current-step fault.
+pub fn current_at(faults: &[Fault], t: f64, env: &Environment) -> Vector3<f64> {
+    let mut c = env.current_ned;
+    for f in faults.iter().filter(|f| f.active(t)) {
+        if let FaultKind::CurrentStep { delta_ned } = f.kind {
+            c += Vector3::from(delta_ned);
+        }
+    }
+    c
 }
 
 /// Whether any active fault stops the propeller at `t`.

@@ -70,6 +70,13 @@ impl RigidBodyModel for VehicleModel {
             Self::Fossen(v) => v.m_uu_delta_s(),
         }
     }
+
+    fn n_uu_delta_r(&self) -> f64 {
+        match self {
+            Self::Prestero(v) => v.n_uu_delta_r(),
+            Self::Fossen(v) => v.n_uu_delta_r(),
+        }
+    }
 }
 
 impl VehicleModel {

@@ -5,7 +5,10 @@
 
 use crate::faults::{Channel, Fault, FaultKind};
 use auvdive_core::controllers::Measurement;
+use auvdive_core::math::EulerTrig;
+use auvdive_core::nalgebra::Vector3;
 use auvdive_core::state::PlantState;
+use auvdive_core::vehicles::current_in_body;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
@@ -63,6 +66,15 @@ impl SensorsSection {
     pub fn is_empty(&self) -> bool {
         Channel::ALL.iter().all(|c| self.get(*c).is_none())
     }
+}
+
+/// The true surge speed through water u_r = u − (Rᵀ(Θ)·v_c)ₓ [m/s].
+pub fn true_u_r(x: &PlantState, current_ned: &Vector3<f64>) -> f64 {
+    if *current_ned == Vector3::zeros() {
+        return x.nu[0];
+    }
+    let attitude = EulerTrig::new(x.eta[3], x.eta[4], x.eta[5]);
+    x.nu[0] - current_in_body(&attitude, current_ned)[0]
 }
 
 /// The true values of a channel (up to three).
@@ -168,13 +180,11 @@ impl Sensors {
         }
     }
 
-    /// What the controller measures at `t` of the true state `x`.
-    pub fn measure(&mut self, t: f64, x: &PlantState) -> Measurement {
-        let mut m = Measurement {
-            t,
-            eta: x.eta,
-            nu: x.nu,
-        };
+    /// What the controller measures at `t` of the true state `x` in the current `current_ned`
+    /// [m/s] (which sets the speed through water u_r).
+    pub fn measure(&mut self, t: f64, x: &PlantState, current_ned: &Vector3<f64>) -> Measurement {
+        let mut m = Measurement::still_water(t, x.eta, x.nu);
+        m.u_r = true_u_r(x, current_ned);
         for (c, st) in &mut self.channels {
             let c = *c;
             let now = truth(c, x);

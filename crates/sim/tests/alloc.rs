@@ -75,11 +75,7 @@ fn controller_steps_do_not_allocate() {
         for k in 0..STEPS {
             let t = k as f64 * h;
             let r = s.reference.sample(t);
-            let mut m = Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            };
+            let mut m = Measurement::still_water(t, x.eta, x.nu);
             // Every 997th frame a NaN in one field: the held-command path must not allocate
             // either.
             if k % 997 == 500 {

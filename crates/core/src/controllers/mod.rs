@@ -37,16 +37,30 @@ pub struct Measurement {
     pub t: f64,
     /// Measured η [m, rad].
     pub eta: Vector6<f64>,
-    /// Measured ν [m/s, rad/s].
+    /// Measured ν [m/s, rad/s] (over ground).
     pub nu: Vector6<f64>,
+    /// Measured surge speed through water u_r = u − u_c [m/s] (a water-track log): what fin
+    /// lift, the dive rate and the pitch limit depend on. Equal to `nu[0]` in still water.
+    pub u_r: f64,
 }
 
 impl Measurement {
+    /// A measurement in still water: u_r = ν[0].
+    pub fn still_water(t: f64, eta: Vector6<f64>, nu: Vector6<f64>) -> Self {
+        Self {
+            t,
+            eta,
+            nu,
+            u_r: nu[0],
+        }
+    }
+
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
         self.t.is_finite()
             && crate::math::all_finite(&self.eta)
             && crate::math::all_finite(&self.nu)
+            && self.u_r.is_finite()
     }
 }
 
@@ -57,6 +71,8 @@ pub struct Reference {
     pub z_d: [f64; 4],
     /// Desired heading ψ_d [rad].
     pub psi_d: f64,
+    /// Desired yaw rate ψ̇_d and its derivative ψ̈_d [rad/s, rad/s²] (0 for a constant heading).
+    pub r_d: [f64; 2],
     /// Desired propeller speed [rpm].
     pub n_d: f64,
 }
@@ -64,7 +80,10 @@ pub struct Reference {
 impl Reference {
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
-        self.z_d.iter().all(|v| v.is_finite()) && self.psi_d.is_finite() && self.n_d.is_finite()
+        self.z_d.iter().all(|v| v.is_finite())
+            && self.psi_d.is_finite()
+            && self.r_d.iter().all(|v| v.is_finite())
+            && self.n_d.is_finite()
     }
 }
 

@@ -838,6 +838,12 @@ impl RigidBodyModel for Fossen {
         let p = &self.params;
         0.5 * p.rho * p.stern_plane_area * p.cl_stern_plane * p.x_stern_plane
     }
+
+    fn n_uu_delta_r(&self) -> f64 {
+        // N = x_rudder·Y_r with Y_r = −½ρU²·A·C_L·δr (the force above).
+        let p = &self.params;
+        -0.5 * p.rho * p.rudder_area * p.cl_rudder * p.x_rudder
+    }
 }
 
 #[cfg(test)]

@@ -59,6 +59,10 @@ pub trait RigidBodyModel {
     fn thrust(&self, u: f64, a: &Actuators) -> f64;
     /// Stern-plane pitch-moment coefficient M_uuδs [kg/rad]: M = M_uuδs·u²·δs.
     fn m_uu_delta_s(&self) -> f64;
+    /// Rudder yaw-moment coefficient N_uuδr [kg/rad]: N = N_uuδr·u²·δr. Its sign differs
+    /// between vehicle conventions (negative for Prestero's REMUS, positive for Fossen's), so a
+    /// heading law takes its rudder sign from here, never from a constant.
+    fn n_uu_delta_r(&self) -> f64;
 }
 
 /// A plant: the equations of motion the executor integrates.

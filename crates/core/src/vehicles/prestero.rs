@@ -485,4 +485,8 @@ impl RigidBodyModel for Prestero {
     fn m_uu_delta_s(&self) -> f64 {
         self.params.m_uu_ds
     }
+
+    fn n_uu_delta_r(&self) -> f64 {
+        self.params.n_uu_dr
+    }
 }

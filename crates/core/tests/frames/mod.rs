@@ -5,8 +5,9 @@
 use auvdive_core::controllers::{Measurement, Reference};
 use auvdive_core::nalgebra::Vector6;
 
-/// Input fields a frame has: 0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 dt.
-pub const FIELDS: usize = 20;
+/// Input fields a frame has: 0 t, 1–6 η, 7–12 ν, 13–16 z_d, 17 ψ_d, 18 n_d, 19 u_r,
+/// 20–21 r_d, 22 dt.
+pub const FIELDS: usize = 23;
 
 /// Frame `k` of a smooth dive at 1.5 m/s with a 100 Hz step.
 pub fn good(k: usize) -> (Measurement, Reference, f64) {
@@ -23,6 +24,7 @@ pub fn good(k: usize) -> (Measurement, Reference, f64) {
                 0.0,
             ),
             nu: Vector6::new(1.5, 0.0, 0.01, 0.0, 0.02 * (0.5 * t).sin(), 0.0),
+            u_r: 1.5,
         },
         Reference {
             z_d: [
@@ -32,6 +34,7 @@ pub fn good(k: usize) -> (Measurement, Reference, f64) {
                 -0.027,
             ],
             psi_d: 0.0,
+            r_d: [0.0; 2],
             n_d: 1500.0,
         },
         0.01,
@@ -57,6 +60,8 @@ pub fn poisoned(k: usize, field: usize, bad: f64) -> (Measurement, Reference, f6
         13..=16 => r.z_d[field - 13] = bad,
         17 => r.psi_d = bad,
         18 => r.n_d = bad,
+        19 => m.u_r = bad,
+        20 | 21 => r.r_d[field - 20] = bad,
         _ => dt = bad,
     }
     (m, r, dt)

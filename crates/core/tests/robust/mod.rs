@@ -217,15 +217,7 @@ pub fn run_with<C: Controller>(
         if t >= 20.0 {
             o.min_u_after_20 = o.min_u_after_20.min(x.nu[0]);
         }
-        let out = ctrl.step(
-            &Measurement {
-                t,
-                eta: x.eta,
-                nu: x.nu,
-            },
-            &r,
-            h,
-        );
+        let out = ctrl.step(&Measurement::still_water(t, x.eta, x.nu), &r, h);
         if out.health != Health::Ok {
             o.unhealthy_steps += 1;
         }

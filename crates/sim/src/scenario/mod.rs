@@ -134,6 +134,7 @@ impl ReferenceSpec {
         Reference {
             z_d: self.depth.sample(t),
             psi_d: self.psi_d,
+            r_d: [0.0; 2],
             n_d: self.n_d,
         }
     }
