@@ -98,7 +98,10 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     for (kind, c) in built {
         eprintln!("running {} with {kind} ...", scenario.name());
         let mut obs = (
-            TimeSeries::new(scenario.settings.record_every, c.diagnostic_names()),
+            TimeSeries::new(
+                scenario.settings.record_every,
+                &executor::diagnostic_names(&scenario, &c),
+            ),
             MetricsAccumulator::new(
                 scenario.settings.transient,
                 scenario.plant.actuators().stern_plane,
@@ -116,10 +119,10 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     }
     let tr = scenario.settings.transient;
     let mut csv = String::from(
-        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd\n",
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error\n",
     );
     let mut md = format!(
-        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         scenario.name()
     );
     for e in &entries {
@@ -127,7 +130,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},\"{}\",{},{},{},{},{},{},{},{}",
+            "{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
             e.kind,
             e.outcome.replace('"', "'"),
             cell(m.rms_depth_error),
@@ -137,11 +140,13 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             m.saturation_fraction,
             m.control_effort,
             m.delta_s_total_variation,
-            m.max_abs_delta_s_cmd
+            m.max_abs_delta_s_cmd,
+            cell(m.rms_heading_error),
+            cell(m.max_heading_error)
         );
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} |",
+            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} | {} | {} |",
             e.kind,
             e.outcome,
             opt(m.rms_depth_error, 1.0, 4),
@@ -151,7 +156,9 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             100.0 * m.saturation_fraction,
             m.control_effort.to_degrees(),
             m.delta_s_total_variation,
-            m.max_abs_delta_s_cmd.to_degrees()
+            m.max_abs_delta_s_cmd.to_degrees(),
+            opt(m.rms_heading_error, 180.0 / std::f64::consts::PI, 2),
+            opt(m.max_heading_error, 180.0 / std::f64::consts::PI, 2)
         );
     }
     let overlay = |f: &dyn Fn(&TimeSeries) -> Vec<f64>| -> Vec<Series> {

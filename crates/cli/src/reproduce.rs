@@ -278,10 +278,10 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
         paper.file.description
     );
     // The paper run, with its standard results and the paper's quantities every 10th step.
-    let names = paper.controller.diagnostic_names();
+    let names = executor::diagnostic_names(paper, &paper.controller);
     let mut obs = (
         (
-            TimeSeries::new(paper.settings.record_every, names),
+            TimeSeries::new(paper.settings.record_every, &names),
             PaperObserver::new(paper, 10),
         ),
         MetricsAccumulator::new(

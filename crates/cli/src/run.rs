@@ -64,8 +64,8 @@ pub struct Summary<'a> {
 /// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
 /// time. Shows a progress bar on a terminal for runs longer than 100,000 steps.
 pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
-    let names = scenario.controller.diagnostic_names();
-    let series = TimeSeries::new(scenario.settings.record_every, names);
+    let names = auvdive_sim::executor::diagnostic_names(scenario, &scenario.controller);
+    let series = TimeSeries::new(scenario.settings.record_every, &names);
     let metrics = MetricsAccumulator::new(
         scenario.settings.transient,
         scenario.plant.actuators().stern_plane,

@@ -115,6 +115,10 @@ fn describe(d: &Distribution) -> String {
         Distribution::Horizontal { lo, hi } => {
             format!("horizontal vector, speed uniform [{lo}, {hi}) m/s, direction uniform")
         }
+        Distribution::Choice(options) => format!(
+            "one of {} options, equally likely (numbers written {{ uniform = [lo, hi] }} drawn)",
+            options.len()
+        ),
     }
 }
 

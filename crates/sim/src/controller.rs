@@ -81,6 +81,15 @@ impl AnyController {
         }
     }
 
+    /// True when the controller commands the rudder itself (a heading loop of its own or a
+    /// schedule); the others leave δr = 0 to the heading channel ([`crate::heading`]).
+    pub fn steers(&self) -> bool {
+        matches!(
+            self,
+            Self::OpenLoop(_) | Self::DepthPid(_) | Self::PvsAutopilot(_)
+        )
+    }
+
     /// Names of the diagnostic columns.
     pub fn diagnostic_names(&self) -> &'static [&'static str] {
         match self {

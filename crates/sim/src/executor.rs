@@ -259,6 +259,16 @@ pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f
     }
 }
 
+/// The diagnostic columns of a run of `scenario` with `controller`: the controller's, then
+/// the heading channel's when one steers beside it.
+pub fn diagnostic_names(scenario: &Scenario, controller: &AnyController) -> Vec<&'static str> {
+    let mut names = controller.diagnostic_names().to_vec();
+    if scenario.heading.for_controller(controller).is_some() {
+        names.extend(auvdive_core::controllers::heading::HeadingDiagnostics::NAMES);
+    }
+    names
+}
+
 /// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
 /// comparisons). `progress` is called with the step index every 10,000 steps.
 pub fn run_with(
@@ -269,7 +279,9 @@ pub fn run_with(
 ) -> RunReport {
     let st = &scenario.settings;
     let plant = &scenario.plant;
-    let names = controller.diagnostic_names();
+    let mut heading = scenario.heading.for_controller(&controller);
+    let names = diagnostic_names(scenario, &controller);
+    let n_depth = controller.diagnostic_names().len();
     let mut diagnostics = vec![0.0; names.len()];
     let mut sensors = Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed);
     // Validated at load, so construction cannot fail; a failure would mean no guard at all.
@@ -311,9 +323,26 @@ pub fn run_with(
                 guard.as_mut(),
                 &mut events,
                 (command, health),
-                |m| controller.step(m, &reference, st.ts, &mut diagnostics),
+                |m| {
+                    let (depth, heading_diag) = diagnostics.split_at_mut(n_depth);
+                    let (mut command, health) = controller.step(m, &reference, st.ts, depth);
+                    let Some(h) = heading.as_mut() else {
+                        return (command, health);
+                    };
+                    let out = h.step(m, &reference, st.ts);
+                    command.delta_r = out.delta_r;
+                    heading_diag.copy_from_slice(&out.diagnostics.values());
+                    (
+                        command,
+                        if health == Health::Ok {
+                            out.health
+                        } else {
+                            health
+                        },
+                    )
+                },
             );
-            if let Some(variable) = first_non_finite_diagnostic(&diagnostics, names) {
+            if let Some(variable) = first_non_finite_diagnostic(&diagnostics, &names) {
                 outcome = Outcome::EnvelopeViolated {
                     t,
                     what: Violation::NonFinite { variable },

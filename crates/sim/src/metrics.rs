@@ -2,6 +2,7 @@
 
 use crate::executor::{Observer, Row};
 use auvdive_core::actuators::ActuatorParams;
+use auvdive_core::math::ssa;
 use serde::Serialize;
 
 /// |z − z_d| band of the settling time [m].
@@ -31,6 +32,11 @@ pub struct Metrics {
     /// The time after which |z − z_d| stays within `settling_band` [s]; `None` if it never
     /// settles (or the run ended outside the band).
     pub settling_time: Option<f64>,
+    /// RMS of the heading error ssa(ψ − ψ_d) over t ≥ transient [rad]; `None` when the run
+    /// ended before it.
+    pub rms_heading_error: Option<f64>,
+    /// max |ssa(ψ − ψ_d)| over t ≥ transient [rad]; `None` when the run ended before it.
+    pub max_heading_error: Option<f64>,
 }
 
 /// Accumulates [`Metrics`].
@@ -53,6 +59,8 @@ pub struct MetricsAccumulator {
     tv: f64,
     last_ds: Option<f64>,
     max_ds: f64,
+    sum_psi_e2: f64,
+    max_psi_e: f64,
 }
 
 impl MetricsAccumulator {
@@ -77,6 +85,8 @@ impl MetricsAccumulator {
             tv: 0.0,
             last_ds: None,
             max_ds: 0.0,
+            sum_psi_e2: 0.0,
+            max_psi_e: 0.0,
         }
     }
 
@@ -98,6 +108,8 @@ impl MetricsAccumulator {
             } else {
                 Some(self.last_outside.unwrap_or(self.first_t.unwrap_or(0.0)))
             },
+            rms_heading_error: (self.n_err > 0).then(|| div(self.sum_psi_e2, self.n_err).sqrt()),
+            max_heading_error: (self.n_err > 0).then_some(self.max_psi_e),
         }
     }
 }
@@ -109,6 +121,9 @@ impl Observer for MetricsAccumulator {
             self.n_err += 1;
             self.sum_e2 += e * e;
             self.max_e = self.max_e.max(e.abs());
+            let e_psi = ssa(row.state.eta[5] - row.reference.psi_d);
+            self.sum_psi_e2 += e_psi * e_psi;
+            self.max_psi_e = self.max_psi_e.max(e_psi.abs());
         }
         self.first_t.get_or_insert(row.t);
         let outside = e.abs() > self.settling_band;

@@ -27,6 +27,7 @@ pub const STATE_COLUMNS: &[&str] = &[
     "z_d",
     "z_d_dot",
     "health",
+    "psi_d",
 ];
 
 /// A recorded time series: column names and row-major values.
@@ -103,6 +104,7 @@ impl TimeSeries {
             row.reference.z_d[0],
             row.reference.z_d[1],
             row.health.code(),
+            row.reference.psi_d,
         ]);
         out.extend(row.diagnostics.iter());
     }

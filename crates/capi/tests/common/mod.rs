@@ -81,8 +81,8 @@ pub fn record_paper() -> (Scenario, Vec<RecordedStep>) {
         scenario.settings.control_every, 1,
         "the replay needs Ts = h"
     );
-    let names = scenario.controller.diagnostic_names();
-    let mut ts = TimeSeries::new(1, names);
+    let names = auvdive_sim::executor::diagnostic_names(&scenario, &scenario.controller);
+    let mut ts = TimeSeries::new(1, &names);
     let report = executor::run(&scenario, &mut ts, &mut |_| {});
     ts.finish();
     assert_eq!(report.outcome, executor::Outcome::Completed);

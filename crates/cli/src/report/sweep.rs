@@ -20,7 +20,7 @@ const RAD_TO_DEG: f64 = 180.0 / std::f64::consts::PI;
 
 /// Each `runs.csv` metric column: axis label, scale from the file's SI units (angles are
 /// shown in degrees on axes that say so).
-const METRIC_AXES: [(&str, f64); 7] = [
+const METRIC_AXES: [(&str, f64); 9] = [
     ("RMS depth error z - z_d [m]", 1.0),
     ("max depth error |z - z_d| [m]", 1.0),
     ("max |theta| [deg]", RAD_TO_DEG),
@@ -28,6 +28,8 @@ const METRIC_AXES: [(&str, f64); 7] = [
     ("control effort RMS delta_s [deg]", RAD_TO_DEG),
     ("total variation of delta_s [rad]", 1.0),
     ("max |delta_s| [deg]", RAD_TO_DEG),
+    ("RMS heading error psi - psi_d [deg]", RAD_TO_DEG),
+    ("max heading error |psi - psi_d| [deg]", RAD_TO_DEG),
 ];
 
 fn stats_or_none(agg: &Aggregate, c: usize) -> Option<Stats> {

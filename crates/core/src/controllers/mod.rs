@@ -6,6 +6,7 @@
 mod backstepping;
 mod depth_pid;
 pub mod guard;
+pub mod heading;
 pub mod nn_backstepping;
 pub mod nn_backstepping_robust;
 mod open_loop;

@@ -26,8 +26,8 @@ pub struct ScenarioFile {
     /// Initial state (zeros by default).
     #[serde(default)]
     pub initial: InitialSection,
-    /// The controller.
-    pub controller: ControllerSection,
+    /// The controller (and its heading channel).
+    pub controller: ControllerFile,
     /// The desired trajectory.
     pub reference: ReferenceSection,
     /// Current and disturbances (none by default).
@@ -214,6 +214,18 @@ pub struct SegmentFile {
     pub rpm: f64,
 }
 
+/// The `[controller]` table: the depth controller by kind, and the heading law beside it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ControllerFile {
+    /// The controller (`kind` and its keys).
+    #[serde(flatten)]
+    pub law: ControllerSection,
+    /// The rudder law on the 6-DOF plant (`crate::heading`); default: hold the heading with
+    /// `pid`, unless the controller steers by itself.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<crate::heading::HeadingSection>,
+}
+
 /// The controller, by kind.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
@@ -296,9 +308,12 @@ impl Default for BasisSpec {
 pub struct ReferenceSection {
     /// Desired depth z_d(t).
     pub depth: DepthTrajectory,
-    /// Desired heading [deg]. Default 0.
-    #[serde(default)]
-    pub psi_deg: f64,
+    /// Desired constant heading [deg]. Default: the initial heading (or see `heading`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub psi_deg: Option<f64>,
+    /// Desired heading ψ_d(t) (`constant`, `step`, `ramp`); not together with `psi_deg`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub heading: Option<crate::heading::HeadingTrajectory>,
     /// Propeller speed command [rpm]. Default 0 (constant-thrust vehicles ignore it).
     #[serde(default)]
     pub rpm: f64,

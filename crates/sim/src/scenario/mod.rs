@@ -122,8 +122,8 @@ pub struct RunSettings {
 pub struct ReferenceSpec {
     /// z_d(t).
     pub depth: DepthTrajectory,
-    /// ψ_d [rad].
-    pub psi_d: f64,
+    /// ψ_d(t).
+    pub heading: crate::heading::HeadingReference,
     /// Propeller command [rpm].
     pub n_d: f64,
 }
@@ -131,10 +131,11 @@ pub struct ReferenceSpec {
 impl ReferenceSpec {
     /// The reference at time `t`.
     pub fn sample(&self, t: f64) -> Reference {
+        let (psi_d, r_d) = self.heading.sample(t);
         Reference {
             z_d: self.depth.sample(t),
-            psi_d: self.psi_d,
-            r_d: [0.0; 2],
+            psi_d,
+            r_d,
             n_d: self.n_d,
         }
     }
@@ -157,6 +158,8 @@ pub struct Scenario {
     pub initial: PlantState,
     /// Controller template (cloned fresh for each run).
     pub controller: AnyController,
+    /// The heading channel (its law is copied fresh for each run).
+    pub heading: crate::heading::HeadingChannel,
     /// Reference.
     pub reference: ReferenceSpec,
     /// Environment.
@@ -274,8 +277,14 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
-        let controller = build_controller(src, &file.controller)?;
-        let reference = reference(src, &file)?;
+        let controller = build_controller(src, &file.controller.law)?;
+        let heading = crate::heading::HeadingChannel::new(
+            src,
+            file.controller.heading.as_ref(),
+            &plant,
+            initial.nu[0],
+        )?;
+        let reference = reference(src, &file, initial.eta[5])?;
         let environment = environment(src, &file)?;
         validate_sensors(src, &file.sensors)?;
         validate_faults(src, &file)?;
@@ -308,6 +317,7 @@ impl Scenario {
             plant,
             initial,
             controller,
+            heading,
             reference,
             environment,
             settings,
@@ -714,7 +724,8 @@ fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
     }
 }
 
-fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
+/// `[reference]`; `psi0` is the initial heading [rad], held when no heading is given.
+fn reference(src: &TomlSource, f: &ScenarioFile, psi0: f64) -> Result<ReferenceSpec> {
     let r = &f.reference;
     match &r.depth {
         DepthTrajectory::Constant { z } => {
@@ -756,7 +767,7 @@ fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
     }
     Ok(ReferenceSpec {
         depth: r.depth.clone(),
-        psi_d: deg2rad(src.finite("reference.psi_deg", r.psi_deg)?),
+        heading: crate::heading::reference(src, r.psi_deg, r.heading.as_ref(), psi0)?,
         n_d: src.in_range("reference.rpm", r.rpm, -1e5, 1e5)?,
     })
 }

@@ -30,6 +30,10 @@ pub struct SweepFile {
     /// Random dispersions, drawn per run in the order written.
     #[serde(default)]
     pub dispersion: Vec<Dispersion>,
+    /// `true`: run r of every grid point draws the same dispersions (a paired comparison, e.g.
+    /// of controllers on the same cases). Default false: each run has its own draws.
+    #[serde(default)]
+    pub paired: bool,
 }
 
 fn default_envelope_points() -> u64 {
@@ -78,6 +82,12 @@ pub struct Dispersion {
     /// For a 3-vector key (`environment.current_ned`): a horizontal vector with speed
     /// uniform in `[lo, hi]` [m/s] and direction uniform in [0, 360) deg; the third entry is 0.
     pub horizontal_speed: Option<[f64; 2]>,
+    /// One of these TOML values, each equally likely (scalars or tables such as whole
+    /// reference trajectories). Inside a table, a number written `{ uniform = [lo, hi] }` is
+    /// drawn uniformly when that option is chosen.
+    pub choice: Option<Vec<toml::Value>>,
+    /// With a single `key`: share the previous dispersion's draw (the same option of a
+    /// `choice`, the same quantile of a `uniform`).
     /// With `keys`: one draw shared by all of them (for `relative`, the same factor), e.g. for
     /// coefficients that must stay equal (Y_rdot = N_vdot). Default false: independent draws.
     #[serde(default)]

@@ -77,7 +77,7 @@ impl KeyPath {
 }
 
 /// A dispersion's distribution.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Distribution {
     /// Uniform in [lo, hi).
     Uniform {
@@ -107,6 +107,47 @@ pub enum Distribution {
         /// Fastest.
         hi: f64,
     },
+    /// One of the options, uniformly; `{ uniform = [lo, hi] }` inside an option is drawn.
+    Choice(Vec<toml::Value>),
+}
+
+/// Most options a `choice` may list.
+pub const MAX_CHOICES: usize = 1000;
+
+/// `[lo, hi]` when `v` is a template number `{ uniform = [lo, hi] }`.
+fn template(v: &toml::Value) -> Option<(f64, f64)> {
+    let t = v.as_table()?;
+    let [lo, hi] = t.get("uniform")?.as_array()?.as_slice() else {
+        return None;
+    };
+    let f = |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64));
+    (t.len() == 1).then_some((f(lo)?, f(hi)?))
+}
+
+/// `v` with every template number replaced by `pick(lo, hi)`, in document order.
+fn fill(v: &toml::Value, pick: &mut impl FnMut(f64, f64) -> f64) -> toml::Value {
+    if let Some((lo, hi)) = template(v) {
+        return toml::Value::Float(pick(lo, hi));
+    }
+    match v {
+        toml::Value::Table(t) => {
+            toml::Value::Table(t.iter().map(|(k, x)| (k.clone(), fill(x, pick))).collect())
+        }
+        toml::Value::Array(a) => toml::Value::Array(a.iter().map(|x| fill(x, pick)).collect()),
+        other => other.clone(),
+    }
+}
+
+/// Check every template number of `v` (finite, lo < hi); the first bad one's message.
+fn check_templates(v: &toml::Value) -> std::result::Result<(), String> {
+    let mut bad = None;
+    fill(v, &mut |lo, hi| {
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) && bad.is_none() {
+            bad = Some(format!("uniform = [{lo}, {hi}] needs finite lo < hi"));
+        }
+        lo
+    });
+    bad.map_or(Ok(()), Err)
 }
 
 /// The values of a grid axis. A `linspace` is kept as its three numbers and each value computed
@@ -236,6 +277,8 @@ pub struct Plan {
     pub seed: u64,
     /// Runs per grid point.
     pub runs_per_point: u64,
+    /// Every grid point sees the same draws (`paired = true`).
+    pub paired: bool,
     /// Grid axes (slowest first).
     pub axes: Vec<Axis>,
     /// Dispersions, in drawing order.
@@ -269,7 +312,8 @@ pub fn get<'a>(root: &'a toml::Value, parts: &[String]) -> Option<&'a toml::Valu
     Some(node)
 }
 
-/// Set the scalar at `parts` to `value`, creating missing tables; unknown keys are left for the
+/// Set the value at `parts` to `value` (a scalar, or a table or array where one was), creating
+/// missing tables; unknown keys are left for the
 /// schema (`deny_unknown_fields`) to reject.
 pub fn set(
     root: &mut toml::Value,
@@ -283,8 +327,10 @@ pub fn set(
         match node {
             toml::Value::Table(t) => {
                 if last {
+                    // A `choice` may put a whole table (a trajectory) in place of one.
                     if let Some(old) = t.get(part)
                         && !is_scalar(old)
+                        && is_scalar(&value)
                     {
                         return Err(format!(
                             "`{}` is a {}, not a scalar",
@@ -555,6 +601,7 @@ impl Plan {
             base,
             seed: f.seed,
             runs_per_point,
+            paired: f.paired,
             axes,
             draws,
             total,
@@ -597,6 +644,31 @@ impl Plan {
                     ));
                 }
             }
+        }
+        // Every option of a `choice` (templates at their low end) with run 0's other values.
+        let mut k = 0;
+        for d in &self.draws {
+            let n = if matches!(d.dist, Distribution::Horizontal { .. }) {
+                3
+            } else {
+                1
+            };
+            if let Distribution::Choice(options) = &d.dist {
+                for (c, option) in options.iter().enumerate() {
+                    let mut assign = self.grid_assignments(&first);
+                    let mut run0 = draws.clone();
+                    run0[k].1 = fill(option, &mut |lo, _| lo);
+                    assign.extend(run0);
+                    if let Err(e) = self.build(assign, "check") {
+                        return Err(self.sweep_src.invalid(
+                            &format!("dispersion.{}.choice.{c}", d.entry),
+                            "{..}",
+                            &format!("the base scenario rejects it: {}", inner(&e)),
+                        ));
+                    }
+                }
+            }
+            k += n;
         }
         if let Err(e) = self.scenario(0) {
             let entry = self.draws.first().map_or(0, |d| d.entry);
@@ -657,7 +729,12 @@ impl Plan {
         let mut key = [0u8; 32];
         key[..8].copy_from_slice(&self.seed.to_le_bytes());
         let mut rng = ChaCha8Rng::from_seed(key);
-        rng.set_stream(i);
+        // Paired: every grid point draws the same cases (run r of each point, stream r).
+        rng.set_stream(if self.paired {
+            i % self.runs_per_point
+        } else {
+            i
+        });
         let mut out = Vec::with_capacity(self.draws.len());
         let mut u = [0.0; 2];
         for d in &self.draws {
@@ -665,6 +742,11 @@ impl Plan {
                 u = [unit(&mut rng), unit(&mut rng)];
             }
             match d.dist {
+                Distribution::Choice(ref options) => {
+                    let k = ((u[0] * options.len() as f64) as usize).min(options.len() - 1);
+                    let v = fill(&options[k], &mut |lo, hi| lo + (hi - lo) * unit(&mut rng));
+                    out.push((d.key.clone(), v));
+                }
                 Distribution::Uniform { lo, hi } => {
                     out.push((d.key.clone(), toml::Value::Float(lo + (hi - lo) * u[0])));
                 }
@@ -779,12 +861,16 @@ fn axis(src: &TomlSource, a: usize, g: &GridAxis) -> Result<Axis> {
                     toml::Value::Float(f) => {
                         src.finite(&k, *f)?;
                     }
-                    toml::Value::Integer(_) | toml::Value::String(_) | toml::Value::Boolean(_) => {}
+                    // A table replaces a whole section (e.g. `controller` = { kind = ... }).
+                    toml::Value::Integer(_)
+                    | toml::Value::String(_)
+                    | toml::Value::Boolean(_)
+                    | toml::Value::Table(_) => {}
                     other => {
                         return Err(src.invalid(
                             &k,
                             other,
-                            "must be a float, integer, string or boolean",
+                            "must be a float, integer, string, boolean or table",
                         ));
                     }
                 }
@@ -852,11 +938,13 @@ fn dispersion(
             ));
         }
     };
-    if disp.linked && disp.keys.is_none() {
+    // `linked` on a single `key` shares the previous dispersion's draw (e.g. the same option
+    // of two `choice`s); there must be one.
+    if disp.linked && disp.keys.is_none() && d == 0 {
         return Err(src.invalid(
             &format!("{here}.linked"),
             true,
-            "needs `keys` (several keys sharing one draw)",
+            "needs `keys` (several keys sharing one draw) or a dispersion before it",
         ));
     }
     let n_dist = [
@@ -864,6 +952,7 @@ fn dispersion(
         disp.normal.is_some(),
         disp.relative.is_some(),
         disp.horizontal_speed.is_some(),
+        disp.choice.is_some(),
     ]
     .iter()
     .filter(|b| **b)
@@ -872,7 +961,7 @@ fn dispersion(
         return Err(src.invalid(
             &here,
             format!("{n_dist} distributions"),
-            "needs exactly one of `uniform`, `normal`, `relative` or `horizontal_speed`",
+            "needs exactly one of `uniform`, `normal`, `relative`, `horizontal_speed` or `choice`",
         ));
     }
     let mut out = Vec::with_capacity(keys.len());
@@ -961,6 +1050,19 @@ fn dispersion(
                 }
             }
             Distribution::Horizontal { lo, hi }
+        } else if let Some(options) = &disp.choice {
+            if options.is_empty() || options.len() > MAX_CHOICES {
+                return Err(src.invalid(
+                    &format!("{here}.choice"),
+                    options.len(),
+                    &format!("must list 1 to {MAX_CHOICES} options"),
+                ));
+            }
+            for (c, o) in options.iter().enumerate() {
+                check_templates(o)
+                    .map_err(|m| src.invalid(&format!("{here}.choice.{c}"), "{..}", &m))?;
+            }
+            Distribution::Choice(options.clone())
         } else {
             unreachable!("exactly one distribution checked above")
         };
@@ -968,7 +1070,7 @@ fn dispersion(
             key,
             dist,
             entry: d,
-            linked: disp.linked && j > 0,
+            linked: disp.linked && (j > 0 || disp.keys.is_none()),
         });
     }
     Ok(out)

@@ -8,7 +8,7 @@ use crate::metrics::Metrics;
 use crate::output::fmt_f64;
 
 /// The metric columns of `runs.csv`, in order.
-pub const METRIC_COLUMNS: [&str; 7] = [
+pub const METRIC_COLUMNS: [&str; 9] = [
     "rms_depth_error",
     "max_depth_error",
     "max_abs_theta",
@@ -16,6 +16,8 @@ pub const METRIC_COLUMNS: [&str; 7] = [
     "control_effort",
     "delta_s_total_variation",
     "max_abs_delta_s",
+    "rms_heading_error",
+    "max_heading_error",
 ];
 
 /// The outcome columns of `runs.csv`, after the varied values.
@@ -34,7 +36,7 @@ pub enum RunResult<'a> {
 }
 
 /// The values of one metrics record, in [`METRIC_COLUMNS`] order.
-pub fn metric_values(m: &Metrics) -> [f64; 7] {
+pub fn metric_values(m: &Metrics) -> [f64; 9] {
     [
         // None (the run ended before the transient) is written as an empty cell.
         m.rms_depth_error.unwrap_or(f64::NAN),
@@ -44,6 +46,8 @@ pub fn metric_values(m: &Metrics) -> [f64; 7] {
         m.control_effort,
         m.delta_s_total_variation,
         m.max_abs_delta_s,
+        m.rms_heading_error.unwrap_or(f64::NAN),
+        m.max_heading_error.unwrap_or(f64::NAN),
     ]
 }
 
