@@ -349,7 +349,7 @@ fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
         .flatten()
         .filter(|t| t["type"] == "bar")
         .collect();
-    assert_eq!(bars.len(), 7, "one histogram per metric");
+    assert_eq!(bars.len(), 9, "one histogram per metric");
     for b in bars {
         let n: f64 = b["y"]
             .as_array()

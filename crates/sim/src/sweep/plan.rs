@@ -1079,6 +1079,7 @@ fn dispersion(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reference::DepthTrajectory;
 
     fn value(text: &str) -> toml::Value {
         toml::from_str(text).unwrap()
@@ -1165,6 +1166,54 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("u.toml:4:1") && e.contains("rk4x"), "{e}");
+    }
+
+    #[test]
+    fn choices_draw_whole_tables_linked_and_paired() {
+        let body = "seed = 5\nruns = 30\npaired = true\n\
+            [[grid]]\nkey = \"controller\"\nvalues = [{ kind = \"depth-pid\" }, { kind = \"sliding-mode\" }]\n\
+            [[dispersion]]\nkey = \"reference.depth\"\nchoice = [{ kind = \"constant\", z = 10.0 }, \
+              { kind = \"step\", z0 = 10.0, z1 = { uniform = [12.0, 20.0] }, t_step = 5.0 }]\n\
+            [[dispersion]]\nkey = \"initial.z\"\nlinked = true\nchoice = [{ uniform = [9.0, 11.0] }, 30.0]\n";
+        let p = plan(body);
+        assert_eq!(p.total, 60);
+        let mut kinds = [0; 2];
+        for i in 0..30 {
+            let s = p.scenario(i).unwrap();
+            let z0 = s.initial.eta[2];
+            match s.reference.depth {
+                DepthTrajectory::Constant { z } => {
+                    assert_eq!(z, 10.0);
+                    assert!((9.0..11.0).contains(&z0), "linked option 0: {z0}");
+                    kinds[0] += 1;
+                }
+                DepthTrajectory::Step { z1, .. } => {
+                    assert!((12.0..20.0).contains(&z1), "template drawn: {z1}");
+                    assert_eq!(z0, 30.0, "linked option 1");
+                    kinds[1] += 1;
+                }
+                ref other => panic!("{other:?}"),
+            }
+            // Paired: the second controller sees the same case.
+            let t = p.scenario(30 + i).unwrap();
+            assert_eq!((t.reference.depth.clone(), t.initial), (s.reference.depth, s.initial));
+            assert_eq!(t.controller.kind(), "sliding-mode");
+        }
+        assert!(kinds[0] > 5 && kinds[1] > 5, "{kinds:?}");
+        // An option the scenario rejects, and a bad template, are found before any run.
+        for bad in [
+            r#"{ kind = "step", z0 = 10.0 }"#,
+            r#"{ kind = "constant", z = { uniform = [3.0, 1.0] } }"#,
+        ] {
+            let text = format!(
+                "name = \"u\"\nbase = \"depth-pid-step\"\nruns = 2\n[[dispersion]]\n\
+                 key = \"reference.depth\"\nchoice = [{{ kind = \"paper\" }}, {bad}]\n"
+            );
+            let e = Plan::from_source(TomlSource::new("u.toml", text), Path::new("."))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("dispersion.0.choice.1"), "{e}");
+        }
     }
 
     #[test]
