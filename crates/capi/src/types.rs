@@ -565,6 +565,8 @@ impl From<&AuvdivePvsAutopilotGains> for PvsAutopilotGains {
             phi_b: g.phi_b,
             k_d: g.k_d,
             k_sigma: g.k_sigma,
+            // The C struct has no vehicle: the peer's signs (its REMUS 100).
+            ..PvsAutopilotGains::default()
         }
     }
 }

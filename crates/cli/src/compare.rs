@@ -2,6 +2,7 @@
 //! metrics table (CSV and Markdown) and overlay plots of depth error, pitch and fin angle.
 
 use crate::figures::{col, col_deg, panel, write_figure};
+use auvdive_core::controllers::ReferenceFilter;
 use auvdive_core::vehicles::Plant;
 use auvdive_plot::Series;
 use auvdive_sim::controller::{AnyController, CONTROLLERS};
@@ -10,7 +11,7 @@ use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::file::ControllerSection;
-use auvdive_sim::scenario::{Scenario, build_controller};
+use auvdive_sim::scenario::{Scenario, build_controller_for};
 use auvdive_sim::toml_input::{TomlSource, parse_toml};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -27,17 +28,25 @@ pub const COMPARE_FILES: &[&str] = &[
 /// One controller's run.
 struct Entry {
     kind: String,
+    /// [`AnyController::form`] and whose gains it ran.
+    form: String,
     series: TimeSeries,
     metrics: Metrics,
     outcome: String,
 }
 
-/// The controller `kind` for `scenario`: the scenario's own (with its gains) when it names
-/// that kind, otherwise that kind with its default gains.
-fn controller_for(scenario: &Scenario, kind: &str) -> Result<AnyController, auvdive_sim::Error> {
-    if scenario.controller.kind() == kind {
-        return Ok(scenario.controller.clone());
-    }
+/// The controller `entry` (`KIND` or `KIND:FORM`) for `scenario`: the scenario's own (with its
+/// gains) when it names that kind, otherwise that kind with its default gains; with the
+/// vehicle's signs, and `FORM` the pvs-autopilot's `reference_filter` (`peer` or `none`).
+/// Returns the controller and whose gains it runs.
+fn controller_for(
+    scenario: &Scenario,
+    entry: &str,
+) -> Result<(AnyController, &'static str), auvdive_sim::Error> {
+    let (kind, form) = match entry.split_once(':') {
+        Some((k, f)) => (k, Some(f)),
+        None => (entry, None),
+    };
     let src = TomlSource::new("--controllers", format!("kind = {kind:?}\n"));
     if !CONTROLLERS.iter().any(|(k, _)| *k == kind) {
         let known: Vec<_> = CONTROLLERS.iter().map(|c| c.0).collect();
@@ -47,8 +56,47 @@ fn controller_for(scenario: &Scenario, kind: &str) -> Result<AnyController, auvd
             &format!("is not a controller (known: {})", known.join(", ")),
         ));
     }
-    let section: ControllerSection = parse_toml(&src)?;
-    build_controller(&src, &section)
+    let own = scenario.controller.kind() == kind;
+    let gains = if own {
+        "scenario gains"
+    } else {
+        "default gains"
+    };
+    let Some(form) = form else {
+        if own {
+            return Ok((scenario.controller.clone(), gains));
+        }
+        let section: ControllerSection = parse_toml(&src)?;
+        return Ok((
+            build_controller_for(&src, &section, scenario.plant.vehicle())?,
+            gains,
+        ));
+    };
+    if kind != "pvs-autopilot" || !matches!(form, "peer" | "none") {
+        return Err(src.invalid(
+            "controllers",
+            format!("{entry:?}"),
+            "names a form only pvs-autopilot has (pvs-autopilot:peer or pvs-autopilot:none)",
+        ));
+    }
+    let mut section = match &scenario.file.controller {
+        s @ ControllerSection::PvsAutopilot { .. } => s.clone(),
+        _ => parse_toml(&src)?,
+    };
+    if let ControllerSection::PvsAutopilot {
+        reference_filter, ..
+    } = &mut section
+    {
+        *reference_filter = if form == "none" {
+            ReferenceFilter::None
+        } else {
+            ReferenceFilter::Peer
+        };
+    }
+    Ok((
+        build_controller_for(&src, &section, scenario.plant.vehicle())?,
+        gains,
+    ))
 }
 
 fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
@@ -73,7 +121,14 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     let mut built = Vec::new();
     for k in &kinds {
         match controller_for(&scenario, k) {
-            Ok(c) => built.push((k.to_string(), c)),
+            Ok((c, gains)) => {
+                let form = [c.form(), gains.to_owned()]
+                    .into_iter()
+                    .filter(|f| !f.is_empty())
+                    .collect::<Vec<_>>()
+                    .join("; ");
+                built.push((k.to_string(), form, c));
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 return e.exit_code();
@@ -95,7 +150,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         return e.exit_code();
     }
     let mut entries = Vec::new();
-    for (kind, c) in built {
+    for (kind, form, c) in built {
         eprintln!("running {} with {kind} ...", scenario.name());
         let mut obs = (
             TimeSeries::new(scenario.settings.record_every, c.diagnostic_names()),
@@ -109,6 +164,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         series.finish();
         entries.push(Entry {
             kind,
+            form,
             series,
             metrics: m.metrics(),
             outcome: report.outcome.describe(),
@@ -116,10 +172,10 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     }
     let tr = scenario.settings.transient;
     let mut csv = String::from(
-        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd\n",
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,form\n",
     );
     let mut md = format!(
-        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
         scenario.name()
     );
     for e in &entries {
@@ -127,7 +183,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},\"{}\",{},{},{},{},{},{},{},{}",
+            "{},\"{}\",{},{},{},{},{},{},{},{},\"{}\"",
             e.kind,
             e.outcome.replace('"', "'"),
             cell(m.rms_depth_error),
@@ -137,12 +193,14 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             m.saturation_fraction,
             m.control_effort,
             m.delta_s_total_variation,
-            m.max_abs_delta_s_cmd
+            m.max_abs_delta_s_cmd,
+            e.form.replace('"', "'")
         );
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} |",
+            "| {} | {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} |",
             e.kind,
+            e.form,
             e.outcome,
             opt(m.rms_depth_error, 1.0, 4),
             opt(m.max_depth_error, 1.0, 4),

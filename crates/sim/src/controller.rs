@@ -81,6 +81,19 @@ impl AnyController {
         }
     }
 
+    /// Which form of the controller this is, where a kind has several (`compare`'s `form`
+    /// column); empty for a kind with one form.
+    pub fn form(&self) -> String {
+        match self {
+            Self::PvsAutopilot(c) => format!(
+                "reference_filter = {}, rudder sign {:+} (vehicle)",
+                c.options().reference_filter.name(),
+                c.gains().rudder_sign
+            ),
+            _ => String::new(),
+        }
+    }
+
     /// Names of the diagnostic columns.
     pub fn diagnostic_names(&self) -> &'static [&'static str] {
         match self {

@@ -300,6 +300,7 @@ pub fn run_with(
                 &x,
                 &faults::current_at(&scenario.faults, t, &scenario.environment),
             );
+            events.note_water_track(t, sensors.water_track_lost());
             // On a refused frame the controller is not called: its adaptation is frozen, the
             // command held (unless a fallback of the supervisor takes over).
             (command, health) = supervisor.control(

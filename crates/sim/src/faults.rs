@@ -26,16 +26,19 @@ pub enum Channel {
     Velocity,
     /// x, y [m].
     Position,
+    /// Water-track log: surge speed through water u_r [m/s].
+    WaterTrack,
 }
 
 impl Channel {
     /// Every channel, in the order of [`crate::sensors`]' state.
-    pub const ALL: [Self; 5] = [
+    pub const ALL: [Self; 6] = [
         Self::Depth,
         Self::Attitude,
         Self::Rates,
         Self::Velocity,
         Self::Position,
+        Self::WaterTrack,
     ];
 
     /// Index in [`Self::ALL`].
@@ -51,6 +54,7 @@ impl Channel {
             Self::Rates => "rates",
             Self::Velocity => "velocity",
             Self::Position => "position",
+            Self::WaterTrack => "water-track",
         }
     }
 }
@@ -299,6 +303,9 @@ pub fn propeller_lost(faults: &[Fault], t: f64) -> bool {
         .any(|f| f.active(t) && matches!(f.kind, FaultKind::PropellerLoss))
 }
 
+/// The fallback named when the water-track channel is lost.
+pub const WATER_TRACK_FALLBACK: &str = "u_r from the current estimate (water-track lost)";
+
 /// Something that happened during a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Event {
@@ -337,6 +344,7 @@ pub struct EventLog {
     active: Vec<bool>,
     health: Health,
     stale: Option<StaleChannel>,
+    water_track_lost: bool,
     /// Events in time order.
     pub events: Vec<Event>,
     /// First time a fallback engaged, and which.
@@ -353,10 +361,33 @@ impl EventLog {
             active: vec![false; faults.len()],
             health: Health::Ok,
             stale: None,
+            water_track_lost: false,
             events: Vec::new(),
             first_fallback: None,
             aborted: None,
         }
+    }
+
+    /// Whether the water-track channel is lost at `t` ([`crate::sensors::Sensors::water_track_lost`]);
+    /// logs each change, and the first loss as a fallback (u_r from the current estimate).
+    pub fn note_water_track(&mut self, t: f64, lost: bool) {
+        self.fault_edges(t);
+        if lost == self.water_track_lost {
+            return;
+        }
+        self.water_track_lost = lost;
+        let what = if lost {
+            if self.first_fallback.is_none() {
+                self.first_fallback = Some((t, WATER_TRACK_FALLBACK.to_owned()));
+            }
+            "water-track lost: u_r from the current estimate"
+        } else {
+            "water-track recovered: u_r measured"
+        };
+        self.events.push(Event {
+            t,
+            what: what.to_owned(),
+        });
     }
 
     /// The channel the guard found frozen at this control step (names the hold).

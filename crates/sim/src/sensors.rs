@@ -1,7 +1,17 @@
 //! Sensor models between the plant and the controller, per channel (depth, attitude, rates,
-//! velocity, position): a delay, a sample rate with dropout, bias, drift, seeded Gaussian
-//! noise and quantization, then the scheduled sensor faults. A channel without a model
+//! velocity, position, water track): a delay, a sample rate with dropout, bias, drift, seeded
+//! Gaussian noise and quantization, then the scheduled sensor faults. A channel without a model
 //! passes the true value through unchanged.
+//!
+//! The water-track log measures the surge speed through water u_r. When it is lost (a
+//! non-finite reading, or a reading frozen while the measured ground surge moves), u_r comes
+//! from the current estimate instead: while the log is valid, the difference d = u − u_r
+//! between the measured ground surge and the water-track surge is the along-track current
+//! (R(Θ)ᵀ·v_c)ₓ, stored as a horizontal NED current d/cos θ·(cos ψ, sin ψ) low-passed over
+//! [`CURRENT_ESTIMATE_TAU_S`]; when lost, u_r = u − cos θ·(cos ψ·ĉ_N + sin ψ·ĉ_E) with the measured
+//! attitude. Only the along-track component is ever observed, so the estimate is exact on the
+//! heading it was made on and degrades as cos Δψ after a turn; before any valid reading it is
+//! zero (u_r = u).
 
 use crate::faults::{Channel, Fault, FaultKind};
 use auvdive_core::controllers::Measurement;
@@ -48,6 +58,8 @@ pub struct SensorsSection {
     pub velocity: Option<SensorSpec>,
     /// x, y.
     pub position: Option<SensorSpec>,
+    /// u_r (water-track log).
+    pub water_track: Option<SensorSpec>,
 }
 
 impl SensorsSection {
@@ -59,6 +71,7 @@ impl SensorsSection {
             Channel::Rates => self.rates.as_ref(),
             Channel::Velocity => self.velocity.as_ref(),
             Channel::Position => self.position.as_ref(),
+            Channel::WaterTrack => self.water_track.as_ref(),
         }
     }
 
@@ -77,14 +90,98 @@ pub fn true_u_r(x: &PlantState, current_ned: &Vector3<f64>) -> f64 {
     x.nu[0] - current_in_body(&attitude, current_ned)[0]
 }
 
-/// The true values of a channel (up to three).
-fn truth(c: Channel, x: &PlantState) -> [f64; 3] {
+/// Time constant [s] of the low-pass on the current estimate that stands in for a lost
+/// water-track (long against the noise of one reading, short against a current's change).
+pub const CURRENT_ESTIMATE_TAU_S: f64 = 10.0;
+/// A water-track reading bitwise unchanged this long [s] (at least two samples of a slow log)
+/// is suspect …
+const WATER_TRACK_FROZEN_S: f64 = 0.5;
+/// … and lost when the measured ground surge moved by more than this [m/s] meanwhile.
+const WATER_TRACK_FROZEN_MARGIN: f64 = 0.02;
+
+/// The water-track channel's validity and the current estimate that replaces it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct WaterTrack {
+    /// Bits of the last reading, how long it has repeated [s], the ground surge when it began
+    /// repeating [m/s], and whether it was declared frozen.
+    last_bits: u64,
+    repeated_s: f64,
+    u_at_repeat: f64,
+    frozen: bool,
+    /// Horizontal NED current estimate (ĉ_N, ĉ_E) [m/s]; `None` before a valid reading.
+    current: Option<[f64; 2]>,
+    last_t: Option<f64>,
+    lost: bool,
+    frozen_s: f64,
+}
+
+impl WaterTrack {
+    fn new(spec: &SensorSpec) -> Self {
+        Self {
+            last_bits: u64::MAX,
+            repeated_s: 0.0,
+            u_at_repeat: f64::NAN,
+            frozen: false,
+            current: None,
+            last_t: None,
+            lost: false,
+            frozen_s: if spec.rate_hz > 0.0 {
+                WATER_TRACK_FROZEN_S.max(2.0 / spec.rate_hz)
+            } else {
+                WATER_TRACK_FROZEN_S
+            },
+        }
+    }
+
+    /// Check the reading in `m.u_r` against the other measurements of `m` and replace it by
+    /// the current estimate when it is lost.
+    fn update(&mut self, t: f64, m: &mut Measurement) {
+        let dt = self.last_t.map_or(0.0, |t0| t - t0);
+        self.last_t = Some(t);
+        let u = m.nu[0];
+        let bits = m.u_r.to_bits();
+        if bits == self.last_bits && m.u_r.is_finite() {
+            self.repeated_s += dt;
+            self.frozen |= self.repeated_s >= self.frozen_s
+                && (u - self.u_at_repeat).abs() > WATER_TRACK_FROZEN_MARGIN;
+        } else {
+            self.last_bits = bits;
+            self.repeated_s = 0.0;
+            self.u_at_repeat = u;
+            self.frozen = false;
+        }
+        let (theta, psi) = (m.eta[4], m.eta[5]);
+        let cos_theta = theta.cos().abs().max(1e-3);
+        self.lost = !m.u_r.is_finite() || self.frozen;
+        if self.lost {
+            let c = self.current.unwrap_or([0.0; 2]);
+            m.u_r = u - cos_theta * (psi.cos() * c[0] + psi.sin() * c[1]);
+            return;
+        }
+        let d = u - m.u_r;
+        if !(d.is_finite() && psi.is_finite()) {
+            return;
+        }
+        let sample = [d / cos_theta * psi.cos(), d / cos_theta * psi.sin()];
+        self.current = Some(match self.current {
+            None => sample,
+            Some(c) => {
+                let a = (dt / CURRENT_ESTIMATE_TAU_S).min(1.0);
+                [c[0] + a * (sample[0] - c[0]), c[1] + a * (sample[1] - c[1])]
+            }
+        });
+    }
+}
+
+/// The true values of a channel (up to three); `u_r` is the true speed through water.
+fn truth(c: Channel, x: &PlantState, u_r: f64) -> [f64; 3] {
     match c {
         Channel::Depth => [x.eta[2], 0.0, 0.0],
         Channel::Attitude => [x.eta[3], x.eta[4], x.eta[5]],
         Channel::Rates => [x.nu[3], x.nu[4], x.nu[5]],
         Channel::Velocity => [x.nu[0], x.nu[1], x.nu[2]],
         Channel::Position => [x.eta[0], x.eta[1], 0.0],
+        Channel::WaterTrack => [u_r, 0.0, 0.0],
     }
 }
 
@@ -98,6 +195,7 @@ fn write(c: Channel, v: &[f64; 3], m: &mut Measurement) {
             m.eta[0] = v[0];
             m.eta[1] = v[1];
         }
+        Channel::WaterTrack => m.u_r = v[0],
     }
 }
 
@@ -135,6 +233,8 @@ pub struct Sensors {
     faults: Vec<Fault>,
     /// Per fault: a one-frame NaN fault has fired.
     fired: Vec<bool>,
+    /// The water-track channel's check and fallback, when it has a model or a fault.
+    water_track: Option<WaterTrack>,
 }
 
 impl Sensors {
@@ -173,7 +273,12 @@ impl Sensors {
             .filter(|f| sensor_of(&f.kind).is_some())
             .copied()
             .collect();
+        let water_track = channels
+            .iter()
+            .find(|(c, _)| *c == Channel::WaterTrack)
+            .map(|(_, st)| WaterTrack::new(&st.spec));
         Self {
+            water_track,
             channels,
             fired: vec![false; faults.len()],
             faults,
@@ -181,13 +286,15 @@ impl Sensors {
     }
 
     /// What the controller measures at `t` of the true state `x` in the current `current_ned`
-    /// [m/s] (which sets the speed through water u_r).
+    /// [m/s] (which sets the speed through water u_r). A lost water-track gives u_r from the
+    /// current estimate ([`Self::water_track_lost`] says so).
     pub fn measure(&mut self, t: f64, x: &PlantState, current_ned: &Vector3<f64>) -> Measurement {
         let mut m = Measurement::still_water(t, x.eta, x.nu);
-        m.u_r = true_u_r(x, current_ned);
+        let u_r = true_u_r(x, current_ned);
+        m.u_r = u_r;
         for (c, st) in &mut self.channels {
             let c = *c;
-            let now = truth(c, x);
+            let now = truth(c, x, u_r);
             if st.max_delay > 0.0 {
                 st.history.push_back((t, now));
                 while st.history.len() > 1 && st.history[1].0 <= t - st.max_delay {
@@ -274,7 +381,16 @@ impl Sensors {
             }
             write(c, &out, &mut m);
         }
+        if let Some(w) = &mut self.water_track {
+            w.update(t, &mut m);
+        }
         m
+    }
+
+    /// Whether the last [`Self::measure`] found the water-track lost (its u_r then comes from
+    /// the current estimate).
+    pub fn water_track_lost(&self) -> bool {
+        self.water_track.is_some_and(|w| w.lost)
     }
 }
 
@@ -287,5 +403,125 @@ pub fn sensor_of(k: &FaultKind) -> Option<Channel> {
         | FaultKind::SensorNan { sensor }
         | FaultKind::SensorDelayed { sensor, .. } => Some(sensor),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auvdive_core::nalgebra::Vector6;
+
+    /// Cruising north at 1.5 m/s over ground in a 0.3 m/s head current: u_r = 1.8 m/s.
+    fn cruise(u: f64) -> (PlantState, Vector3<f64>) {
+        let x = PlantState {
+            eta: Vector6::new(0.0, 0.0, 10.0, 0.0, 0.0, 0.0),
+            nu: Vector6::new(u, 0.0, 0.0, 0.0, 0.0, 0.0),
+            actuators: Default::default(),
+        };
+        (x, Vector3::new(-0.3, 0.0, 0.0))
+    }
+
+    fn water_track(spec: SensorSpec) -> SensorsSection {
+        SensorsSection {
+            water_track: Some(spec),
+            ..SensorsSection::default()
+        }
+    }
+
+    fn fault(kind: FaultKind, t_start: f64) -> Fault {
+        Fault {
+            t_start,
+            duration: None,
+            kind,
+        }
+    }
+
+    #[test]
+    fn water_track_bias_and_noise_change_u_r_and_nothing_else() {
+        let (x, c) = cruise(1.5);
+        let mut plain = Sensors::new(&SensorsSection::default(), &[], 1);
+        assert_eq!(plain.measure(0.0, &x, &c).u_r, 1.8);
+        let mut biased = Sensors::new(
+            &water_track(SensorSpec {
+                bias: 0.05,
+                ..SensorSpec::default()
+            }),
+            &[],
+            1,
+        );
+        let m = biased.measure(0.0, &x, &c);
+        assert!((m.u_r - 1.85).abs() < 1e-12, "{}", m.u_r);
+        assert_eq!(m.nu[0], 1.5);
+        let mut noisy = Sensors::new(
+            &water_track(SensorSpec {
+                noise_std: 0.02,
+                ..SensorSpec::default()
+            }),
+            &[],
+            1,
+        );
+        let e: Vec<f64> = (0..2000)
+            .map(|k| noisy.measure(k as f64 * 0.01, &x, &c).u_r - 1.8)
+            .collect();
+        let mean = e.iter().sum::<f64>() / e.len() as f64;
+        let std = (e.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / e.len() as f64).sqrt();
+        assert!(
+            mean.abs() < 0.003 && (std - 0.02).abs() < 0.002,
+            "{mean} {std}"
+        );
+        assert!(!noisy.water_track_lost());
+    }
+
+    #[test]
+    fn a_lost_water_track_gives_u_r_from_the_current_estimate() {
+        let (x, c) = cruise(1.5);
+        let off = fault(
+            FaultKind::SensorOff {
+                sensor: Channel::WaterTrack,
+            },
+            1.0,
+        );
+        let mut s = Sensors::new(&SensorsSection::default(), &[off], 1);
+        for k in 0..100 {
+            let m = s.measure(k as f64 * 0.01, &x, &c);
+            assert_eq!(m.u_r, 1.8);
+            assert!(!s.water_track_lost());
+        }
+        // Lost: the estimate (−0.3 m/s north, from u − u_r) gives u_r on any later heading.
+        let mut turned = x;
+        turned.eta[5] = 0.5;
+        let m = s.measure(1.0, &turned, &c);
+        assert!(s.water_track_lost());
+        assert!(
+            (m.u_r - (1.5 + 0.3 * 0.5f64.cos())).abs() < 1e-12,
+            "{}",
+            m.u_r
+        );
+        assert!(m.is_finite());
+    }
+
+    #[test]
+    fn a_stuck_water_track_is_lost_once_the_ground_surge_moves() {
+        let stuck = fault(
+            FaultKind::SensorStuck {
+                sensor: Channel::WaterTrack,
+            },
+            1.0,
+        );
+        let mut s = Sensors::new(&SensorsSection::default(), &[stuck], 1);
+        let c = cruise(1.5).1;
+        let mut lost_at = None;
+        for k in 0..300 {
+            let t = k as f64 * 0.01;
+            // Accelerating at 0.1 m/s² from t = 1 s.
+            let (x, _) = cruise(1.5 + 0.1 * (t - 1.0).max(0.0));
+            let m = s.measure(t, &x, &c);
+            if s.water_track_lost() && lost_at.is_none() {
+                lost_at = Some(t);
+                assert!((m.u_r - (x.nu[0] + 0.3)).abs() < 1e-9, "{}", m.u_r);
+            }
+        }
+        let t = lost_at.expect("a stuck water track must be found");
+        assert!((1.2..=1.6).contains(&t), "lost at {t}");
     }
 }

@@ -76,6 +76,11 @@ const EXPECTED: &[(&str, &str, Detection)] = &[
     ("propeller-loss", "degraded", None),
     ("current-step", "tolerated", None),
     ("buoyancy-step", "tolerated", None),
+    (
+        "water-track-off",
+        "degraded",
+        Some((0.0, "u_r from the current estimate")),
+    ),
 ];
 
 #[test]

@@ -24,7 +24,9 @@ pub use nn_backstepping_robust::{
     NnBacksteppingRobustOptions,
 };
 pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
-pub use pvs_autopilot::{PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains};
+pub use pvs_autopilot::{
+    PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains, PvsAutopilotOptions, ReferenceFilter,
+};
 pub use sliding_mode::{SlidingMode, SlidingModeDiagnostics, SlidingModeGains};
 
 use crate::state::Actuators;

@@ -17,6 +17,19 @@
 //! j_d = ω³(ψ_ref − ψ_d) − (2ζ+1)ω²·r_d − (2ζ+1)ω·a_d is integrated by forward Euler
 //! (ψ_d, r_d, a_d in that order, from the old values) and r_d is clipped to ±r_max.
 //!
+//! **Vehicle signs.** The peer's laws are written for its own REMUS 100 (N_uuδr > 0: δr > 0 turns
+//! to starboard, r > 0; M_uuδs < 0). On a vehicle with the other rudder convention (Prestero's
+//! N_uuδr = −6.15) the same δr turns the other way and the heading loop is positive feedback:
+//! ψ runs off with the rudder saturated. The commands are therefore multiplied by
+//! [`PvsAutopilotGains::rudder_sign`] = sign(N_uuδr) and [`PvsAutopilotGains::stern_plane_sign`]
+//! = −sign(M_uuδs), which the simulator sets from the vehicle; both are +1 on the peer's vehicle,
+//! where the product is exact and a run stays bit-identical to the peer's.
+//!
+//! **Depth reference.** [`ReferenceFilter::Peer`] (default) is step 1 above; it lags a moving
+//! reference (by ż_d/ω_z in steady state, 2 m at 0.04 m/s). [`ReferenceFilter::None`] uses z_ref
+//! directly and adds the pitch that gives the reference's dive rate,
+//! θ_ff = −asin(ż_d/max(u, u_min)) (ż ≈ −u·sin θ), to θ_d.
+//!
 //! There is no command saturation (the vehicle saturates its actual actuator states). The
 //! propeller command is the reference rpm. Floating-point operations follow the peer's order,
 //! so a run reproduces the peer's to round-off.
@@ -75,7 +88,53 @@ pub struct PvsAutopilotGains {
     pub k_d: f64,
     /// Switching gain K_σ [rad/s²]. PVS `K_sigma = 0.05`.
     pub k_sigma: f64,
+    /// The vehicle's rudder sign, sign(N_uuδr) [-]: +1 on the peer's vehicle, −1 on
+    /// Prestero's REMUS. Not a scenario key: the simulator sets it from the vehicle.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub rudder_sign: f64,
+    /// The vehicle's stern-plane sign, −sign(M_uuδs) [-]: +1 on both REMUS models. Not a
+    /// scenario key: the simulator sets it from the vehicle.
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub stern_plane_sign: f64,
 }
+
+/// How the depth reference reaches the outer loop of [`PvsAutopilot`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum ReferenceFilter {
+    /// The peer's first-order low-pass of z_ref at ω_z, starting at z = 0.
+    #[default]
+    Peer,
+    /// z_ref directly, with the dive-rate pitch feed-forward from ż_d.
+    None,
+}
+
+impl ReferenceFilter {
+    /// The name as written in scenario files and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Peer => "peer",
+            Self::None => "none",
+        }
+    }
+}
+
+/// How [`PvsAutopilot`] is run (beside its gains).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct PvsAutopilotOptions {
+    /// The depth reference form; default the peer's.
+    pub reference_filter: ReferenceFilter,
+}
+
+/// Smallest surge speed [m/s] the dive-rate feed-forward divides by (at rest no pitch gives a
+/// dive rate, and |ż_d/u| ≥ 1 would have no asin).
+const FF_U_MIN: f64 = 0.5;
+/// Largest feed-forward pitch [rad] (45°): beyond it the depth loop is on its own.
+const FF_THETA_MAX: f64 = core::f64::consts::FRAC_PI_4;
 
 impl Default for PvsAutopilotGains {
     fn default() -> Self {
@@ -97,6 +156,8 @@ impl Default for PvsAutopilotGains {
             phi_b: 0.1,
             k_d: 0.5,
             k_sigma: 0.05,
+            rudder_sign: 1.0,
+            stern_plane_sign: 1.0,
         }
     }
 }
@@ -120,6 +181,18 @@ impl PvsAutopilotGains {
         ParamError::positive("phi_b", self.phi_b)?;
         ParamError::non_negative("k_d", self.k_d)?;
         ParamError::non_negative("k_sigma", self.k_sigma)?;
+        for (name, v) in [
+            ("rudder_sign", self.rudder_sign),
+            ("stern_plane_sign", self.stern_plane_sign),
+        ] {
+            if v != 1.0 && v != -1.0 {
+                return Err(ParamError {
+                    name,
+                    value: v,
+                    requirement: "+1 or -1",
+                });
+            }
+        }
         Ok(())
     }
 }
@@ -198,6 +271,7 @@ struct State {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PvsAutopilot {
     gains: PvsAutopilotGains,
+    options: PvsAutopilotOptions,
     /// ω_ψ³ of the reference model, PVS `wn**3` (C `pow`), evaluated once.
     omega_psi_cubed: f64,
     state: State,
@@ -208,9 +282,18 @@ impl PvsAutopilot {
     /// Build with validated gains; every internal state starts at 0 (so z_d starts at the
     /// surface, as in PVS, not at the vehicle's depth).
     pub fn new(gains: PvsAutopilotGains) -> Result<Self, ParamError> {
+        Self::with_options(gains, PvsAutopilotOptions::default())
+    }
+
+    /// Build with validated gains and `options`.
+    pub fn with_options(
+        gains: PvsAutopilotGains,
+        options: PvsAutopilotOptions,
+    ) -> Result<Self, ParamError> {
         gains.validate()?;
         Ok(Self {
             gains,
+            options,
             omega_psi_cubed: libm::pow(gains.omega_psi, 3.0),
             state: State::default(),
             last: ControlOutput::default(),
@@ -220,6 +303,11 @@ impl PvsAutopilot {
     /// The gains.
     pub fn gains(&self) -> &PvsAutopilotGains {
         &self.gains
+    }
+
+    /// The options.
+    pub fn options(&self) -> &PvsAutopilotOptions {
+        &self.options
     }
 }
 
@@ -243,8 +331,25 @@ impl Controller for PvsAutopilot {
         let psi_ref = reference.psi_d;
 
         // Depth: low-pass reference (exact discretization), PI → θ_d, PID + heave feedback.
-        let z_d = libm::exp(-h * g.omega_z) * s.z_d + (1.0 - libm::exp(-h * g.omega_z)) * z_ref;
-        let theta_d = g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int);
+        let (z_d, theta_ff) = match self.options.reference_filter {
+            ReferenceFilter::Peer => (
+                libm::exp(-h * g.omega_z) * s.z_d + (1.0 - libm::exp(-h * g.omega_z)) * z_ref,
+                0.0,
+            ),
+            ReferenceFilter::None => {
+                let u = libm::fmax(m.nu[0], FF_U_MIN);
+                let ff = -libm::asin(libm::fmax(-1.0, libm::fmin(1.0, reference.z_d[1] / u)));
+                (
+                    z_ref,
+                    libm::fmax(-FF_THETA_MAX, libm::fmin(FF_THETA_MAX, ff)),
+                )
+            }
+        };
+        let theta_d = match self.options.reference_filter {
+            // The peer's expression as it is (adding 0.0 would not change bits, but stay plain).
+            ReferenceFilter::Peer => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int),
+            ReferenceFilter::None => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int) + theta_ff,
+        };
         let e_theta = ssa(theta - theta_d);
         let delta_s = -g.kp_theta * e_theta - g.kd_theta * q - g.ki_theta * s.theta_int - g.k_w * w;
         let z_int = s.z_int + h * (z - z_d);
@@ -283,9 +388,10 @@ impl Controller for PvsAutopilot {
             r_d = -g.r_max;
         }
 
+        // Exact when the signs are +1 (the peer's vehicle).
         let command = Actuators {
-            delta_s: -delta_s,
-            delta_r,
+            delta_s: -delta_s * g.stern_plane_sign,
+            delta_r: delta_r * g.rudder_sign,
             n: reference.n_d,
         };
         let next = State {

@@ -5,7 +5,7 @@ use crate::reference::DepthTrajectory;
 use auvdive_core::controllers::nn_backstepping::{Bounding, DerivativeMode};
 use auvdive_core::controllers::{
     BacksteppingGains, DepthPidGains, NnBacksteppingGains, NnBacksteppingRobustGains,
-    PvsAutopilotGains, SlidingModeGains,
+    PvsAutopilotGains, ReferenceFilter, SlidingModeGains,
 };
 use serde::{Deserialize, Serialize};
 
@@ -250,6 +250,10 @@ pub enum ControllerSection {
         /// Gains.
         #[serde(default)]
         gains: PvsAutopilotGains,
+        /// `peer` (the peer's low-passed depth reference, default) or `none` (z_d directly,
+        /// with the dive-rate feed-forward).
+        #[serde(default)]
+        reference_filter: ReferenceFilter,
     },
     /// The paper's design made saturation-aware (docs/robust-controller.md).
     NnBacksteppingRobust {

@@ -11,7 +11,8 @@ use crate::vehicle::{FinFile, Vehicle, VehicleFile};
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisBlock, BasisPreset};
 use auvdive_core::controllers::{
     Backstepping, DepthPid, NnBackstepping, NnBacksteppingOptions, NnBacksteppingRobust,
-    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, Reference, SlidingMode,
+    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, PvsAutopilotOptions,
+    Reference, SlidingMode,
 };
 use auvdive_core::environment::{Environment, PitchDisturbance};
 use auvdive_core::integrators::Integrator;
@@ -19,7 +20,7 @@ use auvdive_core::math::deg2rad;
 use auvdive_core::nalgebra::{Vector3, Vector6};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::{
-    DivingModel, DivingOptions, HeaveMode, Kinematics, SixDof, SurgeMode,
+    DivingModel, DivingOptions, HeaveMode, Kinematics, RigidBodyModel, SixDof, SurgeMode,
 };
 use file::{
     BasisSpec, ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode,
@@ -274,7 +275,7 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
-        let controller = build_controller(src, &file.controller)?;
+        let controller = build_controller_for(src, &file.controller, &vehicle.model)?;
         let reference = reference(src, &file)?;
         let environment = environment(src, &file)?;
         validate_sensors(src, &file.sensors)?;
@@ -587,6 +588,29 @@ pub fn build_controller(src: &TomlSource, section: &ControllerSection) -> Result
     controller(src, section)
 }
 
+/// [`build_controller`] for `vehicle`: laws written for one rudder or stern-plane convention
+/// (the peer's autopilot) get the vehicle's signs (N_uuδr, M_uuδs).
+pub fn build_controller_for(
+    src: &TomlSource,
+    section: &ControllerSection,
+    vehicle: &impl RigidBodyModel,
+) -> Result<AnyController> {
+    let mut section = section.clone();
+    if let ControllerSection::PvsAutopilot { gains, .. } = &mut section {
+        gains.rudder_sign = if vehicle.n_uu_delta_r() < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+        gains.stern_plane_sign = if vehicle.m_uu_delta_s() > 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
+    }
+    controller(src, &section)
+}
+
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
     match c {
         ControllerSection::OpenLoop { schedule } => {
@@ -659,9 +683,17 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
                 .map(|c| AnyController::NnBackstepping(Box::new(c)))
                 .map_err(|e| src.param_error("controller.gains", &e))
         }
-        ControllerSection::PvsAutopilot { gains } => PvsAutopilot::new(*gains)
-            .map(AnyController::PvsAutopilot)
-            .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::PvsAutopilot {
+            gains,
+            reference_filter,
+        } => PvsAutopilot::with_options(
+            *gains,
+            PvsAutopilotOptions {
+                reference_filter: *reference_filter,
+            },
+        )
+        .map(AnyController::PvsAutopilot)
+        .map_err(|e| src.param_error("controller.gains", &e)),
         ControllerSection::NnBacksteppingRobust { gains, basis } => {
             let options = match basis {
                 Some(b) => NnBacksteppingRobustOptions {
