@@ -13,6 +13,7 @@ use auvdive_core::controllers::{
     NnBacksteppingRobust, NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PvsAutopilot,
     PvsAutopilotGains,
 };
+use auvdive_core::vehicles::RigidBodyModel;
 use robust::{Outcome, Scenario};
 
 fn robust_run(s: &Scenario) -> (Outcome, NnBacksteppingRobustGains) {
@@ -26,10 +27,12 @@ fn robust_run(s: &Scenario) -> (Outcome, NnBacksteppingRobustGains) {
 }
 
 fn pvs_run(s: &Scenario) -> Outcome {
-    robust::run(
-        s,
-        &mut PvsAutopilot::new(PvsAutopilotGains::default()).unwrap(),
-    )
+    // The vehicle's rudder sign, as the simulator sets it (Prestero: N_uuδr < 0).
+    let gains = PvsAutopilotGains {
+        rudder_sign: robust::vehicle(s).n_uu_delta_r().signum(),
+        ..PvsAutopilotGains::default()
+    };
+    robust::run(s, &mut PvsAutopilot::new(gains).unwrap())
 }
 
 /// Robust completes below the surface within its fin limit; returns (robust, pvs) RMS.
@@ -113,7 +116,8 @@ fn ten_newton_negative_buoyancy_does_not_stall_it_nose_up() {
         "stalled: u = {}",
         o.min_u_after_20
     );
-    // The peer stalls here (u ≈ 0.3 m/s, sinking at 0.1 m/s); not stalling is what makes the
-    // difference, so it must show in the error.
-    assert!(o.rms_after_60 * 3.0 < p.rms_after_60);
+    // With the peer's own rudder sign the autopilot spiralled, stalled (u ≈ 0.3 m/s) and sank
+    // (12.4 m RMS, a third was asserted); with the vehicle's rudder sign it holds its heading
+    // and does 2.71 m: the robust form (1.33 m) must still beat it clearly.
+    assert!(o.rms_after_60 * 1.5 < p.rms_after_60);
 }

@@ -18,6 +18,7 @@ use auvdive_core::controllers::{
     NnBacksteppingOptions, NnBacksteppingRobust, NnBacksteppingRobustGains,
     NnBacksteppingRobustOptions, PvsAutopilot, PvsAutopilotGains, SlidingMode, SlidingModeGains,
 };
+use auvdive_core::vehicles::RigidBodyModel;
 use robust::{Outcome, Scenario};
 
 fn row(s: &Scenario, name: &str, limit: f64, o: &Outcome) {
@@ -101,7 +102,10 @@ fn comparison_table() {
         };
         bs.model.m_uu_delta_s = m;
         go(&s, "backstepping", limit, Backstepping::new(bs).unwrap());
-        let pid = PvsAutopilotGains::default();
+        let pid = PvsAutopilotGains {
+            rudder_sign: robust::vehicle(&s).n_uu_delta_r().signum(),
+            ..PvsAutopilotGains::default()
+        };
         go(
             &s,
             "pvs-autopilot (PID)",
