@@ -78,7 +78,8 @@ enum Command {
         /// Scenario file or built-in name.
         scenario: String,
         /// Comma-separated controller kinds (see `auvdive list`); the scenario's own kind runs
-        /// with the scenario's gains, the others with their defaults.
+        /// with the scenario's gains, the others with their defaults. `pvs-autopilot:none` /
+        /// `pvs-autopilot:peer` choose the peer autopilot's depth reference form.
         #[arg(long)]
         controllers: String,
         /// Output directory [default: out/compare-<scenario name>/].

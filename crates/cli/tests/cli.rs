@@ -398,3 +398,59 @@ fn compare_writes_a_row_per_controller() {
     assert!(stderr(&o).contains("pid-9000"), "{}", stderr(&o));
     assert!(!dir.path().join("cmp2").exists());
 }
+
+#[test]
+fn compare_says_which_form_of_the_peer_autopilot_ran() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.toml"), BASE).unwrap();
+    let o = auvdive(
+        &[
+            "compare",
+            "s.toml",
+            "--controllers",
+            "pvs-autopilot,pvs-autopilot:none,depth-pid",
+            "--out",
+            "cmp",
+        ],
+        dir.path(),
+    );
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(3)),
+        "{}",
+        stderr(&o)
+    );
+    let csv = std::fs::read_to_string(dir.path().join("cmp/compare.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(header.ends_with(",max_abs_delta_s_cmd,form"), "{header}");
+    let row = |k: &str| {
+        csv.lines()
+            .find(|l| l.starts_with(&format!("{k},")))
+            .unwrap_or_else(|| panic!("no row {k}: {csv}"))
+            .to_owned()
+    };
+    // Prestero's REMUS: N_uudr < 0, so the peer's law runs with the rudder sign -1.
+    let peer = row("pvs-autopilot");
+    assert!(
+        peer.ends_with("\"reference_filter = peer, rudder sign -1 (vehicle); default gains\""),
+        "{peer}"
+    );
+    let none = row("pvs-autopilot:none");
+    assert!(none.contains("reference_filter = none"), "{none}");
+    assert!(row("depth-pid").ends_with(",\"scenario gains\""), "{csv}");
+    let md = std::fs::read_to_string(dir.path().join("cmp/compare.md")).unwrap();
+    assert!(md.contains("| controller | form | outcome |"), "{md}");
+    let o = auvdive(
+        &[
+            "compare",
+            "s.toml",
+            "--controllers",
+            "sliding-mode:none",
+            "--out",
+            "cmp2",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("sliding-mode:none"), "{}", stderr(&o));
+    assert!(!dir.path().join("cmp2").exists());
+}
