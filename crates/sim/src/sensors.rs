@@ -110,6 +110,10 @@ struct WaterTrack {
     frozen: bool,
     /// Horizontal NED current estimate (ĉ_N, ĉ_E) [m/s]; `None` before a valid reading.
     current: Option<[f64; 2]>,
+    /// The estimate while a repeating reading still agreed with the ground surge: restored
+    /// when the reading is found frozen, so the frozen readings taken before the verdict do
+    /// not stay in it.
+    current_at_repeat: Option<[f64; 2]>,
     last_t: Option<f64>,
     lost: bool,
     frozen_s: f64,
@@ -123,6 +127,7 @@ impl WaterTrack {
             u_at_repeat: f64::NAN,
             frozen: false,
             current: None,
+            current_at_repeat: None,
             last_t: None,
             lost: false,
             frozen_s: if spec.rate_hz > 0.0 {
@@ -142,13 +147,19 @@ impl WaterTrack {
         let bits = m.u_r.to_bits();
         if bits == self.last_bits && m.u_r.is_finite() {
             self.repeated_s += dt;
-            self.frozen |= self.repeated_s >= self.frozen_s
-                && (u - self.u_at_repeat).abs() > WATER_TRACK_FROZEN_MARGIN;
+            let consistent = (u - self.u_at_repeat).abs() <= WATER_TRACK_FROZEN_MARGIN;
+            if consistent {
+                self.current_at_repeat = self.current;
+            } else if !self.frozen && self.repeated_s >= self.frozen_s {
+                self.frozen = true;
+                self.current = self.current_at_repeat;
+            }
         } else {
             self.last_bits = bits;
             self.repeated_s = 0.0;
             self.u_at_repeat = u;
             self.frozen = false;
+            self.current_at_repeat = self.current;
         }
         let (theta, psi) = (m.eta[4], m.eta[5]);
         let cos_theta = theta.cos().abs().max(1e-3);
@@ -518,7 +529,10 @@ mod tests {
             let m = s.measure(t, &x, &c);
             if s.water_track_lost() && lost_at.is_none() {
                 lost_at = Some(t);
-                assert!((m.u_r - (x.nu[0] + 0.3)).abs() < 1e-9, "{}", m.u_r);
+                // The readings taken while the ground surge moved by less than the margin
+                // stay in the estimate: its error is below the margin.
+                let e = m.u_r - (x.nu[0] + 0.3);
+                assert!(e.abs() < WATER_TRACK_FROZEN_MARGIN, "{e}");
             }
         }
         let t = lost_at.expect("a stuck water track must be found");

@@ -301,3 +301,39 @@ fn surfacing_aborts_where_holding_would_go_on_forever() {
         "{outcome:?} {fallback:?}"
     );
 }
+
+#[test]
+fn a_lost_water_track_is_an_event_and_its_return_another() {
+    let s = Scenario::load(&dir().join("water-track-off.toml")).unwrap();
+    let mut m = MetricsAccumulator::new(s.settings.transient, {
+        use auvdive_core::vehicles::Plant;
+        s.plant.actuators().stern_plane
+    });
+    let report = executor::run(&s, &mut m, &mut |_| {});
+    assert_eq!(report.outcome, executor::Outcome::Completed);
+    let at = |what: &str| {
+        report
+            .events
+            .events
+            .iter()
+            .find(|e| e.what == what)
+            .map(|e| e.t)
+    };
+    assert_eq!(
+        at("water-track lost: u_r from the current estimate"),
+        Some(60.0),
+        "{:?}",
+        report.events.events
+    );
+    assert_eq!(at("water-track recovered: u_r measured"), Some(80.0));
+    // The frame is not refused: the controller never held its command.
+    assert!(
+        !report
+            .events
+            .events
+            .iter()
+            .any(|e| e.what.contains("hold-last-command")),
+        "{:?}",
+        report.events.events
+    );
+}
