@@ -1196,7 +1196,10 @@ mod tests {
             }
             // Paired: the second controller sees the same case.
             let t = p.scenario(30 + i).unwrap();
-            assert_eq!((t.reference.depth.clone(), t.initial), (s.reference.depth, s.initial));
+            assert_eq!(
+                (t.reference.depth.clone(), t.initial),
+                (s.reference.depth, s.initial)
+            );
             assert_eq!(t.controller.kind(), "sliding-mode");
         }
         assert!(kinds[0] > 5 && kinds[1] > 5, "{kinds:?}");
