@@ -421,7 +421,10 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     );
     let csv = std::fs::read_to_string(dir.path().join("cmp/compare.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.ends_with(",max_abs_delta_s_cmd,form"), "{header}");
+    assert!(
+        header.ends_with(",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form"),
+        "{header}"
+    );
     let row = |k: &str| {
         csv.lines()
             .find(|l| l.starts_with(&format!("{k},")))
