@@ -7,7 +7,8 @@
 //!
 //! Steps: x₁ = z − z_d, α₁ = S(α₁⁰), α₁⁰ = (k₁x₁ − ż_d + w_z)/u (S: the smooth pitch limit of
 //! `nn_backstepping_robust`), x₂ = θ − α₁, α₂ = α̇₁ − k₂x₂ + u·x₁, x₃ = q − α₂,
-//! τ = J[−f̂_q + α̇₂ − k₃x₃ − x₂], δs = sat(τ/(M_uuδs·u²)). α̇₁ = S′(α₁⁰)(k₁(ż − ż_d) − z̈_d)/u and
+//! τ = J[−f̂_q + α̇₂ − k₃x₃ − x₂], δs = sat(τ/(M_uuδs·u_r²)) (f̂_q and the fin on the speed through
+//! water u_r, the depth kinematics on the ground surge). α̇₁ = S′(α₁⁰)(k₁(ż − ż_d) − z̈_d)/u and
 //! α̇₂ ≈ −k₂(q − α̇₁) + u(ż − ż_d) use the measured ż; α̈₁, ẇ_z and u̇ are left out. No
 //! anti-windup, no adaptation: that is the point of the baseline.
 
@@ -255,9 +256,9 @@ impl Controller for Backstepping {
         let alpha2 = alpha1_dot - g.k2 * x2 + u * x1;
         let alpha2_dot = -g.k2 * (q - alpha1_dot) + u * e1_dot;
         let x3 = q - alpha2;
-        let f_q = g.model.f_q(theta, m.nu[0], m.nu[2], q);
+        let f_q = g.model.f_q(theta, m.u_r, m.nu[2], q);
         let tau = g.model.inertia * (-f_q + alpha2_dot - g.k3 * x3 - x2);
-        let delta_s_unsat = g.model.delta_s(tau, m.nu[0], g.u_floor);
+        let delta_s_unsat = g.model.delta_s(tau, m.u_r, g.u_floor);
         let delta_s = sat(delta_s_unsat, g.fin_limit);
         let diagnostics = BacksteppingDiagnostics {
             x1,

@@ -6,7 +6,8 @@
 //! Sliding surface on pitch and pitch rate: s = (q − θ̇_c) + λ(θ − θ_c).
 //! Reaching law ṡ = −k_s·s − η·sat(s/Φ) on the nominal model J·q̇ = J·f̂_q + M_uuδs u² δs:
 //! τ = J[−f̂_q + θ̈_c − λ(q − θ̇_c) − k_s·s − η·sat(s/Φ)] with θ̈_c left out (treated as part of
-//! the uncertainty η covers), δs = sat(τ/(M_uuδs u²)). Inside the boundary layer |s| < Φ the
+//! the uncertainty η covers), δs = sat(τ/(M_uuδs u_r²)) with the speed through water u_r (fin
+//! lift and the hull terms of f̂_q depend on it; the depth kinematics on the ground surge). Inside the boundary layer |s| < Φ the
 //! switching term is linear (no chattering); outside it drives s to the layer for any model
 //! error below J·η in pitch moment.
 
@@ -152,13 +153,13 @@ impl Controller for SlidingMode {
         let theta_c_dot =
             smooth_sat_slope(a0, g.theta_max, 6) * (g.k_z * (z_dot - r.z_d[1]) - r.z_d[2]) / u;
         let s = (q - theta_c_dot) + g.lambda * (theta - theta_c);
-        let f_q = g.model.f_q(theta, m.nu[0], m.nu[2], q);
+        let f_q = g.model.f_q(theta, m.u_r, m.nu[2], q);
         let tau = g.model.inertia
             * (-f_q
                 - g.lambda * (q - theta_c_dot)
                 - g.k_s * s
                 - g.eta * sat(s / g.boundary_layer, 1.0));
-        let delta_s_unsat = g.model.delta_s(tau, m.nu[0], g.u_floor);
+        let delta_s_unsat = g.model.delta_s(tau, m.u_r, g.u_floor);
         let delta_s = sat(delta_s_unsat, g.fin_limit);
         let diagnostics = SlidingModeDiagnostics {
             x1,

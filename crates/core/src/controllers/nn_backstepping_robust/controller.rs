@@ -211,6 +211,9 @@ impl Controller for NnBacksteppingRobust {
             params_robust.u0 = u_s;
         }
         let u0 = params.u0;
+        // Fin lift, the dive rate and the stall all go with the speed through water; the depth
+        // kinematics (u₀ above) with the ground surge.
+        let u_r = if g.schedule_on_ground_speed { u } else { m.u_r };
 
         // Pitch limit on the measured speed (fin moment ∝ u², and (B − W)·sinθ eats the
         // thrust of a pitched vehicle that is not neutral); the prefilter dives no faster than
@@ -221,9 +224,9 @@ impl Controller for NnBacksteppingRobust {
         let u_dot = if first {
             0.0
         } else {
-            st.u_dot + dt / (g.speed_filter_tc + dt) * ((u - st.u_prev) / dt - st.u_dot)
+            st.u_dot + dt / (g.speed_filter_tc + dt) * ((u_r - st.u_prev) / dt - st.u_dot)
         };
-        let u_sched = u + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 };
+        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 };
         let theta_lim = pitch_limit(
             u_sched,
             g.theta_min,
@@ -231,7 +234,7 @@ impl Controller for NnBacksteppingRobust {
             g.pitch_limit_u_low,
             g.pitch_limit_u_high,
         );
-        let u_pos = if u > 0.0 { u } else { 0.0 };
+        let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
         let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
         let max_rate = if dive_rate < g.prefilter_max_rate {
             dive_rate
@@ -381,7 +384,7 @@ impl Controller for NnBacksteppingRobust {
         ) - g.k3 * x3;
 
         // Fin: amplitude and optional rate limit the design knows.
-        let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u, g.u_floor);
+        let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u_r, g.u_floor);
         let mut ds = sat(delta_s_unsat, g.fin_limit);
         if let (Some(rate), false) = (g.fin_rate_limit, first) {
             ds = sat(st.delta_s + sat(ds - st.delta_s, rate * dt), g.fin_limit);
@@ -389,7 +392,7 @@ impl Controller for NnBacksteppingRobust {
         let saturated = ds != delta_s_unsat;
         // What the fin delivers at the true speed (not the floored one of the inversion): below
         // u_floor the shortfall is a deficit for ξ₃, not an error the weights adapt on.
-        let tau = g.m_uu_delta_s * u * u * ds;
+        let tau = g.m_uu_delta_s * u_r * u_r * ds;
 
         // Compensators (implicit in the decay, so stable for any k·dt):
         // ξ̇₁ = −k₁ξ₁ − u₀(θ_c − α₁⁰ + ξ₂), ξ̇₂ = −k₂ξ₂ + (q_c − α₂⁰) + ξ₃,
@@ -515,7 +518,7 @@ impl Controller for NnBacksteppingRobust {
             c_hat_q,
             delta_s: ds,
             prev_nu: Some((m.t, nu)),
-            u_prev: u,
+            u_prev: u_r,
             u_dot,
         };
         self.last = ControlOutput {

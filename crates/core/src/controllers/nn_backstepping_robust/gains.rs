@@ -24,8 +24,13 @@ pub struct NnBacksteppingRobustGains {
     /// Use the measured surge speed max(u, u_floor) as u₀ each step (gain scheduling), so the
     /// kinematic residual u₀θ − u sinθ stays O(θ³). Default true.
     pub schedule_speed: bool,
-    /// Floor on u in δs = τ_q/(M_uuδs·u²) [m/s]. Default 0.5.
+    /// Floor on u_r in δs = τ_q/(M_uuδs·u_r²) [m/s]. Default 0.5.
     pub u_floor: f64,
+    /// Schedule the pitch limit, the dive rate and the fin inversion on the ground surge ν[0]
+    /// instead of the speed through water u_r (the ablation that shows why u_r is meant: in a
+    /// current the ground surge swings with the heading and the pitch limit collapses).
+    /// Default false.
+    pub schedule_on_ground_speed: bool,
     /// M_uuδs ≠ 0, stern-plane moment coefficient [kg/rad]. Default −6.15 (REMUS 100).
     pub m_uu_delta_s: f64,
     /// Nominal pitch inertia 1/b̂ = I_yy − M_q̇ > 0 [kg·m²]. Used by the fin-saturation
@@ -145,6 +150,7 @@ impl Default for NnBacksteppingRobustGains {
             u0: 1.5,
             schedule_speed: true,
             u_floor: 0.5,
+            schedule_on_ground_speed: false,
             m_uu_delta_s: -6.15,
             inertia_nominal: 8.33,
             fin_limit: crate::math::deg2rad(20.0),
