@@ -3,9 +3,10 @@
 
 use super::diagnostics::NnBacksteppingRobustDiagnostics;
 use super::filters::{
-    CommandFilter, Prefilter, PrefilterGains, pitch_limit, smooth_sat, smooth_sat_slope,
+    CommandFilter, Prefilter, PrefilterGains, pitch_limit, pitch_limit_fin, smooth_sat,
+    smooth_sat_slope,
 };
-use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
+use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PitchLimitSchedule};
 use crate::controllers::nn_backstepping::{
     BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
     c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
@@ -30,10 +31,12 @@ struct State {
     c_hat_z: f64,
     c_hat_b: f64,
     c_hat_q: f64,
+    trim: f64,
     delta_s: f64,
     prev_nu: Option<(f64, [f64; 6])>,
     u_prev: f64,
     u_dot: f64,
+    u_cruise: f64,
 }
 
 /// The saturation-aware neural-network adaptive backstepping depth controller: the design
@@ -107,10 +110,12 @@ impl NnBacksteppingRobust {
                 c_hat_z: 0.0,
                 c_hat_b: 0.0,
                 c_hat_q: 0.0,
+                trim: 0.0,
                 delta_s: 0.0,
                 prev_nu: None,
                 u_prev: 0.0,
                 u_dot: 0.0,
+                u_cruise: 0.0,
             },
             last: ControlOutput::default(),
         };
@@ -172,6 +177,11 @@ impl NnBacksteppingRobust {
         self.state.c_hat_q
     }
 
+    /// b̂_τ, the adaptive trim moment [N·m].
+    pub fn trim_moment(&self) -> f64 {
+        self.state.trim
+    }
+
     /// ξ = (ξ₁, ξ₂, ξ₃).
     pub fn xi(&self) -> [f64; 3] {
         self.state.xi
@@ -199,6 +209,9 @@ impl Controller for NnBacksteppingRobust {
         let st = &self.state;
         let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
         let (u, v, w, q) = (m.nu[0], m.nu[1], m.nu[2], m.nu[4]);
+        // θ̇ = q cosφ − r sinφ: the paper's θ̇ = q holds only wings level; in a turn (the
+        // spiral of a vehicle without a heading loop) q ≠ 0 at constant pitch.
+        let theta_dot = q * libm::cos(roll) - m.nu[5] * libm::sin(roll);
         let (s_phi, c_phi) = libm::sincos(roll);
         let (s_th, c_th) = libm::sincos(theta);
         let nu: [f64; 6] = core::array::from_fn(|i| m.nu[i]);
@@ -226,20 +239,67 @@ impl Controller for NnBacksteppingRobust {
         } else {
             st.u_dot + dt / (g.speed_filter_tc + dt) * ((u_r - st.u_prev) / dt - st.u_dot)
         };
-        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 };
-        let theta_lim = pitch_limit(
-            u_sched,
-            g.theta_min,
-            g.theta_max,
-            g.pitch_limit_u_low,
-            g.pitch_limit_u_high,
-        );
+        // Speed keeping: the cruise speed ū follows u_r up quickly and down slowly, and a
+        // drop below it (a pitched vehicle that is not neutral losing thrust to (B − W)·sinθ)
+        // counts G-fold in the schedule, so the limit closes before the speed is gone.
+        let u_cruise = if first {
+            u_r
+        } else {
+            let tc = if u_r > st.u_cruise {
+                g.cruise_speed_tc_up
+            } else {
+                g.cruise_speed_tc_down
+            };
+            st.u_cruise + dt / (tc + dt) * (u_r - st.u_cruise)
+        };
+        let speed_loss = if u_cruise > u_r { u_cruise - u_r } else { 0.0 };
+        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
+            - g.speed_keeping_gain * speed_loss;
+        let theta_lim = match g.pitch_limit_schedule {
+            PitchLimitSchedule::FinAuthority => pitch_limit_fin(
+                u_sched,
+                g.fin_limit,
+                g.fin_per_sin_pitch,
+                g.pitch_limit_fin_fraction,
+                g.theta_min,
+                g.theta_max,
+                g.sat_order,
+            ),
+            PitchLimitSchedule::SpeedBand => pitch_limit(
+                u_sched,
+                g.theta_min,
+                g.theta_max,
+                g.pitch_limit_u_low,
+                g.pitch_limit_u_high,
+            ),
+        };
         let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
         let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
         let max_rate = if dive_rate < g.prefilter_max_rate {
             dive_rate
         } else {
             g.prefilter_max_rate
+        };
+        // Pitch-rate limit from the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch
+        // loop (bandwidth k₂) asks q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the
+        // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
+        let (q_lim, max_accel) = match g.pitch_limit_schedule {
+            PitchLimitSchedule::FinAuthority => {
+                let q_fin = g.q_limit_fin_fraction * libm::fabs(g.m_uu_delta_s) * u_pos * u_pos
+                    * g.fin_limit
+                    / (g.inertia_nominal * g.k2);
+                let q_lim = g.q_min + smooth_sat(q_fin, g.q_max - g.q_min, g.sat_order);
+                let turn = g.prefilter_pitch_fraction * u_pos * q_lim;
+                (
+                    q_lim,
+                    if turn < g.prefilter_max_accel {
+                        turn
+                    } else {
+                        g.prefilter_max_accel
+                    },
+                )
+            }
+            PitchLimitSchedule::SpeedBand => (g.q_max, g.prefilter_max_accel),
         };
 
         // Reference prefilter (smooth start): from the measured depth and depth rate.
@@ -266,7 +326,7 @@ impl Controller for NnBacksteppingRobust {
                     accel: g.prefilter_accel,
                     jerk: g.prefilter_jerk,
                     max_rate,
-                    max_accel: g.prefilter_max_accel,
+                    max_accel,
                     max_correction: g.prefilter_max_correction,
                 },
             )
@@ -336,9 +396,10 @@ impl Controller for NnBacksteppingRobust {
         let x2 = theta - theta_c;
         let v2 = x2 - xi[1];
         let alpha2_raw = theta_c_dot - g.k2 * x2 + u0 * v1;
-        let alpha2_dot = theta_c_ddot - g.k2 * (q - theta_c_dot) + u0 * (e1_dot - xi1_dot);
-        let alpha2_sat = smooth_sat(alpha2_raw, g.q_max, g.sat_order);
-        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, g.q_max, g.sat_order) * alpha2_dot;
+        let alpha2_dot =
+            theta_c_ddot - g.k2 * (theta_dot - theta_c_dot) + u0 * (e1_dot - xi1_dot);
+        let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.sat_order);
+        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.sat_order) * alpha2_dot;
         let q_f = if first {
             CommandFilter::at(alpha2_sat, alpha2_sat_dot)
         } else {
@@ -348,14 +409,14 @@ impl Controller for NnBacksteppingRobust {
                 dt,
                 g.filter_omega_q,
                 g.filter_zeta,
-                g.q_max,
+                q_lim,
                 None,
             )
         };
         let (q_c, q_c_dot) = (q_f.x, q_f.v);
 
         // Step 3: Φ with b₃ = q̇_c, τ_q⁰ (eq. 28 on compensated errors plus −k₃x̃₃).
-        let x3 = q - q_c;
+        let x3 = theta_dot - q_c;
         let v3 = x3 - xi[2];
         let nu_dot = match (self.options.basis.uses_nu_dot(), st.prev_nu) {
             (true, Some((t0, nu0))) => {
@@ -379,9 +440,11 @@ impl Controller for NnBacksteppingRobust {
         let phi_q = g.phi_q0 + libm::fabs(q);
         let p = &self.paper;
         let sw = Step3Switching::new(v3, g.phi_b, phi_q, p);
+        let trim_used = if g.trim_bias { st.trim } else { 0.0 };
         let tau_raw = tau_q(
             v2, v3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, p,
-        ) - g.k3 * x3;
+        ) - g.k3 * x3
+            - trim_used;
 
         // Fin: amplitude and optional rate limit the design knows.
         let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u_r, g.u_floor);
@@ -446,6 +509,24 @@ impl Controller for NnBacksteppingRobust {
                 dt,
             );
         }
+        // Trim moment: integral action on v̄₃ (so the fin's deficit, which ξ₃ carries, does
+        // not wind it up), projected onto what the fin can give at this speed; at the bound the
+        // fin has no trim left for the loop.
+        let trim_bound = libm::fabs(g.m_uu_delta_s) * u_r * u_r * g.fin_limit;
+        let (trim, trim_fraction) = if g.trim_bias {
+            let b = euler(st.trim, g.gamma_trim * v3, dt);
+            let b = if b > trim_bound {
+                trim_bound
+            } else if b < -trim_bound {
+                -trim_bound
+            } else {
+                b
+            };
+            let fraction = if trim_bound > 0.0 { b / trim_bound } else { 0.0 };
+            (b, fraction)
+        } else {
+            (0.0, 0.0)
+        };
         let norm2_old = dot(&st.w_hat[..n], &st.w_hat[..n]);
         let norm = libm::sqrt(dot(&w_next[..n], &w_next[..n]));
         if norm > g.w_max {
@@ -486,6 +567,7 @@ impl Controller for NnBacksteppingRobust {
             delta_s_unsat,
             saturated: if saturated { 1.0 } else { 0.0 },
             projected: if projected { 1.0 } else { 0.0 },
+            trim_fraction,
         };
         let finite = ds.is_finite()
             && diagnostics.all_finite()
@@ -493,13 +575,15 @@ impl Controller for NnBacksteppingRobust {
             && xi_next.iter().all(|x| x.is_finite())
             && heave.is_finite()
             && u_dot.is_finite()
+            && u_cruise.is_finite()
             && pre.z.is_finite()
             && pre.z_dot.is_finite()
             && theta_f.v.is_finite()
             && q_f.v.is_finite()
             && c_hat_z.is_finite()
             && c_hat_b.is_finite()
-            && c_hat_q.is_finite();
+            && c_hat_q.is_finite()
+            && trim.is_finite();
         if !finite {
             // Overflow inside the law (finite but extreme inputs): hold, commit nothing.
             return self.last.held(Health::HeldBadOutput);
@@ -516,10 +600,12 @@ impl Controller for NnBacksteppingRobust {
             c_hat_z,
             c_hat_b,
             c_hat_q,
+            trim,
             delta_s: ds,
             prev_nu: Some((m.t, nu)),
             u_prev: u_r,
             u_dot,
+            u_cruise,
         };
         self.last = ControlOutput {
             command: Actuators {
@@ -546,10 +632,12 @@ impl Controller for NnBacksteppingRobust {
             c_hat_z: g.c_z0,
             c_hat_b: g.c_b0,
             c_hat_q: g.c_q0,
+            trim: 0.0,
             delta_s: 0.0,
             prev_nu: None,
             u_prev: 0.0,
             u_dot: 0.0,
+            u_cruise: 0.0,
         };
         self.last = ControlOutput::default();
     }

@@ -98,6 +98,8 @@ diagnostics! {
     saturated,
     /// 1 when a projection (‖Ŵ‖ ≤ W_max or a ĉ bound) acted this step, else 0.
     projected,
+    /// b̂_τ/(|M_uuδs|·u_r²·δ_max), the trim moment as a fraction of the fin's authority: ±1 at its bound.
+    trim_fraction,
 }
 
 #[cfg(test)]
@@ -108,7 +110,7 @@ mod tests {
     fn names_match_values() {
         let d = NnBacksteppingRobustDiagnostics {
             x1: 1.0,
-            projected: 7.0,
+            trim_fraction: 7.0,
             ..Default::default()
         };
         let mut out = [0.0; NnBacksteppingRobustDiagnostics::LEN];

@@ -39,6 +39,35 @@ pub fn pitch_limit(u: f64, theta_min: f64, theta_max: f64, u_lo: f64, u_hi: f64)
     theta_min + (theta_max - theta_min) * r * r * (3.0 - 2.0 * r)
 }
 
+/// Pitch limit from the fin's authority: θ_lim(u) = θ_min + S(θ_fin(u); θ_max − θ_min), with
+/// sin θ_fin = ρ·δ_max·u²/k_θ (1 when larger). A neutral vehicle pitched at θ in steady flight
+/// needs the stern plane δs·u² = −k_θ·sinθ (the restoring moment (z_gW − z_bB)·sinθ, less the
+/// Munk moment of the angle of attack the fin's own lift gives:
+/// k_θ = (z_gW − z_bB)/|M_uuδs − M_uw·Z_uuδs/Z_uw|), so the pitch the vehicle can hold with a
+/// fraction ρ of its fin grows with u² and nothing in it is tuned to one cruise speed; the
+/// dive rate then follows as u·sin θ_lim. Monotone in |u|, θ_min ≤ θ_lim < θ_max, θ_min at rest;
+/// a non-finite u gives θ_min.
+pub fn pitch_limit_fin(
+    u: f64,
+    fin_limit: f64,
+    fin_per_sin_pitch: f64,
+    fraction: f64,
+    theta_min: f64,
+    theta_max: f64,
+    p: u32,
+) -> f64 {
+    let s = fraction * fin_limit * u * u / fin_per_sin_pitch;
+    if !s.is_finite() {
+        return theta_min;
+    }
+    let theta_fin = if s >= 1.0 {
+        core::f64::consts::FRAC_PI_2
+    } else {
+        libm::asin(s)
+    };
+    theta_min + smooth_sat(theta_fin, theta_max - theta_min, p)
+}
+
 /// Second-order command filter (Farrell et al. 2009) with input-derivative feedforward:
 /// ẍ_c = ω²(x⁰ − x_c) + 2ζω(ẋ⁰ − ẋ_c), output (x_c, ẋ_c), an amplitude clamp on x_c and an
 /// optional rate clamp on ẋ_c. With the known ẋ⁰ fed forward the filter follows a ramp
@@ -210,6 +239,25 @@ mod tests {
             prev = l;
         }
         assert!((pitch_limit(1.05, lo, hi, 0.8, 1.3) - 0.5 * (lo + hi)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fin_pitch_limit_grows_with_the_square_of_the_speed() {
+        let (lo, hi, k, d) = (0.05, 0.6, 0.411, 0.349);
+        assert_eq!(pitch_limit_fin(0.0, d, k, 0.5, lo, hi, 6), lo);
+        assert_eq!(pitch_limit_fin(f64::NAN, d, k, 0.5, lo, hi, 6), lo);
+        let mut prev = 0.0;
+        for i in 0..=300 {
+            let l = pitch_limit_fin(i as f64 * 0.01, d, k, 0.5, lo, hi, 6);
+            assert!(l >= prev && l >= lo && l < hi, "{i} {l}");
+            prev = l;
+        }
+        // Small angles: θ_fin ∝ u², so half the speed holds a quarter of the pitch.
+        let small = |u: f64| pitch_limit_fin(u, d, k, 0.5, lo, hi, 6) - lo;
+        assert!((small(0.2) / small(0.4) - 0.25).abs() < 0.01);
+        // 1 m/s, half the fin: asin(0.5·0.349/0.411) = 25.1°, barely touched by S.
+        let l1 = pitch_limit_fin(1.0, d, k, 0.5, 0.0, hi, 6);
+        assert!((l1 - 0.4386).abs() < 0.01, "{l1}");
     }
 
     #[test]

@@ -43,21 +43,48 @@ pub struct NnBacksteppingRobustGains {
     /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) at full speed [rad].
     /// Default 0.6 (34.4°).
     pub theta_max: f64,
-    /// Pitch-command limit at and below `pitch_limit_u_low`, 0 < θ_min < θ_max [rad].
-    /// Default 0.05.
+    /// Pitch-command limit at rest, 0 < θ_min < θ_max [rad]. Default 0.05.
     pub theta_min: f64,
-    /// Speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s]. Default 0.9.
+    /// How the pitch limit θ_lim follows the speed through water: `fin-authority` (default,
+    /// from the vehicle: `fin_per_sin_pitch`, `pitch_limit_fin_fraction`) or `speed-band` (the
+    /// former smoothstep between `pitch_limit_u_low` and `pitch_limit_u_high`, tuned at
+    /// 1.5 m/s).
+    pub pitch_limit_schedule: PitchLimitSchedule,
+    /// k_θ > 0 [rad·m²/s²]: the stern plane times u² that holds a steady pitch θ of a neutral
+    /// vehicle, per unit sinθ: (z_gW − z_bB)/|M_uuδs − M_uw·Z_uuδs/Z_uw|. Default 0.411
+    /// (REMUS 100, Prestero: 5.86/|−6.15 − 24·(−9.64)/(−28.6)|).
+    pub fin_per_sin_pitch: f64,
+    /// ρ ∈ (0, 1]: the fraction of the fin's authority the pitch limit may spend on holding
+    /// the pitch (the rest is for the loop and the trim). Default 0.7.
+    pub pitch_limit_fin_fraction: f64,
+    /// With `speed-band`: speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s].
+    /// Default 0.9.
     pub pitch_limit_u_low: f64,
-    /// Speed u_hi > u_lo from which the pitch limit is θ_max [m/s]; between, a smoothstep.
-    /// Default 1.3.
+    /// With `speed-band`: speed u_hi > u_lo from which the pitch limit is θ_max [m/s];
+    /// between, a smoothstep. Default 1.3.
     pub pitch_limit_u_high: f64,
     /// Look-ahead T_p ≥ 0 [s]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
     /// low-passed measured surge acceleration. Default 3.
     pub pitch_limit_lookahead: f64,
     /// Time constant of the low-pass on the measured surge acceleration [s]. Default 1.
     pub speed_filter_tc: f64,
-    /// Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s]. Default 0.5.
+    /// G ≥ 0: a drop of u_r below the cruise speed ū counts G-fold in the pitch limit's speed,
+    /// u_s = u_r + T_p·min(u̇, 0) − G·max(ū − u_r, 0) (0 = off). Default 0.5.
+    pub speed_keeping_gain: f64,
+    /// Time constant with which ū follows a rising u_r [s]. Default 5.
+    pub cruise_speed_tc_up: f64,
+    /// Time constant with which ū follows a falling u_r [s] (a new, slower cruise speed is
+    /// accepted after about this long). Default 60.
+    pub cruise_speed_tc_down: f64,
+    /// Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s], at full fin
+    /// authority. Default 0.5.
     pub q_max: f64,
+    /// With `fin-authority`: the pitch-rate limit at rest, 0 < q_min < q_max [rad/s]; above
+    /// it q_lim = q_min + S(κ_q·|M_uuδs|·u_r²·δ_max/(J·k₂); q_max − q_min). Default 0.05.
+    pub q_min: f64,
+    /// κ_q > 0: the share of the fin's pitch acceleration the pitch-rate limit is sized for.
+    /// Default 0.5 (1 left a saturated pitch limit cycle at 1 m/s).
+    pub q_limit_fin_fraction: f64,
     /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
     pub sat_order: u32,
     /// Natural frequency of the θ command filter [rad/s]. Default 10.
@@ -81,7 +108,8 @@ pub struct NnBacksteppingRobustGains {
     /// u·sin(κ_v·θ_lim(u)). Default 1.
     pub prefilter_max_rate: f64,
     /// κ_v ∈ (0, 1]: the prefilter dives at most at u·sin(κ_v·θ_lim(u)), the rate the vehicle
-    /// reaches at κ_v of its pitch limit (the rest is margin for the loop). Default 0.95.
+    /// reaches at κ_v of its pitch limit (the rest is margin for the loop and for
+    /// the angle of attack of the fin's lift, which slows the dive: 14 % at 1 m/s). Default 0.85.
     pub prefilter_pitch_fraction: f64,
     /// Limit on the prefiltered acceleration |z̈_r| [m/s²]; must exceed |z̈_d| for tracking
     /// (0.11 on the paper trajectory). Default 0.2.
@@ -96,6 +124,12 @@ pub struct NnBacksteppingRobustGains {
     pub heave_filter_tc: f64,
     /// Constant part φ_z0 ≥ 0 of the depth bounding function φ_Δz [m/s]. Default 0.01.
     pub phi_z0: f64,
+    /// Adaptive trim moment b̂_τ (constant pitch-moment errors: buoyancy, CG). Default true;
+    /// false is the ablation (the weights' σ-leak then leaves a steady error).
+    pub trim_bias: bool,
+    /// γ_τ > 0 [N·m·s/rad per s]: b̂̇_τ = γ_τ·v̄₃, projected onto |b̂_τ| ≤ |M_uuδs|·u_r²·δ_max.
+    /// Default 10 (with k₃ = 20 an integral time of 2 s on the pitch-rate error).
+    pub gamma_trim: f64,
     /// γ_z > 0 (eq. 17). Default 1.
     pub gamma_z: f64,
     /// a_z ≥ 0, σ-modification of ĉ_z. Default 0.3.
@@ -157,11 +191,19 @@ impl Default for NnBacksteppingRobustGains {
             fin_rate_limit: None,
             theta_max: 0.6,
             theta_min: 0.05,
+            pitch_limit_schedule: PitchLimitSchedule::FinAuthority,
+            fin_per_sin_pitch: 0.411,
+            pitch_limit_fin_fraction: 0.7,
             pitch_limit_u_low: 0.9,
             pitch_limit_u_high: 1.3,
             pitch_limit_lookahead: 3.0,
             speed_filter_tc: 1.0,
+            speed_keeping_gain: 0.5,
+            cruise_speed_tc_up: 5.0,
+            cruise_speed_tc_down: 60.0,
             q_max: 0.5,
+            q_min: 0.05,
+            q_limit_fin_fraction: 0.5,
             sat_order: 6,
             filter_omega_theta: 10.0,
             filter_omega_q: 20.0,
@@ -172,12 +214,14 @@ impl Default for NnBacksteppingRobustGains {
             prefilter_accel: 0.8,
             prefilter_jerk: 3.0,
             prefilter_max_rate: 1.0,
-            prefilter_pitch_fraction: 0.95,
+            prefilter_pitch_fraction: 0.85,
             prefilter_max_accel: 0.2,
             prefilter_max_correction: 0.1,
             heave_feedforward: 1.0,
             heave_filter_tc: 1.0,
             phi_z0: 0.01,
+            trim_bias: true,
+            gamma_trim: 10.0,
             gamma_z: 1.0,
             a_z: 0.3,
             sigma_z: 0.01,
@@ -215,10 +259,17 @@ impl NnBacksteppingRobustGains {
             ("fin_limit", self.fin_limit),
             ("theta_max", self.theta_max),
             ("theta_min", self.theta_min),
+            ("fin_per_sin_pitch", self.fin_per_sin_pitch),
+            ("pitch_limit_fin_fraction", self.pitch_limit_fin_fraction),
+            ("gamma_trim", self.gamma_trim),
             ("pitch_limit_u_high", self.pitch_limit_u_high),
             ("speed_filter_tc", self.speed_filter_tc),
+            ("cruise_speed_tc_up", self.cruise_speed_tc_up),
+            ("cruise_speed_tc_down", self.cruise_speed_tc_down),
             ("prefilter_pitch_fraction", self.prefilter_pitch_fraction),
             ("q_max", self.q_max),
+            ("q_min", self.q_min),
+            ("q_limit_fin_fraction", self.q_limit_fin_fraction),
             ("filter_omega_theta", self.filter_omega_theta),
             ("filter_omega_q", self.filter_omega_q),
             ("filter_zeta", self.filter_zeta),
@@ -248,6 +299,7 @@ impl NnBacksteppingRobustGains {
             ("heave_filter_tc", self.heave_filter_tc),
             ("pitch_limit_u_low", self.pitch_limit_u_low),
             ("pitch_limit_lookahead", self.pitch_limit_lookahead),
+            ("speed_keeping_gain", self.speed_keeping_gain),
             ("phi_z0", self.phi_z0),
             ("a_z", self.a_z),
             ("c_z0", self.c_z0),
@@ -273,11 +325,25 @@ impl NnBacksteppingRobustGains {
                 requirement: "< theta_max",
             });
         }
+        if self.q_min >= self.q_max {
+            return Err(ParamError {
+                name: "q_min",
+                value: self.q_min,
+                requirement: "< q_max",
+            });
+        }
         if self.pitch_limit_u_low >= self.pitch_limit_u_high {
             return Err(ParamError {
                 name: "pitch_limit_u_low",
                 value: self.pitch_limit_u_low,
                 requirement: "< pitch_limit_u_high",
+            });
+        }
+        if self.pitch_limit_fin_fraction > 1.0 {
+            return Err(ParamError {
+                name: "pitch_limit_fin_fraction",
+                value: self.pitch_limit_fin_fraction,
+                requirement: "in (0, 1]",
             });
         }
         if self.prefilter_pitch_fraction > 1.0 {
@@ -360,6 +426,21 @@ impl NnBacksteppingRobustGains {
     }
 }
 
+/// How the pitch limit follows the speed through water.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
+pub enum PitchLimitSchedule {
+    /// From the fin's authority ∝ u_r² ([`super::pitch_limit_fin`]).
+    #[default]
+    FinAuthority,
+    /// The smoothstep between two speeds ([`super::pitch_limit`]), tuned at 1.5 m/s.
+    SpeedBand,
+}
+
 /// Structural choices: the basis Φ of the network.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NnBacksteppingRobustOptions {
@@ -395,7 +476,7 @@ mod tests {
         NnBacksteppingRobustGains::default().validate().unwrap();
         assert_eq!(NnBacksteppingRobustOptions::default().basis.size(), 18);
         type Case = (&'static str, fn(&mut NnBacksteppingRobustGains));
-        let cases: [Case; 13] = [
+        let cases: [Case; 16] = [
             ("k1", |g| g.k1 = 0.0),
             ("fin_limit", |g| g.fin_limit = -0.1),
             ("theta_max", |g| g.theta_max = f64::NAN),
@@ -411,6 +492,11 @@ mod tests {
             ("prefilter_pitch_fraction", |g| {
                 g.prefilter_pitch_fraction = 1.5
             }),
+            ("pitch_limit_fin_fraction", |g| {
+                g.pitch_limit_fin_fraction = 1.5
+            }),
+            ("fin_per_sin_pitch", |g| g.fin_per_sin_pitch = 0.0),
+            ("gamma_trim", |g| g.gamma_trim = -1.0),
         ];
         for (name, set) in cases {
             let mut g = NnBacksteppingRobustGains::default();
