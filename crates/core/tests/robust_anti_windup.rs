@@ -147,6 +147,9 @@ fn hold(w_max: f64) -> (f64, usize) {
     let gains = NnBacksteppingRobustGains {
         a_w: 0.0,
         w_max,
+        // The trim moment would take the buoyancy's pitch moment and leave the weights
+        // nothing to drift on.
+        trim_bias: false,
         ..Default::default()
     };
     let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
@@ -173,17 +176,17 @@ fn hold(w_max: f64) -> (f64, usize) {
 
 #[test]
 fn projection_bounds_the_weights_at_every_step_without_excitation() {
-    // Negative control: with a ball too large to matter the weights drift beyond 8.38.
+    // Negative control: with a ball too large to matter the weights drift beyond 8.335.
     let (free, free_projected) = hold(1e6);
-    // With W_max = 8.38 the projection must act, and holds ‖Ŵ‖ ≤ 8.38 at every step.
-    let (bounded, projected) = hold(8.38);
+    // With W_max = 8.335 the projection must act, and holds ‖Ŵ‖ ≤ 8.335 at every step.
+    let (bounded, projected) = hold(8.335);
     println!(
         "no effective bound: max ‖Ŵ‖ = {free:.4} ({free_projected} projected steps); \
-         W_max = 8.38: max ‖Ŵ‖ = {bounded:.6} ({projected} projected steps)"
+         W_max = 8.335: max ‖Ŵ‖ = {bounded:.6} ({projected} projected steps)"
     );
     assert!(
-        free > 8.38,
+        free > 8.335,
         "the run does not drift, so it cannot test the projection"
     );
-    assert!(projected > 0 && bounded <= 8.38 + 1e-9);
+    assert!(projected > 0 && bounded <= 8.335 + 1e-9);
 }

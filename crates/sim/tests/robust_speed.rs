@@ -54,9 +54,7 @@ impl Observer for After {
         self.sum_e2 += e * e;
         self.n += 1;
         self.max_e = self.max_e.max(e.abs());
-        self.min_theta_lim = self
-            .min_theta_lim
-            .min(row.diagnostics[column("theta_lim")]);
+        self.min_theta_lim = self.min_theta_lim.min(row.diagnostics[column("theta_lim")]);
         self.trim_fraction = row.diagnostics[column("trim_fraction")];
     }
 }
@@ -89,13 +87,24 @@ fn run(s: &Scenario, t_from: f64) -> After {
 /// at θ_max (34.4°, RMS 1.1 cm).
 #[test]
 fn speed_through_water_keeps_the_pitch_limit_in_a_current() {
-    let current = [("current_ned = [-0.3, 0.0, 0.0]", "current_ned = [-0.5, 0.0, 0.0]")];
+    let current = [(
+        "current_ned = [-0.3, 0.0, 0.0]",
+        "current_ned = [-0.5, 0.0, 0.0]",
+    )];
     let water = run(
-        &scenario("remus-paper-current", "schedule_on_ground_speed = false", &current),
+        &scenario(
+            "remus-paper-current",
+            "schedule_on_ground_speed = false",
+            &current,
+        ),
         60.0,
     );
     let ground = run(
-        &scenario("remus-paper-current", "schedule_on_ground_speed = true", &current),
+        &scenario(
+            "remus-paper-current",
+            "schedule_on_ground_speed = true",
+            &current,
+        ),
         60.0,
     );
     eprintln!(
@@ -135,7 +144,10 @@ fn one_metre_per_second_step_settles_within_a_minute() {
 /// off the heave the buoyancy causes stays in the depth loop (7.1 cm).
 #[test]
 fn buoyancy_error_is_rejected_where_a_trim_exists() {
-    let hold = [("depth = { kind = \"paper\" }", "depth = { kind = \"constant\", z = 7.0 }")];
+    let hold = [(
+        "depth = { kind = \"paper\" }",
+        "depth = { kind = \"constant\", z = 7.0 }",
+    )];
     let on = run(&scenario("remus-paper-buoyancy-plus10", "", &hold), 150.0);
     let no_trim = run(
         &scenario("remus-paper-buoyancy-plus10", "trim_bias = false", &hold),

@@ -285,7 +285,10 @@ impl Controller for NnBacksteppingRobust {
         // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
         let (q_lim, max_accel) = match g.pitch_limit_schedule {
             PitchLimitSchedule::FinAuthority => {
-                let q_fin = g.q_limit_fin_fraction * libm::fabs(g.m_uu_delta_s) * u_pos * u_pos
+                let q_fin = g.q_limit_fin_fraction
+                    * libm::fabs(g.m_uu_delta_s)
+                    * u_pos
+                    * u_pos
                     * g.fin_limit
                     / (g.inertia_nominal * g.k2);
                 let q_lim = g.q_min + smooth_sat(q_fin, g.q_max - g.q_min, g.sat_order);
@@ -396,8 +399,7 @@ impl Controller for NnBacksteppingRobust {
         let x2 = theta - theta_c;
         let v2 = x2 - xi[1];
         let alpha2_raw = theta_c_dot - g.k2 * x2 + u0 * v1;
-        let alpha2_dot =
-            theta_c_ddot - g.k2 * (theta_dot - theta_c_dot) + u0 * (e1_dot - xi1_dot);
+        let alpha2_dot = theta_c_ddot - g.k2 * (theta_dot - theta_c_dot) + u0 * (e1_dot - xi1_dot);
         let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.sat_order);
         let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.sat_order) * alpha2_dot;
         let q_f = if first {
@@ -522,7 +524,11 @@ impl Controller for NnBacksteppingRobust {
             } else {
                 b
             };
-            let fraction = if trim_bound > 0.0 { b / trim_bound } else { 0.0 };
+            let fraction = if trim_bound > 0.0 {
+                b / trim_bound
+            } else {
+                0.0
+            };
             (b, fraction)
         } else {
             (0.0, 0.0)

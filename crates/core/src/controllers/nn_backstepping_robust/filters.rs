@@ -255,9 +255,9 @@ mod tests {
         // Small angles: θ_fin ∝ u², so half the speed holds a quarter of the pitch.
         let small = |u: f64| pitch_limit_fin(u, d, k, 0.5, lo, hi, 6) - lo;
         assert!((small(0.2) / small(0.4) - 0.25).abs() < 0.01);
-        // 1 m/s, half the fin: asin(0.5·0.349/0.411) = 25.1°, barely touched by S.
+        // 1 m/s, half the fin: asin(0.5·0.349/0.411) = 0.4386 rad (25.1°), S(·; 0.6) = 0.4282.
         let l1 = pitch_limit_fin(1.0, d, k, 0.5, 0.0, hi, 6);
-        assert!((l1 - 0.4386).abs() < 0.01, "{l1}");
+        assert!((l1 - 0.4282).abs() < 1e-3, "{l1}");
     }
 
     #[test]
