@@ -215,6 +215,8 @@ pub struct SegmentFile {
 }
 
 /// The controller, by kind.
+// Parsed once per scenario: the robust gains' size is not worth a Box in every match.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ControllerSection {
