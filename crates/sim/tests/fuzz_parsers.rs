@@ -699,8 +699,13 @@ fn every_scenario_round_trips() {
             toml::from_str(&out).unwrap_or_else(|e| panic!("{name} re-parse: {e}\n{out}"));
         assert_eq!(back, f, "{name}: round trip changed the file:\n{out}");
         // And the re-serialized text validates like the original.
+        // A vehicle `file` is relative to the scenario's own directory.
+        let dir = Path::new(name.as_str())
+            .parent()
+            .filter(|d| d.is_dir())
+            .map_or_else(scenarios_dir, Path::to_path_buf);
         let src = TomlSource::new(name.as_str(), out);
-        Scenario::from_source(&src, &scenarios_dir())
+        Scenario::from_source(&src, &dir)
             .unwrap_or_else(|e| panic!("{name}: re-serialized file rejected: {e}"));
     }
 }
