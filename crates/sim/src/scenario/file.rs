@@ -227,6 +227,8 @@ pub struct ControllerFile {
 }
 
 /// The controller, by kind.
+// Parsed once per scenario: the robust gains' size is not worth a Box in every match.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum ControllerSection {
