@@ -11,6 +11,7 @@ mod reproduce;
 mod run;
 mod soak;
 mod sweep;
+mod trim;
 
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use clap::{Parser, Subcommand};
@@ -112,6 +113,28 @@ enum Command {
     /// Soak: many hours of simulated time; reports non-finite values, the adaptive
     /// estimates' range and memory at 1 h and at the end.
     Soak(soak::SoakArgs),
+    /// Solve steady flight of a scenario's vehicle (6-DOF, vertical plane): pitch, heave,
+    /// stern plane and rpm (or thrust); exit 3 when no trim exists within the fin limit.
+    Trim {
+        /// Scenario file or built-in name.
+        scenario: String,
+        #[command(flatten)]
+        trim: TrimArgs,
+    },
+    /// Linearise a scenario's vehicle at its trim: A, B (12 states and pitch/heave/depth) and
+    /// eigenvalues into linearization.json, A.csv, B.csv, A_longitudinal.csv, B_longitudinal.csv.
+    Linearize {
+        /// Scenario file or built-in name.
+        scenario: String,
+        #[command(flatten)]
+        trim: TrimArgs,
+        /// Output directory [default: out/linearize-<scenario name>/].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overwrite existing results in the output directory.
+        #[arg(long)]
+        force: bool,
+    },
     /// Measure the speed of the plant derivative, the RK4 step and a whole scenario.
     Bench {
         /// Scenario to time [default: the built-in default].
@@ -120,6 +143,30 @@ enum Command {
         #[arg(long, default_value_t = 5)]
         repeat: u32,
     },
+}
+
+/// The steady flight `trim` and `linearize` solve for.
+#[derive(clap::Args, Debug)]
+struct TrimArgs {
+    /// Speed through water U [m/s] [default: the scenario's initial u].
+    #[arg(long, value_name = "U", allow_negative_numbers = true)]
+    speed: Option<f64>,
+    /// Dive rate W = z_dot [m/s], positive down [default: 0].
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    dive_rate: Option<f64>,
+    /// Buoyancy error B - W [N] [default: the scenario's vehicle.buoyancy_error_n].
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
+    buoyancy_error: Option<f64>,
+}
+
+impl TrimArgs {
+    fn request(&self) -> auvdive_sim::analysis::trim::TrimRequest {
+        auvdive_sim::analysis::trim::TrimRequest {
+            speed: self.speed,
+            dive_rate: self.dive_rate,
+            buoyancy_error: self.buoyancy_error,
+        }
+    }
 }
 
 /// The scenario `auvdive run` uses when given none.
@@ -168,6 +215,13 @@ fn main() -> ExitCode {
             0
         }
         Command::Soak(args) => soak::soak(args),
+        Command::Trim { scenario, trim } => trim::trim(&scenario, trim.request()),
+        Command::Linearize {
+            scenario,
+            trim,
+            out,
+            force,
+        } => trim::linearize(&scenario, trim.request(), out, force),
         Command::Bench { scenario, repeat } => bench::bench(scenario.as_deref(), repeat),
     };
     ExitCode::from(code as u8)

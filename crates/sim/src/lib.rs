@@ -13,6 +13,7 @@ pub mod toml_input;
 pub mod vehicle;
 
 pub use error::{Error, Result};
+pub mod analysis;
 pub mod controller;
 pub mod executor;
 pub mod faults;
