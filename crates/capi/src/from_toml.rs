@@ -26,6 +26,14 @@ fn controller_from_toml(text: &str) -> Result<AuvdiveController, AuvdiveError> {
     let doc: Document = parse_toml(&src).map_err(|e| {
         AuvdiveError::new(AUVDIVE_ERR_PARSE, "controller", f64::NAN, &e.to_string())
     })?;
+    if matches!(doc.controller, ControllerSection::Lqr { .. }) {
+        return Err(AuvdiveError::new(
+            AUVDIVE_ERR_UNSUPPORTED,
+            "controller.kind",
+            f64::NAN,
+            "kind \"lqr\" is designed from a vehicle model and is not exposed by the C ABI",
+        ));
+    }
     let built = build_controller(&src, &doc.controller).map_err(|e| {
         let (field, code) = match &e {
             auvdive_sim::Error::Invalid { key, .. } => {

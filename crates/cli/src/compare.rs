@@ -10,7 +10,7 @@ use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::file::ControllerSection;
-use auvdive_sim::scenario::{Scenario, build_controller};
+use auvdive_sim::scenario::{Scenario, build_controller_for};
 use auvdive_sim::toml_input::{TomlSource, parse_toml};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -48,7 +48,7 @@ fn controller_for(scenario: &Scenario, kind: &str) -> Result<AnyController, auvd
         ));
     }
     let section: ControllerSection = parse_toml(&src)?;
-    build_controller(&src, &section)
+    build_controller_for(&src, &section, scenario)
 }
 
 fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {

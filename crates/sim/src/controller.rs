@@ -2,8 +2,8 @@
 
 use auvdive_core::controllers::{
     Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics, Diagnostics,
-    Health, Measurement, NnBackstepping, NnBacksteppingDiagnostics, NnBacksteppingRobust,
-    NnBacksteppingRobustDiagnostics, NoDiagnostics, OpenLoop, PvsAutopilot,
+    Health, Lqr, LqrDiagnostics, Measurement, NnBackstepping, NnBacksteppingDiagnostics,
+    NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NoDiagnostics, OpenLoop, PvsAutopilot,
     PvsAutopilotDiagnostics, Reference, SlidingMode, SlidingModeDiagnostics,
 };
 use auvdive_core::state::Actuators;
@@ -32,6 +32,10 @@ pub const CONTROLLERS: &[(&str, &str)] = &[
         "pvs-autopilot",
         "PythonVehicleSimulator's depth + heading autopilot (Fossen)",
     ),
+    (
+        "lqr",
+        "LQR with depth integral, designed at trim, scheduled on u_r (baseline)",
+    ),
 ];
 
 /// A controller built from a scenario. (The open-loop schedule is a fixed-capacity array so
@@ -53,6 +57,8 @@ pub enum AnyController {
     Backstepping(Backstepping),
     /// The peer's autopilot.
     PvsAutopilot(PvsAutopilot),
+    /// The scheduled LQR baseline.
+    Lqr(Box<Lqr>),
 }
 
 fn step_typed<C: Controller>(
@@ -78,6 +84,7 @@ impl AnyController {
             Self::SlidingMode(_) => "sliding-mode",
             Self::Backstepping(_) => "backstepping",
             Self::PvsAutopilot(_) => "pvs-autopilot",
+            Self::Lqr(_) => "lqr",
         }
     }
 
@@ -91,6 +98,7 @@ impl AnyController {
             Self::SlidingMode(_) => SlidingModeDiagnostics::NAMES,
             Self::Backstepping(_) => BacksteppingDiagnostics::NAMES,
             Self::PvsAutopilot(_) => PvsAutopilotDiagnostics::NAMES,
+            Self::Lqr(_) => LqrDiagnostics::NAMES,
         }
     }
 
@@ -110,6 +118,7 @@ impl AnyController {
             Self::SlidingMode(c) => step_typed(c, m, r, dt, diagnostics),
             Self::Backstepping(c) => step_typed(c, m, r, dt, diagnostics),
             Self::PvsAutopilot(c) => step_typed(c, m, r, dt, diagnostics),
+            Self::Lqr(c) => step_typed(c.as_mut(), m, r, dt, diagnostics),
         }
     }
 }

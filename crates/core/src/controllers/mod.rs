@@ -6,6 +6,7 @@
 mod backstepping;
 mod depth_pid;
 pub mod guard;
+mod lqr;
 pub mod nn_backstepping;
 pub mod nn_backstepping_robust;
 mod open_loop;
@@ -16,6 +17,7 @@ pub use backstepping::{
     Backstepping, BacksteppingDiagnostics, BacksteppingGains, NominalPitchModel,
 };
 pub use depth_pid::{DepthPid, DepthPidDiagnostics, DepthPidGains};
+pub use lqr::{AntiWindup, LQR_MAX_SPEEDS, Lqr, LqrDiagnostics, LqrGains, LqrPoint};
 pub use nn_backstepping::{
     NnBackstepping, NnBacksteppingDiagnostics, NnBacksteppingGains, NnBacksteppingOptions,
 };
@@ -207,6 +209,7 @@ mod tests {
             PvsAutopilotDiagnostics::NAMES,
             BacksteppingDiagnostics::NAMES,
             SlidingModeDiagnostics::NAMES,
+            LqrDiagnostics::NAMES,
             NoDiagnostics::NAMES,
         ] {
             assert!(names.len() <= MAX_DIAGNOSTICS, "{names:?}");

@@ -272,6 +272,13 @@ pub enum ControllerSection {
         #[serde(default)]
         gains: BacksteppingGains,
     },
+    /// LQR with integral action on the depth error, designed from the scenario's vehicle at
+    /// trim and scheduled on the speed through water (baseline; docs/trim-linearize.md).
+    Lqr {
+        /// Design weights and limits.
+        #[serde(default)]
+        gains: crate::analysis::lqr::LqrDesign,
+    },
 }
 
 /// The basis Φ of the network: a preset name or a list of named blocks.

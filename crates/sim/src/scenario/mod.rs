@@ -274,7 +274,23 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
-        let controller = build_controller(src, &file.controller)?;
+        let controller = match &file.controller {
+            ControllerSection::Lqr { gains } => {
+                // Designed on the vehicle as named, not as a sweep perturbed it (a design
+                // knows the nominal model only), without the scenario's ballast error.
+                let nominal = match vehicle_src {
+                    None => vehicle.model.clone(),
+                    Some(_) => self::vehicle(src, dir, &file, None)?.0.model,
+                };
+                let design = LqrDesignContext {
+                    vehicle: &nominal,
+                    buoyancy_delta: -file.vehicle.buoyancy_error_n,
+                    ts: settings.ts,
+                };
+                lqr_controller(src, gains, &design)?
+            }
+            c => build_controller(src, c)?,
+        };
         let reference = reference(src, &file)?;
         let environment = environment(src, &file)?;
         validate_sensors(src, &file.sensors)?;
@@ -582,9 +598,52 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
 }
 
 /// Build and validate the controller of a `[controller]` section on its own, exactly as a
-/// scenario does (for hosts that embed a controller without a scenario: the C ABI).
+/// scenario does (for hosts that embed a controller without a scenario: the C ABI). `lqr` is
+/// designed from a vehicle: use [`build_controller_for`].
 pub fn build_controller(src: &TomlSource, section: &ControllerSection) -> Result<AnyController> {
     controller(src, section)
+}
+
+/// [`build_controller`] for `scenario`: `lqr` is designed from its vehicle and period.
+pub fn build_controller_for(
+    src: &TomlSource,
+    section: &ControllerSection,
+    scenario: &Scenario,
+) -> Result<AnyController> {
+    match section {
+        ControllerSection::Lqr { gains } => lqr_controller(
+            src,
+            gains,
+            &LqrDesignContext {
+                vehicle: scenario.plant.vehicle(),
+                buoyancy_delta: -scenario.file.vehicle.buoyancy_error_n,
+                ts: scenario.settings.ts,
+            },
+        ),
+        c => controller(src, c),
+    }
+}
+
+/// What an `lqr` design is made from.
+#[derive(Debug)]
+struct LqrDesignContext<'a> {
+    vehicle: &'a crate::vehicle::VehicleModel,
+    /// Buoyancy added to the vehicle for the design [N].
+    buoyancy_delta: f64,
+    /// Controller period [s].
+    ts: f64,
+}
+
+fn lqr_controller(
+    src: &TomlSource,
+    gains: &crate::analysis::lqr::LqrDesign,
+    d: &LqrDesignContext,
+) -> Result<AnyController> {
+    let g = crate::analysis::lqr::design(d.vehicle, d.buoyancy_delta, d.ts, gains)
+        .map_err(|e| src.invalid(&format!("controller.gains.{}", e.key), e.value, &e.message))?;
+    auvdive_core::controllers::Lqr::new(g)
+        .map(|c| AnyController::Lqr(Box::new(c)))
+        .map_err(|e| src.param_error("controller.gains", &e))
 }
 
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
@@ -679,6 +738,11 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
         ControllerSection::Backstepping { gains } => Backstepping::new(*gains)
             .map(AnyController::Backstepping)
             .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::Lqr { .. } => Err(src.invalid(
+            "controller.kind",
+            "\"lqr\"",
+            "is designed from a vehicle: it needs a scenario",
+        )),
     }
 }
 
