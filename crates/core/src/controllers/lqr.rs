@@ -65,7 +65,7 @@ impl LqrPoint {
 }
 
 /// How the integrator is kept from winding up while the stern plane is at its limit.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(
     feature = "serde",
     derive(serde::Serialize, serde::Deserialize),
@@ -74,18 +74,13 @@ impl LqrPoint {
 pub enum AntiWindup {
     /// Integrate only while the fin is not saturated in the direction the integral pushes it,
     /// and while the depth error is inside its clamp.
+    #[default]
     Conditional,
     /// ξ̇ = e_z − (δs − δs_unsat)/(k_ξ·T_t): the saturation excess bleeds the integral.
     BackCalculation {
         /// Tracking time constant T_t [s].
         tracking_time: f64,
     },
-}
-
-impl Default for AntiWindup {
-    fn default() -> Self {
-        Self::Conditional
-    }
 }
 
 /// Gains of [`Lqr`]: the schedule and its limits.
@@ -184,7 +179,8 @@ impl LqrGains {
         let pts = self.points();
         let first = pts[0];
         let last = pts[pts.len() - 1];
-        if !(u_r > first.speed) {
+        // NaN reads the first row (the input guard holds such a step before it gets here).
+        if u_r.is_nan() || u_r <= first.speed {
             return first;
         }
         if u_r >= last.speed {

@@ -44,7 +44,11 @@ pub struct Eigenvalue {
 
 impl LinearModel {
     /// The eigenvalues of A, sorted by real part, then imaginary part.
+    /// (Empty when A holds a non-finite entry: the Schur iteration would not end.)
     pub fn eigenvalues(&self) -> Vec<Eigenvalue> {
+        if !self.a.iter().all(|v| v.is_finite()) {
+            return Vec::new();
+        }
         let mut e: Vec<Eigenvalue> = self
             .a
             .complex_eigenvalues()

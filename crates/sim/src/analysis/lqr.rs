@@ -194,6 +194,9 @@ pub fn design_at(
     let down = trim::solve(vehicle, &spec(dw)).map_err(no_trim)?;
     let up = trim::solve(vehicle, &spec(-dw)).map_err(no_trim)?;
     let lon = linearize::full(vehicle, &level).longitudinal();
+    if !lon.a.iter().chain(lon.b.iter()).all(|v| v.is_finite()) {
+        return Err(err("speeds", speed, "the linear model is not finite here"));
+    }
     let mut a = DMatrix::zeros(5, 5);
     a.view_mut((0, 0), (4, 4)).copy_from(&lon.a);
     a[(4, 2)] = 1.0; // ξ̇ = z − z_d
@@ -213,6 +216,9 @@ pub fn design_at(
     })?;
     let k = gain(&phi, &gamma, &r, &p)
         .ok_or_else(|| err("r_delta_s", d.r_delta_s, "makes R + ΓᵀPΓ singular"))?;
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(err("speeds", speed, "the gains are not finite here"));
+    }
     let closed_loop: Vec<f64> = (&phi - &gamma * &k)
         .complex_eigenvalues()
         .iter()

@@ -255,7 +255,7 @@ pub fn solve(vehicle: &VehicleModel, spec: &TrimSpec) -> Result<Trim, NoTrim> {
     let norm = |r: &Vector4<f64>| r.amax();
     let mut r = problem.residual(&x);
     let mut iterations = 0;
-    while iterations < MAX_ITERATIONS && !(norm(&r) <= 0.01 * TRIM_TOLERANCE) {
+    while iterations < MAX_ITERATIONS && norm(&r) > 0.01 * TRIM_TOLERANCE {
         iterations += 1;
         let Some(dx) = problem.jacobian(&x).lu().solve(&(-r)) else {
             break;
@@ -279,7 +279,7 @@ pub fn solve(vehicle: &VehicleModel, spec: &TrimSpec) -> Result<Trim, NoTrim> {
         }
     }
     let residual = norm(&r);
-    if !(residual <= TRIM_TOLERANCE) {
+    if residual.is_nan() || residual > TRIM_TOLERANCE {
         return Err(NoTrim::NotConverged {
             iterations,
             residual,
