@@ -68,7 +68,7 @@ fn controller_for(
         }
         let section: ControllerSection = parse_toml(&src)?;
         return Ok((
-            build_controller_for(&src, &section, scenario.plant.vehicle())?,
+            build_controller_for(&src, &section, &scenario.controller_context())?,
             gains,
         ));
     };
@@ -94,7 +94,7 @@ fn controller_for(
         };
     }
     Ok((
-        build_controller_for(&src, &section, scenario.plant.vehicle())?,
+        build_controller_for(&src, &section, &scenario.controller_context())?,
         gains,
     ))
 }

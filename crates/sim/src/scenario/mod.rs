@@ -278,7 +278,20 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
-        let controller = build_controller_for(src, &file.controller.law, &vehicle.model)?;
+        // `lqr` is designed on the vehicle as named, not as a sweep perturbed it (a design
+        // knows the nominal model only), and without the scenario's ballast error.
+        let nominal = match (&file.controller.law, vehicle_src) {
+            (ControllerSection::Lqr { .. }, Some(_)) => {
+                Some(self::vehicle(src, dir, &file, None)?.0.model)
+            }
+            _ => None,
+        };
+        let context = ControllerContext {
+            vehicle: nominal.as_ref().unwrap_or(&vehicle.model),
+            buoyancy_delta: -file.vehicle.buoyancy_error_n,
+            ts: settings.ts,
+        };
+        let controller = build_controller_for(src, &file.controller.law, &context)?;
         let heading = crate::heading::HeadingChannel::new(
             src,
             file.controller.heading.as_ref(),
@@ -593,32 +606,74 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
 }
 
 /// Build and validate the controller of a `[controller]` section on its own, exactly as a
-/// scenario does (for hosts that embed a controller without a scenario: the C ABI).
+/// scenario does (for hosts that embed a controller without a scenario: the C ABI). `lqr` is
+/// designed from a vehicle: use [`build_controller_for`].
 pub fn build_controller(src: &TomlSource, section: &ControllerSection) -> Result<AnyController> {
     controller(src, section)
 }
 
-/// [`build_controller`] for `vehicle`: laws written for one rudder or stern-plane convention
-/// (the peer's autopilot) get the vehicle's signs (N_uuδr, M_uuδs).
+/// What building a controller may need of its scenario.
+#[derive(Debug, Clone, Copy)]
+pub struct ControllerContext<'a> {
+    /// The vehicle: the peer's autopilot takes its rudder and stern-plane signs, `lqr` is
+    /// designed on it.
+    pub vehicle: &'a crate::vehicle::VehicleModel,
+    /// Buoyancy added to the vehicle for an `lqr` design [N].
+    pub buoyancy_delta: f64,
+    /// Controller period [s].
+    pub ts: f64,
+}
+
+impl Scenario {
+    /// The context the scenario's controllers are built in (`compare` builds others in it).
+    pub fn controller_context(&self) -> ControllerContext<'_> {
+        ControllerContext {
+            vehicle: self.plant.vehicle(),
+            buoyancy_delta: -self.file.vehicle.buoyancy_error_n,
+            ts: self.settings.ts,
+        }
+    }
+}
+
+/// [`build_controller`] in `context`: laws written for one rudder or stern-plane convention
+/// (the peer's autopilot) get the vehicle's signs (N_uuδr, M_uuδs); `lqr` is designed from
+/// the vehicle and the controller period.
 pub fn build_controller_for(
     src: &TomlSource,
     section: &ControllerSection,
-    vehicle: &impl RigidBodyModel,
+    context: &ControllerContext,
 ) -> Result<AnyController> {
+    let vehicle = context.vehicle;
     let mut section = section.clone();
-    if let ControllerSection::PvsAutopilot { gains, .. } = &mut section {
-        gains.rudder_sign = if vehicle.n_uu_delta_r() < 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
-        gains.stern_plane_sign = if vehicle.m_uu_delta_s() > 0.0 {
-            -1.0
-        } else {
-            1.0
-        };
+    match &mut section {
+        ControllerSection::Lqr { gains } => return lqr_controller(src, gains, context),
+        ControllerSection::PvsAutopilot { gains, .. } => {
+            gains.rudder_sign = if vehicle.n_uu_delta_r() < 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+            gains.stern_plane_sign = if vehicle.m_uu_delta_s() > 0.0 {
+                -1.0
+            } else {
+                1.0
+            };
+        }
+        _ => {}
     }
     controller(src, &section)
+}
+
+fn lqr_controller(
+    src: &TomlSource,
+    gains: &crate::analysis::lqr::LqrDesign,
+    d: &ControllerContext,
+) -> Result<AnyController> {
+    let g = crate::analysis::lqr::design(d.vehicle, d.buoyancy_delta, d.ts, gains)
+        .map_err(|e| src.invalid(&format!("controller.gains.{}", e.key), e.value, &e.message))?;
+    auvdive_core::controllers::Lqr::new(g)
+        .map(|c| AnyController::Lqr(Box::new(c)))
+        .map_err(|e| src.param_error("controller.gains", &e))
 }
 
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
@@ -721,6 +776,11 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
         ControllerSection::Backstepping { gains } => Backstepping::new(*gains)
             .map(AnyController::Backstepping)
             .map_err(|e| src.param_error("controller.gains", &e)),
+        ControllerSection::Lqr { .. } => Err(src.invalid(
+            "controller.kind",
+            "\"lqr\"",
+            "is designed from a vehicle: it needs a scenario",
+        )),
     }
 }
 
