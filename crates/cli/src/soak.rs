@@ -232,7 +232,7 @@ pub fn soak(args: SoakArgs) -> i32 {
     );
     if obs.non_finite > 0 {
         1
-    } else if report.steps < scenario.settings.steps {
+    } else if report.outcome != Outcome::Completed {
         3
     } else {
         0

@@ -325,8 +325,8 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
 fn report(agg: &Aggregate) {
     let o = &agg.outcomes;
     println!(
-        "outcomes: {} completed, {} diverged, {} envelope-violated, {} invalid; fraction bounded {:.4}",
-        o.completed, o.diverged, o.envelope_violated, o.invalid, agg.fraction_bounded
+        "outcomes: {} completed, {} diverged, {} envelope-violated, {} held, {} invalid; fraction bounded {:.4}",
+        o.completed, o.diverged, o.envelope_violated, o.held, o.invalid, agg.fraction_bounded
     );
     if let Some(Some(s)) = agg.metrics.get("rms_depth_error") {
         println!(

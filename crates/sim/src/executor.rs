@@ -36,15 +36,22 @@ pub enum Outcome {
         /// What happened.
         what: Violation,
     },
+    /// Ran to t_final, but the controller held its command on every update (its input was
+    /// refused throughout): there is no closed-loop result.
+    Held {
+        /// The health of the last update (`bad-input`, `bad-dt`, ...).
+        health: &'static str,
+    },
 }
 
 impl Outcome {
-    /// Short name: `completed`, `diverged`, `envelope-violated`.
+    /// Short name: `completed`, `diverged`, `envelope-violated`, `held`.
     pub fn kind(&self) -> &'static str {
         match self {
             Self::Completed => "completed",
             Self::Diverged { .. } => "diverged",
             Self::EnvelopeViolated { .. } => "envelope-violated",
+            Self::Held { .. } => "held",
         }
     }
 
@@ -58,6 +65,9 @@ impl Outcome {
             Self::EnvelopeViolated { t, what } => {
                 format!("envelope violated at t = {t:.3} s: {}", what.describe())
             }
+            Self::Held { health } => format!(
+                "held: the controller held its command on every update ({health}), no closed-loop result"
+            ),
         }
     }
 }
@@ -282,6 +292,8 @@ pub fn run_with(
     let mut outcome = Outcome::Completed;
     let mut t_end = 0.0;
     let mut k = 0u64;
+    let mut recorded = Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + names.len());
+    let mut controlled = false;
     loop {
         let t = k as f64 * st.h;
         let reference = scenario.reference.sample(t);
@@ -321,8 +333,8 @@ pub fn run_with(
                 break;
             }
         }
-        events.record(t, health);
-        observer.observe(&Row {
+        controlled |= health == Health::Ok;
+        let row = Row {
             step: k,
             t,
             state: &x,
@@ -332,7 +344,22 @@ pub fn run_with(
             diagnostics: &diagnostics,
             controller: &controller,
             plant,
-        });
+        };
+        // Every recorded value (thrust, z_d, ... and any column added later) and the unrecorded
+        // reference derivatives, before anything is observed.
+        recorded.clear();
+        crate::recorder::TimeSeries::values(&row, &mut recorded);
+        if let Some(variable) = crate::finite::first_non_finite_column(&recorded, names)
+            .or_else(|| crate::finite::first_non_finite_reference(&reference))
+        {
+            outcome = Outcome::EnvelopeViolated {
+                t,
+                what: Violation::NonFinite { variable },
+            };
+            break;
+        }
+        events.record(t, health);
+        observer.observe(&row);
         t_end = t;
         if let Some(o) = stop {
             outcome = o;
@@ -346,6 +373,11 @@ pub fn run_with(
         }
         x = step_plant(scenario, &x, &command, t);
         k += 1;
+    }
+    if outcome == Outcome::Completed && !controlled {
+        outcome = Outcome::Held {
+            health: crate::finite::health_name(health),
+        };
     }
     RunReport {
         outcome,

@@ -16,6 +16,7 @@ pub use error::{Error, Result};
 pub mod controller;
 pub mod executor;
 pub mod faults;
+pub mod finite;
 pub mod metrics;
 pub mod output;
 pub mod paper;

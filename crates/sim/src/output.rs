@@ -43,9 +43,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     Ok(())
 }
 
-/// Shortest round-trip text of a finite f64 (deterministic across platforms).
+/// Shortest round-trip text of a finite f64 (deterministic across platforms); a non-finite
+/// value is spelled `NaN`, `inf` or `-inf` (never a finite-looking number: the executor ends a
+/// run before one is recorded, and a reader must see it if one ever slips through).
 pub fn fmt_f64(v: f64, buf: &mut ryu::Buffer) -> &str {
-    if v == 0.0 {
+    if v.is_nan() {
+        "NaN"
+    } else if v.is_infinite() {
+        if v > 0.0 { "inf" } else { "-inf" }
+    } else if v == 0.0 {
         // One spelling of zero, whatever its sign.
         "0"
     } else {
@@ -69,4 +75,19 @@ pub fn timeseries_csv(series: &TimeSeries) -> Vec<u8> {
         out.push(b'\n');
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn non_finite_values_are_spelled_out() {
+        let mut buf = ryu::Buffer::new();
+        assert_eq!(fmt_f64(f64::NAN, &mut buf), "NaN");
+        assert_eq!(fmt_f64(f64::INFINITY, &mut buf), "inf");
+        assert_eq!(fmt_f64(f64::NEG_INFINITY, &mut buf), "-inf");
+        assert_eq!(fmt_f64(-0.0, &mut buf), "0");
+        assert_eq!(fmt_f64(1.5, &mut buf), "1.5");
+    }
 }

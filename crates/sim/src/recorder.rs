@@ -87,7 +87,9 @@ impl TimeSeries {
         }
     }
 
-    fn values(row: &Row<'_>, out: &mut Vec<f64>) {
+    /// Append the values of `row` in column order (also the executor's finiteness check of
+    /// every recorded value, so a new column is checked by being recorded).
+    pub fn values(row: &Row<'_>, out: &mut Vec<f64>) {
         let s = row.state;
         out.push(row.t);
         out.extend(s.eta.iter());

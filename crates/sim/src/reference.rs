@@ -114,6 +114,29 @@ const PAPER_TERMS: [Sine; 2] = [
     },
 ];
 
+/// `Err((term, derivative))` when a bound Σ|a|·ωᵏ (k = 0..3) of z_d or one of its sampled
+/// derivatives overflows: the first term at which it does and which derivative.
+pub fn check_sines_finite(offset: f64, terms: &[Sine]) -> Result<(), (usize, &'static str)> {
+    const ORDER: [&str; 4] = [
+        "value",
+        "first derivative",
+        "second derivative",
+        "third derivative",
+    ];
+    let mut bound = [offset.abs(), 0.0, 0.0, 0.0];
+    for (i, s) in terms.iter().enumerate() {
+        let mut a = s.amplitude.abs();
+        for (k, b) in bound.iter_mut().enumerate() {
+            *b += a;
+            if !b.is_finite() {
+                return Err((i, ORDER[k]));
+            }
+            a *= s.omega;
+        }
+    }
+    Ok(())
+}
+
 fn sines(offset: f64, terms: &[Sine], t: f64) -> [f64; 4] {
     let mut out = [offset, 0.0, 0.0, 0.0];
     for s in terms {

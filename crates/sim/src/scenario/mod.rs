@@ -743,6 +743,15 @@ fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
                 src.non_negative(&format!("reference.depth.terms.{i}.omega"), s.omega)?;
                 src.finite(&format!("reference.depth.terms.{i}.phase"), s.phase)?;
             }
+            crate::reference::check_sines_finite(*offset, terms).map_err(|(i, order)| {
+                src.invalid(
+                    &format!("reference.depth.terms.{i}.omega"),
+                    terms[i].omega,
+                    &format!(
+                        "makes the {order} of z_d overflow (sum of |a| omega^k is not finite)"
+                    ),
+                )
+            })?;
         }
         DepthTrajectory::Paper => {}
     }

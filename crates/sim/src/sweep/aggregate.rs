@@ -55,6 +55,8 @@ pub struct Counts {
     /// Left the envelope.
     #[serde(rename = "envelope-violated")]
     pub envelope_violated: u64,
+    /// Ran to the end with the controller held on every update (no closed-loop result).
+    pub held: u64,
     /// Drawn scenario rejected by validation.
     pub invalid: u64,
 }
@@ -321,6 +323,7 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
             "completed" => counts.completed += 1,
             "diverged" => counts.diverged += 1,
             "envelope-violated" => counts.envelope_violated += 1,
+            "held" => counts.held += 1,
             k if k == INVALID => counts.invalid += 1,
             other => return Err(bad(&runs_p, &format!("unknown outcome `{other}`"))),
         }

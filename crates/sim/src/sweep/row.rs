@@ -79,6 +79,7 @@ pub fn detail(o: &Outcome) -> String {
     match o {
         Outcome::Completed => String::new(),
         Outcome::Diverged { variable, .. } => (*variable).to_owned(),
+        Outcome::Held { health } => (*health).to_owned(),
         Outcome::EnvelopeViolated { what, .. } => match what {
             Violation::NonFinite { variable } => format!("non-finite-{variable}"),
             Violation::Surfaced { .. } => "surfaced".into(),
@@ -104,7 +105,7 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             line.push_str(&detail(&report.outcome));
             line.push(',');
             match report.outcome {
-                Outcome::Completed => {}
+                Outcome::Completed | Outcome::Held { .. } => {}
                 Outcome::Diverged { t, .. } | Outcome::EnvelopeViolated { t, .. } => {
                     push_f64(&mut line, t, &mut buf)
                 }

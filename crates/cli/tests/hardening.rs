@@ -1,0 +1,76 @@
+//! End-to-end regression tests of issue 14 (hardening, round 2) through the binary.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn auvdive(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run auvdive")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// A 2 s depth-PID scenario; `{depth}` is replaced by the reference's depth table.
+const BASE: &str = r#"
+name = "t"
+[vehicle]
+builtin = "remus100"
+[initial]
+z = 10.0
+u = 1.5
+[controller]
+kind = "depth-pid"
+[reference]
+depth = { kind = "constant", z = 10.0 }
+[timing]
+t_final = 2.0
+h = 0.01
+"#;
+
+/// Write `text` as `s.toml` in a fresh directory.
+fn scenario_dir(text: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("s.toml"), text).unwrap();
+    dir
+}
+
+/// Item 1: the issue's reproducer (ω = 1e308) exits 2 naming the key, writes nothing.
+#[test]
+fn item1_overflowing_reference_exits_2_and_writes_nothing() {
+    let dir = scenario_dir(&BASE.replace(
+        r#"depth = { kind = "constant", z = 10.0 }"#,
+        r#"depth = { kind = "sines", offset = 20.0, terms = [{ amplitude = 2.0, omega = 1e308 }] }"#,
+    ));
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("reference.depth.terms.0.omega"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("out").exists());
+}
+
+/// Item 1: a controller held on every update (depth sensor off throughout) ends "held", exit 3;
+/// no NaN is printed as a metric.
+#[test]
+fn item1_controller_held_throughout_exits_3() {
+    let text =
+        format!("{BASE}\n[[faults]]\nkind = \"sensor-off\"\nsensor = \"depth\"\nt_start = 0.0\n");
+    let dir = scenario_dir(&text);
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(3), "{}\n{}", stdout(&o), stderr(&o));
+    assert!(stdout(&o).contains("held"), "{}", stdout(&o));
+    assert!(!stdout(&o).contains("NaN"), "{}", stdout(&o));
+    let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
+    assert!(summary.contains("\"kind\": \"held\""), "{summary}");
+}
