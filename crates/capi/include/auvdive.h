@@ -26,7 +26,7 @@
 // Step health: a non-finite measurement or reference; the last safe command is held.
 #define AUVDIVE_HEALTH_HELD_BAD_INPUT 1
 
-// Step health: dt ≤ 0 or non-finite; the last safe command is held.
+// Step health: dt outside [1e-6, 10] s (or non-finite); the last safe command is held.
 #define AUVDIVE_HEALTH_HELD_BAD_DT 2
 
 // Step health: the law's own result was non-finite; the last safe command is held.

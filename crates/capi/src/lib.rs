@@ -61,7 +61,7 @@ pub const AUVDIVE_OK: i32 = 0;
 pub const AUVDIVE_HEALTH_OK: i32 = 0;
 /// Step health: a non-finite measurement or reference; the last safe command is held.
 pub const AUVDIVE_HEALTH_HELD_BAD_INPUT: i32 = 1;
-/// Step health: dt ≤ 0 or non-finite; the last safe command is held.
+/// Step health: dt outside [1e-6, 10] s (or non-finite); the last safe command is held.
 pub const AUVDIVE_HEALTH_HELD_BAD_DT: i32 = 2;
 /// Step health: the law's own result was non-finite; the last safe command is held.
 pub const AUVDIVE_HEALTH_HELD_BAD_OUTPUT: i32 = 3;

@@ -397,6 +397,10 @@ fn bad_inputs_hold_the_last_command_and_reset_restarts() {
     let good = step(c, 0.01, 0.01).1;
     assert_eq!(step(c, 0.02, 0.0).0, AUVDIVE_HEALTH_HELD_BAD_DT);
     assert_eq!(step(c, 0.02, f64::NAN).1, good);
+    // Issue 14 item 9: a huge or tiny dt is refused, not integrated.
+    for dt in [1e308, 11.0, 1e-300] {
+        assert_eq!(step(c, 0.02, dt), step(c, 0.02, 0.0), "dt = {dt}");
+    }
     let (m, r) = sample(0.02);
     let mut cmd = AuvdiveCommand::default();
     for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {

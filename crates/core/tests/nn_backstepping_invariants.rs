@@ -150,7 +150,7 @@ fn a_bad_field_holds_flags_and_does_not_poison() {
             }
         }
     }
-    assert_eq!(cases, 6 * (19 * 3 + 5));
+    assert_eq!(cases, 6 * ((FIELDS - 1) * 3 + bad_values(FIELDS - 1).len()));
 }
 
 /// Finite but extreme inputs that overflow inside the law: held, flagged (code 3), state

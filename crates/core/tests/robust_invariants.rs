@@ -188,7 +188,7 @@ fn bad_frames_are_held_flagged_and_forgotten<C: Controller + Clone>(make: impl F
             cases += 1;
         }
     }
-    assert_eq!(cases, 19 * 3 + 5);
+    assert_eq!(cases, (FIELDS - 1) * 3 + bad_values(FIELDS - 1).len());
 }
 
 #[test]

@@ -93,6 +93,20 @@ def test_step_argument_forms() -> None:
     assert c.step((0.02, eta, nu), ref, 0.0) == a and c.health == "held-bad-dt"
 
 
+def test_a_huge_dt_is_refused_and_does_not_poison_the_depth_pid() -> None:
+    # Issue 14 item 9: one dt = 1e308 set z_int = -inf for good with health "ok".
+    c = auvdive.Controller("depth-pid")
+    eta, nu = [0.0, 0.0, 12.0, 0.0, 0.0, 0.0], [1.5, 0.0, 0.0, 0.0, 0.0, 0.0]
+    ref = ([10.0, 0.0, 0.0, 0.0], 0.0, 1500.0)
+    c.step((0.0, eta, nu), ref, 0.01)
+    for dt in (1e308, 11.0, 1e-300):
+        c.step((0.01, eta, nu), ref, dt)
+        assert c.health == "held-bad-dt" and c.health_code == 2.0
+    c.step((0.02, eta, nu), ref, 0.01)
+    assert c.health == "ok"
+    assert all(np.isfinite(v) for v in c.diagnostics.values())
+
+
 def test_step_rejects_malformed_arguments() -> None:
     c = auvdive.Controller("depth-pid")
     ok = ((0.0, [0.0] * 6, [0.0] * 6), (5.0, 0.0, 0.0), 0.01)

@@ -177,3 +177,15 @@ fn item1_controller_held_throughout_is_not_completed() {
     );
     assert_eq!(report.outcome.kind(), "held");
 }
+
+/// Item 9: a control period outside the band every controller accepts is refused at load
+/// (it would otherwise hold on every update).
+#[test]
+fn item9_control_period_beyond_the_dt_band_is_refused() {
+    let text = depth_pid(|t| {
+        t.replace("t_final = 10.0", "t_final = 40.0")
+            .replace("ts = 0.01", "ts = 20.0")
+    });
+    let e = load(&text).expect_err("accepted").to_string();
+    assert!(e.contains("timing.ts") && e.contains("<= 10"), "{e}");
+}

@@ -118,9 +118,16 @@ impl Controller for DepthPid {
         // A positive depth error (too deep) needs nose up (θ > 0).
         let theta_unsat = g.kp_z * e_z + g.ki_z * self.z_int;
         let theta_cmd = sat(theta_unsat, g.theta_max);
-        if theta_cmd == theta_unsat {
-            self.z_int += e_z * dt;
+        let z_int = if theta_cmd == theta_unsat {
+            self.z_int + e_z * dt
+        } else {
+            self.z_int
+        };
+        // An overflowing increment (extreme but finite inputs) must not poison the state.
+        if !(z_int.is_finite() && theta_cmd.is_finite()) {
+            return self.last.held(Health::HeldBadOutput);
         }
+        self.z_int = z_int;
         // δs > 0 pitches nose down, so a nose-low error (θ < θ_c) needs δs < 0.
         let delta_s = sat(
             g.kp_theta * (m.eta[4] - theta_cmd) + g.kd_theta * m.nu[4],

@@ -95,7 +95,7 @@ pub enum Health {
     Ok,
     /// A non-finite measurement or reference: the last safe command is held.
     HeldBadInput,
-    /// dt ≤ 0 or non-finite: the last safe command is held.
+    /// dt outside [[`MIN_DT`], [`MAX_DT`]] (or non-finite): the last safe command is held.
     HeldBadDt,
     /// The law's own result was non-finite (overflow on extreme but finite inputs): the last
     /// safe command is held and the controller's state is left as it was.
@@ -176,13 +176,26 @@ pub trait Controller {
 
 /// Check a step's inputs; `Some(health)` when they must not be used.
 pub fn check_inputs(measurement: &Measurement, reference: &Reference, dt: f64) -> Option<Health> {
-    if !(dt.is_finite() && dt > 0.0) {
+    if !dt_in_band(dt) {
         Some(Health::HeldBadDt)
     } else if !(measurement.is_finite() && reference.is_finite()) {
         Some(Health::HeldBadInput)
     } else {
         None
     }
+}
+
+/// Shortest control period any controller accepts [s] (the simulator's guard narrows the
+/// band further, to within a factor of its nominal period Ts).
+pub const MIN_DT: f64 = 1e-6;
+/// Longest control period any controller accepts [s]: a depth loop updated more rarely than
+/// this is open loop, and a longer dt would let one step's integrator increment overflow.
+pub const MAX_DT: f64 = 10.0;
+
+/// True when `dt` is in the band [[`MIN_DT`], [`MAX_DT`]] every entry point accepts (the C
+/// ABI and Python step the controllers without the simulator's guard).
+pub fn dt_in_band(dt: f64) -> bool {
+    (MIN_DT..=MAX_DT).contains(&dt)
 }
 
 /// Diagnostics of a controller that has none.

@@ -48,12 +48,20 @@ impl OpenLoop {
 impl Controller for OpenLoop {
     type Diagnostics = NoDiagnostics;
 
-    fn step(&mut self, m: &Measurement, _r: &Reference, _dt: f64) -> ControlOutput<NoDiagnostics> {
-        if !m.t.is_finite() {
+    fn step(&mut self, m: &Measurement, _r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
+        // The schedule plays by time, not dt, but a bad dt is reported like every controller's.
+        let bad = if !super::dt_in_band(dt) {
+            Some(Health::HeldBadDt)
+        } else if !m.t.is_finite() {
+            Some(Health::HeldBadInput)
+        } else {
+            None
+        };
+        if let Some(health) = bad {
             return ControlOutput {
                 command: self.last,
                 diagnostics: NoDiagnostics,
-                health: Health::HeldBadInput,
+                health,
             };
         }
         let mut cmd = Actuators::default();

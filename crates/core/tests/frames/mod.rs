@@ -41,10 +41,20 @@ pub fn good(k: usize) -> (Measurement, Reference, f64) {
     )
 }
 
-/// The bad values tried in `field`: non-finite everywhere, and also zero and negative dt.
+/// The bad values tried in `field`: non-finite everywhere, and also zero, negative and
+/// out-of-band dt (issue 14 item 9: dt = 1e308 poisoned the depth PID's integrator).
 pub fn bad_values(field: usize) -> &'static [f64] {
     if field == FIELDS - 1 {
-        &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 0.0, -0.01]
+        &[
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            0.0,
+            -0.01,
+            1e308,
+            11.0,
+            1e-300,
+        ]
     } else {
         &[f64::NAN, f64::INFINITY, f64::NEG_INFINITY]
     }

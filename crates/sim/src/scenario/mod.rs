@@ -353,6 +353,16 @@ fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
         Some(ts) => src.positive("timing.ts", ts)?,
         None => h,
     };
+    if ts > auvdive_core::controllers::MAX_DT {
+        return Err(src.invalid(
+            "timing.ts",
+            ts,
+            &format!(
+                "must be <= {} s (the longest control period a controller accepts)",
+                auvdive_core::controllers::MAX_DT
+            ),
+        ));
+    }
     let ratio_f = (ts / h).round();
     if ratio_f < 1.0 || (ratio_f * h - ts).abs() > 1e-9 * ts {
         return Err(src.invalid(
