@@ -151,7 +151,7 @@ pub fn soak(args: SoakArgs) -> i32 {
     // The paper's z_d = 5 + sin 0.3t + 2 cos 0.1t has period 20*pi s: extending t_final
     // keeps exciting the adaptation. Steps and ramps end constant.
     let reference = match &scenario.reference.depth {
-        DepthTrajectory::Paper => "paper (periodic, 20*pi s)",
+        DepthTrajectory::Paper {} => "paper (periodic, 20*pi s)",
         DepthTrajectory::Sines { .. } => "sines (periodic)",
         DepthTrajectory::Constant { .. } => "constant",
         DepthTrajectory::Step { .. } => "step (constant after its step)",

@@ -137,10 +137,11 @@ pub enum FaultKind {
         effectiveness: f64,
     },
     /// The propeller stops making thrust.
-    PropellerLoss,
+    PropellerLoss {},
     /// The current changes by `delta_ned` [m/s].
     CurrentStep {
         /// Change of the NED current [m/s].
+        #[serde(deserialize_with = "crate::exact::array")]
         delta_ned: [f64; 3],
     },
     /// Buoyancy changes by `delta_n` [N] (positive = more buoyant).
@@ -163,7 +164,7 @@ impl FaultKind {
             Self::FinJammed { .. } => "fin-jammed",
             Self::FinSlow { .. } => "fin-slow",
             Self::FinWeak { .. } => "fin-weak",
-            Self::PropellerLoss => "propeller-loss",
+            Self::PropellerLoss {} => "propeller-loss",
             Self::CurrentStep { .. } => "current-step",
             Self::BuoyancyStep { .. } => "buoyancy-step",
         }
@@ -272,7 +273,7 @@ pub fn effective_environment(
     let mut e = *env;
     for f in faults.iter().filter(|f| f.active(t)) {
         match f.kind {
-            FaultKind::PropellerLoss => e.tau_disturbance[0] -= thrust_without_propeller,
+            FaultKind::PropellerLoss {} => e.tau_disturbance[0] -= thrust_without_propeller,
             FaultKind::CurrentStep { delta_ned } => e.current_ned += Vector3::from(delta_ned),
             FaultKind::BuoyancyStep { delta_n } => e.buoyancy_delta += delta_n,
             _ => {}
@@ -296,7 +297,7 @@ pub fn current_at(faults: &[Fault], t: f64, env: &Environment) -> Vector3<f64> {
 pub fn propeller_lost(faults: &[Fault], t: f64) -> bool {
     faults
         .iter()
-        .any(|f| f.active(t) && matches!(f.kind, FaultKind::PropellerLoss))
+        .any(|f| f.active(t) && matches!(f.kind, FaultKind::PropellerLoss {}))
 }
 
 /// Something that happened during a run.

@@ -14,6 +14,7 @@ pub mod vehicle;
 
 pub use error::{Error, Result};
 pub mod controller;
+pub mod exact;
 pub mod executor;
 pub mod faults;
 pub mod finite;

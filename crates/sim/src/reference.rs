@@ -54,7 +54,7 @@ pub enum DepthTrajectory {
         terms: Vec<Sine>,
     },
     /// The paper's trajectory, z_d = 5 + sin(0.3t) + 2cos(0.1t) (sec. 4.2).
-    Paper,
+    Paper {},
 }
 
 impl DepthTrajectory {
@@ -80,7 +80,7 @@ impl DepthTrajectory {
                 }
             }
             Self::Sines { offset, terms } => sines(*offset, terms, t),
-            Self::Paper => sines(5.0, &PAPER_TERMS, t),
+            Self::Paper {} => sines(5.0, &PAPER_TERMS, t),
         }
     }
 
@@ -95,7 +95,7 @@ impl DepthTrajectory {
                 let a: f64 = terms.iter().map(|s| s.amplitude.abs()).sum();
                 (offset - a, offset + a)
             }
-            Self::Paper => (2.0, 8.0),
+            Self::Paper {} => (2.0, 8.0),
         }
     }
 }
@@ -159,14 +159,14 @@ mod tests {
     #[test]
     fn paper_trajectory_and_derivatives() {
         let t = 3.7f64;
-        let s = DepthTrajectory::Paper.sample(t);
+        let s = DepthTrajectory::Paper {}.sample(t);
         let z = 5.0 + (0.3 * t).sin() + 2.0 * (0.1 * t).cos();
         assert!((s[0] - z).abs() < 1e-14);
         // Central differences of each derivative.
         let e = 1e-5;
         for k in 0..3 {
-            let fd = (DepthTrajectory::Paper.sample(t + e)[k]
-                - DepthTrajectory::Paper.sample(t - e)[k])
+            let fd = (DepthTrajectory::Paper {}.sample(t + e)[k]
+                - DepthTrajectory::Paper {}.sample(t - e)[k])
                 / (2.0 * e);
             assert!(
                 (fd - s[k + 1]).abs() < 1e-8,
@@ -174,7 +174,7 @@ mod tests {
                 s[k + 1]
             );
         }
-        assert_eq!(DepthTrajectory::Paper.sample(0.0)[0], 7.0);
+        assert_eq!(DepthTrajectory::Paper {}.sample(0.0)[0], 7.0);
     }
 
     #[test]

@@ -189,3 +189,52 @@ fn item9_control_period_beyond_the_dt_band_is_refused() {
     let e = load(&text).expect_err("accepted").to_string();
     assert!(e.contains("timing.ts") && e.contains("<= 10"), "{e}");
 }
+
+/// Item 12: unknown keys in the unit variants of internally tagged enums (`paper` depth,
+/// `propeller-loss` fault) are refused like everywhere else.
+#[test]
+fn item12_unknown_keys_in_unit_variants_are_refused() {
+    let text = depth_pid(|t| {
+        t.replace(
+            r#"depth = { kind = "step", z0 = 10.0, z1 = 20.0, t_step = 10.0 }"#,
+            r#"depth = { kind = "paper", anything = "goes" }"#,
+        )
+    });
+    let e = load(&text).expect_err("accepted").to_string();
+    assert!(e.contains("anything"), "{e}");
+    let text = depth_pid(|t| {
+        t + "\n[[faults]]\nkind = \"propeller-loss\"\nt_start = 1.0\nangle_deg = 1e308\n"
+    });
+    let e = load(&text).expect_err("accepted").to_string();
+    assert!(e.contains("angle_deg"), "{e}");
+    // Without the extra key both still load.
+    let ok = depth_pid(|t| t + "\n[[faults]]\nkind = \"propeller-loss\"\nt_start = 1.0\n");
+    load(&ok).unwrap();
+}
+
+/// Item 13: extra array elements are refused, not dropped.
+#[test]
+fn item13_extra_array_elements_are_refused() {
+    for key in ["current_ned", "force_body", "moment_body"] {
+        let text = depth_pid(|t| {
+            format!("{t}\n[environment]\n{key} = [0.1, 0.2, 0.3, \"junk\", {{a = 1}}]\n")
+        });
+        let e = load(&text).expect_err(key).to_string();
+        assert!(e.contains("exactly 3"), "{key}: {e}");
+    }
+    let text = depth_pid(|t| {
+        t + "\n[[faults]]\nkind = \"current-step\"\nt_start = 1.0\ndelta_ned = [0.1, 0.0, 0.0, 9.0]\n"
+    });
+    assert!(load(&text).is_err());
+}
+
+/// Item 13: a sweep's `uniform = [8, 9, 10]` is refused (it was read as [8, 9]).
+#[test]
+fn item13_sweep_uniform_with_three_bounds_is_refused() {
+    use auvdive_sim::sweep::file::Dispersion;
+    assert!(toml::from_str::<Dispersion>("key = \"initial.z\"\nuniform = [8, 9]\n").is_ok());
+    let e = toml::from_str::<Dispersion>("key = \"initial.z\"\nuniform = [8, 9, 10]\n")
+        .expect_err("accepted")
+        .to_string();
+    assert!(e.contains("exactly 2"), "{e}");
+}

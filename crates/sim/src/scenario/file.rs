@@ -322,10 +322,13 @@ pub enum PitchDisturbanceFile {
 #[serde(deny_unknown_fields, default)]
 pub struct EnvironmentSection {
     /// Constant current in NED [m/s].
+    #[serde(deserialize_with = "crate::exact::array")]
     pub current_ned: [f64; 3],
     /// Additive body-axis force [N].
+    #[serde(deserialize_with = "crate::exact::array")]
     pub force_body: [f64; 3],
     /// Additive body-axis moment [N·m].
+    #[serde(deserialize_with = "crate::exact::array")]
     pub moment_body: [f64; 3],
     /// Additive Δq.
     pub pitch_disturbance: Option<PitchDisturbanceFile>,

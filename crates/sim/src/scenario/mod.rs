@@ -763,7 +763,7 @@ fn reference(src: &TomlSource, f: &ScenarioFile) -> Result<ReferenceSpec> {
                 )
             })?;
         }
-        DepthTrajectory::Paper => {}
+        DepthTrajectory::Paper {} => {}
     }
     let (shallowest, _) = r.depth.extreme_depths();
     if shallowest < 0.0 {
@@ -860,7 +860,7 @@ fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
             | K::SensorStuck { .. }
             | K::SensorNan { .. }
             | K::FinJammed { .. }
-            | K::PropellerLoss => {}
+            | K::PropellerLoss {} => {}
         }
     }
     Ok(())

@@ -70,6 +70,7 @@ pub struct Dispersion {
     /// … several, each drawn independently from the same distribution.
     pub keys: Option<Vec<String>>,
     /// Uniform in `[lo, hi]`.
+    #[serde(default, deserialize_with = "crate::exact::option_array")]
     pub uniform: Option<[f64; 2]>,
     /// Normal with `mean` (default: the base scenario's value) and standard deviation `std`.
     pub normal: Option<Normal>,
@@ -77,6 +78,7 @@ pub struct Dispersion {
     pub relative: Option<f64>,
     /// For a 3-vector key (`environment.current_ned`): a horizontal vector with speed
     /// uniform in `[lo, hi]` [m/s] and direction uniform in [0, 360) deg; the third entry is 0.
+    #[serde(default, deserialize_with = "crate::exact::option_array")]
     pub horizontal_speed: Option<[f64; 2]>,
     /// With `keys`: one draw shared by all of them (for `relative`, the same factor), e.g. for
     /// coefficients that must stay equal (Y_rdot = N_vdot). Default false: independent draws.
