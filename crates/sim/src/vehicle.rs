@@ -118,7 +118,8 @@ pub struct Vehicle {
 }
 
 fn fin(src: &TomlSource, key: &str, f: &FinFile) -> Result<ActuatorParams> {
-    let limit = src.positive(&format!("{key}.limit_deg"), f.limit_deg)?;
+    // Like the scenario override: a fin past 90 deg is no longer a control surface.
+    let limit = src.in_range(&format!("{key}.limit_deg"), f.limit_deg, 1e-3, 90.0)?;
     let rate = f
         .rate_limit_deg_s
         .map(|r| {

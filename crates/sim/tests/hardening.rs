@@ -238,3 +238,46 @@ fn item13_sweep_uniform_with_three_bounds_is_refused() {
         .to_string();
     assert!(e.contains("exactly 2"), "{e}");
 }
+
+/// Item 14: initial actuator states outside the fin limit or the rpm range are refused
+/// (`delta_s_deg = 1000` was recorded as 17.45 rad with a 20 deg limit; `n_rpm = 1e308` clamped).
+#[test]
+fn item14_initial_actuator_states_are_checked() {
+    for (line, key) in [
+        ("delta_s_deg = 1000.0", "initial.delta_s_deg"),
+        ("delta_s_deg = 25.0", "initial.delta_s_deg"),
+        ("delta_r_deg = -30.0", "initial.delta_r_deg"),
+        ("n_rpm = 1e308", "initial.n_rpm"),
+    ] {
+        let text = depth_pid(|t| t.replace("[initial]\n", &format!("[initial]\n{line}\n")));
+        let e = load(&text).expect_err(line).to_string();
+        assert!(e.contains(key), "{line}: {e}");
+    }
+    let ok = depth_pid(|t| {
+        t.replace(
+            "[initial]\n",
+            "[initial]\ndelta_s_deg = 10.0\nn_rpm = 1500.0\n",
+        )
+    });
+    load(&ok).unwrap();
+}
+
+/// Item 15: vehicle-file fin limits past 90 deg are refused like the scenario override.
+#[test]
+fn item15_vehicle_fin_limits_past_90_deg_are_refused() {
+    let remus = auvdive_sim::vehicle::BUILTIN_VEHICLES
+        .iter()
+        .find(|(n, _)| *n == "remus100")
+        .unwrap()
+        .1;
+    let src = TomlSource::new("hostile.toml", depth_pid(|t| t).as_str());
+    for limit in ["180.0", "360.0", "1e308"] {
+        let text = regex_replace_line(remus, "limit_deg", &format!("limit_deg = {limit}"));
+        let vsrc = TomlSource::new("fins.toml", text);
+        let file = auvdive_sim::toml_input::parse_toml(&src).unwrap();
+        let e = Scenario::from_file_with_vehicle(&src, Path::new("."), file, Some(&vsrc))
+            .expect_err(limit)
+            .to_string();
+        assert!(e.contains("limit_deg") && e.contains("90"), "{limit}: {e}");
+    }
+}

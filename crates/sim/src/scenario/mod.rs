@@ -274,6 +274,7 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
+        initial_fins_within_limits(src, &file, &initial, &vehicle)?;
         let controller = build_controller(src, &file.controller)?;
         let reference = reference(src, &file)?;
         let environment = environment(src, &file)?;
@@ -559,7 +560,7 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
         actuators: Actuators {
             delta_s: deg2rad(src.finite(&k("delta_s_deg"), i.delta_s_deg)?),
             delta_r: deg2rad(src.finite(&k("delta_r_deg"), i.delta_r_deg)?),
-            n: src.finite(&k("n_rpm"), i.n_rpm)?,
+            n: src.in_range(&k("n_rpm"), i.n_rpm, -1e5, 1e5)?,
         },
     };
     if x.eta[4].abs() >= env.max_pitch {
@@ -587,8 +588,42 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
             return Err(src.invalid(&k(name), x.nu[j], "must be inside envelope.max_speed"));
         }
     }
-    x.actuators.n = x.actuators.n.clamp(-1e6, 1e6);
     Ok(x)
+}
+
+/// The initial fin angles inside the vehicle's limits (after the scenario's overrides).
+fn initial_fins_within_limits(
+    src: &TomlSource,
+    f: &ScenarioFile,
+    x: &PlantState,
+    vehicle: &Vehicle,
+) -> Result<()> {
+    let set = auvdive_core::vehicles::RigidBodyModel::actuators(&vehicle.model);
+    for (key, value_deg, v, limit) in [
+        (
+            "initial.delta_s_deg",
+            f.initial.delta_s_deg,
+            x.actuators.delta_s,
+            set.stern_plane.limit,
+        ),
+        (
+            "initial.delta_r_deg",
+            f.initial.delta_r_deg,
+            x.actuators.delta_r,
+            set.rudder.limit,
+        ),
+    ] {
+        // Unlimited fins (the paper's setting) still start inside ±90 deg.
+        let limit = limit.min(std::f64::consts::FRAC_PI_2);
+        if v.abs() > limit {
+            return Err(src.invalid(
+                key,
+                value_deg,
+                &format!("must be within the fin limit ±{} deg", limit.to_degrees()),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Build and validate the controller of a `[controller]` section on its own, exactly as a
