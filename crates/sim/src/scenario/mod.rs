@@ -540,7 +540,7 @@ fn vehicle(
 fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantState> {
     let i = &f.initial;
     let k = |name: &str| format!("initial.{name}");
-    let mut x = PlantState {
+    let x = PlantState {
         eta: Vector6::new(
             src.finite(&k("x"), i.x)?,
             src.finite(&k("y"), i.y)?,
