@@ -278,6 +278,7 @@ impl Scenario {
             }
         }
         let initial = initial(src, &file, &settings.envelope)?;
+        initial_fins_within_limits(src, &file, &initial, &vehicle)?;
         // `lqr` is designed on the vehicle as named, not as a sweep perturbed it (a design
         // knows the nominal model only), and without the scenario's ballast error.
         let nominal = match (&file.controller.law, vehicle_src) {
@@ -377,6 +378,16 @@ fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
         Some(ts) => src.positive("timing.ts", ts)?,
         None => h,
     };
+    if ts > auvdive_core::controllers::MAX_DT {
+        return Err(src.invalid(
+            "timing.ts",
+            ts,
+            &format!(
+                "must be <= {} s (the longest control period a controller accepts)",
+                auvdive_core::controllers::MAX_DT
+            ),
+        ));
+    }
     let ratio_f = (ts / h).round();
     if ratio_f < 1.0 || (ratio_f * h - ts).abs() > 1e-9 * ts {
         return Err(src.invalid(
@@ -553,7 +564,7 @@ fn vehicle(
 fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantState> {
     let i = &f.initial;
     let k = |name: &str| format!("initial.{name}");
-    let mut x = PlantState {
+    let x = PlantState {
         eta: Vector6::new(
             src.finite(&k("x"), i.x)?,
             src.finite(&k("y"), i.y)?,
@@ -573,7 +584,7 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
         actuators: Actuators {
             delta_s: deg2rad(src.finite(&k("delta_s_deg"), i.delta_s_deg)?),
             delta_r: deg2rad(src.finite(&k("delta_r_deg"), i.delta_r_deg)?),
-            n: src.finite(&k("n_rpm"), i.n_rpm)?,
+            n: src.in_range(&k("n_rpm"), i.n_rpm, -1e5, 1e5)?,
         },
     };
     if x.eta[4].abs() >= env.max_pitch {
@@ -601,8 +612,42 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
             return Err(src.invalid(&k(name), x.nu[j], "must be inside envelope.max_speed"));
         }
     }
-    x.actuators.n = x.actuators.n.clamp(-1e6, 1e6);
     Ok(x)
+}
+
+/// The initial fin angles inside the vehicle's limits (after the scenario's overrides).
+fn initial_fins_within_limits(
+    src: &TomlSource,
+    f: &ScenarioFile,
+    x: &PlantState,
+    vehicle: &Vehicle,
+) -> Result<()> {
+    let set = auvdive_core::vehicles::RigidBodyModel::actuators(&vehicle.model);
+    for (key, value_deg, v, limit) in [
+        (
+            "initial.delta_s_deg",
+            f.initial.delta_s_deg,
+            x.actuators.delta_s,
+            set.stern_plane.limit,
+        ),
+        (
+            "initial.delta_r_deg",
+            f.initial.delta_r_deg,
+            x.actuators.delta_r,
+            set.rudder.limit,
+        ),
+    ] {
+        // Unlimited fins (the paper's setting) still start inside ±90 deg.
+        let limit = limit.min(std::f64::consts::FRAC_PI_2);
+        if v.abs() > limit {
+            return Err(src.invalid(
+                key,
+                value_deg,
+                &format!("must be within the fin limit ±{} deg", limit.to_degrees()),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Build and validate the controller of a `[controller]` section on its own, exactly as a
@@ -846,8 +891,17 @@ fn reference(src: &TomlSource, f: &ScenarioFile, psi0: f64) -> Result<ReferenceS
                 src.non_negative(&format!("reference.depth.terms.{i}.omega"), s.omega)?;
                 src.finite(&format!("reference.depth.terms.{i}.phase"), s.phase)?;
             }
+            crate::reference::check_sines_finite(*offset, terms).map_err(|(i, order)| {
+                src.invalid(
+                    &format!("reference.depth.terms.{i}.omega"),
+                    terms[i].omega,
+                    &format!(
+                        "makes the {order} of z_d overflow (sum of |a| omega^k is not finite)"
+                    ),
+                )
+            })?;
         }
-        DepthTrajectory::Paper => {}
+        DepthTrajectory::Paper {} => {}
     }
     let (shallowest, _) = r.depth.extreme_depths();
     if shallowest < 0.0 {
@@ -944,7 +998,7 @@ fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
             | K::SensorStuck { .. }
             | K::SensorNan { .. }
             | K::FinJammed { .. }
-            | K::PropellerLoss => {}
+            | K::PropellerLoss {} => {}
         }
     }
     Ok(())
