@@ -29,6 +29,9 @@ def main(path):
     by = {}
     for r in rows:
         kind = re.search(r'kind = "([^"]+)"', r["controller"]).group(1)
+        form = re.search(r'reference_filter = "([^"]+)"', r["controller"])
+        if form:
+            kind += ":" + form.group(1)
         by.setdefault(kind, []).append(r)
     print("| controller | bounded | median RMS depth error [m] | 95th percentile [m] | "
           "runs > 0.5 m | max [m] | heading RMS on holds, median / max [deg] |")

@@ -297,6 +297,9 @@ pub fn run_with(
     // Validated at load, so construction cannot fail; a failure would mean no guard at all.
     let mut guard = InputGuard::new(scenario.guard, st.ts).ok();
     let mut events = faults::EventLog::new(&scenario.faults);
+    if let Some(note) = crate::analysis::trim::no_trim_note(scenario) {
+        events.note(0.0, note);
+    }
     let mut supervisor = Supervisor::new(scenario.fallbacks, plant.actuators().stern_plane.limit);
     let mut x = scenario.initial;
     let mut command = Actuators::default();

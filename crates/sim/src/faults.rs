@@ -391,6 +391,12 @@ impl EventLog {
         });
     }
 
+    /// Something the run should say at `t` that is neither a fault nor a fallback (e.g. that
+    /// no trim exists).
+    pub fn note(&mut self, t: f64, what: String) {
+        self.events.push(Event { t, what });
+    }
+
     /// The channel the guard found frozen at this control step (names the hold).
     pub fn note_stale(&mut self, c: Option<StaleChannel>) {
         self.stale = c;

@@ -81,15 +81,17 @@ fn run(s: &Scenario, t_from: f64) -> After {
     a
 }
 
-/// Paper trajectory in a 0.5 m/s head current: the vehicle spirals (no heading loop), so its
-/// ground surge swings between about 0.95 and 1.96 m/s while u_r stays near 1.45. Scheduled on
-/// the ground surge the pitch limit collapses (measured 11.5°, RMS 0.34 m); on u_r it stays
-/// at θ_max (34.4°, RMS 1.1 cm).
+/// Paper trajectory in a 0.8 m/s head current, heading held: the ground surge is about 0.7 m/s
+/// while u_r stays near 1.5. Scheduled on the ground surge the pitch limit collapses (measured
+/// 14.6°, RMS 1.22 m); on u_r it stays at θ_max (34.4°, RMS 3.4 cm — the paper trajectory's
+/// 0.5 m/s dive rate over 0.7 m/s of ground speed is near what any pitch can give). (Before
+/// the heading channel the vehicle spiralled, and 0.5 m/s of current already showed it: 11.5°
+/// and 0.34 m against 34.4° and 1.1 cm.)
 #[test]
 fn speed_through_water_keeps_the_pitch_limit_in_a_current() {
     let current = [(
         "current_ned = [-0.3, 0.0, 0.0]",
-        "current_ned = [-0.5, 0.0, 0.0]",
+        "current_ned = [-0.8, 0.0, 0.0]",
     )];
     let water = run(
         &scenario(
@@ -114,8 +116,8 @@ fn speed_through_water_keeps_the_pitch_limit_in_a_current() {
         ground.rms(),
         ground.min_theta_lim.to_degrees()
     );
-    assert!(water.min_theta_lim > 30f64.to_radians() && water.rms() < 0.02);
-    assert!(ground.min_theta_lim < 20f64.to_radians() && ground.rms() > 0.1);
+    assert!(water.min_theta_lim > 30f64.to_radians() && water.rms() < 0.05);
+    assert!(ground.min_theta_lim < 20f64.to_radians() && ground.rms() > 0.5);
 }
 
 /// Issue #13's target: 1.0 m/s cruise (thrust from rpm), a 10 → 30 m step at t = 20 s, within

@@ -350,6 +350,49 @@ pub fn solve_scenario(scenario: &Scenario, request: &TrimRequest) -> Result<Trim
     solve(scenario.plant.vehicle(), &request.spec(scenario))
 }
 
+/// Why a 6-DOF scenario has no steady flight at its initial speed with its buoyancy error —
+/// level, or at the reference's fastest climb or dive (sampled every second) — or `None`
+/// (also on the diving plant and below 0.3 m/s). The executor logs it as an event at t = 0, so
+/// a run that cannot hold its depth says why instead of drifting silently.
+pub fn no_trim_note(scenario: &Scenario) -> Option<String> {
+    let u = scenario.initial.nu[0];
+    if !matches!(scenario.plant, AnyPlant::SixDof(_)) || u < 0.3 {
+        return None;
+    }
+    let t_final = scenario.settings.t_final;
+    let samples = (t_final.ceil() as usize).clamp(1, 100_000);
+    let fastest = (0..=samples)
+        .map(|k| {
+            scenario
+                .reference
+                .sample(t_final * k as f64 / samples as f64)
+                .z_d[1]
+                .abs()
+        })
+        .fold(0.0, f64::max)
+        .min(0.9 * u);
+    let rates: &[f64] = if fastest > 0.0 {
+        &[0.0, fastest, -fastest]
+    } else {
+        &[0.0]
+    };
+    rates.iter().find_map(|&w| {
+        let request = TrimRequest {
+            dive_rate: Some(w),
+            ..TrimRequest::default()
+        };
+        match solve_scenario(scenario, &request) {
+            Err(e @ (NoTrim::FinLimit { .. } | NoTrim::PropellerLimit { .. })) => Some(format!(
+                "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {} N: \
+                 the depth cannot be held there in steady flight",
+                e.describe(),
+                scenario.file.vehicle.buoyancy_error_n
+            )),
+            _ => None,
+        }
+    })
+}
+
 /// The 6-DOF plant of `plant`'s vehicle (what trim and linearisation use).
 pub fn six_dof(plant: &AnyPlant) -> SixDof<VehicleModel> {
     SixDof::new(plant.vehicle().clone())

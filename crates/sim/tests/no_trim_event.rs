@@ -1,0 +1,33 @@
+//! A run whose vehicle has no steady flight within its fin limit says so with an event at
+//! t = 0 (issue 13: "where none exists, the run says so instead of drifting silently").
+
+use auvdive_sim::executor::{self, Observer, Row};
+use auvdive_sim::scenario::Scenario;
+use auvdive_sim::toml_input::TomlSource;
+use std::path::Path;
+
+struct Null;
+
+impl Observer for Null {
+    fn observe(&mut self, _: &Row<'_>) {}
+}
+
+fn events(buoyancy: f64) -> Vec<String> {
+    let text = format!(
+        "name = \"t\"\n[vehicle]\nbuiltin = \"remus100\"\nbuoyancy_error_n = {buoyancy}\n\
+         [initial]\nz = 10.0\nu = 1.5\n[controller]\nkind = \"sliding-mode\"\n\
+         [reference]\ndepth = {{ kind = \"constant\", z = 10.0 }}\n[timing]\nt_final = 5.0\nh = 0.01\n"
+    );
+    let s = Scenario::from_source(&TomlSource::new("<test>", text), Path::new(".")).unwrap();
+    let report = executor::run(&s, &mut Null, &mut |_| {});
+    report.events.events.into_iter().map(|e| e.what).collect()
+}
+
+#[test]
+fn no_trim_within_the_fin_limit_is_an_event_and_a_trim_is_not() {
+    assert!(events(0.0).is_empty(), "{:?}", events(0.0));
+    assert!(events(5.0).is_empty(), "{:?}", events(5.0));
+    let e = events(150.0);
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("buoyancy error of 150 N"), "{e:?}");
+}
