@@ -2,23 +2,14 @@
 //! bad inputs of `shared/design/testing.md` (each must name the key and value and leave the
 //! output directory untouched).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
-fn auvdive(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvdive"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run auvdive")
-}
+mod common;
+use common::{auvdive, stderr};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 const BASE: &str = r#"

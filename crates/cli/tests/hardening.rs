@@ -1,23 +1,7 @@
 //! End-to-end regression tests of issue 14 (hardening, round 2) through the binary.
 
-use std::path::Path;
-use std::process::{Command, Output};
-
-fn auvdive(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvdive"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run auvdive")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+mod common;
+use common::{auvdive, stderr, stdout};
 
 /// A 2 s depth-PID scenario; `{depth}` is replaced by the reference's depth table.
 const BASE: &str = r#"

@@ -4,17 +4,9 @@
 //! sweeps parsed and run at small N. Scenarios are 1–2 s long so the file runs in seconds.
 
 mod common;
-use common::{FAILING_GRID_AXES, SHORT_BASE};
+use common::{FAILING_GRID_AXES, SHORT_BASE, auvdive};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn auvdive(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvdive"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run auvdive")
-}
+use std::process::Output;
 
 fn ok(o: &Output) -> String {
     assert_eq!(

@@ -1,15 +1,10 @@
 //! `auvdive trim` and `auvdive linearize` end to end: exit codes, printed values, files.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::PathBuf;
+use std::process::Output;
 
-fn auvdive(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_auvdive"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run auvdive")
-}
+mod common;
+use common::auvdive;
 
 fn scenario(name: &str) -> String {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))

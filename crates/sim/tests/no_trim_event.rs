@@ -31,3 +31,34 @@ fn no_trim_within_the_fin_limit_is_an_event_and_a_trim_is_not() {
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(e[0].contains("buoyancy error of 150 N"), "{e:?}");
 }
+
+#[test]
+fn a_dive_the_constant_thrust_vehicle_cannot_keep_its_speed_on_is_an_event() {
+    // The paper trajectory's 0.5 m/s climbs with 10 N of extra buoyancy need about twice the
+    // REMUS thrust (3.86 N); with 5 N they need a quarter more, which it can trade for speed.
+    let run = |b: f64| {
+        let text = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../scenarios/robust/remus-paper-20deg.toml"),
+        )
+        .unwrap()
+        .replace(
+            "plant = \"six-dof\"",
+            &format!("plant = \"six-dof\"\nbuoyancy_error_n = {b}"),
+        );
+        let s = Scenario::from_source(&TomlSource::new("<test>", text), Path::new(".")).unwrap();
+        let report = executor::run(&s, &mut Null, &mut |_| {});
+        report
+            .events
+            .events
+            .into_iter()
+            .map(|e| e.what)
+            .collect::<Vec<_>>()
+    };
+    let e = run(10.0);
+    assert!(
+        e.iter().any(|w| w.contains("the propeller gives 3.86 N")),
+        "{e:?}"
+    );
+    assert!(run(5.0).is_empty(), "{:?}", run(5.0));
+}

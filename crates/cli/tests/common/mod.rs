@@ -1,6 +1,28 @@
 //! Test support shared by the CLI's integration tests.
 #![allow(dead_code)]
 
+use std::path::Path;
+use std::process::{Command, Output};
+
+/// Run the `auvdive` binary with `args` in `cwd`.
+pub fn auvdive(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run auvdive")
+}
+
+/// Its standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Its standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
 /// A 2 s depth-PID scenario on a sine reference: the base of the small sweeps the tests run.
 pub const SHORT_BASE: &str = r#"
 name = "short"

@@ -381,13 +381,24 @@ pub fn no_trim_note(scenario: &Scenario) -> Option<String> {
             dive_rate: Some(w),
             ..TrimRequest::default()
         };
+        let b = scenario.file.vehicle.buoyancy_error_n;
         match solve_scenario(scenario, &request) {
             Err(e @ (NoTrim::FinLimit { .. } | NoTrim::PropellerLimit { .. })) => Some(format!(
-                "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {} N: \
+                "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {b} N: \
                  the depth cannot be held there in steady flight",
                 e.describe(),
-                scenario.file.vehicle.buoyancy_error_n
             )),
+            // A constant-thrust vehicle cannot keep its speed where it needs half as much
+            // thrust again as it has: it slows down, and the fins lose their authority with u².
+            Ok(t) if t.constant_thrust && t.thrust_deficit > 0.5 * (t.thrust - t.thrust_deficit) => {
+                Some(format!(
+                    "no trim at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of \
+                     {b} N with the vehicle's thrust: it needs {:.2} N, the propeller gives {:.2} N \
+                     (the vehicle slows down there)",
+                    t.thrust,
+                    t.thrust - t.thrust_deficit
+                ))
+            }
             _ => None,
         }
     })
