@@ -12,7 +12,8 @@ use crate::vehicles::ParamError;
     serde(default, deny_unknown_fields)
 )]
 pub struct NnBacksteppingRobustGains {
-    /// k₁ > 0, depth error feedback [1/s]. Default 0.6 (eq. 43: 0.3).
+    /// k₁ > 0, depth error feedback [1/s]. Default 0.4 (eq. 43: 0.3; 0.6 until the realistic
+    /// Monte Carlo's development seed showed a heavier tail).
     pub k1: f64,
     /// k₂ > 0, pitch error feedback [1/s]. Default 2 (eq. 43: 0.5).
     pub k2: f64,
@@ -83,7 +84,8 @@ pub struct NnBacksteppingRobustGains {
     /// it q_lim = q_min + S(κ_q·|M_uuδs|·u_r²·δ_max/(J·k₂); q_max − q_min). Default 0.05.
     pub q_min: f64,
     /// κ_q > 0: the share of the fin's pitch acceleration the pitch-rate limit is sized for.
-    /// Default 0.5 (1 left a saturated pitch limit cycle at 1 m/s).
+    /// Default 0.3 (1 left a saturated pitch limit cycle at 1 m/s; 0.5 still one at about
+    /// 1 m/s in the realistic Monte Carlo's development seed).
     pub q_limit_fin_fraction: f64,
     /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
     pub sat_order: u32,
@@ -178,7 +180,7 @@ pub struct NnBacksteppingRobustGains {
 impl Default for NnBacksteppingRobustGains {
     fn default() -> Self {
         Self {
-            k1: 0.6,
+            k1: 0.4,
             k2: 2.0,
             k3: 20.0,
             u0: 1.5,
@@ -203,7 +205,7 @@ impl Default for NnBacksteppingRobustGains {
             cruise_speed_tc_down: 60.0,
             q_max: 0.5,
             q_min: 0.05,
-            q_limit_fin_fraction: 0.5,
+            q_limit_fin_fraction: 0.3,
             sat_order: 6,
             filter_omega_theta: 10.0,
             filter_omega_q: 20.0,
