@@ -258,8 +258,9 @@ fn compare_and_sweep_reports_render_in_headless_chromium() {
         "outcome counts"
     );
     assert!(html.contains("<h2>Outcomes</h2>"));
-    // 2 maps, 7 histograms, the depth-error band.
-    assert_eq!(check_page(&chromium, &page, 10), 10);
+    // 2 maps, 9 histograms (one per metric, the heading metrics included), the depth-error
+    // band.
+    assert_eq!(check_page(&chromium, &page, 12), 12);
 
     // `auvdive report` on the same directory writes the same page.
     let again = Command::new(bin())
