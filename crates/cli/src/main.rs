@@ -140,8 +140,8 @@ enum Command {
     Bench {
         /// Scenario to time [default: the built-in default].
         scenario: Option<String>,
-        /// Repetitions of the whole-scenario timing.
-        #[arg(long, default_value_t = 5)]
+        /// Repetitions of the whole-scenario timing (at least 1: a median of none is no figure).
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
         repeat: u32,
     },
 }

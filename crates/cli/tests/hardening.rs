@@ -58,3 +58,30 @@ fn item1_controller_held_throughout_exits_3() {
     let summary = std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap();
     assert!(summary.contains("\"kind\": \"held\""), "{summary}");
 }
+
+/// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
+/// describe the old results); with `--html` it is written anew.
+#[test]
+fn item10_run_force_drops_the_previous_report() {
+    let dir = scenario_dir(BASE);
+    let o = auvdive(&["run", "s.toml", "--out", "out", "--html"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let report = dir.path().join("out/report.html");
+    assert!(report.exists());
+    let o = auvdive(&["run", "s.toml", "--out", "out", "--force"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        !report.exists(),
+        "a stale report.html was left beside the new results"
+    );
+    assert!(dir.path().join("out/summary.json").exists());
+}
+
+/// Item 18: `bench --repeat 0` is refused (it printed a median of no runs).
+#[test]
+fn item18_bench_needs_at_least_one_repetition() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(&["bench", "--repeat", "0"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--repeat"), "{}", stderr(&o));
+}

@@ -2,7 +2,7 @@
 //! truncated or half-written result file: every result file present is complete
 //! (`timeseries.csv` has the header's column count on every line and ends with a newline,
 //! `summary.json` parses, PNGs end with their IEND chunk, SVGs with `</svg>`). Temporary
-//! files (`.NAME.tmp-PID`) may remain; nothing else may.
+//! files (`.NAME.tmp-XXXXXX`) may remain; nothing else may.
 //!
 //! The scenario is the paper's with `output.every = 1`, long enough that the kills land in
 //! the simulation and in the writing of each file; the test prints where each kill landed.

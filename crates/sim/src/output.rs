@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::recorder::TimeSeries;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The interactive HTML page of a result directory (`auvdive report`, `--html`): a view of
 /// the other files there, so whatever replaces or continues them drops it.
@@ -22,25 +22,25 @@ pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
 }
 
-/// Write `bytes` to `path` atomically (temporary file in the same directory, fsync, rename).
+/// Write `bytes` to `path` atomically: a temporary file in the same directory, created
+/// exclusively under an unpredictable name (so a planted symlink is never followed), fsynced,
+/// then renamed over `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
+        let mut f = tempfile::Builder::new()
+            .prefix(&format!(".{name}.tmp-"))
+            .tempfile_in(dir)?;
         f.write_all(bytes)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
+        f.as_file().sync_all()?;
+        f.persist(path).map_err(|e| e.error)?;
+        Ok::<(), std::io::Error>(())
     })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(Error::io(path, e));
-    }
-    Ok(())
+    result.map_err(|e| Error::io(path, e))
 }
 
 /// Shortest round-trip text of a finite f64 (deterministic across platforms); a non-finite
@@ -80,6 +80,32 @@ pub fn timeseries_csv(series: &TimeSeries) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 14 item 5: the temporary file had the predictable name `.<name>.tmp-<pid>` and was
+    /// opened with a plain create, so a symlink planted there made auvdive overwrite its target.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_symlink_at_the_old_temp_name_is_not_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim.txt");
+        std::fs::write(&victim, b"precious").unwrap();
+        let planted = dir
+            .path()
+            .join(format!(".summary.json.tmp-{}", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &planted).unwrap();
+        let target = dir.path().join("summary.json");
+        write_atomic(&target, b"{}").unwrap();
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
+        assert_eq!(std::fs::read(&target).unwrap(), b"{}");
+        // No temporary file of ours is left behind.
+        let left: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .filter(|n| n.starts_with(".summary.json.tmp-") && !planted.ends_with(n))
+            .collect();
+        assert!(left.is_empty(), "{left:?}");
+    }
 
     #[test]
     fn non_finite_values_are_spelled_out() {

@@ -34,6 +34,9 @@ use crate::math::{EulerTrig, coriolis_force, deg2rad, eta_dot_with, sign, skew, 
 use crate::state::Actuators;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
+/// Most strips of the cross-flow integral a vehicle file may ask for.
+pub const MAX_CROSSFLOW_STRIPS: u32 = 1000;
+
 /// Everything the peer's `remus100` is. Field names are the TOML keys of
 /// `vehicles/remus100-fossen.toml`; the defaults ([`FossenParams::remus100`]) are the peer's
 /// literals. Body axes x forward, y starboard, z down; origin CO = centre of buoyancy.
@@ -373,11 +376,13 @@ impl Fossen {
                 requirement: "in [0, 1)",
             });
         }
-        if p.crossflow_strips == 0 {
+        // Bounded above too: the integral is evaluated four times per RK4 step, and 2³² strips
+        // would never finish a step (issue 14 item 8).
+        if !(1..=MAX_CROSSFLOW_STRIPS).contains(&p.crossflow_strips) {
             return Err(ParamError {
                 name: "crossflow_strips",
-                value: 0.0,
-                requirement: ">= 1",
+                value: f64::from(p.crossflow_strips),
+                requirement: "in [1, 1000]",
             });
         }
         // CG not above the CB, so the roll and pitch natural frequencies are real.
@@ -950,6 +955,15 @@ mod tests {
         let mut p = FossenParams::remus100();
         p.r_bg[2] = -0.1;
         assert_eq!(Fossen::new(p).unwrap_err().name, "r_bg[2] - r_bb[2]");
+        // Issue 14 item 8: 2³² − 1 strips hung the run; the range is [1, 1000].
+        for strips in [0, MAX_CROSSFLOW_STRIPS + 1, u32::MAX] {
+            let mut p = FossenParams::remus100();
+            p.crossflow_strips = strips;
+            assert_eq!(Fossen::new(p).unwrap_err().name, "crossflow_strips");
+        }
+        let mut p = FossenParams::remus100();
+        p.crossflow_strips = MAX_CROSSFLOW_STRIPS;
+        assert!(Fossen::new(p).is_ok());
     }
 
     #[test]
