@@ -169,12 +169,14 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
     }
     // A report.html left beside new results would describe the previous run.
     let stale = dir.join(crate::report::REPORT_FILE);
-    if force && !html && stale.exists() {
-        if let Err(e) = std::fs::remove_file(&stale) {
-            let e = auvdive_sim::Error::io(&stale, e);
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
+    if force
+        && !html
+        && stale.exists()
+        && let Err(e) = std::fs::remove_file(&stale)
+    {
+        let e = auvdive_sim::Error::io(&stale, e);
+        eprintln!("error: {e}");
+        return e.exit_code();
     }
     eprintln!(
         "running {} ({} s, h = {} s, Ts = {} s, {} on {})",
