@@ -53,8 +53,19 @@ fn py_err(e: auvdive_sim::Error) -> PyErr {
 // ---------------------------------------------------------------------------------------------
 // Python values -> TOML
 
-/// A Python value as TOML (`key` names it in errors). `None` is "absent" (only valid in a dict).
-fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<toml::Value>> {
+/// Deepest nesting of dicts and lists a Python value may have: far more than any scenario
+/// (which nests 4 deep), and the bound that turns a list or dict that contains itself into an
+/// error instead of a stack overflow.
+const MAX_NESTING: usize = 64;
+
+/// A Python value at nesting `depth` as TOML (`key` names it in errors). `None` is "absent"
+/// (only valid in a dict).
+fn to_toml_at(v: &Bound<'_, PyAny>, key: &str, depth: usize) -> PyResult<Option<toml::Value>> {
+    if depth > MAX_NESTING {
+        return Err(InputError::new_err(format!(
+            "{key}: nested deeper than {MAX_NESTING} levels (a list or dict that contains itself?)"
+        )));
+    }
     if v.is_none() {
         return Ok(None);
     }
@@ -69,12 +80,12 @@ fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<toml::Value>> {
     } else if v.is_instance_of::<PyString>() {
         toml::Value::String(v.extract()?)
     } else if let Ok(d) = v.cast::<PyDict>() {
-        toml::Value::Table(dict_to_table(d, key)?)
+        toml::Value::Table(dict_to_table_at(d, key, depth + 1)?)
     } else if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         let mut out = Vec::new();
         for (i, item) in v.try_iter()?.enumerate() {
             let k = format!("{key}.{i}");
-            match to_toml(&item?, &k)? {
+            match to_toml_at(&item?, &k, depth + 1)? {
                 Some(x) => out.push(x),
                 None => return Err(PyValueError::new_err(format!("{k}: None in a list"))),
             }
@@ -82,7 +93,7 @@ fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<toml::Value>> {
         toml::Value::Array(out)
     } else if v.hasattr("tolist")? {
         // NumPy arrays and scalars.
-        return to_toml(&v.call_method0("tolist")?, key);
+        return to_toml_at(&v.call_method0("tolist")?, key, depth + 1);
     } else {
         return Err(PyTypeError::new_err(format!(
             "{key}: cannot be written as TOML (a {} value)",
@@ -93,6 +104,11 @@ fn to_toml(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<toml::Value>> {
 }
 
 fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
+    dict_to_table_at(d, prefix, 0)
+}
+
+/// [`dict_to_table`] at nesting `depth` (see [`MAX_NESTING`]).
+fn dict_to_table_at(d: &Bound<'_, PyDict>, prefix: &str, depth: usize) -> PyResult<toml::Table> {
     let mut t = toml::Table::new();
     for (k, v) in d.iter() {
         let name: String = k
@@ -103,7 +119,7 @@ fn dict_to_table(d: &Bound<'_, PyDict>, prefix: &str) -> PyResult<toml::Table> {
         } else {
             format!("{prefix}.{name}")
         };
-        if let Some(x) = to_toml(&v, &key)? {
+        if let Some(x) = to_toml_at(&v, &key, depth)? {
             t.insert(name, x);
         }
     }

@@ -98,3 +98,21 @@ def test_controller_and_vehicle_errors() -> None:
         auvdive.Vehicle("remus200")
     with pytest.raises(auvdive.InputError, match="unknown variant `three-dof`"):
         auvdive.Vehicle("remus100", plant="three-dof")
+
+
+def test_self_referencing_and_deep_values_raise_input_error() -> None:
+    # Issue 14 item 2: these recursed without a bound in the converter and crashed Python.
+    loop: list = [1.0]
+    loop.append(loop)
+    cyclic: dict = {"name": "x"}
+    cyclic["self"] = cyclic
+    deep: list = [1.0]
+    for _ in range(15_000):
+        deep = [deep]
+    for value in (loop, deep):
+        with pytest.raises(auvdive.InputError, match="nested deeper than 64 levels"):
+            auvdive.dict_to_toml({"environment": {"current_ned": value}})
+    with pytest.raises(auvdive.InputError, match="nested deeper than 64 levels"):
+        auvdive.dict_to_toml(cyclic)
+    with pytest.raises(auvdive.InputError, match="nested deeper than 64 levels"):
+        auvdive.run({"name": "x", "vehicle": cyclic})
