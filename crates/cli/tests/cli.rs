@@ -1,5 +1,5 @@
 //! End-to-end tests of the `auvdive` binary: exit codes, result files, determinism and the
-//! bad inputs of `shared/design/testing.md` (each must name the key and value and leave the
+//! bad inputs a user can write (each must name the key and value and leave the
 //! output directory untouched).
 
 use std::path::PathBuf;

@@ -194,7 +194,7 @@ fn closed_loop(
     outs
 }
 
-/// Every term is even in φ_Δz and φ_q, so |·| gives the same law (paper-notes §3.4), with φ
+/// Every term is even in φ_Δz and φ_q, so |·| gives the same law (docs/nn-backstepping.md, item 5), with φ
 /// changing sign along the run.
 #[test]
 fn abs_bounding_gives_identical_results() {

@@ -14,7 +14,7 @@ use auvdive_core::vehicles::{Plant, RigidBodyModel};
 pub struct PaperSamples {
     /// Time [s].
     pub t: Vec<f64>,
-    /// True F = b⁻¹(f_q − b₃) [N·m], eq. (4) (see `paper-notes.md` §2).
+    /// True F = b⁻¹(f_q − b₃) [N·m], eq. (4) (eq. 4).
     pub f_true: Vec<f64>,
     /// ŴᵀΦ [N·m].
     pub w_phi: Vec<f64>,

@@ -2,7 +2,7 @@
 //! list of named blocks in a fixed-capacity structure (no allocation).
 //!
 //! Eq. (41) prints Φ = [vᵀ, v̇ᵀ, (v⊗v)ᵀ, Gᵀ, (G⊗G)ᵀ, b₃]ᵀ with G = [sinφ, sinθ, cosφ, cosθ]ᵀ:
-//! 6 + 6 + 36 + 4 + 16 + 1 = 69 entries, while eq. (43) uses Γ ∈ R³⁴ˣ³⁴ (paper-notes §3.7).
+//! 6 + 6 + 36 + 4 + 16 + 1 = 69 entries, while eq. (43) uses Γ ∈ R³⁴ˣ³⁴ (docs/nn-backstepping.md, item 7).
 //! The presets:
 //! - [`BasisPreset::Paper69`] (`paper-69`): eq. (41) literally, 69 entries.
 //! - [`BasisPreset::Unique34`] (`unique-34`): [v, v̇, the 21 unique products vᵢvⱼ (i ≤ j), b₃]
@@ -15,7 +15,7 @@
 //!
 //! v̇ is the one-step-old (optionally filtered) difference quotient of the measured ν: the
 //! current v̇ depends on the current δs through the plant, so using it would make Φ, and so
-//! τ_q, depend on τ_q (an algebraic loop, paper-notes §3.8). With the delay, the weight on q̇
+//! τ_q, depend on τ_q (an algebraic loop, docs/nn-backstepping.md, item 8). With the delay, the weight on q̇
 //! feeds the previous τ_q back: the loop is unstable once |Ŵ_q̇| exceeds I_yy − M_q̇
 //! (8.33 kg·m² on REMUS), so watch that weight when v̇ is in the basis.
 

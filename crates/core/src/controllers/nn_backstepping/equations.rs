@@ -369,7 +369,7 @@ pub fn c_hat_q_dot(
 
 /// Weight update, eq. (30) with Γ = γ_W·I, one entry:
 /// Ŵ̇ᵢ = γ_W[Φᵢx₃ − a_W(Ŵᵢ − W₀ᵢ)]. (The paper prints the left side as d/dt W̃; only Ŵ̇
-/// makes the cross term x₃W̃ᵀΦ of V̇₃ cancel, paper-notes §2.)
+/// makes the cross term x₃W̃ᵀΦ of V̇₃ cancel, docs/nn-backstepping.md, "Typos and open choices", item 1.)
 pub fn w_hat_dot(phi_i: f64, x3: f64, w_hat_i: f64, w0_i: f64, g: &NnBacksteppingGains) -> f64 {
     g.gamma_w * (phi_i * x3 - g.a_w * (w_hat_i - w0_i))
 }

@@ -95,7 +95,7 @@ pub struct NnBacksteppingGains {
     /// σ_q > 0, eq. (28). Eq. (43): 5.
     pub sigma_q: f64,
     /// c_z0 ≥ 0, prior of c_z (and of ĉ_z2), eqs. (17, 25); also ĉ_z(0) = ĉ_z2(0). Not in the
-    /// paper: 0 (paper-notes §6).
+    /// paper: 0 (our default).
     pub c_z0: f64,
     /// c_b0 ≥ 0, prior and initial value of ĉ_b. Not in the paper: 0.
     pub c_b0: f64,

@@ -1,12 +1,12 @@
 //! The figures of the Theorem's proof (eqs. 33–39) as pure functions of the gains and of the
-//! unknown constants (W, c_z, c_b, c_q, b), which a user estimates after a run (paper-notes
-//! §5). With Γ = γ_W·I, λ_min(Γ⁻¹) = λ_max(Γ⁻¹) = 1/γ_W.
+//! unknown constants (W, c_z, c_b, c_q, b), which a user estimates after a run (W by least
+//! squares of F on Φ). With Γ = γ_W·I, λ_min(Γ⁻¹) = λ_max(Γ⁻¹) = 1/γ_W.
 
 use super::gains::NnBacksteppingGains;
 
 /// Lemma 1's constant κ with 0 ≤ |x| − x·tanh(x/σ) ≤ κσ: the root of κ = e^{−(κ+1)}
 /// (= max_y y(1 − tanh y) ≈ 0.2785). The paper prints e^{−(κ−1)}, whose root is 1
-/// (paper-notes §3.1).
+/// (docs/nn-backstepping.md, "Typos and open choices", item 3).
 pub const KAPPA: f64 = 0.278_464_542_761_074;
 
 /// The unknown constants of Assumptions 1–3 and eq. (6).

@@ -1,7 +1,7 @@
 //! Neural-network adaptive backstepping depth control, after J.-H. Li, P.-M. Lee and
 //! B.-H. Jun, "A Neural Network Adaptive Controller for Autonomous Diving Control of an
 //! Autonomous Underwater Vehicle", IJCAS 2(3), 2004 (equation numbers are the paper's;
-//! typos and choices are in `shared/design/paper-notes.md` and `docs/nn-backstepping.md`).
+//! typos and choices are in `docs/nn-backstepping.md`).
 //!
 //! The design model (eq. 2): ż = −u₀θ + Δz, θ̇ = q, q̇ = f_q + b·τ_q + Δq. Three
 //! backstepping steps give α₁ (11), α₂ (20) and τ_q (28); the smooth unknown

@@ -451,7 +451,7 @@ pub struct NnBacksteppingRobustOptions {
 }
 
 impl NnBacksteppingRobustOptions {
-    /// The longitudinal basis without v̇ (no algebraic loop, paper-notes §3.8) and with the
+    /// The longitudinal basis without v̇ (no algebraic loop, docs/nn-backstepping.md, item 8) and with the
     /// quadratic drag terms: [(u, w, q), (u, w, q)⊗(u, w, q), (sinθ, cosφ, cosθ), w|w|, q|q|,
     /// b₃] — 18 entries that span Prestero's pitch equation in pure diving except the
     /// δs-coupled heave force.
