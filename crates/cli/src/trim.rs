@@ -92,14 +92,17 @@ fn describe(t: &Trim, buoyancy_error: f64) -> String {
     )
 }
 
+/// The scenario `arg` and its trim for `request`, or the exit code already reported.
+fn trimmed(arg: &str, request: &TrimRequest) -> Result<(Scenario, Trim), i32> {
+    let scenario = setup(arg, request)?;
+    let t = solve(&scenario, request)?;
+    Ok((scenario, t))
+}
+
 /// `auvdive trim`; returns the exit code (0 trimmed, 3 no trim, 2 bad input).
 pub fn trim(arg: &str, request: TrimRequest) -> i32 {
-    let scenario = match setup(arg, &request) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let t = match solve(&scenario, &request) {
-        Ok(t) => t,
+    let (scenario, t) = match trimmed(arg, &request) {
+        Ok(st) => st,
         Err(code) => return code,
     };
     let b = request
@@ -137,12 +140,8 @@ struct Report<'a> {
 
 /// `auvdive linearize`; returns the exit code.
 pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: bool) -> i32 {
-    let scenario = match setup(arg, &request) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    let t = match solve(&scenario, &request) {
-        Ok(t) => t,
+    let (scenario, t) = match trimmed(arg, &request) {
+        Ok(st) => st,
         Err(code) => return code,
     };
     let dir =

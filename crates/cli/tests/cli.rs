@@ -6,27 +6,11 @@ use std::path::PathBuf;
 use std::process::Output;
 
 mod common;
-use common::{auvdive, stderr};
+use common::{BASE, auvdive, stderr};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
-
-const BASE: &str = r#"
-name = "t"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "constant", z = 10.0 }
-[timing]
-t_final = 2.0
-h = 0.01
-"#;
 
 /// Run `text` as a scenario into a fresh output directory.
 fn run_text(text: &[u8]) -> (Output, tempfile::TempDir) {

@@ -1,24 +1,7 @@
 //! End-to-end regression tests of issue 14 (hardening, round 2) through the binary.
 
 mod common;
-use common::{auvdive, stderr, stdout};
-
-/// A 2 s depth-PID scenario; `{depth}` is replaced by the reference's depth table.
-const BASE: &str = r#"
-name = "t"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "constant", z = 10.0 }
-[timing]
-t_final = 2.0
-h = 0.01
-"#;
+use common::{BASE, auvdive, stderr, stdout};
 
 /// Write `text` as `s.toml` in a fresh directory.
 fn scenario_dir(text: &str) -> tempfile::TempDir {

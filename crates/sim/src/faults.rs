@@ -275,10 +275,10 @@ pub fn effective_environment(
     thrust_without_propeller: f64,
 ) -> Environment {
     let mut e = *env;
+    e.current_ned = current_at(faults, t, env);
     for f in faults.iter().filter(|f| f.active(t)) {
         match f.kind {
             FaultKind::PropellerLoss {} => e.tau_disturbance[0] -= thrust_without_propeller,
-            FaultKind::CurrentStep { delta_ned } => e.current_ned += Vector3::from(delta_ned),
             FaultKind::BuoyancyStep { delta_n } => e.buoyancy_delta += delta_n,
             _ => {}
         }
