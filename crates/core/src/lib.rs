@@ -6,12 +6,14 @@
 //! or knows about time series; the `auvdive-sim` crate drives it.
 //!
 //! Dependency rule: `math` ← `state` ← `actuators`, `environment` ← `vehicles` ← `integrators`;
-//! `controllers` depend on `math` and `state` only (a controller never sees the plant).
+//! `controllers` depend on `math` and `state` only (a controller never sees the plant);
+//! `guidance` (waypoints → desired heading) on `math` only.
 #![no_std]
 
 pub mod actuators;
 pub mod controllers;
 pub mod environment;
+pub mod guidance;
 pub mod integrators;
 pub mod math;
 pub mod state;

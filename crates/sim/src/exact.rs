@@ -42,6 +42,20 @@ pub fn option_array<'de, D: Deserializer<'de>, const N: usize>(
     array(d).map(Some)
 }
 
+/// `deserialize_with` for a `Vec<[f64; N]>` field: every element exactly N numbers.
+pub fn vec_of_arrays<'de, D: Deserializer<'de>, const N: usize>(
+    d: D,
+) -> Result<Vec<[f64; N]>, D::Error> {
+    struct Item<const N: usize>([f64; N]);
+    impl<'de, const N: usize> serde::Deserialize<'de> for Item<N> {
+        fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+            array(d).map(Item)
+        }
+    }
+    let items: Vec<Item<N>> = serde::Deserialize::deserialize(d)?;
+    Ok(items.into_iter().map(|i| i.0).collect())
+}
+
 #[cfg(test)]
 mod tests {
     #[derive(serde::Deserialize, Debug)]
@@ -60,6 +74,26 @@ mod tests {
             "v = [1, 2, 3, \"junk\", {a = 1}]",
         ] {
             assert!(toml::from_str::<T>(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[derive(serde::Deserialize, Debug)]
+    #[allow(dead_code)]
+    struct P {
+        #[serde(deserialize_with = "super::vec_of_arrays")]
+        points: Vec<[f64; 2]>,
+    }
+
+    #[test]
+    fn every_element_of_a_list_of_points_has_exactly_two_numbers() {
+        let ok = toml::from_str::<P>("points = [[1, 2], [3, 4]]").unwrap();
+        assert_eq!(ok.points, vec![[1.0, 2.0], [3.0, 4.0]]);
+        for bad in [
+            "points = [[1, 2], [3]]",
+            "points = [[1, 2, 9]]",
+            "points = [1, 2]",
+        ] {
+            assert!(toml::from_str::<P>(bad).is_err(), "{bad}");
         }
     }
 }

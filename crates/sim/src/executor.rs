@@ -290,6 +290,7 @@ pub fn run_with(
     let st = &scenario.settings;
     let plant = &scenario.plant;
     let mut heading = scenario.heading.for_controller(&controller);
+    let mut guidance = scenario.reference.heading.guidance();
     let names = diagnostic_names(scenario, &controller);
     let n_depth = controller.diagnostic_names().len();
     let mut diagnostics = vec![0.0; names.len()];
@@ -311,7 +312,10 @@ pub fn run_with(
     let mut controlled = false;
     loop {
         let t = k as f64 * st.h;
-        let reference = scenario.reference.sample(t);
+        let mut reference = scenario.reference.sample(t);
+        if let Some(g) = &guidance {
+            g.apply(&mut reference);
+        }
         // The diagnostics only change at a controller update and are checked right after it.
         if let Some(variable) = first_non_finite_state(&x) {
             outcome = Outcome::EnvelopeViolated {
@@ -328,6 +332,10 @@ pub fn run_with(
                 &faults::current_at(&scenario.faults, t, &scenario.environment),
             );
             events.note_water_track(t, sensors.water_track_lost());
+            if let Some(g) = &mut guidance {
+                g.update(&m);
+                g.apply(&mut reference);
+            }
             // On a refused frame the controller is not called: its adaptation is frozen, the
             // command held (unless a fallback of the supervisor takes over).
             (command, health) = supervisor.control(

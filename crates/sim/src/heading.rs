@@ -6,6 +6,8 @@
 //! the default `pid` (the propeller's roll torque would otherwise turn the vehicle in a spiral).
 //! Controllers with a rudder law of their own (`pvs-autopilot`, `depth-pid`, `open-loop`) keep
 //! it unless a law is named. Degrees at the interface, radians inside, wrapped to [−π, π).
+//! A `waypoints` reference is steered by line-of-sight guidance ([`Guidance`]): its ψ_d comes
+//! from the measured position at each controller update, not from the clock.
 
 use crate::Result;
 use crate::controller::AnyController;
@@ -16,14 +18,16 @@ use auvdive_core::controllers::heading::{
     HeadingBacksteppingGains, HeadingController, HeadingIsmcGains, HeadingLaw, HeadingPidGains,
     HeadingSettings, YawModel,
 };
-use auvdive_core::math::{EulerTrig, deg2rad, ssa};
+use auvdive_core::controllers::{Measurement, Reference};
+use auvdive_core::guidance::{LosCommand, LosGains, WaypointTracker};
+use auvdive_core::math::{EulerTrig, deg2rad, eta_dot, ssa};
 use auvdive_core::nalgebra::Vector6;
 use auvdive_core::state::Actuators;
 use auvdive_core::vehicles::RigidBodyModel;
 use serde::{Deserialize, Serialize};
 
 /// `[reference] heading`: the desired heading ψ_d(t) [deg in the file].
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum HeadingTrajectory {
     /// ψ_d = `psi_deg`.
@@ -53,10 +57,30 @@ pub enum HeadingTrajectory {
         #[serde(default)]
         t_start: f64,
     },
+    /// Straight legs from the initial position through `points` (north, east [m]), flown by
+    /// line-of-sight guidance: ψ_d = π_k − atan(e/Δ) from the measured position.
+    Waypoints {
+        /// Waypoints [[x_n, y_e], ...] [m], 1 to 1,000 of them.
+        #[serde(deserialize_with = "crate::exact::vec_of_arrays")]
+        points: Vec<[f64; 2]>,
+        /// Lookahead distance Δ [m]. Default 10 m.
+        #[serde(default)]
+        lookahead: Option<f64>,
+        /// Acceptance radius R around each waypoint [m]. Default 5 m.
+        #[serde(default)]
+        acceptance_radius: Option<f64>,
+        /// Integral gain κ of integral LOS [-] (0: plain LOS, which keeps a cross-track offset
+        /// in a cross current). Default 0.2.
+        #[serde(default)]
+        integral_gain: Option<f64>,
+    },
 }
 
+/// The most waypoints a path may have.
+pub const MAX_WAYPOINTS: usize = 1000;
+
 /// A validated heading reference in radians.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum HeadingReference {
     /// ψ_d [rad].
     Constant(f64),
@@ -64,12 +88,19 @@ pub enum HeadingReference {
     Step(f64, f64, f64),
     /// ψ0 [rad], signed turn Δψ ∈ [−π, π) [rad], rate > 0 [rad/s], t_start [s].
     Ramp(f64, f64, f64, f64),
+    /// The path (the initial position, then the waypoints) [m] and the guidance gains.
+    Waypoints(Vec<[f64; 2]>, LosGains),
 }
 
 impl HeadingReference {
-    /// [ψ_d, ψ̇_d, ψ̈_d] at `t` [rad, rad/s, rad/s²], ψ_d wrapped to [−π, π).
+    /// [ψ_d, ψ̇_d, ψ̈_d] at `t` [rad, rad/s, rad/s²], ψ_d wrapped to [−π, π). A waypoint path
+    /// gives its first leg's course here; during a run [`Guidance`] steers it.
     pub fn sample(&self, t: f64) -> (f64, [f64; 2]) {
         match *self {
+            Self::Waypoints(ref path, _) => {
+                let (from, to) = (path[0], path[1]);
+                (libm::atan2(to[1] - from[1], to[0] - from[0]), [0.0; 2])
+            }
             Self::Constant(psi) => (psi, [0.0; 2]),
             Self::Step(psi0, psi1, t_step) => (if t < t_step { psi0 } else { psi1 }, [0.0; 2]),
             Self::Ramp(psi0, turn, rate, t_start) => {
@@ -85,14 +116,66 @@ impl HeadingReference {
             }
         }
     }
+
+    /// The guidance of one run, for a waypoint path.
+    pub fn guidance(&self) -> Option<Guidance<'_>> {
+        match self {
+            Self::Waypoints(path, gains) => Some(Guidance {
+                path,
+                gains: *gains,
+                tracker: WaypointTracker::new(),
+                command: None,
+                last_t: None,
+            }),
+            _ => None,
+        }
+    }
+}
+
+/// Line-of-sight guidance during one run: at each controller update ψ_d and ψ̇_d come from the
+/// measured horizontal position and velocity, and are held between updates.
+#[derive(Debug, Clone)]
+pub struct Guidance<'a> {
+    path: &'a [[f64; 2]],
+    gains: LosGains,
+    tracker: WaypointTracker,
+    command: Option<LosCommand>,
+    /// Time of the last update [s].
+    last_t: Option<f64>,
+}
+
+impl Guidance<'_> {
+    /// Steer from the measurement `m` (its NED velocity from η and ν).
+    pub fn update(&mut self, m: &Measurement) {
+        let velocity = eta_dot(&m.eta, &m.nu);
+        let dt = self.last_t.map_or(0.0, |t0| m.t - t0);
+        self.last_t = Some(m.t);
+        self.command = self.tracker.step(
+            self.path,
+            &self.gains,
+            [m.eta[0], m.eta[1]],
+            [velocity[0], velocity[1]],
+            dt,
+        );
+    }
+
+    /// Put the last guidance command into `r` (unchanged before the first update).
+    pub fn apply(&self, r: &mut Reference) {
+        if let Some(c) = self.command {
+            r.psi_d = c.psi_d;
+            r.r_d = [c.r_d, 0.0];
+        }
+    }
 }
 
 /// Validate `[reference]`'s heading: `psi_deg` (the older constant form) or `heading`, not
-/// both; neither holds `psi0` [rad], the initial heading.
+/// both; neither holds `psi0` [rad], the initial heading. A waypoint path starts at `start`,
+/// the initial north-east position [m].
 pub fn reference(
     src: &TomlSource,
     psi_deg: Option<f64>,
     heading: Option<&HeadingTrajectory>,
+    start: [f64; 2],
     psi0: f64,
 ) -> Result<HeadingReference> {
     let angle = |key: &str, v: f64| -> Result<f64> {
@@ -142,7 +225,85 @@ pub fn reference(
                 src.finite("reference.heading.t_start", *t_start)?,
             )
         }
+        (
+            None,
+            Some(HeadingTrajectory::Waypoints {
+                points,
+                lookahead,
+                acceptance_radius,
+                integral_gain,
+            }),
+        ) => {
+            let d = LosGains::default();
+            let gains = LosGains {
+                lookahead: src.in_range(
+                    "reference.heading.lookahead",
+                    lookahead.unwrap_or(d.lookahead),
+                    1e-3,
+                    1e5,
+                )?,
+                acceptance_radius: src.in_range(
+                    "reference.heading.acceptance_radius",
+                    acceptance_radius.unwrap_or(d.acceptance_radius),
+                    1e-3,
+                    1e5,
+                )?,
+                integral_gain: src.in_range(
+                    "reference.heading.integral_gain",
+                    integral_gain.unwrap_or(d.integral_gain),
+                    0.0,
+                    10.0,
+                )?,
+            };
+            waypoints(src, points, gains, start)?
+        }
     })
+}
+
+/// A waypoint path: 1 to [`MAX_WAYPOINTS`] finite points, each leg longer than the acceptance
+/// radius (a shorter one would be accepted the moment it starts, with no course to fly).
+fn waypoints(
+    src: &TomlSource,
+    points: &[[f64; 2]],
+    gains: LosGains,
+    start: [f64; 2],
+) -> Result<HeadingReference> {
+    const KEY: &str = "reference.heading.points";
+    if points.is_empty() || points.len() > MAX_WAYPOINTS {
+        return Err(src.invalid(
+            KEY,
+            format!("{} points", points.len()),
+            &format!("must hold 1 to {MAX_WAYPOINTS} waypoints"),
+        ));
+    }
+    let mut path = Vec::with_capacity(points.len() + 1);
+    path.push(start);
+    for (i, p) in points.iter().enumerate() {
+        for (j, v) in p.iter().enumerate() {
+            src.in_range(&format!("{KEY}.{i}.{j}"), *v, -1e7, 1e7)?;
+        }
+        let prev = path[path.len() - 1];
+        let length = (p[0] - prev[0]).hypot(p[1] - prev[1]);
+        // The first point may be the start itself (a path written from where the vehicle is).
+        let at_start = i == 0 && points.len() > 1;
+        if length <= gains.acceptance_radius && !at_start {
+            return Err(src.invalid(
+                &format!("{KEY}.{i}"),
+                format!("[{}, {}]", p[0], p[1]),
+                &format!(
+                    "is {length} m from the {} (must be farther than the acceptance radius, {} m)",
+                    if i == 0 {
+                        "initial position"
+                    } else {
+                        "previous waypoint"
+                    },
+                    gains.acceptance_radius
+                ),
+            ));
+        }
+        path.push(*p);
+    }
+    Ok(HeadingReference::Waypoints(path, gains))
 }
 
 /// `[controller] heading`: the rudder law beside the depth controller.

@@ -1,6 +1,6 @@
 //! The heading channel end to end: the rudder's sign comes from the vehicle, a 6-DOF run holds
-//! its initial heading, heading references wrap across ±180°, bad heading input is refused,
-//! and a 20-run version of the realistic Monte Carlo stays bounded.
+//! its initial heading, heading references wrap across ±180°, a waypoint path is flown by
+//! line-of-sight guidance, bad heading input is refused, and a 20-run version of the realistic Monte Carlo stays bounded.
 
 use auvdive_core::math::ssa;
 use auvdive_sim::executor::{self, Observer, Outcome, Row};
@@ -130,6 +130,95 @@ fn the_initial_heading_is_held_and_a_turn_wraps_across_180_degrees() {
     );
 }
 
+/// Closest approach to each waypoint and the last cross-track error of a waypoint run.
+struct TrackLog {
+    points: Vec<[f64; 2]>,
+    closest: Vec<f64>,
+    last: [f64; 3],
+    psi_d_changed: bool,
+    first_psi_d: Option<f64>,
+}
+
+impl Observer for TrackLog {
+    fn observe(&mut self, row: &Row<'_>) {
+        let (x, y) = (row.state.eta[0], row.state.eta[1]);
+        for (p, c) in self.points.iter().zip(self.closest.iter_mut()) {
+            *c = c.min((x - p[0]).hypot(y - p[1]));
+        }
+        self.last = [x, y, row.state.eta[5]];
+        let first = *self.first_psi_d.get_or_insert(row.reference.psi_d);
+        self.psi_d_changed |= (row.reference.psi_d - first).abs() > 0.1;
+    }
+}
+
+#[test]
+fn a_waypoint_path_is_flown_leg_by_leg_and_its_last_line_is_kept() {
+    // A box from (0, 0): 150 m north, 150 m east, then back west along y = 0 northwards of it.
+    let points = vec![[150.0, 0.0], [150.0, 150.0], [0.0, 150.0]];
+    let text = six_dof(
+        "remus100",
+        "kind = \"nn-backstepping-robust\"",
+        "heading = { kind = \"waypoints\", points = [[150.0, 0.0], [150.0, 150.0], [0.0, 150.0]] }",
+    )
+    .replace("t_final = 120.0", "t_final = 420.0");
+    let s = scenario(&text).unwrap();
+    let mut log = TrackLog {
+        closest: vec![f64::INFINITY; points.len()],
+        points,
+        last: [0.0; 3],
+        psi_d_changed: false,
+        first_psi_d: None,
+    };
+    let report = executor::run(&s, &mut log, &mut |_| {});
+    assert_eq!(report.outcome, Outcome::Completed);
+    // Each waypoint reached within twice the default acceptance radius (5 m) ...
+    for (i, c) in log.closest.iter().enumerate() {
+        assert!(*c < 10.0, "waypoint {i}: closest approach {c:.1} m");
+    }
+    // ... and past the last one the vehicle keeps to the last leg's line, heading south.
+    let [x, y, psi] = log.last;
+    assert!(
+        x < -50.0,
+        "x = {x:.1} m: still flying south past the last waypoint"
+    );
+    assert!((y - 150.0).abs() < 1.0, "cross-track {:.2} m", y - 150.0);
+    assert!(ssa(psi - std::f64::consts::PI).abs().to_degrees() < 3.0);
+    assert!(
+        log.psi_d_changed,
+        "ψ_d comes from the guidance, not a constant"
+    );
+}
+
+#[test]
+fn integral_los_takes_up_the_cross_track_offset_of_a_cross_current() {
+    // The committed survey in a 0.2 m/s current from the east: the last leg runs along
+    // y = 80 m. Plain LOS (κ = 0) holds e = −Δ·tan β there (β ≈ 7.5°: about 1.3 m).
+    let path = scenarios().join("remus-survey-waypoints.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let offset = |text: &str| {
+        let s = scenario(text).unwrap();
+        let mut log = TrackLog {
+            points: vec![],
+            closest: vec![],
+            last: [0.0; 3],
+            psi_d_changed: false,
+            first_psi_d: None,
+        };
+        assert_eq!(
+            executor::run(&s, &mut log, &mut |_| {}).outcome,
+            Outcome::Completed
+        );
+        (log.last[1] - 80.0).abs()
+    };
+    let integral = offset(&text);
+    let plain = offset(&text.replace(
+        "acceptance_radius = 5.0",
+        "acceptance_radius = 5.0, integral_gain = 0.0",
+    ));
+    assert!(integral < 0.1, "integral LOS: {integral:.3} m off the line");
+    assert!(plain > 1.0, "plain LOS: {plain:.3} m off the line");
+}
+
 #[test]
 fn steering_controllers_keep_their_own_rudder_unless_a_law_is_named() {
     let own = scenario(&six_dof("remus100-fossen", "kind = \"pvs-autopilot\"", "")).unwrap();
@@ -195,6 +284,38 @@ fn bad_heading_input_is_refused_with_the_key() {
             )
             .replace("[vehicle]\n", "[vehicle]\nplant = \"diving\"\n"),
             "controller.heading",
+        ),
+        (
+            six_dof(
+                "remus100",
+                "kind = \"sliding-mode\"",
+                "heading = { kind = \"waypoints\", points = [[100.0, 0.0], [102.0, 0.0]] }",
+            ),
+            "reference.heading.points.1",
+        ),
+        (
+            six_dof(
+                "remus100",
+                "kind = \"sliding-mode\"",
+                "heading = { kind = \"waypoints\", points = [] }",
+            ),
+            "reference.heading.points",
+        ),
+        (
+            six_dof(
+                "remus100",
+                "kind = \"sliding-mode\"",
+                "heading = { kind = \"waypoints\", points = [[100.0, 0.0]], lookahead = -1.0 }",
+            ),
+            "reference.heading.lookahead",
+        ),
+        (
+            six_dof(
+                "remus100",
+                "kind = \"sliding-mode\"",
+                "heading = { kind = \"waypoints\", points = [[100.0, 1e300]] }",
+            ),
+            "reference.heading.points.0.1",
         ),
     ];
     for (text, key) in cases {

@@ -299,7 +299,7 @@ impl Scenario {
             &plant,
             initial.nu[0],
         )?;
-        let reference = reference(src, &file, initial.eta[5])?;
+        let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
         validate_sensors(src, &file.sensors)?;
         validate_faults(src, &file)?;
@@ -861,8 +861,9 @@ fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
     }
 }
 
-/// `[reference]`; `psi0` is the initial heading [rad], held when no heading is given.
-fn reference(src: &TomlSource, f: &ScenarioFile, psi0: f64) -> Result<ReferenceSpec> {
+/// `[reference]`; the initial heading is held when no heading is given, and a waypoint path
+/// starts at the initial position.
+fn reference(src: &TomlSource, f: &ScenarioFile, initial: &PlantState) -> Result<ReferenceSpec> {
     let r = &f.reference;
     match &r.depth {
         DepthTrajectory::Constant { z } => {
@@ -913,7 +914,13 @@ fn reference(src: &TomlSource, f: &ScenarioFile, psi0: f64) -> Result<ReferenceS
     }
     Ok(ReferenceSpec {
         depth: r.depth.clone(),
-        heading: crate::heading::reference(src, r.psi_deg, r.heading.as_ref(), psi0)?,
+        heading: crate::heading::reference(
+            src,
+            r.psi_deg,
+            r.heading.as_ref(),
+            [initial.eta[0], initial.eta[1]],
+            initial.eta[5],
+        )?,
         n_d: src.in_range("reference.rpm", r.rpm, -1e5, 1e5)?,
     })
 }
