@@ -168,7 +168,7 @@
 #define AUVDIVE_BLOCK_G_LON_KRON_G_LON 14
 
 // An opaque controller handle: create it with an `auvdive_*_create` function, free it with
-// `auvdive_destroy`.
+// `auvdive_destroy`. It wraps core's registry dispatch directly.
 typedef struct AuvdiveController AuvdiveController;
 
 // Gains of the paper's NN adaptive backstepping controller (Li, Lee & Jun 2004). Fill with

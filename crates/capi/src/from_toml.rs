@@ -3,9 +3,8 @@
 
 use crate::{
     AUVDIVE_ERR_INVALID_PARAMETER, AUVDIVE_ERR_PARSE, AUVDIVE_ERR_UNSUPPORTED, AuvdiveController,
-    AuvdiveError, Inner, fail, install, pointer_error,
+    AuvdiveError, fail, install, pointer_error,
 };
-use auvdive_sim::controller::AnyController;
 use auvdive_sim::scenario::build_controller;
 use auvdive_sim::scenario::file::ControllerSection;
 use auvdive_sim::toml_input::{TomlSource, parse_toml};
@@ -43,26 +42,7 @@ fn controller_from_toml(text: &str) -> Result<AuvdiveController, AuvdiveError> {
         };
         AuvdiveError::new(code, field, f64::NAN, &e.to_string())
     })?;
-    // New controller kinds in the simulator are refused until this ABI exposes them.
-    #[allow(unreachable_patterns)]
-    let inner = match built {
-        AnyController::NnBackstepping(c) => Inner::Nn(*c),
-        AnyController::DepthPid(c) => Inner::DepthPid(c),
-        AnyController::PvsAutopilot(c) => Inner::Pvs(c),
-        AnyController::OpenLoop(c) => Inner::OpenLoop(c),
-        AnyController::NnBacksteppingRobust(c) => Inner::Robust(*c),
-        AnyController::SlidingMode(c) => Inner::SlidingMode(c),
-        AnyController::Backstepping(c) => Inner::Backstepping(c),
-        other => {
-            return Err(AuvdiveError::new(
-                AUVDIVE_ERR_UNSUPPORTED,
-                "controller.kind",
-                f64::NAN,
-                &format!("kind {:?} is not exposed by the C ABI", other.kind()),
-            ));
-        }
-    };
-    Ok(AuvdiveController::new(inner))
+    Ok(AuvdiveController::new(built))
 }
 
 /// Create a controller from NUL-terminated UTF-8 TOML text holding a `[controller]` table in

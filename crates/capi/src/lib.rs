@@ -42,11 +42,8 @@ pub use from_toml::auvdive_create_from_toml;
 pub use types::*;
 
 use auvdive_core::controllers::{
-    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics,
-    DepthPidGains, Diagnostics, Health, NnBackstepping, NnBacksteppingDiagnostics,
-    NnBacksteppingGains, NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NoDiagnostics,
-    OpenLoop, PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains, SlidingMode,
-    SlidingModeDiagnostics,
+    AnyController, ControllerKind, DepthPid, DepthPidGains, Health, NnBackstepping,
+    NnBacksteppingGains, PvsAutopilot, PvsAutopilotGains,
 };
 use auvdive_core::vehicles::ParamError;
 use core::ffi::c_char;
@@ -104,88 +101,39 @@ pub const AUVDIVE_KIND_SLIDING_MODE: u32 = 6;
 /// version).
 pub const AUVDIVE_KIND_BACKSTEPPING: u32 = 7;
 
+// The codes above are the registry's (core `controllers::registry`), and the diagnostics
+// buffer is core's size: a change there fails this build instead of the ABI.
 const _: () = {
-    assert!(NnBacksteppingDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(DepthPidDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(PvsAutopilotDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(NoDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(NnBacksteppingRobustDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(SlidingModeDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
-    assert!(BacksteppingDiagnostics::NAMES.len() <= AUVDIVE_MAX_DIAGNOSTICS);
+    assert!(AUVDIVE_KIND_NN_BACKSTEPPING == ControllerKind::NnBackstepping as u32);
+    assert!(AUVDIVE_KIND_DEPTH_PID == ControllerKind::DepthPid as u32);
+    assert!(AUVDIVE_KIND_PVS_AUTOPILOT == ControllerKind::PvsAutopilot as u32);
+    assert!(AUVDIVE_KIND_OPEN_LOOP == ControllerKind::OpenLoop as u32);
+    assert!(AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST == ControllerKind::NnBacksteppingRobust as u32);
+    assert!(AUVDIVE_KIND_SLIDING_MODE == ControllerKind::SlidingMode as u32);
+    assert!(AUVDIVE_KIND_BACKSTEPPING == ControllerKind::Backstepping as u32);
+    assert!(AUVDIVE_MAX_DIAGNOSTICS == auvdive_core::controllers::MAX_DIAGNOSTICS);
 };
 
-/// The controllers behind a handle.
-// The handle is allocated once at create; boxing the large variant too would only add an
-// indirection to every step.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone)]
-pub(crate) enum Inner {
-    Nn(NnBackstepping),
-    DepthPid(DepthPid),
-    Pvs(PvsAutopilot),
-    OpenLoop(OpenLoop),
-    Robust(NnBacksteppingRobust),
-    SlidingMode(SlidingMode),
-    Backstepping(Backstepping),
-}
-
 /// An opaque controller handle: create it with an `auvdive_*_create` function, free it with
-/// `auvdive_destroy`.
+/// `auvdive_destroy`. It wraps core's registry dispatch directly.
 #[derive(Debug, Clone)]
 pub struct AuvdiveController {
-    inner: Inner,
-}
-
-fn step_typed<C: Controller>(
-    c: &mut C,
-    kind: u32,
-    m: &AuvdiveMeasurement,
-    r: &AuvdiveReference,
-    dt: f64,
-    command: &mut AuvdiveCommand,
-    diagnostics: Option<&mut AuvdiveDiagnostics>,
-) -> Health {
-    let out = c.step(&m.into(), &r.into(), dt);
-    *command = out.command.into();
-    if let Some(d) = diagnostics {
-        d.kind = kind;
-        d.count = C::Diagnostics::NAMES.len() as u32;
-        d.values = [0.0; AUVDIVE_MAX_DIAGNOSTICS];
-        // Room for every controller's values is checked at compile time above.
-        out.diagnostics.write_values(&mut d.values);
-    }
-    out.health
+    inner: AnyController,
 }
 
 impl AuvdiveController {
-    pub(crate) fn new(inner: Inner) -> Self {
+    pub(crate) fn new(inner: AnyController) -> Self {
         Self { inner }
     }
 
     /// The kind code `AUVDIVE_KIND_*`.
     pub fn kind(&self) -> u32 {
-        match self.inner {
-            Inner::Nn(_) => AUVDIVE_KIND_NN_BACKSTEPPING,
-            Inner::DepthPid(_) => AUVDIVE_KIND_DEPTH_PID,
-            Inner::Pvs(_) => AUVDIVE_KIND_PVS_AUTOPILOT,
-            Inner::OpenLoop(_) => AUVDIVE_KIND_OPEN_LOOP,
-            Inner::Robust(_) => AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST,
-            Inner::SlidingMode(_) => AUVDIVE_KIND_SLIDING_MODE,
-            Inner::Backstepping(_) => AUVDIVE_KIND_BACKSTEPPING,
-        }
+        self.inner.kind() as u32
     }
 
     /// Names of the diagnostic values, in order.
     pub fn diagnostic_names(&self) -> &'static [&'static str] {
-        match self.inner {
-            Inner::Nn(_) => NnBacksteppingDiagnostics::NAMES,
-            Inner::DepthPid(_) => DepthPidDiagnostics::NAMES,
-            Inner::Pvs(_) => PvsAutopilotDiagnostics::NAMES,
-            Inner::OpenLoop(_) => NoDiagnostics::NAMES,
-            Inner::Robust(_) => NnBacksteppingRobustDiagnostics::NAMES,
-            Inner::SlidingMode(_) => SlidingModeDiagnostics::NAMES,
-            Inner::Backstepping(_) => BacksteppingDiagnostics::NAMES,
-        }
+        self.inner.diagnostic_names()
     }
 
     /// One control period (what `auvdive_step` calls after its pointer checks).
@@ -197,29 +145,23 @@ impl AuvdiveController {
         command: &mut AuvdiveCommand,
         diagnostics: Option<&mut AuvdiveDiagnostics>,
     ) -> Health {
-        let kind = self.kind();
-        match &mut self.inner {
-            Inner::Nn(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::DepthPid(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::Pvs(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::OpenLoop(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::Robust(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::SlidingMode(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
-            Inner::Backstepping(c) => step_typed(c, kind, m, r, dt, command, diagnostics),
+        let mut values = [0.0; AUVDIVE_MAX_DIAGNOSTICS];
+        let count = self.diagnostic_names().len();
+        // Every kind's count fits (asserted by the registry), so the slice always exists.
+        let slot = values.get_mut(..count).unwrap_or_default();
+        let (out, health) = self.inner.step(&m.into(), &r.into(), dt, slot);
+        *command = out.into();
+        if let Some(d) = diagnostics {
+            d.kind = self.kind();
+            d.count = count as u32;
+            d.values = values;
         }
+        health
     }
 
     /// Back to the state right after create.
     pub fn reset(&mut self) {
-        match &mut self.inner {
-            Inner::Nn(c) => c.reset(),
-            Inner::DepthPid(c) => c.reset(),
-            Inner::Pvs(c) => c.reset(),
-            Inner::OpenLoop(c) => c.reset(),
-            Inner::Robust(c) => c.reset(),
-            Inner::SlidingMode(c) => c.reset(),
-            Inner::Backstepping(c) => c.reset(),
-        }
+        self.inner.reset();
     }
 }
 
@@ -490,7 +432,13 @@ pub unsafe extern "C" fn auvdive_nn_backstepping_create(
     });
     match built {
         // SAFETY: the caller's contract.
-        Ok(c) => unsafe { install(AuvdiveController::new(Inner::Nn(c)), out, error) },
+        Ok(c) => unsafe {
+            install(
+                AuvdiveController::new(AnyController::NnBackstepping(c)),
+                out,
+                error,
+            )
+        },
         // SAFETY: the caller's contract.
         Err(e) => unsafe { fail(out, error, param_error("", &e)) },
     }
@@ -514,7 +462,13 @@ pub unsafe extern "C" fn auvdive_depth_pid_create(
     };
     match DepthPid::new(g) {
         // SAFETY: the caller's contract.
-        Ok(c) => unsafe { install(AuvdiveController::new(Inner::DepthPid(c)), out, error) },
+        Ok(c) => unsafe {
+            install(
+                AuvdiveController::new(AnyController::DepthPid(c)),
+                out,
+                error,
+            )
+        },
         // SAFETY: the caller's contract.
         Err(e) => unsafe { fail(out, error, param_error("", &e)) },
     }
@@ -539,7 +493,13 @@ pub unsafe extern "C" fn auvdive_pvs_autopilot_create(
     };
     match PvsAutopilot::new(g) {
         // SAFETY: the caller's contract.
-        Ok(c) => unsafe { install(AuvdiveController::new(Inner::Pvs(c)), out, error) },
+        Ok(c) => unsafe {
+            install(
+                AuvdiveController::new(AnyController::PvsAutopilot(c)),
+                out,
+                error,
+            )
+        },
         // SAFETY: the caller's contract.
         Err(e) => unsafe { fail(out, error, param_error("", &e)) },
     }

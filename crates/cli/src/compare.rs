@@ -5,7 +5,7 @@ use crate::figures::{col, col_deg, panel, write_figure};
 use auvdive_core::controllers::ReferenceFilter;
 use auvdive_core::vehicles::Plant;
 use auvdive_plot::Series;
-use auvdive_sim::controller::{AnyController, CONTROLLERS};
+use auvdive_sim::controller::{AnyController, ControllerKind};
 use auvdive_sim::executor;
 use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
@@ -48,14 +48,14 @@ fn controller_for(
         None => (entry, None),
     };
     let src = TomlSource::new("--controllers", format!("kind = {kind:?}\n"));
-    if !CONTROLLERS.iter().any(|(k, _)| *k == kind) {
-        let known: Vec<_> = CONTROLLERS.iter().map(|c| c.0).collect();
+    let Some(kind) = ControllerKind::from_name(kind) else {
+        let known: Vec<_> = ControllerKind::ALL.iter().map(|k| k.name()).collect();
         return Err(src.invalid(
             "controllers",
             format!("{kind:?}"),
             &format!("is not a controller (known: {})", known.join(", ")),
         ));
-    }
+    };
     let own = scenario.controller.kind() == kind;
     let gains = if own {
         "scenario gains"
@@ -72,7 +72,7 @@ fn controller_for(
             gains,
         ));
     };
-    if kind != "pvs-autopilot" || !matches!(form, "peer" | "none") {
+    if kind != ControllerKind::PvsAutopilot || !matches!(form, "peer" | "none") {
         return Err(src.invalid(
             "controllers",
             format!("{entry:?}"),
@@ -122,7 +122,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     for k in &kinds {
         match controller_for(&scenario, k) {
             Ok((c, gains)) => {
-                let form = [c.form(), gains.to_owned()]
+                let form = [auvdive_sim::controller::form(&c), gains.to_owned()]
                     .into_iter()
                     .filter(|f| !f.is_empty())
                     .collect::<Vec<_>>()

@@ -262,8 +262,8 @@ fn list() {
         "plants:\n  six-dof                  all six equations of motion\n  diving                   reduced diving model (paper eq. 2/40)"
     );
     println!("controllers:");
-    for (name, desc) in auvdive_sim::controller::CONTROLLERS {
-        println!("  {name:<24} {desc}");
+    for kind in auvdive_sim::controller::ControllerKind::ALL {
+        println!("  {:<24} {}", kind.name(), kind.summary());
     }
     println!("scenarios (built in; `auvdive run NAME`):");
     for (name, text) in BUILTIN_SCENARIOS {

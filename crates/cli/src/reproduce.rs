@@ -227,7 +227,7 @@ fn presets_table(base: &Scenario) -> String {
             );
             let report = executor::run_with(
                 base,
-                AnyController::NnBackstepping(Box::new(c)),
+                AnyController::NnBackstepping(c),
                 &mut obs,
                 &mut |_| {},
             );

@@ -106,7 +106,7 @@ pub fn write_results(
         seed: scenario.file.seed,
         auvdive_version: env!("CARGO_PKG_VERSION"),
         vehicle: &scenario.vehicle.name,
-        controller: scenario.controller.kind(),
+        controller: scenario.controller.name(),
         outcome: &report.outcome,
         outcome_description: report.outcome.describe(),
         metrics,

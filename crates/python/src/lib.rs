@@ -246,7 +246,7 @@ impl PyScenario {
     /// The controller's kind.
     #[getter]
     fn controller_kind(&self) -> &'static str {
-        self.inner.controller.kind()
+        self.inner.controller.name()
     }
 
     /// The initial state [x, y, z, phi, theta, psi, u, v, w, p, q, r] (SI, rad).
@@ -329,7 +329,7 @@ fn run_raw<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound
         "seed": s.file.seed,
         "auvdive_version": env!("CARGO_PKG_VERSION"),
         "vehicle": s.vehicle.name,
-        "controller": s.controller.kind(),
+        "controller": s.controller.name(),
         "outcome": report.outcome,
         "outcome_description": report.outcome.describe(),
         "metrics": metrics,
@@ -606,7 +606,7 @@ impl PyController {
     /// The controller's kind.
     #[getter]
     fn kind(&self) -> &'static str {
-        self.c.kind()
+        self.c.name()
     }
 
     /// Health of the last step: "ok", "held-bad-input", "held-bad-dt", "held-bad-output", ...
@@ -644,7 +644,7 @@ impl PyController {
     }
 
     fn __repr__(&self) -> String {
-        format!("Controller({:?})", self.c.kind())
+        format!("Controller({:?})", self.c.name())
     }
 }
 
@@ -897,7 +897,11 @@ fn builtins<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
     let names = |l: &[(&'static str, &'static str)]| l.iter().map(|x| x.0).collect::<Vec<_>>();
     d.set_item("scenarios", names(auvdive_sim::scenario::BUILTIN_SCENARIOS))?;
     d.set_item("vehicles", names(auvdive_sim::vehicle::BUILTIN_VEHICLES))?;
-    d.set_item("controllers", names(auvdive_sim::controller::CONTROLLERS))?;
+    let kinds = auvdive_sim::controller::ControllerKind::ALL;
+    d.set_item(
+        "controllers",
+        kinds.iter().map(|k| k.name()).collect::<Vec<_>>(),
+    )?;
     Ok(d)
 }
 

@@ -6,7 +6,7 @@
 //! measurement); the workspace forbids `unsafe`, which writing our own `GlobalAlloc` needs.
 
 use auvdive_core::controllers::Measurement;
-use auvdive_sim::controller::{AnyController, CONTROLLERS};
+use auvdive_sim::controller::{AnyController, ControllerKind};
 use auvdive_sim::executor::{self, Observer, Row};
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use auvdive_sim::toml_input::TomlSource;
@@ -17,17 +17,13 @@ const FALLBACK_BASE: &str = "paper-6dof-on-reference";
 
 /// One scenario per controller kind: the first built-in scenario using it, else
 /// [`FALLBACK_BASE`] with `[controller] kind = KIND` and default gains. The kinds are those of
-/// `auvdive_sim::controller::CONTROLLERS` (the one list of kinds), so a controller added later
+/// the registry (`ControllerKind::ALL`, the one list of kinds), so a controller added later
 /// is covered without editing this test — or fails here if its defaults do not validate.
 fn one_scenario_per_controller() -> Vec<(&'static str, Scenario)> {
     let mut out: Vec<(&'static str, Scenario)> = Vec::new();
     for (name, _) in BUILTIN_SCENARIOS {
         let s = Scenario::builtin(name).unwrap().unwrap();
-        let kind = s.controller.kind();
-        assert!(
-            CONTROLLERS.iter().any(|(k, _)| *k == kind),
-            "{name}: controller kind {kind} is missing from CONTROLLERS"
-        );
+        let kind = s.controller.name();
         if !out.iter().any(|(k, _)| *k == kind) {
             out.push((kind, s));
         }
@@ -36,18 +32,18 @@ fn one_scenario_per_controller() -> Vec<(&'static str, Scenario)> {
         .iter()
         .find(|(n, _)| *n == FALLBACK_BASE)
         .unwrap();
-    for (kind, _) in CONTROLLERS {
-        if out.iter().any(|(k, _)| k == kind) {
+    for kind in ControllerKind::ALL.iter().map(|k| k.name()) {
+        if out.iter().any(|(k, _)| *k == kind) {
             continue;
         }
         let mut doc: toml::Table = base.parse().unwrap();
         let mut c = toml::Table::new();
-        c.insert("kind".into(), (*kind).into());
+        c.insert("kind".into(), kind.into());
         doc.insert("controller".into(), c.into());
         let src = TomlSource::new(format!("<{FALLBACK_BASE} with {kind}>"), doc.to_string());
         let s = Scenario::from_source(&src, Path::new("."))
             .unwrap_or_else(|e| panic!("controller kind {kind} with its defaults: {e}"));
-        assert_eq!(s.controller.kind(), *kind);
+        assert_eq!(s.controller.name(), kind);
         out.push((kind, s));
     }
     out

@@ -333,7 +333,7 @@ fn twenty_runs_of_the_realistic_monte_carlo_stay_bounded() {
     assert!(plan.runs_per_point >= 1000 && plan.paired);
     for i in 0..20 {
         let s = plan.scenario(i).unwrap();
-        assert_eq!(s.controller.kind(), "nn-backstepping-robust");
+        assert_eq!(s.controller.name(), "nn-backstepping-robust");
         let (outcome, _) = run(&s, 60.0);
         assert_eq!(outcome, Outcome::Completed, "run {i}");
     }

@@ -12,6 +12,7 @@ pub mod nn_backstepping;
 pub mod nn_backstepping_robust;
 mod open_loop;
 mod pvs_autopilot;
+pub mod registry;
 mod sliding_mode;
 
 pub use backstepping::{
@@ -30,6 +31,7 @@ pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 pub use pvs_autopilot::{
     PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains, PvsAutopilotOptions, ReferenceFilter,
 };
+pub use registry::{AnyController, ControllerKind};
 pub use sliding_mode::{SlidingMode, SlidingModeDiagnostics, SlidingModeGains};
 
 use crate::state::Actuators;

@@ -717,7 +717,7 @@ fn lqr_controller(
     let g = crate::analysis::lqr::design(d.vehicle, d.buoyancy_delta, d.ts, gains)
         .map_err(|e| src.invalid(&format!("controller.gains.{}", e.key), e.value, &e.message))?;
     auvdive_core::controllers::Lqr::new(g)
-        .map(|c| AnyController::Lqr(Box::new(c)))
+        .map(AnyController::Lqr)
         .map_err(|e| src.param_error("controller.gains", &e))
 }
 
@@ -790,7 +790,7 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
                 basis,
             };
             NnBackstepping::new(*gains, options)
-                .map(|c| AnyController::NnBackstepping(Box::new(c)))
+                .map(AnyController::NnBackstepping)
                 .map_err(|e| src.param_error("controller.gains", &e))
         }
         ControllerSection::PvsAutopilot {
@@ -812,7 +812,7 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
                 None => NnBacksteppingRobustOptions::default(),
             };
             NnBacksteppingRobust::new(*gains, options)
-                .map(|c| AnyController::NnBacksteppingRobust(Box::new(c)))
+                .map(AnyController::NnBacksteppingRobust)
                 .map_err(|e| src.param_error("controller.gains", &e))
         }
         ControllerSection::SlidingMode { gains } => SlidingMode::new(*gains)

@@ -1200,7 +1200,7 @@ mod tests {
                 (t.reference.depth.clone(), t.initial),
                 (s.reference.depth, s.initial)
             );
-            assert_eq!(t.controller.kind(), "sliding-mode");
+            assert_eq!(t.controller.name(), "sliding-mode");
         }
         assert!(kinds[0] > 5 && kinds[1] > 5, "{kinds:?}");
         // An option the scenario rejects, and a bad template, are found before any run.

@@ -1,0 +1,204 @@
+//! The controller registry: every controller kind declared once, in the table at the bottom.
+//! The table generates [`ControllerKind`] (the C ABI's `AUVDIVE_KIND_*` codes, the names of
+//! scenario files, one-line summaries) and [`AnyController`], the unboxed, allocation-free
+//! dispatch that the simulator, the C ABI and Python all step. A new controller is its own
+//! module, one line here and its scenario section (auvdive-sim `scenario::controllers`);
+//! whatever dispatches on kinds follows from this table or fails to build.
+
+use super::{
+    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics, Diagnostics,
+    Health, Lqr, LqrDiagnostics, MAX_DIAGNOSTICS, Measurement, NnBackstepping,
+    NnBacksteppingDiagnostics, NnBacksteppingRobust, NnBacksteppingRobustDiagnostics,
+    NoDiagnostics, OpenLoop, PvsAutopilot, PvsAutopilotDiagnostics, Reference, SlidingMode,
+    SlidingModeDiagnostics,
+};
+use crate::state::Actuators;
+
+fn step_typed<C: Controller>(
+    c: &mut C,
+    m: &Measurement,
+    r: &Reference,
+    dt: f64,
+    diagnostics: &mut [f64],
+) -> (Actuators, Health) {
+    let out = c.step(m, r, dt);
+    out.diagnostics.write_values(diagnostics);
+    (out.command, out.health)
+}
+
+macro_rules! controllers {
+    ($(
+        $(#[$doc:meta])*
+        $variant:ident($ty:ty, $diag:ty) = $code:literal, $name:literal, $summary:literal,
+        steers = $steers:literal;
+    )*) => {
+        /// A controller kind. The discriminant is the C ABI's `AUVDIVE_KIND_*` code (stable).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        #[repr(u32)]
+        pub enum ControllerKind {
+            $($(#[$doc])* $variant = $code,)*
+        }
+
+        impl ControllerKind {
+            /// Every kind, in the order `auvdive list` shows them.
+            pub const ALL: &'static [ControllerKind] = &[$(Self::$variant,)*];
+
+            /// The name scenario files use (`kind = "..."`).
+            pub fn name(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $name,)*
+                }
+            }
+
+            /// One line on what the controller is.
+            pub fn summary(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $summary,)*
+                }
+            }
+
+            /// True when the controller commands the rudder itself (a heading loop of its own
+            /// or a schedule); the others leave δr = 0 to a heading channel beside them.
+            pub fn steers(self) -> bool {
+                match self {
+                    $(Self::$variant => $steers,)*
+                }
+            }
+
+            /// Names of the controller's diagnostic values, in order.
+            pub fn diagnostic_names(self) -> &'static [&'static str] {
+                match self {
+                    $(Self::$variant => <$diag as Diagnostics>::NAMES,)*
+                }
+            }
+
+            /// The kind called `name`.
+            pub fn from_name(name: &str) -> Option<Self> {
+                Self::ALL.iter().copied().find(|k| k.name() == name)
+            }
+
+            /// The kind with C ABI code `code`.
+            pub fn from_code(code: u32) -> Option<Self> {
+                Self::ALL.iter().copied().find(|k| *k as u32 == code)
+            }
+        }
+
+        impl core::fmt::Display for ControllerKind {
+            fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+                f.write_str(self.name())
+            }
+        }
+
+        // Every controller's diagnostics fit the fixed buffers sized by MAX_DIAGNOSTICS.
+        const _: () = {
+            $(assert!(<$diag as Diagnostics>::NAMES.len() <= MAX_DIAGNOSTICS);)*
+        };
+
+        /// Any controller, unboxed: the one dispatch over kinds.
+        #[derive(Debug, Clone)]
+        #[allow(clippy::large_enum_variant)]
+        pub enum AnyController {
+            $($(#[$doc])* $variant($ty),)*
+        }
+
+        impl AnyController {
+            /// Which controller this is.
+            pub fn kind(&self) -> ControllerKind {
+                match self {
+                    $(Self::$variant(_) => ControllerKind::$variant,)*
+                }
+            }
+
+            /// The name scenario files use.
+            pub fn name(&self) -> &'static str {
+                self.kind().name()
+            }
+
+            /// Names of the diagnostic values, in order.
+            pub fn diagnostic_names(&self) -> &'static [&'static str] {
+                self.kind().diagnostic_names()
+            }
+
+            /// True when the controller commands the rudder itself.
+            pub fn steers(&self) -> bool {
+                self.kind().steers()
+            }
+
+            /// One control period; the diagnostics go to `diagnostics` (its length is
+            /// `kind().diagnostic_names().len()`).
+            pub fn step(
+                &mut self,
+                m: &Measurement,
+                r: &Reference,
+                dt: f64,
+                diagnostics: &mut [f64],
+            ) -> (Actuators, Health) {
+                match self {
+                    $(Self::$variant(c) => step_typed(c, m, r, dt, diagnostics),)*
+                }
+            }
+
+            /// Back to the state right after construction.
+            pub fn reset(&mut self) {
+                match self {
+                    $(Self::$variant(c) => c.reset(),)*
+                }
+            }
+        }
+
+        $(
+            impl From<$ty> for AnyController {
+                fn from(c: $ty) -> Self {
+                    Self::$variant(c)
+                }
+            }
+        )*
+    };
+}
+
+controllers! {
+    /// A schedule of fin and propeller commands.
+    OpenLoop(OpenLoop, NoDiagnostics) = 4, "open-loop",
+        "a schedule of fin and propeller commands", steers = true;
+    /// Cascaded depth PID.
+    DepthPid(DepthPid, DepthPidDiagnostics) = 2, "depth-pid",
+        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane", steers = true;
+    /// The paper's NN adaptive backstepping controller.
+    NnBackstepping(NnBackstepping, NnBacksteppingDiagnostics) = 1, "nn-backstepping",
+        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)", steers = false;
+    /// The saturation-aware form of the paper's controller.
+    NnBacksteppingRobust(NnBacksteppingRobust, NnBacksteppingRobustDiagnostics) = 5,
+        "nn-backstepping-robust",
+        "the paper's design made saturation-aware (docs/robust-controller.md)", steers = false;
+    /// The sliding-mode baseline.
+    SlidingMode(SlidingMode, SlidingModeDiagnostics) = 6, "sliding-mode",
+        "sliding-mode depth controller (baseline)", steers = false;
+    /// The plain backstepping baseline.
+    Backstepping(Backstepping, BacksteppingDiagnostics) = 7, "backstepping",
+        "plain backstepping on the nominal model (baseline)", steers = false;
+    /// PythonVehicleSimulator's depth and heading autopilot.
+    PvsAutopilot(PvsAutopilot, PvsAutopilotDiagnostics) = 3, "pvs-autopilot",
+        "PythonVehicleSimulator's depth + heading autopilot (Fossen)", steers = true;
+    /// The scheduled LQR baseline.
+    Lqr(Lqr, LqrDiagnostics) = 8, "lqr",
+        "LQR with depth integral, designed at trim, scheduled on u_r (baseline)", steers = false;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_and_codes_are_unique_and_round_trip() {
+        for (i, a) in ControllerKind::ALL.iter().enumerate() {
+            assert_eq!(ControllerKind::from_name(a.name()), Some(*a));
+            assert_eq!(ControllerKind::from_code(*a as u32), Some(*a));
+            assert!(!a.summary().is_empty());
+            for b in &ControllerKind::ALL[i + 1..] {
+                assert!(a.name() != b.name() && *a as u32 != *b as u32);
+            }
+        }
+        assert_eq!(ControllerKind::from_name("no-such"), None);
+        assert_eq!(ControllerKind::from_code(0), None);
+    }
+}
