@@ -139,6 +139,18 @@ struct TrackLog {
     first_psi_d: Option<f64>,
 }
 
+impl TrackLog {
+    fn new(points: Vec<[f64; 2]>) -> Self {
+        Self {
+            closest: vec![f64::INFINITY; points.len()],
+            points,
+            last: [0.0; 3],
+            psi_d_changed: false,
+            first_psi_d: None,
+        }
+    }
+}
+
 impl Observer for TrackLog {
     fn observe(&mut self, row: &Row<'_>) {
         let (x, y) = (row.state.eta[0], row.state.eta[1]);
@@ -162,13 +174,7 @@ fn a_waypoint_path_is_flown_leg_by_leg_and_its_last_line_is_kept() {
     )
     .replace("t_final = 120.0", "t_final = 420.0");
     let s = scenario(&text).unwrap();
-    let mut log = TrackLog {
-        closest: vec![f64::INFINITY; points.len()],
-        points,
-        last: [0.0; 3],
-        psi_d_changed: false,
-        first_psi_d: None,
-    };
+    let mut log = TrackLog::new(points);
     let report = executor::run(&s, &mut log, &mut |_| {});
     assert_eq!(report.outcome, Outcome::Completed);
     // Each waypoint reached within twice the default acceptance radius (5 m) ...
@@ -197,13 +203,7 @@ fn integral_los_takes_up_the_cross_track_offset_of_a_cross_current() {
     let text = std::fs::read_to_string(&path).unwrap();
     let offset = |text: &str| {
         let s = scenario(text).unwrap();
-        let mut log = TrackLog {
-            points: vec![],
-            closest: vec![],
-            last: [0.0; 3],
-            psi_d_changed: false,
-            first_psi_d: None,
-        };
+        let mut log = TrackLog::new(vec![]);
         assert_eq!(
             executor::run(&s, &mut log, &mut |_| {}).outcome,
             Outcome::Completed

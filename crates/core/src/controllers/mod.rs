@@ -3,6 +3,9 @@
 //! [`Health`]) and allocation-free. A controller sees measurements and a reference, never the
 //! plant.
 
+#[macro_use]
+pub mod registry;
+
 mod backstepping;
 mod depth_pid;
 pub mod guard;
@@ -12,7 +15,6 @@ pub mod nn_backstepping;
 pub mod nn_backstepping_robust;
 mod open_loop;
 mod pvs_autopilot;
-pub mod registry;
 mod sliding_mode;
 
 pub use backstepping::{
@@ -31,11 +33,41 @@ pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 pub use pvs_autopilot::{
     PvsAutopilot, PvsAutopilotDiagnostics, PvsAutopilotGains, PvsAutopilotOptions, ReferenceFilter,
 };
-pub use registry::{AnyController, ControllerKind};
 pub use sliding_mode::{SlidingMode, SlidingModeDiagnostics, SlidingModeGains};
 
 use crate::state::Actuators;
 use nalgebra::Vector6;
+
+// The registry: each kind once — variant(type, diagnostics) = C ABI code, name, summary, and
+// whether it steers (commands the rudder itself). Generates `ControllerKind` and
+// `AnyController` (registry.rs).
+controllers! {
+    /// A schedule of fin and propeller commands.
+    OpenLoop(OpenLoop, NoDiagnostics) = 4, "open-loop",
+        "a schedule of fin and propeller commands", steers = true;
+    /// Cascaded depth PID.
+    DepthPid(DepthPid, DepthPidDiagnostics) = 2, "depth-pid",
+        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane", steers = true;
+    /// The paper's NN adaptive backstepping controller.
+    NnBackstepping(NnBackstepping, NnBacksteppingDiagnostics) = 1, "nn-backstepping",
+        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)", steers = false;
+    /// The saturation-aware form of the paper's controller.
+    NnBacksteppingRobust(NnBacksteppingRobust, NnBacksteppingRobustDiagnostics) = 5,
+        "nn-backstepping-robust",
+        "the paper's design made saturation-aware (docs/robust-controller.md)", steers = false;
+    /// The sliding-mode baseline.
+    SlidingMode(SlidingMode, SlidingModeDiagnostics) = 6, "sliding-mode",
+        "sliding-mode depth controller (baseline)", steers = false;
+    /// The plain backstepping baseline.
+    Backstepping(Backstepping, BacksteppingDiagnostics) = 7, "backstepping",
+        "plain backstepping on the nominal model (baseline)", steers = false;
+    /// PythonVehicleSimulator's depth and heading autopilot.
+    PvsAutopilot(PvsAutopilot, PvsAutopilotDiagnostics) = 3, "pvs-autopilot",
+        "PythonVehicleSimulator's depth + heading autopilot (Fossen)", steers = true;
+    /// The scheduled LQR baseline.
+    Lqr(Lqr, LqrDiagnostics) = 8, "lqr",
+        "LQR with depth integral, designed at trim, scheduled on u_r (baseline)", steers = false;
+}
 
 /// What the controller is told each control period.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

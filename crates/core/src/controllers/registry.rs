@@ -1,20 +1,16 @@
-//! The controller registry: every controller kind declared once, in the table at the bottom.
-//! The table generates [`ControllerKind`] (the C ABI's `AUVDIVE_KIND_*` codes, the names of
+//! The controller registry: every controller kind is declared once, in the `controllers!`
+//! table of `controllers/mod.rs` (beside its `mod` line). The table generates [`ControllerKind`] (the C ABI's `AUVDIVE_KIND_*` codes, the names of
 //! scenario files, one-line summaries) and [`AnyController`], the unboxed, allocation-free
 //! dispatch that the simulator, the C ABI and Python all step. A new controller is its own
-//! module, one line here and its scenario section (auvdive-sim `scenario::controllers`);
+//! module, one line in that table and its scenario section (auvdive-sim `scenario::controllers`);
 //! whatever dispatches on kinds follows from this table or fails to build.
 
-use super::{
-    Backstepping, BacksteppingDiagnostics, Controller, DepthPid, DepthPidDiagnostics, Diagnostics,
-    Health, Lqr, LqrDiagnostics, MAX_DIAGNOSTICS, Measurement, NnBackstepping,
-    NnBacksteppingDiagnostics, NnBacksteppingRobust, NnBacksteppingRobustDiagnostics,
-    NoDiagnostics, OpenLoop, PvsAutopilot, PvsAutopilotDiagnostics, Reference, SlidingMode,
-    SlidingModeDiagnostics,
-};
+use super::{Controller, Diagnostics, Health, Measurement, Reference};
 use crate::state::Actuators;
 
-fn step_typed<C: Controller>(
+/// One step of a typed controller into a diagnostics slice (what every `AnyController` arm
+/// does).
+pub(crate) fn step_typed<C: Controller>(
     c: &mut C,
     m: &Measurement,
     r: &Reference,
@@ -26,6 +22,7 @@ fn step_typed<C: Controller>(
     (out.command, out.health)
 }
 
+/// Generates `ControllerKind` and `AnyController` from the table of kinds.
 macro_rules! controllers {
     ($(
         $(#[$doc:meta])*
@@ -68,7 +65,7 @@ macro_rules! controllers {
             /// Names of the controller's diagnostic values, in order.
             pub fn diagnostic_names(self) -> &'static [&'static str] {
                 match self {
-                    $(Self::$variant => <$diag as Diagnostics>::NAMES,)*
+                    $(Self::$variant => <$diag as $crate::controllers::Diagnostics>::NAMES,)*
                 }
             }
 
@@ -91,7 +88,7 @@ macro_rules! controllers {
 
         // Every controller's diagnostics fit the fixed buffers sized by MAX_DIAGNOSTICS.
         const _: () = {
-            $(assert!(<$diag as Diagnostics>::NAMES.len() <= MAX_DIAGNOSTICS);)*
+            $(assert!(<$diag as $crate::controllers::Diagnostics>::NAMES.len() <= $crate::controllers::MAX_DIAGNOSTICS);)*
         };
 
         /// Any controller, unboxed: the one dispatch over kinds.
@@ -128,20 +125,22 @@ macro_rules! controllers {
             /// `kind().diagnostic_names().len()`).
             pub fn step(
                 &mut self,
-                m: &Measurement,
-                r: &Reference,
+                m: &$crate::controllers::Measurement,
+                r: &$crate::controllers::Reference,
                 dt: f64,
                 diagnostics: &mut [f64],
-            ) -> (Actuators, Health) {
+            ) -> ($crate::state::Actuators, $crate::controllers::Health) {
                 match self {
-                    $(Self::$variant(c) => step_typed(c, m, r, dt, diagnostics),)*
+                    $(Self::$variant(c) => {
+                        $crate::controllers::registry::step_typed(c, m, r, dt, diagnostics)
+                    })*
                 }
             }
 
             /// Back to the state right after construction.
             pub fn reset(&mut self) {
                 match self {
-                    $(Self::$variant(c) => c.reset(),)*
+                    $(Self::$variant(c) => $crate::controllers::Controller::reset(c),)*
                 }
             }
         }
@@ -156,37 +155,9 @@ macro_rules! controllers {
     };
 }
 
-controllers! {
-    /// A schedule of fin and propeller commands.
-    OpenLoop(OpenLoop, NoDiagnostics) = 4, "open-loop",
-        "a schedule of fin and propeller commands", steers = true;
-    /// Cascaded depth PID.
-    DepthPid(DepthPid, DepthPidDiagnostics) = 2, "depth-pid",
-        "cascaded depth PID: PI depth -> pitch command, PD pitch -> stern plane", steers = true;
-    /// The paper's NN adaptive backstepping controller.
-    NnBackstepping(NnBackstepping, NnBacksteppingDiagnostics) = 1, "nn-backstepping",
-        "the paper's NN adaptive backstepping (Li, Lee & Jun 2004)", steers = false;
-    /// The saturation-aware form of the paper's controller.
-    NnBacksteppingRobust(NnBacksteppingRobust, NnBacksteppingRobustDiagnostics) = 5,
-        "nn-backstepping-robust",
-        "the paper's design made saturation-aware (docs/robust-controller.md)", steers = false;
-    /// The sliding-mode baseline.
-    SlidingMode(SlidingMode, SlidingModeDiagnostics) = 6, "sliding-mode",
-        "sliding-mode depth controller (baseline)", steers = false;
-    /// The plain backstepping baseline.
-    Backstepping(Backstepping, BacksteppingDiagnostics) = 7, "backstepping",
-        "plain backstepping on the nominal model (baseline)", steers = false;
-    /// PythonVehicleSimulator's depth and heading autopilot.
-    PvsAutopilot(PvsAutopilot, PvsAutopilotDiagnostics) = 3, "pvs-autopilot",
-        "PythonVehicleSimulator's depth + heading autopilot (Fossen)", steers = true;
-    /// The scheduled LQR baseline.
-    Lqr(Lqr, LqrDiagnostics) = 8, "lqr",
-        "LQR with depth integral, designed at trim, scheduled on u_r (baseline)", steers = false;
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::controllers::ControllerKind;
 
     #[test]
     fn names_and_codes_are_unique_and_round_trip() {

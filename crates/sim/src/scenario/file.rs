@@ -2,12 +2,9 @@
 //! documented default. Angles are in degrees where the key says `_deg`, radians elsewhere.
 
 use crate::reference::DepthTrajectory;
-use auvdive_core::controllers::nn_backstepping::{Bounding, DerivativeMode};
-use auvdive_core::controllers::{
-    BacksteppingGains, DepthPidGains, NnBacksteppingGains, NnBacksteppingRobustGains,
-    PvsAutopilotGains, ReferenceFilter, SlidingModeGains,
-};
 use serde::{Deserialize, Serialize};
+
+pub use super::controllers::{BasisSpec, ControllerSection, SegmentFile};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -197,23 +194,6 @@ pub struct InitialSection {
     pub n_rpm: f64,
 }
 
-/// One open-loop segment: from `t` on, command these.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct SegmentFile {
-    /// Start time [s].
-    pub t: f64,
-    /// Stern plane [deg].
-    #[serde(default)]
-    pub delta_s_deg: f64,
-    /// Rudder [deg].
-    #[serde(default)]
-    pub delta_r_deg: f64,
-    /// Propeller [rpm].
-    #[serde(default)]
-    pub rpm: f64,
-}
-
 /// The `[controller]` table: the depth controller by kind, and the heading law beside it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ControllerFile {
@@ -224,95 +204,6 @@ pub struct ControllerFile {
     /// `pid`, unless the controller steers by itself.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading: Option<crate::heading::HeadingSection>,
-}
-
-/// The controller, by kind.
-// Parsed once per scenario: the robust gains' size is not worth a Box in every match.
-#[allow(clippy::large_enum_variant)]
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum ControllerSection {
-    /// A schedule of commands.
-    OpenLoop {
-        /// Segments sorted by `t`.
-        schedule: Vec<SegmentFile>,
-    },
-    /// Cascaded depth PID (pitch-command cascade).
-    DepthPid {
-        /// Gains (defaults hold REMUS at 1.5 m/s).
-        #[serde(default)]
-        gains: DepthPidGains,
-    },
-    /// The paper's neural-network adaptive backstepping (Li, Lee & Jun 2004, eqs. 11–42).
-    NnBackstepping {
-        /// Design parameters (defaults: eq. 43, REMUS M_uuδs, u₀ = 1.5 m/s).
-        #[serde(default)]
-        gains: NnBacksteppingGains,
-        /// `paper` (the printed terms, default) or `complete`.
-        #[serde(default)]
-        mode: DerivativeMode,
-        /// `paper` (signed bounding functions, default) or `abs`.
-        #[serde(default)]
-        bounding: Bounding,
-        /// A preset name (`paper-69`, `unique-34`, `diving`) or a list of block names.
-        #[serde(default)]
-        basis: BasisSpec,
-    },
-    /// Fossen's PythonVehicleSimulator depth (successive loop closure) and heading (integral
-    /// sliding mode) autopilot, with the peer's gains as defaults.
-    PvsAutopilot {
-        /// Gains.
-        #[serde(default)]
-        gains: PvsAutopilotGains,
-        /// `peer` (the peer's low-passed depth reference, default) or `none` (z_d directly,
-        /// with the dive-rate feed-forward).
-        #[serde(default)]
-        reference_filter: ReferenceFilter,
-    },
-    /// The paper's design made saturation-aware (docs/robust-controller.md).
-    NnBacksteppingRobust {
-        /// Gains (defaults for REMUS 100 with 20° fins).
-        #[serde(default)]
-        gains: NnBacksteppingRobustGains,
-        /// The basis; default the 18-entry longitudinal basis without v̇.
-        #[serde(default)]
-        basis: Option<BasisSpec>,
-    },
-    /// A sliding-mode depth controller (baseline).
-    SlidingMode {
-        /// Gains.
-        #[serde(default)]
-        gains: SlidingModeGains,
-    },
-    /// Plain (non-adaptive) backstepping on the nominal model (baseline).
-    Backstepping {
-        /// Gains.
-        #[serde(default)]
-        gains: BacksteppingGains,
-    },
-    /// LQR with integral action on the depth error, designed from the scenario's vehicle at
-    /// trim and scheduled on the speed through water (baseline; docs/trim-linearize.md).
-    Lqr {
-        /// Design weights and limits.
-        #[serde(default)]
-        gains: crate::analysis::lqr::LqrDesign,
-    },
-}
-
-/// The basis Φ of the network: a preset name or a list of named blocks.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum BasisSpec {
-    /// A preset: `paper-69` (eq. 41 literally), `unique-34`, `diving`.
-    Preset(String),
-    /// Block names, e.g. `["v", "v_dot", "v_unique", "b3"]`.
-    Blocks(Vec<String>),
-}
-
-impl Default for BasisSpec {
-    fn default() -> Self {
-        Self::Preset("paper-69".into())
-    }
 }
 
 /// The desired trajectory.

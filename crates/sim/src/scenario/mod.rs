@@ -1,6 +1,9 @@
 //! Scenarios: how a run is set up, parsed from TOML and validated before anything runs.
 
+pub mod controllers;
 pub mod file;
+
+pub use controllers::{ControllerContext, build_controller, build_controller_for};
 
 use crate::controller::AnyController;
 use crate::error::Result;
@@ -8,23 +11,18 @@ use crate::plant::AnyPlant;
 use crate::reference::DepthTrajectory;
 use crate::toml_input::{TomlSource, parse_toml};
 use crate::vehicle::{FinFile, Vehicle, VehicleFile};
-use auvdive_core::controllers::nn_backstepping::{Basis, BasisBlock, BasisPreset};
-use auvdive_core::controllers::{
-    Backstepping, DepthPid, NnBackstepping, NnBacksteppingOptions, NnBacksteppingRobust,
-    NnBacksteppingRobustOptions, OpenLoop, OpenLoopSegment, PvsAutopilot, PvsAutopilotOptions,
-    Reference, SlidingMode,
-};
+use auvdive_core::controllers::Reference;
 use auvdive_core::environment::{Environment, PitchDisturbance};
 use auvdive_core::integrators::Integrator;
 use auvdive_core::math::deg2rad;
 use auvdive_core::nalgebra::{Vector3, Vector6};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::{
-    DivingModel, DivingOptions, HeaveMode, Kinematics, RigidBodyModel, SixDof, SurgeMode,
+    DivingModel, DivingOptions, HeaveMode, Kinematics, SixDof, SurgeMode,
 };
 use file::{
-    BasisSpec, ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode,
-    PitchDisturbanceFile, PlantKind, ScenarioFile,
+    ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode, PitchDisturbanceFile,
+    PlantKind, ScenarioFile,
 };
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -648,217 +646,6 @@ fn initial_fins_within_limits(
         }
     }
     Ok(())
-}
-
-/// Build and validate the controller of a `[controller]` section on its own, exactly as a
-/// scenario does (for hosts that embed a controller without a scenario: the C ABI). `lqr` is
-/// designed from a vehicle: use [`build_controller_for`].
-pub fn build_controller(src: &TomlSource, section: &ControllerSection) -> Result<AnyController> {
-    controller(src, section)
-}
-
-/// What building a controller may need of its scenario.
-#[derive(Debug, Clone, Copy)]
-pub struct ControllerContext<'a> {
-    /// The vehicle: the peer's autopilot takes its rudder and stern-plane signs, `lqr` is
-    /// designed on it.
-    pub vehicle: &'a crate::vehicle::VehicleModel,
-    /// Buoyancy added to the vehicle for an `lqr` design [N].
-    pub buoyancy_delta: f64,
-    /// Controller period [s].
-    pub ts: f64,
-}
-
-impl Scenario {
-    /// The context the scenario's controllers are built in (`compare` builds others in it).
-    pub fn controller_context(&self) -> ControllerContext<'_> {
-        ControllerContext {
-            vehicle: self.plant.vehicle(),
-            buoyancy_delta: -self.file.vehicle.buoyancy_error_n,
-            ts: self.settings.ts,
-        }
-    }
-}
-
-/// [`build_controller`] in `context`: laws written for one rudder or stern-plane convention
-/// (the peer's autopilot) get the vehicle's signs (N_uuδr, M_uuδs); `lqr` is designed from
-/// the vehicle and the controller period.
-pub fn build_controller_for(
-    src: &TomlSource,
-    section: &ControllerSection,
-    context: &ControllerContext,
-) -> Result<AnyController> {
-    let vehicle = context.vehicle;
-    let mut section = section.clone();
-    match &mut section {
-        ControllerSection::Lqr { gains } => return lqr_controller(src, gains, context),
-        ControllerSection::PvsAutopilot { gains, .. } => {
-            gains.rudder_sign = if vehicle.n_uu_delta_r() < 0.0 {
-                -1.0
-            } else {
-                1.0
-            };
-            gains.stern_plane_sign = if vehicle.m_uu_delta_s() > 0.0 {
-                -1.0
-            } else {
-                1.0
-            };
-        }
-        _ => {}
-    }
-    controller(src, &section)
-}
-
-fn lqr_controller(
-    src: &TomlSource,
-    gains: &crate::analysis::lqr::LqrDesign,
-    d: &ControllerContext,
-) -> Result<AnyController> {
-    let g = crate::analysis::lqr::design(d.vehicle, d.buoyancy_delta, d.ts, gains)
-        .map_err(|e| src.invalid(&format!("controller.gains.{}", e.key), e.value, &e.message))?;
-    auvdive_core::controllers::Lqr::new(g)
-        .map(AnyController::Lqr)
-        .map_err(|e| src.param_error("controller.gains", &e))
-}
-
-fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
-    match c {
-        ControllerSection::OpenLoop { schedule } => {
-            if schedule.is_empty()
-                || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
-            {
-                return Err(src.invalid(
-                    "controller.schedule",
-                    schedule.len(),
-                    &format!(
-                        "must hold 1 to {} segments",
-                        auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
-                    ),
-                ));
-            }
-            let mut segs = Vec::with_capacity(schedule.len());
-            for (i, s) in schedule.iter().enumerate() {
-                let k = |n: &str| format!("controller.schedule.{i}.{n}");
-                let t = src.non_negative(&k("t"), s.t)?;
-                if let Some(prev) = segs.last().map(|p: &OpenLoopSegment| p.t_start)
-                    && t <= prev
-                {
-                    return Err(src.invalid(
-                        &k("t"),
-                        t,
-                        &format!("must be > the previous segment's t = {prev}"),
-                    ));
-                }
-                segs.push(OpenLoopSegment {
-                    t_start: t,
-                    command: Actuators {
-                        delta_s: deg2rad(src.in_range(
-                            &k("delta_s_deg"),
-                            s.delta_s_deg,
-                            -90.0,
-                            90.0,
-                        )?),
-                        delta_r: deg2rad(src.in_range(
-                            &k("delta_r_deg"),
-                            s.delta_r_deg,
-                            -90.0,
-                            90.0,
-                        )?),
-                        n: src.in_range(&k("rpm"), s.rpm, -1e5, 1e5)?,
-                    },
-                });
-            }
-            // Checked above, so construction cannot fail.
-            let ol = OpenLoop::new(&segs).ok_or_else(|| {
-                src.invalid("controller.schedule", segs.len(), "is not a valid schedule")
-            })?;
-            Ok(AnyController::OpenLoop(ol))
-        }
-        ControllerSection::DepthPid { gains } => DepthPid::new(*gains)
-            .map(AnyController::DepthPid)
-            .map_err(|e| src.param_error("controller.gains", &e)),
-        ControllerSection::NnBackstepping {
-            gains,
-            mode,
-            bounding,
-            basis,
-        } => {
-            let basis = nn_basis(src, basis)?;
-            let options = NnBacksteppingOptions {
-                mode: *mode,
-                bounding: *bounding,
-                basis,
-            };
-            NnBackstepping::new(*gains, options)
-                .map(AnyController::NnBackstepping)
-                .map_err(|e| src.param_error("controller.gains", &e))
-        }
-        ControllerSection::PvsAutopilot {
-            gains,
-            reference_filter,
-        } => PvsAutopilot::with_options(
-            *gains,
-            PvsAutopilotOptions {
-                reference_filter: *reference_filter,
-            },
-        )
-        .map(AnyController::PvsAutopilot)
-        .map_err(|e| src.param_error("controller.gains", &e)),
-        ControllerSection::NnBacksteppingRobust { gains, basis } => {
-            let options = match basis {
-                Some(b) => NnBacksteppingRobustOptions {
-                    basis: nn_basis(src, b)?,
-                },
-                None => NnBacksteppingRobustOptions::default(),
-            };
-            NnBacksteppingRobust::new(*gains, options)
-                .map(AnyController::NnBacksteppingRobust)
-                .map_err(|e| src.param_error("controller.gains", &e))
-        }
-        ControllerSection::SlidingMode { gains } => SlidingMode::new(*gains)
-            .map(AnyController::SlidingMode)
-            .map_err(|e| src.param_error("controller.gains", &e)),
-        ControllerSection::Backstepping { gains } => Backstepping::new(*gains)
-            .map(AnyController::Backstepping)
-            .map_err(|e| src.param_error("controller.gains", &e)),
-        ControllerSection::Lqr { .. } => Err(src.invalid(
-            "controller.kind",
-            "\"lqr\"",
-            "is designed from a vehicle: it needs a scenario",
-        )),
-    }
-}
-
-fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
-    match spec {
-        BasisSpec::Preset(name) => {
-            BasisPreset::from_name(name)
-                .map(Basis::preset)
-                .ok_or_else(|| {
-                    let known: Vec<_> = BasisPreset::ALL.iter().map(|p| p.name()).collect();
-                    src.invalid(
-                        "controller.basis",
-                        format!("{name:?}"),
-                        &format!("is not a basis preset (known: {})", known.join(", ")),
-                    )
-                })
-        }
-        BasisSpec::Blocks(names) => {
-            let mut blocks = Vec::with_capacity(names.len());
-            for (i, n) in names.iter().enumerate() {
-                let b = BasisBlock::from_name(n).ok_or_else(|| {
-                    let known: Vec<_> = BasisBlock::ALL.iter().map(|b| b.name()).collect();
-                    src.invalid(
-                        &format!("controller.basis.{i}"),
-                        format!("{n:?}"),
-                        &format!("is not a basis block (known: {})", known.join(", ")),
-                    )
-                })?;
-                blocks.push(b);
-            }
-            Basis::from_blocks(&blocks).map_err(|e| src.param_error("controller.basis", &e))
-        }
-    }
 }
 
 /// `[reference]`; the initial heading is held when no heading is given, and a waypoint path
