@@ -1,14 +1,13 @@
 //! Round-off match of the Fossen (PythonVehicleSimulator) REMUS 100 and its depth/heading
-//! autopilot against the peer's own full-precision runs in `../shared/reference/` (see the
-//! README there for how they were made). The data is read in place, never copied
-//! (`tests/reference_data`).
+//! autopilot against the peer's own full-precision runs, shipped compressed in
+//! `tests/reference_data/` (its README says how they were made).
 //!
 //! Invariants checked:
 //! * one `dynamics()` step at 1000 random states (half in a current): ν̇ and the stepped ν,
 //!   actuator state within 1e-9 relative;
 //! * the open-loop step run and the closed-loop autopilot run, 10001 rows each, every state,
 //!   command and actuator column (and the autopilot's internal states) within 1e-6 absolute
-//!   at every row, with the loop in the peer's order (README A.1);
+//!   at every row, with the loop in the peer's order (ν by Euler, then η with the new ν);
 //! * the same model as a continuous `RigidBodyModel` in our RK4 `SixDof` plant stays near the
 //!   peer's Euler run over the first 20 s (a sanity check, not round-off).
 
@@ -60,12 +59,9 @@ struct Table {
 }
 
 impl Table {
-    /// The reference file `file`; `None` when the reference runs are absent (skipped).
+    /// The reference file `file`.
     fn load(file: &str) -> Option<Self> {
-        let path = reference_data::reference_dir()?.join(file);
-        let path = path.display().to_string();
-        let text = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("cannot read the PVS reference data {path}: {e}"));
+        let (text, path) = reference_data::read(file);
         let mut lines = text.lines();
         let header: Vec<String> = lines
             .next()
@@ -324,7 +320,7 @@ fn one_step_derivatives_match_peer() {
     );
 }
 
-/// Run the peer's loop (README A.1) and compare every row.
+/// Run the peer's loop (ν by forward Euler, then η with the updated ν) and compare every row.
 fn run_trajectory(file: &str, mut autopilot: Option<&mut PvsAutopilot>) {
     let Some(t) = Table::load(file) else {
         return;

@@ -1,5 +1,5 @@
 //! The scenario files `scenarios/pvs-remus100-{step,depth}.toml` reproduce Fossen's
-//! PythonVehicleSimulator reference runs (`shared/reference/`, read in place) through the
+//! PythonVehicleSimulator reference runs (shipped in `crates/core/tests/reference_data/`) through the
 //! whole auvdive stack: scenario parsing, the executor's peer stepping, the recorder. Every
 //! state, command and actuator column within 1e-6 at every row (the core's own reference
 //! tests show the model agrees to ~1e-13).
@@ -12,11 +12,9 @@ use std::path::PathBuf;
 #[path = "../../core/tests/reference_data/mod.rs"]
 mod reference_data;
 
-/// Header and rows of the reference file `name`; `None` when the runs are absent (skipped).
+/// Header and rows of the reference file `name`.
 fn reference(name: &str) -> Option<(Vec<String>, Vec<Vec<f64>>)> {
-    let path = reference_data::reference_dir()?.join(name);
-    let text = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("reference data {} not readable: {e}", path.display()));
+    let (text, _) = reference_data::read(name);
     let mut lines = text.lines();
     let header = lines
         .next()

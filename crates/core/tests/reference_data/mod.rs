@@ -1,30 +1,28 @@
-//! Where the peer's reference runs are: read in place from the workplace's `shared/reference/`
-//! (never copied into the repository), or from `AUVDIVE_REFERENCE_DIR`. A clone without them
-//! skips the tests that need them, saying so, unless `AUVDIVE_REQUIRE_REFERENCE=1` (CI), which
-//! makes their absence a failure. Shared by the core and sim tests (`#[path]`).
+//! The peer's reference runs (Fossen's PythonVehicleSimulator, see `README.md` here): shipped
+//! in this directory gzip-compressed at full precision, so a fresh clone runs the
+//! reference-match tests. `AUVDIVE_REFERENCE_DIR` points them at another directory of the same
+//! files uncompressed (e.g. regenerated runs). Shared by the core and sim tests (`#[path]`).
 #![allow(dead_code)]
 
+use std::io::Read;
 use std::path::PathBuf;
 
-/// The reference directory, or `None` (after printing why) when it is absent and not required.
-pub fn reference_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("AUVDIVE_REFERENCE_DIR").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference"),
-        PathBuf::from,
-    );
-    if dir.is_dir() {
-        return Some(dir);
+/// The text of the reference file `name` (e.g. `pvs_remus100_step.csv`) and where it came from.
+pub fn read(name: &str) -> (String, String) {
+    if let Some(dir) = std::env::var_os("AUVDIVE_REFERENCE_DIR") {
+        let path = PathBuf::from(dir).join(name);
+        let text = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("cannot read the reference run {}: {e}", path.display()));
+        return (text, path.display().to_string());
     }
-    let required = std::env::var_os("AUVDIVE_REQUIRE_REFERENCE").is_some_and(|v| v == "1");
-    assert!(
-        !required,
-        "AUVDIVE_REQUIRE_REFERENCE=1 but the reference runs are not at {}",
-        dir.display()
-    );
-    println!(
-        "skipped: no reference runs at {} (set AUVDIVE_REFERENCE_DIR to the directory of \
-         Fossen's PythonVehicleSimulator runs)",
-        dir.display()
-    );
-    None
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../core/tests/reference_data")
+        .join(format!("{name}.gz"));
+    let file = std::fs::File::open(&path)
+        .unwrap_or_else(|e| panic!("cannot open the reference run {}: {e}", path.display()));
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(file)
+        .read_to_string(&mut text)
+        .unwrap_or_else(|e| panic!("cannot decompress {}: {e}", path.display()));
+    (text, path.display().to_string())
 }
