@@ -1,7 +1,7 @@
 //! End-to-end regression tests of issue 14 (hardening, round 2) through the binary.
 
 mod common;
-use common::{BASE, auvdive, stderr, stdout};
+use common::{BASE, SHORT_BASE, auvdive, stderr, stdout};
 
 /// Write `text` as `s.toml` in a fresh directory.
 fn scenario_dir(text: &str) -> tempfile::TempDir {
@@ -67,4 +67,111 @@ fn item18_bench_needs_at_least_one_repetition() {
     let o = auvdive(&["bench", "--repeat", "0"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("--repeat"), "{}", stderr(&o));
+}
+
+/// A directory with `SHORT_BASE` as base.toml and `sweep` as sweep.toml.
+fn sweep_dir(sweep: &str) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("base.toml"), SHORT_BASE).unwrap();
+    std::fs::write(dir.path().join("sweep.toml"), sweep).unwrap();
+    dir
+}
+
+/// A grid over `key` with `values` (TOML text) on base.toml.
+fn grid_over(key: &str, values: &str) -> String {
+    format!("name = \"g\"\nbase = \"base.toml\"\n[[grid]]\nkey = \"{key}\"\nvalues = {values}\n")
+}
+
+/// Item 3: an unknown `vehicle.builtin` in a grid is refused before any run, naming the sweep
+/// file, the value's key and the value; nothing is written.
+#[test]
+fn item3_sweep_refuses_an_unknown_builtin_vehicle() {
+    let dir = sweep_dir(&grid_over(
+        "vehicle.builtin",
+        r#"["remus100", "remus100-fossen", "no-such-vehicle"]"#,
+    ));
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    for want in [
+        "sweep.toml:5",
+        "grid.0.values.2",
+        "vehicle.builtin",
+        "no-such-vehicle",
+    ] {
+        assert!(e.contains(want), "{want:?} missing: {e}");
+    }
+    assert!(!dir.path().join("out").exists());
+}
+
+/// Item 3: each run of a grid over `vehicle.builtin` flies its own vehicle (the Fossen model
+/// gives other metrics than Prestero's), and the replay from the sweep directory agrees.
+#[test]
+fn item3_sweep_applies_the_builtin_vehicle_and_replays_it() {
+    let dir = sweep_dir(&grid_over(
+        "vehicle.builtin",
+        r#"["remus100", "remus100-fossen"]"#,
+    ));
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("out/runs.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    let metrics = |r: &str| r.split_once(",completed,").map(|m| m.1.to_owned());
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(
+        metrics(rows[0]).is_some() && metrics(rows[1]).is_some(),
+        "{csv}"
+    );
+    assert_ne!(
+        metrics(rows[0]),
+        metrics(rows[1]),
+        "both runs flew one vehicle: {csv}"
+    );
+    for run in ["0", "1"] {
+        let o = auvdive(
+            &[
+                "run",
+                "--from-sweep",
+                "out",
+                "--run",
+                run,
+                "--out",
+                &format!("r{run}"),
+            ],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stdout(&o).contains("identical"), "{}", stdout(&o));
+    }
+}
+
+/// Item 3: `vehicle.file` cannot be varied (the sweep directory stores one vehicle), nor a
+/// vehicle together with `vehicle_file.` keys: refused at load, naming key and value.
+#[test]
+fn item3_sweep_refuses_vehicle_keys_it_cannot_apply() {
+    let dir = sweep_dir(&grid_over("vehicle.file", r#"["a.toml", "b.toml"]"#));
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("sweep.toml") && e.contains("vehicle.file"),
+        "{e}"
+    );
+    assert!(
+        e.contains("a.toml") && e.contains("cannot be varied"),
+        "{e}"
+    );
+    let both = format!(
+        "{}[[grid]]\nkey = \"vehicle_file.hydrodynamics.m_uw\"\nvalues = [20.0, 24.0]\n",
+        grid_over("vehicle.builtin", r#"["remus100", "remus100-fossen"]"#)
+    );
+    let dir = sweep_dir(&both);
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("remus100-fossen") && e.contains("vehicle_file."),
+        "{e}"
+    );
+    assert!(!dir.path().join("out").exists());
 }

@@ -831,19 +831,67 @@ impl Plan {
                 message: format!("cannot be encoded: {e}"),
             })
         };
+        let vehicle_varied = self.vary_vehicle(&mut scen, veh.is_some())?;
         let vsrc = match veh {
-            Some(v) => TomlSource::new(
+            Some(v) => Some(TomlSource::new(
                 format!("<vehicle of sweep {} {label}>", self.name),
                 encode(&v, "vehicle_file")?,
-            ),
-            None => self.vehicle_src.clone(),
+            )),
+            // A varied vehicle is resolved from its name as `run` does (and validated there).
+            None if vehicle_varied => None,
+            None => Some(self.vehicle_src.clone()),
         };
         let src = TomlSource::new(
             format!("<scenario of sweep {} {label}>", self.name),
             encode(&scen, "scenario")?,
         );
         let file: ScenarioFile = parse_toml(&src)?;
-        Scenario::from_file_with_vehicle(&src, &self.base_dir, file, Some(&vsrc))
+        Scenario::from_file_with_vehicle(&src, &self.base_dir, file, vsrc.as_ref())
+    }
+
+    /// Whether the run's `vehicle.builtin` differs from the base's; a new builtin replaces
+    /// the base's `vehicle.file`. A varied `vehicle.file` is refused: the sweep directory
+    /// stores one vehicle file, and a run must replay from the directory alone. So is a new
+    /// vehicle together with `vehicle_file.` keys, which address the base's vehicle.
+    fn vary_vehicle(&self, scen: &mut toml::Value, perturbed: bool) -> Result<bool> {
+        let key = |k: &str| ["vehicle".to_owned(), k.to_owned()];
+        let builtin = get(scen, &key("builtin")).cloned();
+        let file = get(scen, &key("file")).cloned();
+        let base_file = get(&self.base_value, &key("file"));
+        let varied = builtin.as_ref() != get(&self.base_value, &key("builtin"));
+        let refuse = |k: &str, v: &toml::Value, m: &str| Error::Invalid {
+            location: self.sweep_src.location(""),
+            key: format!("vehicle.{k}"),
+            value: v.to_string(),
+            message: m.into(),
+        };
+        if let Some(f) = &file
+            && Some(f) != base_file
+        {
+            return Err(refuse(
+                "file",
+                f,
+                "cannot be varied by a sweep (the sweep directory stores one vehicle file); \
+                 vary `vehicle.builtin`, or the coefficients with `vehicle_file.` keys",
+            ));
+        }
+        if !varied {
+            return Ok(false);
+        }
+        if let Some(b) = &builtin {
+            if perturbed {
+                return Err(refuse(
+                    "builtin",
+                    b,
+                    "cannot be varied together with `vehicle_file.` keys (they address the \
+                     base scenario's vehicle)",
+                ));
+            }
+            if let Some(toml::Value::Table(v)) = scen.get_mut("vehicle") {
+                v.remove("file");
+            }
+        }
+        Ok(true)
     }
 }
 
