@@ -175,3 +175,45 @@ fn item3_sweep_refuses_vehicle_keys_it_cannot_apply() {
     );
     assert!(!dir.path().join("out").exists());
 }
+
+/// Two shards (0/2 and 1/2) of a 4-run grid in `a` and `b`.
+fn two_shards() -> tempfile::TempDir {
+    let dir = sweep_dir(&grid_over("controller.gains.kp_z", "[0.1, 0.2, 0.3, 0.4]"));
+    for (out, shard) in [("a", "0/2"), ("b", "1/2")] {
+        let o = auvdive(
+            &["sweep", "sweep.toml", "--out", out, "--shard", shard],
+            dir.path(),
+        );
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    }
+    dir
+}
+
+/// Item 11: a merge refused for a missing shard writes nothing, so the corrected merge into
+/// the same `--out` then succeeds.
+#[test]
+fn item11_a_refused_merge_leaves_nothing_behind() {
+    let dir = two_shards();
+    let o = auvdive(&["merge", "a", "--out", "m"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run 1 is missing"), "{}", stderr(&o));
+    assert!(!dir.path().join("m").exists(), "the refused merge wrote m/");
+    let o = auvdive(&["merge", "a", "b", "--out", "m"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(dir.path().join("m/summary.json").exists());
+}
+
+/// Item 11: a shard whose rows the summary cannot read (an unknown outcome) is refused before
+/// `--out` is created, naming the shard's file and the cell.
+#[test]
+fn item11_a_shard_with_a_bad_row_is_refused_before_writing() {
+    let dir = two_shards();
+    let runs = dir.path().join("b/runs.csv");
+    let text = std::fs::read_to_string(&runs).unwrap();
+    std::fs::write(&runs, text.replacen(",completed,", ",bogus,", 1)).unwrap();
+    let o = auvdive(&["merge", "a", "b", "--out", "m"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("runs.csv") && e.contains("bogus"), "{e}");
+    assert!(!dir.path().join("m").exists(), "the refused merge wrote m/");
+}

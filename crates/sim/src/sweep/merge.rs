@@ -109,6 +109,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Plan> {
             "the merged directory must not be one of the shards",
         ));
     }
+    // Everything that can refuse the shards is checked before `out` is touched: a refused
+    // merge (exit 2) must leave nothing a corrected merge would then trip over.
+    for file in [RUNS_CSV, ERRORS_CSV] {
+        merge_lines(
+            &shards,
+            &plan,
+            &out.join(file),
+            &mut std::io::sink(),
+            &|e| Error::io(out, e),
+        )?;
+    }
+    for (d, _) in &shards {
+        super::aggregate::aggregate(d, &plan)?;
+    }
     prepare_dir(out, SWEEP_FILES, force)?;
     if force {
         let _ = std::fs::remove_dir_all(out.join(RUNS_DIR));
@@ -131,6 +145,34 @@ fn canonical(p: &Path) -> Option<PathBuf> {
 }
 
 fn merge_file(shards: &[(PathBuf, Shard)], plan: &Plan, out: &Path, file: &str) -> Result<()> {
+    let tmp = out.join(format!(".{file}.merge-{}", std::process::id()));
+    let dst = out.join(file);
+    let result = (|| -> Result<()> {
+        let f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
+        let mut w = std::io::BufWriter::new(f);
+        merge_lines(shards, plan, &dst, &mut w, &|e| Error::io(&tmp, e))?;
+        let f = w
+            .into_inner()
+            .map_err(|e| Error::io(&tmp, e.into_error()))?;
+        f.sync_all().map_err(|e| Error::io(&tmp, e))?;
+        std::fs::rename(&tmp, &dst).map_err(|e| Error::io(&dst, e))
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
+
+/// Write the shards' lines of `dst`'s file name into `w` in run-index order (`io` names a
+/// write error); refuses a header mismatch, a missing run and a run out of order or twice.
+fn merge_lines(
+    shards: &[(PathBuf, Shard)],
+    plan: &Plan,
+    dst: &Path,
+    w: &mut dyn Write,
+    io: &dyn Fn(std::io::Error) -> Error,
+) -> Result<()> {
+    let file = dst.file_name().unwrap_or_default();
     let mut lines = Vec::new();
     let mut header: Option<Vec<u8>> = None;
     for (d, _) in shards {
@@ -141,48 +183,33 @@ fn merge_file(shards: &[(PathBuf, Shard)], plan: &Plan, out: &Path, file: &str) 
         header = Some(h);
         lines.push(l);
     }
-    let tmp = out.join(format!(".{file}.merge-{}", std::process::id()));
-    let dst = out.join(file);
-    let result = (|| -> Result<()> {
-        let f = std::fs::File::create(&tmp).map_err(|e| Error::io(&tmp, e))?;
-        let mut w = std::io::BufWriter::new(f);
-        let io = |e| Error::io(&tmp, e);
-        w.write_all(header.as_deref().unwrap_or_default())
-            .map_err(io)?;
-        for i in 0..plan.total {
-            let Some(l) = lines.iter_mut().find(|l| l.index == Some(i)) else {
-                let holder = shards
-                    .iter()
-                    .map(|(_, s)| s.count)
-                    .next()
-                    .map(|n| format!(" (shard {}/{n})", i % n))
-                    .unwrap_or_default();
-                return Err(bad(
-                    &dst,
-                    &format!(
-                        "run {i} is missing from the shards{holder}: is a shard absent or unfinished?"
-                    ),
-                ));
-            };
-            w.write_all(&l.line).map_err(io)?;
-            l.advance()?;
-        }
-        if let Some(l) = lines.iter().find(|l| l.index.is_some()) {
+    w.write_all(header.as_deref().unwrap_or_default())
+        .map_err(io)?;
+    for i in 0..plan.total {
+        let Some(l) = lines.iter_mut().find(|l| l.index == Some(i)) else {
+            let holder = shards
+                .iter()
+                .map(|(_, s)| s.count)
+                .next()
+                .map(|n| format!(" (shard {}/{n})", i % n))
+                .unwrap_or_default();
             return Err(bad(
-                &l.path,
-                &format!("holds run {:?} out of order or twice", l.index),
+                dst,
+                &format!(
+                    "run {i} is missing from the shards{holder}: is a shard absent or unfinished?"
+                ),
             ));
-        }
-        let f = w
-            .into_inner()
-            .map_err(|e| Error::io(&tmp, e.into_error()))?;
-        f.sync_all().map_err(io)?;
-        std::fs::rename(&tmp, &dst).map_err(|e| Error::io(&dst, e))
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+        };
+        w.write_all(&l.line).map_err(io)?;
+        l.advance()?;
     }
-    result
+    if let Some(l) = lines.iter().find(|l| l.index.is_some()) {
+        return Err(bad(
+            &l.path,
+            &format!("holds run {:?} out of order or twice", l.index),
+        ));
+    }
+    Ok(())
 }
 
 fn copy_kept(from: &Path, to: &Path) -> Result<()> {
