@@ -33,6 +33,8 @@ struct Entry {
     series: TimeSeries,
     metrics: Metrics,
     outcome: String,
+    /// The infeasibility event (a fin commanded past ±90°), if any.
+    infeasible: Option<String>,
 }
 
 /// The controller `entry` (`KIND` or `KIND:FORM`) for `scenario`: the scenario's own (with its
@@ -97,6 +99,19 @@ fn controller_for(
         build_controller_for(&src, &section, &scenario.controller_context())?,
         gains,
     ))
+}
+
+/// The outcome as compare.md shows it: marked when the run is infeasible (its numbers stay,
+/// but they are not a vehicle's).
+fn outcome_cell(e: &Entry) -> String {
+    match &e.infeasible {
+        Some(why) => format!(
+            "{} — **{}**",
+            e.outcome,
+            why.replacen("infeasible", "INFEASIBLE", 1)
+        ),
+        None => e.outcome.clone(),
+    }
 }
 
 fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
@@ -171,11 +186,15 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             series,
             metrics: m.metrics(),
             outcome: report.outcome.describe(),
+            infeasible: report
+                .events
+                .infeasible
+                .map(|(t, what)| format!("{what} at t = {t:.2} s")),
         });
     }
     let tr = scenario.settings.transient;
     let mut csv = String::from(
-        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form\n",
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible\n",
     );
     let mut md = format!(
         "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
@@ -186,7 +205,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\"",
+            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\",{}",
             e.kind,
             e.outcome.replace('"', "'"),
             cell(m.rms_depth_error),
@@ -199,14 +218,15 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             m.max_abs_delta_s_cmd,
             cell(m.rms_heading_error),
             cell(m.max_heading_error),
-            e.form.replace('"', "'")
+            e.form.replace('"', "'"),
+            e.infeasible.is_none()
         );
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} | {} | {} |",
             e.kind,
             e.form,
-            e.outcome,
+            outcome_cell(e),
             opt(m.rms_depth_error, 1.0, 4),
             opt(m.max_depth_error, 1.0, 4),
             opt(m.settling_time, 1.0, 1),

@@ -59,6 +59,9 @@ pub struct Summary<'a> {
     /// With faults: tolerated, degraded (which fallback, when) or aborted (why).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fault_outcome: Option<auvdive_sim::faults::FaultOutcome>,
+    /// False when a fin was commanded past ±90° (an unlimited fin): the data are kept, but
+    /// they are not a vehicle's.
+    pub feasible: bool,
 }
 
 /// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
@@ -122,6 +125,7 @@ pub fn write_results(
                 scenario.file.metrics.tolerated_depth_error,
             )
         }),
+        feasible: report.events.feasible(),
     };
     let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     json.push(b'\n');
@@ -197,6 +201,9 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
         return e.exit_code();
     }
     println!("outcome: {}", report.outcome.describe());
+    if let Some((t, what)) = &report.events.infeasible {
+        println!("{what} (t = {t:.2} s); summary.json says feasible: false");
+    }
     println!("{}", metrics_line(&metrics));
     println!(
         "wrote {} ({} rows) in {:.3} s of simulation",

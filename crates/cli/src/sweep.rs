@@ -341,6 +341,12 @@ fn report(agg: &Aggregate) {
     if let Some(i) = agg.failed_runs.first() {
         println!("first failed run: {i} (replay: auvdive run --from-sweep DIR --run {i})");
     }
+    if agg.infeasible_runs > 0 {
+        println!(
+            "infeasible: {} runs commanded a fin beyond +-90 deg (column feasible = false in runs.csv)",
+            agg.infeasible_runs
+        );
+    }
 }
 
 /// `auvdive sweep`; returns the exit code.

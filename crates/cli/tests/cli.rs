@@ -397,7 +397,8 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     let csv = std::fs::read_to_string(dir.path().join("cmp/compare.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        header.ends_with(",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form"),
+        // `feasible` (issue 14 item 19) is appended after `form`.
+        header.ends_with(",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible"),
         "{header}"
     );
     let row = |k: &str| {
@@ -409,12 +410,15 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     // Prestero's REMUS: N_uudr < 0, so the peer's law runs with the rudder sign -1.
     let peer = row("pvs-autopilot");
     assert!(
-        peer.ends_with("\"reference_filter = peer, rudder sign -1 (vehicle); default gains\""),
+        peer.ends_with("\"reference_filter = peer, rudder sign -1 (vehicle); default gains\",true"),
         "{peer}"
     );
     let none = row("pvs-autopilot:none");
     assert!(none.contains("reference_filter = none"), "{none}");
-    assert!(row("depth-pid").ends_with(",\"scenario gains\""), "{csv}");
+    assert!(
+        row("depth-pid").ends_with(",\"scenario gains\",true"),
+        "{csv}"
+    );
     let md = std::fs::read_to_string(dir.path().join("cmp/compare.md")).unwrap();
     assert!(md.contains("| controller | form | outcome |"), "{md}");
     let o = auvdive(

@@ -217,3 +217,130 @@ fn item11_a_shard_with_a_bad_row_is_refused_before_writing() {
     assert!(e.contains("runs.csv") && e.contains("bogus"), "{e}");
     assert!(!dir.path().join("m").exists(), "the refused merge wrote m/");
 }
+
+/// A depth PID on an unlimited stern plane (the paper's setting) 20 m above its reference,
+/// its command limited to `fin_limit` rad: beyond π/2 the law commands more than ±90° at once.
+fn unlimited_fin(fin_limit: f64) -> String {
+    format!(
+        r#"
+name = "wide"
+[vehicle]
+builtin = "remus100"
+stern_plane = {{ unlimited = true }}
+[initial]
+z = 10.0
+u = 1.5
+[controller]
+kind = "depth-pid"
+gains = {{ kp_theta = 10.0, fin_limit = {fin_limit:?} }}
+[reference]
+depth = {{ kind = "constant", z = 30.0 }}
+[timing]
+t_final = 2.0
+h = 0.01
+"#
+    )
+}
+
+fn summary_json(path: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Item 19: a stern-plane command beyond ±90° on an unlimited fin is flagged: an event at
+/// its time and `feasible: false` in summary.json, with the data kept; within ±90° the run
+/// says `feasible: true`.
+#[test]
+fn item19_a_fin_command_beyond_90_deg_is_flagged_infeasible() {
+    let dir = scenario_dir(&unlimited_fin(3.0));
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert!(stdout(&o).contains("infeasible"), "{}", stdout(&o));
+    let s = summary_json(&dir.path().join("out/summary.json"));
+    assert_eq!(s["feasible"], serde_json::json!(false), "{s}");
+    let events = s["events"].as_array().unwrap();
+    let e = events
+        .iter()
+        .find(|e| {
+            e["what"]
+                .as_str()
+                .unwrap()
+                .starts_with("infeasible: stern-plane")
+        })
+        .unwrap_or_else(|| panic!("no infeasibility event: {events:?}"));
+    assert_eq!(e["t"], serde_json::json!(0.0), "{e}");
+    assert!(
+        dir.path().join("out/timeseries.csv").exists(),
+        "the data are kept"
+    );
+
+    let dir = scenario_dir(&unlimited_fin(1.0));
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let s = summary_json(&dir.path().join("out/summary.json"));
+    assert_eq!(s["feasible"], serde_json::json!(true), "{s}");
+}
+
+/// Item 19: a sweep counts its infeasible runs (the last runs.csv column, appended after the
+/// metrics, and `infeasible_runs` in summary.json); the columns before it keep their order.
+#[test]
+fn item19_sweeps_count_infeasible_runs_in_a_last_column() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("base.toml"), unlimited_fin(0.5)).unwrap();
+    std::fs::write(
+        dir.path().join("sweep.toml"),
+        grid_over("controller.gains.fin_limit", "[0.5, 2.0, 3.0]"),
+    )
+    .unwrap();
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("out/runs.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "run,controller.gains.fin_limit,outcome,detail,event_t,t_end,rms_depth_error,\
+         max_depth_error,max_abs_theta,saturation_fraction,control_effort,\
+         delta_s_total_variation,max_abs_delta_s,rms_heading_error,max_heading_error,feasible"
+    );
+    let last: Vec<&str> = lines.map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(last, ["true", "false", "false"], "{csv}");
+    let s = summary_json(&dir.path().join("out/summary.json"));
+    assert_eq!(s["infeasible_runs"], serde_json::json!(2), "{s}");
+    assert!(stdout(&o).contains("infeasible: 2 runs"), "{}", stdout(&o));
+}
+
+/// Item 19: `compare` marks an infeasible controller run in compare.md and in a `feasible`
+/// column appended to compare.csv, and its page says so.
+#[test]
+fn item19_compare_marks_an_infeasible_run() {
+    let dir = scenario_dir(&unlimited_fin(3.0));
+    let o = auvdive(
+        &[
+            "compare",
+            "s.toml",
+            "--controllers",
+            "depth-pid,sliding-mode",
+            "--out",
+            "c",
+            "--html",
+        ],
+        dir.path(),
+    );
+    assert!(o.status.code().is_some(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("c/compare.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert!(lines.next().unwrap().ends_with(",form,feasible"), "{csv}");
+    let flags: Vec<&str> = lines.map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert_eq!(flags, ["false", "true"], "{csv}");
+    let md = std::fs::read_to_string(dir.path().join("c/compare.md")).unwrap();
+    let row = |c: &str| {
+        md.lines()
+            .find(|l| l.starts_with(&format!("| {c} |")))
+            .unwrap()
+    };
+    assert!(row("depth-pid").contains("INFEASIBLE"), "{md}");
+    assert!(!row("sliding-mode").contains("INFEASIBLE"), "{md}");
+    let html = std::fs::read_to_string(dir.path().join("c/report.html")).unwrap();
+    assert!(
+        html.contains("a fin was commanded beyond"),
+        "the page does not mark it"
+    );
+}

@@ -337,6 +337,8 @@ fn run_raw<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound
         "steps": report.steps,
         "rows": series.rows(),
         "wall_time_s": wall,
+        "events": report.events.events,
+        "feasible": report.events.feasible(),
     });
     let rows = series.rows();
     let ncols = series.columns.len();

@@ -31,7 +31,7 @@ def assert_same(r: auvdive.RunResult, columns, data, summary) -> None:
     )
     assert r.outcome == summary["outcome"]
     assert r.metrics == summary["metrics"]
-    for k in ("scenario", "vehicle", "controller", "steps", "rows", "simulated_time_s"):
+    for k in ("scenario", "vehicle", "controller", "steps", "rows", "simulated_time_s", "feasible"):
         assert r.summary[k] == summary[k], k
 
 

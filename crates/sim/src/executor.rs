@@ -365,6 +365,15 @@ pub fn run_with(
                 };
                 break;
             }
+            // As the fins take it: a limited fin clamps the command, whatever the law asked.
+            let fins = plant.actuators();
+            events.note_fin_command(
+                t,
+                command
+                    .delta_s
+                    .clamp(-fins.stern_plane.limit, fins.stern_plane.limit),
+                command.delta_r.clamp(-fins.rudder.limit, fins.rudder.limit),
+            );
         }
         controlled |= health == Health::Ok;
         let row = Row {

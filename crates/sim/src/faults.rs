@@ -352,7 +352,13 @@ pub struct EventLog {
     pub first_fallback: Option<(f64, String)>,
     /// When the supervisor aborted the mission, and why.
     pub aborted: Option<(f64, String)>,
+    /// When a fin was first commanded past [`MAX_FEASIBLE_FIN`], and the event saying so.
+    pub infeasible: Option<(f64, String)>,
 }
+
+/// Largest fin command a run can mean physically [rad]: past ±90° a fin turns back on itself
+/// (its lift model no longer applies). Only an unlimited fin (the paper's setting) gets there.
+pub const MAX_FEASIBLE_FIN: f64 = std::f64::consts::FRAC_PI_2;
 
 impl EventLog {
     /// A log for a scenario's faults.
@@ -366,7 +372,35 @@ impl EventLog {
             events: Vec::new(),
             first_fallback: None,
             aborted: None,
+            infeasible: None,
         }
+    }
+
+    /// Note the fin commands of a control update at `t`, as clamped to the fins' limits; the
+    /// first beyond [`MAX_FEASIBLE_FIN`] marks the run infeasible. The run goes on and its data are kept:
+    /// they are the law's behaviour, only not a vehicle's.
+    pub fn note_fin_command(&mut self, t: f64, delta_s: f64, delta_r: f64) {
+        if self.infeasible.is_some() {
+            return;
+        }
+        let Some((fin, v)) = [("stern-plane", delta_s), ("rudder", delta_r)]
+            .into_iter()
+            .find(|(_, v)| v.abs() > MAX_FEASIBLE_FIN)
+        else {
+            return;
+        };
+        self.fault_edges(t);
+        let what = format!(
+            "infeasible: {fin} command of {:.1} deg is beyond +-90 deg (not physical from here on)",
+            v.to_degrees()
+        );
+        self.infeasible = Some((t, what.clone()));
+        self.events.push(Event { t, what });
+    }
+
+    /// Whether every fin command stayed within [`MAX_FEASIBLE_FIN`].
+    pub fn feasible(&self) -> bool {
+        self.infeasible.is_none()
     }
 
     /// Whether the water-track channel is lost at `t` ([`crate::sensors::Sensors::water_track_lost`]);

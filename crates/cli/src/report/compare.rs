@@ -89,6 +89,15 @@ fn read_table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Error> {
     Ok((header, rows))
 }
 
+/// How the page shows compare.csv's `feasible` cell: an infeasible run is marked in words.
+fn feasible_cell(cell: &str) -> String {
+    match cell {
+        "false" => "NO: a fin was commanded beyond ±90°".into(),
+        "true" => "yes".into(),
+        other => other.into(),
+    }
+}
+
 fn metrics_table(header: &[String], rows: &[Vec<String>]) -> HtmlTable {
     let label = |h: &str| METRIC_LABELS.iter().find(|(c, _, _)| *c == h);
     HtmlTable {
@@ -103,6 +112,7 @@ fn metrics_table(header: &[String], rows: &[Vec<String>]) -> HtmlTable {
                 r.iter()
                     .zip(header)
                     .map(|(cell, h)| match (label(h), cell.parse::<f64>()) {
+                        _ if h == "feasible" => feasible_cell(cell),
                         (Some(l), Ok(v)) => short(v * l.2),
                         (Some(_), Err(_)) if cell.is_empty() => "n/a".into(),
                         _ => cell.clone(),

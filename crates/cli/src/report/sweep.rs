@@ -289,6 +289,11 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             ("diverged", o.diverged),
             ("envelope-violated", o.envelope_violated),
             ("invalid (drawn scenario rejected)", o.invalid),
+            // Not an outcome of its own: these runs are also counted in the rows above.
+            (
+                "infeasible (a fin commanded beyond ±90°; also counted above)",
+                agg.infeasible_runs,
+            ),
         ]
         .iter()
         .map(|(k, n)| vec![(*k).to_owned(), n.to_string(), frac(*n)])

@@ -8,7 +8,7 @@
 //! interpolated inside [`ENVELOPE_BINS`] bins between each time's min and max.
 
 use super::plan::Plan;
-use super::row::{INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS};
+use super::row::{FEASIBLE_COLUMN, INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS};
 use super::store::{ERRORS_CSV, RUNS_CSV, bad};
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -106,6 +106,9 @@ pub struct Aggregate {
     pub metrics: BTreeMap<&'static str, Option<Stats>>,
     /// The first failed runs (replay: `auvdive run --from-sweep DIR --run I`).
     pub failed_runs: Vec<u64>,
+    /// Runs (of any outcome) that commanded a fin past ±90°: their rows are kept, and
+    /// counted here besides their outcome.
+    pub infeasible_runs: u64,
     /// Grid cells (with a grid).
     #[serde(skip)]
     pub grid: Option<GridCells>,
@@ -295,6 +298,8 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
     let c_outcome = 1 + nv;
     let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
     let rms_col = c_metrics;
+    let c_feasible = c_metrics + METRIC_COLUMNS.len();
+    let mut infeasible_runs = 0u64;
     let shape: Vec<usize> = plan.axes.iter().map(|a| a.len() as usize).collect();
     let cells: usize = shape.iter().product();
     let with_grid = !plan.axes.is_empty();
@@ -326,6 +331,17 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
             "held" => counts.held += 1,
             k if k == INVALID => counts.invalid += 1,
             other => return Err(bad(&runs_p, &format!("unknown outcome `{other}`"))),
+        }
+        // A directory written before the column existed has no such cell.
+        match rec.get(c_feasible).unwrap_or_default() {
+            "true" | "" => {}
+            "false" => infeasible_runs += 1,
+            other => {
+                return Err(bad(
+                    &runs_p,
+                    &format!("`{other}` in column {FEASIBLE_COLUMN} is not true or false"),
+                ));
+            }
         }
         let ok = kind == "completed";
         if !ok && failed_runs.len() < MAX_LISTED_FAILURES {
@@ -418,6 +434,7 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
         outcomes: counts,
         metrics,
         failed_runs,
+        infeasible_runs,
         grid,
         rms_sample,
         envelope: envelope(dir, plan)?,

@@ -23,6 +23,11 @@ pub const METRIC_COLUMNS: [&str; 9] = [
 /// The outcome columns of `runs.csv`, after the varied values.
 pub const OUTCOME_COLUMNS: [&str; 4] = ["outcome", "detail", "event_t", "t_end"];
 
+/// The last column of `runs.csv`: `true`, or `false` when a fin was commanded past ±90°
+/// ([`crate::faults::MAX_FEASIBLE_FIN`]); empty for an invalid run. Appended after the
+/// metrics, so the columns before it keep their places.
+pub const FEASIBLE_COLUMN: &str = "feasible";
+
 /// Outcome kind of a run whose drawn scenario failed validation.
 pub const INVALID: &str = "invalid";
 
@@ -73,6 +78,7 @@ pub fn runs_header(plan: &Plan) -> String {
     cols.extend(plan.value_columns().into_iter().map(|c| csv_field(&c)));
     cols.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
     cols.extend(METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
+    cols.push(FEASIBLE_COLUMN.to_owned());
     let mut s = cols.join(",");
     s.push('\n');
     s
@@ -120,6 +126,12 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
                 line.push(',');
                 push_f64(&mut line, v, &mut buf);
             }
+            line.push(',');
+            line.push_str(if report.events.feasible() {
+                "true"
+            } else {
+                "false"
+            });
         }
         RunResult::Invalid(e) => {
             line.push(',');
@@ -130,6 +142,7 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             for _ in METRIC_COLUMNS {
                 line.push(',');
             }
+            line.push(',');
         }
     }
     line.push('\n');
