@@ -160,10 +160,14 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     if html {
         files.push(crate::report::REPORT_FILE);
     }
-    if let Err(e) = prepare_dir(&dir, &files, force) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    // Held until the command returns: another writer into `dir` would mix results.
+    let _lock = match prepare_dir(&dir, &files, force) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+    };
     let mut entries = Vec::new();
     for (kind, form, c) in built {
         eprintln!("running {} with {kind} ...", scenario.name());

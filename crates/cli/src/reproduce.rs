@@ -269,9 +269,11 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     };
     let mut all_files: Vec<&str> = FILES.to_vec();
     all_files.extend(RESULT_FILES);
-    if let Err(e) = prepare_dir(&dir, &all_files, force) {
-        return err(e);
-    }
+    // Held until the command returns: another writer into `dir` would mix results.
+    let _lock = match prepare_dir(&dir, &all_files, force) {
+        Ok(l) => l,
+        Err(e) => return err(e),
+    };
     let paper = &scenarios[0];
     eprintln!(
         "reproducing Li, Lee & Jun (2004), sec. 4.2: {} ...",
@@ -352,9 +354,10 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     );
     for s6 in &scenarios[1..] {
         let sub = dir.join(s6.name());
-        if let Err(e) = prepare_dir(&sub, RESULT_FILES, true) {
-            return err(e);
-        }
+        let _sub_lock = match prepare_dir(&sub, RESULT_FILES, true) {
+            Ok(l) => l,
+            Err(e) => return err(e),
+        };
         let (series, m, rep, wall) = simulate(s6);
         if let Err(e) = write_results(&sub, s6, &series, m, &rep, wall) {
             return err(e);

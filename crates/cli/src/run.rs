@@ -167,10 +167,14 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
     if html {
         files.push(crate::report::REPORT_FILE);
     }
-    if let Err(e) = prepare_dir(&dir, &files, force) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    // Held until the command returns: another writer into `dir` would mix results.
+    let _lock = match prepare_dir(&dir, &files, force) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+    };
     // A report.html left beside new results would describe the previous run.
     let stale = dir.join(crate::report::REPORT_FILE);
     if force

@@ -371,7 +371,8 @@ pub fn sweep(a: SweepArgs) -> i32 {
             d
         }
     });
-    let prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
+    // Holds the directory's lock until the command returns (summary and plots included).
+    let mut prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
@@ -406,7 +407,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         },
         max_runs: a.max_runs,
     };
-    let stats = match run_sweep(&plan, &dir, prepared, cfg, &mut |done, _| {
+    let stats = match run_sweep(&plan, &dir, &mut prepared, cfg, &mut |done, _| {
         bar.set_position(done)
     }) {
         Ok(s) => s,
@@ -466,7 +467,8 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
             None => PathBuf::from("out").join("sweep-merged"),
         },
     };
-    let plan = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
+    // The lock on `out` is held until the command returns (summary and plots included).
+    let (plan, _lock) = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
@@ -516,9 +518,11 @@ pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 
     let out = out.unwrap_or_else(|| dir.join("replay").join(format!("run-{index:06}")));
     let mut files = crate::run::RESULT_FILES.to_vec();
     files.push("row.csv");
-    if let Err(e) = prepare_dir(&out, &files, force) {
-        return fail(&e);
-    }
+    // Held until the command returns: another writer into `out` would mix results.
+    let _lock = match prepare_dir(&out, &files, force) {
+        Ok(l) => l,
+        Err(e) => return fail(&e),
+    };
     let (series, metrics, rep, wall) = crate::run::simulate(&scenario);
     let line = run_line(&plan, index, RunResult::Ran(&rep, &metrics));
     let row = format!("{}{line}", runs_header(&plan));

@@ -146,10 +146,14 @@ pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: b
     };
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("linearize-{}", scenario.name())));
-    if let Err(e) = prepare_dir(&dir, LINEARIZE_FILES, force) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    // Held until the command returns: another writer into `dir` would mix results.
+    let _lock = match prepare_dir(&dir, LINEARIZE_FILES, force) {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+    };
     let vehicle = scenario.plant.vehicle();
     let full = linearize::full(vehicle, &t);
     let lon = full.longitudinal();

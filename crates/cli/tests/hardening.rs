@@ -344,3 +344,123 @@ fn item19_compare_marks_an_infeasible_run() {
         "the page does not mark it"
     );
 }
+
+/// Hold `dir`'s output lock as another auvdive would, the holder line saying `holder`.
+fn hold_lock(dir: &std::path::Path, holder: &str) -> std::fs::File {
+    std::fs::create_dir_all(dir).unwrap();
+    let f = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(true)
+        .open(dir.join(".auvdive.lock"))
+        .unwrap();
+    f.try_lock().unwrap();
+    std::fs::write(dir.join(".auvdive.lock"), holder).unwrap();
+    f
+}
+
+/// Item 4: every command that writes into an output directory refuses one another process
+/// holds: exit 4, naming the directory and the holder, and nothing written.
+#[test]
+fn item4_every_writer_refuses_a_locked_output_dir() {
+    let dir = two_shards();
+    std::fs::write(dir.path().join("s.toml"), BASE).unwrap();
+    let cases: &[(&[&str], &str)] = &[
+        (&["run", "s.toml", "--out", "busy"], "busy"),
+        (
+            &[
+                "compare",
+                "s.toml",
+                "--controllers",
+                "depth-pid",
+                "--out",
+                "busy",
+            ],
+            "busy",
+        ),
+        (&["sweep", "sweep.toml", "--out", "busy"], "busy"),
+        (
+            &[
+                "sweep",
+                "sweep.toml",
+                "--out",
+                "a",
+                "--shard",
+                "0/2",
+                "--resume",
+            ],
+            "a",
+        ),
+        (&["merge", "a", "b", "--out", "busy"], "busy"),
+        (
+            &["run", "--from-sweep", "a", "--run", "0", "--out", "busy"],
+            "busy",
+        ),
+        (&["report", "a"], "a"),
+        (&["reproduce", "--out", "busy"], "busy"),
+    ];
+    for (args, locked) in cases {
+        let holder = format!("pid 4242: auvdive test holding {locked}");
+        let lock = hold_lock(&dir.path().join(locked), &holder);
+        let before = std::fs::read_dir(dir.path().join(locked)).unwrap().count();
+        let o = auvdive(args, dir.path());
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(4), "{args:?}: {e}");
+        assert!(e.contains(locked) && e.contains(&holder), "{args:?}: {e}");
+        let after = std::fs::read_dir(dir.path().join(locked)).unwrap().count();
+        assert_eq!(before, after, "{args:?} wrote into the locked directory");
+        drop(lock);
+    }
+}
+
+/// Item 4: the lock lives as long as the command: a second `run` started while the first is
+/// still simulating exits 4 naming the first's pid; the first's results are complete.
+#[test]
+fn item4_a_second_run_during_the_first_is_refused() {
+    let long = BASE.replace("t_final = 2.0", "t_final = 20000.0");
+    let dir = scenario_dir(&long);
+    let mut first = std::process::Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(["run", "s.toml", "--out", "out"])
+        .current_dir(dir.path())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Until the first holds the lock (or ends: then the test cannot observe the race).
+    let lock_path = dir.path().join("out/.auvdive.lock");
+    let held = (0..2000).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        std::fs::File::open(&lock_path).is_ok_and(|f| f.try_lock().is_err())
+    });
+    let second = auvdive(&["run", "s.toml", "--out", "out", "--force"], dir.path());
+    let still_running = first.try_wait().unwrap().is_none();
+    let _ = first.kill();
+    let _ = first.wait();
+    assert!(
+        held && still_running,
+        "the first run never held the lock while running"
+    );
+    let e = stderr(&second);
+    assert_eq!(second.status.code(), Some(4), "{e}");
+    assert!(e.contains(&format!("pid {}", first.id())), "{e}");
+}
+
+/// Item 4: the lock file left behind does not count as results: a fresh directory holding
+/// only it is written without --force, and results are still refused without --force.
+#[test]
+fn item4_the_lock_file_is_not_a_result() {
+    let dir = scenario_dir(BASE);
+    drop(hold_lock(&dir.path().join("out"), "pid 1: gone"));
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("already holds results"),
+        "{}",
+        stderr(&o)
+    );
+    let o = auvdive(&["report", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}

@@ -121,8 +121,12 @@ fn check_dir(dir: &Path) -> Result<(Vec<String>, usize), String> {
     };
     for e in entries {
         let p = e.map_err(|e| e.to_string())?.path();
-        check_file(&p)?;
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
+        // The output lock is left in place by design (issue 14 item 4): not a result.
+        if name == auvdive_sim::output::LOCK_FILE {
+            continue;
+        }
+        check_file(&p)?;
         if name.starts_with('.') {
             temps += 1;
         } else {

@@ -83,14 +83,12 @@ fn linearize_writes_json_and_csv_atomically_and_keeps_results_without_force() {
     assert_eq!(a.lines().count(), 13);
     let b = std::fs::read_to_string(lin.join("B_longitudinal.csv")).unwrap();
     assert!(b.starts_with("row,delta_s\nw,"), "{b}");
-    // No temporary files left; an existing result is kept without --force.
-    assert!(
-        std::fs::read_dir(&lin).unwrap().all(|e| !e
-            .unwrap()
-            .file_name()
-            .to_string_lossy()
-            .starts_with('.'))
-    );
+    // No temporary files left (the output lock stays by design); an existing result is
+    // kept without --force.
+    assert!(std::fs::read_dir(&lin).unwrap().all(|e| {
+        let name = e.unwrap().file_name().to_string_lossy().into_owned();
+        !name.starts_with('.') || name == auvdive_sim::output::LOCK_FILE
+    }));
     std::fs::write(lin.join("A.csv"), "mine").unwrap();
     let o = auvdive(&["linearize", &s, "--out", "lin"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", text(&o));

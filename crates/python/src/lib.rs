@@ -842,14 +842,14 @@ fn sweep_raw<'py>(
     }
     let dir = out.clone().unwrap_or_else(temp_sweep_dir);
     let result = py.detach(|| {
-        let prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
+        let mut prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
         let cfg = RunConfig {
             threads,
             shard: Shard::ALL,
             keep,
             max_runs: None,
         };
-        let stats = run_sweep(&plan, &dir, prepared, cfg, &mut |_, _| {})?;
+        let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
         let agg = aggregate(&dir, &plan)?;
         let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
             .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;

@@ -52,6 +52,17 @@ pub enum Error {
         /// The first result file found.
         file: String,
     },
+    /// Another process is writing into the output directory.
+    #[error(
+        "{}: in use by another auvdive ({holder}); wait for it to finish or choose another --out",
+        dir.display()
+    )]
+    Locked {
+        /// The directory.
+        dir: PathBuf,
+        /// Who holds it, as its lock file says.
+        holder: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -67,7 +78,7 @@ impl Error {
     pub fn exit_code(&self) -> i32 {
         match self {
             Self::Parse { .. } | Self::Invalid { .. } | Self::OutputExists { .. } => 2,
-            Self::Io { .. } => 4,
+            Self::Io { .. } | Self::Locked { .. } => 4,
         }
     }
 

@@ -11,15 +11,92 @@ use std::path::Path;
 /// the other files there, so whatever replaces or continues them drops it.
 pub const REPORT_FILE: &str = "report.html";
 
-/// Fail if `dir` already holds any of `files` (unless `force`); create it otherwise.
-pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<()> {
+/// The lock file of an output directory. Hidden, and never a result: the "already holds
+/// results" check looks for result files only, and the readers of results (`report`, `merge`)
+/// read the files they know by name.
+pub const LOCK_FILE: &str = ".auvdive.lock";
+
+/// An exclusive advisory lock on an output directory: two commands writing into one
+/// directory at once would mix their results. Held until dropped, so the command keeps it for
+/// as long as it writes. The file is left in place when released: deleting it would let a
+/// third command lock a new file while a second still waits on the old one.
+#[derive(Debug)]
+#[must_use = "the directory is unlocked as soon as the guard is dropped"]
+pub struct DirLock {
+    _file: std::fs::File,
+}
+
+/// Create `dir` and lock it (see [`DirLock`]); a directory another process holds is an
+/// [`Error::Locked`] naming the holder the lock file records (its pid and command line).
+pub fn lock_dir(dir: &Path) -> Result<DirLock> {
+    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    let path = dir.join(LOCK_FILE);
+    let mut file = open_lock_file(&path).map_err(|e| Error::io(&path, e))?;
+    match file.try_lock() {
+        Ok(()) => {}
+        Err(std::fs::TryLockError::WouldBlock) => {
+            let holder = std::fs::read_to_string(&path).unwrap_or_default();
+            let holder = holder.trim();
+            return Err(Error::Locked {
+                dir: dir.to_path_buf(),
+                holder: if holder.is_empty() {
+                    "unknown holder".into()
+                } else {
+                    holder.chars().take(MAX_HOLDER_CHARS).collect()
+                },
+            });
+        }
+        Err(std::fs::TryLockError::Error(e)) => return Err(Error::io(&path, e)),
+    }
+    let args: Vec<String> = std::env::args().collect();
+    let holder = format!("pid {}: {}\n", std::process::id(), args.join(" "));
+    let holder: String = holder.chars().take(MAX_HOLDER_CHARS).collect();
+    file.set_len(0)
+        .and_then(|()| file.write_all(holder.as_bytes()))
+        .map_err(|e| Error::io(&path, e))?;
+    Ok(DirLock { _file: file })
+}
+
+/// Most characters of the holder line written and quoted (a command line may be long).
+const MAX_HOLDER_CHARS: usize = 300;
+
+/// Open (or create) the lock file for writing without following a planted symlink or
+/// writing through a hard link: the opened file must be the regular, singly linked file at
+/// `path` itself.
+fn open_lock_file(path: &Path) -> std::io::Result<std::fs::File> {
+    let file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create(true)
+        .truncate(false)
+        .open(path)?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::MetadataExt;
+        let (opened, at_path) = (file.metadata()?, std::fs::symlink_metadata(path)?);
+        if !at_path.file_type().is_file()
+            || (opened.dev(), opened.ino()) != (at_path.dev(), at_path.ino())
+            || opened.nlink() != 1
+        {
+            return Err(std::io::Error::other(
+                "is not a regular file of its own (a symlink or hard link?): remove it",
+            ));
+        }
+    }
+    Ok(file)
+}
+
+/// Lock `dir` (see [`lock_dir`]), then fail if it already holds any of `files` (unless
+/// `force`). The check runs under the lock, so two commands cannot both find it empty.
+pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<DirLock> {
+    let lock = lock_dir(dir)?;
     if !force && let Some(f) = files.iter().find(|f| dir.join(f).exists()) {
         return Err(Error::OutputExists {
             dir: dir.to_path_buf(),
             file: (*f).to_owned(),
         });
     }
-    std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))
+    Ok(lock)
 }
 
 /// Write `bytes` to `path` atomically: a temporary file in the same directory, created
@@ -105,6 +182,38 @@ mod tests {
             .filter(|n| n.starts_with(".summary.json.tmp-") && !planted.ends_with(n))
             .collect();
         assert!(left.is_empty(), "{left:?}");
+    }
+
+    /// Issue 14 item 4: a locked directory is refused with an error naming it and the
+    /// holder (this process), exit code 4; released with the guard.
+    #[test]
+    fn a_locked_dir_is_refused_naming_the_holder_until_released() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("out");
+        let held = prepare_dir(&out, &["a.csv"], false).unwrap();
+        let e = prepare_dir(&out, &["a.csv"], false).unwrap_err();
+        assert_eq!(e.exit_code(), 4);
+        let msg = e.to_string();
+        assert!(msg.contains(&out.display().to_string()), "{msg}");
+        assert!(
+            msg.contains(&format!("pid {}", std::process::id())),
+            "{msg}"
+        );
+        drop(held);
+        let _again = prepare_dir(&out, &["a.csv"], false).unwrap();
+    }
+
+    /// A symlink planted at the lock file's name is not written through.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_symlink_at_the_lock_file_is_not_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim.txt");
+        std::fs::write(&victim, b"precious").unwrap();
+        std::os::unix::fs::symlink(&victim, dir.path().join(LOCK_FILE)).unwrap();
+        let e = lock_dir(dir.path()).unwrap_err();
+        assert_eq!(e.exit_code(), 4, "{e}");
+        assert_eq!(std::fs::read(&victim).unwrap(), b"precious");
     }
 
     #[test]

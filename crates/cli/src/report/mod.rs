@@ -165,6 +165,15 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, Error> {
 
 /// `auvdive report DIR`; returns the exit code.
 pub fn report(dir: &Path) -> i32 {
+    // A directory being written (a sweep still running) would be rendered half done. The
+    // lock is taken only on an existing directory: `report` never creates one.
+    let _lock = match dir.is_dir().then(|| auvdive_sim::output::lock_dir(dir)) {
+        Some(Err(e)) => {
+            eprintln!("error: {e}");
+            return e.exit_code();
+        }
+        lock => lock,
+    };
     match write_report(dir) {
         Ok(p) => {
             println!("wrote {}", p.display());

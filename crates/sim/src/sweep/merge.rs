@@ -8,7 +8,7 @@ use super::store::{
     VEHICLE_FILE, bad,
 };
 use crate::error::{Error, Result};
-use crate::output::{prepare_dir, write_atomic};
+use crate::output::{DirLock, prepare_dir, write_atomic};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
@@ -64,8 +64,9 @@ impl Lines {
     }
 }
 
-/// Merge the sweep directories `dirs` into `out`; returns the plan (loaded from `out`).
-pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Plan> {
+/// Merge the sweep directories `dirs` into `out`; returns the plan (loaded from `out`) and
+/// the lock on `out`, for the caller to hold while it writes the summary.
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Plan, DirLock)> {
     let Some(first) = dirs.first() else {
         return Err(bad(out, "merge needs at least one shard directory"));
     };
@@ -123,7 +124,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Plan> {
     for (d, _) in &shards {
         super::aggregate::aggregate(d, &plan)?;
     }
-    prepare_dir(out, SWEEP_FILES, force)?;
+    let lock = prepare_dir(out, SWEEP_FILES, force)?;
     if force {
         let _ = std::fs::remove_dir_all(out.join(RUNS_DIR));
     }
@@ -137,7 +138,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<Plan> {
     for (d, _) in &shards {
         copy_kept(&d.join(RUNS_DIR), &out.join(RUNS_DIR))?;
     }
-    Ok(plan)
+    Ok((plan, lock))
 }
 
 fn canonical(p: &Path) -> Option<PathBuf> {

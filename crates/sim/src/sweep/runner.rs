@@ -136,7 +136,7 @@ pub fn execute(plan: &Plan, i: u64, keep: Keep, dir: &Path) -> Result<Executed> 
 pub fn run_sweep(
     plan: &Plan,
     dir: &Path,
-    prepared: Prepared,
+    prepared: &mut Prepared,
     cfg: RunConfig,
     progress: &mut dyn FnMut(u64, u64),
 ) -> Result<RunStats> {
@@ -158,11 +158,7 @@ pub fn run_sweep(
     let advanced = Condvar::new();
     let abort = AtomicBool::new(false);
     let (tx, rx) = mpsc::channel::<(u64, Result<Executed>)>();
-    let Prepared {
-        mut runs,
-        mut errors,
-        ..
-    } = prepared;
+    let Prepared { runs, errors, .. } = prepared;
     let runs_p = dir.join(RUNS_CSV);
     let errors_p = dir.join(ERRORS_CSV);
 
@@ -215,8 +211,8 @@ pub fn run_sweep(
             }
             while let Some(x) = pending.remove(&w) {
                 // depth_error.csv first: resumption keeps the rows both files hold.
-                if let Err(e) = append_line(&mut errors, &errors_p, &x.errors)
-                    .and_then(|()| append_line(&mut runs, &runs_p, &x.run))
+                if let Err(e) = append_line(errors, &errors_p, &x.errors)
+                    .and_then(|()| append_line(runs, &runs_p, &x.run))
                 {
                     return stop(e);
                 }

@@ -225,6 +225,8 @@ pub struct Prepared {
     pub runs: std::fs::File,
     /// depth_error.csv, open for appending.
     pub errors: std::fs::File,
+    /// The directory's lock: whoever holds this value is the only writer.
+    pub lock: crate::output::DirLock,
 }
 
 fn open_append(p: &Path) -> Result<std::fs::File> {
@@ -248,6 +250,7 @@ pub fn prepare(
     let err_p = dir.join(ERRORS_CSV);
     let inputs = stored_inputs(plan)?;
     if resume && runs_p.exists() {
+        let lock = crate::output::lock_dir(dir)?;
         for (name, text) in &inputs {
             let p = dir.join(name);
             let stored = std::fs::read_to_string(&p).unwrap_or_default();
@@ -303,9 +306,10 @@ pub fn prepare(
             done,
             runs: open_append(&runs_p)?,
             errors: open_append(&err_p)?,
+            lock,
         });
     }
-    crate::output::prepare_dir(dir, SWEEP_FILES, force)?;
+    let lock = crate::output::prepare_dir(dir, SWEEP_FILES, force)?;
     if force {
         for f in SWEEP_FILES {
             let _ = std::fs::remove_file(dir.join(f));
@@ -322,6 +326,7 @@ pub fn prepare(
         done: 0,
         runs: open_append(&runs_p)?,
         errors: open_append(&err_p)?,
+        lock,
     })
 }
 
