@@ -464,3 +464,101 @@ fn item4_the_lock_file_is_not_a_result() {
     let o = auvdive(&["report", "out"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// Run auvdive in `cwd` with `AUVDIVE_ITEM6` = `marker` in its environment.
+fn auvdive_with_marker(args: &[&str], cwd: &std::path::Path, marker: &str) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(args)
+        .current_dir(cwd)
+        .env("AUVDIVE_ITEM6", marker)
+        .output()
+        .unwrap()
+}
+
+/// Item 6: a `vehicle.file` or a sweep `base` naming a file that is not TOML
+/// (/proc/self/environ: the process's environment) is refused as such, its content unquoted.
+#[cfg(target_os = "linux")]
+#[test]
+fn item6_a_file_that_is_not_toml_is_named_not_quoted() {
+    let marker = "item6-secret-7f3a";
+    let dir =
+        scenario_dir(&BASE.replace(r#"builtin = "remus100""#, r#"file = "/proc/self/environ""#));
+    std::fs::write(
+        dir.path().join("sweep.toml"),
+        "name = \"g\"\nbase = \"/proc/self/environ\"\n[[grid]]\nkey = \"timing.h\"\nvalues = [0.01]\n",
+    )
+    .unwrap();
+    for args in [
+        &["run", "s.toml", "--out", "out"][..],
+        &["sweep", "sweep.toml", "--out", "out"],
+    ] {
+        let o = auvdive_with_marker(args, dir.path(), marker);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(
+            e.contains("/proc/self/environ") && e.contains("is not a TOML file"),
+            "{e}"
+        );
+        assert!(!e.contains(marker), "{args:?} quoted the environment: {e}");
+    }
+    assert!(!dir.path().join("out").exists());
+}
+
+/// Item 6: a text file that is not TOML (here a credentials file) is named with its line and
+/// column, its content unquoted; a schema error quotes only the offending token, cut short.
+#[test]
+fn item6_syntax_errors_quote_nothing_and_schema_errors_only_the_token() {
+    let dir = scenario_dir(&BASE.replace(r#"builtin = "remus100""#, r#"file = "cred.txt""#));
+    std::fs::write(
+        dir.path().join("cred.txt"),
+        "user: bob\npassword: hunter2-item6\n",
+    )
+    .unwrap();
+    let o = auvdive(&["check", "s.toml"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("cred.txt:1:") && e.contains("is not valid TOML"),
+        "{e}"
+    );
+    assert!(!e.contains("bob") && !e.contains("hunter2"), "{e}");
+
+    let long = "x".repeat(400);
+    let dir = scenario_dir(&BASE.replace("h = 0.01", &format!("h = \"{long}\"\nkp_zz = 1")));
+    let o = auvdive(&["check", "s.toml"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("expected f64") && !e.contains(&"x".repeat(61)),
+        "{e}"
+    );
+    let dir = scenario_dir(&BASE.replace("h = 0.01", "h = 0.01\nkp_zz = 1"));
+    let e = stderr(&auvdive(&["check", "s.toml"], dir.path()));
+    assert!(
+        e.contains("unknown field `kp_zz`") && e.contains("(at `kp_zz`)"),
+        "{e}"
+    );
+}
+
+/// Item 6: relative paths resolve against the file that names them, not the working
+/// directory: a scenario's `vehicle.file`, a sweep's `base` and that base's vehicle.
+#[test]
+fn item6_relative_paths_resolve_against_the_naming_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("inputs");
+    std::fs::create_dir(&sub).unwrap();
+    let vehicle = concat!(env!("CARGO_MANIFEST_DIR"), "/../../vehicles/remus100.toml");
+    std::fs::copy(vehicle, sub.join("v.toml")).unwrap();
+    let base = SHORT_BASE.replace(r#"builtin = "remus100""#, r#"file = "v.toml""#);
+    std::fs::write(sub.join("base.toml"), base).unwrap();
+    std::fs::write(
+        sub.join("sweep.toml"),
+        grid_over("controller.gains.kp_z", "[0.1, 0.2]"),
+    )
+    .unwrap();
+    let o = auvdive(&["check", "inputs/base.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = auvdive(&["sweep", "inputs/sweep.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!dir.path().join("v.toml").exists());
+}

@@ -9,8 +9,8 @@ use std::path::Path;
 /// Largest input file accepted [bytes]; scenario and vehicle files are a few kB.
 pub const MAX_INPUT_BYTES: u64 = 4 * 1024 * 1024;
 
-/// Most characters of an offending line quoted in a parse error.
-const MAX_QUOTED_CHARS: usize = 160;
+/// Most characters of an offending token (a key or value) quoted in a schema error.
+const MAX_QUOTED_CHARS: usize = 60;
 
 /// The text of one input file and the name it is reported under.
 #[derive(Debug, Clone)]
@@ -230,20 +230,34 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
         });
     }
     toml::from_str(&src.text).map_err(|e| {
-        let line_col = e.span().map(|s| src.line_col(s.start));
-        let mut message = e.message().trim().to_owned();
-        // Quote the offending line, so the message shows the key and value as written.
-        if let Some((line, _)) = line_col
-            && let Some(text) = src.text.lines().nth(line - 1)
-            && !text.trim().is_empty()
-        {
-            let text = text.trim();
-            // A data line can be megabytes long; the start shows where it is.
-            match text.char_indices().nth(MAX_QUOTED_CHARS) {
-                Some((cut, _)) => message.push_str(&format!(" (at `{} …`)", &text[..cut])),
-                None => message.push_str(&format!(" (at `{text}`)")),
+        let span = e.span();
+        let line_col = span.as_ref().map(|s| src.line_col(s.start));
+        // A file that is not TOML at all (a binary, /proc/self/environ, a credentials file)
+        // may be anything: say so, and quote none of it.
+        let quoted = span.clone().and_then(|s| src.text.get(s)).map(token);
+        let with_token = |m: String| match &quoted {
+            Some(t) if !t.is_empty() => format!("{m} (at `{t}`)"),
+            _ => m,
+        };
+        let message = if !looks_like_text(&src.text) {
+            "is not a TOML file (it holds control characters); its content is not quoted".into()
+        } else if toml::from_str::<toml::Table>(&src.text).is_err() {
+            let m = format!(
+                "is not valid TOML ({})",
+                e.message().trim().replace('\n', "; ")
+            );
+            // The token only where the lines before it are TOML (a duplicate key, say): a
+            // file that is not TOML from its first line on may be anything.
+            let start = span.map_or(0, |s| s.start);
+            if toml_before(&src.text, start) {
+                with_token(m)
+            } else {
+                format!("{m}; its content is not quoted")
             }
-        }
+        } else {
+            // Valid TOML that does not fit the schema: quote the offending key or value.
+            with_token(cut_quoted_string(e.message().trim()))
+        };
         Error::Parse {
             location: Location {
                 file: src.name.clone(),
@@ -252,6 +266,48 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             message,
         }
     })
+}
+
+/// Whether `text` holds only characters a TOML file may: none of the ASCII control
+/// characters but tab, line feed and carriage return (TOML allows them nowhere, not even
+/// in strings).
+fn looks_like_text(text: &str) -> bool {
+    !text
+        .chars()
+        .any(|c| c.is_ascii_control() && !matches!(c, '\t' | '\n' | '\r'))
+}
+
+/// Whether the whole lines of `text` before byte `offset` are TOML holding at least one key.
+fn toml_before(text: &str, offset: usize) -> bool {
+    let end = text.get(..offset).and_then(|t| t.rfind('\n')).unwrap_or(0);
+    toml::from_str::<toml::Table>(&text[..end]).is_ok_and(|t| !t.is_empty())
+}
+
+/// The first line of an offending span, cut to [`MAX_QUOTED_CHARS`].
+fn token(span: &str) -> String {
+    let line = span.lines().next().unwrap_or_default().trim();
+    match line.char_indices().nth(MAX_QUOTED_CHARS) {
+        Some((cut, _)) => format!("{} …", &line[..cut]),
+        None => line.to_owned(),
+    }
+}
+
+/// `message` with a quoted string value (serde's `invalid type: string "…", expected …`)
+/// cut to [`MAX_QUOTED_CHARS`]: a value can be megabytes long.
+fn cut_quoted_string(message: &str) -> String {
+    let (Some(a), Some(b)) = (message.find('"'), message.rfind('"')) else {
+        return message.to_owned();
+    };
+    let inner = &message[a + 1..b.max(a + 1)];
+    match inner.char_indices().nth(MAX_QUOTED_CHARS) {
+        Some((cut, _)) => format!(
+            "{}\"{} …\"{}",
+            &message[..a],
+            &inner[..cut],
+            &message[b + 1..]
+        ),
+        None => message.to_owned(),
+    }
 }
 
 #[cfg(test)]
@@ -268,6 +324,42 @@ mod tests {
         assert_eq!(src.locate("name"), Some((1, 1)));
         assert_eq!(src.locate("controller.schedule.1.t"), Some((8, 1)));
         assert_eq!(src.locate("missing.key"), None);
+    }
+
+    /// Issue 14 item 6: a valid TOML value with a C1 control character (allowed in TOML
+    /// strings) is a schema error, not "not a TOML file"; a NUL makes it one.
+    #[test]
+    fn only_ascii_control_characters_make_a_file_not_toml() {
+        #[derive(serde::Deserialize, Debug)]
+        #[serde(deny_unknown_fields)]
+        #[allow(dead_code)]
+        struct T {
+            a: f64,
+        }
+        let e = parse_toml::<T>(&TomlSource::new("t.toml", "a = \"\u{85}\"\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("invalid type") && !e.contains("not a TOML file"),
+            "{e}"
+        );
+        let e = parse_toml::<T>(&TomlSource::new("t.toml", "a = 1.0\0\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("is not a TOML file") && !e.contains("1.0"),
+            "{e}"
+        );
+        assert_eq!(
+            cut_quoted_string(&format!(
+                "invalid type: string \"{}\", expected f64",
+                "y".repeat(99)
+            )),
+            format!(
+                "invalid type: string \"{} …\", expected f64",
+                "y".repeat(60)
+            )
+        );
     }
 
     #[test]
