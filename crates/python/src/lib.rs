@@ -337,6 +337,8 @@ fn run_raw<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound
         "steps": report.steps,
         "rows": series.rows(),
         "wall_time_s": wall,
+        "events": report.events.events,
+        "feasible": report.events.feasible(),
     });
     let rows = series.rows();
     let ncols = series.columns.len();
@@ -840,14 +842,14 @@ fn sweep_raw<'py>(
     }
     let dir = out.clone().unwrap_or_else(temp_sweep_dir);
     let result = py.detach(|| {
-        let prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
+        let mut prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
         let cfg = RunConfig {
             threads,
             shard: Shard::ALL,
             keep,
             max_runs: None,
         };
-        let stats = run_sweep(&plan, &dir, prepared, cfg, &mut |_, _| {})?;
+        let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
         let agg = aggregate(&dir, &plan)?;
         let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
             .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;
