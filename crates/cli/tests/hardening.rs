@@ -42,6 +42,40 @@ fn item1_controller_held_throughout_exits_3() {
     assert!(summary.contains("\"kind\": \"held\""), "{summary}");
 }
 
+/// Item 7: a run whose recorded series cannot fit in memory (t_final = 1e7 s at h = 0.01 s,
+/// every step recorded) is refused by `check` and `run` up front with its size (exit 2,
+/// nothing written) instead of aborting on a failed allocation; recording every 10⁴th step
+/// fits.
+#[test]
+fn item7_a_series_too_large_for_memory_is_refused_up_front() {
+    let huge = BASE.replace("t_final = 2.0", "t_final = 1e7");
+    assert_ne!(huge, BASE, "the base scenario's t_final changed");
+    let dir = scenario_dir(&format!(
+        "{huge}
+[output]
+every = 1
+"
+    ));
+    for args in [
+        vec!["check", "s.toml"],
+        vec!["run", "s.toml", "--out", "out"],
+    ] {
+        let o = auvdive(&args, dir.path());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let e = stderr(&o);
+        assert!(e.contains("output.every") && e.contains("GB"), "{e}");
+    }
+    assert!(!dir.path().join("out").exists());
+    let sparse = scenario_dir(&format!(
+        "{huge}
+[output]
+every = 10000
+"
+    ));
+    let o = auvdive(&["check", "s.toml"], sparse.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -61,6 +61,10 @@ pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
     ),
 ];
 
+/// Largest recorded time series a run may hold in memory [bytes] (about 2 GB: 5 million rows
+/// of the paper run's 50 columns).
+pub const MAX_RECORDED_BYTES: u64 = 2_000_000_000;
+
 /// Largest number of plant steps one run may take (10⁹ ≈ 116 days at h = 0.01 s).
 pub const MAX_STEPS: u64 = 1_000_000_000;
 /// Coarsest plant step accepted [s]: REMUS's fastest mode (roll, ≈ 5 rad/s) needs h ≪ 0.2 s.
@@ -318,7 +322,7 @@ impl Scenario {
             .iter()
             .map(|b| format!("{b:02x}"))
             .collect();
-        Ok(Self {
+        let scenario = Self {
             sensors: file.sensors,
             faults: file.faults.clone(),
             guard: file.guard,
@@ -334,7 +338,33 @@ impl Scenario {
             reference,
             environment,
             settings,
-        })
+        };
+        scenario.check_recorded_size(src)?;
+        Ok(scenario)
+    }
+
+    /// The recorded series is held in memory until it is written: refuse a run whose rows
+    /// would not fit in [`MAX_RECORDED_BYTES`] up front, with the estimate, instead of an
+    /// allocation failure hours in.
+    fn check_recorded_size(&self, src: &TomlSource) -> Result<()> {
+        let st = &self.settings;
+        let rows = st.steps / st.record_every + 1;
+        let columns = crate::recorder::STATE_COLUMNS.len()
+            + crate::executor::diagnostic_names(self, &self.controller).len();
+        let bytes = rows as f64 * columns as f64 * 8.0;
+        if bytes > MAX_RECORDED_BYTES as f64 {
+            return Err(src.invalid(
+                "output.every",
+                st.record_every,
+                &format!(
+                    "records {rows} rows of {columns} values, about {:.1} GB in memory (at most \
+                     {} GB): raise output.every or shorten timing.t_final",
+                    bytes / 1e9,
+                    MAX_RECORDED_BYTES / 1_000_000_000
+                ),
+            ));
+        }
+        Ok(())
     }
 
     /// The scenario's name.
