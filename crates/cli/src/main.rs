@@ -197,7 +197,12 @@ fn main() -> ExitCode {
             html,
         } => match (from_sweep, run) {
             (Some(dir), Some(i)) => sweep::replay(&dir, i, out, force),
-            _ => run::run(scenario.as_deref(), out, force, html),
+            (None, None) => run::run(scenario.as_deref(), out, force, html),
+            // clap's `requires` between the two is not enforced both ways: say it here.
+            _ => {
+                eprintln!("error: --run I and --from-sweep DIR go together (replay run I of DIR)");
+                2
+            }
         },
         Command::Report { dir } => report::report(&dir),
         Command::Sweep(args) => sweep::sweep(args),

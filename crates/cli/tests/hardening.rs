@@ -76,6 +76,21 @@ every = 10000
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
+/// Item 18: `run --run I` without `--from-sweep` was silently ignored (a plain run), and an
+/// initial rate of 1e308 deg/s was accepted and ended the run at t = 0.
+#[test]
+fn item18_run_index_needs_a_sweep_and_initial_rates_are_bounded() {
+    let dir = scenario_dir(BASE);
+    let o = auvdive(&["run", "s.toml", "--run", "3", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--from-sweep"), "{}", stderr(&o));
+    assert!(!dir.path().join("out").exists());
+    let fast = scenario_dir(&BASE.replace("u = 1.5", "u = 1.5\nq_deg_s = 1e308"));
+    let o = auvdive(&["check", "s.toml"], fast.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("initial.q_deg_s"), "{}", stderr(&o));
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -29,6 +29,18 @@ pub struct DirLock {
 /// Create `dir` and lock it (see [`DirLock`]); a directory another process holds is an
 /// [`Error::Locked`] naming the holder the lock file records (its pid and command line).
 pub fn lock_dir(dir: &Path) -> Result<DirLock> {
+    // Results spread over `/` cannot be told from the system's files, nor cleaned up.
+    if dir.canonicalize().is_ok_and(|p| p.parent().is_none()) {
+        return Err(Error::Invalid {
+            location: crate::error::Location {
+                file: "--out".into(),
+                line_col: None,
+            },
+            key: "--out".into(),
+            value: dir.display().to_string(),
+            message: "is the filesystem root: choose a directory of its own for the results".into(),
+        });
+    }
     std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     let path = dir.join(LOCK_FILE);
     let mut file = open_lock_file(&path).map_err(|e| Error::io(&path, e))?;
@@ -109,9 +121,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let result = (|| {
-        let mut f = tempfile::Builder::new()
-            .prefix(&format!(".{name}.tmp-"))
-            .tempfile_in(dir)?;
+        let prefix = format!(".{name}.tmp-");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix);
+        // tempfile creates 0600; a result file gets the mode a plain create would (0666 less
+        // the umask), so the results stay readable by whoever could read them before.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o666));
+        }
+        let mut f = builder.tempfile_in(dir)?;
         f.write_all(bytes)?;
         f.as_file().sync_all()?;
         f.persist(path).map_err(|e| e.error)?;
@@ -157,6 +177,29 @@ pub fn timeseries_csv(series: &TimeSeries) -> Vec<u8> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A result file is as readable as a plain create makes it (tempfile's own 0600 made
+    /// every result private to its writer).
+    #[cfg(unix)]
+    #[test]
+    fn a_result_file_gets_the_mode_of_a_plain_create() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let plain = dir.path().join("plain");
+        std::fs::File::create(&plain).unwrap();
+        let ours = dir.path().join("summary.json");
+        write_atomic(&ours, b"{}").unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&ours), mode(&plain));
+    }
+
+    /// Issue 14 item 18: `--out /` would spread results over the filesystem root.
+    #[test]
+    fn the_filesystem_root_is_not_an_output_directory() {
+        let e = prepare_dir(Path::new("/"), &["summary.json"], true).unwrap_err();
+        assert_eq!(e.exit_code(), 2, "{e}");
+        assert!(e.to_string().contains("filesystem root"), "{e}");
+    }
 
     /// Issue 14 item 5: the temporary file had the predictable name `.<name>.tmp-<pid>` and was
     /// opened with a plain create, so a symlink planted there made auvdive overwrite its target.

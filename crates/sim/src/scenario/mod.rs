@@ -640,6 +640,26 @@ fn initial(src: &TomlSource, f: &ScenarioFile, env: &Envelope) -> Result<PlantSt
             return Err(src.invalid(&k(name), x.nu[j], "must be inside envelope.max_speed"));
         }
     }
+    // The rates like the speeds: a start the envelope would end at t = 0 is refused up front.
+    for (j, (name, deg)) in [
+        ("p_deg_s", i.p_deg_s),
+        ("q_deg_s", i.q_deg_s),
+        ("r_deg_s", i.r_deg_s),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        if x.nu[3 + j].abs() > env.max_rate {
+            return Err(src.invalid(
+                &k(name),
+                deg,
+                &format!(
+                    "must be inside envelope.max_rate_deg_s = {}",
+                    f.envelope.max_rate_deg_s
+                ),
+            ));
+        }
+    }
     Ok(x)
 }
 
