@@ -91,6 +91,22 @@ fn item18_run_index_needs_a_sweep_and_initial_rates_are_bounded() {
     assert!(stderr(&o).contains("initial.q_deg_s"), "{}", stderr(&o));
 }
 
+/// Item 18: a 100,000-character name failed late (exit 4, the directory name too long); it is
+/// refused at load with a short quote of it.
+#[test]
+fn item18_an_overlong_name_is_refused_at_load() {
+    let long = "a".repeat(100_000);
+    let dir = scenario_dir(&BASE.replace("name = \"t\"", &format!("name = \"{long}\"")));
+    let o = auvdive(&["run", "s.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("key `name`") && stderr(&o).len() < 400,
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("out").exists());
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -61,6 +61,33 @@ pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
     ),
 ];
 
+/// Longest scenario or sweep name [characters]: it names the default output directory.
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// The name rule of scenarios and sweeps (it becomes a directory name): 1 to
+/// [`MAX_NAME_CHARS`] ASCII letters, digits, '-', '_' or '.', not starting with '.'.
+pub fn check_name(src: &TomlSource, name: &str) -> Result<()> {
+    if name.is_empty()
+        || name.len() > MAX_NAME_CHARS
+        || name.starts_with('.')
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
+    {
+        let shown: String = name.chars().take(40).collect();
+        let more = if name.chars().count() > 40 { "…" } else { "" };
+        return Err(src.invalid(
+            "name",
+            format!("{shown:?}{more}"),
+            &format!(
+                "must be 1 to {MAX_NAME_CHARS} letters, digits, '-', '_' or '.', and not start \
+                 with '.'"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// Largest recorded time series a run may hold in memory [bytes] (about 2 GB: 5 million rows
 /// of the paper run's 50 columns).
 pub const MAX_RECORDED_BYTES: u64 = 2_000_000_000;
@@ -217,19 +244,7 @@ impl Scenario {
         file: ScenarioFile,
         vehicle_src: Option<&TomlSource>,
     ) -> Result<Self> {
-        if file.name.is_empty()
-            || !file
-                .name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-            || file.name.starts_with('.')
-        {
-            return Err(src.invalid(
-                "name",
-                format!("{:?}", file.name),
-                "must be non-empty, of letters, digits, '-', '_' or '.', and not start with '.'",
-            ));
-        }
+        check_name(src, &file.name)?;
         let settings = settings(src, &file)?;
         let (vehicle, vehicle_text) = vehicle(src, dir, &file, vehicle_src)?;
         let plant = match (file.vehicle.plant, file.vehicle.diving) {

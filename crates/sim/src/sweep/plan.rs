@@ -424,22 +424,6 @@ pub fn inner(e: &Error) -> String {
     }
 }
 
-fn check_name(src: &TomlSource, name: &str) -> Result<()> {
-    if name.is_empty()
-        || name.starts_with('.')
-        || !name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'))
-    {
-        return Err(src.invalid(
-            "name",
-            format!("{name:?}"),
-            "must be non-empty, of letters, digits, '-', '_' or '.', and not start with '.'",
-        ));
-    }
-    Ok(())
-}
-
 /// The base scenario's text: a file relative to the sweep file, else a built-in name.
 fn base_source(src: &TomlSource, dir: &Path, base: &str) -> Result<(TomlSource, PathBuf)> {
     let path = dir.join(base);
@@ -479,7 +463,7 @@ impl Plan {
     /// [`Self::load`] from text; `dir` resolves the base path.
     pub fn from_source(src: TomlSource, dir: &Path) -> Result<Self> {
         let f: SweepFile = parse_toml(&src)?;
-        check_name(&src, &f.name)?;
+        crate::scenario::check_name(&src, &f.name)?;
         let (base_src, base_dir) = base_source(&src, dir, &f.base)?;
         let base = Scenario::from_source(&base_src, &base_dir)?;
         let (vehicle_src, vehicle_is_file) =
