@@ -107,6 +107,40 @@ fn item18_an_overlong_name_is_refused_at_load() {
     assert!(!dir.path().join("out").exists());
 }
 
+/// Item 16: a wrongly typed or sized value in a vehicle file had no line, column or token
+/// ("invalid type: string, expected f64"): the model-tagged enum buffered it away.
+#[test]
+fn item16_vehicle_file_type_and_length_errors_have_line_and_column() {
+    let remus = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../vehicles/remus100.toml"),
+    )
+    .unwrap();
+    let scenario = BASE.replace("builtin = \"remus100\"", "file = \"v.toml\"");
+    for (from, to, line, token) in [
+        ("weight = ", "weight = \"heavy\" #", "18:10", "\"heavy\""),
+        ("r_g = ", "r_g = [0, 0] #", "21:7", "[0, 0]"),
+    ] {
+        let start = remus.find(&format!("\n{from}")).unwrap() + 1;
+        let end = start + remus[start..].find('\n').unwrap();
+        let text = format!("{}{}{}", &remus[..start], to, &remus[end..]);
+        assert!(
+            text.lines()
+                .nth(line.split(':').next().unwrap().parse::<usize>().unwrap() - 1)
+                .unwrap()
+                .starts_with(to)
+        );
+        let dir = scenario_dir(&scenario);
+        std::fs::write(dir.path().join("v.toml"), text).unwrap();
+        let o = auvdive(&["check", "s.toml"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        let e = stderr(&o);
+        assert!(
+            e.contains(&format!("v.toml:{line}")) && e.contains(token),
+            "{e}"
+        );
+    }
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -86,7 +86,71 @@ pub enum VehicleFile {
     },
 }
 
+/// `model` alone, read first so the rest is parsed by the model's own document type.
+#[derive(Deserialize)]
+struct ModelTag {
+    model: String,
+}
+
+/// A Prestero vehicle file read directly (not through the `model`-tagged enum, whose
+/// buffering loses the position of a wrongly typed value).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PresteroDocument {
+    #[allow(dead_code)]
+    model: String,
+    name: String,
+    #[serde(default)]
+    description: String,
+    hydrodynamics: PresteroParams,
+    actuators: ActuatorsFile,
+}
+
+/// A Fossen vehicle file read directly (see [`PresteroDocument`]).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FossenDocument {
+    #[allow(dead_code)]
+    model: String,
+    name: String,
+    #[serde(default)]
+    description: String,
+    parameters: FossenParams,
+    actuators: ActuatorsFile,
+}
+
 impl VehicleFile {
+    /// Parse a vehicle file's text. Errors carry the line and column of the offending value
+    /// (a type or length error inside the tagged enum would otherwise have none).
+    pub fn parse(src: &TomlSource) -> Result<Self> {
+        let tag: ModelTag = parse_toml(src)?;
+        match tag.model.as_str() {
+            "prestero" => {
+                let d: PresteroDocument = parse_toml(src)?;
+                Ok(Self::Prestero {
+                    name: d.name,
+                    description: d.description,
+                    hydrodynamics: d.hydrodynamics,
+                    actuators: d.actuators,
+                })
+            }
+            "fossen" => {
+                let d: FossenDocument = parse_toml(src)?;
+                Ok(Self::Fossen {
+                    name: d.name,
+                    description: d.description,
+                    parameters: d.parameters,
+                    actuators: d.actuators,
+                })
+            }
+            other => Err(src.invalid(
+                "model",
+                format!("{other:?}"),
+                "must be \"prestero\" or \"fossen\"",
+            )),
+        }
+    }
+
     /// The actuator section, whatever the model.
     pub fn actuators_mut(&mut self) -> &mut ActuatorsFile {
         match self {
@@ -162,8 +226,7 @@ pub fn actuator_set(src: &TomlSource, prefix: &str, a: &ActuatorsFile) -> Result
 impl Vehicle {
     /// Parse and validate a vehicle file's text; `src` names it in errors.
     pub fn from_source(src: &TomlSource) -> Result<Self> {
-        let file: VehicleFile = parse_toml(src)?;
-        Self::from_file(src, file)
+        Self::from_file(src, VehicleFile::parse(src)?)
     }
 
     /// Validate an already parsed vehicle file (after a scenario's overrides).

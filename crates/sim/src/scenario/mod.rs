@@ -554,7 +554,7 @@ fn vehicle(
             ));
         }
     };
-    let mut vfile: VehicleFile = parse_toml(&vsrc)?;
+    let mut vfile = VehicleFile::parse(&vsrc)?;
     // The vehicle file on its own first, so its errors name it rather than an override.
     Vehicle::from_file(&vsrc, vfile.clone())?;
     let buoyancy_error = src.finite("vehicle.buoyancy_error_n", v.buoyancy_error_n)?;

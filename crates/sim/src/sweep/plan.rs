@@ -482,7 +482,7 @@ impl Plan {
                 }
                 (None, None) => unreachable!("validated by Scenario::from_source"),
             };
-        let vfile: VehicleFile = parse_toml(&vehicle_src)?;
+        let vfile = VehicleFile::parse(&vehicle_src)?;
         let materialize = |what: &str, r: std::result::Result<toml::Value, toml::ser::Error>| {
             r.map_err(|e| src.invalid("base", what, &format!("cannot be re-encoded: {e}")))
         };
