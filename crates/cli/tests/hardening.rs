@@ -141,6 +141,28 @@ fn item16_vehicle_file_type_and_length_errors_have_line_and_column() {
     }
 }
 
+/// Item 18: `report` on a non-UTF-8 CSV and `merge` on a directory that is not a sweep exited 4
+/// (I/O) instead of 2 (bad input).
+#[test]
+fn item18_report_and_merge_call_foreign_input_bad_input() {
+    let dir = scenario_dir(BASE);
+    let o = auvdive(&["run", "s.toml", "--out", "r"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::write(dir.path().join("r/timeseries.csv"), b"\xff\xfe\x00bad").unwrap();
+    let o = auvdive(&["report", "r"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("not UTF-8"), "{}", stderr(&o));
+    std::fs::create_dir(dir.path().join("plain")).unwrap();
+    let o = auvdive(&["merge", "plain", "--out", "m"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("not a sweep directory"),
+        "{}",
+        stderr(&o)
+    );
+    assert!(!dir.path().join("m").exists());
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -41,6 +41,13 @@ fn read_text(path: &Path, what: &str) -> Result<String, Error> {
     std::fs::read_to_string(path).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             bad(path, None, format!("no such file (written by {what})"))
+        } else if e.kind() == std::io::ErrorKind::InvalidData {
+            // Not UTF-8: not a file auvdive wrote, so bad input rather than an I/O failure.
+            bad(
+                path,
+                None,
+                format!("is not UTF-8 text (not written by {what})"),
+            )
         } else {
             Error::io(path, e)
         }

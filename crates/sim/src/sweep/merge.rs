@@ -70,9 +70,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Plan, DirLock
     let Some(first) = dirs.first() else {
         return Err(bad(out, "merge needs at least one shard directory"));
     };
+    // A directory without the sweep's files is not a sweep (bad input, exit 2), not an I/O
+    // failure.
     let read = |d: &Path, f: &str| {
         let p = d.join(f);
-        std::fs::read(&p).map_err(|e| Error::io(&p, e))
+        std::fs::read(&p).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => bad(
+                &p,
+                "no such file: not a sweep directory (`auvdive sweep` writes it)",
+            ),
+            _ => Error::io(&p, e),
+        })
     };
     let inputs: Vec<(&str, Vec<u8>)> = [SWEEP_FILE, BASE_FILE, VEHICLE_FILE]
         .iter()
