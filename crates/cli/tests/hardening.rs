@@ -163,6 +163,21 @@ fn item18_report_and_merge_call_foreign_input_bad_input() {
     assert!(!dir.path().join("m").exists());
 }
 
+/// Item 18: `envelope.min_z = 1e308` blamed the default `max_z` (no line) and printed 309
+/// digits.
+#[test]
+fn item18_a_huge_min_z_is_blamed_on_min_z_with_its_line() {
+    let dir = scenario_dir(&format!("{BASE}\n[envelope]\nmin_z = 1e308\n"));
+    let o = auvdive(&["check", "s.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(
+        e.contains("s.toml:") && e.contains("key `envelope.min_z` = 1e308"),
+        "{e}"
+    );
+    assert!(e.len() < 200, "{e}");
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

@@ -137,7 +137,7 @@ impl TomlSource {
         } else {
             format!("{prefix}.{}", e.name)
         };
-        self.invalid(&key, e.value, &format!("must be {}", e.requirement))
+        self.invalid(&key, Shown(e.value), &format!("must be {}", e.requirement))
     }
 
     /// Require `v` finite.
@@ -145,7 +145,7 @@ impl TomlSource {
         if v.is_finite() {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be finite"))
+            Err(self.invalid(key, Shown(v), "must be finite"))
         }
     }
 
@@ -154,7 +154,7 @@ impl TomlSource {
         if v.is_finite() && v > 0.0 {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be finite and > 0"))
+            Err(self.invalid(key, Shown(v), "must be finite and > 0"))
         }
     }
 
@@ -163,7 +163,7 @@ impl TomlSource {
         if v.is_finite() && v >= 0.0 {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, "must be finite and >= 0"))
+            Err(self.invalid(key, Shown(v), "must be finite and >= 0"))
         }
     }
 
@@ -172,7 +172,27 @@ impl TomlSource {
         if v.is_finite() && v >= lo && v <= hi {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, &format!("must be finite and in [{lo}, {hi}]")))
+            Err(self.invalid(
+                key,
+                Shown(v),
+                &format!("must be finite and in [{}, {}]", Shown(lo), Shown(hi)),
+            ))
+        }
+    }
+}
+
+/// A number as an error message shows it: as written for ordinary magnitudes, in exponent
+/// form for the very large and very small (f64's `Display` spells 5e-324 with 323 zeros).
+#[derive(Debug, Clone, Copy)]
+pub struct Shown(pub f64);
+
+impl std::fmt::Display for Shown {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let a = self.0.abs();
+        if a != 0.0 && a.is_finite() && !(1e-6..1e15).contains(&a) {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
         }
     }
 }
@@ -313,6 +333,19 @@ fn cut_quoted_string(message: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 14 item 18: a subnormal was printed with 300 digits in an error message.
+    #[test]
+    fn numbers_in_messages_have_a_sane_length() {
+        let src = TomlSource::new("x.toml", "v = 5e-324\n");
+        let e = src.in_range("v", 5e-324, 1.0, 2.0).unwrap_err().to_string();
+        assert!(e.contains("5e-324") && e.len() < 80, "{e}");
+        let e = src.in_range("v", 1e308, 0.0, 1.0).unwrap_err().to_string();
+        assert!(e.contains("1e308") && e.contains("[0, 1]"), "{e}");
+        assert_eq!(Shown(0.25).to_string(), "0.25");
+        assert_eq!(Shown(-3.0).to_string(), "-3");
+        assert_eq!(Shown(f64::NAN).to_string(), "NaN");
+    }
 
     #[test]
     fn locates_nested_keys_and_array_entries() {

@@ -452,11 +452,27 @@ fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
         max_rate: deg2rad(src.positive("envelope.max_rate_deg_s", e.max_rate_deg_s)?),
     };
     if envelope.max_z <= envelope.min_z {
-        return Err(src.invalid(
-            "envelope.max_z",
-            envelope.max_z,
-            &format!("must be > envelope.min_z = {}", envelope.min_z),
-        ));
+        // Blame the bound the file wrote (a huge min_z against the default max_z is min_z's
+        // fault, and only a written key has a line).
+        return Err(if src.locate("envelope.max_z").is_some() {
+            src.invalid(
+                "envelope.max_z",
+                crate::toml_input::Shown(envelope.max_z),
+                &format!(
+                    "must be > envelope.min_z = {}",
+                    crate::toml_input::Shown(envelope.min_z)
+                ),
+            )
+        } else {
+            src.invalid(
+                "envelope.min_z",
+                crate::toml_input::Shown(envelope.min_z),
+                &format!(
+                    "must be < envelope.max_z = {} (its default)",
+                    crate::toml_input::Shown(envelope.max_z)
+                ),
+            )
+        });
     }
     let transient = src.non_negative("metrics.transient", f.metrics.transient)?;
     if transient >= t_final {
