@@ -178,6 +178,42 @@ fn item18_a_huge_min_z_is_blamed_on_min_z_with_its_line() {
     assert!(e.len() < 200, "{e}");
 }
 
+/// Item 18: 200 current steps of 4 m/s each passed (each within the 5 m/s limit); what the
+/// steps can add up to is checked, as is the buoyancy.
+#[test]
+fn item18_stacked_faults_cannot_exceed_the_current_and_buoyancy_limits() {
+    let steps = |kind: &str, n: usize| {
+        (0..n)
+            .map(|i| format!("\n[[faults]]\n{kind}\nt_start = {i}.0\n"))
+            .collect::<String>()
+    };
+    for (faults, what) in [
+        (
+            steps("kind = \"current-step\"\ndelta_ned = [4.0, 0.0, 0.0]", 200),
+            "5 m/s",
+        ),
+        (
+            steps("kind = \"buoyancy-step\"\ndelta_n = 900.0", 2),
+            "1000 N",
+        ),
+    ] {
+        let dir = scenario_dir(&format!("{BASE}{faults}"));
+        let o = auvdive(&["check", "s.toml"], dir.path());
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("key `faults`") && stderr(&o).contains(what),
+            "{}",
+            stderr(&o)
+        );
+    }
+    let one = scenario_dir(&format!(
+        "{BASE}{}",
+        steps("kind = \"current-step\"\ndelta_ned = [0.3, 0.0, 0.0]", 2)
+    ));
+    let o = auvdive(&["check", "s.toml"], one.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
 /// Item 10: `run --force` without `--html` removes the previous run's report.html (it would
 /// describe the old results); with `--html` it is written anew.
 #[test]

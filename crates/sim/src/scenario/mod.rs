@@ -876,6 +876,39 @@ fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
             | K::PropellerLoss {} => {}
         }
     }
+    // Steps stack: each within its limit, many together could still exceed it. Refuse what
+    // they can add up to if all were active at once (with the scenario's own current and
+    // buoyancy error), so the limits mean what they say.
+    let mut current = f.environment.current_ned.map(f64::abs);
+    let mut buoyancy = f.vehicle.buoyancy_error_n.abs();
+    for fault in &f.faults {
+        match fault.kind {
+            K::CurrentStep { delta_ned } => {
+                for (c, d) in current.iter_mut().zip(delta_ned) {
+                    *c += d.abs();
+                }
+            }
+            K::BuoyancyStep { delta_n } => buoyancy += delta_n.abs(),
+            _ => {}
+        }
+    }
+    let speed = Vector3::from(current).norm();
+    if speed > 5.0 {
+        return Err(src.invalid(
+            "faults",
+            crate::toml_input::Shown(speed),
+            "current-step faults can add up (with environment.current_ned) to a current above \
+             5 m/s",
+        ));
+    }
+    if buoyancy > 1000.0 {
+        return Err(src.invalid(
+            "faults",
+            crate::toml_input::Shown(buoyancy),
+            "buoyancy-step faults can add up (with vehicle.buoyancy_error_n) to more than \
+             1000 N",
+        ));
+    }
     Ok(())
 }
 
