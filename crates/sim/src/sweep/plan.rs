@@ -384,12 +384,16 @@ pub fn set(
     Err("empty key path".into())
 }
 
-/// A TOML scalar as a runs.csv cell.
+/// A TOML scalar as a runs.csv cell. A string that a spreadsheet would run as a formula
+/// (`=`, `+`, `-`, `@`, tab or CR first) gets a leading `'`; numbers are written as numbers.
 pub fn cell(v: &toml::Value, buf: &mut ryu::Buffer) -> String {
     match v {
         toml::Value::Float(f) if f.is_finite() => fmt_f64(*f, buf).to_owned(),
         toml::Value::Integer(i) => i.to_string(),
         toml::Value::Boolean(b) => b.to_string(),
+        toml::Value::String(s) if s.starts_with(['=', '+', '-', '@', '\t', '\r']) => {
+            format!("'{s}")
+        }
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
     }
@@ -1111,6 +1115,21 @@ fn dispersion(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 14 item 18: a user string that a spreadsheet would run as a formula is
+    /// neutralised in runs.csv; negative numbers stay numbers.
+    #[test]
+    fn formula_like_strings_are_neutralised_and_numbers_kept() {
+        let mut buf = ryu::Buffer::new();
+        let s = |t: &str| cell(&toml::Value::String(t.into()), &mut ryu::Buffer::new());
+        assert_eq!(s("=HYPERLINK(\"x\")"), "'=HYPERLINK(\"x\")");
+        assert_eq!(s("+1"), "'+1");
+        assert_eq!(s("@SUM(A1)"), "'@SUM(A1)");
+        assert_eq!(s("-x"), "'-x");
+        assert_eq!(s("remus100"), "remus100");
+        assert_eq!(cell(&toml::Value::Float(-0.5), &mut buf), "-0.5");
+        assert_eq!(cell(&toml::Value::Integer(-3), &mut buf), "-3");
+    }
     use crate::reference::DepthTrajectory;
 
     fn value(text: &str) -> toml::Value {
