@@ -22,7 +22,8 @@
 //! repeated 10,000 times was 10⁹ values, and a run reached 22.7 GB); the capped trees still
 //! serialize past the parser's input limit, which refuses them before parsing.
 
-use auvdive_sim::executor::{self, Observer, Row};
+use auvdive_sim::executor;
+use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::file::ScenarioFile;
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
 use auvdive_sim::sweep::Plan;
@@ -148,20 +149,27 @@ fn parse_sweep(src: &TomlSource) -> auvdive_sim::Result<Scenario> {
     Plan::from_source(src.clone(), &sweeps_dir())?.scenario(0)
 }
 
-struct Nothing;
-impl Observer for Nothing {
-    fn observe(&mut self, _: &Row<'_>) {}
-}
-
-/// A scenario that validated must also run: a few steps, no panic.
+/// A scenario that validated must also run: a few steps, no panic, and every recorded cell
+/// finite whatever the outcome (issue 14: the executor ends a run with a named outcome before
+/// it would record a non-finite value).
 fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
     s.settings.steps = s.settings.steps.min(20);
     let r = catch_unwind(AssertUnwindSafe(|| {
-        executor::run(&s, &mut Nothing, &mut |_| {});
+        let mut series = TimeSeries::new(1, &executor::diagnostic_names(&s, &s.controller));
+        executor::run(&s, &mut series, &mut |_| {});
+        series.finish();
+        series
     }));
     prop_assert!(
         r.is_ok(),
         "a scenario that validated panicked when run:\n{text}"
+    );
+    let series = r.unwrap();
+    let bad = series.data.iter().position(|v| !v.is_finite());
+    prop_assert!(
+        bad.is_none(),
+        "a non-finite value was recorded in column {:?}:\n{text}",
+        bad.map(|i| &series.columns[i % series.columns.len()])
     );
     Ok(())
 }
