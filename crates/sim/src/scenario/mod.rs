@@ -454,25 +454,22 @@ fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
     if envelope.max_z <= envelope.min_z {
         // Blame the bound the file wrote (a huge min_z against the default max_z is min_z's
         // fault, and only a written key has a line).
-        return Err(if src.locate("envelope.max_z").is_some() {
-            src.invalid(
+        use crate::toml_input::Shown;
+        let (min, max) = (Shown(envelope.min_z), Shown(envelope.max_z));
+        let (key, value, message) = if src.locate("envelope.max_z").is_some() {
+            (
                 "envelope.max_z",
-                crate::toml_input::Shown(envelope.max_z),
-                &format!(
-                    "must be > envelope.min_z = {}",
-                    crate::toml_input::Shown(envelope.min_z)
-                ),
+                max,
+                format!("must be > envelope.min_z = {min}"),
             )
         } else {
-            src.invalid(
+            (
                 "envelope.min_z",
-                crate::toml_input::Shown(envelope.min_z),
-                &format!(
-                    "must be < envelope.max_z = {} (its default)",
-                    crate::toml_input::Shown(envelope.max_z)
-                ),
+                min,
+                format!("must be < envelope.max_z = {max} (its default)"),
             )
-        });
+        };
+        return Err(src.invalid(key, value, &message));
     }
     let transient = src.non_negative("metrics.transient", f.metrics.transient)?;
     if transient >= t_final {
