@@ -1,9 +1,11 @@
 //! The controller registry: every controller kind is declared once, in the `controllers!`
-//! table of `controllers/mod.rs` (beside its `mod` line). The table generates [`ControllerKind`] (the C ABI's `AUVDIVE_KIND_*` codes, the names of
-//! scenario files, one-line summaries) and [`AnyController`], the unboxed, allocation-free
-//! dispatch that the simulator, the C ABI and Python all step. A new controller is its own
-//! module, one line in that table and its scenario section (auvdive-sim `scenario::controllers`);
-//! whatever dispatches on kinds follows from this table or fails to build.
+//! table of `controllers/mod.rs` (beside its `mod` line). The table generates
+//! [`ControllerKind`](super::ControllerKind) (the C ABI's `AUVDIVE_KIND_*` codes, the names of
+//! scenario files, one-line summaries) and [`AnyController`](super::AnyController), the
+//! unboxed, allocation-free dispatch that the simulator, the C ABI and Python all step. A new
+//! controller is its own module, one line in that table and its scenario section (auvdive-sim
+//! `scenario::controllers`); whatever dispatches on kinds follows from this table or fails to
+//! build.
 
 use super::{Controller, Diagnostics, Health, Measurement, Reference};
 use crate::state::Actuators;
