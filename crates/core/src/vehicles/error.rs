@@ -21,6 +21,8 @@ impl fmt::Display for ParamError {
     }
 }
 
+impl core::error::Error for ParamError {}
+
 impl ParamError {
     /// Require a finite value.
     pub fn finite(name: &'static str, value: f64) -> Result<f64, Self> {
@@ -59,5 +61,18 @@ impl ParamError {
                 requirement: "finite and >= 0",
             })
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ParamError;
+
+    #[test]
+    fn a_param_error_is_an_error_whose_source_is_none() {
+        let e = ParamError::positive("k1", -1.0).unwrap_err();
+        let as_error: &dyn core::error::Error = &e;
+        assert!(as_error.source().is_none());
+        assert_eq!(e.name, "k1");
     }
 }

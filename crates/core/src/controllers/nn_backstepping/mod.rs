@@ -46,7 +46,7 @@
 //! Time discretization: the command uses the estimates at the start of the control period;
 //! then every adaptive state takes one explicit (forward Euler) step of length dt with the
 //! rates of eqs. (17), (25), (30) evaluated on the same inputs. v̇ in Φ is the one-step-old
-//! difference quotient of the measured ν (see [`basis`]).
+//! difference quotient of the measured ν (see [`Basis`]).
 //!
 //! Safety: a non-finite measurement or reference, or dt ≤ 0, holds the last command, leaves
 //! every state untouched and sets [`crate::controllers::Health`]; a non-finite result of the
