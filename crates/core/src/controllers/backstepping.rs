@@ -15,7 +15,6 @@
 use super::nn_backstepping_robust::{smooth_sat, smooth_sat_slope};
 use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::sat;
-use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
 /// The nominal pitch model shared by the baselines. Defaults: REMUS 100 (Prestero 2001).
@@ -272,15 +271,7 @@ impl Controller for Backstepping {
         if !(delta_s_unsat.is_finite() && diagnostics.all_finite()) {
             return self.last.held(Health::HeldBadOutput);
         }
-        self.last = ControlOutput {
-            command: Actuators {
-                delta_s,
-                delta_r: 0.0,
-                n: r.n_d,
-            },
-            diagnostics,
-            health: Health::Ok,
-        };
+        self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
     }
 

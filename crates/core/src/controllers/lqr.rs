@@ -13,7 +13,6 @@
 
 use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::sat;
-use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
 /// The most design speeds a schedule holds.
@@ -333,15 +332,7 @@ impl Controller for Lqr {
             return self.last.held(Health::HeldBadOutput);
         }
         self.xi = xi;
-        self.last = ControlOutput {
-            command: Actuators {
-                delta_s,
-                delta_r: 0.0,
-                n: r.n_d,
-            },
-            diagnostics,
-            health: Health::Ok,
-        };
+        self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
     }
 

@@ -196,6 +196,20 @@ impl<D: Copy> ControlOutput<D> {
     pub fn held(self, health: Health) -> Self {
         Self { health, ..self }
     }
+
+    /// A fresh output of a depth controller: stern plane `delta_s` [rad], the rudder left at
+    /// 0 for the heading channel beside it, propeller `n` [rpm] passed through.
+    pub fn depth(delta_s: f64, n: f64, diagnostics: D) -> Self {
+        Self {
+            command: Actuators {
+                delta_s,
+                delta_r: 0.0,
+                n,
+            },
+            diagnostics,
+            health: Health::Ok,
+        }
+    }
 }
 
 /// A depth (and heading) controller.

@@ -15,7 +15,6 @@ use super::backstepping::{NominalPitchModel, depth_kinematics};
 use super::nn_backstepping_robust::{smooth_sat, smooth_sat_slope};
 use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::sat;
-use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
 /// Gains of [`SlidingMode`]. Defaults hold REMUS 100 (Prestero) at 1.5 m/s.
@@ -171,15 +170,7 @@ impl Controller for SlidingMode {
         if !diagnostics.all_finite() {
             return self.last.held(Health::HeldBadOutput);
         }
-        self.last = ControlOutput {
-            command: Actuators {
-                delta_s,
-                delta_r: 0.0,
-                n: r.n_d,
-            },
-            diagnostics,
-            health: Health::Ok,
-        };
+        self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
     }
 

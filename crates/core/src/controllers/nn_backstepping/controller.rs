@@ -10,7 +10,6 @@ use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
 use crate::math::sat;
-use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
 /// The scalar adaptive states, integrated by forward Euler at the controller period.
@@ -370,15 +369,7 @@ impl Controller for NnBackstepping {
             prev: Some((m.t, nu)),
             nu_dot,
         };
-        self.last = ControlOutput {
-            command: Actuators {
-                delta_s,
-                delta_r: 0.0,
-                n: r.n_d,
-            },
-            diagnostics,
-            health: Health::Ok,
-        };
+        self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
     }
 

@@ -15,7 +15,6 @@ use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
 use crate::math::{dot, sat};
-use crate::state::Actuators;
 use crate::vehicles::ParamError;
 
 /// Everything that evolves between steps.
@@ -613,15 +612,7 @@ impl Controller for NnBacksteppingRobust {
             u_dot,
             u_cruise,
         };
-        self.last = ControlOutput {
-            command: Actuators {
-                delta_s: ds,
-                delta_r: 0.0,
-                n: r.n_d,
-            },
-            diagnostics,
-            health: Health::Ok,
-        };
+        self.last = ControlOutput::depth(ds, r.n_d, diagnostics);
         self.last
     }
 
