@@ -291,6 +291,11 @@ pub fn run_with(
     let plant = &scenario.plant;
     let mut heading = scenario.heading.for_controller(&controller);
     let mut guidance = scenario.reference.heading.guidance();
+    // Only a fin whose limit lies past ±90° can be commanded infeasibly: check those runs.
+    let fins = plant.actuators();
+    let fin_limits = (fins.stern_plane.limit > faults::MAX_FEASIBLE_FIN
+        || fins.rudder.limit > faults::MAX_FEASIBLE_FIN)
+        .then_some((fins.stern_plane.limit, fins.rudder.limit));
     let names = diagnostic_names(scenario, &controller);
     let n_depth = controller.diagnostic_names().len();
     let mut diagnostics = vec![0.0; names.len()];
@@ -374,14 +379,13 @@ pub fn run_with(
                 break;
             }
             // As the fins take it: a limited fin clamps the command, whatever the law asked.
-            let fins = plant.actuators();
-            events.note_fin_command(
-                t,
-                command
-                    .delta_s
-                    .clamp(-fins.stern_plane.limit, fins.stern_plane.limit),
-                command.delta_r.clamp(-fins.rudder.limit, fins.rudder.limit),
-            );
+            if let Some((s_lim, r_lim)) = fin_limits {
+                events.note_fin_command(
+                    t,
+                    command.delta_s.clamp(-s_lim, s_lim),
+                    command.delta_r.clamp(-r_lim, r_lim),
+                );
+            }
         }
         controlled |= health == Health::Ok;
         let row = Row {
