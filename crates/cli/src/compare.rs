@@ -160,8 +160,8 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     if html {
         files.push(crate::report::REPORT_FILE);
     }
-    // Held until the command returns: another writer into `dir` would mix results.
-    let _lock = match prepare_dir(&dir, &files, force) {
+    // Held until the results are complete: another writer into `dir` would mix them.
+    let lock = match prepare_dir(&dir, &files, force) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -302,7 +302,11 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         return e.exit_code();
     }
     // From the files just written, so the page shows exactly what `auvdive report` would.
-    if html && let Err(e) = crate::report::write_report(&dir) {
+    let written = match html {
+        true => crate::report::write_report(&dir).map(|_| ()),
+        false => Ok(()),
+    };
+    if let Err(e) = written.and_then(|()| lock.finish()) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

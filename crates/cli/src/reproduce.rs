@@ -269,8 +269,8 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     };
     let mut all_files: Vec<&str> = FILES.to_vec();
     all_files.extend(RESULT_FILES);
-    // Held until the command returns: another writer into `dir` would mix results.
-    let _lock = match prepare_dir(&dir, &all_files, force) {
+    // Held until the results are complete: another writer into `dir` would mix them.
+    let lock = match prepare_dir(&dir, &all_files, force) {
         Ok(l) => l,
         Err(e) => return err(e),
     };
@@ -354,12 +354,14 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     );
     for s6 in &scenarios[1..] {
         let sub = dir.join(s6.name());
-        let _sub_lock = match prepare_dir(&sub, RESULT_FILES, true) {
+        let sub_lock = match prepare_dir(&sub, RESULT_FILES, true) {
             Ok(l) => l,
             Err(e) => return err(e),
         };
         let (series, m, rep, wall) = simulate(s6);
-        if let Err(e) = write_results(&sub, s6, &series, m, &rep, wall) {
+        if let Err(e) =
+            write_results(&sub, s6, &series, m, &rep, wall).and_then(|()| sub_lock.finish())
+        {
             return err(e);
         }
         let why = match &rep.outcome {
@@ -388,7 +390,8 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
         md,
         "\n## Basis presets and derivative modes on the paper scenario\n\n{table}\n`paper` keeps exactly the printed terms; `complete` adds every known term the paper drops (docs/nn-backstepping.md).\n"
     );
-    if let Err(e) = write_atomic(&dir.join("report.md"), md.as_bytes()) {
+    if let Err(e) = write_atomic(&dir.join("report.md"), md.as_bytes()).and_then(|()| lock.finish())
+    {
         return err(e);
     }
     println!("{md}");

@@ -167,25 +167,14 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
     if html {
         files.push(crate::report::REPORT_FILE);
     }
-    // Held until the command returns: another writer into `dir` would mix results.
-    let _lock = match prepare_dir(&dir, &files, force) {
+    // Held until the results are complete: another writer into `dir` would mix them.
+    let lock = match prepare_dir(&dir, &files, force) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
             return e.exit_code();
         }
     };
-    // A report.html left beside new results would describe the previous run.
-    let stale = dir.join(crate::report::REPORT_FILE);
-    if force
-        && !html
-        && stale.exists()
-        && let Err(e) = std::fs::remove_file(&stale)
-    {
-        let e = auvdive_sim::Error::io(&stale, e);
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
     eprintln!(
         "running {} ({} s, h = {} s, Ts = {} s, {} on {})",
         scenario.name(),
@@ -200,7 +189,11 @@ pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> 
         eprintln!("error: {e}");
         return e.exit_code();
     }
-    if html && let Err(e) = crate::report::write_report(&dir) {
+    let written = match html {
+        true => crate::report::write_report(&dir).map(|_| ()),
+        false => Ok(()),
+    };
+    if let Err(e) = written.and_then(|()| lock.finish()) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

@@ -445,9 +445,11 @@ pub fn sweep(a: SweepArgs) -> i32 {
     {
         return fail(&e);
     }
-    if a.html
-        && let Err(e) = crate::report::write_report(&dir)
-    {
+    let written = match a.html {
+        true => crate::report::write_report(&dir).map(|_| ()),
+        false => Ok(()),
+    };
+    if let Err(e) = written.and_then(|()| prepared.lock.finish()) {
         return fail(&e);
     }
     report(&agg);
@@ -467,8 +469,8 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
             None => PathBuf::from("out").join("sweep-merged"),
         },
     };
-    // The lock on `out` is held until the command returns (summary and plots included).
-    let (plan, _lock) = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
+    // The lock on `out` is held until the merged set is complete (summary and plots included).
+    let (plan, lock) = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
@@ -485,6 +487,7 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
     };
     if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing)
         .and_then(|()| write_plots(&out, &plan, &agg))
+        .and_then(|()| lock.finish())
     {
         return fail(&e);
     }
@@ -518,8 +521,8 @@ pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 
     let out = out.unwrap_or_else(|| dir.join("replay").join(format!("run-{index:06}")));
     let mut files = crate::run::RESULT_FILES.to_vec();
     files.push("row.csv");
-    // Held until the command returns: another writer into `out` would mix results.
-    let _lock = match prepare_dir(&out, &files, force) {
+    // Held until the results are complete: another writer into `out` would mix them.
+    let lock = match prepare_dir(&out, &files, force) {
         Ok(l) => l,
         Err(e) => return fail(&e),
     };
@@ -528,6 +531,7 @@ pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 
     let row = format!("{}{line}", runs_header(&plan));
     if let Err(e) = crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
         .and_then(|()| write_atomic(&out.join("row.csv"), row.as_bytes()))
+        .and_then(|()| lock.finish())
     {
         return fail(&e);
     }

@@ -146,8 +146,8 @@ pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: b
     };
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("linearize-{}", scenario.name())));
-    // Held until the command returns: another writer into `dir` would mix results.
-    let _lock = match prepare_dir(&dir, LINEARIZE_FILES, force) {
+    // Held until the results are complete: another writer into `dir` would mix them.
+    let lock = match prepare_dir(&dir, LINEARIZE_FILES, force) {
         Ok(l) => l,
         Err(e) => {
             eprintln!("error: {e}");
@@ -192,11 +192,13 @@ pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: b
             linearize::matrix_csv(&lon.b, &lon.states, &lon.inputs),
         ),
     ];
-    for (name, bytes) in files {
-        if let Err(e) = write_atomic(&dir.join(name), &bytes) {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
+    let written = files
+        .into_iter()
+        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
+        .and_then(|()| lock.finish());
+    if let Err(e) = written {
+        eprintln!("error: {e}");
+        return e.exit_code();
     }
     println!(
         "trim of {} ({}):\n{}",

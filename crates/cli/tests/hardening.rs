@@ -149,6 +149,8 @@ fn item18_report_and_merge_call_foreign_input_bad_input() {
     let o = auvdive(&["run", "s.toml", "--out", "r"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     std::fs::write(dir.path().join("r/timeseries.csv"), b"\xff\xfe\x00bad").unwrap();
+    // Without its manifest, which would refuse the changed file before it is read (item 17).
+    std::fs::remove_file(dir.path().join("r/manifest.json")).unwrap();
     let o = auvdive(&["report", "r"], dir.path());
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     assert!(stderr(&o).contains("not UTF-8"), "{}", stderr(&o));
@@ -383,6 +385,7 @@ fn item11_a_shard_with_a_bad_row_is_refused_before_writing() {
     let runs = dir.path().join("b/runs.csv");
     let text = std::fs::read_to_string(&runs).unwrap();
     std::fs::write(&runs, text.replacen(",completed,", ",bogus,", 1)).unwrap();
+    std::fs::remove_file(dir.path().join("b/manifest.json")).unwrap();
     let o = auvdive(&["merge", "a", "b", "--out", "m"], dir.path());
     let e = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{e}");
@@ -733,4 +736,111 @@ fn item6_relative_paths_resolve_against_the_naming_file() {
     let o = auvdive(&["sweep", "inputs/sweep.toml", "--out", "out"], dir.path());
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(!dir.path().join("v.toml").exists());
+}
+
+/// Item 17: a finished run ends with a manifest of its files and no incomplete mark; a set
+/// left with the mark (as a kill leaves it: `kill.rs` does it for real), or whose files no
+/// longer match the manifest, is refused by `report` (exit 2) naming what is wrong.
+#[test]
+fn item17_report_refuses_an_unfinished_or_changed_result_set() {
+    use auvdive_sim::output::{INCOMPLETE_FILE, MANIFEST_FILE};
+    let dir = scenario_dir(BASE);
+    let out = dir.path().join("out");
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(!out.join(INCOMPLETE_FILE).exists());
+    let manifest = summary_json(&out.join(MANIFEST_FILE));
+    let names: Vec<&str> = manifest["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f["name"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"timeseries.csv") && names.contains(&"summary.json"),
+        "{names:?}"
+    );
+    let o = auvdive(&["report", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+
+    std::fs::write(
+        out.join(INCOMPLETE_FILE),
+        "pid 99: auvdive run s.toml --out out\n",
+    )
+    .unwrap();
+    let o = auvdive(&["report", "out"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(
+        e.contains("incomplete") && e.contains("pid 99") && e.contains("--force"),
+        "{e}"
+    );
+    std::fs::remove_file(out.join(INCOMPLETE_FILE)).unwrap();
+
+    let csv = out.join("timeseries.csv");
+    let text = std::fs::read(&csv).unwrap();
+    std::fs::write(&csv, &text[..text.len() / 2]).unwrap();
+    let o = auvdive(&["report", "out"], dir.path());
+    let e = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("timeseries.csv") && e.contains("bytes"), "{e}");
+    std::fs::remove_file(&csv).unwrap();
+    let o = auvdive(&["report", "out"], dir.path());
+    assert!(stderr(&o).contains("missing"), "{}", stderr(&o));
+
+    // Run again over it: the new set is complete again.
+    let o = auvdive(&["run", "s.toml", "--out", "out", "--force"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = auvdive(&["report", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// Item 17: a sweep stopped by `--max-runs` stays marked incomplete: `report` and `merge`
+/// refuse it and point at `--resume`; once resumed to the end it is complete.
+#[test]
+fn item17_a_sweep_stopped_early_is_refused_until_resumed() {
+    let dir = sweep_dir(&grid_over("controller.gains.kp_z", "[0.1, 0.2, 0.3, 0.4]"));
+    let o = auvdive(
+        &["sweep", "sweep.toml", "--out", "part", "--max-runs", "2"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for args in [vec!["report", "part"], vec!["merge", "part", "--out", "m"]] {
+        let o = auvdive(&args, dir.path());
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {e}");
+        assert!(e.contains("incomplete") && e.contains("--resume"), "{e}");
+    }
+    assert!(!dir.path().join("m").exists(), "the refused merge wrote m/");
+    let o = auvdive(
+        &["sweep", "sweep.toml", "--out", "part", "--resume"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = auvdive(&["report", "part"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+}
+
+/// Item 17: the temporary files a killed auvdive left (`.NAME.tmp-XXXXXX`, `.NAME.merge-PID`),
+/// in the directory and below it, are removed by the next writer; other hidden files stay.
+#[test]
+fn item17_the_next_writer_removes_stale_temporary_files() {
+    let dir = scenario_dir(BASE);
+    let out = dir.path().join("out");
+    std::fs::create_dir_all(out.join("sub")).unwrap();
+    let stale = [
+        out.join(".timeseries.csv.tmp-Ab12Cd"),
+        out.join(".runs.csv.merge-4242"),
+        out.join("sub/.timeseries.csv.tmp-zz99yy"),
+    ];
+    for p in &stale {
+        std::fs::write(p, "half written").unwrap();
+    }
+    std::fs::write(out.join(".mine"), "kept").unwrap();
+    let o = auvdive(&["run", "s.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for p in &stale {
+        assert!(!p.exists(), "{} was left", p.display());
+    }
+    assert_eq!(std::fs::read_to_string(out.join(".mine")).unwrap(), "kept");
 }

@@ -2,7 +2,9 @@
 //! truncated or half-written result file: every result file present is complete
 //! (`timeseries.csv` has the header's column count on every line and ends with a newline,
 //! `summary.json` parses, PNGs end with their IEND chunk, SVGs with `</svg>`). Temporary
-//! files (`.NAME.tmp-XXXXXX`) may remain; nothing else may.
+//! files (`.NAME.tmp-XXXXXX`) may remain; nothing else may. A set the kill cut short is
+//! marked incomplete and `auvdive report` refuses it; a finished one has its manifest and
+//! `report` renders it.
 //!
 //! The scenario is the paper's with `output.every = 1`, long enough that the kills land in
 //! the simulation and in the writing of each file; the test prints where each kill landed.
@@ -48,6 +50,9 @@ fn check_file(path: &Path) -> Result<(), String> {
     if name.starts_with('.') && name.contains(".tmp-") {
         return Ok(()); // a temporary file of the atomic write: allowed to remain
     }
+    if name == auvdive_sim::output::INCOMPLETE_FILE {
+        return Ok(()); // the mark of an unfinished set: what it is for
+    }
     let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
     match name.as_str() {
         "timeseries.csv" => {
@@ -83,7 +88,7 @@ fn check_file(path: &Path) -> Result<(), String> {
             }
             Ok(())
         }
-        "summary.json" => serde_json::from_slice::<serde_json::Value>(&bytes)
+        "summary.json" | "manifest.json" => serde_json::from_slice::<serde_json::Value>(&bytes)
             .map(|_| ())
             .map_err(|e| format!("{name}: {e}")),
         n if n.ends_with(".png") => {
@@ -112,8 +117,46 @@ fn check_file(path: &Path) -> Result<(), String> {
     }
 }
 
-/// Check every file of `dir`; returns (result files, temporary files).
+/// Check every file of `dir`; returns (result files, temporary files). Where a kill left
+/// results without the manifest, the set must be marked incomplete and `report` must refuse
+/// it; a finished set (manifest, no mark) must be accepted.
 fn check_dir(dir: &Path) -> Result<(Vec<String>, usize), String> {
+    let (results, temps) = check_files(dir)?;
+    let marked = dir.join(auvdive_sim::output::INCOMPLETE_FILE).exists();
+    let finished = results.iter().any(|f| f == "manifest.json");
+    if results.is_empty() && !marked {
+        return Ok((results, temps)); // killed before the set began
+    }
+    if !marked && !finished {
+        return Err(format!(
+            "results {results:?} with neither the mark nor a manifest"
+        ));
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .arg("report")
+        .arg(dir)
+        .output()
+        .expect("start auvdive report");
+    let err = String::from_utf8_lossy(&o.stderr);
+    match (marked, o.status.code()) {
+        (true, Some(2)) if err.contains("incomplete") => {}
+        (false, Some(0)) => {}
+        (_, code) => {
+            return Err(format!(
+                "report on a set {} exited {code:?}: {err}",
+                if marked {
+                    "marked incomplete"
+                } else {
+                    "finished"
+                }
+            ));
+        }
+    }
+    Ok((results, temps))
+}
+
+/// Check every file of `dir`; returns (result files, temporary files).
+fn check_files(dir: &Path) -> Result<(Vec<String>, usize), String> {
     let mut results = Vec::new();
     let mut temps = 0;
     let Ok(entries) = std::fs::read_dir(dir) else {
@@ -123,7 +166,7 @@ fn check_dir(dir: &Path) -> Result<(Vec<String>, usize), String> {
         let p = e.map_err(|e| e.to_string())?.path();
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
         // The output lock is left in place by design (issue 14 item 4): not a result.
-        if name == auvdive_sim::output::LOCK_FILE {
+        if name == auvdive_sim::output::LOCK_FILE || name == auvdive_sim::output::INCOMPLETE_FILE {
             continue;
         }
         check_file(&p)?;
@@ -181,7 +224,7 @@ fn killing_a_run_never_leaves_a_half_written_result() {
     let full = start.elapsed();
     assert_eq!(status.code(), Some(0), "the uncut run failed");
     let (files, temps) = check_dir(&work.path().join("full")).unwrap();
-    assert_eq!(files.len(), 8, "uncut run wrote {files:?}");
+    assert_eq!(files.len(), 9, "uncut run wrote {files:?}");
     assert_eq!(temps, 0);
 
     let mut state = SEED;

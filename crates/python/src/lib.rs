@@ -851,6 +851,8 @@ fn sweep_raw<'py>(
         };
         let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
         let agg = aggregate(&dir, &plan)?;
+        // Every run is done (no max_runs): `auvdive report DIR` may render it.
+        prepared.lock.finish()?;
         let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
             .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;
         Ok::<_, auvdive_sim::Error>((stats, agg, runs))

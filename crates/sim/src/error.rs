@@ -63,6 +63,15 @@ pub enum Error {
         /// Who holds it, as its lock file says.
         holder: String,
     },
+    /// A result directory that its writer did not finish (killed, out of space, stopped
+    /// early), or whose files no longer match its manifest.
+    #[error("{}: incomplete results: {reason}", dir.display())]
+    Incomplete {
+        /// The directory.
+        dir: PathBuf,
+        /// What is missing or who left it unfinished, and what to do.
+        reason: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -77,7 +86,10 @@ impl Error {
     /// Exit code for the CLI: 2 bad input, 4 I/O.
     pub fn exit_code(&self) -> i32 {
         match self {
-            Self::Parse { .. } | Self::Invalid { .. } | Self::OutputExists { .. } => 2,
+            Self::Parse { .. }
+            | Self::Invalid { .. }
+            | Self::OutputExists { .. }
+            | Self::Incomplete { .. } => 2,
             Self::Io { .. } | Self::Locked { .. } => 4,
         }
     }

@@ -1,11 +1,19 @@
 //! Result files, written atomically: each file goes to a temporary name in the output
 //! directory and is renamed into place only when complete, so a killed run never leaves a
 //! truncated result, and an existing result is never overwritten without `force`.
+//!
+//! A result *set* (all the files one command writes) is complete or marked incomplete: the
+//! writer puts [`INCOMPLETE_FILE`] into the directory before its first result file
+//! ([`DirLock::begin`]) and removes it only after writing [`MANIFEST_FILE`], which lists every
+//! result file with its size ([`DirLock::finish`]). A kill, a full disk or a sweep stopped by
+//! `--max-runs` leaves the marker, and the readers (`report`, `merge`) refuse the directory
+//! ([`check_complete`]).
 
 use crate::error::{Error, Result};
 use crate::recorder::TimeSeries;
+use serde::{Deserialize, Serialize};
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The interactive HTML page of a result directory (`auvdive report`, `--html`): a view of
 /// the other files there, so whatever replaces or continues them drops it.
@@ -16,6 +24,36 @@ pub const REPORT_FILE: &str = "report.html";
 /// read the files they know by name.
 pub const LOCK_FILE: &str = ".auvdive.lock";
 
+/// Present while a command writes its result set, and left behind if it never finished. It
+/// holds the writer's pid and command line.
+pub const INCOMPLETE_FILE: &str = ".auvdive-incomplete";
+
+/// Written last into a finished result directory: the files of the set and their sizes.
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+/// `manifest.json`.
+#[derive(Debug, Serialize, Deserialize)]
+pub struct Manifest {
+    /// auvdive version that wrote the set.
+    pub auvdive_version: String,
+    /// The command line that wrote it.
+    pub command: String,
+    /// Result files directly in the directory (not [`REPORT_FILE`], a view rewritten by
+    /// `report`), sorted by name.
+    pub files: Vec<ManifestFile>,
+    /// Subdirectories (kept sweep runs, the 6-DOF runs of `reproduce`, ...), sorted.
+    pub dirs: Vec<String>,
+}
+
+/// One file of a [`Manifest`].
+#[derive(Debug, Serialize, Deserialize)]
+pub struct ManifestFile {
+    /// File name.
+    pub name: String,
+    /// Size [bytes].
+    pub bytes: u64,
+}
+
 /// An exclusive advisory lock on an output directory: two commands writing into one
 /// directory at once would mix their results. Held until dropped, so the command keeps it for
 /// as long as it writes. The file is left in place when released: deleting it would let a
@@ -24,6 +62,155 @@ pub const LOCK_FILE: &str = ".auvdive.lock";
 #[must_use = "the directory is unlocked as soon as the guard is dropped"]
 pub struct DirLock {
     _file: std::fs::File,
+    dir: PathBuf,
+    holder: String,
+}
+
+impl DirLock {
+    /// Start a result set in the locked directory: mark it incomplete, drop the manifest of
+    /// an earlier set and remove the temporary files a killed auvdive left there.
+    pub fn begin(&self) -> Result<()> {
+        remove_stale_temps(&self.dir, STALE_SCAN_DEPTH);
+        let manifest = self.dir.join(MANIFEST_FILE);
+        match std::fs::remove_file(&manifest) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(Error::io(&manifest, e));
+            }
+            _ => {}
+        }
+        write_atomic(&self.dir.join(INCOMPLETE_FILE), self.holder.as_bytes())
+    }
+
+    /// End the result set: write [`MANIFEST_FILE`], then remove the incomplete mark. Call it
+    /// after the last result file; dropping the lock without it leaves the set incomplete.
+    pub fn finish(self) -> Result<()> {
+        let (mut files, mut dirs) = (Vec::new(), Vec::new());
+        let entries = std::fs::read_dir(&self.dir).map_err(|e| Error::io(&self.dir, e))?;
+        for entry in entries {
+            let entry = entry.map_err(|e| Error::io(&self.dir, e))?;
+            let name = entry.file_name().to_string_lossy().into_owned();
+            if name.starts_with('.') || name == REPORT_FILE || name == MANIFEST_FILE {
+                continue;
+            }
+            let meta = entry.metadata().map_err(|e| Error::io(entry.path(), e))?;
+            if meta.is_dir() {
+                dirs.push(name);
+            } else if meta.is_file() {
+                files.push(ManifestFile {
+                    name,
+                    bytes: meta.len(),
+                });
+            }
+        }
+        files.sort_by(|a, b| a.name.cmp(&b.name));
+        dirs.sort();
+        let manifest = Manifest {
+            auvdive_version: env!("CARGO_PKG_VERSION").into(),
+            command: self.holder.trim_end().into(),
+            files,
+            dirs,
+        };
+        let mut json = serde_json::to_vec_pretty(&manifest).unwrap_or_default();
+        json.push(b'\n');
+        write_atomic(&self.dir.join(MANIFEST_FILE), &json)?;
+        let marker = self.dir.join(INCOMPLETE_FILE);
+        std::fs::remove_file(&marker).map_err(|e| Error::io(&marker, e))?;
+        // The removal must reach the disk after the manifest, or a crash could keep neither.
+        if let Ok(d) = std::fs::File::open(&self.dir) {
+            let _ = d.sync_all();
+        }
+        Ok(())
+    }
+}
+
+/// How deep [`DirLock::begin`] looks for stale temporary files: the directory, its
+/// subdirectories (`reproduce`'s runs, `compare`'s per-controller series) and theirs (a
+/// sweep's kept `runs/NNNNNN/`).
+const STALE_SCAN_DEPTH: usize = 3;
+
+/// Remove the temporary files of auvdive's own atomic writes (`.NAME.tmp-XXXXXX`) and merges
+/// (`.NAME.merge-PID`) under `dir`. Only the lock holder calls it, so none of them is being
+/// written; a subdirectory with a lock of its own belongs to its own writer and is skipped.
+/// Best effort: a file that cannot be removed stays, as it would have without this.
+fn remove_stale_temps(dir: &Path, depth: usize) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Ok(kind) = entry.file_type() else {
+            continue;
+        };
+        if kind.is_dir() && depth > 1 && !entry.path().join(LOCK_FILE).exists() {
+            remove_stale_temps(&entry.path(), depth - 1);
+        } else if kind.is_file() && is_own_temp(&name) {
+            let _ = std::fs::remove_file(entry.path());
+        }
+    }
+}
+
+/// Whether `name` is a temporary file of auvdive's own writes.
+fn is_own_temp(name: &str) -> bool {
+    name.starts_with('.') && (name.contains(".tmp-") || name.contains(".merge-"))
+}
+
+/// Refuse a result directory that its writer left unfinished ([`INCOMPLETE_FILE`]), or
+/// whose files no longer match its [`MANIFEST_FILE`]. A directory with neither (written
+/// before auvdive kept manifests, or by hand) is accepted as it is.
+pub fn check_complete(dir: &Path) -> Result<()> {
+    let incomplete = |reason: String| Error::Incomplete {
+        dir: dir.to_path_buf(),
+        reason,
+    };
+    let marker = dir.join(INCOMPLETE_FILE);
+    if marker.exists() {
+        let holder = std::fs::read_to_string(&marker).unwrap_or_default();
+        let holder: String = holder.trim().chars().take(MAX_HOLDER_CHARS).collect();
+        let again = if dir.join("runs.csv").exists() {
+            "continue the sweep with `auvdive sweep SWEEP --out DIR --resume`, or run it again \
+             with --force"
+        } else {
+            "run that command again with --force"
+        };
+        return Err(incomplete(format!(
+            "the command that wrote it ({}) did not finish (killed, out of disk space, a \
+             failed write, or a sweep stopped early); {again}",
+            if holder.is_empty() {
+                "unknown"
+            } else {
+                &holder
+            }
+        )));
+    }
+    let path = dir.join(MANIFEST_FILE);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(&path, e)),
+    };
+    let manifest: Manifest = serde_json::from_str(&text)
+        .map_err(|e| incomplete(format!("{MANIFEST_FILE} is not a manifest ({e})")))?;
+    for f in &manifest.files {
+        match std::fs::metadata(dir.join(&f.name)) {
+            Ok(m) if m.len() == f.bytes => {}
+            Ok(m) => {
+                return Err(incomplete(format!(
+                    "{} has {} bytes where {MANIFEST_FILE} says {}: changed or cut since it \
+                     was written (delete {MANIFEST_FILE} to read the files as they are)",
+                    f.name,
+                    m.len(),
+                    f.bytes
+                )));
+            }
+            Err(_) => {
+                return Err(incomplete(format!(
+                    "{} is missing ({MANIFEST_FILE} lists it)",
+                    f.name
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Create `dir` and lock it (see [`DirLock`]); a directory another process holds is an
@@ -66,7 +253,11 @@ pub fn lock_dir(dir: &Path) -> Result<DirLock> {
     file.set_len(0)
         .and_then(|()| file.write_all(holder.as_bytes()))
         .map_err(|e| Error::io(&path, e))?;
-    Ok(DirLock { _file: file })
+    Ok(DirLock {
+        _file: file,
+        dir: dir.to_path_buf(),
+        holder,
+    })
 }
 
 /// Most characters of the holder line written and quoted (a command line may be long).
@@ -99,7 +290,9 @@ fn open_lock_file(path: &Path) -> std::io::Result<std::fs::File> {
 }
 
 /// Lock `dir` (see [`lock_dir`]), then fail if it already holds any of `files` (unless
-/// `force`). The check runs under the lock, so two commands cannot both find it empty.
+/// `force`), and begin a result set there ([`DirLock::begin`]). The check runs under the
+/// lock, so two commands cannot both find it empty. With `force`, `files` and an old
+/// [`REPORT_FILE`] are removed first, so the new set never sits beside pieces of the old.
 pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<DirLock> {
     let lock = lock_dir(dir)?;
     if !force && let Some(f) = files.iter().find(|f| dir.join(f).exists()) {
@@ -108,6 +301,18 @@ pub fn prepare_dir(dir: &Path, files: &[&str], force: bool) -> Result<DirLock> {
             file: (*f).to_owned(),
         });
     }
+    if force {
+        for f in files.iter().chain(&[REPORT_FILE]) {
+            let p = dir.join(f);
+            match std::fs::remove_file(&p) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    return Err(Error::io(&p, e));
+                }
+                _ => {}
+            }
+        }
+    }
+    lock.begin()?;
     Ok(lock)
 }
 

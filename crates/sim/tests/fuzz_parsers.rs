@@ -22,7 +22,9 @@
 //! repeated 10,000 times was 10⁹ values, and a run reached 22.7 GB); the capped trees still
 //! serialize past the parser's input limit, which refuses them before parsing.
 
+use auvdive_core::vehicles::Plant;
 use auvdive_sim::executor;
+use auvdive_sim::metrics::MetricsAccumulator;
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::file::ScenarioFile;
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
@@ -150,21 +152,50 @@ fn parse_sweep(src: &TomlSource) -> auvdive_sim::Result<Scenario> {
 }
 
 /// A scenario that validated must also run: a few steps, no panic, and every recorded cell
-/// finite whatever the outcome (issue 14: the executor ends a run with a named outcome before
-/// it would record a non-finite value).
+/// and every metric of `summary.json` finite whatever the outcome (issue 14: the executor ends
+/// a run with a named outcome before it would record a non-finite value; serde_json would
+/// write a non-finite metric as a silent `null`).
 fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
     s.settings.steps = s.settings.steps.min(20);
     let r = catch_unwind(AssertUnwindSafe(|| {
-        let mut series = TimeSeries::new(1, &executor::diagnostic_names(&s, &s.controller));
-        executor::run(&s, &mut series, &mut |_| {});
-        series.finish();
-        series
+        let mut obs = (
+            TimeSeries::new(1, &executor::diagnostic_names(&s, &s.controller)),
+            // Transient 0, so the depth-error metrics are computed over these few steps.
+            MetricsAccumulator::new(0.0, s.plant.actuators().stern_plane),
+        );
+        executor::run(&s, &mut obs, &mut |_| {});
+        obs.0.finish();
+        (obs.0, obs.1.metrics())
     }));
     prop_assert!(
         r.is_ok(),
         "a scenario that validated panicked when run:\n{text}"
     );
-    let series = r.unwrap();
+    let (series, m) = r.unwrap();
+    let metrics = [
+        ("transient", Some(m.transient)),
+        ("rms_depth_error", m.rms_depth_error),
+        ("max_depth_error", m.max_depth_error),
+        ("max_abs_theta", Some(m.max_abs_theta)),
+        ("saturation_fraction", Some(m.saturation_fraction)),
+        ("control_effort", Some(m.control_effort)),
+        ("delta_s_total_variation", Some(m.delta_s_total_variation)),
+        ("max_abs_delta_s", Some(m.max_abs_delta_s)),
+        ("max_abs_delta_s_cmd", Some(m.max_abs_delta_s_cmd)),
+        ("settling_time", m.settling_time),
+        ("rms_heading_error", m.rms_heading_error),
+        ("max_heading_error", m.max_heading_error),
+    ];
+    // A metric added to summary.json must be added here too.
+    let fields = serde_json::to_value(m).map_or(0, |v| v.as_object().map_or(0, |o| o.len()));
+    prop_assert_eq!(fields, metrics.len(), "Metrics has fields this check skips");
+    let bad_metric = metrics
+        .iter()
+        .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));
+    prop_assert!(
+        bad_metric.is_none(),
+        "a non-finite metric {bad_metric:?}:\n{text}"
+    );
     let bad = series.data.iter().position(|v| !v.is_finite());
     prop_assert!(
         bad.is_none(),

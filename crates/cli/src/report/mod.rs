@@ -181,7 +181,8 @@ pub fn report(dir: &Path) -> i32 {
         }
         lock => lock,
     };
-    match write_report(dir) {
+    // A set its writer never finished would be rendered as if it were the whole result.
+    match auvdive_sim::output::check_complete(dir).and_then(|()| write_report(dir)) {
         Ok(p) => {
             println!("wrote {}", p.display());
             0

@@ -88,6 +88,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Plan, DirLock
         .collect::<Result<_>>()?;
     let mut shards = Vec::new();
     for d in dirs {
+        // A shard killed or stopped early would merge as a sweep with runs missing.
+        crate::output::check_complete(d)?;
         for (f, text) in &inputs {
             if &read(d, f)? != text {
                 return Err(bad(

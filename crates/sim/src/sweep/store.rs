@@ -251,6 +251,8 @@ pub fn prepare(
     let inputs = stored_inputs(plan)?;
     if resume && runs_p.exists() {
         let lock = crate::output::lock_dir(dir)?;
+        // Incomplete until the continued sweep finishes, even if it was complete before.
+        lock.begin()?;
         for (name, text) in &inputs {
             let p = dir.join(name);
             let stored = std::fs::read_to_string(&p).unwrap_or_default();
@@ -311,9 +313,6 @@ pub fn prepare(
     }
     let lock = crate::output::prepare_dir(dir, SWEEP_FILES, force)?;
     if force {
-        for f in SWEEP_FILES {
-            let _ = std::fs::remove_file(dir.join(f));
-        }
         let _ = std::fs::remove_dir_all(dir.join(RUNS_DIR));
     }
     for (name, text) in &inputs {
