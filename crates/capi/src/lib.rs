@@ -29,6 +29,9 @@
     clippy::indexing_slicing,
     clippy::undocumented_unsafe_blocks
 )]
+// The field docs are C-facing: cbindgen copies them into include/auvdive.h, where a unit in
+// brackets (`[rad]`) reads as it should, and an escaped `\[rad\]` would not.
+#![allow(rustdoc::broken_intra_doc_links)]
 
 extern crate alloc;
 

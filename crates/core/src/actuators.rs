@@ -15,7 +15,7 @@ pub struct ActuatorParams {
     pub limit: f64,
     /// Optional rate limit [rad/s, or rpm/s]; `None` = unlimited.
     pub rate_limit: Option<f64>,
-    /// Optional first-order lag time constant [s]; `None` = the position follows the command.
+    /// Optional first-order lag time constant \[s\]; `None` = the position follows the command.
     pub time_constant: Option<f64>,
 }
 
@@ -29,7 +29,7 @@ impl ActuatorParams {
         }
     }
 
-    /// The position after one plant step `h` [s] toward `command`. A non-finite command holds
+    /// The position after one plant step `h` \[s\] toward `command`. A non-finite command holds
     /// the position (a plant never turns NaN into motion).
     pub fn step(&self, position: f64, command: f64, h: f64) -> f64 {
         if !command.is_finite() {
@@ -59,12 +59,12 @@ pub struct ActuatorSet {
     pub stern_plane: ActuatorParams,
     /// Rudder δr.
     pub rudder: ActuatorParams,
-    /// Propeller speed n [rpm].
+    /// Propeller speed n \[rpm\].
     pub propeller: ActuatorParams,
 }
 
 impl ActuatorSet {
-    /// Advance all three actuators by one plant step `h` [s].
+    /// Advance all three actuators by one plant step `h` \[s\].
     pub fn step(&self, position: &Actuators, command: &Actuators, h: f64) -> Actuators {
         Actuators {
             delta_s: self.stern_plane.step(position.delta_s, command.delta_s, h),

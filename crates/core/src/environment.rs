@@ -18,7 +18,7 @@ pub enum PitchDisturbance {
 }
 
 impl PitchDisturbance {
-    /// Δq [rad/s²] at time `t` [s] and pitch rate `q` [rad/s].
+    /// Δq [rad/s²] at time `t` \[s\] and pitch rate `q` [rad/s].
     pub fn delta_q(&self, t: f64, q: f64) -> f64 {
         match *self {
             Self::None => 0.0,
@@ -37,7 +37,7 @@ pub struct Environment {
     pub tau_disturbance: Vector6<f64>,
     /// Additive pitch-acceleration disturbance Δq.
     pub pitch_disturbance: PitchDisturbance,
-    /// Extra buoyancy [N] beyond the vehicle's B (positive = more buoyant), acting at the
+    /// Extra buoyancy \[N\] beyond the vehicle's B (positive = more buoyant), acting at the
     /// body origin (the centre of buoyancy of the built-in vehicles), e.g. a ballast change.
     pub buoyancy_delta: f64,
 }

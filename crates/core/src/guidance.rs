@@ -3,7 +3,7 @@
 //! *Handbook of Marine Craft Hydrodynamics and Motion Control*, 2nd ed. 2021, chapter on
 //! guidance systems).
 //!
-//! For the leg from waypoint p_k = (x_k, y_k) to p_{k+1} (north, east [m]), with the
+//! For the leg from waypoint p_k = (x_k, y_k) to p_{k+1} (north, east \[m\]), with the
 //! path-tangential angle π_k = atan2(y_{k+1} − y_k, x_{k+1} − x_k) and the vehicle at (x, y):
 //!
 //! - along-track distance s = (x − x_k)·cos π_k + (y − y_k)·sin π_k,
@@ -34,10 +34,10 @@ use crate::vehicles::ParamError;
     serde(default, deny_unknown_fields)
 )]
 pub struct LosGains {
-    /// Lookahead distance Δ [m]: larger is smoother and slower to converge onto the line
+    /// Lookahead distance Δ \[m\]: larger is smoother and slower to converge onto the line
     /// (about 2–5 vehicle lengths is usual). Default 10 m.
     pub lookahead: f64,
-    /// Acceptance radius R [m] around each waypoint. Default 5 m.
+    /// Acceptance radius R \[m\] around each waypoint. Default 5 m.
     pub acceptance_radius: f64,
     /// Integral gain κ [-] of the cross-track integral (0: plain LOS). Default 0.2.
     pub integral_gain: f64,
@@ -66,11 +66,11 @@ impl LosGains {
 /// What the guidance asks for at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LosCommand {
-    /// ψ_d, wrapped to [−π, π) [rad].
+    /// ψ_d, wrapped to [−π, π) \[rad\].
     pub psi_d: f64,
     /// ψ̇_d [rad/s].
     pub r_d: f64,
-    /// Cross-track error e [m] (positive to starboard of the leg).
+    /// Cross-track error e \[m\] (positive to starboard of the leg).
     pub cross_track: f64,
     /// The leg flown: from `path[leg]` to `path[leg + 1]`.
     pub leg: usize,
@@ -96,8 +96,8 @@ impl WaypointTracker {
         self.leg
     }
 
-    /// Advance past the legs that are done at `position` [m], steer along the current one
-    /// with the NED `velocity` [m/s], and integrate the cross-track error over `dt` [s]
+    /// Advance past the legs that are done at `position` \[m\], steer along the current one
+    /// with the NED `velocity` [m/s], and integrate the cross-track error over `dt` \[s\]
     /// (forward Euler; `dt` ≤ 0 or not finite leaves it). `None` for a path of fewer than two points.
     pub fn step(
         &mut self,

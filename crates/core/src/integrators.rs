@@ -42,7 +42,7 @@ const EULER: Tableau = Tableau {
 };
 
 impl Integrator {
-    /// One step of size `h` [s] from `(t, x)` for the ODE ẋ = f(t, x). Actuator positions in
+    /// One step of size `h` \[s\] from `(t, x)` for the ODE ẋ = f(t, x). Actuator positions in
     /// `x` are held over the step.
     pub fn step<F>(&self, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
     where

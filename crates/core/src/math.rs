@@ -31,7 +31,7 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
-    /// The trigonometry of the attitude (φ, θ, ψ) [rad].
+    /// The trigonometry of the attitude (φ, θ, ψ) \[rad\].
     pub fn new(phi: f64, theta: f64, psi: f64) -> Self {
         let (sphi, cphi) = libm::sincos(phi);
         let (sth, cth) = libm::sincos(theta);
@@ -183,7 +183,7 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).fold(0.0, |acc, (x, y)| acc + x * y)
 }
 
-/// Smallest signed angle: maps an angle [rad] to [−π, π).
+/// Smallest signed angle: maps an angle \[rad\] to [−π, π).
 pub fn ssa(angle: f64) -> f64 {
     // Already wrapped, the usual case: `fmod` is the slowest call of an autopilot step.
     if (-core::f64::consts::PI..core::f64::consts::PI).contains(&angle) {

@@ -7,11 +7,11 @@ use nalgebra::Vector6;
 /// Actuator positions or commands: stern plane, rudder and propeller.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Actuators {
-    /// Stern-plane (elevator) angle δs [rad]; δs > 0 pitches REMUS nose down.
+    /// Stern-plane (elevator) angle δs \[rad\]; δs > 0 pitches REMUS nose down.
     pub delta_s: f64,
-    /// Rudder angle δr [rad].
+    /// Rudder angle δr \[rad\].
     pub delta_r: f64,
-    /// Propeller speed n [rpm] (ignored by a constant-thrust propulsion model).
+    /// Propeller speed n \[rpm\] (ignored by a constant-thrust propulsion model).
     pub n: f64,
 }
 

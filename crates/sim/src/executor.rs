@@ -22,7 +22,7 @@ pub enum Outcome {
     Completed,
     /// A variable grew past its divergence limit.
     Diverged {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// Which variable (a timeseries column name).
         variable: &'static str,
@@ -31,7 +31,7 @@ pub enum Outcome {
     },
     /// The vehicle left its operating envelope.
     EnvelopeViolated {
-        /// Time [s].
+        /// Time \[s\].
         t: f64,
         /// What happened.
         what: Violation,
@@ -83,17 +83,17 @@ pub enum Violation {
     },
     /// z < min_z.
     Surfaced {
-        /// z [m].
+        /// z \[m\].
         z: f64,
     },
     /// |θ| > max_pitch.
     PitchLimit {
-        /// θ [rad].
+        /// θ \[rad\].
         theta: f64,
     },
     /// z > max_z.
     DepthLimit {
-        /// z [m].
+        /// z \[m\].
         z: f64,
     },
 }
@@ -120,7 +120,7 @@ impl Violation {
 pub struct Row<'a> {
     /// Step index k (t = k·h).
     pub step: u64,
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// Plant state at t.
     pub state: &'a PlantState,
@@ -140,7 +140,7 @@ pub struct Row<'a> {
 }
 
 impl Row<'_> {
-    /// Propeller thrust [N], computed on demand: most observers never ask, and the
+    /// Propeller thrust \[N\], computed on demand: most observers never ask, and the
     /// propeller law costs as much as a tenth of a step.
     pub fn thrust(&self) -> f64 {
         self.plant.thrust(self.state)
@@ -167,7 +167,7 @@ pub struct RunReport {
     pub outcome: Outcome,
     /// Plant steps taken.
     pub steps: u64,
-    /// Time of the last observed row [s].
+    /// Time of the last observed row \[s\].
     pub t_end: f64,
     /// Fault starts and ends and the controller's fallbacks, with their times.
     pub events: faults::EventLog,

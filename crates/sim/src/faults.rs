@@ -16,15 +16,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Channel {
-    /// z [m].
+    /// z \[m\].
     Depth,
-    /// φ, θ, ψ [rad].
+    /// φ, θ, ψ \[rad\].
     Attitude,
     /// p, q, r [rad/s].
     Rates,
     /// u, v, w [m/s].
     Velocity,
-    /// x, y [m].
+    /// x, y \[m\].
     Position,
     /// Water-track log: surge speed through water u_r [m/s].
     WaterTrack,
@@ -109,14 +109,14 @@ pub enum FaultKind {
     SensorDelayed {
         /// Channel.
         sensor: Channel,
-        /// Extra delay [s].
+        /// Extra delay \[s\].
         delay_s: f64,
     },
     /// The fin is stuck at `angle_deg`.
     FinStuck {
         /// Fin.
         fin: Fin,
-        /// Angle [deg].
+        /// Angle \[deg\].
         angle_deg: f64,
     },
     /// The fin is jammed at its limit.
@@ -148,9 +148,9 @@ pub enum FaultKind {
         #[serde(deserialize_with = "crate::exact::array")]
         delta_ned: [f64; 3],
     },
-    /// Buoyancy changes by `delta_n` [N] (positive = more buoyant).
+    /// Buoyancy changes by `delta_n` \[N\] (positive = more buoyant).
     BuoyancyStep {
-        /// Change of B [N].
+        /// Change of B \[N\].
         delta_n: f64,
     },
 }
@@ -179,9 +179,9 @@ impl FaultKind {
 /// but `t_start` and `duration`; serde cannot deny them on a struct with a flattened field.)
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Fault {
-    /// Start [s].
+    /// Start \[s\].
     pub t_start: f64,
-    /// Duration [s]; permanent when absent.
+    /// Duration \[s\]; permanent when absent.
     pub duration: Option<f64>,
     /// What goes wrong.
     #[serde(flatten)]
@@ -266,7 +266,7 @@ pub fn effective_actuators(faults: &[Fault], t: f64, x: &PlantState) -> PlantSta
 }
 
 /// The environment at `t` with the active propeller, current and buoyancy faults.
-/// `thrust_without_propeller` is the thrust [N] the propulsion model gives at n = 0 (a
+/// `thrust_without_propeller` is the thrust \[N\] the propulsion model gives at n = 0 (a
 /// constant-thrust model keeps its thrust at any n, so the loss removes it).
 pub fn effective_environment(
     faults: &[Fault],
@@ -310,7 +310,7 @@ pub const WATER_TRACK_FALLBACK: &str = "u_r from the current estimate (water-tra
 /// Something that happened during a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Event {
-    /// Time [s].
+    /// Time \[s\].
     pub t: f64,
     /// What happened.
     pub what: String,
@@ -327,7 +327,7 @@ pub enum FaultOutcome {
     Degraded {
         /// The fallback (or `none` when only the bound was exceeded).
         fallback: String,
-        /// When it first engaged [s].
+        /// When it first engaged \[s\].
         t: f64,
     },
     /// The run ended early.
@@ -356,7 +356,7 @@ pub struct EventLog {
     pub infeasible: Option<(f64, String)>,
 }
 
-/// Largest fin command a run can mean physically [rad]: past ±90° a fin turns back on itself
+/// Largest fin command a run can mean physically \[rad\]: past ±90° a fin turns back on itself
 /// (its lift model no longer applies). Only an unlimited fin (the paper's setting) gets there.
 pub const MAX_FEASIBLE_FIN: f64 = std::f64::consts::FRAC_PI_2;
 

@@ -32,41 +32,41 @@ use serde::{Deserialize, Serialize};
 pub enum HeadingTrajectory {
     /// ψ_d = `psi_deg`.
     Constant {
-        /// Heading [deg].
+        /// Heading \[deg\].
         psi_deg: f64,
     },
     /// ψ_d = `psi0_deg` before `t_step`, `psi1_deg` from then on.
     Step {
-        /// Heading before the step [deg].
+        /// Heading before the step \[deg\].
         psi0_deg: f64,
-        /// Heading after the step [deg].
+        /// Heading after the step \[deg\].
         psi1_deg: f64,
-        /// Step time [s].
+        /// Step time \[s\].
         t_step: f64,
     },
     /// ψ_d = `psi0_deg` until `t_start`, then turns the short way round at `rate_deg_s` until it
     /// reaches `psi_end_deg` (a turn at a constant rate: r_d = ±rate).
     Ramp {
-        /// Start heading [deg].
+        /// Start heading \[deg\].
         psi0_deg: f64,
-        /// Final heading [deg].
+        /// Final heading \[deg\].
         psi_end_deg: f64,
         /// Turn rate |ψ̇_d| [deg/s] (> 0).
         rate_deg_s: f64,
-        /// Start time [s]. Default 0.
+        /// Start time \[s\]. Default 0.
         #[serde(default)]
         t_start: f64,
     },
-    /// Straight legs from the initial position through `points` (north, east [m]), flown by
+    /// Straight legs from the initial position through `points` (north, east \[m\]), flown by
     /// line-of-sight guidance: ψ_d = π_k − atan(e/Δ) from the measured position.
     Waypoints {
-        /// Waypoints [[x_n, y_e], ...] [m], 1 to 1,000 of them.
+        /// Waypoints [[x_n, y_e], ...] \[m\], 1 to 1,000 of them.
         #[serde(deserialize_with = "crate::exact::vec_of_arrays")]
         points: Vec<[f64; 2]>,
-        /// Lookahead distance Δ [m]. Default 10 m.
+        /// Lookahead distance Δ \[m\]. Default 10 m.
         #[serde(default)]
         lookahead: Option<f64>,
-        /// Acceptance radius R around each waypoint [m]. Default 5 m.
+        /// Acceptance radius R around each waypoint \[m\]. Default 5 m.
         #[serde(default)]
         acceptance_radius: Option<f64>,
         /// Integral gain κ of integral LOS [-] (0: plain LOS, which keeps a cross-track offset
@@ -82,13 +82,13 @@ pub const MAX_WAYPOINTS: usize = 1000;
 /// A validated heading reference in radians.
 #[derive(Debug, Clone, PartialEq)]
 pub enum HeadingReference {
-    /// ψ_d [rad].
+    /// ψ_d \[rad\].
     Constant(f64),
-    /// ψ0, ψ1 [rad], t_step [s].
+    /// ψ0, ψ1 \[rad\], t_step \[s\].
     Step(f64, f64, f64),
-    /// ψ0 [rad], signed turn Δψ ∈ [−π, π) [rad], rate > 0 [rad/s], t_start [s].
+    /// ψ0 \[rad\], signed turn Δψ ∈ [−π, π) \[rad\], rate > 0 [rad/s], t_start \[s\].
     Ramp(f64, f64, f64, f64),
-    /// The path (the initial position, then the waypoints) [m] and the guidance gains.
+    /// The path (the initial position, then the waypoints) \[m\] and the guidance gains.
     Waypoints(Vec<[f64; 2]>, LosGains),
 }
 
@@ -169,8 +169,8 @@ impl Guidance<'_> {
 }
 
 /// Validate `[reference]`'s heading: `psi_deg` (the older constant form) or `heading`, not
-/// both; neither holds `psi0` [rad], the initial heading. A waypoint path starts at `start`,
-/// the initial north-east position [m].
+/// both; neither holds `psi0` \[rad\], the initial heading. A waypoint path starts at `start`,
+/// the initial north-east position \[m\].
 pub fn reference(
     src: &TomlSource,
     psi_deg: Option<f64>,
@@ -396,7 +396,7 @@ impl HeadingChannel {
     }
 }
 
-/// The nominal yaw model of `vehicle`: inertia M[5][5], the rudder's N_uuδr, its limit, and
+/// The nominal yaw model of `vehicle`: inertia M\[5\]\[5\], the rudder's N_uuδr, its limit, and
 /// the linear yaw damping N_ur from a central difference of the yaw moment in r at `u0` (the
 /// models do not name one coefficient for it: Prestero's has N_ur, Fossen's a damping matrix).
 pub fn yaw_model(vehicle: &VehicleModel, u0: f64) -> YawModel {

@@ -5,37 +5,37 @@ use auvdive_core::actuators::ActuatorParams;
 use auvdive_core::math::ssa;
 use serde::Serialize;
 
-/// |z − z_d| band of the settling time [m].
+/// |z − z_d| band of the settling time \[m\].
 pub const SETTLING_BAND: f64 = 0.1;
 
 /// The metrics of one run. Depth-error metrics start at `transient`; the others cover the run.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Metrics {
-    /// Start of the depth-error window [s].
+    /// Start of the depth-error window \[s\].
     pub transient: f64,
-    /// RMS of z − z_d over t ≥ transient [m]; `None` when the run ended before it.
+    /// RMS of z − z_d over t ≥ transient \[m\]; `None` when the run ended before it.
     pub rms_depth_error: Option<f64>,
-    /// max |z − z_d| over t ≥ transient [m]; `None` when the run ended before it.
+    /// max |z − z_d| over t ≥ transient \[m\]; `None` when the run ended before it.
     pub max_depth_error: Option<f64>,
-    /// max |θ| [rad].
+    /// max |θ| \[rad\].
     pub max_abs_theta: f64,
     /// Fraction of plant steps with the stern plane at its limit.
     pub saturation_fraction: f64,
-    /// RMS stern-plane angle [rad] (control effort).
+    /// RMS stern-plane angle \[rad\] (control effort).
     pub control_effort: f64,
-    /// Total variation Σ|Δδs| of the stern-plane angle [rad].
+    /// Total variation Σ|Δδs| of the stern-plane angle \[rad\].
     pub delta_s_total_variation: f64,
-    /// max |δs| [rad].
+    /// max |δs| \[rad\].
     pub max_abs_delta_s: f64,
-    /// max |δs command| [rad] (a command beyond the fin limit shows here).
+    /// max |δs command| \[rad\] (a command beyond the fin limit shows here).
     pub max_abs_delta_s_cmd: f64,
-    /// The time after which |z − z_d| stays within `settling_band` [s]; `None` if it never
+    /// The time after which |z − z_d| stays within `settling_band` \[s\]; `None` if it never
     /// settles (or the run ended outside the band).
     pub settling_time: Option<f64>,
-    /// RMS of the heading error ssa(ψ − ψ_d) over t ≥ transient [rad]; `None` when the run
+    /// RMS of the heading error ssa(ψ − ψ_d) over t ≥ transient \[rad\]; `None` when the run
     /// ended before it.
     pub rms_heading_error: Option<f64>,
-    /// max |ssa(ψ − ψ_d)| over t ≥ transient [rad]; `None` when the run ended before it.
+    /// max |ssa(ψ − ψ_d)| over t ≥ transient \[rad\]; `None` when the run ended before it.
     pub max_heading_error: Option<f64>,
 }
 
@@ -64,7 +64,7 @@ pub struct MetricsAccumulator {
 }
 
 impl MetricsAccumulator {
-    /// Metrics with the depth-error window from `transient` [s]; saturation against
+    /// Metrics with the depth-error window from `transient` \[s\]; saturation against
     /// `stern_plane`'s limit.
     pub fn new(transient: f64, stern_plane: ActuatorParams) -> Self {
         Self {

@@ -50,7 +50,7 @@ pub struct Manifest {
 pub struct ManifestFile {
     /// File name.
     pub name: String,
-    /// Size [bytes].
+    /// Size \[bytes\].
     pub bytes: u64,
 }
 

@@ -12,13 +12,13 @@ use auvdive_core::vehicles::{Plant, RigidBodyModel};
 /// Per-control-step samples of the quantities the paper plots.
 #[derive(Debug, Clone, Default)]
 pub struct PaperSamples {
-    /// Time [s].
+    /// Time \[s\].
     pub t: Vec<f64>,
     /// True F = b⁻¹(f_q − b₃) [N·m], eq. (4) (eq. 4).
     pub f_true: Vec<f64>,
     /// ŴᵀΦ [N·m].
     pub w_phi: Vec<f64>,
-    /// Errors x₁ [m], x₂ [rad], x₃ [rad/s].
+    /// Errors x₁ \[m\], x₂ \[rad\], x₃ [rad/s].
     pub x: [Vec<f64>; 3],
     /// Estimates ĉ_z, ĉ_z2, ĉ_b, ĉ_q.
     pub c_hat: [Vec<f64>; 4],
@@ -130,7 +130,7 @@ pub struct Guarantee {
     pub mu: f64,
     /// ζ, eq. (39).
     pub zeta: f64,
-    /// √(ζ/k₁), the x₁ bound of eq. (38) [m].
+    /// √(ζ/k₁), the x₁ bound of eq. (38) \[m\].
     pub x1_bound: f64,
     /// V₃ (eq. 31) at each sample.
     pub v3: Vec<f64>,

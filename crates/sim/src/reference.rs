@@ -7,48 +7,48 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sine {
-    /// Amplitude a [m].
+    /// Amplitude a \[m\].
     pub amplitude: f64,
     /// Angular frequency ω [rad/s].
     pub omega: f64,
-    /// Phase φ [rad]; π/2 makes a cosine.
+    /// Phase φ \[rad\]; π/2 makes a cosine.
     #[serde(default)]
     pub phase: f64,
 }
 
-/// A depth trajectory z_d(t) [m], z positive down.
+/// A depth trajectory z_d(t) \[m\], z positive down.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum DepthTrajectory {
     /// z_d = z.
     Constant {
-        /// Depth [m].
+        /// Depth \[m\].
         z: f64,
     },
     /// z_d = z0 before t_step, z1 from then on (derivatives zero).
     Step {
-        /// Depth before the step [m].
+        /// Depth before the step \[m\].
         z0: f64,
-        /// Depth after the step [m].
+        /// Depth after the step \[m\].
         z1: f64,
-        /// Step time [s].
+        /// Step time \[s\].
         t_step: f64,
     },
     /// z_d = z0 until t_start, then changes at `rate` until it reaches `z_end`.
     Ramp {
-        /// Start depth [m].
+        /// Start depth \[m\].
         z0: f64,
-        /// Final depth [m].
+        /// Final depth \[m\].
         z_end: f64,
         /// Rate |ż_d| [m/s] (> 0).
         rate: f64,
-        /// Start time [s].
+        /// Start time \[s\].
         #[serde(default)]
         t_start: f64,
     },
     /// z_d = offset + Σ a·sin(ω·t + φ).
     Sines {
-        /// Offset [m].
+        /// Offset \[m\].
         offset: f64,
         /// Terms.
         terms: Vec<Sine>,
@@ -58,7 +58,7 @@ pub enum DepthTrajectory {
 }
 
 impl DepthTrajectory {
-    /// [z_d, ż_d, z̈_d, z⃛_d] at time `t` [s].
+    /// [z_d, ż_d, z̈_d, z⃛_d] at time `t` \[s\].
     pub fn sample(&self, t: f64) -> [f64; 4] {
         match self {
             Self::Constant { z } => [*z, 0.0, 0.0, 0.0],
@@ -84,7 +84,7 @@ impl DepthTrajectory {
         }
     }
 
-    /// Shallowest and deepest z_d the trajectory reaches [m] (for validation).
+    /// Shallowest and deepest z_d the trajectory reaches \[m\] (for validation).
     pub fn extreme_depths(&self) -> (f64, f64) {
         match self {
             Self::Constant { z } => (*z, *z),

@@ -36,11 +36,11 @@ pub struct SensorSpec {
     pub drift_per_s: f64,
     /// Quantization step (0 = none).
     pub quantization: f64,
-    /// Transport delay [s].
+    /// Transport delay \[s\].
     pub delay_s: f64,
     /// Probability that a sample is lost (the last one is held) in [0, 1).
     pub dropout: f64,
-    /// Sample rate [Hz]; 0 = every control step.
+    /// Sample rate \[Hz\]; 0 = every control step.
     pub rate_hz: f64,
 }
 
@@ -90,7 +90,7 @@ pub fn true_u_r(x: &PlantState, current_ned: &Vector3<f64>) -> f64 {
     x.nu[0] - current_in_body(&attitude, current_ned)[0]
 }
 
-/// Time constant [s] of the low-pass on the current estimate that stands in for a lost
+/// Time constant \[s\] of the low-pass on the current estimate that stands in for a lost
 /// water-track (long against the noise of one reading, short against a current's change).
 pub const CURRENT_ESTIMATE_TAU_S: f64 = 10.0;
 /// A water-track reading bitwise unchanged this long [s] (at least two samples of a slow log)

@@ -34,7 +34,7 @@ pub struct FallbacksSection {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct DeadReckoningSpec {
-    /// Longest dead reckoning without a depth reading [s] (the estimate drifts with the
+    /// Longest dead reckoning without a depth reading \[s\] (the estimate drifts with the
     /// velocity sensor's errors); afterwards the guard's hold (or `surface`) takes over.
     /// Default 60 s.
     pub max_duration: f64,
@@ -50,17 +50,17 @@ impl Default for DeadReckoningSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SurfaceSpec {
-    /// Surface after the controller has been held this long without a break [s]; default 5.
+    /// Surface after the controller has been held this long without a break \[s\]; default 5.
     pub after_held: f64,
-    /// A stern plane further than this from its command (limited to the fin's range) [deg] …
+    /// A stern plane further than this from its command (limited to the fin's range) \[deg\] …
     /// default 3.
     pub fin_error_deg: f64,
-    /// … for this long [s] is a fin that does not follow; default 2 (a healthy fin slews
+    /// … for this long \[s\] is a fin that does not follow; default 2 (a healthy fin slews
     /// across its range in less).
     pub fin_error_time: f64,
-    /// Stern plane while surfacing [deg]; default −10 (δs < 0 pitches REMUS nose up).
+    /// Stern plane while surfacing \[deg\]; default −10 (δs < 0 pitches REMUS nose up).
     pub stern_plane_deg: f64,
-    /// Propeller while surfacing [rpm]; default: the reference's rpm.
+    /// Propeller while surfacing \[rpm\]; default: the reference's rpm.
     pub rpm: Option<f64>,
 }
 
@@ -125,7 +125,7 @@ fn others_finite(m: &Measurement) -> bool {
 }
 
 impl Supervisor {
-    /// A supervisor for `spec`; `stern_limit` [rad] is the stern plane's range (∞ if none).
+    /// A supervisor for `spec`; `stern_limit` \[rad\] is the stern plane's range (∞ if none).
     pub fn new(spec: FallbacksSection, stern_limit: f64) -> Self {
         Self {
             spec,

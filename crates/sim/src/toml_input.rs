@@ -6,7 +6,7 @@ use auvdive_core::vehicles::ParamError;
 use serde::de::DeserializeOwned;
 use std::path::Path;
 
-/// Largest input file accepted [bytes]; scenario and vehicle files are a few kB.
+/// Largest input file accepted \[bytes\]; scenario and vehicle files are a few kB.
 pub const MAX_INPUT_BYTES: u64 = 4 * 1024 * 1024;
 
 /// Most characters of an offending token (a key or value) quoted in a schema error.

@@ -20,12 +20,12 @@ pub const BUILTIN_VEHICLES: &[(&str, &str)] = &[
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FinFile {
-    /// Amplitude limit [deg].
+    /// Amplitude limit \[deg\].
     pub limit_deg: f64,
     /// Optional rate limit [deg/s].
     #[serde(default)]
     pub rate_limit_deg_s: Option<f64>,
-    /// Optional first-order lag [s].
+    /// Optional first-order lag \[s\].
     #[serde(default)]
     pub time_constant_s: Option<f64>,
 }
@@ -34,12 +34,12 @@ pub struct FinFile {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PropellerFile {
-    /// Amplitude limit [rpm].
+    /// Amplitude limit \[rpm\].
     pub limit_rpm: f64,
     /// Optional rate limit [rpm/s].
     #[serde(default)]
     pub rate_limit_rpm_s: Option<f64>,
-    /// Optional first-order lag [s].
+    /// Optional first-order lag \[s\].
     #[serde(default)]
     pub time_constant_s: Option<f64>,
 }

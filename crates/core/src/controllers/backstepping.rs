@@ -27,13 +27,13 @@ use crate::vehicles::ParamError;
 pub struct NominalPitchModel {
     /// J = I_yy − M_q̇ > 0 [kg·m²]. REMUS: 3.45 + 4.88 = 8.33.
     pub inertia: f64,
-    /// M_uw (combined, with the Munk moment) [kg]. REMUS: 24.0.
+    /// M_uw (combined, with the Munk moment) \[kg\]. REMUS: 24.0.
     pub m_uw: f64,
     /// M_uq − m x_g [kg·m/rad]. REMUS: −2.0.
     pub m_uq: f64,
     /// M_q|q| [kg·m²/rad²]. REMUS: −188.
     pub m_qq: f64,
-    /// M_w|w| [kg]. REMUS: 3.18.
+    /// M_w|w| \[kg\]. REMUS: 3.18.
     pub m_ww: f64,
     /// m·z_g [kg·m]. REMUS: 30.48 × 0.0196 = 0.597.
     pub m_zg: f64,
@@ -124,9 +124,9 @@ pub struct BacksteppingGains {
     pub k2: f64,
     /// k₃ > 0 [1/s]. Default 3.
     pub k3: f64,
-    /// Pitch-command limit [rad] (smooth). Default 0.5.
+    /// Pitch-command limit \[rad\] (smooth). Default 0.5.
     pub theta_max: f64,
-    /// Stern-plane limit [rad]. Default 20°.
+    /// Stern-plane limit \[rad\]. Default 20°.
     pub fin_limit: f64,
     /// Floor on u [m/s]. Default 0.5.
     pub u_floor: f64,
@@ -168,19 +168,19 @@ impl BacksteppingGains {
 /// Telemetry of [`Backstepping`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BacksteppingDiagnostics {
-    /// x₁ = z − z_d [m].
+    /// x₁ = z − z_d \[m\].
     pub x1: f64,
-    /// x₂ = θ − α₁ [rad].
+    /// x₂ = θ − α₁ \[rad\].
     pub x2: f64,
     /// x₃ = q − α₂ [rad/s].
     pub x3: f64,
-    /// α₁ [rad].
+    /// α₁ \[rad\].
     pub alpha1: f64,
     /// α₂ [rad/s].
     pub alpha2: f64,
     /// τ_q [N·m].
     pub tau_q: f64,
-    /// δs before the limit [rad].
+    /// δs before the limit \[rad\].
     pub delta_s_unsat: f64,
 }
 

@@ -19,7 +19,7 @@ pub struct DepthPidGains {
     pub kp_z: f64,
     /// Depth → pitch integral gain [rad/(m·s)].
     pub ki_z: f64,
-    /// Pitch-command limit [rad].
+    /// Pitch-command limit \[rad\].
     pub theta_max: f64,
     /// Pitch → stern plane proportional gain [rad/rad].
     pub kp_theta: f64,
@@ -30,7 +30,7 @@ pub struct DepthPidGains {
     pub kp_psi: f64,
     /// Yaw rate → rudder gain [rad/(rad/s)].
     pub kd_psi: f64,
-    /// Stern-plane and rudder command limit [rad].
+    /// Stern-plane and rudder command limit \[rad\].
     pub fin_limit: f64,
 }
 
@@ -67,7 +67,7 @@ impl DepthPidGains {
 /// Telemetry of [`DepthPid`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DepthPidDiagnostics {
-    /// Pitch command θ_c [rad].
+    /// Pitch command θ_c \[rad\].
     pub theta_cmd: f64,
     /// Depth-error integral [m·s].
     pub z_int: f64,

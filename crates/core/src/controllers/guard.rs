@@ -17,23 +17,23 @@ use crate::vehicles::ParamError;
 pub struct GuardSettings {
     /// dt outside [nominal/ratio, nominal·ratio] is refused (`HeldBadDt`) [-]; default 10.
     pub dt_ratio: f64,
-    /// A depth reading bitwise unchanged for this long [s] is suspect; default 0.3 s.
+    /// A depth reading bitwise unchanged for this long \[s\] is suspect; default 0.3 s.
     pub frozen_depth_time: f64,
     /// … and is declared frozen when the other sensors say the depth should have moved by
-    /// more than this [m] meanwhile (so a steady, quantized sensor is not a false alarm);
+    /// more than this \[m\] meanwhile (so a steady, quantized sensor is not a false alarm);
     /// default 0.01 m.
     pub frozen_depth_margin: f64,
     /// An attitude, rate or velocity reading (all three components) bitwise unchanged for
-    /// this long [s] is suspect; default 0.5 s.
+    /// this long \[s\] is suspect; default 0.5 s.
     pub frozen_time: f64,
     /// A frozen attitude is declared when the rates integrate to a change of any Euler angle
-    /// by more than this [rad]; default 0.01 rad.
+    /// by more than this \[rad\]; default 0.01 rad.
     pub frozen_attitude_margin: f64,
     /// Frozen rates are declared when the attitude moved differently from what they
-    /// integrate to, by more than this [rad] in any Euler angle; default 0.01 rad.
+    /// integrate to, by more than this \[rad\] in any Euler angle; default 0.01 rad.
     pub frozen_rates_margin: f64,
     /// A frozen velocity is declared when the depth moved differently from what it and the
-    /// attitude integrate to, by more than this [m] (above the depth sensor's noise);
+    /// attitude integrate to, by more than this \[m\] (above the depth sensor's noise);
     /// default 0.05 m.
     pub frozen_velocity_margin: f64,
 }
@@ -177,7 +177,7 @@ pub struct InputGuard {
 }
 
 impl InputGuard {
-    /// A guard for a controller run every `nominal_dt` [s].
+    /// A guard for a controller run every `nominal_dt` \[s\].
     pub fn new(settings: GuardSettings, nominal_dt: f64) -> Result<Self, ParamError> {
         settings.validate()?;
         ParamError::positive("nominal_dt", nominal_dt)?;

@@ -32,13 +32,13 @@ use crate::vehicles::ParamError;
 /// The nominal yaw model the laws invert, taken from the vehicle by the simulator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct YawModel {
-    /// I_z − N_ṙ: yaw inertia with added mass [kg·m²] (M[5][5] of the vehicle).
+    /// I_z − N_ṙ: yaw inertia with added mass [kg·m²] (M\[5\]\[5\] of the vehicle).
     pub inertia: f64,
     /// Linear yaw damping per unit speed N_ur [kg·m/rad] (N = N_ur·u·r; negative when damped).
     pub n_ur: f64,
     /// Rudder yaw-moment coefficient N_uuδr [kg/rad]; its sign is the rudder's sign.
     pub n_uu_delta_r: f64,
-    /// Rudder limit [rad].
+    /// Rudder limit \[rad\].
     pub rudder_limit: f64,
 }
 
@@ -239,11 +239,11 @@ impl HeadingSettings {
 /// Telemetry of the heading channel (the same columns for every law).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HeadingDiagnostics {
-    /// Heading error ssa(ψ − ψ_d) [rad] (ψ_d of the reference model for `ismc`).
+    /// Heading error ssa(ψ − ψ_d) \[rad\] (ψ_d of the reference model for `ismc`).
     pub psi_error: f64,
     /// The yaw rate the law asks for [rad/s]: r_d (pid), α₁ (backstepping), v_r (ismc).
     pub r_ref: f64,
-    /// Rudder before the limit [rad].
+    /// Rudder before the limit \[rad\].
     pub delta_r_unsat: f64,
 }
 
@@ -260,7 +260,7 @@ impl HeadingDiagnostics {
 /// One step's rudder command.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HeadingOutput {
-    /// Rudder command within the limit [rad].
+    /// Rudder command within the limit \[rad\].
     pub delta_r: f64,
     /// Telemetry.
     pub diagnostics: HeadingDiagnostics,
@@ -317,7 +317,7 @@ impl HeadingController {
         self.last = HeadingOutput::default();
     }
 
-    /// One control period of length `dt` [s]: total, like [`super::Controller::step`].
+    /// One control period of length `dt` \[s\]: total, like [`super::Controller::step`].
     pub fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> HeadingOutput {
         if let Some(health) = check_inputs(m, r, dt) {
             return HeadingOutput {

@@ -26,19 +26,19 @@ pub struct LqrPoint {
     /// State feedback K on [w − w_ff, q, e_z, θ − θ_ff, ξ] [rad·s/m, rad·s/rad, rad/m, rad/rad,
     /// rad/(m·s)].
     pub k: [f64; 5],
-    /// Level-flight trim θ₀ [rad].
+    /// Level-flight trim θ₀ \[rad\].
     pub theta_trim: f64,
     /// Level-flight trim w₀ [m/s].
     pub w_trim: f64,
-    /// Level-flight trim δs₀ [rad].
+    /// Level-flight trim δs₀ \[rad\].
     pub delta_s_trim: f64,
     /// ∂θ/∂W of the trim family [rad·s/m].
     pub theta_per_dive_rate: f64,
-    /// ∂w/∂W of the trim family [1].
+    /// ∂w/∂W of the trim family \[1\].
     pub w_per_dive_rate: f64,
     /// ∂δs/∂W of the trim family [rad·s/m].
     pub delta_s_per_dive_rate: f64,
-    /// Clamp e_max on the depth error fed back [m].
+    /// Clamp e_max on the depth error fed back \[m\].
     pub depth_error_max: f64,
 }
 
@@ -77,7 +77,7 @@ pub enum AntiWindup {
     Conditional,
     /// ξ̇ = e_z − (δs − δs_unsat)/(k_ξ·T_t): the saturation excess bleeds the integral.
     BackCalculation {
-        /// Tracking time constant T_t [s].
+        /// Tracking time constant T_t \[s\].
         tracking_time: f64,
     },
 }
@@ -89,7 +89,7 @@ pub struct LqrGains {
     pub schedule: [LqrPoint; LQR_MAX_SPEEDS],
     /// Number of design points (1 to [`LQR_MAX_SPEEDS`]).
     pub len: usize,
-    /// Stern-plane limit [rad].
+    /// Stern-plane limit \[rad\].
     pub fin_limit: f64,
     /// |ξ| limit [m·s].
     pub integral_limit: f64,
@@ -197,13 +197,13 @@ impl LqrGains {
 /// Telemetry of [`Lqr`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct LqrDiagnostics {
-    /// z − z_d [m].
+    /// z − z_d \[m\].
     pub x1: f64,
-    /// θ_ff: the pitch the feed-forward expects [rad].
+    /// θ_ff: the pitch the feed-forward expects \[rad\].
     pub theta_ff: f64,
     /// The integral ξ of the depth error [m·s].
     pub xi: f64,
-    /// δs before the limit [rad].
+    /// δs before the limit \[rad\].
     pub delta_s_unsat: f64,
     /// The speed the schedule was read at (u_r held to the table) [m/s].
     pub u_sched: f64,

@@ -72,7 +72,7 @@ controllers! {
 /// What the controller is told each control period.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Measurement {
-    /// Time of the measurement [s].
+    /// Time of the measurement \[s\].
     pub t: f64,
     /// Measured η [m, rad].
     pub eta: Vector6<f64>,
@@ -84,7 +84,7 @@ pub struct Measurement {
 }
 
 impl Measurement {
-    /// A measurement in still water: u_r = ν[0].
+    /// A measurement in still water: u_r = ν\[0\].
     pub fn still_water(t: f64, eta: Vector6<f64>, nu: Vector6<f64>) -> Self {
         Self {
             t,
@@ -108,11 +108,11 @@ impl Measurement {
 pub struct Reference {
     /// [z_d, ż_d, z̈_d, z⃛_d] [m, m/s, m/s², m/s³].
     pub z_d: [f64; 4],
-    /// Desired heading ψ_d [rad].
+    /// Desired heading ψ_d \[rad\].
     pub psi_d: f64,
     /// Desired yaw rate ψ̇_d and its derivative ψ̈_d [rad/s, rad/s²] (0 for a constant heading).
     pub r_d: [f64; 2],
-    /// Desired propeller speed [rpm].
+    /// Desired propeller speed \[rpm\].
     pub n_d: f64,
 }
 
@@ -197,8 +197,8 @@ impl<D: Copy> ControlOutput<D> {
         Self { health, ..self }
     }
 
-    /// A fresh output of a depth controller: stern plane `delta_s` [rad], the rudder left at
-    /// 0 for the heading channel beside it, propeller `n` [rpm] passed through.
+    /// A fresh output of a depth controller: stern plane `delta_s` \[rad\], the rudder left at
+    /// 0 for the heading channel beside it, propeller `n` \[rpm\] passed through.
     pub fn depth(delta_s: f64, n: f64, diagnostics: D) -> Self {
         Self {
             command: Actuators {
@@ -216,7 +216,7 @@ impl<D: Copy> ControlOutput<D> {
 pub trait Controller {
     /// Its diagnostics.
     type Diagnostics: Diagnostics;
-    /// One control period of length `dt` [s].
+    /// One control period of length `dt` \[s\].
     fn step(
         &mut self,
         measurement: &Measurement,
@@ -238,10 +238,10 @@ pub fn check_inputs(measurement: &Measurement, reference: &Reference, dt: f64) -
     }
 }
 
-/// Shortest control period any controller accepts [s] (the simulator's guard narrows the
+/// Shortest control period any controller accepts \[s\] (the simulator's guard narrows the
 /// band further, to within a factor of its nominal period Ts).
 pub const MIN_DT: f64 = 1e-6;
-/// Longest control period any controller accepts [s]: a depth loop updated more rarely than
+/// Longest control period any controller accepts \[s\]: a depth loop updated more rarely than
 /// this is open loop, and a longer dt would let one step's integrator increment overflow.
 pub const MAX_DT: f64 = 10.0;
 

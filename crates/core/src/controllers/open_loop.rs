@@ -9,7 +9,7 @@ pub const OPEN_LOOP_MAX_SEGMENTS: usize = 32;
 /// From `t_start` on (until the next segment), command `command`.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct OpenLoopSegment {
-    /// Start time [s].
+    /// Start time \[s\].
     pub t_start: f64,
     /// Command held from `t_start`.
     pub command: Actuators,

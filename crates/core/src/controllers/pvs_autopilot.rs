@@ -60,7 +60,7 @@ pub struct PvsAutopilotGains {
     pub omega_z: f64,
     /// Outer-loop depth → pitch proportional gain K_pz [rad/m]. PVS `Kp_z = 0.1`.
     pub kp_z: f64,
-    /// Outer-loop integral time T_z [s]. PVS `T_z = 100.0`.
+    /// Outer-loop integral time T_z \[s\]. PVS `T_z = 100.0`.
     pub t_z: f64,
     /// Pitch proportional gain K_pθ [rad/rad]. PVS `Kp_theta = 5.0`.
     pub kp_theta: f64,
@@ -70,7 +70,7 @@ pub struct PvsAutopilotGains {
     pub ki_theta: f64,
     /// Heave-velocity feedback gain K_w [rad/(m/s)]. PVS `K_w = 5.0`.
     pub k_w: f64,
-    /// Nomoto time constant T [s]. PVS `T_nomoto = T_yaw = 1`.
+    /// Nomoto time constant T \[s\]. PVS `T_nomoto = T_yaw = 1`.
     pub t_nomoto: f64,
     /// Nomoto gain K [1/s]. PVS `K_nomoto = 5.0/20.0` ("r_max / delta_max").
     pub k_nomoto: f64,
@@ -201,16 +201,16 @@ impl PvsAutopilotGains {
 /// reference file `pvs_remus100_depth_vert.csv`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct PvsAutopilotDiagnostics {
-    /// Low-pass filtered depth reference z_d [m] *after* this step's filter update (the value
+    /// Low-pass filtered depth reference z_d \[m\] *after* this step's filter update (the value
     /// the control law uses).
     pub z_d: f64,
-    /// Pitch command θ_d [rad] of the outer loop, this step.
+    /// Pitch command θ_d \[rad\] of the outer loop, this step.
     pub theta_d: f64,
     /// Depth-error integral z_int [m·s] *before* this step's update (the value used).
     pub z_int: f64,
     /// Pitch-error integral θ_int [rad·s] before this step's update.
     pub theta_int: f64,
-    /// Reference-model heading ψ_d [rad] before this step's update.
+    /// Reference-model heading ψ_d \[rad\] before this step's update.
     pub psi_d: f64,
     /// Reference-model yaw rate r_d [rad/s] before this step's update.
     pub r_d: f64,
@@ -220,7 +220,7 @@ pub struct PvsAutopilotDiagnostics {
     pub e_psi_int: f64,
     /// Sliding surface σ [rad/s] this step.
     pub sigma: f64,
-    /// Stern-plane angle δs [rad] of the peer's control law *before* the sign flip (the
+    /// Stern-plane angle δs \[rad\] of the peer's control law *before* the sign flip (the
     /// command is −δs).
     pub delta_s_law: f64,
 }
@@ -266,8 +266,8 @@ struct State {
 }
 
 /// The PVS depth (successive loop closure) and heading (integral SMC) autopilot. Takes
-/// z_ref = `reference.z_d[0]` [m], ψ_ref = `reference.psi_d` [rad] and the propeller speed
-/// `reference.n_d` [rpm].
+/// z_ref = `reference.z_d[0]` \[m\], ψ_ref = `reference.psi_d` \[rad\] and the propeller speed
+/// `reference.n_d` \[rpm\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PvsAutopilot {
     gains: PvsAutopilotGains,

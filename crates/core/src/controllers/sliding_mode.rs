@@ -35,9 +35,9 @@ pub struct SlidingModeGains {
     pub eta: f64,
     /// Boundary-layer width Φ > 0 [rad/s]. Default 0.1.
     pub boundary_layer: f64,
-    /// Pitch-command limit [rad] (smooth). Default 0.5.
+    /// Pitch-command limit \[rad\] (smooth). Default 0.5.
     pub theta_max: f64,
-    /// Stern-plane limit [rad]. Default 20°.
+    /// Stern-plane limit \[rad\]. Default 20°.
     pub fin_limit: f64,
     /// Floor on u [m/s]. Default 0.5.
     pub u_floor: f64,
@@ -83,15 +83,15 @@ impl SlidingModeGains {
 /// Telemetry of [`SlidingMode`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SlidingModeDiagnostics {
-    /// z − z_d [m].
+    /// z − z_d \[m\].
     pub x1: f64,
-    /// θ_c [rad].
+    /// θ_c \[rad\].
     pub theta_c: f64,
     /// s [rad/s].
     pub s: f64,
     /// τ_q [N·m].
     pub tau_q: f64,
-    /// δs before the limit [rad].
+    /// δs before the limit \[rad\].
     pub delta_s_unsat: f64,
 }
 

@@ -47,18 +47,18 @@ pub const MAX_CROSSFLOW_STRIPS: u32 = 1000;
     serde(deny_unknown_fields)
 )]
 pub struct FossenParams {
-    /// Hull length L [m]; the spheroid's major semi-axis is a = L/2. PVS `self.L = 1.6`.
+    /// Hull length L \[m\]; the spheroid's major semi-axis is a = L/2. PVS `self.L = 1.6`.
     pub length: f64,
-    /// Hull diameter D [m]; the minor semi-axis is b = D/2. PVS `self.diam = 0.19`.
+    /// Hull diameter D \[m\]; the minor semi-axis is b = D/2. PVS `self.diam = 0.19`.
     pub diameter: f64,
     /// Water density ρ [kg/m³]. PVS `self.rho = 1026` (the same literal is hard-coded inside
     /// `gnc.forceLiftDrag` and `gnc.crossFlowDrag`; here one value serves all three).
     pub rho: f64,
     /// Acceleration of gravity g [m/s²]; W = m·g. PVS `g = 9.81`.
     pub gravity: f64,
-    /// Centre of gravity w.r.t. the CO, r_bg [m]. PVS `self.r_bg = [0, 0, 0.02]`.
+    /// Centre of gravity w.r.t. the CO, r_bg \[m\]. PVS `self.r_bg = [0, 0, 0.02]`.
     pub r_bg: [f64; 3],
-    /// Centre of buoyancy w.r.t. the CO, r_bb [m]. PVS `self.r_bb = [0, 0, 0]`.
+    /// Centre of buoyancy w.r.t. the CO, r_bb \[m\]. PVS `self.r_bb = [0, 0, 0]`.
     pub r_bb: [f64; 3],
     /// Hull drag coefficient C_d on the frontal area π·b² [-]; the lift/drag model's parasitic
     /// drag is CD_0 = C_d·π·b²/S. PVS `Cd = 0.42`, from B. Allen, W. S. Vorus, T. Prestero,
@@ -78,19 +78,19 @@ pub struct FossenParams {
     /// Number of strips n of the cross-flow integral; the peer evaluates n + 1 points from
     /// x = −L/2 to +L/2, each with weight dx = L/n. PVS `gnc.crossFlowDrag`: `n = 20`.
     pub crossflow_strips: u32,
-    /// Rudder area A_r [m²]. PVS `self.A_r = 2 * S_fin` with `S_fin = 0.00665`.
+    /// Rudder area A_r \[m²\]. PVS `self.A_r = 2 * S_fin` with `S_fin = 0.00665`.
     pub rudder_area: f64,
-    /// Stern-plane area A_s [m²]. PVS `self.A_s = 2 * S_fin` with `S_fin = 0.00665`.
+    /// Stern-plane area A_s \[m²\]. PVS `self.A_s = 2 * S_fin` with `S_fin = 0.00665`.
     pub stern_plane_area: f64,
     /// Rudder lift coefficient C_L,δr [1/rad]. PVS `self.CL_delta_r = 0.5`.
     pub cl_rudder: f64,
     /// Stern-plane lift coefficient C_L,δs [1/rad]. PVS `self.CL_delta_s = 0.7`.
     pub cl_stern_plane: f64,
-    /// Rudder x-position x_r [m]. PVS `self.x_r = -a` = −L/2.
+    /// Rudder x-position x_r \[m\]. PVS `self.x_r = -a` = −L/2.
     pub x_rudder: f64,
-    /// Stern-plane x-position x_s [m]. PVS `self.x_s = -a` = −L/2.
+    /// Stern-plane x-position x_s \[m\]. PVS `self.x_s = -a` = −L/2.
     pub x_stern_plane: f64,
-    /// Propeller diameter D_prop [m]. PVS `D_prop = 0.14` ("5.5 inches").
+    /// Propeller diameter D_prop \[m\]. PVS `D_prop = 0.14` ("5.5 inches").
     pub propeller_diameter: f64,
     /// Thrust deduction number t: the hull feels (1 − t)·X_prop [-]. PVS `t_prop = 0.1`.
     pub thrust_deduction: f64,
@@ -112,14 +112,14 @@ pub struct FossenParams {
     /// Divisor of the propeller roll torque: K = K_prop / this [-]. PVS `K_prop / 10`
     /// ("scaled down by a factor of 10 to match exp. results").
     pub roll_torque_divisor: f64,
-    /// Linear damping time constant in surge T_surge [s]: D11 = M11/T_surge. PVS `T_surge = 20`.
+    /// Linear damping time constant in surge T_surge \[s\]: D11 = M11/T_surge. PVS `T_surge = 20`.
     pub t_surge: f64,
-    /// Linear damping time constant in sway T_sway [s]: D22 = M22/T_sway. PVS `T_sway = 20`.
+    /// Linear damping time constant in sway T_sway \[s\]: D22 = M22/T_sway. PVS `T_sway = 20`.
     pub t_sway: f64,
-    /// Linear damping time constant in heave T_heave [s]: D33 = M33/T_heave.
+    /// Linear damping time constant in heave T_heave \[s\]: D33 = M33/T_heave.
     /// PVS `T_heave = T_sway` ("equal for a cylinder-shaped AUV").
     pub t_heave: f64,
-    /// Linear damping time constant in yaw T_yaw [s]: D66 = M66/T_yaw. PVS `T_yaw = 1`.
+    /// Linear damping time constant in yaw T_yaw \[s\]: D66 = M66/T_yaw. PVS `T_yaw = 1`.
     pub t_yaw: f64,
     /// Relative damping ratio in roll ζ_p: D44 = M44·2·ζ_p·ω_roll [-]. PVS `zeta_roll = 0.3`.
     pub zeta_roll: f64,
@@ -128,15 +128,15 @@ pub struct FossenParams {
     /// Fade rate k of the surge and sway linear damping: D11, D22 × exp(−k·U_r) [s/m].
     /// PVS `math.exp(-3*U_r)` ("vanish at high speed where quadratic drag and lift dominate").
     pub damping_fade_rate: f64,
-    /// Rudder amplitude limit on the *actual* rudder angle [deg]. PVS `deltaMax_r = 15 * D2R`.
+    /// Rudder amplitude limit on the *actual* rudder angle \[deg\]. PVS `deltaMax_r = 15 * D2R`.
     pub rudder_limit_deg: f64,
-    /// Stern-plane amplitude limit on the actual angle [deg]. PVS `deltaMax_s = 15 * D2R`.
+    /// Stern-plane amplitude limit on the actual angle \[deg\]. PVS `deltaMax_s = 15 * D2R`.
     pub stern_plane_limit_deg: f64,
-    /// Propeller speed limit on the actual speed [rpm]. PVS `nMax = 1525`.
+    /// Propeller speed limit on the actual speed \[rpm\]. PVS `nMax = 1525`.
     pub n_max: f64,
-    /// Rudder and stern-plane first-order lag time constant [s]. PVS `T_delta = 0.1`.
+    /// Rudder and stern-plane first-order lag time constant \[s\]. PVS `T_delta = 0.1`.
     pub fin_time_constant: f64,
-    /// Propeller first-order lag time constant [s]. PVS `T_n = 1.0`.
+    /// Propeller first-order lag time constant \[s\]. PVS `T_n = 1.0`.
     pub propeller_time_constant: f64,
 }
 
@@ -192,7 +192,7 @@ impl FossenParams {
 pub struct FossenCurrent {
     /// Current speed V_c [m/s].
     pub speed: f64,
-    /// Direction β_c [rad] the current flows *towards*, clockwise from north (PVS `beta_c`,
+    /// Direction β_c \[rad\] the current flows *towards*, clockwise from north (PVS `beta_c`,
     /// given in degrees to its constructor and stored in radians).
     pub direction: f64,
 }
@@ -486,12 +486,12 @@ impl Fossen {
         &self.params
     }
 
-    /// Mass m [kg] of the spheroid (30.48 kg for the peer's REMUS 100).
+    /// Mass m \[kg\] of the spheroid (30.48 kg for the peer's REMUS 100).
     pub fn mass(&self) -> f64 {
         self.mass
     }
 
-    /// Weight W = buoyancy B [N].
+    /// Weight W = buoyancy B \[N\].
     pub fn weight(&self) -> f64 {
         self.weight
     }
@@ -520,8 +520,8 @@ impl Fossen {
         ]
     }
 
-    /// Propeller force X_prop [N] and torque K_prop [N·m] (before the thrust deduction and the
-    /// torque divisor) at propeller speed `n` [rpm] and advance speed V_a [m/s] (PVS `dynamics`):
+    /// Propeller force X_prop \[N\] and torque K_prop [N·m] (before the thrust deduction and the
+    /// torque divisor) at propeller speed `n` \[rpm\] and advance speed V_a [m/s] (PVS `dynamics`):
     /// for n > 0, X = ρD⁴(K_T0·|n|n + (K_Tmax − K_T0)/J_max·(V_a/D)·|n|) with n in rps, and K
     /// alike with ρD⁵ and K_Q; else (reverse, braking) X = ρD⁴K_T0·|n|n and K = ρD⁵K_Q0·|n|n.
     pub fn propeller(&self, n: f64, v_a: f64) -> (f64, f64) {
@@ -829,7 +829,7 @@ impl RigidBodyModel for Fossen {
         &self.actuators
     }
 
-    /// Net propeller thrust (1 − t)·X_prop [N] at advance speed (1 − w)·|u|.
+    /// Net propeller thrust (1 − t)·X_prop \[N\] at advance speed (1 − w)·|u|.
     fn thrust(&self, u: f64, a: &Actuators) -> f64 {
         let p = &self.params;
         let n = peer_saturate(a.n, p.n_max);

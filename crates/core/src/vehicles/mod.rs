@@ -55,7 +55,7 @@ pub trait RigidBodyModel {
     }
     /// The actuators of this vehicle.
     fn actuators(&self) -> &ActuatorSet;
-    /// Propeller thrust [N] at surge speed `u` [m/s] for actuator positions `a` (for recording).
+    /// Propeller thrust \[N\] at surge speed `u` [m/s] for actuator positions `a` (for recording).
     fn thrust(&self, u: f64, a: &Actuators) -> f64;
     /// Stern-plane pitch-moment coefficient M_uuδs [kg/rad]: M = M_uuδs·u²·δs.
     fn m_uu_delta_s(&self) -> f64;
@@ -71,7 +71,7 @@ pub trait Plant {
     fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative;
     /// The actuators of the plant.
     fn actuators(&self) -> &ActuatorSet;
-    /// Propeller thrust [N] in state `x` (for recording).
+    /// Propeller thrust \[N\] in state `x` (for recording).
     fn thrust(&self, x: &PlantState) -> f64;
 }
 

@@ -27,7 +27,7 @@ use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 pub enum Propulsion {
     /// Prestero's constant propeller force and torque, independent of the rpm command.
     Constant {
-        /// X_prop [N].
+        /// X_prop \[N\].
         x_prop: f64,
         /// K_prop [N·m].
         k_prop: f64,
@@ -50,25 +50,25 @@ pub enum Propulsion {
     serde(deny_unknown_fields)
 )]
 pub struct PresteroParams {
-    /// Weight W [N].
+    /// Weight W \[N\].
     pub weight: f64,
-    /// Buoyancy B [N].
+    /// Buoyancy B \[N\].
     pub buoyancy: f64,
     /// Gravity g [m/s²]; mass m = W/g.
     pub gravity: f64,
-    /// Centre of gravity r_g = [x_g, y_g, z_g] [m].
+    /// Centre of gravity r_g = [x_g, y_g, z_g] \[m\].
     pub r_g: [f64; 3],
-    /// Centre of buoyancy r_b [m].
+    /// Centre of buoyancy r_b \[m\].
     pub r_b: [f64; 3],
     /// Moments of inertia about the origin [I_xx, I_yy, I_zz] [kg·m²].
     pub inertia: [f64; 3],
-    /// X_u̇ [kg].
+    /// X_u̇ \[kg\].
     pub x_udot: f64,
-    /// Y_v̇ [kg].
+    /// Y_v̇ \[kg\].
     pub y_vdot: f64,
     /// Y_ṙ [kg·m/rad].
     pub y_rdot: f64,
-    /// Z_ẇ [kg].
+    /// Z_ẇ \[kg\].
     pub z_wdot: f64,
     /// Z_q̇ [kg·m/rad].
     pub z_qdot: f64,
@@ -94,11 +94,11 @@ pub struct PresteroParams {
     pub z_qq: f64,
     /// K_p|p| [kg·m²/rad²].
     pub k_pp: f64,
-    /// M_w|w| [kg].
+    /// M_w|w| \[kg\].
     pub m_ww: f64,
     /// M_q|q| [kg·m²/rad²].
     pub m_qq: f64,
-    /// N_v|v| [kg].
+    /// N_v|v| \[kg\].
     pub n_vv: f64,
     /// N_r|r| [kg·m²/rad²].
     pub n_rr: f64,
@@ -110,11 +110,11 @@ pub struct PresteroParams {
     pub z_uw: f64,
     /// Combined Z_uq [kg/rad].
     pub z_uq: f64,
-    /// Combined M_uw [kg].
+    /// Combined M_uw \[kg\].
     pub m_uw: f64,
     /// Combined M_uq [kg·m/rad].
     pub m_uq: f64,
-    /// Combined N_uv [kg].
+    /// Combined N_uv \[kg\].
     pub n_uv: f64,
     /// Combined N_ur [kg·m/rad].
     pub n_ur: f64,
@@ -283,7 +283,7 @@ impl Prestero {
         &self.params
     }
 
-    /// Mass m = W/g [kg].
+    /// Mass m = W/g \[kg\].
     pub fn mass(&self) -> f64 {
         self.mass
     }
@@ -316,7 +316,7 @@ impl Prestero {
         )
     }
 
-    /// Potential energy U(η) [J] whose gradient along the motion is g(η): the work of weight
+    /// Potential energy U(η) \[J\] whose gradient along the motion is g(η): the work of weight
     /// and buoyancy, zero at level trim.
     pub fn potential_energy(&self, eta: &Vector6<f64>) -> f64 {
         let p = &self.params;
@@ -325,7 +325,7 @@ impl Prestero {
         -(p.weight - p.buoyancy) * eta[2] - moment_arm.z
     }
 
-    /// Propeller force and torque [N, N·m] at propeller speed `n` [rpm].
+    /// Propeller force and torque [N, N·m] at propeller speed `n` \[rpm\].
     pub fn propeller(&self, n: f64) -> (f64, f64) {
         match self.params.propulsion {
             Propulsion::Constant { x_prop, k_prop } => (x_prop, k_prop),
@@ -368,7 +368,7 @@ impl Prestero {
         )
     }
 
-    /// Kinetic energy ½ν_rᵀMν_r [J].
+    /// Kinetic energy ½ν_rᵀMν_r \[J\].
     pub fn kinetic_energy(&self, nu_r: &Vector6<f64>) -> f64 {
         0.5 * nu_r.dot(&(self.m * nu_r))
     }

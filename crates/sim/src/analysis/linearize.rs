@@ -135,7 +135,7 @@ fn partial(
     central(0.5 * h) * 2.0 - central(h)
 }
 
-/// A, B of the full model at `trim`, by [`partial`] with relative step `step`.
+/// A, B of the full model at `trim`, by `partial` (central differences) with relative step `step`.
 pub fn full_at(vehicle: &VehicleModel, trim: &Trim, step: f64) -> LinearModel {
     let plant = SixDof::new(vehicle.clone());
     let (s0, u0) = pack(&trim.state());

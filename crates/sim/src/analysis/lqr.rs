@@ -34,15 +34,15 @@ pub struct LqrDesign {
     /// …, 2.2. Speeds without a trim (e.g. beyond the propeller) are left out of the
     /// schedule; at least one must trim.
     pub speeds: Vec<f64>,
-    /// Stern-plane limit [rad]. Default: the vehicle's (45° if unlimited).
+    /// Stern-plane limit \[rad\]. Default: the vehicle's (45° if unlimited).
     pub fin_limit: Option<f64>,
     /// Pitch excursion from trim that a clamped depth error may command in a steady dive
-    /// [rad]; sets e_max at each speed. Default 0.35.
+    /// \[rad\]; sets e_max at each speed. Default 0.35.
     pub pitch_max: f64,
     /// |ξ| limit [m·s]. Default 30.
     pub integral_limit: f64,
     /// `{ kind = "conditional" }` (default) or `{ kind = "back-calculation",
-    /// tracking_time = T }` [s].
+    /// tracking_time = T }` \[s\].
     pub anti_windup: AntiWindup,
 }
 
@@ -262,7 +262,7 @@ pub fn design_at(
 }
 
 /// The `lqr` gains for `vehicle` (its 6-DOF model with `buoyancy_delta` added, 0 for the
-/// nominal vehicle) at controller period `ts` [s].
+/// nominal vehicle) at controller period `ts` \[s\].
 pub fn design(
     vehicle: &VehicleModel,
     buoyancy_delta: f64,

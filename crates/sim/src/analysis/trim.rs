@@ -15,7 +15,7 @@ use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::{Plant, Propulsion, RigidBodyModel, SixDof};
 use serde::Serialize;
 
-/// The largest residual max|r| [SI] a trim is accepted with.
+/// The largest residual max|r| \[SI\] a trim is accepted with.
 pub const TRIM_TOLERANCE: f64 = 1e-9;
 /// Newton iterations before giving up.
 pub const MAX_ITERATIONS: usize = 100;
@@ -27,7 +27,7 @@ pub struct TrimSpec {
     pub speed: f64,
     /// Dive rate W = ż [m/s] (positive down).
     pub dive_rate: f64,
-    /// Buoyancy added to the vehicle's own B [N] (positive = more buoyant), at the body
+    /// Buoyancy added to the vehicle's own B \[N\] (positive = more buoyant), at the body
     /// origin (as [`Environment::buoyancy_delta`]).
     pub buoyancy_delta: f64,
 }
@@ -39,21 +39,21 @@ pub struct Trim {
     pub speed: f64,
     /// W = ż [m/s].
     pub dive_rate: f64,
-    /// The buoyancy added to the vehicle's B [N].
+    /// The buoyancy added to the vehicle's B \[N\].
     pub buoyancy_delta: f64,
-    /// Pitch θ [rad] (positive nose up).
+    /// Pitch θ \[rad\] (positive nose up).
     pub theta: f64,
     /// Heave w [m/s].
     pub w: f64,
-    /// Stern plane δs [rad].
+    /// Stern plane δs \[rad\].
     pub delta_s: f64,
-    /// Propeller speed [rpm]: solved for an rpm-driven propeller; for a constant-thrust
+    /// Propeller speed \[rpm\]: solved for an rpm-driven propeller; for a constant-thrust
     /// vehicle it has no effect and is 0.
     pub n: f64,
-    /// Propeller thrust [N]: the vehicle's at `n`, or for a constant-thrust vehicle the thrust
+    /// Propeller thrust \[N\]: the vehicle's at `n`, or for a constant-thrust vehicle the thrust
     /// steady flight needs (the vehicle's own constant thrust plus [`Self::thrust_deficit`]).
     pub thrust: f64,
-    /// Constant-thrust vehicles: the thrust beyond the vehicle's own needed at this speed [N]
+    /// Constant-thrust vehicles: the thrust beyond the vehicle's own needed at this speed \[N\]
     /// (0 at the vehicle's natural speed). Always 0 for rpm propellers.
     pub thrust_deficit: f64,
     /// Whether the thrust is constant (not set by the rpm).
@@ -96,18 +96,18 @@ pub enum NoTrim {
     },
     /// Steady flight needs more stern plane than the vehicle has.
     FinLimit {
-        /// The δs steady flight would need [rad].
+        /// The δs steady flight would need \[rad\].
         delta_s: f64,
-        /// The stern-plane limit [rad].
+        /// The stern-plane limit \[rad\].
         limit: f64,
-        /// The pitch of that solution [rad].
+        /// The pitch of that solution \[rad\].
         theta: f64,
     },
     /// Steady flight needs more propeller speed than the vehicle has.
     PropellerLimit {
         /// The rpm steady flight would need.
         n: f64,
-        /// The propeller limit [rpm].
+        /// The propeller limit \[rpm\].
         limit: f64,
     },
     /// Newton's method did not reach the tolerance.
@@ -116,7 +116,7 @@ pub enum NoTrim {
         iterations: usize,
         /// The best residual reached.
         residual: f64,
-        /// δs at the best iterate [rad] (a value far beyond the fin limit means no trim).
+        /// δs at the best iterate \[rad\] (a value far beyond the fin limit means no trim).
         delta_s: f64,
     },
 }
@@ -329,7 +329,7 @@ pub struct TrimRequest {
     pub speed: Option<f64>,
     /// W [m/s]; default 0.
     pub dive_rate: Option<f64>,
-    /// The total buoyancy error B − W [N]; default the scenario's `vehicle.buoyancy_error_n`.
+    /// The total buoyancy error B − W \[N\]; default the scenario's `vehicle.buoyancy_error_n`.
     pub buoyancy_error: Option<f64>,
 }
 

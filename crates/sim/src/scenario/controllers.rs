@@ -24,15 +24,15 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SegmentFile {
-    /// Start time [s].
+    /// Start time \[s\].
     pub t: f64,
-    /// Stern plane [deg].
+    /// Stern plane \[deg\].
     #[serde(default)]
     pub delta_s_deg: f64,
-    /// Rudder [deg].
+    /// Rudder \[deg\].
     #[serde(default)]
     pub delta_r_deg: f64,
-    /// Propeller [rpm].
+    /// Propeller \[rpm\].
     #[serde(default)]
     pub rpm: f64,
 }
@@ -139,9 +139,9 @@ pub struct ControllerContext<'a> {
     /// The vehicle: the peer's autopilot takes its rudder and stern-plane signs, `lqr` is
     /// designed on it.
     pub vehicle: &'a crate::vehicle::VehicleModel,
-    /// Buoyancy added to the vehicle for an `lqr` design [N].
+    /// Buoyancy added to the vehicle for an `lqr` design \[N\].
     pub buoyancy_delta: f64,
-    /// Controller period [s].
+    /// Controller period \[s\].
     pub ts: f64,
 }
 

@@ -123,14 +123,14 @@ pub enum KinematicsKind {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FinOverride {
-    /// Amplitude limit [deg].
+    /// Amplitude limit \[deg\].
     pub limit_deg: Option<f64>,
     /// `true` removes the amplitude limit (the paper states none).
     #[serde(default)]
     pub unlimited: bool,
     /// Rate limit [deg/s].
     pub rate_limit_deg_s: Option<f64>,
-    /// First-order lag [s].
+    /// First-order lag \[s\].
     pub time_constant_s: Option<f64>,
 }
 
@@ -147,7 +147,7 @@ pub struct VehicleSection {
     pub plant: PlantKind,
     /// Options of the reduced diving model (with `plant = "diving"`).
     pub diving: Option<DivingSection>,
-    /// Buoyancy minus weight [N] added to the vehicle file's B (a ballast error). Default 0.
+    /// Buoyancy minus weight \[N\] added to the vehicle file's B (a ballast error). Default 0.
     #[serde(default)]
     pub buoyancy_error_n: f64,
     /// Stern-plane overrides.
@@ -162,17 +162,17 @@ pub struct VehicleSection {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct InitialSection {
-    /// North [m].
+    /// North \[m\].
     pub x: f64,
-    /// East [m].
+    /// East \[m\].
     pub y: f64,
-    /// Depth, positive down [m].
+    /// Depth, positive down \[m\].
     pub z: f64,
-    /// Roll [deg].
+    /// Roll \[deg\].
     pub phi_deg: f64,
-    /// Pitch, nose up positive [deg].
+    /// Pitch, nose up positive \[deg\].
     pub theta_deg: f64,
-    /// Heading [deg].
+    /// Heading \[deg\].
     pub psi_deg: f64,
     /// Surge [m/s].
     pub u: f64,
@@ -186,11 +186,11 @@ pub struct InitialSection {
     pub q_deg_s: f64,
     /// Yaw rate [deg/s].
     pub r_deg_s: f64,
-    /// Stern plane [deg].
+    /// Stern plane \[deg\].
     pub delta_s_deg: f64,
-    /// Rudder [deg].
+    /// Rudder \[deg\].
     pub delta_r_deg: f64,
-    /// Propeller [rpm].
+    /// Propeller \[rpm\].
     pub n_rpm: f64,
 }
 
@@ -212,13 +212,13 @@ pub struct ControllerFile {
 pub struct ReferenceSection {
     /// Desired depth z_d(t).
     pub depth: DepthTrajectory,
-    /// Desired constant heading [deg]. Default: the initial heading (or see `heading`).
+    /// Desired constant heading \[deg\]. Default: the initial heading (or see `heading`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub psi_deg: Option<f64>,
     /// Desired heading ψ_d(t) (`constant`, `step`, `ramp`); not together with `psi_deg`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading: Option<crate::heading::HeadingTrajectory>,
-    /// Propeller speed command [rpm]. Default 0 (constant-thrust vehicles ignore it).
+    /// Propeller speed command \[rpm\]. Default 0 (constant-thrust vehicles ignore it).
     #[serde(default)]
     pub rpm: f64,
 }
@@ -243,7 +243,7 @@ pub struct EnvironmentSection {
     /// Constant current in NED [m/s].
     #[serde(deserialize_with = "crate::exact::array")]
     pub current_ned: [f64; 3],
-    /// Additive body-axis force [N].
+    /// Additive body-axis force \[N\].
     #[serde(deserialize_with = "crate::exact::array")]
     pub force_body: [f64; 3],
     /// Additive body-axis moment [N·m].
@@ -271,11 +271,11 @@ pub enum IntegratorKind {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimingSection {
-    /// Simulated duration [s].
+    /// Simulated duration \[s\].
     pub t_final: f64,
-    /// Plant step h [s].
+    /// Plant step h \[s\].
     pub h: f64,
-    /// Controller period Ts [s]; Ts/h must be an integer. Default h.
+    /// Controller period Ts \[s\]; Ts/h must be an integer. Default h.
     pub ts: Option<f64>,
     /// `rk4` (default) or `euler`.
     #[serde(default)]
@@ -300,13 +300,13 @@ impl Default for OutputSection {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EnvelopeSection {
-    /// |θ| above this ends the run [deg] (Euler angles are singular at 90°). Default 80.
+    /// |θ| above this ends the run \[deg\] (Euler angles are singular at 90°). Default 80.
     pub max_pitch_deg: f64,
-    /// z below this is "surfaced" [m] (z is positive down). Default −1.
+    /// z below this is "surfaced" \[m\] (z is positive down). Default −1.
     pub min_z: f64,
-    /// z above this is the depth limit [m]. Default 500.
+    /// z above this is the depth limit \[m\]. Default 500.
     pub max_z: f64,
-    /// |z − z_d| above this is divergence [m]. Default 50.
+    /// |z − z_d| above this is divergence \[m\]. Default 50.
     pub max_depth_error: f64,
     /// |u|, |v| or |w| above this is divergence [m/s]. Default 10.
     pub max_speed: f64,
@@ -331,9 +331,9 @@ impl Default for EnvelopeSection {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct MetricsSection {
-    /// Metrics "after the transient" start here [s]. Default 0.
+    /// Metrics "after the transient" start here \[s\]. Default 0.
     pub transient: f64,
-    /// With faults: the max depth error after the transient [m] up to which a run counts as
+    /// With faults: the max depth error after the transient \[m\] up to which a run counts as
     /// "tolerated". Default 1.
     pub tolerated_depth_error: f64,
 }

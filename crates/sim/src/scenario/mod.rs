@@ -61,7 +61,7 @@ pub const BUILTIN_SCENARIOS: &[(&str, &str)] = &[
     ),
 ];
 
-/// Longest scenario or sweep name [characters]: it names the default output directory.
+/// Longest scenario or sweep name \[characters\]: it names the default output directory.
 pub const MAX_NAME_CHARS: usize = 100;
 
 /// The name rule of scenarios and sweeps (it becomes a directory name): 1 to
@@ -88,25 +88,25 @@ pub fn check_name(src: &TomlSource, name: &str) -> Result<()> {
     Ok(())
 }
 
-/// Largest recorded time series a run may hold in memory [bytes] (about 2 GB: 5 million rows
+/// Largest recorded time series a run may hold in memory \[bytes\] (about 2 GB: 5 million rows
 /// of the paper run's 50 columns).
 pub const MAX_RECORDED_BYTES: u64 = 2_000_000_000;
 
 /// Largest number of plant steps one run may take (10⁹ ≈ 116 days at h = 0.01 s).
 pub const MAX_STEPS: u64 = 1_000_000_000;
-/// Coarsest plant step accepted [s]: REMUS's fastest mode (roll, ≈ 5 rad/s) needs h ≪ 0.2 s.
+/// Coarsest plant step accepted \[s\]: REMUS's fastest mode (roll, ≈ 5 rad/s) needs h ≪ 0.2 s.
 pub const MAX_H: f64 = 0.1;
 
 /// Limits that end a run, in SI units and radians.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Envelope {
-    /// |θ| limit [rad].
+    /// |θ| limit \[rad\].
     pub max_pitch: f64,
-    /// Shallowest z [m].
+    /// Shallowest z \[m\].
     pub min_z: f64,
-    /// Deepest z [m].
+    /// Deepest z \[m\].
     pub max_z: f64,
-    /// |z − z_d| limit [m].
+    /// |z − z_d| limit \[m\].
     pub max_depth_error: f64,
     /// Linear speed limit [m/s].
     pub max_speed: f64,
@@ -127,11 +127,11 @@ pub enum Stepping {
 /// How a run is done.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings {
-    /// Duration [s].
+    /// Duration \[s\].
     pub t_final: f64,
-    /// Plant step h [s].
+    /// Plant step h \[s\].
     pub h: f64,
-    /// Controller period Ts [s].
+    /// Controller period Ts \[s\].
     pub ts: f64,
     /// Ts/h.
     pub control_every: u64,
@@ -143,7 +143,7 @@ pub struct RunSettings {
     pub record_every: u64,
     /// Limits.
     pub envelope: Envelope,
-    /// Start of the "after transient" metrics [s].
+    /// Start of the "after transient" metrics \[s\].
     pub transient: f64,
 }
 
@@ -154,7 +154,7 @@ pub struct ReferenceSpec {
     pub depth: DepthTrajectory,
     /// ψ_d(t).
     pub heading: crate::heading::HeadingReference,
-    /// Propeller command [rpm].
+    /// Propeller command \[rpm\].
     pub n_d: f64,
 }
 

@@ -77,11 +77,11 @@ pub struct GridCells {
 /// The depth-error band over time.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct EnvelopeBand {
-    /// Times [s].
+    /// Times \[s\].
     pub t: Vec<f64>,
     /// Runs with a sample at each time.
     pub n: Vec<u64>,
-    /// Smallest z − z_d [m] (NaN without samples).
+    /// Smallest z − z_d \[m\] (NaN without samples).
     pub min: Vec<f64>,
     /// 5th percentile.
     pub p5: Vec<f64>,

@@ -285,7 +285,7 @@ pub struct Plan {
     pub draws: Vec<Draw>,
     /// Number of runs.
     pub total: u64,
-    /// Times of the depth-error envelope [s].
+    /// Times of the depth-error envelope \[s\].
     pub envelope_times: Vec<f64>,
     base_dir: PathBuf,
     base_value: toml::Value,

@@ -55,7 +55,7 @@ pub struct RunStats {
     pub done: u64,
     /// Runs in the shard.
     pub shard_total: u64,
-    /// Wall time of this call [s].
+    /// Wall time of this call \[s\].
     pub wall_time_s: f64,
 }
 

@@ -175,9 +175,9 @@ pub struct BasisInputs {
     pub nu: [f64; 6],
     /// v̇ estimate [m/s², rad/s²].
     pub nu_dot: [f64; 6],
-    /// Roll φ [rad].
+    /// Roll φ \[rad\].
     pub roll: f64,
-    /// Pitch θ [rad].
+    /// Pitch θ \[rad\].
     pub theta: f64,
     /// b₃ [rad/s²].
     pub b3: f64,

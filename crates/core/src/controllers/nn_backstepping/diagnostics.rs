@@ -6,13 +6,13 @@ use crate::controllers::Diagnostics;
 /// Euler update).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct NnBacksteppingDiagnostics {
-    /// x₁ = z − z_d [m].
+    /// x₁ = z − z_d \[m\].
     pub x1: f64,
-    /// x₂ = θ − α₁ [rad].
+    /// x₂ = θ − α₁ \[rad\].
     pub x2: f64,
     /// x₃ = q − α₂ [rad/s].
     pub x3: f64,
-    /// α₁, eq. (11) [rad].
+    /// α₁, eq. (11) \[rad\].
     pub alpha1: f64,
     /// α₂, eq. (20) [rad/s].
     pub alpha2: f64,
@@ -41,7 +41,7 @@ pub struct NnBacksteppingDiagnostics {
     pub phi_dz: f64,
     /// φ_q = (∂α₂/∂z)φ_Δz.
     pub phi_q: f64,
-    /// δs before the optional fin limit, eq. (42) [rad].
+    /// δs before the optional fin limit, eq. (42) \[rad\].
     pub delta_s_unsat: f64,
 }
 

@@ -56,13 +56,13 @@ impl From<&NnBacksteppingGains> for StabilizerParams {
 /// The variables α₁ and α₂ depend on.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StabilizerInputs<T> {
-    /// Depth z [m].
+    /// Depth z \[m\].
     pub z: T,
-    /// Pitch θ [rad].
+    /// Pitch θ \[rad\].
     pub theta: T,
     /// Pitch rate q [rad/s] (α₂ depends on it in `Complete` mode only).
     pub q: T,
-    /// z_d [m].
+    /// z_d \[m\].
     pub z_d: T,
     /// ż_d [m/s].
     pub z_d1: T,
@@ -83,9 +83,9 @@ pub struct Stabilizers<T> {
     pub phi_dz: T,
     /// ∂φ_Δz/∂θ.
     pub dphi_dz_dtheta: T,
-    /// x₁ [m].
+    /// x₁ \[m\].
     pub x1: T,
-    /// α₁ [rad].
+    /// α₁ \[rad\].
     pub alpha1: T,
     /// a = ∂α₁/∂z [rad/m] (∂α₁/∂z_d = −a).
     pub dalpha1_dz: T,
@@ -97,7 +97,7 @@ pub struct Stabilizers<T> {
     pub c_hat_z_dot: T,
     /// The known part of α̇₁ used in α₂ [rad/s].
     pub alpha1_dot_known: T,
-    /// x₂ [rad].
+    /// x₂ \[rad\].
     pub x2: T,
     /// ψ = (∂α₁/∂z)φ_Δz.
     pub psi: T,
@@ -335,7 +335,7 @@ pub fn tau_q(
     -g.k3 * x3 - x2 - w_phi - 0.5 * c_hat_b * x3 * phi_b * sw.b - c_hat_q * phi_q * sw.q
 }
 
-/// Stern-plane angle, eq. (42): δs = τ_q / (M_uuδs·u²) [rad], with u floored at `u_floor`.
+/// Stern-plane angle, eq. (42): δs = τ_q / (M_uuδs·u²) \[rad\], with u floored at `u_floor`.
 pub fn delta_s(tau_q: f64, m_uu_delta_s: f64, u: f64, u_floor: f64) -> f64 {
     let u = if u > u_floor { u } else { u_floor };
     tau_q / (m_uu_delta_s * u * u)

@@ -111,10 +111,10 @@ pub struct NnBacksteppingGains {
     /// M_uuδs ≠ 0, the stern-plane moment coefficient [kg/rad] (eq. 40/42). REMUS 100
     /// (Prestero): −6.15.
     pub m_uu_delta_s: f64,
-    /// Optional stern-plane limit [rad] that saturates δs and sets the `saturated` flag.
+    /// Optional stern-plane limit \[rad\] that saturates δs and sets the `saturated` flag.
     /// The paper states none: `None`.
     pub fin_limit: Option<f64>,
-    /// Time constant of the first-order low-pass on the v̇ estimate [s]; 0 = the raw
+    /// Time constant of the first-order low-pass on the v̇ estimate \[s\]; 0 = the raw
     /// one-step-old difference quotient. Not in the paper: 0.
     pub nu_dot_filter_tc: f64,
 }

@@ -89,7 +89,7 @@ pub fn zeta(g: &NnBacksteppingGains, c: &UnknownConstants) -> f64 {
     robust_residual(g, c) + 0.25 * prior_mismatch(g, c)
 }
 
-/// The depth-error bound of eq. (38): V̇₃ ≤ 0 whenever |x₁| ≥ √(ζ/k₁) [m].
+/// The depth-error bound of eq. (38): V̇₃ ≤ 0 whenever |x₁| ≥ √(ζ/k₁) \[m\].
 pub fn x1_bound(g: &NnBacksteppingGains, c: &UnknownConstants) -> f64 {
     libm::sqrt(zeta(g, c) / g.k1)
 }

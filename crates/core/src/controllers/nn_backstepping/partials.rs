@@ -19,13 +19,13 @@ pub const NV: usize = 8;
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(usize)]
 pub enum Var {
-    /// z [m].
+    /// z \[m\].
     Z = 0,
-    /// θ [rad].
+    /// θ \[rad\].
     Theta = 1,
     /// q [rad/s].
     Q = 2,
-    /// z_d [m].
+    /// z_d \[m\].
     Zd = 3,
     /// ż_d [m/s].
     ZdDot = 4,
@@ -229,7 +229,7 @@ pub fn stabilizer_partials(
 /// The rates b₃ multiplies, besides the gradient.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct B3Rates {
-    /// θ [rad] (ż's known part is −u₀θ).
+    /// θ \[rad\] (ż's known part is −u₀θ).
     pub theta: f64,
     /// q = θ̇ [rad/s].
     pub q: f64,

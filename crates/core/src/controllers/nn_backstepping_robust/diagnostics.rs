@@ -36,35 +36,35 @@ macro_rules! diagnostics {
 }
 
 diagnostics! {
-    /// z − z_d, the true depth error [m].
+    /// z − z_d, the true depth error \[m\].
     x1,
-    /// z_r, the prefiltered reference [m].
+    /// z_r, the prefiltered reference \[m\].
     z_r,
     /// ż_r [m/s].
     z_r_dot,
-    /// x̃₁ = z − z_r [m].
+    /// x̃₁ = z − z_r \[m\].
     x1_r,
-    /// x̃₂ = θ − θ_c [rad].
+    /// x̃₂ = θ − θ_c \[rad\].
     x2,
     /// x̃₃ = q − q_c [rad/s].
     x3,
-    /// v̄₁ = x̃₁ − ξ₁, compensated depth error [m].
+    /// v̄₁ = x̃₁ − ξ₁, compensated depth error \[m\].
     v1,
-    /// v̄₂ = x̃₂ − ξ₂ [rad].
+    /// v̄₂ = x̃₂ − ξ₂ \[rad\].
     v2,
     /// v̄₃ = x̃₃ − ξ₃ [rad/s].
     v3,
-    /// ξ₁ [m].
+    /// ξ₁ \[m\].
     xi1,
-    /// ξ₂ [rad].
+    /// ξ₂ \[rad\].
     xi2,
     /// ξ₃ [rad/s].
     xi3,
-    /// α₁⁰, the raw virtual pitch (before the pitch limit and filter) [rad].
+    /// α₁⁰, the raw virtual pitch (before the pitch limit and filter) \[rad\].
     alpha1_raw,
-    /// θ_lim(u), the speed-aware pitch limit [rad].
+    /// θ_lim(u), the speed-aware pitch limit \[rad\].
     theta_lim,
-    /// θ_c, the filtered, limited pitch command [rad].
+    /// θ_c, the filtered, limited pitch command \[rad\].
     theta_c,
     /// θ̇_c [rad/s].
     theta_c_dot,
@@ -92,7 +92,7 @@ diagnostics! {
     phi_dz,
     /// λ_h·ŵ_z, the heave term fed forward [m/s].
     heave_ff,
-    /// δs⁰ = τ_q⁰/(M_uuδs u²) before the limits [rad].
+    /// δs⁰ = τ_q⁰/(M_uuδs u²) before the limits \[rad\].
     delta_s_unsat,
     /// 1 when the fin amplitude or rate limit changed the command, else 0.
     saturated,

@@ -126,7 +126,7 @@ impl CommandFilter {
 /// Acceleration by backward Euler, then velocity and position by the new values.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Prefilter {
-    /// z_r [m].
+    /// z_r \[m\].
     pub z: f64,
     /// ż_r [m/s].
     pub z_dot: f64,

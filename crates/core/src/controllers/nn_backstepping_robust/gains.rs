@@ -27,7 +27,7 @@ pub struct NnBacksteppingRobustGains {
     pub schedule_speed: bool,
     /// Floor on u_r in δs = τ_q/(M_uuδs·u_r²) [m/s]. Default 0.5.
     pub u_floor: f64,
-    /// Schedule the pitch limit, the dive rate and the fin inversion on the ground surge ν[0]
+    /// Schedule the pitch limit, the dive rate and the fin inversion on the ground surge ν\[0\]
     /// instead of the speed through water u_r (the ablation that shows why u_r is meant: in a
     /// current the ground surge swings with the heading and the pitch limit collapses).
     /// Default false.
@@ -37,14 +37,14 @@ pub struct NnBacksteppingRobustGains {
     /// Nominal pitch inertia 1/b̂ = I_yy − M_q̇ > 0 [kg·m²]. Used by the fin-saturation
     /// compensator ξ₃ and as the prior W₀ of the b₃ weight (−1/b̂). Default 8.33 (REMUS 100).
     pub inertia_nominal: f64,
-    /// Stern-plane limit the design knows [rad]; the command never exceeds it. Default 20°.
+    /// Stern-plane limit the design knows \[rad\]; the command never exceeds it. Default 20°.
     pub fin_limit: f64,
     /// Optional stern-plane rate limit [rad/s] the design knows. Default `None`.
     pub fin_rate_limit: Option<f64>,
-    /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) at full speed [rad].
+    /// Pitch-command limit θ_max > 0 on α₁ (smooth saturation) at full speed \[rad\].
     /// Default 0.6 (34.4°).
     pub theta_max: f64,
-    /// Pitch-command limit at rest, 0 < θ_min < θ_max [rad]. Default 0.05.
+    /// Pitch-command limit at rest, 0 < θ_min < θ_max \[rad\]. Default 0.05.
     pub theta_min: f64,
     /// How the pitch limit θ_lim follows the speed through water: `fin-authority` (default,
     /// from the vehicle: `fin_per_sin_pitch`, `pitch_limit_fin_fraction`) or `speed-band` (the
@@ -64,17 +64,17 @@ pub struct NnBacksteppingRobustGains {
     /// With `speed-band`: speed u_hi > u_lo from which the pitch limit is θ_max [m/s];
     /// between, a smoothstep. Default 1.3.
     pub pitch_limit_u_high: f64,
-    /// Look-ahead T_p ≥ 0 [s]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
+    /// Look-ahead T_p ≥ 0 \[s\]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
     /// low-passed measured surge acceleration. Default 3.
     pub pitch_limit_lookahead: f64,
-    /// Time constant of the low-pass on the measured surge acceleration [s]. Default 1.
+    /// Time constant of the low-pass on the measured surge acceleration \[s\]. Default 1.
     pub speed_filter_tc: f64,
     /// G ≥ 0: a drop of u_r below the cruise speed ū counts G-fold in the pitch limit's speed,
     /// u_s = u_r + T_p·min(u̇, 0) − G·max(ū − u_r, 0) (0 = off). Default 0.5.
     pub speed_keeping_gain: f64,
-    /// Time constant with which ū follows a rising u_r [s]. Default 5.
+    /// Time constant with which ū follows a rising u_r \[s\]. Default 5.
     pub cruise_speed_tc_up: f64,
-    /// Time constant with which ū follows a falling u_r [s] (a new, slower cruise speed is
+    /// Time constant with which ū follows a falling u_r \[s\] (a new, slower cruise speed is
     /// accepted after about this long). Default 60.
     pub cruise_speed_tc_down: f64,
     /// Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s], at full fin
@@ -122,7 +122,7 @@ pub struct NnBacksteppingRobustGains {
     /// Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward
     /// in α₁. Default 1.
     pub heave_feedforward: f64,
-    /// Time constant of the low-pass on the measured heave term [s] (0 = none). Default 1.
+    /// Time constant of the low-pass on the measured heave term \[s\] (0 = none). Default 1.
     pub heave_filter_tc: f64,
     /// Constant part φ_z0 ≥ 0 of the depth bounding function φ_Δz [m/s]. Default 0.01.
     pub phi_z0: f64,
