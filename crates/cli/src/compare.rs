@@ -174,7 +174,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         let mut obs = (
             TimeSeries::new(
                 scenario.settings.record_every,
-                &executor::diagnostic_names(&scenario, &c),
+                &scenario.diagnostic_names(&c),
             ),
             MetricsAccumulator::new(
                 scenario.settings.transient,

@@ -280,7 +280,7 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
         paper.file.description
     );
     // The paper run, with its standard results and the paper's quantities every 10th step.
-    let names = executor::diagnostic_names(paper, &paper.controller);
+    let names = paper.diagnostic_names(&paper.controller);
     let mut obs = (
         (
             TimeSeries::new(paper.settings.record_every, &names),

@@ -55,10 +55,10 @@ pub struct Summary<'a> {
     /// Wall time of the simulation [s].
     pub wall_time_s: f64,
     /// Fault starts/ends and controller fallbacks, with their times.
-    pub events: &'a [auvdive_sim::faults::Event],
+    pub events: &'a [auvdive_sim::events::Event],
     /// With faults: tolerated, degraded (which fallback, when) or aborted (why).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub fault_outcome: Option<auvdive_sim::faults::FaultOutcome>,
+    pub fault_outcome: Option<auvdive_sim::events::FaultOutcome>,
     /// False when a fin was commanded past ±90° (an unlimited fin): the data are kept, but
     /// they are not a vehicle's.
     pub feasible: bool,
@@ -67,7 +67,7 @@ pub struct Summary<'a> {
 /// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
 /// time. Shows a progress bar on a terminal for runs longer than 100,000 steps.
 pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
-    let names = auvdive_sim::executor::diagnostic_names(scenario, &scenario.controller);
+    let names = scenario.diagnostic_names(&scenario.controller);
     let series = TimeSeries::new(scenario.settings.record_every, &names);
     let metrics = MetricsAccumulator::new(
         scenario.settings.transient,

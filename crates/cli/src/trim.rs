@@ -2,7 +2,7 @@
 //! model about it (docs/trim-linearize.md).
 
 use auvdive_sim::analysis::linearize::{self, ModelReport};
-use auvdive_sim::analysis::trim::{self, Trim, TrimRequest};
+use auvdive_sim::analysis::trim::{Trim, TrimRequest};
 use auvdive_sim::output::{prepare_dir, write_atomic};
 use auvdive_sim::scenario::Scenario;
 use serde::Serialize;
@@ -44,7 +44,7 @@ fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, i32> {
         eprintln!("error: --speed = {u}: must be > 0 m/s");
         return Err(2);
     }
-    let spec = request.spec(&scenario);
+    let spec = scenario.trim_spec(request);
     if spec.speed <= 0.0 {
         eprintln!(
             "error: the scenario starts at u = {} m/s: give the speed through water with --speed",
@@ -63,7 +63,7 @@ fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, i32> {
 }
 
 fn solve(scenario: &Scenario, request: &TrimRequest) -> Result<Trim, i32> {
-    trim::solve_scenario(scenario, request).map_err(|e| {
+    scenario.trim(request).map_err(|e| {
         println!("{}", e.describe());
         NO_TRIM
     })

@@ -300,7 +300,7 @@ fn load(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
 /// The CLI's `simulate` (crates/cli/src/run.rs) without its progress bar: the same recorder,
 /// metrics and executor.
 fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
-    let names = auvdive_sim::executor::diagnostic_names(scenario, &scenario.controller);
+    let names = scenario.diagnostic_names(&scenario.controller);
     let series = TimeSeries::new(scenario.settings.record_every, &names);
     let metrics = MetricsAccumulator::new(
         scenario.settings.transient,

@@ -4,161 +4,17 @@
 //! [`Outcome`]), not an error, and no non-finite value ever reaches an observer.
 
 use crate::controller::AnyController;
+use crate::events::{EventLog, MAX_FEASIBLE_FIN};
 use crate::faults;
+pub use crate::observer::{Observer, Row};
+pub use crate::outcome::{Outcome, Violation};
 use crate::scenario::{Scenario, Stepping};
 use crate::sensors::Sensors;
 use crate::supervisor::Supervisor;
+use auvdive_core::controllers::Health;
 use auvdive_core::controllers::guard::InputGuard;
-use auvdive_core::controllers::{Health, Reference};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
-use serde::Serialize;
-
-/// How a run ended.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum Outcome {
-    /// Ran to t_final inside the envelope.
-    Completed,
-    /// A variable grew past its divergence limit.
-    Diverged {
-        /// Time \[s\].
-        t: f64,
-        /// Which variable (a timeseries column name).
-        variable: &'static str,
-        /// Its value.
-        value: f64,
-    },
-    /// The vehicle left its operating envelope.
-    EnvelopeViolated {
-        /// Time \[s\].
-        t: f64,
-        /// What happened.
-        what: Violation,
-    },
-    /// Ran to t_final, but the controller held its command on every update (its input was
-    /// refused throughout): there is no closed-loop result.
-    Held {
-        /// The health of the last update (`bad-input`, `bad-dt`, ...).
-        health: &'static str,
-    },
-}
-
-impl Outcome {
-    /// Short name: `completed`, `diverged`, `envelope-violated`, `held`.
-    pub fn kind(&self) -> &'static str {
-        match self {
-            Self::Completed => "completed",
-            Self::Diverged { .. } => "diverged",
-            Self::EnvelopeViolated { .. } => "envelope-violated",
-            Self::Held { .. } => "held",
-        }
-    }
-
-    /// One human sentence.
-    pub fn describe(&self) -> String {
-        match self {
-            Self::Completed => "completed".into(),
-            Self::Diverged { t, variable, value } => {
-                format!("diverged at t = {t:.3} s: {variable} = {value:.6e}")
-            }
-            Self::EnvelopeViolated { t, what } => {
-                format!("envelope violated at t = {t:.3} s: {}", what.describe())
-            }
-            Self::Held { health } => format!(
-                "held: the controller held its command on every update ({health}), no closed-loop result"
-            ),
-        }
-    }
-}
-
-/// Envelope violations.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum Violation {
-    /// A state or diagnostic became NaN or infinite.
-    NonFinite {
-        /// Which variable.
-        variable: &'static str,
-    },
-    /// z < min_z.
-    Surfaced {
-        /// z \[m\].
-        z: f64,
-    },
-    /// |θ| > max_pitch.
-    PitchLimit {
-        /// θ \[rad\].
-        theta: f64,
-    },
-    /// z > max_z.
-    DepthLimit {
-        /// z \[m\].
-        z: f64,
-    },
-}
-
-impl Violation {
-    /// One phrase.
-    pub fn describe(&self) -> String {
-        match self {
-            Self::NonFinite { variable } => format!("{variable} became non-finite"),
-            Self::Surfaced { z } => format!("surfaced (z = {z:.3} m)"),
-            Self::PitchLimit { theta } => {
-                format!(
-                    "pitch limit exceeded (theta = {:.2} deg)",
-                    theta.to_degrees()
-                )
-            }
-            Self::DepthLimit { z } => format!("depth limit exceeded (z = {z:.3} m)"),
-        }
-    }
-}
-
-/// Everything known at one plant step.
-#[derive(Debug, Clone, Copy)]
-pub struct Row<'a> {
-    /// Step index k (t = k·h).
-    pub step: u64,
-    /// Time \[s\].
-    pub t: f64,
-    /// Plant state at t.
-    pub state: &'a PlantState,
-    /// Command held at t.
-    pub command: &'a Actuators,
-    /// Reference at t.
-    pub reference: &'a Reference,
-    /// Controller health at its last update.
-    pub health: Health,
-    /// Controller diagnostics at its last update.
-    pub diagnostics: &'a [f64],
-    /// The controller after its last update (for analyses that need its internals, such as
-    /// the network weights of the paper's Figure 6).
-    pub controller: &'a AnyController,
-    /// The plant (for derived outputs such as [`Row::thrust`]).
-    pub plant: &'a crate::plant::AnyPlant,
-}
-
-impl Row<'_> {
-    /// Propeller thrust \[N\], computed on demand: most observers never ask, and the
-    /// propeller law costs as much as a tenth of a step.
-    pub fn thrust(&self) -> f64 {
-        self.plant.thrust(self.state)
-    }
-}
-
-/// Receives every plant step of a run (recorders and metrics are observers).
-pub trait Observer {
-    /// Called once per plant step, in order, with finite values only.
-    fn observe(&mut self, row: &Row<'_>);
-}
-
-impl<A: Observer, B: Observer> Observer for (A, B) {
-    fn observe(&mut self, row: &Row<'_>) {
-        self.0.observe(row);
-        self.1.observe(row);
-    }
-}
 
 /// What a run returns.
 #[derive(Debug, Clone, PartialEq)]
@@ -170,7 +26,7 @@ pub struct RunReport {
     /// Time of the last observed row \[s\].
     pub t_end: f64,
     /// Fault starts and ends and the controller's fallbacks, with their times.
-    pub events: faults::EventLog,
+    pub events: EventLog,
 }
 
 /// Column names of the state part of a row, for error reporting.
@@ -269,16 +125,6 @@ pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f
     }
 }
 
-/// The diagnostic columns of a run of `scenario` with `controller`: the controller's, then
-/// the heading channel's when one steers beside it.
-pub fn diagnostic_names(scenario: &Scenario, controller: &AnyController) -> Vec<&'static str> {
-    let mut names = controller.diagnostic_names().to_vec();
-    if scenario.heading.for_controller(controller).is_some() {
-        names.extend(auvdive_core::controllers::heading::HeadingDiagnostics::NAMES);
-    }
-    names
-}
-
 /// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
 /// comparisons). `progress` is called with the step index every 10,000 steps.
 pub fn run_with(
@@ -293,17 +139,17 @@ pub fn run_with(
     let mut guidance = scenario.reference.heading.guidance();
     // Only a fin whose limit lies past ±90° can be commanded infeasibly: check those runs.
     let fins = plant.actuators();
-    let fin_limits = (fins.stern_plane.limit > faults::MAX_FEASIBLE_FIN
-        || fins.rudder.limit > faults::MAX_FEASIBLE_FIN)
+    let fin_limits = (fins.stern_plane.limit > MAX_FEASIBLE_FIN
+        || fins.rudder.limit > MAX_FEASIBLE_FIN)
         .then_some((fins.stern_plane.limit, fins.rudder.limit));
-    let names = diagnostic_names(scenario, &controller);
+    let names = scenario.diagnostic_names(&controller);
     let n_depth = controller.diagnostic_names().len();
     let mut diagnostics = vec![0.0; names.len()];
     let mut sensors = Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed);
     // Validated at load, so construction cannot fail; a failure would mean no guard at all.
     let mut guard = InputGuard::new(scenario.guard, st.ts).ok();
-    let mut events = faults::EventLog::new(&scenario.faults);
-    if let Some(note) = crate::analysis::trim::no_trim_note(scenario) {
+    let mut events = EventLog::new(&scenario.faults);
+    if let Some(note) = scenario.no_trim_note() {
         events.note(0.0, note);
     }
     let mut supervisor = Supervisor::new(scenario.fallbacks, plant.actuators().stern_plane.limit);

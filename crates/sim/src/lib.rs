@@ -14,13 +14,17 @@ pub mod vehicle;
 
 pub use error::{Error, Result};
 pub mod analysis;
+pub mod channel;
 pub mod controller;
+pub mod events;
 pub mod exact;
 pub mod executor;
 pub mod faults;
 pub mod finite;
 pub mod heading;
 pub mod metrics;
+pub mod observer;
+pub mod outcome;
 pub mod output;
 pub mod paper;
 pub mod plant;

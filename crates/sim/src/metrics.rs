@@ -1,6 +1,6 @@
 //! Run metrics, accumulated step by step (an [`Observer`]), so they need no stored series.
 
-use crate::executor::{Observer, Row};
+use crate::observer::{Observer, Row};
 use auvdive_core::actuators::ActuatorParams;
 use auvdive_core::math::ssa;
 use serde::Serialize;

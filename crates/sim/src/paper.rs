@@ -4,7 +4,7 @@
 //! μ = ρ/λ, and |x₁| against √(ζ/k₁) — with the unknown constants estimated after the run.
 
 use crate::controller::AnyController;
-use crate::executor::{Observer, Row};
+use crate::observer::{Observer, Row};
 use crate::scenario::Scenario;
 use auvdive_core::controllers::nn_backstepping::lyapunov::{self, UnknownConstants};
 use auvdive_core::vehicles::{Plant, RigidBodyModel};

@@ -1,6 +1,6 @@
 //! The time-series recorder: keeps every k-th plant step (and the last one) in memory.
 
-use crate::executor::{Observer, Row};
+use crate::observer::{Observer, Row};
 
 /// The fixed leading columns of `timeseries.csv` (SI units, radians; see the README).
 pub const STATE_COLUMNS: &[&str] = &[

@@ -13,7 +13,8 @@
 //! heading it was made on and degrades as cos Δψ after a turn; before any valid reading it is
 //! zero (u_r = u).
 
-use crate::faults::{Channel, Fault, FaultKind};
+use crate::channel::Channel;
+use crate::faults::{Fault, FaultKind};
 use auvdive_core::controllers::Measurement;
 use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::Vector3;

@@ -14,7 +14,7 @@
 //!   been more than `fin_error_deg` from its (limited) command for `fin_error_time` seconds (a
 //!   jammed or stuck fin). Outcome `aborted`, with the reason.
 
-use crate::faults::EventLog;
+use crate::events::EventLog;
 use auvdive_core::controllers::guard::{InputGuard, StaleChannel};
 use auvdive_core::controllers::{Health, Measurement, Reference};
 use auvdive_core::state::{Actuators, PlantState};

@@ -4,8 +4,8 @@
 //! running with sensor noise.
 
 use auvdive_core::controllers::Health;
+use auvdive_sim::events::FaultOutcome;
 use auvdive_sim::executor::{self, Observer, Row};
-use auvdive_sim::faults::FaultOutcome;
 use auvdive_sim::metrics::MetricsAccumulator;
 use auvdive_sim::scenario::Scenario;
 use auvdive_sim::toml_input::TomlSource;

@@ -159,7 +159,7 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
     s.settings.steps = s.settings.steps.min(20);
     let r = catch_unwind(AssertUnwindSafe(|| {
         let mut obs = (
-            TimeSeries::new(1, &executor::diagnostic_names(&s, &s.controller)),
+            TimeSeries::new(1, &s.diagnostic_names(&s.controller)),
             // Transient 0, so the depth-error metrics are computed over these few steps.
             MetricsAccumulator::new(0.0, s.plant.actuators().stern_plane),
         );

@@ -230,7 +230,7 @@ fn steering_controllers_keep_their_own_rudder_unless_a_law_is_named() {
     ))
     .unwrap();
     assert!(named.heading.for_controller(&named.controller).is_some());
-    let names = executor::diagnostic_names(&named, &named.controller);
+    let names = named.diagnostic_names(&named.controller);
     assert_eq!(
         &names[names.len() - 3..],
         ["psi_error", "r_ref", "delta_r_unsat"]

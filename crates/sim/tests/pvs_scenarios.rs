@@ -33,7 +33,7 @@ fn check(scenario: &str, reference_file: &str) {
         .join("../../scenarios")
         .join(scenario);
     let s = Scenario::load(&path).unwrap();
-    let mut series = TimeSeries::new(1, &executor::diagnostic_names(&s, &s.controller));
+    let mut series = TimeSeries::new(1, &s.diagnostic_names(&s.controller));
     let report = executor::run(&s, &mut series, &mut |_| {});
     series.finish();
     assert_eq!(report.outcome, Outcome::Completed);

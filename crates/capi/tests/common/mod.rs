@@ -81,7 +81,7 @@ pub fn record_paper() -> (Scenario, Vec<RecordedStep>) {
         scenario.settings.control_every, 1,
         "the replay needs Ts = h"
     );
-    let names = auvdive_sim::executor::diagnostic_names(&scenario, &scenario.controller);
+    let names = scenario.diagnostic_names(&scenario.controller);
     let mut ts = TimeSeries::new(1, &names);
     let report = executor::run(&scenario, &mut ts, &mut |_| {});
     ts.finish();

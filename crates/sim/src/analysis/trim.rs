@@ -7,7 +7,6 @@
 //! r = [u̇, ẇ, q̇, ż − W], backtracking when a full step does not reduce max|r|.
 
 use crate::plant::AnyPlant;
-use crate::scenario::Scenario;
 use crate::vehicle::VehicleModel;
 use auvdive_core::environment::Environment;
 use auvdive_core::nalgebra::{Matrix4, Vector4, Vector6};
@@ -331,77 +330,6 @@ pub struct TrimRequest {
     pub dive_rate: Option<f64>,
     /// The total buoyancy error B − W \[N\]; default the scenario's `vehicle.buoyancy_error_n`.
     pub buoyancy_error: Option<f64>,
-}
-
-impl TrimRequest {
-    /// The spec for `scenario`'s vehicle (which already carries the scenario's buoyancy error).
-    pub fn spec(&self, scenario: &Scenario) -> TrimSpec {
-        let own = scenario.file.vehicle.buoyancy_error_n;
-        TrimSpec {
-            speed: self.speed.unwrap_or(scenario.initial.nu[0]),
-            dive_rate: self.dive_rate.unwrap_or(0.0),
-            buoyancy_delta: self.buoyancy_error.map_or(0.0, |b| b - own),
-        }
-    }
-}
-
-/// The trim of a scenario's vehicle (6-DOF, whatever plant the scenario runs).
-pub fn solve_scenario(scenario: &Scenario, request: &TrimRequest) -> Result<Trim, NoTrim> {
-    solve(scenario.plant.vehicle(), &request.spec(scenario))
-}
-
-/// Why a 6-DOF scenario has no steady flight at its initial speed with its buoyancy error —
-/// level, or at the reference's fastest climb or dive (sampled every second) — or `None`
-/// (also on the diving plant and below 0.3 m/s). The executor logs it as an event at t = 0, so
-/// a run that cannot hold its depth says why instead of drifting silently.
-pub fn no_trim_note(scenario: &Scenario) -> Option<String> {
-    let u = scenario.initial.nu[0];
-    if !matches!(scenario.plant, AnyPlant::SixDof(_)) || u < 0.3 {
-        return None;
-    }
-    let t_final = scenario.settings.t_final;
-    let samples = (t_final.ceil() as usize).clamp(1, 100_000);
-    let fastest = (0..=samples)
-        .map(|k| {
-            scenario
-                .reference
-                .sample(t_final * k as f64 / samples as f64)
-                .z_d[1]
-                .abs()
-        })
-        .fold(0.0, f64::max)
-        .min(0.9 * u);
-    let rates: &[f64] = if fastest > 0.0 {
-        &[0.0, fastest, -fastest]
-    } else {
-        &[0.0]
-    };
-    rates.iter().find_map(|&w| {
-        let request = TrimRequest {
-            dive_rate: Some(w),
-            ..TrimRequest::default()
-        };
-        let b = scenario.file.vehicle.buoyancy_error_n;
-        match solve_scenario(scenario, &request) {
-            Err(e @ (NoTrim::FinLimit { .. } | NoTrim::PropellerLimit { .. })) => Some(format!(
-                "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {b} N: \
-                 the depth cannot be held there in steady flight",
-                e.describe(),
-            )),
-            // A constant-thrust vehicle cannot keep its speed where it needs half as much
-            // thrust again as it has: it slows down, and the fins lose their authority with u².
-            Ok(t) if t.constant_thrust && t.thrust_deficit > 0.5 * (t.thrust - t.thrust_deficit) => {
-                Some(format!(
-                    "no trim at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of \
-                     {b} N with the vehicle's thrust: it needs {:.2} N, the propeller gives {:.2} N \
-                     (the vehicle slows down there)",
-                    t.thrust,
-                    t.thrust - t.thrust_deficit
-                ))
-            }
-            _ => None,
-        }
-    })
 }
 
 /// The 6-DOF plant of `plant`'s vehicle (what trim and linearisation use).

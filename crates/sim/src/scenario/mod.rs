@@ -2,6 +2,7 @@
 
 pub mod controllers;
 pub mod file;
+mod trim;
 
 pub use controllers::{ControllerContext, build_controller, build_controller_for};
 
@@ -207,6 +208,16 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The diagnostic columns of a run of this scenario with `controller` (its own or another,
+    /// for comparisons): the controller's, then the heading channel's when one steers beside it.
+    pub fn diagnostic_names(&self, controller: &AnyController) -> Vec<&'static str> {
+        let mut names = controller.diagnostic_names().to_vec();
+        if self.heading.for_controller(controller).is_some() {
+            names.extend(auvdive_core::controllers::heading::HeadingDiagnostics::NAMES);
+        }
+        names
+    }
+
     /// Load and validate a scenario file; a vehicle `file` is relative to its directory.
     pub fn load(path: &Path) -> Result<Self> {
         let src = TomlSource::read(path)?;
@@ -364,8 +375,8 @@ impl Scenario {
     fn check_recorded_size(&self, src: &TomlSource) -> Result<()> {
         let st = &self.settings;
         let rows = st.steps / st.record_every + 1;
-        let columns = crate::recorder::STATE_COLUMNS.len()
-            + crate::executor::diagnostic_names(self, &self.controller).len();
+        let columns =
+            crate::recorder::STATE_COLUMNS.len() + self.diagnostic_names(&self.controller).len();
         let bytes = rows as f64 * columns as f64 * 8.0;
         if bytes > MAX_RECORDED_BYTES as f64 {
             return Err(src.invalid(
@@ -791,7 +802,7 @@ fn reference(src: &TomlSource, f: &ScenarioFile, initial: &PlantState) -> Result
 }
 
 fn validate_sensors(src: &TomlSource, s: &crate::sensors::SensorsSection) -> Result<()> {
-    for c in crate::faults::Channel::ALL {
+    for c in crate::channel::Channel::ALL {
         let Some(spec) = s.get(c) else { continue };
         let k = |n: &str| format!("sensors.{}.{n}", c.name());
         src.non_negative(&k("noise_std"), spec.noise_std)?;

@@ -3,8 +3,10 @@
 
 use super::plan::Plan;
 use crate::error::Error;
-use crate::executor::{Observer, Outcome, Row, RunReport, Violation};
+use crate::executor::RunReport;
 use crate::metrics::Metrics;
+use crate::observer::{Observer, Row};
+use crate::outcome::{Outcome, Violation};
 use crate::output::fmt_f64;
 
 /// The metric columns of `runs.csv`, in order.
@@ -24,7 +26,7 @@ pub const METRIC_COLUMNS: [&str; 9] = [
 pub const OUTCOME_COLUMNS: [&str; 4] = ["outcome", "detail", "event_t", "t_end"];
 
 /// The last column of `runs.csv`: `true`, or `false` when a fin was commanded past ±90°
-/// ([`crate::faults::MAX_FEASIBLE_FIN`]); empty for an invalid run. Appended after the
+/// ([`crate::events::MAX_FEASIBLE_FIN`]); empty for an invalid run. Appended after the
 /// metrics, so the columns before it keep their places.
 pub const FEASIBLE_COLUMN: &str = "feasible";
 

@@ -86,10 +86,7 @@ pub fn simulate(
     let metrics = MetricsAccumulator::new(s.settings.transient, s.plant.actuators().stern_plane);
     let sampler = ErrorSampler::new(&plan.envelope_times, s.settings.h);
     if record {
-        let series = TimeSeries::new(
-            s.settings.record_every,
-            &crate::executor::diagnostic_names(s, &s.controller),
-        );
+        let series = TimeSeries::new(s.settings.record_every, &s.diagnostic_names(&s.controller));
         let mut obs = ((metrics, sampler), series);
         let report = run(s, &mut obs, &mut |_| {});
         let ((m, e), mut series) = obs;
