@@ -3,7 +3,6 @@
 
 use crate::figures::{col, col_deg, panel, write_figure};
 use auvdive_core::controllers::ReferenceFilter;
-use auvdive_core::vehicles::Plant;
 use auvdive_plot::Series;
 use auvdive_sim::controller::{AnyController, ControllerKind};
 use auvdive_sim::executor;
@@ -176,10 +175,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
                 scenario.settings.record_every,
                 &scenario.diagnostic_names(&c),
             ),
-            MetricsAccumulator::new(
-                scenario.settings.transient,
-                scenario.plant.actuators().stern_plane,
-            ),
+            MetricsAccumulator::for_scenario(&scenario),
         );
         let report = executor::run_with(&scenario, c, &mut obs, &mut |_| {});
         let (mut series, m) = obs;
@@ -198,7 +194,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     }
     let tr = scenario.settings.transient;
     let mut csv = String::from(
-        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible\n",
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,step_settling_time,step_overshoot\n",
     );
     let mut md = format!(
         "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
@@ -209,7 +205,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\",{}",
+            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
             e.kind,
             e.outcome.replace('"', "'"),
             cell(m.rms_depth_error),
@@ -223,7 +219,16 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             cell(m.rms_heading_error),
             cell(m.max_heading_error),
             e.form.replace('"', "'"),
-            e.infeasible.is_none()
+            e.infeasible.is_none(),
+            cell(m.iae_depth),
+            cell(m.ise_depth),
+            cell(m.itae_depth),
+            cell(m.iae_heading),
+            cell(m.ise_heading),
+            cell(m.itae_heading),
+            cell(m.step_info.and_then(|i| i.rise_time)),
+            cell(m.step_info.and_then(|i| i.settling_time)),
+            cell(m.step_info.map(|i| i.overshoot)),
         );
         let _ = writeln!(
             md,
@@ -243,6 +248,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             opt(m.max_heading_error, 180.0 / std::f64::consts::PI, 2)
         );
     }
+    md.push_str(&integral_table(&entries, tr));
     let overlay = |f: &dyn Fn(&TimeSeries) -> Vec<f64>| -> Vec<Series> {
         entries
             .iter()
@@ -317,4 +323,46 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
     } else {
         3
     }
+}
+
+/// The integral criteria of every controller and, for a step reference, its step response
+/// (python-control's `step_info` definitions), as Markdown tables.
+fn integral_table(entries: &[Entry], transient: f64) -> String {
+    let mut md = format!(
+        "\nIntegral criteria of the errors after t = {transient} s (trapezoidal rule over the plant steps; ITAE weights by the time since t = {transient} s).\n\n| controller | IAE depth [m·s] | ISE depth [m²·s] | ITAE depth [m·s²] | IAE heading [deg·s] |\n|---|---|---|---|---|\n"
+    );
+    for e in entries {
+        let m = &e.metrics;
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {} | {} |",
+            e.kind,
+            opt(m.iae_depth, 1.0, 4),
+            opt(m.ise_depth, 1.0, 4),
+            opt(m.itae_depth, 1.0, 1),
+            opt(m.iae_heading, 180.0 / std::f64::consts::PI, 2)
+        );
+    }
+    if entries.iter().any(|e| e.metrics.step_info.is_some()) {
+        md.push_str(
+            "\nStep response of the depth (python-control `step_info`: 10–90 % rise, 2 % settling band; times after the step, values from the depth before it).\n\n| controller | rise time [s] | settling time [s] | overshoot [%] | undershoot [%] | peak [m] | peak time [s] |\n|---|---|---|---|---|---|---|\n",
+        );
+        for e in entries {
+            let Some(i) = e.metrics.step_info else {
+                continue;
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.2} | {:.2} | {:.3} | {:.1} |",
+                e.kind,
+                opt(i.rise_time, 1.0, 1),
+                opt(i.settling_time, 1.0, 1),
+                i.overshoot,
+                i.undershoot,
+                i.peak,
+                i.peak_time
+            );
+        }
+    }
+    md
 }

@@ -286,10 +286,7 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
             TimeSeries::new(paper.settings.record_every, &names),
             PaperObserver::new(paper, 10),
         ),
-        MetricsAccumulator::new(
-            paper.settings.transient,
-            auvdive_core::vehicles::Plant::actuators(&paper.plant).stern_plane,
-        ),
+        MetricsAccumulator::for_scenario(paper),
     );
     let start = std::time::Instant::now();
     let report = executor::run(paper, &mut obs, &mut |_| {});

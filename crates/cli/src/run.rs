@@ -1,7 +1,6 @@
 //! `auvdive run`: one scenario, its time series, summary and plots.
 
 use crate::figures;
-use auvdive_core::vehicles::Plant;
 use auvdive_sim::executor::{self, Outcome, RunReport};
 use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
@@ -69,10 +68,7 @@ pub struct Summary<'a> {
 pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
     let names = scenario.diagnostic_names(&scenario.controller);
     let series = TimeSeries::new(scenario.settings.record_every, &names);
-    let metrics = MetricsAccumulator::new(
-        scenario.settings.transient,
-        scenario.plant.actuators().stern_plane,
-    );
+    let metrics = MetricsAccumulator::for_scenario(scenario);
     let mut observers = (series, metrics);
     let bar = if scenario.settings.steps > 100_000 {
         indicatif::ProgressBar::new(scenario.settings.steps)

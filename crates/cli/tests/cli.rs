@@ -397,8 +397,11 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     let csv = std::fs::read_to_string(dir.path().join("cmp/compare.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
-        // `feasible` (issue 14 item 19) is appended after `form`.
-        header.ends_with(",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible"),
+        // `feasible` (issue 14 item 19) is appended after `form`, the integral and step
+        // metrics (issue 15 item 4) after it.
+        header.contains(
+            ",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,"
+        ) && header.ends_with(",step_rise_time,step_settling_time,step_overshoot"),
         "{header}"
     );
     let row = |k: &str| {
@@ -410,13 +413,13 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     // Prestero's REMUS: N_uudr < 0, so the peer's law runs with the rudder sign -1.
     let peer = row("pvs-autopilot");
     assert!(
-        peer.ends_with("\"reference_filter = peer, rudder sign -1 (vehicle); default gains\",true"),
+        peer.contains(",\"reference_filter = peer, rudder sign -1 (vehicle); default gains\",true,"),
         "{peer}"
     );
     let none = row("pvs-autopilot:none");
     assert!(none.contains("reference_filter = none"), "{none}");
     assert!(
-        row("depth-pid").ends_with(",\"scenario gains\",true"),
+        row("depth-pid").contains(",\"scenario gains\",true,"),
         "{csv}"
     );
     let md = std::fs::read_to_string(dir.path().join("cmp/compare.md")).unwrap();

@@ -502,8 +502,17 @@ fn item19_compare_marks_an_infeasible_run() {
     assert!(o.status.code().is_some(), "{}", stderr(&o));
     let csv = std::fs::read_to_string(dir.path().join("c/compare.csv")).unwrap();
     let mut lines = csv.lines();
-    assert!(lines.next().unwrap().ends_with(",form,feasible"), "{csv}");
-    let flags: Vec<&str> = lines.map(|l| l.rsplit(',').next().unwrap()).collect();
+    let header = lines.next().unwrap();
+    assert!(header.contains(",form,feasible,"), "{csv}");
+    // Counted from the end: the outcome and form cells are quoted and may hold commas.
+    let from_end = header
+        .split(',')
+        .rev()
+        .position(|c| c == "feasible")
+        .unwrap();
+    let flags: Vec<&str> = lines
+        .map(|l| l.rsplit(',').nth(from_end).unwrap())
+        .collect();
     assert_eq!(flags, ["false", "true"], "{csv}");
     let md = std::fs::read_to_string(dir.path().join("c/compare.md")).unwrap();
     let row = |c: &str| {

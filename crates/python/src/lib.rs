@@ -302,10 +302,7 @@ fn load(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
 fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
     let names = scenario.diagnostic_names(&scenario.controller);
     let series = TimeSeries::new(scenario.settings.record_every, &names);
-    let metrics = MetricsAccumulator::new(
-        scenario.settings.transient,
-        scenario.plant.actuators().stern_plane,
-    );
+    let metrics = MetricsAccumulator::for_scenario(scenario);
     let mut observers = (series, metrics);
     let start = Instant::now();
     let report = executor::run(scenario, &mut observers, &mut |_| {});

@@ -22,7 +22,6 @@
 //! repeated 10,000 times was 10⁹ values, and a run reached 22.7 GB); the capped trees still
 //! serialize past the parser's input limit, which refuses them before parsing.
 
-use auvdive_core::vehicles::Plant;
 use auvdive_sim::executor;
 use auvdive_sim::metrics::MetricsAccumulator;
 use auvdive_sim::recorder::TimeSeries;
@@ -157,11 +156,12 @@ fn parse_sweep(src: &TomlSource) -> auvdive_sim::Result<Scenario> {
 /// write a non-finite metric as a silent `null`).
 fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
     s.settings.steps = s.settings.steps.min(20);
+    // So the depth-error metrics are computed over these few steps.
+    s.settings.transient = 0.0;
     let r = catch_unwind(AssertUnwindSafe(|| {
         let mut obs = (
             TimeSeries::new(1, &s.diagnostic_names(&s.controller)),
-            // Transient 0, so the depth-error metrics are computed over these few steps.
-            MetricsAccumulator::new(0.0, s.plant.actuators().stern_plane),
+            MetricsAccumulator::for_scenario(&s),
         );
         executor::run(&s, &mut obs, &mut |_| {});
         obs.0.finish();
@@ -185,10 +185,41 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
         ("settling_time", m.settling_time),
         ("rms_heading_error", m.rms_heading_error),
         ("max_heading_error", m.max_heading_error),
+        ("iae_depth", m.iae_depth),
+        ("ise_depth", m.ise_depth),
+        ("itae_depth", m.itae_depth),
+        ("iae_heading", m.iae_heading),
+        ("ise_heading", m.ise_heading),
+        ("itae_heading", m.itae_heading),
+        ("step_info.RiseTime", m.step_info.and_then(|i| i.rise_time)),
+        (
+            "step_info.SettlingTime",
+            m.step_info.and_then(|i| i.settling_time),
+        ),
+        (
+            "step_info.SettlingMin",
+            m.step_info.and_then(|i| i.settling_min),
+        ),
+        (
+            "step_info.SettlingMax",
+            m.step_info.and_then(|i| i.settling_max),
+        ),
+        ("step_info.Overshoot", m.step_info.map(|i| i.overshoot)),
+        ("step_info.Undershoot", m.step_info.map(|i| i.undershoot)),
+        ("step_info.Peak", m.step_info.map(|i| i.peak)),
+        ("step_info.PeakTime", m.step_info.map(|i| i.peak_time)),
+        (
+            "step_info.SteadyStateValue",
+            m.step_info.map(|i| i.steady_state_value),
+        ),
     ];
     // A metric added to summary.json must be added here too.
     let fields = serde_json::to_value(m).map_or(0, |v| v.as_object().map_or(0, |o| o.len()));
-    prop_assert_eq!(fields, metrics.len(), "Metrics has fields this check skips");
+    prop_assert_eq!(
+        fields + 8,
+        metrics.len(),
+        "Metrics has fields this check skips"
+    );
     let bad_metric = metrics
         .iter()
         .find(|(_, v)| v.is_some_and(|v| !v.is_finite()));

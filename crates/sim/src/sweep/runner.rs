@@ -11,7 +11,6 @@ use crate::executor::{Outcome, RunReport, run};
 use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::output::{timeseries_csv, write_atomic};
 use crate::recorder::TimeSeries;
-use auvdive_core::vehicles::Plant;
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -83,7 +82,7 @@ pub fn simulate(
     s: &crate::scenario::Scenario,
     record: bool,
 ) -> (RunReport, Metrics, Vec<f64>, Option<TimeSeries>) {
-    let metrics = MetricsAccumulator::new(s.settings.transient, s.plant.actuators().stern_plane);
+    let metrics = MetricsAccumulator::for_scenario(s);
     let sampler = ErrorSampler::new(&plan.envelope_times, s.settings.h);
     if record {
         let series = TimeSeries::new(s.settings.record_every, &s.diagnostic_names(&s.controller));

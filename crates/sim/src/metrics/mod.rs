@@ -1,6 +1,14 @@
 //! Run metrics, accumulated step by step (an [`Observer`]), so they need no stored series.
 
+mod step_info;
+
+pub use step_info::{
+    DepthStep, RISE_TIME_LIMITS, SETTLING_THRESHOLD, StepInfo, StepInfoAccumulator,
+};
+
 use crate::observer::{Observer, Row};
+use crate::reference::DepthTrajectory;
+use crate::scenario::Scenario;
 use auvdive_core::actuators::ActuatorParams;
 use auvdive_core::math::ssa;
 use serde::Serialize;
@@ -37,6 +45,47 @@ pub struct Metrics {
     pub rms_heading_error: Option<f64>,
     /// max |ssa(ψ − ψ_d)| over t ≥ transient \[rad\]; `None` when the run ended before it.
     pub max_heading_error: Option<f64>,
+    /// IAE = ∫|z − z_d| dt over t ≥ transient, by the trapezoidal rule over the plant steps
+    /// \[m·s\]; `None` when the run ended before it.
+    pub iae_depth: Option<f64>,
+    /// ISE = ∫(z − z_d)² dt over t ≥ transient \[m²·s\].
+    pub ise_depth: Option<f64>,
+    /// ITAE = ∫(t − transient)·|z − z_d| dt over t ≥ transient \[m·s²\].
+    pub itae_depth: Option<f64>,
+    /// IAE of the heading error ssa(ψ − ψ_d) \[rad·s\].
+    pub iae_heading: Option<f64>,
+    /// ISE of the heading error \[rad²·s\].
+    pub ise_heading: Option<f64>,
+    /// ITAE of the heading error \[rad·s²\].
+    pub itae_heading: Option<f64>,
+    /// python-control's `step_info` of the depth after a `step` depth reference (keys and
+    /// definitions in [`StepInfo`]); `None` for other references or a run that ended before
+    /// the step.
+    pub step_info: Option<StepInfo>,
+}
+
+/// The integral criteria IAE, ISE and ITAE of one error signal, by the trapezoidal rule.
+#[derive(Debug, Clone, Copy, Default)]
+struct Integrals {
+    /// (t − t0, |e|) of the previous sample in the window.
+    last: Option<(f64, f64)>,
+    iae: f64,
+    ise: f64,
+    itae: f64,
+}
+
+impl Integrals {
+    /// Add the sample `e` at `tt` = t − t0.
+    fn add(&mut self, tt: f64, e: f64) {
+        let a = e.abs();
+        if let Some((t_prev, a_prev)) = self.last {
+            let dt = tt - t_prev;
+            self.iae += 0.5 * dt * (a + a_prev);
+            self.ise += 0.5 * dt * (a * a + a_prev * a_prev);
+            self.itae += 0.5 * dt * (tt * a + t_prev * a_prev);
+        }
+        self.last = Some((tt, a));
+    }
 }
 
 /// Accumulates [`Metrics`].
@@ -61,9 +110,26 @@ pub struct MetricsAccumulator {
     max_ds: f64,
     sum_psi_e2: f64,
     max_psi_e: f64,
+    depth_integrals: Integrals,
+    heading_integrals: Integrals,
+    step: Option<StepInfoAccumulator>,
 }
 
 impl MetricsAccumulator {
+    /// The metrics of a run of `scenario`: its transient, its stern plane, and the step
+    /// characteristics when its depth reference is a `step`.
+    pub fn for_scenario(scenario: &Scenario) -> Self {
+        use auvdive_core::vehicles::Plant;
+        let mut m = Self::new(
+            scenario.settings.transient,
+            scenario.plant.actuators().stern_plane,
+        );
+        if let DepthTrajectory::Step { z0, z1, t_step } = scenario.reference.depth {
+            m.step = Some(StepInfoAccumulator::new(DepthStep { z0, z1, t_step }));
+        }
+        m
+    }
+
     /// Metrics with the depth-error window from `transient` \[s\]; saturation against
     /// `stern_plane`'s limit.
     pub fn new(transient: f64, stern_plane: ActuatorParams) -> Self {
@@ -87,6 +153,9 @@ impl MetricsAccumulator {
             max_ds: 0.0,
             sum_psi_e2: 0.0,
             max_psi_e: 0.0,
+            depth_integrals: Integrals::default(),
+            heading_integrals: Integrals::default(),
+            step: None,
         }
     }
 
@@ -110,6 +179,13 @@ impl MetricsAccumulator {
             },
             rms_heading_error: (self.n_err > 0).then(|| div(self.sum_psi_e2, self.n_err).sqrt()),
             max_heading_error: (self.n_err > 0).then_some(self.max_psi_e),
+            iae_depth: (self.n_err > 0).then_some(self.depth_integrals.iae),
+            ise_depth: (self.n_err > 0).then_some(self.depth_integrals.ise),
+            itae_depth: (self.n_err > 0).then_some(self.depth_integrals.itae),
+            iae_heading: (self.n_err > 0).then_some(self.heading_integrals.iae),
+            ise_heading: (self.n_err > 0).then_some(self.heading_integrals.ise),
+            itae_heading: (self.n_err > 0).then_some(self.heading_integrals.itae),
+            step_info: self.step.as_ref().and_then(StepInfoAccumulator::step_info),
         }
     }
 }
@@ -124,6 +200,11 @@ impl Observer for MetricsAccumulator {
             let e_psi = ssa(row.state.eta[5] - row.reference.psi_d);
             self.sum_psi_e2 += e_psi * e_psi;
             self.max_psi_e = self.max_psi_e.max(e_psi.abs());
+            self.depth_integrals.add(row.t - self.transient, e);
+            self.heading_integrals.add(row.t - self.transient, e_psi);
+        }
+        if let Some(step) = &mut self.step {
+            step.observe(row.t, row.state.eta[2]);
         }
         self.first_t.get_or_insert(row.t);
         let outside = e.abs() > self.settling_band;
