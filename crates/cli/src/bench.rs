@@ -53,7 +53,7 @@ fn print_rate(label: &str, s: &Scenario, repeat: u32) {
 
 /// Run the benchmark; returns the exit code.
 pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
-    let scenario = match crate::load_scenario(arg) {
+    let scenario = match crate::load_scenario(arg, &[]) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

@@ -119,8 +119,15 @@ fn opt(v: Option<f64>, scale: f64, digits: usize) -> String {
 
 /// `auvdive compare` (with `html`, also `report.html`); returns the exit code (0 when every
 /// run completed, 3 otherwise).
-pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, html: bool) -> i32 {
-    let scenario = match crate::load_scenario(Some(arg)) {
+pub fn compare(
+    arg: &str,
+    sets: &[String],
+    controllers: &str,
+    out: Option<PathBuf>,
+    force: bool,
+    html: bool,
+) -> i32 {
+    let scenario = match crate::load_scenario(Some(arg), sets) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

@@ -13,7 +13,8 @@ mod soak;
 mod sweep;
 mod trim;
 
-use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Scenario};
+use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Override, Scenario};
+use auvdive_sim::toml_input::TomlSource;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -52,6 +53,11 @@ enum Command {
         /// Also write report.html: the interactive report of `auvdive report`.
         #[arg(long, conflicts_with = "from_sweep")]
         html: bool,
+        /// Change one value of the scenario: a dotted key path as in sweeps and a TOML value
+        /// (a bare word is a string), e.g. `--set controller.gains.k1=0.3`. Repeatable;
+        /// validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE", conflicts_with = "from_sweep")]
+        set: Vec<String>,
     },
     /// Write DIR/report.html: one self-contained interactive HTML page of the results in
     /// DIR: a run (time series, summary), a comparison (overlays, metrics table) or a sweep
@@ -92,6 +98,11 @@ enum Command {
         /// Also write report.html: the interactive report of `auvdive report`.
         #[arg(long)]
         html: bool,
+        /// Change one value of the scenario: a dotted key path as in sweeps and a TOML value
+        /// (a bare word is a string), e.g. `--set controller.gains.k1=0.3`. Repeatable;
+        /// validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// Reproduce the paper: its scenario, Figures 3-6, the theorem's bounds, the same
     /// controller on the full 6-DOF REMUS, and the basis/derivative-mode comparison.
@@ -105,9 +116,14 @@ enum Command {
     },
     /// Validate scenario files without running them.
     Check {
-        /// Scenario files.
+        /// Scenario files (or built-in names).
         #[arg(required = true)]
         scenarios: Vec<String>,
+        /// Change one value of the scenario: a dotted key path as in sweeps and a TOML value
+        /// (a bare word is a string), e.g. `--set controller.gains.k1=0.3`. Repeatable;
+        /// validated like the file.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
     },
     /// List the built-in vehicles, controllers and scenarios.
     List,
@@ -173,16 +189,49 @@ impl TrimArgs {
 /// The scenario `auvdive run` uses when given none.
 pub const DEFAULT_SCENARIO: &str = BUILTIN_SCENARIOS[0].0;
 
-/// A scenario from a path, or a built-in name when no such file exists.
-pub fn load_scenario(arg: Option<&str>) -> Result<Scenario, auvdive_sim::Error> {
+/// A scenario from a path, or a built-in name when no such file exists, with `sets`
+/// (`--set KEY=VALUE`) applied.
+pub fn load_scenario(arg: Option<&str>, sets: &[String]) -> Result<Scenario, auvdive_sim::Error> {
+    let overrides = sets
+        .iter()
+        .map(|s| Override::parse(s))
+        .collect::<Result<Vec<_>, _>>()?;
     let arg = arg.unwrap_or(DEFAULT_SCENARIO);
     let path = PathBuf::from(arg);
-    if !path.exists()
-        && let Some(s) = Scenario::builtin(arg)
-    {
-        return s;
+    let (src, dir) = match (path.exists(), Scenario::builtin_source(arg)) {
+        (false, Some(src)) => (src, PathBuf::from(".")),
+        (false, None) => return Err(not_found(arg)),
+        (true, _) => (
+            TomlSource::read(&path)?,
+            path.parent().map(PathBuf::from).unwrap_or_default(),
+        ),
+    };
+    Scenario::from_source_with(&src, &dir, &overrides)
+}
+
+/// Neither a file nor a built-in name: say which built-in name was probably meant.
+fn not_found(arg: &str) -> auvdive_sim::Error {
+    let names: Vec<&str> = BUILTIN_SCENARIOS.iter().map(|(n, _)| *n).collect();
+    let closest = names
+        .iter()
+        .map(|n| (strsim::levenshtein(arg, n), *n))
+        .min()
+        .filter(|(d, n)| *d <= 3.max(n.len() / 3));
+    let hint = match closest {
+        Some((_, n)) => format!("did you mean the built-in scenario `{n}`? "),
+        None => String::new(),
+    };
+    auvdive_sim::Error::Parse {
+        location: auvdive_sim::error::Location {
+            file: arg.into(),
+            line_col: None,
+        },
+        message: format!(
+            "no such file, and no built-in scenario of that name; {hint}(built-in: {}; \
+             `auvdive list` describes them)",
+            names.join(", ")
+        ),
     }
-    Scenario::load(&path)
 }
 
 fn main() -> ExitCode {
@@ -195,9 +244,10 @@ fn main() -> ExitCode {
             from_sweep,
             run,
             html,
+            set,
         } => match (from_sweep, run) {
             (Some(dir), Some(i)) => sweep::replay(&dir, i, out, force),
-            (None, None) => run::run(scenario.as_deref(), out, force, html),
+            (None, None) => run::run(scenario.as_deref(), &set, out, force, html),
             // clap's `requires` between the two is not enforced both ways: say it here.
             _ => {
                 eprintln!("error: --run I and --from-sweep DIR go together (replay run I of DIR)");
@@ -214,8 +264,9 @@ fn main() -> ExitCode {
             out,
             force,
             html,
-        } => compare::compare(&scenario, &controllers, out, force, html),
-        Command::Check { scenarios } => check(&scenarios),
+            set,
+        } => compare::compare(&scenario, &set, &controllers, out, force, html),
+        Command::Check { scenarios, set } => check(&scenarios, &set),
         Command::List => {
             list();
             0
@@ -233,10 +284,10 @@ fn main() -> ExitCode {
     ExitCode::from(code as u8)
 }
 
-fn check(paths: &[String]) -> i32 {
+fn check(paths: &[String], sets: &[String]) -> i32 {
     let mut code = 0;
     for p in paths {
-        match Scenario::load(&PathBuf::from(p)) {
+        match load_scenario(Some(p), sets) {
             Ok(s) => println!(
                 "{p}: ok ({}, {} steps of {} s, controller {})",
                 s.name(),

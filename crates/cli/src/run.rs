@@ -150,8 +150,14 @@ pub fn metrics_line(m: &Metrics) -> String {
 }
 
 /// `auvdive run` (with `html`, also `report.html`); returns the exit code.
-pub fn run(arg: Option<&str>, out: Option<PathBuf>, force: bool, html: bool) -> i32 {
-    let scenario = match crate::load_scenario(arg) {
+pub fn run(
+    arg: Option<&str>,
+    sets: &[String],
+    out: Option<PathBuf>,
+    force: bool,
+    html: bool,
+) -> i32 {
+    let scenario = match crate::load_scenario(arg, sets) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

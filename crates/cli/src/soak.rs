@@ -129,7 +129,7 @@ fn values(e: Option<[f64; 5]>) -> String {
 
 /// `auvdive soak`; returns the exit code.
 pub fn soak(args: SoakArgs) -> i32 {
-    let mut scenario = match crate::load_scenario(Some(&args.scenario)) {
+    let mut scenario = match crate::load_scenario(Some(&args.scenario), &[]) {
         Ok(s) => s,
         Err(e) => {
             eprintln!("error: {e}");

@@ -22,7 +22,7 @@ pub const NO_TRIM: i32 = 3;
 
 /// Load the scenario and check the overrides; `Err(exit code)` after printing why.
 fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, i32> {
-    let scenario = crate::load_scenario(Some(arg)).map_err(|e| {
+    let scenario = crate::load_scenario(Some(arg), &[]).map_err(|e| {
         eprintln!("error: {e}");
         e.exit_code()
     })?;

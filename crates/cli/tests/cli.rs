@@ -413,7 +413,9 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     // Prestero's REMUS: N_uudr < 0, so the peer's law runs with the rudder sign -1.
     let peer = row("pvs-autopilot");
     assert!(
-        peer.contains(",\"reference_filter = peer, rudder sign -1 (vehicle); default gains\",true,"),
+        peer.contains(
+            ",\"reference_filter = peer, rudder sign -1 (vehicle); default gains\",true,"
+        ),
         "{peer}"
     );
     let none = row("pvs-autopilot:none");
@@ -438,4 +440,71 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("sliding-mode:none"), "{}", stderr(&o));
     assert!(!dir.path().join("cmp2").exists());
+}
+
+/// Issue 15 item 6: `--set KEY=VALUE` changes one value of a scenario on `check`, `run` and
+/// `compare`, validated like the file (a bad value names its key, exit 2), recorded in
+/// summary.json's source; a mistyped built-in name gets a suggestion.
+#[test]
+fn set_changes_one_value_and_is_validated_like_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(
+        &["check", "paper", "--set", "controller.gains.k1=-1"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(
+        e.contains("controller.gains.k1") && e.contains("> 0"),
+        "{e}"
+    );
+    let o = auvdive(&["check", "paper", "--set", "k1"], dir.path());
+    assert!(stderr(&o).contains("KEY=VALUE"), "{}", stderr(&o));
+    let o = auvdive(
+        &[
+            "run",
+            "depth-pid-step",
+            "--set",
+            "timing.t_final=5.0",
+            "--set",
+            "metrics.transient=1",
+            "--set",
+            "controller.gains.kp_z=0.2",
+            "--out",
+            "r",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let summary = std::fs::read_to_string(dir.path().join("r/summary.json")).unwrap();
+    assert!(
+        summary.contains(
+            "--set timing.t_final=5.0 --set metrics.transient=1 --set controller.gains.kp_z=0.2"
+        ),
+        "{summary}"
+    );
+    assert!(summary.contains("\"simulated_time_s\": 5.0"), "{summary}");
+    let o = auvdive(
+        &[
+            "compare",
+            "depth-pid-step",
+            "--set",
+            "timing.t_final=2.0",
+            "--set",
+            "metrics.transient=0.5",
+            "--controllers",
+            "depth-pid",
+            "--out",
+            "c",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let o = auvdive(&["run", "papr"], dir.path());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("did you mean the built-in scenario `paper`"),
+        "{}",
+        stderr(&o)
+    );
 }

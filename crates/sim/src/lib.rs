@@ -22,6 +22,7 @@ pub mod executor;
 pub mod faults;
 pub mod finite;
 pub mod heading;
+pub mod key_path;
 pub mod metrics;
 pub mod observer;
 pub mod outcome;

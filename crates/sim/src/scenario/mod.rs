@@ -2,7 +2,10 @@
 
 pub mod controllers;
 pub mod file;
+mod overrides;
 mod trim;
+
+pub use overrides::Override;
 
 pub use controllers::{ControllerContext, build_controller, build_controller_for};
 
@@ -227,13 +230,15 @@ impl Scenario {
 
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Option<Result<Self>> {
+        Self::builtin_source(name).map(|src| Self::from_source(&src, Path::new(".")))
+    }
+
+    /// The text of a built-in scenario by name.
+    pub fn builtin_source(name: &str) -> Option<TomlSource> {
         BUILTIN_SCENARIOS
             .iter()
             .find(|(n, _)| *n == name)
-            .map(|(n, text)| {
-                let src = TomlSource::new(format!("<built-in scenario {n}>"), *text);
-                Self::from_source(&src, Path::new("."))
-            })
+            .map(|(n, text)| TomlSource::new(format!("<built-in scenario {n}>"), *text))
     }
 
     /// Parse and validate scenario text; `dir` resolves relative vehicle files.

@@ -1,0 +1,100 @@
+//! `--set KEY=VALUE`: one value of a scenario changed on the command line, by the key paths
+//! sweeps use, then validated like the file.
+
+use super::Scenario;
+use crate::error::{Error, Location, Result};
+use crate::key_path::{KeyPath, Target, set};
+use crate::toml_input::{TomlSource, parse_toml};
+use std::path::Path;
+
+/// One `--set KEY=VALUE`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// Where the value goes.
+    pub key: KeyPath,
+    /// The value: TOML (`0.3`, `true`, `"lqr"`, `{ kind = "constant", z = 5.0 }`), or else the
+    /// text as a string (`lqr`).
+    pub value: toml::Value,
+    /// As given.
+    pub text: String,
+}
+
+fn refused(text: &str, key: &str, message: String) -> Error {
+    Error::Invalid {
+        location: Location {
+            file: "--set".into(),
+            line_col: None,
+        },
+        key: key.into(),
+        value: text.chars().take(60).collect(),
+        message,
+    }
+}
+
+impl Override {
+    /// Parse `KEY=VALUE`.
+    pub fn parse(text: &str) -> Result<Self> {
+        let Some((key, value)) = text.split_once('=') else {
+            return Err(refused(
+                text,
+                "--set",
+                "must be KEY=VALUE, e.g. controller.gains.k1=0.3".into(),
+            ));
+        };
+        let key = key.trim();
+        let path = KeyPath::parse(key).map_err(|m| refused(text, key, m))?;
+        if path.target == Target::Vehicle {
+            return Err(refused(
+                text,
+                key,
+                "--set changes the scenario; to change the vehicle, set a vehicle builtin or \
+                 file (vehicle.builtin=..., vehicle.file=...) or a scenario key under [vehicle]"
+                    .into(),
+            ));
+        }
+        let value = value.trim();
+        let value = toml::from_str::<toml::Table>(&format!("v = {value}"))
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(value.to_owned()));
+        Ok(Self {
+            key: path,
+            value,
+            text: text.to_owned(),
+        })
+    }
+}
+
+impl Scenario {
+    /// The scenario of `src` with `overrides` applied in order, validated as a whole like a
+    /// file. Its source names the overrides, and its hash covers them.
+    pub fn from_source_with(src: &TomlSource, dir: &Path, overrides: &[Override]) -> Result<Self> {
+        if overrides.is_empty() {
+            return Self::from_source(src, dir);
+        }
+        let table: toml::Table = parse_toml(src)?;
+        let mut root = toml::Value::Table(table);
+        for o in overrides {
+            set(&mut root, &o.key.parts, o.value.clone())
+                .map_err(|m| refused(&o.text, &o.key.full, m))?;
+        }
+        let text = toml::to_string(&root).map_err(|e| {
+            refused(
+                &overrides[0].text,
+                &overrides[0].key.full,
+                format!("cannot be encoded: {e}"),
+            )
+        })?;
+        let sets: Vec<&str> = overrides.iter().map(|o| o.text.as_str()).collect();
+        let changed = TomlSource::new(format!("{} --set {}", src.name, sets.join(" --set ")), text);
+        // A line and column of the re-encoded text would point nowhere the user can look.
+        Self::from_source(&changed, dir).map_err(|mut e| {
+            if let Error::Parse { location, .. } | Error::Invalid { location, .. } = &mut e
+                && location.file == changed.name
+            {
+                location.line_col = None;
+            }
+            e
+        })
+    }
+}
