@@ -1,10 +1,10 @@
 //! `auvdive compare SCENARIO --controllers a,b,c`: the same scenario with each controller, a
 //! metrics table (CSV and Markdown) and overlay plots of depth error, pitch and fin angle.
 
-use crate::figures::{col, col_deg, panel, write_figure};
+use crate::figures::{col, col_deg, fin_limit_lines, panel, stern_limit_deg, write_figure};
 use auvdive_core::controllers::ReferenceFilter;
 use auvdive_core::vehicles::Plant;
-use auvdive_plot::Series;
+use auvdive_plot::{Marker, Panel, Series};
 use auvdive_sim::controller::{AnyController, ControllerKind};
 use auvdive_sim::executor;
 use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
@@ -33,6 +33,8 @@ struct Entry {
     series: TimeSeries,
     metrics: Metrics,
     outcome: String,
+    /// Where and why the run stopped early ([`crate::figures::outcome_marker`]).
+    end: Option<(f64, String)>,
     /// The infeasibility event (a fin commanded past ±90°), if any.
     infeasible: Option<String>,
 }
@@ -190,6 +192,7 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             series,
             metrics: m.metrics(),
             outcome: report.outcome.describe(),
+            end: crate::figures::outcome_marker(&report.outcome),
             infeasible: report
                 .events
                 .infeasible
@@ -257,6 +260,33 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             .collect()
     };
     let name = scenario.name();
+    // A run that stopped early: a marker at its end, in its line's colour.
+    let markers: Vec<Marker> = entries
+        .iter()
+        .enumerate()
+        .filter_map(|(i, e)| {
+            let (t, why) = e.end.as_ref()?;
+            Some(Marker {
+                x: *t,
+                label: format!("{}: {why}", e.kind),
+                color: Some(i),
+            })
+        })
+        .collect();
+    let marked = |p: Panel| {
+        vec![Panel {
+            markers: markers.clone(),
+            ..p
+        }]
+    };
+    let mut fins = panel(
+        "Stern plane (actual)",
+        "δₛ [deg]",
+        overlay(&|s| col_deg(s, "delta_s")),
+    );
+    if let Some(l) = stern_limit_deg(&scenario) {
+        fins.hlines = fin_limit_lines(l);
+    }
     let mut results = vec![
         write_atomic(&dir.join("compare.csv"), csv.as_bytes()),
         write_atomic(&dir.join("compare.md"), md.as_bytes()),
@@ -264,28 +294,19 @@ pub fn compare(arg: &str, controllers: &str, out: Option<PathBuf>, force: bool, 
             &dir,
             "depth_error",
             &format!("{name}: depth error"),
-            vec![panel("Depth error", "z - z_d [m]", overlay(&depth_err))],
+            marked(panel("Depth error", "z − z_d [m]", overlay(&depth_err))),
         ),
         write_figure(
             &dir,
             "pitch",
             &format!("{name}: pitch"),
-            vec![panel(
+            marked(panel(
                 "Pitch angle",
-                "theta [deg]",
+                "θ [deg]",
                 overlay(&|s| col_deg(s, "theta")),
-            )],
+            )),
         ),
-        write_figure(
-            &dir,
-            "fins",
-            &format!("{name}: stern plane"),
-            vec![panel(
-                "Stern plane (actual)",
-                "delta_s [deg]",
-                overlay(&|s| col_deg(s, "delta_s")),
-            )],
-        ),
+        write_figure(&dir, "fins", &format!("{name}: stern plane"), marked(fins)),
     ];
     for e in &entries {
         let sub = dir.join(&e.kind);

@@ -1,7 +1,8 @@
 //! Figures: the standard depth, pitch and fin plots of a run, and the helpers every figure
 //! of the CLI uses to turn recorded columns into PNG + SVG files (written atomically).
 
-use auvdive_plot::{Figure, Panel, Series, SeriesStyle};
+use auvdive_plot::{Figure, Marker, Panel, Series, SeriesStyle};
+use auvdive_sim::executor::{Outcome, Violation};
 use auvdive_sim::output::write_atomic;
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::Scenario;
@@ -35,6 +36,34 @@ pub fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
     }
 }
 
+/// A panel over time whose y quantity is a depth (z positive down): drawn deeper lower.
+pub fn depth_panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        y_down: true,
+        ..panel(title, y_label, series)
+    }
+}
+
+/// Where and why a run stopped before t_final (`None` when it ran to the end), for a marker
+/// on its plots: "diverged at 21.8 s (theta)", "surfaced at 21.8 s", ...
+pub fn outcome_marker(outcome: &Outcome) -> Option<(f64, String)> {
+    match outcome {
+        Outcome::Completed | Outcome::Held { .. } => None,
+        Outcome::Diverged { t, variable, .. } => {
+            Some((*t, format!("diverged at {t:.1} s ({variable})")))
+        }
+        Outcome::EnvelopeViolated { t, what } => {
+            let why = match what {
+                Violation::NonFinite { variable } => format!("{variable} non-finite"),
+                Violation::Surfaced { .. } => "surfaced".into(),
+                Violation::PitchLimit { .. } => "pitch limit".into(),
+                Violation::DepthLimit { .. } => "depth limit".into(),
+            };
+            Some((*t, format!("{why} at {t:.1} s")))
+        }
+    }
+}
+
 /// Render `panels` stacked and write `dir/name.png` and `dir/name.svg`.
 pub fn write_figure(
     dir: &Path,
@@ -59,18 +88,38 @@ pub fn write_figure(
 }
 
 /// The fin limit of the stern plane in degrees, if finite (for limit lines).
-fn stern_limit_deg(scenario: &Scenario) -> Option<f64> {
+pub fn stern_limit_deg(scenario: &Scenario) -> Option<f64> {
     use auvdive_core::vehicles::Plant;
     let l = scenario.plant.actuators().stern_plane.limit;
     l.is_finite().then(|| l.to_degrees())
 }
 
-/// Write depth, pitch and fins as PNG and SVG into `dir`.
+/// Fin-limit lines at ±`limit_deg`, labelled with the limit.
+pub fn fin_limit_lines(limit_deg: f64) -> Vec<(f64, String)> {
+    let label = format!("fin limit ±{limit_deg:.0}°");
+    vec![(limit_deg, label.clone()), (-limit_deg, label)]
+}
+
+/// Write depth, pitch and fins as PNG and SVG into `dir`; a run that stopped early gets a
+/// marker at its end on every panel.
 pub fn write_run_figures(
     dir: &Path,
     scenario: &Scenario,
     series: &TimeSeries,
+    outcome: &Outcome,
 ) -> Result<(), auvdive_sim::Error> {
+    let marked = |mut panels: Vec<Panel>| {
+        if let Some((t, label)) = outcome_marker(outcome) {
+            for p in &mut panels {
+                p.markers = vec![Marker {
+                    x: t,
+                    label: label.clone(),
+                    color: None,
+                }];
+            }
+        }
+        panels
+    };
     let t = col(series, "t");
     let z = col(series, "z");
     let z_d = col(series, "z_d");
@@ -80,8 +129,8 @@ pub fn write_run_figures(
         dir,
         "depth",
         &format!("{name}: depth"),
-        vec![
-            panel(
+        marked(vec![
+            depth_panel(
                 "Depth (z positive down)",
                 "depth z [m]",
                 vec![
@@ -91,55 +140,55 @@ pub fn write_run_figures(
             ),
             panel(
                 "Depth error",
-                "z - z_d [m]",
-                vec![Series::line("z - z_d", t.clone(), err)],
+                "z − z_d [m]",
+                vec![Series::line("z − z_d", t.clone(), err)],
             ),
-        ],
+        ]),
     )?;
     write_figure(
         dir,
         "pitch",
         &format!("{name}: pitch"),
-        vec![
+        marked(vec![
             panel(
                 "Pitch angle (nose up positive)",
-                "theta [deg]",
-                vec![Series::line("theta", t.clone(), col_deg(series, "theta"))],
+                "θ [deg]",
+                vec![Series::line("θ", t.clone(), col_deg(series, "theta"))],
             ),
             panel(
                 "Pitch rate",
                 "q [deg/s]",
                 vec![Series::line("q", t.clone(), col_deg(series, "q"))],
             ),
-        ],
+        ]),
     )?;
     let mut stern = panel(
-        "Stern plane (delta_s > 0 pitches nose down)",
-        "delta_s [deg]",
+        "Stern plane (δₛ > 0 pitches nose down)",
+        "δₛ [deg]",
         vec![
-            Series::line("command", t.clone(), col_deg(series, "delta_s_cmd"))
+            Series::line("δₛ command", t.clone(), col_deg(series, "delta_s_cmd"))
                 .with_style(SeriesStyle::Dashed),
-            Series::line("actual", t.clone(), col_deg(series, "delta_s")),
+            Series::line("δₛ actual", t.clone(), col_deg(series, "delta_s")),
         ],
     );
     if let Some(l) = stern_limit_deg(scenario) {
-        stern.hlines = vec![(l, "fin limit".into()), (-l, "fin limit".into())];
+        stern.hlines = fin_limit_lines(l);
     }
     write_figure(
         dir,
         "fins",
         &format!("{name}: fins"),
-        vec![
+        marked(vec![
             stern,
             panel(
                 "Rudder",
-                "delta_r [deg]",
+                "δᵣ [deg]",
                 vec![
-                    Series::line("command", t.clone(), col_deg(series, "delta_r_cmd"))
+                    Series::line("δᵣ command", t.clone(), col_deg(series, "delta_r_cmd"))
                         .with_style(SeriesStyle::Dashed),
-                    Series::line("actual", t, col_deg(series, "delta_r")),
+                    Series::line("δᵣ actual", t, col_deg(series, "delta_r")),
                 ],
             ),
-        ],
+        ]),
     )
 }

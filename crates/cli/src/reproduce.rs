@@ -83,12 +83,29 @@ fn figures_csv(s: &PaperSamples, g: Option<&Guarantee>, weights: &[usize]) -> Ve
     out.into_bytes()
 }
 
+/// Subscript digits of `k` (Ŵ₁₂).
+fn subscript(k: usize) -> String {
+    k.to_string()
+        .chars()
+        .map(|c| char::from_u32(0x2080 + c.to_digit(10).unwrap_or(0)).unwrap_or(c))
+        .collect()
+}
+
+/// A weight's legend entry: its index and the basis term it multiplies, "Ŵ₁₂ (u·q)".
+fn weight_label(basis: Option<&Basis>, k: usize) -> String {
+    match basis.and_then(|b| b.term_name(k)) {
+        Some(term) => format!("Ŵ{} ({term})", subscript(k)),
+        None => format!("Ŵ{}", subscript(k)),
+    }
+}
+
 fn paper_figures(
     dir: &Path,
     s: &PaperSamples,
     g: Option<&Guarantee>,
     series: &TimeSeries,
     weights: &[usize],
+    basis: Option<&Basis>,
 ) -> Result<(), auvdive_sim::Error> {
     let t = s.t.clone();
     write_figure(
@@ -100,8 +117,7 @@ fn paper_figures(
             "F [N m]",
             vec![
                 Series::line("true F", t.clone(), s.f_true.clone()),
-                Series::line("W_hat^T Phi", t.clone(), s.w_phi.clone())
-                    .with_style(SeriesStyle::Dashed),
+                Series::line("Ŵᵀφ", t.clone(), s.w_phi.clone()).with_style(SeriesStyle::Dashed),
             ],
         )],
     )?;
@@ -111,19 +127,19 @@ fn paper_figures(
         "Figure 4: tracking errors",
         vec![
             panel(
-                "x1 = z - z_d",
-                "x1 [m]",
-                vec![Series::line("x1", t.clone(), s.x[0].clone())],
+                "x₁ = z − z_d",
+                "x₁ [m]",
+                vec![Series::line("x₁", t.clone(), s.x[0].clone())],
             ),
             panel(
-                "x2 = theta - alpha1",
-                "x2 [rad]",
-                vec![Series::line("x2", t.clone(), s.x[1].clone())],
+                "x₂ = θ − α₁",
+                "x₂ [rad]",
+                vec![Series::line("x₂", t.clone(), s.x[1].clone())],
             ),
             panel(
-                "x3 = q - alpha2",
-                "x3 [rad/s]",
-                vec![Series::line("x3", t.clone(), s.x[2].clone())],
+                "x₃ = q − α₂",
+                "x₃ [rad/s]",
+                vec![Series::line("x₃", t.clone(), s.x[2].clone())],
             ),
         ],
     )?;
@@ -133,9 +149,9 @@ fn paper_figures(
         "Figure 5: actual control input",
         vec![panel(
             "Stern-plane angle, eq. (42)",
-            "delta_s [deg]",
+            "δₛ [deg]",
             vec![Series::line(
-                "delta_s",
+                "δₛ",
                 col(series, "t"),
                 crate::figures::col_deg(series, "delta_s"),
             )],
@@ -145,7 +161,7 @@ fn paper_figures(
         .iter()
         .map(|w| {
             Series::line(
-                format!("W_hat[{w}]"),
+                weight_label(basis, *w),
                 t.clone(),
                 (0..s.t.len()).map(|i| s.w_hat[i * s.n + w]).collect(),
             )
@@ -161,24 +177,24 @@ fn paper_figures(
                 weights.len(),
                 t.last().copied().unwrap_or(0.0)
             ),
-            "W_hat [-]",
+            "Ŵ [-]",
             lines,
         )],
     )?;
     if let Some(g) = g {
         let abs_x1: Vec<f64> = s.x[0].iter().map(|v| v.abs()).collect();
         let mut v3 = panel(
-            "V3 (eq. 31) along the run",
-            "V3",
-            vec![Series::line("V3", t.clone(), g.v3.clone())],
+            "V₃ (eq. 31) along the run",
+            "V₃",
+            vec![Series::line("V₃", t.clone(), g.v3.clone())],
         );
-        v3.hlines = vec![(g.mu, "mu = rho/lambda (eq. 36)".into())];
+        v3.hlines = vec![(g.mu, "μ = ρ/λ (eq. 36)".into())];
         let mut x1 = panel(
             "Depth error against the guarantee",
-            "|x1| [m]",
-            vec![Series::line("|x1|", t, abs_x1)],
+            "|x₁| [m]",
+            vec![Series::line("|x₁|", t, abs_x1)],
         );
-        x1.hlines = vec![(g.x1_bound, "sqrt(zeta/k1) (eqs. 38-39)".into())];
+        x1.hlines = vec![(g.x1_bound, "√(ζ/k₁) (eqs. 38–39)".into())];
         write_figure(
             dir,
             "guarantee",
@@ -300,13 +316,17 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     let s = pobs.samples;
     let g = guarantee(paper, &s);
     let weights = largest_weights(&s, FIG6_WEIGHTS);
+    let basis = match &paper.controller {
+        AnyController::NnBackstepping(c) => Some(c.options().basis),
+        _ => None,
+    };
     let steps = [
         write_results(&dir, paper, &series, metrics, &report, wall),
         write_atomic(
             &dir.join("figures.csv"),
             &figures_csv(&s, g.as_ref(), &weights),
         ),
-        paper_figures(&dir, &s, g.as_ref(), &series, &weights),
+        paper_figures(&dir, &s, g.as_ref(), &series, &weights, basis.as_ref()),
     ];
     if let Some(e) = steps.into_iter().find_map(Result::err) {
         return err(e);

@@ -130,7 +130,7 @@ pub fn write_results(
     let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     json.push(b'\n');
     write_atomic(&dir.join("summary.json"), &json)?;
-    figures::write_run_figures(dir, scenario, series)
+    figures::write_run_figures(dir, scenario, series, &report.outcome)
 }
 
 /// One line of the headline metrics.

@@ -224,7 +224,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                     "heatmap_rms",
                     "RMS depth error (failed runs blank)",
                     &g.mean_rms,
-                    "RMS z - z_d [m]",
+                    "RMS z − z_d [m]",
                 ),
             ] {
                 let hm = HeatMap {
@@ -253,7 +253,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                         } else {
                             format!("index of {k}")
                         },
-                        y_label: "RMS z - z_d [m]".into(),
+                        y_label: "RMS z − z_d [m]".into(),
                         series: vec![
                             Series::line("RMS", x.clone(), g.mean_rms.clone())
                                 .with_style(SeriesStyle::Points),
@@ -285,7 +285,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     if !plan.draws.is_empty() {
         let h = Histogram {
             title: format!("{}: RMS depth error of completed runs", plan.name),
-            x_label: "RMS z - z_d [m]".into(),
+            x_label: "RMS z − z_d [m]".into(),
             values: agg.rms_sample.clone(),
             bins: 40,
             width: 900,
@@ -301,9 +301,9 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
         let fig = Figure {
             title: format!("{}: depth error across runs", plan.name),
             panels: vec![Panel {
-                title: format!("z - z_d over {} runs", agg.runs),
+                title: format!("z − z_d over {} runs", agg.runs),
                 x_label: "time t [s]".into(),
-                y_label: "z - z_d [m]".into(),
+                y_label: "z − z_d [m]".into(),
                 series: vec![
                     s("min / max", &e.min, 2, SeriesStyle::Dashed),
                     s("", &e.max, 2, SeriesStyle::Dashed),

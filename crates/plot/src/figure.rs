@@ -1,4 +1,5 @@
-//! Stacked time-series panels with a shared x range and a legend column on the right.
+//! Stacked time-series panels with a shared x range and legends measured to fit (a column on
+//! the right, or a grid under each panel).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -9,8 +10,12 @@ use crate::data::{
     finite_range, finite_segments, pad_range, tick_label, union, usable,
 };
 use crate::encode::{Draw, Target, backend};
-use crate::style::{GRID_BOLD, GRID_LIGHT, HLINE, Sizes, palette};
+use crate::style::{
+    CAPTION_FONT, DESC_FONT, GRID_BOLD, GRID_LIGHT, HLINE, LEGEND_FONT, MARKER_FONT, Sizes,
+    TICK_FONT, TITLE_FONT, palette,
+};
 use crate::{Figure, Panel, PlotError, SeriesStyle};
+use std::borrow::Cow;
 
 /// Fraction of the data span added on each side of an automatic range.
 const X_MARGIN: f64 = 0.01;
@@ -126,85 +131,183 @@ fn legend_entries(p: &Panel, (y0, y1): (f64, f64)) -> Vec<LegendEntry> {
     out
 }
 
-/// Shortens `text` with an ellipsis until it measures at most `max_w` pixels.
-pub(crate) fn fit_text<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    text: &str,
-    font: &TextStyle,
-    max_w: u32,
-) -> Result<String, PlotError> {
-    let width = |t: &str| area.estimate_text_size(t, font).map(|(w, _)| w);
-    if width(text).map_err(backend)? <= max_w {
-        return Ok(text.to_string());
-    }
-    let mut chars: Vec<char> = text.chars().collect();
-    while !chars.is_empty() {
-        chars.pop();
-        let t: String = chars.iter().collect::<String>() + "…";
-        if width(&t).map_err(backend)? <= max_w {
-            return Ok(t);
+/// Largest share of the width a legend column to the right of the plots may take; wider
+/// legends go below their panel.
+const RIGHT_SHARE: f64 = 0.3;
+
+/// Legend geometry in pixels at a figure's scale (a smaller `font_scale` only when one entry
+/// is wider than the whole figure).
+#[derive(Clone)]
+pub(crate) struct LegendStyle {
+    pub font: TextStyle<'static>,
+    pub row: i32,
+    pub pad: i32,
+    /// Gap between a legend column and the plot to its left.
+    pub inset: i32,
+    pub sample_w: i32,
+    pub gap: i32,
+    pub col_gap: i32,
+}
+
+impl LegendStyle {
+    pub fn new(sz: &Sizes, font_scale: f64) -> Self {
+        let px = |v: f64| sz.px(v) as i32;
+        Self {
+            font: sz.font(LEGEND_FONT * font_scale),
+            row: px(22.0 * font_scale),
+            pad: px(6.0),
+            inset: px(12.0),
+            sample_w: px(28.0),
+            gap: px(6.0),
+            col_gap: px(16.0),
         }
     }
-    Ok(String::new())
+
+    /// Width of the widest entry (sample, gap and text) of `labels`, measured with the font.
+    pub fn entry_width<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, Shift>,
+        labels: &[&str],
+    ) -> Result<i32, PlotError> {
+        let mut w = 0;
+        for l in labels {
+            w = w.max(area.estimate_text_size(l, &self.font).map_err(backend)?.0 as i32);
+        }
+        Ok(self.sample_w + self.gap + w)
+    }
 }
 
-/// Width of the legend column needed for `labels` (0 when there are none).
-pub(crate) fn legend_width<DB: DrawingBackend>(
+/// Entries in `columns` columns of `entry_w` pixels, filled row by row.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LegendGrid {
+    pub columns: usize,
+    pub rows: usize,
+    pub entry_w: i32,
+}
+
+impl LegendGrid {
+    /// One column.
+    pub fn column(n: usize, entry_w: i32) -> Self {
+        Self {
+            columns: 1,
+            rows: n,
+            entry_w,
+        }
+    }
+
+    /// As many columns as fit in `width` pixels (at least one).
+    pub fn within(n: usize, entry_w: i32, width: i32, st: &LegendStyle) -> Self {
+        let fit = (width - 2 * st.pad + st.col_gap) / (entry_w + st.col_gap).max(1);
+        let columns = (fit.max(1) as usize).min(n.max(1));
+        Self {
+            columns,
+            rows: n.div_ceil(columns),
+            entry_w,
+        }
+    }
+
+    /// Frame width and height.
+    pub fn size(&self, st: &LegendStyle) -> (i32, i32) {
+        let c = self.columns as i32;
+        (
+            2 * st.pad + c * self.entry_w + (c - 1) * st.col_gap,
+            2 * st.pad + self.rows as i32 * st.row,
+        )
+    }
+}
+
+/// Where the legends of a figure's panels go.
+#[derive(Debug, Clone)]
+pub(crate) enum Placement {
+    /// No panel has a legend entry.
+    None,
+    /// A column of this width right of every panel.
+    Right { width: u32, entry_w: i32 },
+    /// Under every panel (below its x axis), in a grid of this height.
+    Below {
+        /// Font scale of [`LegendStyle::new`].
+        font_scale: f64,
+        columns: usize,
+        entry_w: i32,
+        height: u32,
+    },
+}
+
+/// Chooses the legend placement for panels with `entries`: a right column when it takes at
+/// most [`RIGHT_SHARE`] of `width` and each panel's entries fit in `avail_h` pixels of height;
+/// otherwise below the panels in as many columns as fit in `below_w`, the font shrunk only if
+/// a single entry is wider than that.
+pub(crate) fn placement<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    labels: &[&str],
+    entries: &[Vec<LegendEntry>],
+    width: u32,
+    avail_h: i32,
+    below_w: i32,
     sz: &Sizes,
-    max_w: u32,
-) -> Result<u32, PlotError> {
+) -> Result<Placement, PlotError> {
+    let labels: Vec<&str> = entries.iter().flatten().map(|e| e.label.as_str()).collect();
     if labels.is_empty() {
-        return Ok(0);
+        return Ok(Placement::None);
     }
-    let font = sz.font(13.0);
-    let mut text_w = 0;
-    for l in labels {
-        text_w = text_w.max(area.estimate_text_size(l, &font).map_err(backend)?.0);
+    let st = LegendStyle::new(sz, 1.0);
+    let entry_w = st.entry_width(area, &labels)?;
+    let most = entries.iter().map(Vec::len).max().unwrap_or(0);
+    let (fw, fh) = LegendGrid::column(most, entry_w).size(&st);
+    let col_w = st.inset + fw + sz.px(4.0) as i32;
+    if f64::from(col_w) <= RIGHT_SHARE * f64::from(width) && fh <= avail_h {
+        return Ok(Placement::Right {
+            width: col_w as u32,
+            entry_w,
+        });
     }
-    let w = sz.px(12.0) + sz.px(28.0) + sz.px(6.0) + text_w + sz.px(12.0);
-    Ok(w.min(max_w))
+    let mut scale = 1.0;
+    let mut st = st;
+    let mut entry_w = entry_w;
+    while entry_w + 2 * st.pad > below_w && scale > 0.2 {
+        scale *= 0.9;
+        st = LegendStyle::new(sz, scale);
+        entry_w = st.entry_width(area, &labels)?;
+    }
+    let grid = LegendGrid::within(most, entry_w, below_w, &st);
+    let height = (grid.size(&st).1 + sz.px(8.0) as i32) as u32;
+    Ok(Placement::Below {
+        columns: grid.columns,
+        entry_w,
+        height,
+        font_scale: scale,
+    })
 }
 
-/// Draws a framed legend in `area` (its own coordinates), rows starting at `top`.
+/// Draws a framed legend in `area` (its own coordinates), its top left corner at `at`; every
+/// label is written whole.
 pub(crate) fn draw_legend<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     entries: &[LegendEntry],
-    top: i32,
-    max_h: i32,
-    sz: &Sizes,
+    at: (i32, i32),
+    grid: LegendGrid,
+    st: &LegendStyle,
 ) -> Result<(), PlotError> {
     if entries.is_empty() {
         return Ok(());
     }
-    let (aw, _) = area.dim_in_pixel();
-    let font = sz.font(13.0);
-    let row = sz.px(20.0) as i32;
-    let pad = sz.px(6.0) as i32;
-    let x0 = sz.px(12.0) as i32;
-    let sample_w = sz.px(28.0) as i32;
-    let text_x = x0 + pad + sample_w + sz.px(6.0) as i32;
-    let max_text = (aw as i32 - text_x - pad).max(0) as u32;
-    let fits = ((max_h - 2 * pad) / row).max(1) as usize;
-    let (shown, more) = if entries.len() > fits {
-        (&entries[..fits - 1], entries.len() - (fits - 1))
-    } else {
-        (entries, 0)
+    let grid = LegendGrid {
+        rows: entries.len().div_ceil(grid.columns.max(1)),
+        ..grid
     };
-    let rows = shown.len() as i32 + i32::from(more > 0);
-    let frame = [
-        (x0, top),
-        (aw as i32 - sz.px(2.0) as i32, top + rows * row + 2 * pad),
-    ];
+    let (fw, fh) = grid.size(st);
+    let frame = [at, (at.0 + fw, at.1 + fh)];
     area.draw(&Rectangle::new(frame, WHITE.filled()))
         .map_err(backend)?;
     area.draw(&Rectangle::new(frame, GRID_BOLD.stroke_width(1)))
         .map_err(backend)?;
-    let lw = sz.px(2.0);
-    for (k, e) in shown.iter().enumerate() {
-        let yc = top + pad + row * k as i32 + row / 2;
-        let (sx0, sx1) = (x0 + pad, x0 + pad + sample_w);
+    let row = st.row;
+    let sample_w = st.sample_w;
+    let lw = (f64::from(row) / 11.0).round().max(1.0) as u32;
+    for (k, e) in entries.iter().enumerate() {
+        let (c, r) = ((k % grid.columns) as i32, (k / grid.columns) as i32);
+        let sx0 = at.0 + st.pad + c * (grid.entry_w + st.col_gap);
+        let sx1 = sx0 + sample_w;
+        let yc = at.1 + st.pad + row * r + row / 2;
         match e.sample {
             Sample::Line(c) => {
                 area.draw(&PathElement::new(
@@ -226,7 +329,7 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
             Sample::Points(c) => {
                 area.draw(&Circle::new(
                     ((sx0 + sx1) / 2, yc),
-                    sz.px(3.5) as i32,
+                    (row / 6).max(2),
                     c.filled(),
                 ))
                 .map_err(backend)?;
@@ -240,24 +343,52 @@ pub(crate) fn draw_legend<DB: DrawingBackend>(
             }
             Sample::None => {}
         }
-        let label = fit_text(area, &e.label, &font, max_text)?;
         area.draw(&Text::new(
-            label,
-            (text_x, yc),
-            font.pos(Pos::new(HPos::Left, VPos::Center)),
-        ))
-        .map_err(backend)?;
-    }
-    if more > 0 {
-        let yc = top + pad + row * shown.len() as i32 + row / 2;
-        area.draw(&Text::new(
-            format!("… {more} more"),
-            (x0 + pad, yc),
-            font.pos(Pos::new(HPos::Left, VPos::Center)),
+            e.label.clone(),
+            (sx1 + st.gap, yc),
+            st.font.pos(Pos::new(HPos::Left, VPos::Center)),
         ))
         .map_err(backend)?;
     }
     Ok(())
+}
+
+/// Draws `entries` where `place` says: in `right` (the column beside the plot), aligned with
+/// the top of the plotting area, or in `below` (the band under the panel), aligned with its
+/// left end. `plot` is the plotting area's pixel range (x, y).
+pub(crate) fn draw_placed<DB: DrawingBackend>(
+    place: &Placement,
+    right: &DrawingArea<DB, Shift>,
+    below: &DrawingArea<DB, Shift>,
+    entries: &[LegendEntry],
+    plot: (i32, i32),
+    sz: &Sizes,
+) -> Result<(), PlotError> {
+    match place {
+        Placement::Right { entry_w, .. } => {
+            let base = right.get_base_pixel();
+            let st = LegendStyle::new(sz, 1.0);
+            let grid = LegendGrid::column(entries.len(), *entry_w);
+            draw_legend(right, entries, (st.inset, plot.1 - base.1), grid, &st)
+        }
+        Placement::Below {
+            font_scale,
+            columns,
+            entry_w,
+            ..
+        } => {
+            let style = &LegendStyle::new(sz, *font_scale);
+            let base = below.get_base_pixel();
+            let grid = LegendGrid {
+                columns: *columns,
+                rows: 0,
+                entry_w: *entry_w,
+            };
+            let at = (plot.0 - base.0, sz.px(2.0) as i32);
+            draw_legend(below, entries, at, grid, style)
+        }
+        Placement::None => Ok(()),
+    }
 }
 
 /// Widest tick label an axis over `lo..hi` may print, in pixels.
@@ -373,6 +504,81 @@ fn to_pixels(pts: &[(f64, f64)], map: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec
     out
 }
 
+/// The panel as drawn: a `y_down` panel has its y values negated (ticks print them back), so
+/// larger values land lower on the page.
+fn displayed(p: &Panel) -> Cow<'_, Panel> {
+    if !p.y_down {
+        return Cow::Borrowed(p);
+    }
+    let mut q = p.clone();
+    for s in &mut q.series {
+        s.y.iter_mut().for_each(|v| *v = -*v);
+    }
+    q.hlines.iter_mut().for_each(|(y, _)| *y = -*y);
+    q.y_range = p.y_range.map(|(lo, hi)| (-hi, -lo));
+    Cow::Owned(q)
+}
+
+/// Dashed vertical markers and their labels, stacked from the top of the plotting area.
+fn draw_markers<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    plot: (std::ops::Range<i32>, std::ops::Range<i32>),
+    map: impl Fn(f64) -> i32,
+    sz: &Sizes,
+    target: Target,
+) -> Result<(), PlotError> {
+    let (px, py) = plot;
+    let font = sz.font(MARKER_FONT);
+    let row = sz.px(MARKER_FONT * 1.5) as i32;
+    let pad = sz.px(4.0) as i32;
+    let mut k = 0;
+    for m in &panel.markers {
+        if !(m.x.is_finite() && m.x >= x0 && m.x <= x1) {
+            continue;
+        }
+        let color = m.color.map_or(HLINE, palette);
+        let x = map(m.x);
+        let pen = Pen {
+            color,
+            width: sz.px(1.5),
+            target,
+        };
+        let line = [(x, py.start), (x, py.end)];
+        for d in dashes(&line, f64::from(sz.px(5.0)), f64::from(sz.px(3.0))) {
+            stroke(root, &d, pen)?;
+        }
+        if m.label.is_empty() {
+            continue;
+        }
+        let (tw, th) = root.estimate_text_size(&m.label, &font).map_err(backend)?;
+        let (tw, th) = (tw as i32, th as i32);
+        // Right of the line when it fits in the plot, else left of it.
+        let left = if x + pad + tw <= px.end {
+            x + pad
+        } else {
+            (x - pad - tw).max(px.start)
+        };
+        let top = py.start + pad + k * row;
+        root.draw(&Rectangle::new(
+            [(left - 2, top - 1), (left + tw + 2, top + th + 2)],
+            WHITE.mix(0.85).filled(),
+        ))
+        .map_err(backend)?;
+        root.draw(&Text::new(
+            m.label.clone(),
+            (left, top),
+            font.clone()
+                .color(&color)
+                .pos(Pos::new(HPos::Left, VPos::Top)),
+        ))
+        .map_err(backend)?;
+        k += 1;
+    }
+    Ok(())
+}
+
 pub fn draw<DB: DrawingBackend>(
     fig: &Figure,
     root: &DrawingArea<DB, Shift>,
@@ -383,7 +589,8 @@ pub fn draw<DB: DrawingBackend>(
     let body = if fig.title.is_empty() {
         root.clone()
     } else {
-        root.titled(&fig.title, sz.bold(22.0)).map_err(backend)?
+        root.titled(&fig.title, sz.bold(TITLE_FONT))
+            .map_err(backend)?
     };
     let n = fig.panels.len();
     let (bw, bh) = body.dim_in_pixel();
@@ -394,15 +601,15 @@ pub fn draw<DB: DrawingBackend>(
             reason: format!("too small for {n} panel(s)"),
         });
     }
+    let panels: Vec<Cow<'_, Panel>> = fig.panels.iter().map(displayed).collect();
 
-    // Shared x range; per-panel y ranges.
-    let x_data = fig
-        .panels
-        .iter()
-        .fold(None, |acc, p| union(acc, data_ranges(p).0));
+    // Shared x range (the data and the markers); per-panel y ranges.
+    let x_data = panels.iter().fold(None, |acc, p| {
+        let marks = finite_range(p.markers.iter().map(|m| m.x));
+        union(union(acc, data_ranges(p).0), marks)
+    });
     let (x0, x1) = pad_range(x_data, X_MARGIN);
-    let y_ranges: Vec<(f64, f64)> = fig
-        .panels
+    let y_ranges: Vec<(f64, f64)> = panels
         .iter()
         .map(|p| match p.y_range {
             Some(r) => r,
@@ -414,54 +621,91 @@ pub fn draw<DB: DrawingBackend>(
         .collect();
 
     // Layout shared by all panels, so the x axes line up.
-    let entries: Vec<Vec<LegendEntry>> = fig
-        .panels
+    let entries: Vec<Vec<LegendEntry>> = panels
         .iter()
         .zip(&y_ranges)
         .map(|(p, r)| legend_entries(p, *r))
         .collect();
-    let labels: Vec<&str> = entries.iter().flatten().map(|e| e.label.as_str()).collect();
-    let legend_w = legend_width(root, &labels, &sz, bw * 2 / 5)?;
-    let tick_font = sz.font(13.0);
-    let desc_font = sz.font(15.0);
+    let tick_font = sz.font(TICK_FONT);
+    let desc_font = sz.font(DESC_FONT);
     let text_h = root
         .estimate_text_size("Ag[0-9]", &desc_font)
+        .map_err(backend)?
+        .1;
+    let caption_h = root
+        .estimate_text_size("Ag[0-9]", &sz.bold(CAPTION_FONT))
         .map_err(backend)?
         .1;
     let mut y_tick_w = 0;
     for &(lo, hi) in &y_ranges {
         y_tick_w = y_tick_w.max(tick_width(root, lo, hi, &tick_font)?);
     }
-    let any_y_desc = fig.panels.iter().any(|p| !p.y_label.is_empty());
+    let any_y_desc = panels.iter().any(|p| !p.y_label.is_empty());
     let y_area = y_tick_w + sz.px(14.0) + if any_y_desc { text_h + sz.px(8.0) } else { 0 };
-    let same_x = fig.panels.windows(2).all(|w| w[0].x_label == w[1].x_label);
+    let same_x = panels.windows(2).all(|w| w[0].x_label == w[1].x_label);
+    let x_area_of = |k: usize| {
+        let show = !panels[k].x_label.is_empty() && (!same_x || k + 1 == n);
+        (
+            show,
+            text_h + sz.px(12.0) + if show { text_h + sz.px(6.0) } else { 0 },
+        )
+    };
+    let (margin_l, margin_r, margin_t, margin_b) =
+        (sz.px(6.0), sz.px(14.0), sz.px(6.0), sz.px(4.0));
+    let panel_h = (bh / n as u32) as i32;
+    let avail_h = (0..n)
+        .map(|k| {
+            let cap = if panels[k].title.is_empty() {
+                0
+            } else {
+                caption_h as i32 + sz.px(10.0) as i32
+            };
+            panel_h - cap - x_area_of(k).1 as i32 - (margin_t + margin_b) as i32
+        })
+        .min()
+        .unwrap_or(0);
+    let below_w = bw as i32 - (y_area + margin_l + margin_r) as i32;
+    let place = placement(root, &entries, bw, avail_h, below_w, &sz)?;
+    let (legend_w, below_h) = match &place {
+        Placement::Right { width, .. } => (*width, 0),
+        Placement::Below { height, .. } => (0, *height),
+        Placement::None => (0, 0),
+    };
+    if panel_h - (below_h as i32) < MIN_PANEL_HEIGHT as i32 {
+        return Err(PlotError::InvalidSize {
+            width: fig.width,
+            height: fig.height,
+            reason: format!("too small for {n} panel(s) and their legends"),
+        });
+    }
 
     let areas = body.split_evenly((n, 1));
-    for (k, (panel, area)) in fig.panels.iter().zip(&areas).enumerate() {
-        let (aw, _) = area.dim_in_pixel();
-        let (plot_area, legend_area) = area.split_horizontally(aw.saturating_sub(legend_w));
-        let show_x_desc = !panel.x_label.is_empty() && (!same_x || k + 1 == n);
-        let x_area = text_h + sz.px(12.0) + if show_x_desc { text_h + sz.px(6.0) } else { 0 };
+    for (k, (panel, area)) in panels.iter().zip(&areas).enumerate() {
+        let (aw, ah) = area.dim_in_pixel();
+        let (upper, lower) = area.split_vertically(ah.saturating_sub(below_h));
+        let (plot_area, legend_area) = upper.split_horizontally(aw.saturating_sub(legend_w));
+        let (show_x_desc, x_area) = x_area_of(k);
         let (y0, y1) = y_ranges[k];
 
         let mut builder = ChartBuilder::on(&plot_area);
         builder
-            .margin_top(sz.px(6.0))
-            .margin_bottom(sz.px(4.0))
-            .margin_left(sz.px(6.0))
-            .margin_right(sz.px(14.0))
+            .margin_top(margin_t)
+            .margin_bottom(margin_b)
+            .margin_left(margin_l)
+            .margin_right(margin_r)
             .x_label_area_size(x_area)
             .y_label_area_size(y_area);
         if !panel.title.is_empty() {
-            builder.caption(&panel.title, sz.bold(15.0));
+            builder.caption(&panel.title, sz.bold(CAPTION_FONT));
         }
         let mut chart = builder
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(backend)?;
         let (pw, ph) = chart.plotting_area().dim_in_pixel();
 
+        let sign = if panel.y_down { -1.0 } else { 1.0 };
         let fx = move |v: &f64| tick_label(*v, x0, x1);
-        let fy = move |v: &f64| tick_label(*v, y0, y1);
+        let fy = move |v: &f64| tick_label(sign * *v, y0, y1);
         let mut mesh = chart.configure_mesh();
         mesh.x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
             .y_labels((ph / sz.px(45.0)).clamp(3, 10) as usize)
@@ -552,14 +796,23 @@ pub fn draw<DB: DrawingBackend>(
             }
         }
 
-        // Legend column, aligned with the top of the plotting area.
-        let (_, py) = chart.plotting_area().get_pixel_range();
-        let base = legend_area.get_base_pixel();
-        draw_legend(
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        draw_markers(
+            root,
+            panel,
+            (x0, x1),
+            (px.clone(), py.clone()),
+            |x| chart.backend_coord(&(x, y0)).0,
+            &sz,
+            target,
+        )?;
+
+        draw_placed(
+            &place,
             &legend_area,
+            &lower,
             &entries[k],
-            py.start - base.1,
-            py.end - py.start,
+            (px.start, py.start),
             &sz,
         )?;
     }

@@ -5,8 +5,8 @@ use plotters::prelude::*;
 
 use crate::data::{MAX_AXIS, MIN_SPAN, finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
-use crate::figure::{LegendEntry, Sample, draw_legend, legend_width, tick_width};
-use crate::style::{FAILED, Sizes, viridis};
+use crate::figure::{LegendEntry, LegendGrid, LegendStyle, Sample, draw_legend, tick_width};
+use crate::style::{DESC_FONT, FAILED, Sizes, TICK_FONT, TITLE_FONT, viridis};
 use crate::{HeatMap, PlotError};
 
 /// Colour-bar resolution (bands drawn).
@@ -73,7 +73,8 @@ pub fn draw<DB: DrawingBackend>(
     let body = if hm.title.is_empty() {
         root.clone()
     } else {
-        root.titled(&hm.title, sz.bold(20.0)).map_err(backend)?
+        root.titled(&hm.title, sz.bold(TITLE_FONT))
+            .map_err(backend)?
     };
     let (bw, bh) = body.dim_in_pixel();
     if bw < 260 || bh < 120 {
@@ -97,8 +98,8 @@ pub fn draw<DB: DrawingBackend>(
     let (v0, v1) = pad_range(finite_range(hm.values.iter().copied()), 0.0);
     let failed = hm.values.iter().filter(|v| !usable(**v)).count();
 
-    let tick_font = sz.font(13.0);
-    let desc_font = sz.font(15.0);
+    let tick_font = sz.font(TICK_FONT);
+    let desc_font = sz.font(DESC_FONT);
     let text_h = root
         .estimate_text_size("Ag[0-9]", &desc_font)
         .map_err(backend)?
@@ -110,8 +111,10 @@ pub fn draw<DB: DrawingBackend>(
         sample: Sample::Box(FAILED),
         label: format!("failed ({failed})"),
     };
+    let st = LegendStyle::new(&sz, 1.0);
+    let grid = LegendGrid::column(1, st.entry_width(root, &[failed_entry.label.as_str()])?);
     let legend_w = if failed > 0 {
-        legend_width(root, &[failed_entry.label.as_str()], &sz, bw / 3)?
+        (st.inset + grid.size(&st).0) as u32 + sz.px(4.0)
     } else {
         0
     };
@@ -159,7 +162,7 @@ pub fn draw<DB: DrawingBackend>(
     let base = column.get_base_pixel();
     let top = py.start - base.1;
     let legend_h = if failed > 0 {
-        sz.px(20.0) as i32 + sz.px(24.0) as i32
+        grid.size(&st).1 + sz.px(12.0) as i32
     } else {
         0
     };
@@ -192,13 +195,12 @@ pub fn draw<DB: DrawingBackend>(
     }))
     .map_err(backend)?;
     if failed > 0 {
-        let (_, lh) = legend_area.dim_in_pixel();
         draw_legend(
             &legend_area,
             &[failed_entry],
-            sz.px(4.0) as i32,
-            lh as i32,
-            &sz,
+            (st.inset, sz.px(6.0) as i32),
+            grid,
+            &st,
         )?;
     }
     Ok(())

@@ -5,8 +5,8 @@ use plotters::prelude::*;
 
 use crate::data::{finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
-use crate::figure::{LegendEntry, Sample, draw_legend, legend_width, tick_width};
-use crate::style::{GRID_BOLD, Sizes, palette};
+use crate::figure::{LegendEntry, Placement, Sample, draw_placed, placement, tick_width};
+use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, TITLE_FONT, palette};
 use crate::{Histogram, PlotError};
 
 /// Most bins accepted.
@@ -53,7 +53,8 @@ pub fn draw<DB: DrawingBackend>(
     let body = if h.title.is_empty() {
         root.clone()
     } else {
-        root.titled(&h.title, sz.bold(20.0)).map_err(backend)?
+        root.titled(&h.title, sz.bold(TITLE_FONT))
+            .map_err(backend)?
     };
     let (bw, bh) = body.dim_in_pixel();
     if bw < 200 || bh < 100 {
@@ -94,20 +95,35 @@ pub fn draw<DB: DrawingBackend>(
             label: "no finite values".into(),
         });
     }
-    let labels: Vec<&str> = entries.iter().map(|e| e.label.as_str()).collect();
-    let legend_w = legend_width(root, &labels, &sz, bw * 2 / 5)?;
-    let (plot_area, legend_area) = body.split_horizontally(bw.saturating_sub(legend_w));
-
-    let tick_font = sz.font(13.0);
-    let desc_font = sz.font(15.0);
+    let tick_font = sz.font(TICK_FONT);
+    let desc_font = sz.font(DESC_FONT);
     let text_h = root
         .estimate_text_size("Ag[0-9]", &desc_font)
         .map_err(backend)?
         .1;
     let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
+    let x_area = 2 * text_h + sz.px(18.0);
+    let margin = sz.px(10.0);
+    let entries = vec![entries];
+    let place = placement(
+        root,
+        &entries,
+        bw,
+        bh as i32 - (x_area + 2 * margin) as i32,
+        bw as i32 - (y_area + 2 * margin) as i32,
+        &sz,
+    )?;
+    let (legend_w, below_h) = match &place {
+        Placement::Right { width, .. } => (*width, 0),
+        Placement::Below { height, .. } => (0, *height),
+        Placement::None => (0, 0),
+    };
+    let (upper, lower) = body.split_vertically(bh.saturating_sub(below_h));
+    let (plot_area, legend_area) = upper.split_horizontally(bw.saturating_sub(legend_w));
+
     let mut chart = ChartBuilder::on(&plot_area)
-        .margin(sz.px(10.0))
-        .x_label_area_size(2 * text_h + sz.px(18.0))
+        .margin(margin)
+        .x_label_area_size(x_area)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(backend)?;
@@ -158,14 +174,13 @@ pub fn draw<DB: DrawingBackend>(
         }
     }
 
-    let (_, py) = chart.plotting_area().get_pixel_range();
-    let base = legend_area.get_base_pixel();
-    draw_legend(
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    draw_placed(
+        &place,
         &legend_area,
-        &entries,
-        py.start - base.1,
-        py.end - py.start,
+        &lower,
+        &entries[0],
+        (px.start, py.start),
         &sz,
-    )?;
-    Ok(())
+    )
 }

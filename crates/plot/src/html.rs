@@ -12,11 +12,13 @@ use plotly::common::{ColorBar, ColorScale, ColorScalePalette, Line, Mode, Title}
 use plotly::layout::{Axis, AxisType, Layout, Margin};
 use plotly::{Bar, Configuration, HeatMap, Plot, Scatter};
 
+use crate::PALETTE;
+
 /// Most points drawn per trace; longer series are decimated (every k-th point and the last).
 pub const MAX_POINTS: usize = 20_000;
 
 /// One line of a chart.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct HtmlSeries {
     /// Legend entry.
     pub name: String,
@@ -26,6 +28,9 @@ pub struct HtmlSeries {
     pub y: Vec<f64>,
     /// Dashed line.
     pub dashed: bool,
+    /// Index into [`PALETTE`] (wraps), as [`crate::Series::color`]; `None` takes the series'
+    /// position in its chart, as the PNG and SVG figures do.
+    pub color: Option<usize>,
 }
 
 /// A grid of values drawn as coloured cells (a sweep's outcome map).
@@ -83,6 +88,8 @@ pub struct HtmlChart {
     pub kind: ChartKind,
     /// Link the x zoom of this chart with the other linked charts (time series).
     pub link_x: bool,
+    /// The y axis points down (plotly's `autorange: "reversed"`): for depths, z positive down.
+    pub y_down: bool,
 }
 
 /// A report: a title, key/value rows (metrics, outcome) and charts.
@@ -129,6 +136,12 @@ fn decimate(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
     (xs, ys)
 }
 
+/// A palette colour as `#RRGGBB`.
+fn hex(i: usize) -> String {
+    let (r, g, b) = PALETTE[i % PALETTE.len()];
+    format!("#{r:02X}{g:02X}{b:02X}")
+}
+
 /// Non-finite values as `None` (JSON `null`, a gap in the line).
 fn gaps(v: Vec<f64>) -> Vec<Option<f64>> {
     v.into_iter().map(|y| y.is_finite().then_some(y)).collect()
@@ -154,14 +167,20 @@ fn chart_plot(c: &HtmlChart) -> Plot {
             y_axis = y_axis.type_(AxisType::Category);
         }
         ChartKind::Bars => {
-            for s in &c.series {
-                plot.add_trace(Bar::new(gaps(s.x.clone()), gaps(s.y.clone())).name(&s.name));
+            for (i, s) in c.series.iter().enumerate() {
+                let marker = plotly::common::Marker::new().color(hex(s.color.unwrap_or(i)));
+                plot.add_trace(
+                    Bar::new(gaps(s.x.clone()), gaps(s.y.clone()))
+                        .name(&s.name)
+                        .marker(marker),
+                );
             }
         }
         ChartKind::Lines | ChartKind::Markers => {
-            for s in &c.series {
+            for (i, s) in c.series.iter().enumerate() {
                 let (x, y) = decimate(&s.x, &s.y, MAX_POINTS);
-                let mut line = Line::new().width(1.5);
+                let color = hex(s.color.unwrap_or(i));
+                let mut line = Line::new().width(1.5).color(color.clone());
                 if s.dashed {
                     line = line.dash(plotly::common::DashType::Dash);
                 }
@@ -174,7 +193,8 @@ fn chart_plot(c: &HtmlChart) -> Plot {
                     Scatter::new(gaps(x), gaps(y))
                         .name(&s.name)
                         .mode(mode)
-                        .line(line),
+                        .line(line)
+                        .marker(plotly::common::Marker::new().color(color)),
                 );
             }
         }
@@ -185,7 +205,8 @@ fn chart_plot(c: &HtmlChart) -> Plot {
             .height(CHART_HEIGHT)
             .margin(Margin::new().left(70).right(20).top(40).bottom(45))
             .x_axis(x_axis)
-            .y_axis(y_axis),
+            .y_axis(y_axis)
+            .colorway(PALETTE.iter().enumerate().map(|(i, _)| hex(i)).collect()),
     );
     plot.set_configuration(Configuration::new().responsive(true).display_logo(false));
     plot
@@ -269,7 +290,13 @@ pub fn render(report: &HtmlReport) -> String {
     for (i, c) in report.charts.iter().enumerate() {
         let id = format!("chart-{i}");
         out.push_str(&format!("<div class=\"chart\" id=\"{id}-box\">\n"));
-        out.push_str(&chart_plot(c).to_inline_html(Some(&id)));
+        let mut html = chart_plot(c).to_inline_html(Some(&id));
+        if c.y_down {
+            // plotly's Rust `Axis` takes only a boolean autorange; the layout's one y axis
+            // object gets plotly.js's "reversed" here.
+            html = html.replacen("\"yaxis\":{", "\"yaxis\":{\"autorange\":\"reversed\",", 1);
+        }
+        out.push_str(&html);
         out.push_str("</div>\n");
         if c.link_x {
             linked.push(format!("\"{id}\""));
@@ -314,9 +341,11 @@ mod tests {
                     x,
                     y,
                     dashed: false,
+                    color: None,
                 }],
                 kind: ChartKind::Lines,
                 link_x: true,
+                y_down: true,
             }],
             tables: Vec::new(),
         }
@@ -336,6 +365,10 @@ mod tests {
         assert_eq!(html.matches("<script").count(), 1 + 1 + 1 + 1);
         assert!(html.contains("Plotly.newPlot(\"chart-0\""));
         assert!(html.contains("linked=[\"chart-0\"]"));
+        // A depth chart points down, and the colours are the figures' palette.
+        assert!(html.contains("\"yaxis\":{\"autorange\":\"reversed\","));
+        assert!(html.contains("\"colorway\":[\"#0072B2\",\"#D55E00\","));
+        assert!(html.contains("\"color\":\"#0072B2\""));
     }
 
     #[test]
@@ -381,6 +414,7 @@ mod tests {
                         x: vec![0.5, 1.5],
                         y: vec![3.0, 4.0],
                         dashed: false,
+                        color: Some(2),
                     }],
                     ..HtmlChart::default()
                 },
@@ -397,6 +431,11 @@ mod tests {
         assert!(html.contains("\"type\":\"category\""));
         assert!(html.contains("\"zmax\":1.0"));
         assert!(html.contains("\"type\":\"bar\""));
+        assert!(
+            html.contains("\"color\":\"#009E73\""),
+            "bar colour not the palette's"
+        );
+        assert!(!html.contains("\"autorange\":\"reversed\""));
         assert_eq!(html.matches("Plotly.newPlot(\"chart-").count(), 2);
         assert!(html.contains("linked=[]"));
     }

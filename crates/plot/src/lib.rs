@@ -14,7 +14,7 @@
 //!
 //! Text in PNGs is rendered with DejaVu Sans embedded in the binary (the `dejavu` crate through
 //! plotters' `ab_glyph` font table): no system font is needed. SVGs name the `sans-serif`
-//! family and leave glyphs to the viewer.
+//! family and leave glyphs to the viewer; the layout is measured with DejaVu's metrics. Labels may use any character DejaVu Sans has ([`missing_glyphs`] checks).
 //!
 //! Bad data never panics: non-finite samples are gaps, empty or all-NaN series are listed in the
 //! legend as "(no data)", constant series get a non-degenerate range, and structural problems
@@ -33,7 +33,7 @@ mod style;
 
 pub use data::DECIMATE_THRESHOLD;
 pub use histogram::bin_index;
-pub use style::PALETTE;
+pub use style::{PALETTE, missing_glyphs};
 
 /// Largest accepted width or height in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -133,10 +133,25 @@ pub struct Panel {
     /// Horizontal reference lines `(y, label)`, e.g. fin limits; equal labels share one legend
     /// entry.
     pub hlines: Vec<(f64, String)>,
+    /// The y axis points down: larger values are drawn lower. For depths (z positive down).
+    pub y_down: bool,
+    /// Vertical event markers, e.g. the time a run stopped early; each is labelled on the plot.
+    pub markers: Vec<Marker>,
 }
 
-/// Panels stacked vertically over one shared x range, a title on top and a legend to the
-/// right of each panel (outside the data).
+/// A vertical line at `x` across a panel, its label written beside it at the top.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Marker {
+    pub x: f64,
+    /// Text beside the line, e.g. `"surfaced at 21.8 s"`.
+    pub label: String,
+    /// Index into [`PALETTE`]; `None` draws it in the reference-line grey.
+    pub color: Option<usize>,
+}
+
+/// Panels stacked vertically over one shared x range, a title on top and a legend beside each
+/// panel, outside the data: to the right when the labels fit in a column there, else below the
+/// panel in as many columns as fit. Labels are measured with the embedded font and never cut.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Figure {
     pub title: String,

@@ -53,7 +53,32 @@ pub fn ensure_fonts() -> Result<(), PlotError> {
         .map_err(PlotError::Font)
 }
 
+/// The characters of `text` (other than white space) that DejaVu Sans, the embedded font, has
+/// no glyph for: a label using one would show a box in the PNG.
+pub fn missing_glyphs(text: &str) -> Vec<char> {
+    use ab_glyph::{Font, FontRef};
+    let Ok(font) = FontRef::try_from_slice(dejavu::sans::regular()) else {
+        return text.chars().filter(|c| !c.is_whitespace()).collect();
+    };
+    text.chars()
+        .filter(|c| !c.is_whitespace() && font.glyph_id(*c).0 == 0)
+        .collect()
+}
+
+/// Nominal font sizes at scale 1 (see [`Sizes`]).
+pub const TITLE_FONT: f64 = 19.0;
+pub const CAPTION_FONT: f64 = 16.0;
+pub const TICK_FONT: f64 = 15.0;
+pub const DESC_FONT: f64 = 15.0;
+pub const LEGEND_FONT: f64 = 15.0;
+pub const MARKER_FONT: f64 = 13.0;
+
 /// Pixel sizes scaled with the image so large exports stay readable.
+///
+/// The scale is 1 for a 900 × 300 px figure and grows with the smaller of width/900 and
+/// height/300, so the CLI's 1100 px wide figures print tick labels at 15 · 1.22 / 1.24 ≈ 15 px
+/// (plotters writes an SVG `font-size` of the nominal size / 1.24) and a 900 px wide one at
+/// 12 px.
 #[derive(Debug, Clone, Copy)]
 pub struct Sizes {
     pub s: f64,
@@ -61,7 +86,9 @@ pub struct Sizes {
 
 impl Sizes {
     pub fn new(width: u32, height: u32) -> Self {
-        let s = (f64::from(width.min(height * 2)) / 1000.0).clamp(0.8, 2.5);
+        let s = (f64::from(width) / 900.0)
+            .min(f64::from(height) / 300.0)
+            .clamp(0.6, 2.5);
         Self { s }
     }
     pub fn px(&self, base: f64) -> u32 {

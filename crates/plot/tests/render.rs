@@ -1,6 +1,9 @@
 //! Rendering tests: content of SVGs, decoded PNG pixels, and bad data that must not panic.
 
-use auvdive_plot::{Figure, HeatMap, Histogram, PALETTE, Panel, PlotError, Series, SeriesStyle};
+use auvdive_plot::{
+    Figure, HeatMap, Histogram, Marker, PALETTE, Panel, PlotError, Series, SeriesStyle,
+    missing_glyphs,
+};
 
 const PNG_SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', 0x0D, 0x0A, 0x1A, 0x0A];
 
@@ -120,6 +123,7 @@ fn two_panels() -> Figure {
                 series: vec![Series::line("fin δs", t, d)],
                 y_range: Some((-15.0, 15.0)),
                 hlines: vec![(13.6, "fin limit".into()), (-13.6, "fin limit".into())],
+                ..Default::default()
             },
         ],
     }
@@ -412,6 +416,7 @@ fn small_sizes_never_panic() {
         (200, 250),
         (260, 190),
         (2000, 240),
+        (480, 360),
     ] {
         let mut f = fig.clone();
         f.width = w;
@@ -603,4 +608,188 @@ fn histogram_edge_cases() {
         histogram(vec![1.0], 1_000_000).render_png(),
         Err(PlotError::InvalidInput(_))
     ));
+}
+
+/// `(text, x, y, font-size, anchored at its end)` of the SVG's `<text>` elements.
+fn svg_text_nodes(svg: &str) -> Vec<(String, f64, f64, f64, bool)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let key = format!(" {name}=\"");
+        tag.find(&key)
+            .and_then(|i| {
+                let rest = &tag[i + key.len()..];
+                rest[..rest.find('"')?].parse().ok()
+            })
+            .unwrap_or(f64::NAN)
+    };
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let close = t.find('>')?;
+            let (tag, body) = (&t[..close], &t[close + 1..]);
+            let text = body[..body.find("</text>")?].trim().to_string();
+            let end = tag.contains("text-anchor=\"end\"");
+            Some((
+                text,
+                attr(tag, "x"),
+                attr(tag, "y"),
+                attr(tag, "font-size"),
+                end,
+            ))
+        })
+        .collect()
+}
+
+#[test]
+fn long_labels_are_never_cut_and_move_below_when_wide() {
+    let t = time(201, 0.1);
+    let labels = [
+        "z_d (reference, the paper 5 + sin 0.3t + 2 cos 0.1t)",
+        "θ, pitch angle, nose up positive",
+        "command δₛ of the stern plane",
+        "Ŵᵀφ, the network approximation",
+        "x₁",
+    ];
+    let series: Vec<Series> = labels
+        .iter()
+        .enumerate()
+        .map(|(i, l)| Series::line(*l, t.clone(), t.iter().map(|v| v * i as f64).collect()))
+        .collect();
+    for (w, h) in [(1100, 390), (600, 400), (1600, 900)] {
+        let mut fig = single(series.clone());
+        fig.width = w;
+        fig.height = h;
+        let svg = fig.render_svg().unwrap();
+        for l in labels {
+            assert!(
+                has_text(&svg, l),
+                "{w}x{h}: legend lacks the whole label {l:?}"
+            );
+        }
+        assert!(!svg.contains('…'), "{w}x{h}: an ellipsis in the SVG");
+        let png = fig.render_png().unwrap();
+        dump(&format!("long-labels-{w}x{h}.png"), &png);
+    }
+    // Short labels stay in a column right of the plot, long ones go below it.
+    let right = |svg: &str, label: &str| {
+        let n = svg_text_nodes(svg)
+            .into_iter()
+            .find(|n| n.0 == label)
+            .unwrap();
+        n.1
+    };
+    let short = single(vec![Series::line("x₁", t.clone(), t.clone())]);
+    let svg = short.render_svg().unwrap();
+    assert!(right(&svg, "x₁") > 0.7 * f64::from(short.width));
+    let long = single(series);
+    let svg = long.render_svg().unwrap();
+    assert!(right(&svg, labels[0]) < 0.3 * f64::from(long.width));
+}
+
+#[test]
+fn figure4_like_short_labels_are_whole() {
+    // Main drew only "…" for x1, x2, x3 (a rounding of the legend width).
+    let t = time(101, 0.1);
+    for w in [900, 1000, 1100, 1234] {
+        let fig = Figure {
+            title: "Figure 4".into(),
+            width: w,
+            height: 1050,
+            panels: ["x₁", "x₂", "x₃"]
+                .iter()
+                .map(|l| Panel {
+                    title: format!("{l} error"),
+                    series: vec![Series::line(*l, t.clone(), t.clone())],
+                    ..Default::default()
+                })
+                .collect(),
+        };
+        let svg = fig.render_svg().unwrap();
+        for l in ["x₁", "x₂", "x₃"] {
+            assert!(has_text(&svg, l), "width {w}: {l} cut");
+        }
+    }
+}
+
+#[test]
+fn tick_labels_are_readable_at_the_cli_size() {
+    let mut fig = two_panels();
+    fig.width = 1100;
+    fig.height = 390;
+    fig.panels.truncate(1);
+    let svg = fig.render_svg().unwrap();
+    let ticks: Vec<f64> = svg_text_nodes(&svg)
+        .into_iter()
+        .filter(|n| n.0.parse::<f64>().is_ok())
+        .map(|n| n.3)
+        .collect();
+    assert!(ticks.len() > 5, "{ticks:?}");
+    assert!(
+        ticks.iter().all(|s| *s >= 12.0),
+        "tick font sizes {ticks:?}"
+    );
+}
+
+#[test]
+fn depth_axis_points_down() {
+    let t = time(101, 0.1);
+    let z: Vec<f64> = t.iter().map(|t| 2.0 * t).collect();
+    let mut fig = single(vec![Series::line("z", t.clone(), z)]);
+    fig.width = 1000;
+    fig.height = 500;
+    let tick_ys = |fig: &Figure| -> Vec<(f64, f64)> {
+        let svg = fig.render_svg().unwrap();
+        let mut v: Vec<(f64, f64)> = svg_text_nodes(&svg)
+            .into_iter()
+            .filter(|n| n.4 && n.1 < 0.2 * f64::from(fig.width))
+            .filter_map(|n| Some((n.0.parse::<f64>().ok()?, n.2)))
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v
+    };
+    let up = tick_ys(&fig);
+    assert!(up.len() >= 3, "{up:?}");
+    assert!(up.windows(2).all(|w| w[1].1 < w[0].1), "y up: {up:?}");
+    fig.panels[0].y_down = true;
+    fig.panels[0].hlines = vec![(15.0, "limit".into())];
+    let down = tick_ys(&fig);
+    assert!(down.len() >= 3, "{down:?}");
+    assert!(down.windows(2).all(|w| w[1].1 > w[0].1), "y down: {down:?}");
+    assert!(
+        down.iter().all(|(v, _)| *v >= -1.0),
+        "no negated ticks: {down:?}"
+    );
+    // The deepest sample is drawn near the bottom of the plot: the data goes down.
+    let png = fig.render_png().unwrap();
+    dump("depth-down.png", &png);
+    let img = Image::decode(&png);
+    let bottom_right = img.count((500, 800), (280, 440), near(PALETTE[0]));
+    let top_right = img.count((500, 800), (40, 150), near(PALETTE[0]));
+    assert!(bottom_right > top_right, "{bottom_right} vs {top_right}");
+}
+
+#[test]
+fn markers_are_drawn_and_labelled() {
+    let t = time(101, 0.1);
+    let mut fig = single(vec![Series::line("z", t.clone(), t.clone())]);
+    fig.panels[0].markers = vec![Marker {
+        x: 12.5,
+        label: "surfaced at 12.5 s".into(),
+        color: Some(1),
+    }];
+    let svg = fig.render_svg().unwrap();
+    assert!(has_text(&svg, "surfaced at 12.5 s"));
+    // The x range grows to hold the marker beyond the data.
+    let ticks: Vec<f64> = svg_text_nodes(&svg)
+        .iter()
+        .filter_map(|n| n.0.parse::<f64>().ok())
+        .collect();
+    assert!(ticks.iter().any(|v| *v >= 12.0), "{ticks:?}");
+    let img = Image::decode(&fig.render_png().unwrap());
+    assert!(img.count((0, fig.width), (0, fig.height), near(PALETTE[1])) > 100);
+}
+
+#[test]
+fn dejavu_has_the_symbols_the_labels_use() {
+    assert!(missing_glyphs("θ δₛ δᵣ Ŵᵀφ z_d x₁ x₂ x₃ α₁ α₂ μ = ρ/λ √(ζ/k₁) ψ − · ± °").is_empty());
+    assert_eq!(missing_glyphs("a\u{10FFFD}b"), vec!['\u{10FFFD}']);
 }

@@ -1,7 +1,7 @@
 //! The report of a comparison directory (`auvdive compare`): depth, depth error, pitch and
 //! fin angle of every controller overlaid, and the metrics table of `compare.csv`.
 
-use super::{Columns, bad, chart, deg, read_text, read_timeseries, series};
+use super::{Columns, bad, chart, deg, depth_chart, read_text, read_timeseries, series};
 use auvdive_plot::html::{HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use std::path::Path;
@@ -149,16 +149,16 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         depth.push(series("z_d", t, z_d.to_vec(), true));
     }
     let charts = vec![
-        chart("Depth", "z [m] (positive down)", depth),
-        chart("Depth error", "z - z_d [m]", overlay(&depth_error)),
+        depth_chart("Depth", "z [m] (positive down)", depth),
+        chart("Depth error", "z − z_d [m]", overlay(&depth_error)),
         chart(
             "Pitch angle",
-            "theta [deg]",
+            "θ [deg]",
             overlay(&|ts| ts.get("theta").map(deg)),
         ),
         chart(
             "Stern plane (actual)",
-            "delta_s [deg]",
+            "δₛ [deg]",
             overlay(&|ts| ts.get("delta_s").map(deg)),
         ),
     ];

@@ -121,6 +121,7 @@ fn series(name: &str, x: &[f64], y: Vec<f64>, dashed: bool) -> HtmlSeries {
         x: x.to_vec(),
         y,
         dashed,
+        color: None,
     }
 }
 
@@ -133,6 +134,15 @@ fn chart(title: &str, y_label: &str, series: Vec<HtmlSeries>) -> HtmlChart {
         series,
         kind: ChartKind::Lines,
         link_x: true,
+        y_down: false,
+    }
+}
+
+/// A time-series chart of a depth (z positive down): deeper is drawn lower.
+fn depth_chart(title: &str, y_label: &str, series: Vec<HtmlSeries>) -> HtmlChart {
+    HtmlChart {
+        y_down: true,
+        ..chart(title, y_label, series)
     }
 }
 

@@ -1,16 +1,16 @@
 //! The report of a run directory (`auvdive run`): zoomable depth, depth error, pitch, fins,
 //! the controller's errors and adaptation, and the summary.
 
-use super::{chart, deg, read_json, read_timeseries, series, value_text};
+use super::{chart, deg, depth_chart, read_json, read_timeseries, series, value_text};
 use auvdive_plot::html::{HtmlReport, HtmlSeries};
 use auvdive_sim::error::Error;
 use std::path::Path;
 
 /// Diagnostics drawn in the "errors" chart: (column, label).
 const ERRORS: &[(&str, &str)] = &[
-    ("x1", "x1 = z - z_d [m]"),
-    ("x2", "x2 = theta - alpha1 [rad]"),
-    ("x3", "x3 = q - alpha2 [rad/s]"),
+    ("x1", "x₁ = z − z_d [m]"),
+    ("x2", "x₂ = θ − α₁ [rad]"),
+    ("x3", "x₃ = q − α₂ [rad/s]"),
 ];
 /// Diagnostics drawn in the "adaptation" chart.
 const ADAPTATION: &[&str] = &["c_hat_z", "c_hat_z2", "c_hat_b", "c_hat_q", "w_hat_norm"];
@@ -54,7 +54,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let mut charts = Vec::new();
     let (z, z_d) = (col("z"), col("z_d"));
     if let (Some(z), Some(z_d)) = (&z, &z_d) {
-        charts.push(chart(
+        charts.push(depth_chart(
             "Depth",
             "z [m] (positive down)",
             vec![
@@ -65,28 +65,28 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         let e = z.iter().zip(z_d).map(|(a, b)| a - b).collect();
         charts.push(chart(
             "Depth error",
-            "z - z_d [m]",
-            vec![series("z - z_d", t, e, false)],
+            "z − z_d [m]",
+            vec![series("z − z_d", t, e, false)],
         ));
     }
     let mut pitch = Vec::new();
     if let Some(th) = ts.get("theta") {
-        pitch.push(series("theta", t, deg(th), false));
+        pitch.push(series("θ", t, deg(th), false));
     }
     if let Some(a) = ts.get("alpha1") {
-        pitch.push(series("alpha1 (pitch command)", t, deg(a), true));
+        pitch.push(series("α₁ (pitch command)", t, deg(a), true));
     }
     if !pitch.is_empty() {
         charts.push(chart("Pitch", "[deg]", pitch));
     }
     let fins: Vec<HtmlSeries> = [
-        ("delta_s_cmd", true),
-        ("delta_s", false),
-        ("delta_r_cmd", true),
-        ("delta_r", false),
+        ("delta_s_cmd", "δₛ command", true),
+        ("delta_s", "δₛ", false),
+        ("delta_r_cmd", "δᵣ command", true),
+        ("delta_r", "δᵣ", false),
     ]
     .iter()
-    .filter_map(|(n, dashed)| ts.get(n).map(|v| series(n, t, deg(v), *dashed)))
+    .filter_map(|(n, label, dashed)| ts.get(n).map(|v| series(label, t, deg(v), *dashed)))
     .collect();
     if !fins.is_empty() {
         charts.push(chart("Fins", "[deg]", fins));

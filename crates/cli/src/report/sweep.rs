@@ -97,6 +97,7 @@ fn heatmap(title: String, x: (&str, &[String]), y: (&str, &[String]), h: HtmlHea
             ..h
         }),
         link_x: false,
+        y_down: false,
     }
 }
 
@@ -117,9 +118,11 @@ fn points(
             x: x.to_vec(),
             y: y.to_vec(),
             dashed: false,
+            color: None,
         }],
         kind: ChartKind::Markers,
         link_x: false,
+        y_down: false,
     }
 }
 
@@ -253,28 +256,32 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
                 x: x.iter().map(|v| v * scale).collect(),
                 y,
                 dashed: false,
+                color: None,
             }],
             kind: ChartKind::Bars,
             link_x: false,
+            y_down: false,
         });
     }
     let e = &agg.envelope;
     if !e.t.is_empty() {
-        let s = |name: &str, y: &[f64], dashed| HtmlSeries {
+        // The colours of the PNG envelope: median 0, 5–95 % 1, min/max 2.
+        let s = |name: &str, y: &[f64], dashed, color| HtmlSeries {
             name: name.to_owned(),
             x: e.t.clone(),
             y: y.to_vec(),
             dashed,
+            color: Some(color),
         };
         charts.push(chart(
             &format!("Depth error across the {} runs", agg.runs),
-            "z - z_d [m]",
+            "z − z_d [m]",
             vec![
-                s("max", &e.max, true),
-                s("95 %", &e.p95, false),
-                s("median", &e.p50, false),
-                s("5 %", &e.p5, false),
-                s("min", &e.min, true),
+                s("max", &e.max, true, 2),
+                s("95 %", &e.p95, false, 1),
+                s("median", &e.p50, false, 0),
+                s("5 %", &e.p5, false, 1),
+                s("min", &e.min, true, 2),
             ],
         ));
     }

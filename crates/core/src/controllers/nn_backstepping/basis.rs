@@ -121,6 +121,64 @@ impl BasisBlock {
         }
     }
 
+    /// The term each entry stands for, in evaluation order (`u·w` for the product u·w, `u̇` for
+    /// the one-step-old derivative of u): legends name a network weight by its basis term.
+    pub const fn term_names(self) -> &'static [&'static str] {
+        match self {
+            Self::V => &["u", "v", "w", "p", "q", "r"],
+            Self::VDot => &[
+                "u\u{307}", "v\u{307}", "w\u{307}", "p\u{307}", "q\u{307}", "r\u{307}",
+            ],
+            Self::VKronV => &[
+                "u²", "u·v", "u·w", "u·p", "u·q", "u·r", "v·u", "v²", "v·w", "v·p", "v·q", "v·r",
+                "w·u", "w·v", "w²", "w·p", "w·q", "w·r", "p·u", "p·v", "p·w", "p²", "p·q", "p·r",
+                "q·u", "q·v", "q·w", "q·p", "q²", "q·r", "r·u", "r·v", "r·w", "r·p", "r·q", "r²",
+            ],
+            Self::VUnique => &[
+                "u²", "u·v", "u·w", "u·p", "u·q", "u·r", "v²", "v·w", "v·p", "v·q", "v·r", "w²",
+                "w·p", "w·q", "w·r", "p²", "p·q", "p·r", "q²", "q·r", "r²",
+            ],
+            Self::G => &["sin φ", "sin θ", "cos φ", "cos θ"],
+            Self::GKronG => &[
+                "sin²φ",
+                "sin φ·sin θ",
+                "sin φ·cos φ",
+                "sin φ·cos θ",
+                "sin θ·sin φ",
+                "sin²θ",
+                "sin θ·cos φ",
+                "sin θ·cos θ",
+                "cos φ·sin φ",
+                "cos φ·sin θ",
+                "cos²φ",
+                "cos φ·cos θ",
+                "cos θ·sin φ",
+                "cos θ·sin θ",
+                "cos θ·cos φ",
+                "cos²θ",
+            ],
+            Self::B3 => &["b₃"],
+            Self::Bias => &["1"],
+            Self::WAbsW => &["w|w|"],
+            Self::QAbsQ => &["q|q|"],
+            Self::VLon => &["u", "w", "q"],
+            Self::VDotLon => &["u\u{307}", "w\u{307}", "q\u{307}"],
+            Self::VLonKronVLon => &["u²", "u·w", "u·q", "w·u", "w²", "w·q", "q·u", "q·w", "q²"],
+            Self::GLon => &["sin θ", "cos φ", "cos θ"],
+            Self::GLonKronGLon => &[
+                "sin²θ",
+                "sin θ·cos φ",
+                "sin θ·cos θ",
+                "cos φ·sin θ",
+                "cos²φ",
+                "cos φ·cos θ",
+                "cos θ·sin θ",
+                "cos θ·cos φ",
+                "cos²θ",
+            ],
+        }
+    }
+
     /// Whether the block needs v̇.
     pub const fn uses_nu_dot(self) -> bool {
         matches!(self, Self::VDot | Self::VDotLon)
@@ -249,6 +307,19 @@ impl Basis {
         self.blocks().iter().any(|b| b.uses_nu_dot())
     }
 
+    /// The basis term of entry `k` of Φ ([`BasisBlock::term_names`]), `None` past the end.
+    pub fn term_name(&self, k: usize) -> Option<&'static str> {
+        let mut k = k;
+        for block in self.blocks() {
+            let names = block.term_names();
+            if k < names.len() {
+                return Some(names[k]);
+            }
+            k -= names.len();
+        }
+        None
+    }
+
     /// Evaluate Φ into `out[..self.size()]`; returns the size.
     pub fn eval(&self, x: &BasisInputs, out: &mut [f64; N_MAX]) -> usize {
         let v = &x.nu;
@@ -305,6 +376,22 @@ fn kron(a: &[f64], b: &[f64], push: &mut impl FnMut(f64)) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_entry_has_a_term_name() {
+        for b in BasisBlock::ALL {
+            assert_eq!(b.term_names().len(), b.size(), "{}", b.name());
+        }
+        let p = Basis::preset(BasisPreset::Paper69);
+        assert_eq!(p.term_name(0), Some("u"));
+        assert_eq!(p.term_name(6), Some("u\u{307}"));
+        // v ⊗ v starts at 12: u·u, u·v, u·w, ...; (q, w) is entry 12 + 4·6 + 2.
+        assert_eq!(p.term_name(12), Some("u²"));
+        assert_eq!(p.term_name(12 + 4 * 6 + 2), Some("q·w"));
+        assert_eq!(p.term_name(48 + 1), Some("sin θ"));
+        assert_eq!(p.term_name(68), Some("b₃"));
+        assert_eq!(p.term_name(69), None);
+    }
 
     #[test]
     fn preset_sizes() {
