@@ -64,7 +64,7 @@ pub fn outcome_marker(outcome: &Outcome) -> Option<(f64, String)> {
     }
 }
 
-/// Render `panels` stacked and write `dir/name.png` and `dir/name.svg`.
+/// Render `panels` stacked and write `dir/name.png`, `dir/name.svg` and `dir/name.pdf`.
 pub fn write_figure(
     dir: &Path,
     name: &str,
@@ -83,8 +83,10 @@ pub fn write_figure(
     };
     let png = fig.render_png().map_err(to_io)?;
     let svg = fig.render_svg().map_err(to_io)?;
+    let pdf = auvdive_plot::svg_to_pdf(&svg).map_err(to_io)?;
     write_atomic(&dir.join(format!("{name}.png")), &png)?;
-    write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())
+    write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
+    write_atomic(&dir.join(format!("{name}.pdf")), &pdf)
 }
 
 /// The fin limit of the stern plane in degrees, if finite (for limit lines).

@@ -17,10 +17,13 @@ pub const RESULT_FILES: &[&str] = &[
     "summary.json",
     "depth.png",
     "depth.svg",
+    "depth.pdf",
     "pitch.png",
     "pitch.svg",
+    "pitch.pdf",
     "fins.png",
     "fins.svg",
+    "fins.pdf",
 ];
 
 /// `summary.json`.

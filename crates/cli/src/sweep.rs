@@ -183,10 +183,14 @@ fn save(
     png: Result<Vec<u8>, auvdive_plot::PlotError>,
     svg: Result<String, auvdive_plot::PlotError>,
 ) -> Result<(), auvdive_sim::Error> {
-    match (png, svg) {
-        (Ok(p), Ok(s)) => {
+    match (
+        png,
+        svg.and_then(|s| Ok((auvdive_plot::svg_to_pdf(&s)?, s))),
+    ) {
+        (Ok(p), Ok((pdf, s))) => {
             write_atomic(&dir.join(format!("{stem}.png")), &p)?;
-            write_atomic(&dir.join(format!("{stem}.svg")), s.as_bytes())
+            write_atomic(&dir.join(format!("{stem}.svg")), s.as_bytes())?;
+            write_atomic(&dir.join(format!("{stem}.pdf")), &pdf)
         }
         (Err(e), _) | (_, Err(e)) => {
             eprintln!("warning: {stem} not plotted: {e}");

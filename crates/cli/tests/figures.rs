@@ -1,6 +1,7 @@
 //! Every figure the CLI writes (`run`, `compare`, `sweep`, `reproduce`), read back from its
 //! SVG: each legend entry is its whole label (nothing cut, no "…"), every character is one the
-//! embedded font has, tick labels are readable, and depth axes point down. No golden images.
+//! embedded font has, tick labels are readable, depth axes point down, and the PDF beside it
+//! is whole. No golden images.
 
 mod common;
 
@@ -55,6 +56,13 @@ fn check(path: &Path, labels: &[&str]) -> Vec<Text> {
     let svg = read(path);
     let t = texts(&svg);
     let name = path.display();
+    // The same figure as a whole PDF beside it.
+    let pdf =
+        std::fs::read(path.with_extension("pdf")).unwrap_or_else(|e| panic!("{name}: PDF: {e}"));
+    assert!(
+        pdf.starts_with(b"%PDF-") && pdf.trim_ascii_end().ends_with(b"%%EOF"),
+        "{name}: PDF incomplete"
+    );
     for l in labels {
         assert!(
             t.iter().any(|x| x.text == *l),

@@ -97,6 +97,16 @@ fn check_file(path: &Path) -> Result<(), String> {
                 ))
             }
         }
+        n if n.ends_with(".pdf") => {
+            if bytes.starts_with(b"%PDF-") && bytes.trim_ascii_end().ends_with(b"%%EOF") {
+                Ok(())
+            } else {
+                Err(format!(
+                    "{name}: not a complete PDF ({} bytes)",
+                    bytes.len()
+                ))
+            }
+        }
         n if n.ends_with(".svg") => {
             let text = String::from_utf8_lossy(&bytes);
             if text.trim_end().ends_with("</svg>") {
@@ -181,7 +191,7 @@ fn killing_a_run_never_leaves_a_half_written_result() {
     let full = start.elapsed();
     assert_eq!(status.code(), Some(0), "the uncut run failed");
     let (files, temps) = check_dir(&work.path().join("full")).unwrap();
-    assert_eq!(files.len(), 8, "uncut run wrote {files:?}");
+    assert_eq!(files.len(), 11, "uncut run wrote {files:?}");
     assert_eq!(temps, 0);
 
     let mut state = SEED;

@@ -16,6 +16,9 @@
 //! plotters' `ab_glyph` font table): no system font is needed. SVGs name the `sans-serif`
 //! family and leave glyphs to the viewer; the layout is measured with DejaVu's metrics. Labels may use any character DejaVu Sans has ([`missing_glyphs`] checks).
 //!
+//! With the `pdf` feature every plot also renders to a PDF (`render_pdf`): its SVG converted
+//! by svg2pdf with the embedded DejaVu Sans as the only font.
+//!
 //! Bad data never panics: non-finite samples are gaps, empty or all-NaN series are listed in the
 //! legend as "(no data)", constant series get a non-degenerate range, and structural problems
 //! (mismatched lengths, zero size, invalid ranges) are [`PlotError`]s. Series longer than
@@ -29,6 +32,10 @@ mod heatmap;
 mod histogram;
 #[cfg(feature = "html")]
 pub mod html;
+#[cfg(feature = "pdf")]
+mod pdf;
+#[cfg(feature = "pdf")]
+pub use pdf::svg_to_pdf;
 mod style;
 
 pub use data::DECIMATE_THRESHOLD;
@@ -199,6 +206,13 @@ impl Figure {
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
     }
+
+    /// Renders the figure as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
+    }
 }
 
 impl HeatMap {
@@ -211,6 +225,13 @@ impl HeatMap {
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
     }
+
+    /// Renders the heat map as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
+    }
 }
 
 impl Histogram {
@@ -222,5 +243,12 @@ impl Histogram {
     /// Renders the histogram as an encoded PNG file (8-bit RGB).
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
+    }
+
+    /// Renders the histogram as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
     }
 }

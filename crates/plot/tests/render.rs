@@ -793,3 +793,46 @@ fn dejavu_has_the_symbols_the_labels_use() {
     assert!(missing_glyphs("θ δₛ δᵣ Ŵᵀφ z_d x₁ x₂ x₃ α₁ α₂ μ = ρ/λ √(ζ/k₁) ψ − · ± °").is_empty());
     assert_eq!(missing_glyphs("a\u{10FFFD}b"), vec!['\u{10FFFD}']);
 }
+
+#[cfg(feature = "pdf")]
+#[test]
+fn pdf_is_a_whole_deterministic_document_with_the_text_drawn() {
+    let fig = two_panels();
+    let pdf = fig.render_pdf().unwrap();
+    dump("two-panels.pdf", &pdf);
+    assert!(pdf.starts_with(b"%PDF-"), "no PDF header");
+    assert!(pdf.trim_ascii_end().ends_with(b"%%EOF"), "no PDF trailer");
+    // The text is drawn (as DejaVu outlines): a title adds to the page, and no font of this
+    // machine is referenced.
+    let has = |needle: &[u8]| pdf.windows(needle.len()).any(|w| w == needle);
+    assert!(!has(b"/Font"), "a font resource in the PDF");
+    let mut untitled = fig.clone();
+    untitled.title = " ".into();
+    let blank = untitled.render_pdf().unwrap();
+    assert!(
+        pdf.len() > blank.len() + 500,
+        "{} vs {} bytes",
+        pdf.len(),
+        blank.len()
+    );
+    let again = fig.render_pdf().unwrap();
+    if let Some(i) = pdf.iter().zip(&again).position(|(a, b)| a != b) {
+        panic!(
+            "PDF not deterministic at byte {i} of {}: {:?} vs {:?}",
+            pdf.len(),
+            String::from_utf8_lossy(&pdf[i.saturating_sub(80)..(i + 40).min(pdf.len())]),
+            String::from_utf8_lossy(&again[i.saturating_sub(80)..(i + 40).min(again.len())])
+        );
+    }
+    assert_eq!(pdf.len(), again.len());
+    let hm = heat_map(vec![1.0, f64::NAN, 3.0, 4.0], 2, 2)
+        .render_pdf()
+        .unwrap();
+    assert!(hm.starts_with(b"%PDF-"));
+    assert!(
+        histogram(vec![1.0, 2.0, 2.5], 3)
+            .render_pdf()
+            .unwrap()
+            .starts_with(b"%PDF-")
+    );
+}
