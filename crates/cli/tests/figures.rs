@@ -172,6 +172,16 @@ fn run_figures_have_whole_legends_and_depth_down() {
     std::fs::write(d.path().join("b.toml"), BASE).unwrap();
     ok(&["run", "b.toml", "--out", "b"], d.path());
     check_run_figures(&d.path().join("b"), true);
+    // Another process draws the same bytes, PDF included.
+    ok(&["run", "paper-6dof-level", "--out", "lvl2"], d.path());
+    for f in ["depth", "pitch", "fins"] {
+        for ext in ["png", "svg", "pdf"] {
+            let name = format!("{f}.{ext}");
+            let a = std::fs::read(d.path().join("lvl").join(&name)).unwrap();
+            let b = std::fs::read(d.path().join("lvl2").join(&name)).unwrap();
+            assert!(a == b, "{name} differs between two runs");
+        }
+    }
     // The HTML report draws its depth chart downwards, in the figures' colours.
     let html = read(&d.path().join("p/report.html"));
     assert_eq!(html.matches("\"autorange\":\"reversed\"").count(), 1);

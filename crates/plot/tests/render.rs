@@ -797,7 +797,20 @@ fn dejavu_has_the_symbols_the_labels_use() {
 #[cfg(feature = "pdf")]
 #[test]
 fn pdf_is_a_whole_deterministic_document_with_the_text_drawn() {
-    let fig = two_panels();
+    let mut fig = two_panels();
+    // Markers bring translucent label backgrounds: several graphics states to order.
+    fig.panels[0].markers = vec![
+        Marker {
+            x: 20.0,
+            label: "diverged at 20.0 s".into(),
+            color: None,
+        },
+        Marker {
+            x: 60.0,
+            label: "surfaced at 60.0 s".into(),
+            color: Some(2),
+        },
+    ];
     let pdf = fig.render_pdf().unwrap();
     dump("two-panels.pdf", &pdf);
     assert!(pdf.starts_with(b"%PDF-"), "no PDF header");
@@ -815,16 +828,19 @@ fn pdf_is_a_whole_deterministic_document_with_the_text_drawn() {
         pdf.len(),
         blank.len()
     );
-    let again = fig.render_pdf().unwrap();
-    if let Some(i) = pdf.iter().zip(&again).position(|(a, b)| a != b) {
-        panic!(
-            "PDF not deterministic at byte {i} of {}: {:?} vs {:?}",
-            pdf.len(),
-            String::from_utf8_lossy(&pdf[i.saturating_sub(80)..(i + 40).min(pdf.len())]),
-            String::from_utf8_lossy(&again[i.saturating_sub(80)..(i + 40).min(again.len())])
-        );
+    // Every rendering the same bytes (svg2pdf's hash maps are seeded anew each time).
+    for _ in 0..4 {
+        let again = fig.render_pdf().unwrap();
+        if let Some(i) = pdf.iter().zip(&again).position(|(a, b)| a != b) {
+            panic!(
+                "PDF not deterministic at byte {i} of {}: {:?} vs {:?}",
+                pdf.len(),
+                String::from_utf8_lossy(&pdf[i.saturating_sub(80)..(i + 40).min(pdf.len())]),
+                String::from_utf8_lossy(&again[i.saturating_sub(80)..(i + 40).min(again.len())])
+            );
+        }
+        assert_eq!(pdf.len(), again.len());
     }
-    assert_eq!(pdf.len(), again.len());
     let hm = heat_map(vec![1.0, f64::NAN, 3.0, 4.0], 2, 2)
         .render_pdf()
         .unwrap();
