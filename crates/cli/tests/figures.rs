@@ -167,8 +167,25 @@ fn run_figures_have_whole_legends_and_depth_down() {
     std::fs::write(d.path().join("p.toml"), paper).unwrap();
     ok(&["run", "p.toml", "--out", "p", "--html"], d.path());
     check_run_figures(&d.path().join("p"), false);
-    ok(&["run", "paper-6dof-level", "--out", "lvl"], d.path());
+    ok(
+        &["run", "paper-6dof-level", "--out", "lvl", "--html"],
+        d.path(),
+    );
     check_run_figures(&d.path().join("lvl"), true);
+    // Its page marks the end on every chart, with the PNG's words.
+    let marker = texts(&read(&d.path().join("lvl/depth.svg")))
+        .into_iter()
+        .find(|x| x.text.contains(" at ") && x.text.ends_with(" s"))
+        .unwrap()
+        .text;
+    let html = read(&d.path().join("lvl/report.html"));
+    let charts = html.matches("Plotly.newPlot(\"chart-").count();
+    assert!(charts >= 4, "{charts} charts");
+    assert_eq!(
+        html.matches(&format!("\"text\":\"{marker}\"")).count(),
+        charts,
+        "marker {marker:?} not on every chart"
+    );
     std::fs::write(d.path().join("b.toml"), BASE).unwrap();
     ok(&["run", "b.toml", "--out", "b"], d.path());
     check_run_figures(&d.path().join("b"), true);

@@ -8,8 +8,9 @@
 //! `data-error="..."` when a script failed), so a headless browser's `--dump-dom` shows
 //! whether it rendered.
 
+use plotly::common::Anchor;
 use plotly::common::{ColorBar, ColorScale, ColorScalePalette, Line, Mode, Title};
-use plotly::layout::{Axis, AxisType, Layout, Margin};
+use plotly::layout::{Annotation, Axis, AxisType, Layout, Margin, Shape, ShapeLine, ShapeType};
 use plotly::{Bar, Configuration, HeatMap, Plot, Scatter};
 
 use crate::PALETTE;
@@ -90,6 +91,9 @@ pub struct HtmlChart {
     pub link_x: bool,
     /// The y axis points down (plotly's `autorange: "reversed"`): for depths, z positive down.
     pub y_down: bool,
+    /// Vertical event markers `(x, label)`, e.g. the time a run stopped early: a dashed line
+    /// across the chart, its label at the top.
+    pub markers: Vec<(f64, String)>,
 }
 
 /// A report: a title, key/value rows (metrics, outcome) and charts.
@@ -135,6 +139,9 @@ fn decimate(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
     }
     (xs, ys)
 }
+
+/// Marker lines: the figures' reference-line grey.
+const MARKER: &str = "#555555";
 
 /// A palette colour as `#RRGGBB`.
 fn hex(i: usize) -> String {
@@ -199,9 +206,42 @@ fn chart_plot(c: &HtmlChart) -> Plot {
             }
         }
     }
+    let markers = c.markers.iter().filter(|(x, _)| x.is_finite());
+    let shapes: Vec<Shape> = markers
+        .clone()
+        .map(|(x, _)| {
+            Shape::new()
+                .shape_type(ShapeType::Line)
+                .x0(*x)
+                .x1(*x)
+                .y_ref("paper")
+                .y0(0.0)
+                .y1(1.0)
+                .line(
+                    ShapeLine::new()
+                        .color(MARKER)
+                        .width(1.5)
+                        .dash(plotly::common::DashType::Dash),
+                )
+        })
+        .collect();
+    let notes: Vec<Annotation> = markers
+        .map(|(x, label)| {
+            Annotation::new()
+                .x(*x)
+                .y(1.0)
+                .y_ref("paper")
+                .x_anchor(Anchor::Right)
+                .y_anchor(Anchor::Top)
+                .text(escape(label))
+                .show_arrow(false)
+        })
+        .collect();
     plot.set_layout(
         Layout::new()
             .title(Title::with_text(&c.title))
+            .shapes(shapes)
+            .annotations(notes)
             .height(CHART_HEIGHT)
             .margin(Margin::new().left(70).right(20).top(40).bottom(45))
             .x_axis(x_axis)
@@ -346,6 +386,7 @@ mod tests {
                 kind: ChartKind::Lines,
                 link_x: true,
                 y_down: true,
+                markers: vec![(21.8, "surfaced at 21.8 s".into())],
             }],
             tables: Vec::new(),
         }
@@ -369,6 +410,12 @@ mod tests {
         assert!(html.contains("\"yaxis\":{\"autorange\":\"reversed\","));
         assert!(html.contains("\"colorway\":[\"#0072B2\",\"#D55E00\","));
         assert!(html.contains("\"color\":\"#0072B2\""));
+        // The end of the run: a dashed line and its label.
+        assert!(html.contains("\"x0\":21.8"), "no marker line");
+        assert!(
+            html.contains("\"text\":\"surfaced at 21.8 s\""),
+            "no marker label"
+        );
     }
 
     #[test]

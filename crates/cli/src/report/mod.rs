@@ -135,6 +135,7 @@ fn chart(title: &str, y_label: &str, series: Vec<HtmlSeries>) -> HtmlChart {
         kind: ChartKind::Lines,
         link_x: true,
         y_down: false,
+        markers: Vec::new(),
     }
 }
 

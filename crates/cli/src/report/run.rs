@@ -45,6 +45,33 @@ fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
     rows
 }
 
+/// Where and why the run stopped early, from `summary.json`'s outcome, worded as the PNG
+/// markers are ([`crate::figures::outcome_marker`]); `None` when it ran to the end.
+fn end_marker(summary: &serde_json::Value) -> Option<(f64, String)> {
+    let o = summary.get("outcome")?;
+    let t = o.get("t")?.as_f64()?;
+    let why = match o.get("kind")?.as_str()? {
+        "diverged" => {
+            let v = o.get("variable").and_then(|v| v.as_str()).unwrap_or("?");
+            return Some((t, format!("diverged at {t:.1} s ({v})")));
+        }
+        "envelope-violated" => {
+            let what = o.get("what")?;
+            match what.get("kind")?.as_str()? {
+                "non-finite" => format!(
+                    "{} non-finite",
+                    what.get("variable").and_then(|v| v.as_str()).unwrap_or("?")
+                ),
+                "pitch-limit" => "pitch limit".into(),
+                "depth-limit" => "depth limit".into(),
+                other => other.to_owned(),
+            }
+        }
+        _ => return None,
+    };
+    Some((t, format!("{why} at {t:.1} s")))
+}
+
 /// The report of the run whose results are in `dir`.
 pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let ts = read_timeseries(&dir.join("timeseries.csv"))?;
@@ -130,6 +157,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
                 "[SI]",
                 rest,
             ));
+        }
+    }
+    // A run that stopped early: its end marked on every time series.
+    if let Some(m) = end_marker(&summary) {
+        for c in &mut charts {
+            c.markers = vec![m.clone()];
         }
     }
     let name = summary

@@ -98,6 +98,7 @@ fn heatmap(title: String, x: (&str, &[String]), y: (&str, &[String]), h: HtmlHea
         }),
         link_x: false,
         y_down: false,
+        markers: Vec::new(),
     }
 }
 
@@ -123,6 +124,7 @@ fn points(
         kind: ChartKind::Markers,
         link_x: false,
         y_down: false,
+        markers: Vec::new(),
     }
 }
 
@@ -261,6 +263,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             kind: ChartKind::Bars,
             link_x: false,
             y_down: false,
+            markers: Vec::new(),
         });
     }
     let e = &agg.envelope;
