@@ -98,7 +98,8 @@ pub fn stern_limit_deg(scenario: &Scenario) -> Option<f64> {
 
 /// Fin-limit lines at ±`limit_deg`, labelled with the limit.
 pub fn fin_limit_lines(limit_deg: f64) -> Vec<(f64, String)> {
-    let label = format!("fin limit ±{limit_deg:.0}°");
+    // 20°, 13.6°: a tenth of a degree at most, no trailing zeros.
+    let label = format!("fin limit ±{}°", (limit_deg * 10.0).round() / 10.0);
     vec![(limit_deg, label.clone()), (-limit_deg, label)]
 }
 
