@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The result files of a run, in the order they are written.
+#[cfg(not(feature = "pdf"))]
 pub const RESULT_FILES: &[&str] = &[
     "timeseries.csv",
     "summary.json",
@@ -20,6 +21,22 @@ pub const RESULT_FILES: &[&str] = &[
     "pitch.svg",
     "fins.png",
     "fins.svg",
+];
+
+/// The result files of a run, in the order they are written (PDF output built in).
+#[cfg(feature = "pdf")]
+pub const RESULT_FILES: &[&str] = &[
+    "timeseries.csv",
+    "summary.json",
+    "depth.png",
+    "depth.svg",
+    "depth.pdf",
+    "pitch.png",
+    "pitch.svg",
+    "pitch.pdf",
+    "fins.png",
+    "fins.svg",
+    "fins.pdf",
 ];
 
 /// `summary.json`.
@@ -126,7 +143,7 @@ pub fn write_results(
     let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
     json.push(b'\n');
     write_atomic(&dir.join("summary.json"), &json)?;
-    figures::write_run_figures(dir, scenario, series)
+    figures::write_run_figures(dir, scenario, series, &report.outcome)
 }
 
 /// One line of the headline metrics.

@@ -183,10 +183,18 @@ fn save(
     png: Result<Vec<u8>, auvdive_plot::PlotError>,
     svg: Result<String, auvdive_plot::PlotError>,
 ) -> Result<(), auvdive_sim::Error> {
+    #[cfg(feature = "pdf")]
+    let svg = svg.and_then(|s| Ok((Some(auvdive_plot::svg_to_pdf(&s)?), s)));
+    #[cfg(not(feature = "pdf"))]
+    let svg = svg.map(|s| (None::<Vec<u8>>, s));
     match (png, svg) {
-        (Ok(p), Ok(s)) => {
+        (Ok(p), Ok((pdf, s))) => {
             write_atomic(&dir.join(format!("{stem}.png")), &p)?;
-            write_atomic(&dir.join(format!("{stem}.svg")), s.as_bytes())
+            write_atomic(&dir.join(format!("{stem}.svg")), s.as_bytes())?;
+            match pdf {
+                Some(pdf) => write_atomic(&dir.join(format!("{stem}.pdf")), &pdf),
+                None => Ok(()),
+            }
         }
         (Err(e), _) | (_, Err(e)) => {
             eprintln!("warning: {stem} not plotted: {e}");
@@ -224,7 +232,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                     "heatmap_rms",
                     "RMS depth error (failed runs blank)",
                     &g.mean_rms,
-                    "RMS z - z_d [m]",
+                    "RMS z − z_d [m]",
                 ),
             ] {
                 let hm = HeatMap {
@@ -253,7 +261,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                         } else {
                             format!("index of {k}")
                         },
-                        y_label: "RMS z - z_d [m]".into(),
+                        y_label: "RMS z − z_d [m]".into(),
                         series: vec![
                             Series::line("RMS", x.clone(), g.mean_rms.clone())
                                 .with_style(SeriesStyle::Points),
@@ -285,7 +293,7 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     if !plan.draws.is_empty() {
         let h = Histogram {
             title: format!("{}: RMS depth error of completed runs", plan.name),
-            x_label: "RMS z - z_d [m]".into(),
+            x_label: "RMS z − z_d [m]".into(),
             values: agg.rms_sample.clone(),
             bins: 40,
             width: 900,
@@ -301,9 +309,9 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
         let fig = Figure {
             title: format!("{}: depth error across runs", plan.name),
             panels: vec![Panel {
-                title: format!("z - z_d over {} runs", agg.runs),
+                title: format!("z − z_d over {} runs", agg.runs),
                 x_label: "time t [s]".into(),
-                y_label: "z - z_d [m]".into(),
+                y_label: "z − z_d [m]".into(),
                 series: vec![
                     s("min / max", &e.min, 2, SeriesStyle::Dashed),
                     s("", &e.max, 2, SeriesStyle::Dashed),

@@ -14,7 +14,10 @@
 //!
 //! Text in PNGs is rendered with DejaVu Sans embedded in the binary (the `dejavu` crate through
 //! plotters' `ab_glyph` font table): no system font is needed. SVGs name the `sans-serif`
-//! family and leave glyphs to the viewer.
+//! family and leave glyphs to the viewer; the layout is measured with DejaVu's metrics. Labels may use any character DejaVu Sans has ([`missing_glyphs`] checks).
+//!
+//! With the `pdf` feature every plot also renders to a PDF (`render_pdf`): its SVG converted
+//! by svg2pdf with the embedded DejaVu Sans as the only font.
 //!
 //! Bad data never panics: non-finite samples are gaps, empty or all-NaN series are listed in the
 //! legend as "(no data)", constant series get a non-degenerate range, and structural problems
@@ -29,11 +32,15 @@ mod heatmap;
 mod histogram;
 #[cfg(feature = "html")]
 pub mod html;
+#[cfg(feature = "pdf")]
+mod pdf;
+#[cfg(feature = "pdf")]
+pub use pdf::svg_to_pdf;
 mod style;
 
 pub use data::DECIMATE_THRESHOLD;
 pub use histogram::bin_index;
-pub use style::PALETTE;
+pub use style::{PALETTE, missing_glyphs};
 
 /// Largest accepted width or height in pixels.
 pub const MAX_SIDE: u32 = 16_384;
@@ -133,10 +140,25 @@ pub struct Panel {
     /// Horizontal reference lines `(y, label)`, e.g. fin limits; equal labels share one legend
     /// entry.
     pub hlines: Vec<(f64, String)>,
+    /// The y axis points down: larger values are drawn lower. For depths (z positive down).
+    pub y_down: bool,
+    /// Vertical event markers, e.g. the time a run stopped early; each is labelled on the plot.
+    pub markers: Vec<Marker>,
 }
 
-/// Panels stacked vertically over one shared x range, a title on top and a legend to the
-/// right of each panel (outside the data).
+/// A vertical line at `x` across a panel, its label written beside it at the top.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Marker {
+    pub x: f64,
+    /// Text beside the line, e.g. `"surfaced at 21.8 s"`.
+    pub label: String,
+    /// Index into [`PALETTE`]; `None` draws it in the reference-line grey.
+    pub color: Option<usize>,
+}
+
+/// Panels stacked vertically over one shared x range, a title on top and a legend beside each
+/// panel, outside the data: to the right when the labels fit in a column there, else below the
+/// panel in as many columns as fit. Labels are measured with the embedded font and never cut.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Figure {
     pub title: String,
@@ -184,6 +206,13 @@ impl Figure {
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
     }
+
+    /// Renders the figure as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
+    }
 }
 
 impl HeatMap {
@@ -196,6 +225,13 @@ impl HeatMap {
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
     }
+
+    /// Renders the heat map as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
+    }
 }
 
 impl Histogram {
@@ -207,5 +243,12 @@ impl Histogram {
     /// Renders the histogram as an encoded PNG file (8-bit RGB).
     pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
         encode::png(self, self.width, self.height)
+    }
+
+    /// Renders the histogram as a one-page PDF (feature `pdf`): its SVG, text in the
+    /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
     }
 }

@@ -1,16 +1,16 @@
 //! The report of a run directory (`auvdive run`): zoomable depth, depth error, pitch, fins,
 //! the controller's errors and adaptation, and the summary.
 
-use super::{chart, deg, read_json, read_timeseries, series, value_text};
+use super::{chart, deg, depth_chart, read_json, read_timeseries, series, value_text};
 use auvdive_plot::html::{HtmlReport, HtmlSeries};
 use auvdive_sim::error::Error;
 use std::path::Path;
 
 /// Diagnostics drawn in the "errors" chart: (column, label).
 const ERRORS: &[(&str, &str)] = &[
-    ("x1", "x1 = z - z_d [m]"),
-    ("x2", "x2 = theta - alpha1 [rad]"),
-    ("x3", "x3 = q - alpha2 [rad/s]"),
+    ("x1", "x₁ = z − z_d [m]"),
+    ("x2", "x₂ = θ − α₁ [rad]"),
+    ("x3", "x₃ = q − α₂ [rad/s]"),
 ];
 /// Diagnostics drawn in the "adaptation" chart.
 const ADAPTATION: &[&str] = &["c_hat_z", "c_hat_z2", "c_hat_b", "c_hat_q", "w_hat_norm"];
@@ -45,6 +45,33 @@ fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
     rows
 }
 
+/// Where and why the run stopped early, from `summary.json`'s outcome, worded as the PNG
+/// markers are ([`crate::figures::outcome_marker`]); `None` when it ran to the end.
+fn end_marker(summary: &serde_json::Value) -> Option<(f64, String)> {
+    let o = summary.get("outcome")?;
+    let t = o.get("t")?.as_f64()?;
+    let why = match o.get("kind")?.as_str()? {
+        "diverged" => {
+            let v = o.get("variable").and_then(|v| v.as_str()).unwrap_or("?");
+            return Some((t, format!("diverged at {t:.1} s ({v})")));
+        }
+        "envelope-violated" => {
+            let what = o.get("what")?;
+            match what.get("kind")?.as_str()? {
+                "non-finite" => format!(
+                    "{} non-finite",
+                    what.get("variable").and_then(|v| v.as_str()).unwrap_or("?")
+                ),
+                "pitch-limit" => "pitch limit".into(),
+                "depth-limit" => "depth limit".into(),
+                other => other.to_owned(),
+            }
+        }
+        _ => return None,
+    };
+    Some((t, format!("{why} at {t:.1} s")))
+}
+
 /// The report of the run whose results are in `dir`.
 pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let ts = read_timeseries(&dir.join("timeseries.csv"))?;
@@ -54,7 +81,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let mut charts = Vec::new();
     let (z, z_d) = (col("z"), col("z_d"));
     if let (Some(z), Some(z_d)) = (&z, &z_d) {
-        charts.push(chart(
+        charts.push(depth_chart(
             "Depth",
             "z [m] (positive down)",
             vec![
@@ -65,28 +92,28 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         let e = z.iter().zip(z_d).map(|(a, b)| a - b).collect();
         charts.push(chart(
             "Depth error",
-            "z - z_d [m]",
-            vec![series("z - z_d", t, e, false)],
+            "z − z_d [m]",
+            vec![series("z − z_d", t, e, false)],
         ));
     }
     let mut pitch = Vec::new();
     if let Some(th) = ts.get("theta") {
-        pitch.push(series("theta", t, deg(th), false));
+        pitch.push(series("θ", t, deg(th), false));
     }
     if let Some(a) = ts.get("alpha1") {
-        pitch.push(series("alpha1 (pitch command)", t, deg(a), true));
+        pitch.push(series("α₁ (pitch command)", t, deg(a), true));
     }
     if !pitch.is_empty() {
         charts.push(chart("Pitch", "[deg]", pitch));
     }
     let fins: Vec<HtmlSeries> = [
-        ("delta_s_cmd", true),
-        ("delta_s", false),
-        ("delta_r_cmd", true),
-        ("delta_r", false),
+        ("delta_s_cmd", "δₛ command", true),
+        ("delta_s", "δₛ", false),
+        ("delta_r_cmd", "δᵣ command", true),
+        ("delta_r", "δᵣ", false),
     ]
     .iter()
-    .filter_map(|(n, dashed)| ts.get(n).map(|v| series(n, t, deg(v), *dashed)))
+    .filter_map(|(n, label, dashed)| ts.get(n).map(|v| series(label, t, deg(v), *dashed)))
     .collect();
     if !fins.is_empty() {
         charts.push(chart("Fins", "[deg]", fins));
@@ -130,6 +157,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
                 "[SI]",
                 rest,
             ));
+        }
+    }
+    // A run that stopped early: its end marked on every time series.
+    if let Some(m) = end_marker(&summary) {
+        for c in &mut charts {
+            c.markers = vec![m.clone()];
         }
     }
     let name = summary
