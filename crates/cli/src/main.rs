@@ -14,7 +14,6 @@ mod sweep;
 mod trim;
 
 use auvdive_sim::scenario::{BUILTIN_SCENARIOS, Override, Scenario};
-use auvdive_sim::toml_input::TomlSource;
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -196,42 +195,7 @@ pub fn load_scenario(arg: Option<&str>, sets: &[String]) -> Result<Scenario, auv
         .iter()
         .map(|s| Override::parse(s))
         .collect::<Result<Vec<_>, _>>()?;
-    let arg = arg.unwrap_or(DEFAULT_SCENARIO);
-    let path = PathBuf::from(arg);
-    let (src, dir) = match (path.exists(), Scenario::builtin_source(arg)) {
-        (false, Some(src)) => (src, PathBuf::from(".")),
-        (false, None) => return Err(not_found(arg)),
-        (true, _) => (
-            TomlSource::read(&path)?,
-            path.parent().map(PathBuf::from).unwrap_or_default(),
-        ),
-    };
-    Scenario::from_source_with(&src, &dir, &overrides)
-}
-
-/// Neither a file nor a built-in name: say which built-in name was probably meant.
-fn not_found(arg: &str) -> auvdive_sim::Error {
-    let names: Vec<&str> = BUILTIN_SCENARIOS.iter().map(|(n, _)| *n).collect();
-    let closest = names
-        .iter()
-        .map(|n| (strsim::levenshtein(arg, n), *n))
-        .min()
-        .filter(|(d, n)| *d <= 3.max(n.len() / 3));
-    let hint = match closest {
-        Some((_, n)) => format!("did you mean the built-in scenario `{n}`? "),
-        None => String::new(),
-    };
-    auvdive_sim::Error::Parse {
-        location: auvdive_sim::error::Location {
-            file: arg.into(),
-            line_col: None,
-        },
-        message: format!(
-            "no such file, and no built-in scenario of that name; {hint}(built-in: {}; \
-             `auvdive list` describes them)",
-            names.join(", ")
-        ),
-    }
+    Scenario::from_arg(arg.unwrap_or(DEFAULT_SCENARIO), &overrides)
 }
 
 fn main() -> ExitCode {

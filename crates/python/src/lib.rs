@@ -139,16 +139,10 @@ fn dict_to_toml(d: &Bound<'_, PyDict>) -> PyResult<String> {
 // ---------------------------------------------------------------------------------------------
 // Scenarios
 
-/// Load a scenario the way the CLI does: a path when such a file exists, else a built-in name,
-/// else the path (whose error says "no such file").
+/// Load a scenario the way the CLI does: a path when such a file exists, else a built-in name
+/// (else an error that suggests the closest built-in name).
 fn load_arg(arg: &str) -> auvdive_sim::Result<Scenario> {
-    let path = PathBuf::from(arg);
-    if !path.exists()
-        && let Some(s) = Scenario::builtin(arg)
-    {
-        return s;
-    }
-    Scenario::load(&path)
+    Scenario::from_arg(arg, &[])
 }
 
 fn from_text(name: &str, text: String) -> auvdive_sim::Result<Scenario> {
@@ -746,8 +740,105 @@ impl PyVehicle {
         Ok(self.scenario.plant.thrust(&x))
     }
 
+    /// Steady flight of the vehicle on its 6-DOF model (vertical plane), as `auvdive trim`:
+    /// speed through water `speed` [m/s] (default the wrapped scenario's initial u), dive rate
+    /// `dive_rate` (alias `depth_rate`) [m/s, positive down] (default 0) and buoyancy error
+    /// `buoyancy_error` = B − W [N] (default the vehicle's). Returns a dict of the trim (theta
+    /// [rad], w [m/s], delta_s [rad], n [rpm], thrust [N], residual, ...); raises InputError
+    /// when no trim exists (e.g. beyond the fin limit), saying why.
+    #[pyo3(signature = (speed = None, dive_rate = None, buoyancy_error = None, depth_rate = None))]
+    fn trim<'py>(
+        &self,
+        py: Python<'py>,
+        speed: Option<f64>,
+        dive_rate: Option<f64>,
+        buoyancy_error: Option<f64>,
+        depth_rate: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let t = self.solve_trim(speed, dive_rate.or(depth_rate), buoyancy_error)?;
+        let json = serde_json::to_string(&t).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        py.import("json")?.call_method1("loads", (json,))
+    }
+
+    /// The linearisation at a trim, as `auvdive linearize`: `trim` is a dict from
+    /// [`Vehicle.trim`] (its speed, dive rate and buoyancy are used), or give `speed`,
+    /// `dive_rate` and `buoyancy_error` as there. All 12 states and inputs (delta_s, delta_r,
+    /// n), or with `longitudinal=True` the pitch/heave/depth model [w, q, z, theta] with input
+    /// delta_s. Returns an `auvdive.LinearModel` (A, B, C = I, D = 0, names, eigenvalues;
+    /// `.to_control()` makes a python-control StateSpace).
+    #[pyo3(signature = (trim = None, longitudinal = false, speed = None, dive_rate = None, buoyancy_error = None))]
+    fn linearize<'py>(
+        &self,
+        py: Python<'py>,
+        trim: Option<&Bound<'py, PyDict>>,
+        longitudinal: bool,
+        speed: Option<f64>,
+        dive_rate: Option<f64>,
+        buoyancy_error: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let from_trim = |key: &str| -> PyResult<Option<f64>> {
+            match trim {
+                Some(d) => d.get_item(key)?.map(|v| v.extract()).transpose(),
+                None => Ok(None),
+            }
+        };
+        let buoyancy = match trim {
+            // The trim's total buoyancy error: the vehicle's own plus the delta it solved for.
+            Some(_) => from_trim("buoyancy_delta")?
+                .map(|d| d + self.scenario.file.vehicle.buoyancy_error_n),
+            None => buoyancy_error,
+        };
+        let t = self.solve_trim(
+            from_trim("speed")?.or(speed),
+            from_trim("dive_rate")?.or(dive_rate),
+            buoyancy,
+        )?;
+        let vehicle = self.scenario.plant.vehicle();
+        let full = auvdive_sim::analysis::linearize::full(vehicle, &t);
+        let model = if longitudinal {
+            full.longitudinal()
+        } else {
+            full
+        };
+        let rows = |m: &auvdive_core::nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
+            (0..m.nrows())
+                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
+                .collect()
+        };
+        let raw = serde_json::json!({
+            "states": model.states,
+            "inputs": model.inputs,
+            "A": rows(&model.a),
+            "B": rows(&model.b),
+            "eigenvalues": model.eigenvalues(),
+            "trim": t,
+        });
+        let raw = py
+            .import("json")?
+            .call_method1("loads", (raw.to_string(),))?;
+        py.import("auvdive")?.getattr("LinearModel")?.call1((raw,))
+    }
+
     fn __repr__(&self) -> String {
         format!("Vehicle({:?})", self.scenario.vehicle.name)
+    }
+}
+
+impl PyVehicle {
+    fn solve_trim(
+        &self,
+        speed: Option<f64>,
+        dive_rate: Option<f64>,
+        buoyancy_error: Option<f64>,
+    ) -> PyResult<auvdive_sim::analysis::trim::Trim> {
+        let request = auvdive_sim::analysis::trim::TrimRequest {
+            speed,
+            dive_rate,
+            buoyancy_error,
+        };
+        self.scenario
+            .trim(&request)
+            .map_err(|e| InputError::new_err(e.describe()))
     }
 }
 

@@ -44,7 +44,9 @@ def test_missing_file(cli, tmp_path: Path) -> None:
     with pytest.raises(auvdive.InputError) as e:
         auvdive.run("no-such-scenario.toml")
     assert str(e.value) == p.stderr.strip().removeprefix("error: ")
-    assert str(e.value) == "no-such-scenario.toml: no such file"
+    assert str(e.value).startswith(
+        "no-such-scenario.toml: no such file, and no built-in scenario of that name; (built-in: paper,"
+    )
 
 
 def test_a_directory_is_input_error(cli, tmp_path: Path) -> None:

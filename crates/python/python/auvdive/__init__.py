@@ -41,6 +41,7 @@ __all__ = [
     "Controller",
     "IOError",
     "InputError",
+    "LinearModel",
     "RunResult",
     "Scenario",
     "Table",
@@ -64,6 +65,55 @@ INPUT_COLUMNS = ("delta_s_cmd", "delta_r_cmd", "n_cmd")
 SIGNAL_COLUMNS = ("thrust", "z_d", "z_d_dot", "health")
 
 ScenarioLike = Union[str, "os.PathLike[str]", Mapping[str, Any], Scenario]
+
+
+class LinearModel:
+    """A vehicle linearised at a trim (``Vehicle.linearize``): x_dot = A x + B u, y = C x + D u.
+
+    States and inputs are deviations from the trim, in SI units and radians, named as in
+    ``auvdive linearize`` (``states``, ``inputs``); the outputs are the states (C = I, D = 0).
+
+    Attributes
+    ----------
+    A, B, C, D : numpy.ndarray
+    states, inputs, outputs : list of str
+    eigenvalues : numpy.ndarray (complex), sorted by real part, then imaginary part
+    trim : dict, the trim it was taken at (as ``Vehicle.trim`` returns it)
+    """
+
+    def __init__(self, raw: Dict[str, Any]) -> None:
+        self.states: List[str] = list(raw["states"])
+        self.inputs: List[str] = list(raw["inputs"])
+        self.outputs: List[str] = list(self.states)
+        self.A = np.array(raw["A"], dtype=float).reshape(len(self.states), len(self.states))
+        self.B = np.array(raw["B"], dtype=float).reshape(len(self.states), len(self.inputs))
+        self.C = np.eye(len(self.states))
+        self.D = np.zeros((len(self.states), len(self.inputs)))
+        self.eigenvalues = np.array([complex(e["re"], e["im"]) for e in raw["eigenvalues"]])
+        self.trim: Dict[str, Any] = raw["trim"]
+
+    def to_control(self):
+        """This model as a ``control.StateSpace`` with its state, input and output names.
+
+        python-control is an optional dependency (``pip install control``), imported here.
+        """
+        import control
+
+        return control.ss(
+            self.A,
+            self.B,
+            self.C,
+            self.D,
+            states=self.states,
+            inputs=self.inputs,
+            outputs=[f"{s}_out" for s in self.outputs],
+        )
+
+    def __repr__(self) -> str:
+        return (
+            f"LinearModel({len(self.states)} states {self.states}, inputs {self.inputs}, "
+            f"at u = {self.trim['speed']} m/s)"
+        )
 
 
 class Table(Mapping[str, np.ndarray]):

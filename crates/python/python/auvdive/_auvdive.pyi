@@ -131,6 +131,23 @@ class Vehicle:
         state: Union[Sequence[float], npt.NDArray[np.float64]],
         inputs: Tuple[float, float, float],
     ) -> float: ...
+    def trim(
+        self,
+        speed: Optional[float] = None,
+        dive_rate: Optional[float] = None,
+        buoyancy_error: Optional[float] = None,
+        depth_rate: Optional[float] = None,
+    ) -> Dict[str, Any]:
+        """Steady flight (as ``auvdive trim``); raises InputError when none exists."""
+    def linearize(
+        self,
+        trim: Optional[Mapping[str, Any]] = None,
+        longitudinal: bool = False,
+        speed: Optional[float] = None,
+        dive_rate: Optional[float] = None,
+        buoyancy_error: Optional[float] = None,
+    ) -> Any:
+        """An ``auvdive.LinearModel`` at ``trim`` (or at the trim of the given values)."""
 
 def sweep_raw(
     sweep: Union[str, "os.PathLike[str]", Mapping[str, Any]],

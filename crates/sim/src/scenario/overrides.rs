@@ -66,6 +66,22 @@ impl Override {
 }
 
 impl Scenario {
+    /// The scenario `arg` names, as the CLI and Python take it: a path when such a file
+    /// exists, else a built-in name; `overrides` applied. Neither gets the closest built-in
+    /// name as a suggestion.
+    pub fn from_arg(arg: &str, overrides: &[Override]) -> Result<Self> {
+        let path = Path::new(arg);
+        let (src, dir) = match (path.exists(), Self::builtin_source(arg)) {
+            (false, Some(src)) => (src, Path::new(".").to_path_buf()),
+            (false, None) => return Err(not_found(arg)),
+            (true, _) => (
+                TomlSource::read(path)?,
+                path.parent().map(Path::to_path_buf).unwrap_or_default(),
+            ),
+        };
+        Self::from_source_with(&src, &dir, overrides)
+    }
+
     /// The scenario of `src` with `overrides` applied in order, validated as a whole like a
     /// file. Its source names the overrides, and its hash covers them.
     pub fn from_source_with(src: &TomlSource, dir: &Path, overrides: &[Override]) -> Result<Self> {
@@ -96,5 +112,30 @@ impl Scenario {
             }
             e
         })
+    }
+}
+
+/// Neither a file nor a built-in name: say which built-in name was probably meant.
+fn not_found(arg: &str) -> Error {
+    let names: Vec<&str> = super::BUILTIN_SCENARIOS.iter().map(|(n, _)| *n).collect();
+    let closest = names
+        .iter()
+        .map(|n| (strsim::levenshtein(arg, n), *n))
+        .min()
+        .filter(|(d, n)| *d <= 3.max(n.len() / 3));
+    let hint = match closest {
+        Some((_, n)) => format!("did you mean the built-in scenario `{n}`? "),
+        None => String::new(),
+    };
+    Error::Parse {
+        location: Location {
+            file: arg.into(),
+            line_col: None,
+        },
+        message: format!(
+            "no such file, and no built-in scenario of that name; {hint}(built-in: {}; \
+             `auvdive list` describes them)",
+            names.join(", ")
+        ),
     }
 }
