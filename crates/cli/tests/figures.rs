@@ -9,42 +9,7 @@ use auvdive_core::controllers::nn_backstepping::{Basis, BasisPreset};
 use common::{BASE, FAILING_GRID_AXES, SHORT_BASE};
 use std::path::{Path, PathBuf};
 
-/// One `<text>` element of an SVG.
-#[derive(Debug, Clone)]
-struct Text {
-    text: String,
-    x: f64,
-    y: f64,
-    font_size: f64,
-    /// Anchored at its end (the y-axis tick labels).
-    end: bool,
-}
-
-fn texts(svg: &str) -> Vec<Text> {
-    let attr = |tag: &str, name: &str| -> f64 {
-        let key = format!(" {name}=\"");
-        tag.find(&key)
-            .and_then(|i| {
-                let rest = &tag[i + key.len()..];
-                rest[..rest.find('"')?].parse().ok()
-            })
-            .unwrap_or(f64::NAN)
-    };
-    svg.split("<text")
-        .skip(1)
-        .filter_map(|t| {
-            let close = t.find('>')?;
-            let (tag, body) = (&t[..close], &t[close + 1..]);
-            Some(Text {
-                text: body[..body.find("</text>")?].trim().to_string(),
-                x: attr(tag, "x"),
-                y: attr(tag, "y"),
-                font_size: attr(tag, "font-size"),
-                end: tag.contains("text-anchor=\"end\""),
-            })
-        })
-        .collect()
-}
+use auvdive_plot::{SvgText as Text, svg_texts as texts};
 
 fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))

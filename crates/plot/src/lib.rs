@@ -37,10 +37,12 @@ mod pdf;
 #[cfg(feature = "pdf")]
 pub use pdf::svg_to_pdf;
 mod style;
+mod svg_text;
 
 pub use data::DECIMATE_THRESHOLD;
 pub use histogram::bin_index;
 pub use style::{PALETTE, missing_glyphs};
+pub use svg_text::{SvgText, svg_texts};
 
 /// Largest accepted width or height in pixels.
 pub const MAX_SIDE: u32 = 16_384;

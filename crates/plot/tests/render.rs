@@ -612,30 +612,9 @@ fn histogram_edge_cases() {
 
 /// `(text, x, y, font-size, anchored at its end)` of the SVG's `<text>` elements.
 fn svg_text_nodes(svg: &str) -> Vec<(String, f64, f64, f64, bool)> {
-    let attr = |tag: &str, name: &str| -> f64 {
-        let key = format!(" {name}=\"");
-        tag.find(&key)
-            .and_then(|i| {
-                let rest = &tag[i + key.len()..];
-                rest[..rest.find('"')?].parse().ok()
-            })
-            .unwrap_or(f64::NAN)
-    };
-    svg.split("<text")
-        .skip(1)
-        .filter_map(|t| {
-            let close = t.find('>')?;
-            let (tag, body) = (&t[..close], &t[close + 1..]);
-            let text = body[..body.find("</text>")?].trim().to_string();
-            let end = tag.contains("text-anchor=\"end\"");
-            Some((
-                text,
-                attr(tag, "x"),
-                attr(tag, "y"),
-                attr(tag, "font-size"),
-                end,
-            ))
-        })
+    auvdive_plot::svg_texts(svg)
+        .into_iter()
+        .map(|t| (t.text, t.x, t.y, t.font_size, t.end))
         .collect()
 }
 
