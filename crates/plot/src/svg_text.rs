@@ -7,11 +7,11 @@
 pub struct SvgText {
     /// Its content, trimmed.
     pub text: String,
-    /// Anchor position x [px] (NaN when absent).
+    /// Anchor position x \[px\] (NaN when absent).
     pub x: f64,
-    /// Anchor position y [px], growing down the page (NaN when absent).
+    /// Anchor position y \[px\], growing down the page (NaN when absent).
     pub y: f64,
-    /// Font size [px] as written (NaN when absent).
+    /// Font size \[px\] as written (NaN when absent).
     pub font_size: f64,
     /// Anchored at its end (right-aligned, as y-axis tick labels are).
     pub end: bool,
