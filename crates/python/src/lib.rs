@@ -23,29 +23,32 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::Instant;
 
+// Created in module `auvdive` (where users meet them), so they print as
+// `auvdive.InputError`, not `_auvdive.InputError`.
 create_exception!(
-    _auvdive,
+    auvdive,
     AuvdiveError,
     PyException,
     "Base class of auvdive's errors."
 );
 create_exception!(
-    _auvdive,
+    auvdive,
     InputError,
     AuvdiveError,
     "Bad input (the CLI's exit code 2): the message names the file, line:column, key and value."
 );
 create_exception!(
-    _auvdive,
-    IOError,
+    auvdive,
+    OutputError,
     AuvdiveError,
-    "A file could not be read or written (the CLI's exit code 4)."
+    "A file could not be read or written (the CLI's exit code 4). `auvdive.IOError` is an alias \
+     kept for one release: it shadowed the builtin."
 );
 
 /// An `auvdive_sim::Error` as the Python exception of its exit code, with the CLI's message.
 fn py_err(e: auvdive_sim::Error) -> PyErr {
     match e.exit_code() {
-        4 => IOError::new_err(e.to_string()),
+        4 => OutputError::new_err(e.to_string()),
         _ => InputError::new_err(e.to_string()),
     }
 }
@@ -188,6 +191,18 @@ struct PyScenario {
 
 #[pymethods]
 impl PyScenario {
+    /// `copy.copy`: the same immutable, validated object.
+    fn __copy__(&self) -> Self {
+        Self {
+            inner: Arc::clone(&self.inner),
+        }
+    }
+
+    /// `copy.deepcopy`: as `copy.copy` (it is immutable, so sharing is a deep copy).
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.__copy__()
+    }
+
     #[new]
     fn new(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<Self> {
         Ok(Self {
@@ -527,7 +542,7 @@ fn wrap_sections(
 /// One of auvdive's controllers, stepped from Python: `step(measurement, reference, dt)`
 /// returns the command (delta_s [rad], delta_r [rad], n [rpm]).
 #[pyclass(module = "auvdive._auvdive", name = "Controller")]
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 struct PyController {
     template: AnyController,
     c: AnyController,
@@ -608,10 +623,23 @@ impl PyController {
         health_name(self.health)
     }
 
-    /// Health of the last step as the `health` column codes it (0 ok, 1, 2, 3).
+    /// `copy.copy`: a controller in the same state (weights, estimates, filters, last
+    /// command) that steps on independently.
+    fn __copy__(&self) -> Self {
+        self.clone()
+    }
+
+    /// `copy.deepcopy`: as `copy.copy` (a controller holds no Python objects).
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.clone()
+    }
+
+    /// Health of the last step as the `health` column codes it (0 ok, 1, 2, 3, 4).
     #[getter]
-    fn health_code(&self) -> f64 {
-        self.health.code()
+    fn health_code(&self) -> u8 {
+        // The codes are small integers; the column holds them as floats only because the
+        // time series is one float array.
+        self.health.code() as u8
     }
 
     /// Names of the diagnostics (the timeseries columns after `health`).
@@ -653,6 +681,18 @@ struct PyVehicle {
 
 #[pymethods]
 impl PyVehicle {
+    /// `copy.copy`: the same immutable, validated object.
+    fn __copy__(&self) -> Self {
+        Self {
+            scenario: Arc::clone(&self.scenario),
+        }
+    }
+
+    /// `copy.deepcopy`: as `copy.copy` (it is immutable, so sharing is a deep copy).
+    fn __deepcopy__(&self, _memo: &Bound<'_, PyAny>) -> Self {
+        self.__copy__()
+    }
+
     #[new]
     #[pyo3(signature = (vehicle = "remus100", plant = "six-dof", environment = None, **options))]
     fn new(
@@ -1004,7 +1044,8 @@ fn _auvdive(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("AuvdiveError", py.get_type::<AuvdiveError>())?;
     m.add("InputError", py.get_type::<InputError>())?;
-    m.add("IOError", py.get_type::<IOError>())?;
+    m.add("OutputError", py.get_type::<OutputError>())?;
+    m.add("IOError", py.get_type::<OutputError>())?;
     m.add_class::<PyScenario>()?;
     m.add_class::<PyController>()?;
     m.add_class::<PyVehicle>()?;

@@ -127,3 +127,24 @@ def test_controller_kinds() -> None:
         c = auvdive.Controller(kind, **opts)
         assert c.kind == kind
         assert len(c.diagnostics_array) == len(c.diagnostic_names)
+
+
+def test_a_copied_controller_keeps_its_state_and_steps_on_alone() -> None:
+    import copy
+
+    c = auvdive.Controller("nn-backstepping")
+    m = {"t": 0.0, "eta": [0, 0, 12.0, 0, 0.05, 0], "nu": [1.5, 0, 0.1, 0, 0.01, 0]}
+    for k in range(20):
+        m["t"] = 0.01 * k
+        c.step(m, (10.0, 0.0, 1500.0), 0.01)
+    twin = copy.deepcopy(c)
+    assert isinstance(c.health_code, int)
+    for k in range(20, 40):
+        m["t"] = 0.01 * k
+        assert c.step(m, (10.0, 0.0, 1500.0), 0.01) == twin.step(m, (10.0, 0.0, 1500.0), 0.01)
+    assert c.diagnostics == twin.diagnostics
+    # A fresh controller is in another state: the copy carried the adaptation.
+    fresh = auvdive.Controller("nn-backstepping")
+    assert fresh.step(m, (10.0, 0.0, 1500.0), 0.01) != c.step(m, (10.0, 0.0, 1500.0), 0.01)
+    s = auvdive.load("paper")
+    assert copy.deepcopy(s).name == s.name and copy.copy(auvdive.Vehicle()).name == "remus100"

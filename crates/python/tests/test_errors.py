@@ -1,4 +1,4 @@
-"""Bad input raises auvdive.InputError (unreadable files auvdive.IOError) with the CLI's message."""
+"""Bad input raises auvdive.InputError (unreadable files auvdive.OutputError) with the CLI's message."""
 
 from __future__ import annotations
 
@@ -74,7 +74,7 @@ def test_unwritable_output_is_ioerror(cli, tmp_path: Path) -> None:
     out.write_text("")
     p = run_cli(cli, ["sweep", str(sweep), "--out", str(out)], cwd=tmp_path)
     assert p.returncode == 4, p.stderr
-    with pytest.raises(auvdive.IOError) as e:
+    with pytest.raises(auvdive.OutputError) as e:
         auvdive.sweep(sweep, out=out)
     assert str(e.value) == p.stderr.strip().removeprefix("error: ")
 
@@ -118,3 +118,17 @@ def test_self_referencing_and_deep_values_raise_input_error() -> None:
         auvdive.dict_to_toml(cyclic)
     with pytest.raises(auvdive.InputError, match="nested deeper than 64 levels"):
         auvdive.run({"name": "x", "vehicle": cyclic})
+
+
+def test_errors_print_as_auvdive_and_do_not_shadow_builtins() -> None:
+    assert auvdive.InputError.__module__ == "auvdive"
+    assert auvdive.OutputError.__module__ == "auvdive"
+    assert issubclass(auvdive.OutputError, auvdive.AuvdiveError)
+    # The old name stays an alias for one release, but `import *` no longer brings it.
+    assert auvdive.IOError is auvdive.OutputError
+    assert "IOError" not in auvdive.__all__
+    with pytest.raises(auvdive.InputError) as e:
+        auvdive.run("papr")
+    assert "did you mean the built-in scenario `paper`" in str(e.value)
+    assert repr(e.value).startswith("InputError(")
+    assert e.type.__module__ + "." + e.type.__name__ == "auvdive.InputError"

@@ -26,7 +26,7 @@ from ._auvdive import (
     AuvdiveError,
     Controller,
     InputError,
-    IOError,
+    OutputError,
     Scenario,
     Vehicle,
     builtins,
@@ -36,10 +36,14 @@ from ._auvdive import (
 
 __version__: str = _auvdive.__version__
 
+#: Deprecated alias of :class:`OutputError`, kept for one release (it shadowed the builtin
+#: ``IOError``); not exported by ``from auvdive import *``.
+IOError = OutputError
+
 __all__ = [
     "AuvdiveError",
     "Controller",
-    "IOError",
+    "OutputError",
     "InputError",
     "LinearModel",
     "RunResult",
@@ -250,7 +254,7 @@ def run(scenario: ScenarioLike) -> RunResult:
     the TOML file, or an :class:`auvdive.Scenario`. The simulation releases the GIL, so runs
     in threads proceed in parallel.
 
-    Raises :class:`auvdive.InputError` for bad input and :class:`auvdive.IOError` for files
+    Raises :class:`auvdive.InputError` for bad input and :class:`auvdive.OutputError` for files
     that cannot be read, with the messages of the ``auvdive`` CLI. A run that diverges or
     leaves its envelope is not an error: see ``outcome``.
     """
@@ -333,6 +337,6 @@ def sweep(
     the runs release the GIL. With ``out`` the CLI's files (runs.csv, depth_error.csv, and
     with ``keep="failed"``/``"all"`` the kept time series) are written there and kept;
     without it they go to a temporary directory that is removed. Raises
-    :class:`auvdive.InputError` / :class:`auvdive.IOError` with the CLI's messages.
+    :class:`auvdive.InputError` / :class:`auvdive.OutputError` with the CLI's messages.
     """
     return SweepResult(_auvdive.sweep_raw(sweep, threads, out, force, keep))

@@ -14,7 +14,7 @@ class AuvdiveError(Exception):
 class InputError(AuvdiveError):
     """Bad input (the CLI's exit code 2); the message names the file, line:column, key and value."""
 
-class IOError(AuvdiveError):
+class OutputError(AuvdiveError):
     """A file could not be read or written (the CLI's exit code 4)."""
 
 ScenarioArg = Union[str, "os.PathLike[str]", Mapping[str, Any], "Scenario"]
@@ -60,7 +60,7 @@ class Scenario:
         """The scenario's plant (vehicle, plant form and environment)."""
 
 def load(scenario: ScenarioArg) -> Scenario:
-    """Parse and validate a scenario (raises InputError / IOError)."""
+    """Parse and validate a scenario (raises InputError / OutputError)."""
 
 def run_raw(scenario: ScenarioArg) -> Dict[str, Any]:
     """Run; {"columns", "state_columns", "data" (2-D float64), "summary" (JSON text)}."""
@@ -93,7 +93,7 @@ class Controller:
     def health(self) -> str:
         """"ok", "held-bad-input", "held-bad-dt", "held-bad-output", ..."""
     @property
-    def health_code(self) -> float: ...
+    def health_code(self) -> int: ...
     @property
     def diagnostic_names(self) -> List[str]: ...
     @property
