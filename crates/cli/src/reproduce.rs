@@ -329,7 +329,7 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
         return err(e);
     }
     let mut md = format!(
-        "# Reproduction of Li, Lee & Jun (2004), sec. 4.2\n\nProduced by `auvdive reproduce` (auvdive {}). Scenario `scenarios/paper.toml`: {}\n\n",
+        "# Reproduction of Li, Lee & Jun (2004), sec. 4.2\n\nProduced by `auvdive reproduce` (auvdive {}). Scenario `scenarios/paper.toml`: {}\n\nThe paper simulates KRISO's ASUM AUV but publishes none of its coefficients; these runs use the same equations (40)-(43) on the REMUS 100 of Prestero (2001), the published vehicle of the same class. docs/paper-reproduction.md lists what the paper gives, what it leaves open and what auvdive chose.\n\n",
         env!("CARGO_PKG_VERSION"),
         paper.file.description
     );

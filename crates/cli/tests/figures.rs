@@ -256,6 +256,14 @@ fn reproduce_figures_have_whole_legends_and_named_weights() {
     let d = tempfile::tempdir().unwrap();
     ok(&["reproduce", "--out", "rep"], d.path());
     let dir = d.path().join("rep");
+    // The report says which vehicle stands in for the paper's (issue 15 item 2).
+    let report = read(&dir.join("report.md"));
+    assert!(
+        report.contains("ASUM")
+            && report.contains("REMUS 100")
+            && report.contains("docs/paper-reproduction.md"),
+        "{report}"
+    );
     check(&dir.join("figure3.svg"), &["true F", "Ŵᵀφ"]);
     check(&dir.join("figure4.svg"), &["x₁", "x₂", "x₃"]);
     check(&dir.join("figure5.svg"), &["δₛ"]);
