@@ -2,11 +2,9 @@
 //! → step 3 (Φ, τ_q⁰, δs with fin limits) → compensators ξ and bounded adaptation.
 
 use super::diagnostics::NnBacksteppingRobustDiagnostics;
-use super::filters::{
-    CommandFilter, Prefilter, PrefilterGains, pitch_limit, pitch_limit_fin, smooth_sat,
-    smooth_sat_slope,
-};
-use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PitchLimitSchedule};
+use super::filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
+use super::schedule::SpeedSchedule;
 use crate::controllers::nn_backstepping::{
     BasisBlock, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
     c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
@@ -227,82 +225,19 @@ impl Controller for NnBacksteppingRobust {
         // kinematics (u₀ above) with the ground surge.
         let u_r = if g.schedule_on_ground_speed { u } else { m.u_r };
 
-        // Pitch limit on the measured speed (fin moment ∝ u², and (B − W)·sinθ eats the
-        // thrust of a pitched vehicle that is not neutral); the prefilter dives no faster than
-        // the vehicle can at κ_v of that limit.
-        // Scheduled on the speed expected `pitch_limit_lookahead` ahead when it is falling: a
-        // buoyancy-stalled vehicle loses speed seconds after it pitched, and once u is low the
-        // fin can no longer bring the pitch back, so the limit has to act while u still falls.
-        let u_dot = if first {
-            0.0
-        } else {
-            st.u_dot + dt / (g.speed_filter_tc + dt) * ((u_r - st.u_prev) / dt - st.u_dot)
-        };
-        // Speed keeping: the cruise speed ū follows u_r up quickly and down slowly, and a
-        // drop below it (a pitched vehicle that is not neutral losing thrust to (B − W)·sinθ)
-        // counts G-fold in the schedule, so the limit closes before the speed is gone.
-        let u_cruise = if first {
-            u_r
-        } else {
-            let tc = if u_r > st.u_cruise {
-                g.cruise_speed_tc_up
-            } else {
-                g.cruise_speed_tc_down
-            };
-            st.u_cruise + dt / (tc + dt) * (u_r - st.u_cruise)
-        };
-        let speed_loss = if u_cruise > u_r { u_cruise - u_r } else { 0.0 };
-        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
-            - g.speed_keeping_gain * speed_loss;
-        let theta_lim = match g.pitch_limit_schedule {
-            PitchLimitSchedule::FinAuthority => pitch_limit_fin(
-                u_sched,
-                g.fin_limit,
-                g.fin_per_sin_pitch,
-                g.pitch_limit_fin_fraction,
-                g.theta_min,
-                g.theta_max,
-                g.sat_order,
-            ),
-            PitchLimitSchedule::SpeedBand => pitch_limit(
-                u_sched,
-                g.theta_min,
-                g.theta_max,
-                g.pitch_limit_u_low,
-                g.pitch_limit_u_high,
-            ),
-        };
-        let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
-        let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
-        let max_rate = if dive_rate < g.prefilter_max_rate {
-            dive_rate
-        } else {
-            g.prefilter_max_rate
-        };
-        // Pitch-rate limit from the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch
-        // loop (bandwidth k₂) asks q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the
-        // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
-        let (q_lim, max_accel) = match g.pitch_limit_schedule {
-            PitchLimitSchedule::FinAuthority => {
-                let q_fin = g.q_limit_fin_fraction
-                    * libm::fabs(g.m_uu_delta_s)
-                    * u_pos
-                    * u_pos
-                    * g.fin_limit
-                    / (g.inertia_nominal * g.k2);
-                let q_lim = g.q_min + smooth_sat(q_fin, g.q_max - g.q_min, g.sat_order);
-                let turn = g.prefilter_pitch_fraction * u_pos * q_lim;
-                (
-                    q_lim,
-                    if turn < g.prefilter_max_accel {
-                        turn
-                    } else {
-                        g.prefilter_max_accel
-                    },
-                )
-            }
-            PitchLimitSchedule::SpeedBand => (g.q_max, g.prefilter_max_accel),
-        };
+        let sched = SpeedSchedule::new(
+            &g,
+            (!first).then_some((st.u_prev, st.u_dot, st.u_cruise)),
+            u_r,
+            dt,
+        );
+        let (theta_lim, max_rate, q_lim, max_accel) = (
+            sched.theta_lim,
+            sched.max_rate,
+            sched.q_lim,
+            sched.max_accel,
+        );
+        let (u_dot, u_cruise) = (sched.u_dot, sched.u_cruise);
 
         // Reference prefilter (smooth start): from the measured depth and depth rate.
         let w_z = (v * s_phi + w * c_phi) * c_th;

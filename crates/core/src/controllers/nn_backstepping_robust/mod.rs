@@ -26,6 +26,7 @@ mod controller;
 mod diagnostics;
 mod filters;
 mod gains;
+mod schedule;
 
 pub use controller::NnBacksteppingRobust;
 pub use diagnostics::NnBacksteppingRobustDiagnostics;

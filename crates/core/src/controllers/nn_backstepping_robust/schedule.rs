@@ -1,0 +1,120 @@
+//! The speed schedule of the saturation-aware controller: from the speed through water, the
+//! pitch limit θ_lim, the prefilter's dive-rate and acceleration limits and the pitch-rate
+//! limit q_lim, each derived from the fin's authority (∝ u_r²) or a speed band.
+
+use super::filters::{pitch_limit, pitch_limit_fin, smooth_sat};
+use super::gains::{NnBacksteppingRobustGains, PitchLimitSchedule};
+
+/// The limits of one control update, and the filtered speeds that carry over to the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SpeedSchedule {
+    /// Filtered du_r/dt \[m/s²\].
+    pub u_dot: f64,
+    /// Cruise speed ū \[m/s\]: follows u_r up quickly and down slowly.
+    pub u_cruise: f64,
+    /// Pitch limit \[rad\].
+    pub theta_lim: f64,
+    /// Largest dive rate of the reference prefilter \[m/s\].
+    pub max_rate: f64,
+    /// Pitch-rate limit \[rad/s\].
+    pub q_lim: f64,
+    /// Largest acceleration of the reference prefilter \[m/s²\].
+    pub max_accel: f64,
+}
+
+impl SpeedSchedule {
+    /// The schedule at speed through water `u_r` \[m/s\] after a step of `dt` \[s\];
+    /// `prev` = (u_r, u̇_r, ū) of the previous update (`None` on the first).
+    pub fn new(
+        g: &NnBacksteppingRobustGains,
+        prev: Option<(f64, f64, f64)>,
+        u_r: f64,
+        dt: f64,
+    ) -> Self {
+        // Pitch limit on the measured speed (fin moment ∝ u², and (B − W)·sinθ eats the
+        // thrust of a pitched vehicle that is not neutral); the prefilter dives no faster than
+        // the vehicle can at κ_v of that limit.
+        // Scheduled on the speed expected `pitch_limit_lookahead` ahead when it is falling: a
+        // buoyancy-stalled vehicle loses speed seconds after it pitched, and once u is low the
+        // fin can no longer bring the pitch back, so the limit has to act while u still falls.
+        let (u_dot, u_cruise) = match prev {
+            None => (0.0, u_r),
+            Some((u_prev, u_dot_prev, u_cruise_prev)) => {
+                let u_dot =
+                    u_dot_prev + dt / (g.speed_filter_tc + dt) * ((u_r - u_prev) / dt - u_dot_prev);
+                let tc = if u_r > u_cruise_prev {
+                    g.cruise_speed_tc_up
+                } else {
+                    g.cruise_speed_tc_down
+                };
+                (
+                    u_dot,
+                    u_cruise_prev + dt / (tc + dt) * (u_r - u_cruise_prev),
+                )
+            }
+        };
+        // Speed keeping: the cruise speed ū follows u_r up quickly and down slowly, and a
+        // drop below it (a pitched vehicle that is not neutral losing thrust to (B − W)·sinθ)
+        // counts G-fold in the schedule, so the limit closes before the speed is gone.
+        let speed_loss = if u_cruise > u_r { u_cruise - u_r } else { 0.0 };
+        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
+            - g.speed_keeping_gain * speed_loss;
+        let theta_lim = match g.pitch_limit_schedule {
+            PitchLimitSchedule::FinAuthority => pitch_limit_fin(
+                u_sched,
+                g.fin_limit,
+                g.fin_per_sin_pitch,
+                g.pitch_limit_fin_fraction,
+                g.theta_min,
+                g.theta_max,
+                g.sat_order,
+            ),
+            PitchLimitSchedule::SpeedBand => pitch_limit(
+                u_sched,
+                g.theta_min,
+                g.theta_max,
+                g.pitch_limit_u_low,
+                g.pitch_limit_u_high,
+            ),
+        };
+        let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
+        let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
+        let max_rate = if dive_rate < g.prefilter_max_rate {
+            dive_rate
+        } else {
+            g.prefilter_max_rate
+        };
+        // Pitch-rate limit from the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch
+        // loop (bandwidth k₂) asks q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the
+        // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
+        let (q_lim, max_accel) = match g.pitch_limit_schedule {
+            PitchLimitSchedule::FinAuthority => {
+                let q_fin = g.q_limit_fin_fraction
+                    * libm::fabs(g.m_uu_delta_s)
+                    * u_pos
+                    * u_pos
+                    * g.fin_limit
+                    / (g.inertia_nominal * g.k2);
+                let q_lim = g.q_min + smooth_sat(q_fin, g.q_max - g.q_min, g.sat_order);
+                let turn = g.prefilter_pitch_fraction * u_pos * q_lim;
+                (
+                    q_lim,
+                    if turn < g.prefilter_max_accel {
+                        turn
+                    } else {
+                        g.prefilter_max_accel
+                    },
+                )
+            }
+            PitchLimitSchedule::SpeedBand => (g.q_max, g.prefilter_max_accel),
+        };
+        Self {
+            u_dot,
+            u_cruise,
+            theta_lim,
+            max_rate,
+            q_lim,
+            max_accel,
+        }
+    }
+}
