@@ -4,6 +4,8 @@
 //! executor, recorder and metrics, so the arrays equal `timeseries.csv` and errors carry the
 //! CLI's messages. Runs release the GIL.
 
+mod sweep_plan;
+
 use auvdive_core::controllers::{Health, Measurement, Reference};
 use auvdive_core::nalgebra::Vector6;
 use auvdive_core::state::{Actuators, PlantState};
@@ -186,7 +188,7 @@ fn scenario_arg(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<Scenario
 #[pyclass(module = "auvdive._auvdive", name = "Scenario", frozen)]
 #[derive(Debug)]
 struct PyScenario {
-    inner: Arc<Scenario>,
+    pub(crate) inner: Arc<Scenario>,
 }
 
 #[pymethods]
@@ -902,28 +904,39 @@ fn temp_sweep_dir() -> PathBuf {
     std::env::temp_dir().join(format!("auvdive-sweep-{}-{nanos}", std::process::id()))
 }
 
-fn sweep_plan(obj: &Bound<'_, PyAny>) -> PyResult<auvdive_sim::sweep::Plan> {
-    use auvdive_sim::sweep::Plan;
-    let plan = if let Ok(d) = obj.cast::<PyDict>() {
+/// A sweep's source (path, os.PathLike, TOML text or dict) and the directory its relative paths
+/// resolve against (absolute, so a plan sent to another process resolves them the same).
+fn sweep_source(obj: &Bound<'_, PyAny>) -> PyResult<(TomlSource, PathBuf)> {
+    let here = || std::path::absolute(".").unwrap_or_default();
+    let from_path = |p: &Path| -> PyResult<(TomlSource, PathBuf)> {
+        let src = TomlSource::read(p).map_err(py_err)?;
+        let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
+        Ok((src, std::path::absolute(&dir).unwrap_or(dir)))
+    };
+    if let Ok(d) = obj.cast::<PyDict>() {
         let text = table_text(&dict_to_table(d, "")?)?;
-        Plan::from_source(TomlSource::new("<dict>", text), Path::new("."))
+        Ok((TomlSource::new("<dict>", text), here()))
     } else if let Ok(s) = obj.cast::<PyString>() {
         let s: String = s.extract()?;
         if s.contains('\n') || s.contains('=') {
-            Plan::from_source(TomlSource::new("<string>", s), Path::new("."))
+            Ok((TomlSource::new("<string>", s), here()))
         } else {
-            Plan::load(Path::new(&s))
+            from_path(Path::new(&s))
         }
     } else if obj.hasattr("__fspath__")? {
         let p: PathBuf = obj.extract()?;
-        Plan::load(&p)
+        from_path(&p)
     } else {
-        return Err(PyTypeError::new_err(format!(
+        Err(PyTypeError::new_err(format!(
             "sweep must be a path, TOML text or a dict, not {}",
             obj.get_type().name()?
-        )));
-    };
-    plan.map_err(py_err)
+        )))
+    }
+}
+
+fn sweep_plan(obj: &Bound<'_, PyAny>) -> PyResult<auvdive_sim::sweep::Plan> {
+    let (src, dir) = sweep_source(obj)?;
+    auvdive_sim::sweep::Plan::from_source(src, &dir).map_err(py_err)
 }
 
 /// Run a sweep file with the CLI's runner (rayon workers, without the GIL) into `out` (or a
@@ -1049,6 +1062,8 @@ fn _auvdive(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyScenario>()?;
     m.add_class::<PyController>()?;
     m.add_class::<PyVehicle>()?;
+    m.add_class::<sweep_plan::PySweepPlan>()?;
+    m.add_class::<sweep_plan::PySweepWriter>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(run_raw, m)?)?;
     m.add_function(wrap_pyfunction!(sweep_raw, m)?)?;
