@@ -107,8 +107,9 @@ pub fn fin_limit_lines(limit_deg: f64) -> Vec<(f64, String)> {
     vec![(limit_deg, label.clone()), (-limit_deg, label)]
 }
 
-/// Write depth, pitch and fins as PNG and SVG into `dir`; a run that stopped early gets a
-/// marker at its end on every panel.
+/// Write depth, pitch and fins as PNG and SVG into `dir`, and on the 6-DOF plant also heading
+/// and track (`HORIZONTAL_FIGURES`); a run that stopped early gets a marker at its end on
+/// every time panel.
 pub fn write_run_figures(
     dir: &Path,
     scenario: &Scenario,
@@ -193,9 +194,82 @@ pub fn write_run_figures(
                 vec![
                     Series::line("δᵣ command", t.clone(), col_deg(series, "delta_r_cmd"))
                         .with_style(SeriesStyle::Dashed),
-                    Series::line("δᵣ actual", t, col_deg(series, "delta_r")),
+                    Series::line("δᵣ actual", t.clone(), col_deg(series, "delta_r")),
                 ],
             ),
         ]),
+    )?;
+    if matches!(scenario.plant, auvdive_sim::plant::AnyPlant::SixDof(_)) {
+        write_horizontal_figures(dir, scenario, series, marked)?;
+    }
+    Ok(())
+}
+
+/// The horizontal-plane figures of a 6-DOF run.
+pub const HORIZONTAL_FIGURES: [&str; 2] = ["heading", "track"];
+
+/// `heading` (ψ and ψ_d; the heading error ssa(ψ − ψ_d)) and `track` (north x over east y,
+/// with the waypoints of a waypoint reference).
+fn write_horizontal_figures(
+    dir: &Path,
+    scenario: &Scenario,
+    series: &TimeSeries,
+    marked: impl Fn(Vec<Panel>) -> Vec<Panel>,
+) -> Result<(), auvdive_sim::Error> {
+    let t = col(series, "t");
+    let psi = col(series, "psi");
+    let psi_d = col(series, "psi_d");
+    let e_psi: Vec<f64> = psi
+        .iter()
+        .zip(&psi_d)
+        .map(|(a, b)| auvdive_core::math::ssa(a - b).to_degrees())
+        .collect();
+    let deg = |v: Vec<f64>| -> Vec<f64> { v.into_iter().map(f64::to_degrees).collect() };
+    let name = scenario.name();
+    write_figure(
+        dir,
+        HORIZONTAL_FIGURES[0],
+        &format!("{name}: heading"),
+        marked(vec![
+            panel(
+                "Heading (clockwise from north)",
+                "ψ [deg]",
+                vec![
+                    Series::line("ψ", t.clone(), deg(psi)),
+                    Series::line("ψ_d (reference)", t.clone(), deg(psi_d))
+                        .with_style(SeriesStyle::Dashed),
+                ],
+            ),
+            panel(
+                "Heading error",
+                "ssa(ψ − ψ_d) [deg]",
+                vec![Series::line("ψ − ψ_d", t, e_psi)],
+            ),
+        ]),
+    )?;
+    let mut track = vec![Series::line("track", col(series, "y"), col(series, "x"))];
+    if let auvdive_sim::heading::HeadingReference::Waypoints(points, _) =
+        &scenario.reference.heading
+    {
+        track.push(
+            Series::line(
+                "start and waypoints",
+                points.iter().map(|p| p[1]).collect(),
+                points.iter().map(|p| p[0]).collect(),
+            )
+            .with_style(SeriesStyle::Points),
+        );
+    }
+    write_figure(
+        dir,
+        HORIZONTAL_FIGURES[1],
+        &format!("{name}: track"),
+        vec![Panel {
+            title: "Track in the horizontal plane (north up, east right)".into(),
+            x_label: "east y [m]".into(),
+            y_label: "north x [m]".into(),
+            series: track,
+            ..Panel::default()
+        }],
     )
 }

@@ -21,6 +21,10 @@ pub const RESULT_FILES: &[&str] = &[
     "pitch.svg",
     "fins.png",
     "fins.svg",
+    "heading.png",
+    "heading.svg",
+    "track.png",
+    "track.svg",
 ];
 
 /// The result files of a run, in the order they are written (PDF output built in).
@@ -37,6 +41,12 @@ pub const RESULT_FILES: &[&str] = &[
     "fins.png",
     "fins.svg",
     "fins.pdf",
+    "heading.png",
+    "heading.svg",
+    "heading.pdf",
+    "track.png",
+    "track.svg",
+    "track.pdf",
 ];
 
 /// `summary.json`.

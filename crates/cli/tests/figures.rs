@@ -70,7 +70,7 @@ fn y_ticks(t: &[Text], below: f64) -> Vec<(f64, f64)> {
 }
 
 /// The run figures of `dir` (`depth`, `pitch`, `fins`); `limited`: a fin limit is drawn.
-fn check_run_figures(dir: &Path, limited: bool) {
+fn check_run_figures(dir: &Path, limited: bool, six_dof: bool) {
     let depth = check(&dir.join("depth.svg"), &["z", "z_d (reference)", "z − z_d"]);
     // The depth panel (the upper half) points down: a larger depth has its tick lower.
     let ticks = y_ticks(&depth, 330.0);
@@ -91,6 +91,31 @@ fn check_run_figures(dir: &Path, limited: bool) {
         "{}: fin limit line",
         dir.display()
     );
+    // The horizontal plane of a 6-DOF run (issue 15 item 3); none for the diving plant.
+    assert_eq!(
+        dir.join("heading.svg").exists(),
+        six_dof,
+        "{}: heading",
+        dir.display()
+    );
+    assert_eq!(
+        dir.join("track.svg").exists(),
+        six_dof,
+        "{}: track",
+        dir.display()
+    );
+    if six_dof {
+        check(
+            &dir.join("heading.svg"),
+            &["ψ", "ψ_d (reference)", "ψ − ψ_d"],
+        );
+        let track = check(&dir.join("track.svg"), &["track"]);
+        assert!(
+            track.iter().any(|x| x.text == "east y [m]"),
+            "{}: track axes",
+            dir.display()
+        );
+    }
     // A run that stopped early says where, on each of its figures.
     let summary: serde_json::Value =
         serde_json::from_str(&read(&dir.join("summary.json"))).unwrap();
@@ -138,12 +163,12 @@ fn run_figures_have_whole_legends_and_depth_down() {
         .replace("transient = 100.0", "transient = 5.0");
     std::fs::write(d.path().join("p.toml"), paper).unwrap();
     ok(&["run", "p.toml", "--out", "p", "--html"], d.path());
-    check_run_figures(&d.path().join("p"), false);
+    check_run_figures(&d.path().join("p"), false, false);
     ok(
         &["run", "paper-6dof-level", "--out", "lvl", "--html"],
         d.path(),
     );
-    check_run_figures(&d.path().join("lvl"), true);
+    check_run_figures(&d.path().join("lvl"), true, true);
     // Its page marks the end on every chart, with the PNG's words.
     let marker = texts(&read(&d.path().join("lvl/depth.svg")))
         .into_iter()
@@ -160,7 +185,7 @@ fn run_figures_have_whole_legends_and_depth_down() {
     );
     std::fs::write(d.path().join("b.toml"), BASE).unwrap();
     ok(&["run", "b.toml", "--out", "b"], d.path());
-    check_run_figures(&d.path().join("b"), true);
+    check_run_figures(&d.path().join("b"), true, true);
     // Another process draws the same bytes, PDF included.
     ok(&["run", "paper-6dof-level", "--out", "lvl2"], d.path());
     for f in ["depth", "pitch", "fins"] {
@@ -285,7 +310,7 @@ fn reproduce_figures_have_whole_legends_and_named_weights() {
     assert_eq!(labels.len(), 8, "{labels:?}");
     let labels: Vec<&str> = labels.iter().map(String::as_str).collect();
     check(&dir.join("figure6.svg"), &labels);
-    check_run_figures(&dir, false);
-    check_run_figures(&dir.join("paper-6dof-level"), true);
-    check_run_figures(&dir.join("paper-6dof-on-reference"), true);
+    check_run_figures(&dir, false, false);
+    check_run_figures(&dir.join("paper-6dof-level"), true, true);
+    check_run_figures(&dir.join("paper-6dof-on-reference"), true, true);
 }
