@@ -4,7 +4,8 @@
 use auvdive_plot::{Figure, HeatMap, Histogram, Panel, Series, SeriesStyle};
 use auvdive_sim::output::{prepare_dir, write_atomic};
 use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
-use auvdive_sim::sweep::plan::{Distribution, Plan};
+use auvdive_sim::sweep::distribution::Distribution;
+use auvdive_sim::sweep::plan::Plan;
 use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
 use auvdive_sim::sweep::runner::run_sweep;
 use auvdive_sim::sweep::store::{self, RUNS_CSV, SUMMARY, Shard};

@@ -9,6 +9,7 @@
 //! from disk; [`merge::merge`] joins shards. See `docs/sweeps.md`.
 
 pub mod aggregate;
+pub mod distribution;
 pub mod file;
 pub mod merge;
 pub mod plan;
