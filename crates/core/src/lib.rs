@@ -9,6 +9,8 @@
 //! `controllers` depend on `math` and `state` only (a controller never sees the plant);
 //! `guidance` (waypoints → desired heading) on `math` only.
 #![no_std]
+// Every public item says what it is, with its unit (clippy -D warnings makes this an error).
+#![warn(missing_docs)]
 
 pub mod actuators;
 pub mod controllers;

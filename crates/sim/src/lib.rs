@@ -6,6 +6,8 @@
 //!
 //! Dependency rule: this crate depends on `auvdive-core` only; plotting and the CLI depend on
 //! it, never the reverse.
+// Every public item says what it is, with its unit (clippy -D warnings makes this an error).
+#![warn(missing_docs)]
 
 pub mod error;
 pub mod reference;
