@@ -56,7 +56,11 @@ fn controller_for(
         return Err(src.invalid(
             "controllers",
             format!("{kind:?}"),
-            &format!("is not a controller (known: {})", known.join(", ")),
+            &format!(
+                "is not a controller; {}(known: {})",
+                auvdive_sim::suggest::did_you_mean(kind, known.iter().copied()),
+                known.join(", ")
+            ),
         ));
     };
     let own = scenario.controller.kind() == kind;

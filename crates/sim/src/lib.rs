@@ -34,5 +34,6 @@ pub mod plant;
 pub mod recorder;
 pub mod scenario;
 pub mod sensors;
+pub mod suggest;
 pub mod supervisor;
 pub mod sweep;

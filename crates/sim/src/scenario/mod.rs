@@ -559,7 +559,11 @@ fn vehicle(
                 return Err(src.invalid(
                     "vehicle.builtin",
                     format!("{name:?}"),
-                    &format!("is not a built-in vehicle (known: {})", known.join(", ")),
+                    &format!(
+                        "is not a built-in vehicle; {}(known: {})",
+                        crate::suggest::did_you_mean(name, known.iter().copied()),
+                        known.join(", ")
+                    ),
                 ));
             };
             TomlSource::new(format!("<built-in vehicle {n}>"), *text)

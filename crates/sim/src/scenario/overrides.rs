@@ -118,15 +118,8 @@ impl Scenario {
 /// Neither a file nor a built-in name: say which built-in name was probably meant.
 fn not_found(arg: &str) -> Error {
     let names: Vec<&str> = super::BUILTIN_SCENARIOS.iter().map(|(n, _)| *n).collect();
-    let closest = names
-        .iter()
-        .map(|n| (strsim::levenshtein(arg, n), *n))
-        .min()
-        .filter(|(d, n)| *d <= 3.max(n.len() / 3));
-    let hint = match closest {
-        Some((_, n)) => format!("did you mean the built-in scenario `{n}`? "),
-        None => String::new(),
-    };
+    let hint = crate::suggest::did_you_mean(arg, names.iter().copied())
+        .replace("did you mean `", "did you mean the built-in scenario `");
     Error::Parse {
         location: Location {
             file: arg.into(),
