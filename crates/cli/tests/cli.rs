@@ -507,4 +507,23 @@ fn set_changes_one_value_and_is_validated_like_the_file() {
         "{}",
         stderr(&o)
     );
+    // The same for controller and vehicle names.
+    let o = auvdive(
+        &["compare", "paper", "--controllers", "nn-backsteping"],
+        dir.path(),
+    );
+    assert!(
+        stderr(&o).contains("did you mean `nn-backstepping`?"),
+        "{}",
+        stderr(&o)
+    );
+    let o = auvdive(
+        &["check", "paper", "--set", "vehicle.builtin=remus10"],
+        dir.path(),
+    );
+    assert!(
+        stderr(&o).contains("did you mean `remus100`?"),
+        "{}",
+        stderr(&o)
+    );
 }
