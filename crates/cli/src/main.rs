@@ -112,6 +112,10 @@ enum Command {
         /// Overwrite existing results in the output directory.
         #[arg(long)]
         force: bool,
+        /// Also write report.html: Figures 3-6, the Lyapunov function and the 6-DOF runs in
+        /// one interactive page (the view `auvdive report` gives of this directory).
+        #[arg(long)]
+        html: bool,
     },
     /// Validate scenario files without running them.
     Check {
@@ -221,7 +225,7 @@ fn main() -> ExitCode {
         Command::Report { dir } => report::report(&dir),
         Command::Sweep(args) => sweep::sweep(args),
         Command::Merge { dirs, out, force } => sweep::merge(&dirs, out, force),
-        Command::Reproduce { out, force } => reproduce::reproduce(out, force),
+        Command::Reproduce { out, force, html } => reproduce::reproduce(out, force, html),
         Command::Compare {
             scenario,
             controllers,

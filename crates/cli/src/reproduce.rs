@@ -92,7 +92,7 @@ fn subscript(k: usize) -> String {
 }
 
 /// A weight's legend entry: its index and the basis term it multiplies, "Ŵ₁₂ (u·q)".
-fn weight_label(basis: Option<&Basis>, k: usize) -> String {
+pub fn weight_label(basis: Option<&Basis>, k: usize) -> String {
     match basis.and_then(|b| b.term_name(k)) {
         Some(term) => format!("Ŵ{} ({term})", subscript(k)),
         None => format!("Ŵ{}", subscript(k)),
@@ -273,7 +273,7 @@ fn err(e: auvdive_sim::Error) -> i32 {
 }
 
 /// `auvdive reproduce`; returns the exit code.
-pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
+pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
     let dir = out.unwrap_or_else(|| PathBuf::from("out/paper-reproduction"));
     let scenarios = match ["paper", "paper-6dof-level", "paper-6dof-on-reference"]
         .iter()
@@ -285,6 +285,9 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
     };
     let mut all_files: Vec<&str> = FILES.to_vec();
     all_files.extend(RESULT_FILES);
+    if html {
+        all_files.push(crate::report::REPORT_FILE);
+    }
     // Held until the results are complete: another writer into `dir` would mix them.
     let lock = match prepare_dir(&dir, &all_files, force) {
         Ok(l) => l,
@@ -407,8 +410,11 @@ pub fn reproduce(out: Option<PathBuf>, force: bool) -> i32 {
         md,
         "\n## Basis presets and derivative modes on the paper scenario\n\n{table}\n`paper` keeps exactly the printed terms; `complete` adds every known term the paper drops (docs/nn-backstepping.md).\n"
     );
-    if let Err(e) = write_atomic(&dir.join("report.md"), md.as_bytes()).and_then(|()| lock.finish())
-    {
+    let written = write_atomic(&dir.join("report.md"), md.as_bytes()).and_then(|()| match html {
+        true => crate::report::write_report(&dir).map(|_| ()),
+        false => Ok(()),
+    });
+    if let Err(e) = written.and_then(|()| lock.finish()) {
         return err(e);
     }
     println!("{md}");

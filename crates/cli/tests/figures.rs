@@ -279,8 +279,19 @@ fn subscript(k: usize) -> String {
 #[test]
 fn reproduce_figures_have_whole_legends_and_named_weights() {
     let d = tempfile::tempdir().unwrap();
-    ok(&["reproduce", "--out", "rep"], d.path());
+    ok(&["reproduce", "--out", "rep", "--html"], d.path());
     let dir = d.path().join("rep");
+    // Its page draws Figures 3-6 and lists the 6-DOF runs (issue 15 item 2).
+    let page = read(&dir.join("report.html"));
+    for title in [
+        "Figure 3",
+        "Figure 4",
+        "Figure 5",
+        "Figure 6",
+        "paper-6dof-level",
+    ] {
+        assert!(page.contains(title), "report.html lacks {title:?}");
+    }
     // The report says which vehicle stands in for the paper's (issue 15 item 2).
     let report = read(&dir.join("report.md"));
     assert!(

@@ -4,6 +4,7 @@
 //! comparison (`compare.csv`) or a sweep (`runs.csv`).
 
 mod compare;
+mod reproduce;
 mod run;
 mod sweep;
 
@@ -55,7 +56,13 @@ fn read_text(path: &Path, what: &str) -> Result<String, Error> {
 }
 
 fn read_timeseries(path: &Path) -> Result<Columns, Error> {
-    let text = read_text(path, "`auvdive run` or `auvdive compare`")?;
+    read_columns(path, "`auvdive run` or `auvdive compare`", false)
+}
+
+/// A CSV of numbers with a `t` column first (written by `what`); with `gaps`, an empty cell is
+/// a gap (NaN), as `figures.csv` writes a value the run did not have.
+fn read_columns(path: &Path, what: &str, gaps: bool) -> Result<Columns, Error> {
+    let text = read_text(path, what)?;
     let mut lines = text.lines();
     let names: Vec<String> = lines
         .next()
@@ -82,9 +89,17 @@ fn read_timeseries(path: &Path) -> Result<Columns, Error> {
         }
         let mut col = 1;
         for (j, c) in cells.iter().enumerate() {
-            let v = c
-                .parse::<f64>()
-                .map_err(|_| bad(path, Some((i + 2, col)), format!("not a number: {c:?}")))?;
+            let v = match c.parse::<f64>() {
+                Ok(v) => v,
+                Err(_) if gaps && c.is_empty() => f64::NAN,
+                Err(_) => {
+                    return Err(bad(
+                        path,
+                        Some((i + 2, col)),
+                        format!("not a number: {c:?}"),
+                    ));
+                }
+            };
             values[j].push(v);
             col += c.len() + 1;
         }
@@ -156,7 +171,9 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     if !dir.is_dir() {
         return Err(bad(dir, None, "no such directory".into()));
     }
-    if dir.join("timeseries.csv").exists() {
+    if dir.join(reproduce::FIGURES_CSV).exists() && dir.join("timeseries.csv").exists() {
+        reproduce::build(dir)
+    } else if dir.join("timeseries.csv").exists() {
         run::build(dir)
     } else if dir.join(compare::COMPARE_CSV).exists() {
         compare::build(dir)
