@@ -7,6 +7,7 @@ use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
 use auvdive_sim::sweep::plan::{Distribution, Plan};
 use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
 use auvdive_sim::sweep::runner::run_sweep;
+use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{self, RUNS_CSV, SUMMARY, Shard};
 use auvdive_sim::sweep::{Keep, RunConfig};
 use serde::Serialize;
@@ -103,6 +104,8 @@ struct Summary<'a> {
     #[serde(flatten)]
     aggregate: &'a Aggregate,
     timing: Timing,
+    /// Appended after `timing`: the keys before it keep their order.
+    sensitivity: &'a Sensitivity,
 }
 
 fn describe(d: &Distribution) -> String {
@@ -128,6 +131,7 @@ fn write_summary(
     shard: Shard,
     agg: &Aggregate,
     timing: Timing,
+    sens: &Sensitivity,
 ) -> Result<(), auvdive_sim::Error> {
     let s = Summary {
         sweep: &plan.name,
@@ -156,6 +160,7 @@ fn write_summary(
             .collect(),
         aggregate: agg,
         timing,
+        sensitivity: sens,
     };
     let mut json = serde_json::to_vec_pretty(&s).unwrap_or_default();
     json.push(b'\n');
@@ -334,7 +339,54 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     Ok(())
 }
 
-fn report(agg: &Aggregate) {
+/// Most parameters listed by [`print_sensitivity`] (all of them are in summary.json).
+const PRINTED_PARAMETERS: usize = 12;
+
+/// The sensitivity table on stdout: the parameters by |ρ| with the RMS depth error.
+fn print_sensitivity(s: &Sensitivity) {
+    if let Some(n) = &s.note {
+        println!("sensitivity: {n}");
+        return;
+    }
+    if s.parameters.is_empty() {
+        return;
+    }
+    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+    let key = |i: &usize| {
+        s.rho(*i, "rms_depth_error")
+            .map_or(f64::NEG_INFINITY, f64::abs)
+    };
+    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let w = s
+        .parameters
+        .iter()
+        .map(|p| p.key.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(9);
+    println!(
+        "sensitivity: Spearman rank correlation over {} completed runs (all metrics in summary.json):",
+        s.runs
+    );
+    println!("  {:<w$}  rms_depth_error  max_depth_error", "parameter");
+    let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
+    for &i in order.iter().take(PRINTED_PARAMETERS) {
+        println!(
+            "  {:<w$}  {:>15}  {:>15}",
+            s.parameters[i].key,
+            rho(s.rho(i, "rms_depth_error")),
+            rho(s.rho(i, "max_depth_error"))
+        );
+    }
+    if order.len() > PRINTED_PARAMETERS {
+        println!(
+            "  ({} more in summary.json)",
+            order.len() - PRINTED_PARAMETERS
+        );
+    }
+}
+
+fn report(agg: &Aggregate, sens: &Sensitivity) {
     let o = &agg.outcomes;
     println!(
         "outcomes: {} completed, {} diverged, {} envelope-violated, {} held, {} invalid; fraction bounded {:.4}",
@@ -355,6 +407,7 @@ fn report(agg: &Aggregate) {
             agg.infeasible_runs
         );
     }
+    print_sensitivity(sens);
 }
 
 /// `auvdive sweep`; returns the exit code.
@@ -437,8 +490,10 @@ pub fn sweep(a: SweepArgs) -> i32 {
         );
         return 0;
     }
-    let agg = match aggregate(&dir, &plan) {
-        Ok(a) => a,
+    let (agg, sens) = match aggregate(&dir, &plan)
+        .and_then(|a| Ok((sensitivity(&dir, &plan, a.outcomes.completed)?, a)))
+    {
+        Ok((s, a)) => (a, s),
         Err(e) => return fail(&e),
     };
     let timing = Timing {
@@ -448,7 +503,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         threads: Some(threads),
         merged_shards: None,
     };
-    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing)
+    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing, &sens)
         .and_then(|()| write_plots(&dir, &plan, &agg))
     {
         return fail(&e);
@@ -460,7 +515,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
     if let Err(e) = written.and_then(|()| prepared.lock.finish()) {
         return fail(&e);
     }
-    report(&agg);
+    report(&agg, &sens);
     println!("wrote {}", dir.display());
     0
 }
@@ -482,8 +537,10 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
-    let agg = match aggregate(&out, &plan) {
-        Ok(a) => a,
+    let (agg, sens) = match aggregate(&out, &plan)
+        .and_then(|a| Ok((sensitivity(&out, &plan, a.outcomes.completed)?, a)))
+    {
+        Ok((s, a)) => (a, s),
         Err(e) => return fail(&e),
     };
     let timing = Timing {
@@ -493,13 +550,13 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         threads: None,
         merged_shards: Some(dirs.len()),
     };
-    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing)
+    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing, &sens)
         .and_then(|()| write_plots(&out, &plan, &agg))
         .and_then(|()| lock.finish())
     {
         return fail(&e);
     }
-    report(&agg);
+    report(&agg, &sens);
     println!("merged {} shards into {}", dirs.len(), out.display());
     0
 }

@@ -339,7 +339,7 @@ fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
     let bars: Vec<_> = charts
         .iter()
         .flatten()
-        .filter(|t| t["type"] == "bar")
+        .filter(|t| t["type"] == "bar" && t["name"] == "runs")
         .collect();
     assert_eq!(bars.len(), 9, "one histogram per metric");
     for b in bars {
@@ -359,6 +359,99 @@ fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("report.html"));
     ok(&auvdive(&["report", "res"], d.path()));
     assert_eq!(read(d.path().join("res/report.html")), html);
+}
+
+/// Average ranks by counting (independent of the sorting in the library).
+fn ranks(v: &[f64]) -> Vec<f64> {
+    v.iter()
+        .map(|a| {
+            let less = v.iter().filter(|b| *b < a).count() as f64;
+            let equal = v.iter().filter(|b| *b == a).count() as f64;
+            less + (equal + 1.0) / 2.0
+        })
+        .collect()
+}
+
+fn spearman(x: &[f64], y: &[f64]) -> f64 {
+    let (rx, ry) = (ranks(x), ranks(y));
+    let n = rx.len() as f64;
+    let (mx, my) = (rx.iter().sum::<f64>() / n, ry.iter().sum::<f64>() / n);
+    let cov: f64 = rx.iter().zip(&ry).map(|(a, b)| (a - mx) * (b - my)).sum();
+    let vx: f64 = rx.iter().map(|a| (a - mx).powi(2)).sum();
+    let vy: f64 = ry.iter().map(|b| (b - my).powi(2)).sum();
+    cov / (vx * vy).sqrt()
+}
+
+#[test]
+fn sensitivity_ranks_every_dispersed_value_against_every_metric() {
+    let d = setup("disp.toml", DISPERSION);
+    let out = ok(&auvdive(
+        &["sweep", "disp.toml", "--out", "res", "--html"],
+        d.path(),
+    ));
+    assert!(
+        out.contains("sensitivity: Spearman rank correlation over"),
+        "{out}"
+    );
+    let text = read(d.path().join("res/summary.json"));
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // Appended: the keys before it keep their places.
+    assert!(text.find("\"timing\"").unwrap() < text.find("\"sensitivity\"").unwrap());
+    let s = &v["sensitivity"];
+    let runs = read(d.path().join("res/runs.csv"));
+    let mut lines = runs.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines
+        .map(|l| l.split(',').collect::<Vec<_>>())
+        .filter(|r| r[header.iter().position(|h| *h == "outcome").unwrap()] == "completed")
+        .collect();
+    assert_eq!(s["runs"], rows.len() as u64);
+    assert!(
+        rows.len() >= 10,
+        "too few completed runs to test: {}",
+        rows.len()
+    );
+    let col = |name: &str| -> Vec<f64> {
+        let c = header.iter().position(|h| *h == name).unwrap();
+        rows.iter().map(|r| r[c].parse().unwrap()).collect()
+    };
+    let params = s["parameters"].as_array().unwrap();
+    let keys: Vec<&str> = params.iter().map(|p| p["key"].as_str().unwrap()).collect();
+    assert_eq!(
+        keys,
+        [
+            "vehicle_file.hydrodynamics.m_uw",
+            "vehicle_file.hydrodynamics.z_uw",
+            "environment.current_ned.0",
+            "environment.current_ned.1",
+            "initial.theta_deg",
+            "controller.gains.kp_z",
+        ]
+    );
+    for p in params {
+        let x = col(p["key"].as_str().unwrap());
+        for m in ["rms_depth_error", "max_depth_error", "max_abs_theta"] {
+            let want = spearman(&x, &col(m));
+            let got = p["spearman"][m].as_f64().unwrap();
+            assert!(
+                (got - want).abs() < 1e-12,
+                "{} {m}: {got} vs {want}",
+                p["key"]
+            );
+        }
+    }
+    // The page has the table and the bar chart of the RMS and the largest depth error.
+    let html = read(d.path().join("res/report.html"));
+    assert!(html.contains("Sensitivity: Spearman rank correlation"));
+    let bars: Vec<_> = charts(&html)
+        .into_iter()
+        .flatten()
+        .filter(|t| t["name"] == "ρ with rms_depth_error")
+        .collect();
+    assert_eq!(bars.len(), 1);
+    assert_eq!(bars[0]["x"].as_array().unwrap().len(), 6);
+    // Charts before tables.
+    assert!(html.find("chart-0").unwrap() < html.find("<table").unwrap());
 }
 
 #[test]

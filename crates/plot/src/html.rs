@@ -61,6 +61,9 @@ pub enum ChartKind {
     Bars,
     /// A heat map; `series` is ignored.
     Heatmap(HtmlHeatmap),
+    /// Grouped bars over named categories (e.g. a sweep's parameters): each series' `y`
+    /// holds one value per category (non-finite: no bar), its `x` is ignored.
+    CategoryBars(Vec<String>),
 }
 
 /// A table with a header row (plain text cells).
@@ -109,6 +112,9 @@ pub struct HtmlReport {
     pub tables: Vec<HtmlTable>,
     /// Charts, top to bottom.
     pub charts: Vec<HtmlChart>,
+    /// Draw the charts first, then the tables (a sweep's long summary would otherwise push
+    /// its plots off the first screen).
+    pub charts_first: bool,
 }
 
 /// Escape text for HTML.
@@ -182,6 +188,17 @@ fn chart_plot(c: &HtmlChart) -> Plot {
                         .marker(marker),
                 );
             }
+        }
+        ChartKind::CategoryBars(categories) => {
+            for (i, s) in c.series.iter().enumerate() {
+                let marker = plotly::common::Marker::new().color(hex(s.color.unwrap_or(i)));
+                plot.add_trace(
+                    Bar::new(categories.clone(), gaps(s.y.clone()))
+                        .name(&s.name)
+                        .marker(marker),
+                );
+            }
+            x_axis = x_axis.type_(AxisType::Category);
         }
         ChartKind::Lines | ChartKind::Markers => {
             for (i, s) in c.series.iter().enumerate() {
@@ -293,34 +310,41 @@ pub fn render(report: &HtmlReport) -> String {
             escape(&report.subtitle)
         ));
     }
-    if !report.table.is_empty() {
-        out.push_str("<table>\n");
-        for (k, v) in &report.table {
-            out.push_str(&format!(
-                "<tr><td>{}</td><td>{}</td></tr>\n",
-                escape(k),
-                escape(v)
-            ));
+    let mut tables = String::new();
+    {
+        let out = &mut tables;
+        if !report.table.is_empty() {
+            out.push_str("<table>\n");
+            for (k, v) in &report.table {
+                out.push_str(&format!(
+                    "<tr><td>{}</td><td>{}</td></tr>\n",
+                    escape(k),
+                    escape(v)
+                ));
+            }
+            out.push_str("</table>\n");
         }
-        out.push_str("</table>\n");
-    }
-    for t in &report.tables {
-        if !t.caption.is_empty() {
-            out.push_str(&format!("<h2>{}</h2>\n", escape(&t.caption)));
-        }
-        out.push_str("<table class=\"grid\">\n<tr>");
-        for h in &t.header {
-            out.push_str(&format!("<th>{}</th>", escape(h)));
-        }
-        out.push_str("</tr>\n");
-        for row in &t.rows {
-            out.push_str("<tr>");
-            for cell in row {
-                out.push_str(&format!("<td>{}</td>", escape(cell)));
+        for t in &report.tables {
+            if !t.caption.is_empty() {
+                out.push_str(&format!("<h2>{}</h2>\n", escape(&t.caption)));
+            }
+            out.push_str("<table class=\"grid\">\n<tr>");
+            for h in &t.header {
+                out.push_str(&format!("<th>{}</th>", escape(h)));
             }
             out.push_str("</tr>\n");
+            for row in &t.rows {
+                out.push_str("<tr>");
+                for cell in row {
+                    out.push_str(&format!("<td>{}</td>", escape(cell)));
+                }
+                out.push_str("</tr>\n");
+            }
+            out.push_str("</table>\n");
         }
-        out.push_str("</table>\n");
+    }
+    if !report.charts_first {
+        out.push_str(&tables);
     }
     out.push_str(
         "<p class=\"note\">Drag to zoom (time series zoom together), double-click to reset; \
@@ -357,6 +381,9 @@ if(window.__errors.length===0&&plots==={}){{document.body.setAttribute('data-ok'
         linked.join(","),
         report.charts.len()
     ));
+    if report.charts_first {
+        out.push_str(&tables);
+    }
     out.push_str("</body>\n</html>\n");
     out
 }
@@ -389,6 +416,7 @@ mod tests {
                 markers: vec![(21.8, "surfaced at 21.8 s".into())],
             }],
             tables: Vec::new(),
+            charts_first: false,
         }
     }
 
@@ -485,5 +513,43 @@ mod tests {
         assert!(!html.contains("\"autorange\":\"reversed\""));
         assert_eq!(html.matches("Plotly.newPlot(\"chart-").count(), 2);
         assert!(html.contains("linked=[]"));
+        // Tables first by default.
+        let (table, chart) = (
+            html.find("<h2>metrics").unwrap(),
+            html.find("chart-0").unwrap(),
+        );
+        assert!(table < chart);
+    }
+
+    #[test]
+    fn category_bars_and_charts_before_tables() {
+        let r = HtmlReport {
+            title: "sweep".into(),
+            table: vec![("dispersion k".into(), "uniform".into())],
+            charts: vec![HtmlChart {
+                title: "sensitivity".into(),
+                kind: ChartKind::CategoryBars(vec!["kp_z".into(), "m_uw".into()]),
+                series: vec![HtmlSeries {
+                    name: "rho".into(),
+                    y: vec![0.5, f64::NAN],
+                    ..HtmlSeries::default()
+                }],
+                ..HtmlChart::default()
+            }],
+            charts_first: true,
+            ..HtmlReport::default()
+        };
+        let html = render(&r);
+        assert!(
+            html.contains("\"x\":[\"kp_z\",\"m_uw\"]"),
+            "categories not on x"
+        );
+        assert!(html.contains("\"y\":[0.5,null]"));
+        assert!(html.contains("\"type\":\"category\""));
+        let (table, chart) = (
+            html.find("dispersion k").unwrap(),
+            html.find("chart-0").unwrap(),
+        );
+        assert!(chart < table, "the charts come first");
     }
 }

@@ -187,6 +187,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         table: Vec::new(),
         tables: vec![metrics_table(&header, &rows)],
         charts,
+        charts_first: false,
     })
 }
 

@@ -179,5 +179,6 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         table: table(&summary),
         tables: Vec::new(),
         charts,
+        charts_first: false,
     })
 }

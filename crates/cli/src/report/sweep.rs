@@ -10,6 +10,7 @@ use auvdive_sim::error::Error;
 use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
+use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
 use std::path::Path;
 
@@ -219,6 +220,66 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
     }
 }
 
+/// The sensitivity table (parameters by |ρ| with the RMS depth error) and its bar chart of
+/// ρ with the RMS and the largest depth error.
+fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
+    if s.parameters.is_empty() {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+    let key = |i: &usize| {
+        s.rho(*i, "rms_depth_error")
+            .map_or(f64::NEG_INFINITY, f64::abs)
+    };
+    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
+    let mut header = vec!["parameter".to_owned()];
+    header.extend(METRIC_COLUMNS.iter().map(|m| format!("ρ {m}")));
+    let table = HtmlTable {
+        caption: format!(
+            "Sensitivity: Spearman rank correlation ρ [-] of each varied parameter with each \
+             metric over the {} completed runs (±1: the metric rises or falls with it; n/a: \
+             a constant metric)",
+            s.runs
+        ),
+        header,
+        rows: order
+            .iter()
+            .map(|&i| {
+                let p = &s.parameters[i];
+                let mut r = vec![p.key.clone()];
+                r.extend(p.spearman.iter().map(|v| rho(*v)));
+                r
+            })
+            .collect(),
+    };
+    let series = ["rms_depth_error", "max_depth_error"]
+        .iter()
+        .enumerate()
+        .map(|(k, m)| HtmlSeries {
+            name: format!("ρ with {m}"),
+            x: Vec::new(),
+            y: order
+                .iter()
+                .map(|&i| s.rho(i, m).unwrap_or(f64::NAN))
+                .collect(),
+            dashed: false,
+            color: Some(k),
+        })
+        .collect();
+    let chart = HtmlChart {
+        title: "Sensitivity: Spearman ρ of each varied parameter with the depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Spearman ρ [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(order.iter().map(|&i| s.parameters[i].key.clone()).collect()),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
+
 fn fmt(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.6}")
@@ -242,7 +303,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let plan = Plan::load(&plan_path)?;
     let agg = aggregate(dir, &plan)?;
     let summary = read_json(&dir.join(SUMMARY))?;
+    let sens = sensitivity(dir, &plan, agg.outcomes.completed)?;
     let (mut charts, grid_note) = grid_charts(&plan, &agg);
+    let sens_views = sensitivity_views(&sens);
+    if let Some((_, c)) = &sens_views {
+        charts.push(c.clone());
+    }
 
     for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
         if x.is_empty() {
@@ -267,7 +333,8 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         });
     }
     let e = &agg.envelope;
-    if !e.t.is_empty() {
+    // Percentiles across a grid's points mean nothing: the band only with dispersions.
+    if !e.t.is_empty() && !plan.draws.is_empty() {
         // The colours of the PNG envelope: median 0, 5–95 % 1, min/max 2.
         let s = |name: &str, y: &[f64], dashed, color| HtmlSeries {
             name: name.to_owned(),
@@ -377,6 +444,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             table.push((format!("timing.{k}"), value_text(v)));
         }
     }
+    if let Some(n) = &sens.note {
+        table.push(("sensitivity".into(), n.clone()));
+    }
+    for k in &sens.skipped {
+        table.push((format!("sensitivity: {} left out", k.key), k.reason.clone()));
+    }
     if let Some(v) = summary.get("auvdive_version") {
         table.push(("auvdive version".into(), value_text(v)));
     }
@@ -392,7 +465,11 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         title: format!("auvdive sweep: {}", plan.name),
         subtitle,
         table,
-        tables: vec![outcomes, metrics],
+        tables: [Some(outcomes), sens_views.map(|v| v.0), Some(metrics)]
+            .into_iter()
+            .flatten()
+            .collect(),
         charts,
+        charts_first: true,
     })
 }

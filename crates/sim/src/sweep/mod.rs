@@ -6,7 +6,8 @@
 //! [`crate::scenario::Scenario`], a pure function of (sweep, seed, i);
 //! [`runner::run_sweep`] runs a shard in parallel into a directory ([`store`]) with
 //! `runs.csv` streamed in run-index order; [`aggregate::aggregate`] summarises a directory
-//! from disk; [`merge::merge`] joins shards. See `docs/sweeps.md`.
+//! from disk; [`sensitivity::sensitivity`] ranks which varied value drives which metric;
+//! [`merge::merge`] joins shards. See `docs/sweeps.md`.
 
 pub mod aggregate;
 pub mod file;
@@ -14,6 +15,7 @@ pub mod merge;
 pub mod plan;
 pub mod row;
 pub mod runner;
+pub mod sensitivity;
 pub mod store;
 
 pub use plan::Plan;
