@@ -341,7 +341,25 @@ fn sweep_html_maps_the_grid_and_histograms_count_every_completed_run() {
         .flatten()
         .filter(|t| t["type"] == "bar" && t["name"] == "runs")
         .collect();
-    assert_eq!(bars.len(), 9, "one histogram per metric");
+    // One histogram per metric, or its single value stated in a table.
+    let single = html
+        .split("Metrics with one value over the completed runs")
+        .nth(1)
+        .map_or(0, |t| {
+            t[..t.find("</table>").unwrap()]
+                .matches("all 3 runs: ")
+                .count()
+        });
+    assert_eq!(bars.len() + single, 9, "one histogram per metric");
+    assert!(
+        single > 0,
+        "no constant metric: the test no longer covers them"
+    );
+    // A pure grid: no 5–95 % band across its points.
+    assert!(
+        charts.iter().flatten().all(|t| t["name"] != "95 %"),
+        "a percentile band drawn across a grid"
+    );
     for b in bars {
         let n: f64 = b["y"]
             .as_array()

@@ -2,6 +2,7 @@
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
@@ -39,6 +40,63 @@ fn bin(values: &[f64], bins: usize) -> Option<((f64, f64), Vec<u64>)> {
     Some((range, counts))
 }
 
+/// `v` to 4 significant digits (an exponent outside 10⁻³..10⁶).
+pub fn four_digits(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let e = v.abs().log10().floor() as i32;
+    if !(-3..6).contains(&e) {
+        return format!("{v:.3e}");
+    }
+    let digits = (3 - e).max(0) as usize;
+    format!("{v:.digits$}")
+}
+
+/// The unit of an axis label that ends in `[unit]` (none for `[-]`), with a leading space.
+fn unit_of(label: &str) -> String {
+    let l = label.trim_end();
+    match l.strip_suffix(']').and_then(|r| r.rsplit_once('[')) {
+        Some((_, u)) if !u.is_empty() && u != "-" => format!(" {u}"),
+        _ => String::new(),
+    }
+}
+
+/// The statement of a sample whose finite values are all `v`: `all N values: v unit`.
+pub fn single_value_text(n: usize, v: f64, x_label: &str) -> String {
+    format!("all {n} values: {}{}", four_digits(v), unit_of(x_label))
+}
+
+/// A sample of one value: no bars on an invented spread, the value stated under the label.
+fn draw_single<DB: DrawingBackend>(
+    h: &Histogram,
+    body: &DrawingArea<DB, Shift>,
+    sz: &Sizes,
+    (n, v, skipped): (usize, f64, usize),
+) -> Result<(), PlotError> {
+    let (w, ht) = body.dim_in_pixel();
+    let (cx, cy) = (w as i32 / 2, ht as i32 / 2);
+    let centre = Pos::new(HPos::Center, VPos::Center);
+    let mut lines = vec![
+        (h.x_label.clone(), sz.font(DESC_FONT)),
+        (single_value_text(n, v, &h.x_label), sz.bold(TITLE_FONT)),
+    ];
+    if skipped > 0 {
+        lines.push((format!("{skipped} non-finite skipped"), sz.font(DESC_FONT)));
+    }
+    let step = sz.px(34.0) as i32;
+    let top = cy - step * (lines.len() as i32 - 1) / 2;
+    for (k, (text, font)) in lines.into_iter().enumerate() {
+        body.draw(&Text::new(
+            text,
+            (cx, top + step * k as i32),
+            font.pos(centre),
+        ))
+        .map_err(backend)?;
+    }
+    Ok(())
+}
+
 pub fn draw<DB: DrawingBackend>(
     h: &Histogram,
     root: &DrawingArea<DB, Shift>,
@@ -68,6 +126,11 @@ pub fn draw<DB: DrawingBackend>(
     let binned = bin(&h.values, h.bins);
     let finite = h.values.iter().filter(|v| usable(**v)).count();
     let skipped = h.values.len() - finite;
+    if let Some((lo, hi)) = finite_range(h.values.iter().copied())
+        && lo == hi
+    {
+        return draw_single(h, &body, &sz, (finite, lo, skipped));
+    }
     let (x0, x1) = match &binned {
         Some(((lo, hi), _)) => pad_range(Some((*lo, *hi)), 0.02),
         None => (0.0, 1.0),

@@ -40,7 +40,7 @@ mod style;
 mod svg_text;
 
 pub use data::DECIMATE_THRESHOLD;
-pub use histogram::bin_index;
+pub use histogram::{bin_index, four_digits, single_value_text};
 pub use style::{PALETTE, missing_glyphs};
 pub use svg_text::{SvgText, svg_texts};
 
@@ -187,7 +187,9 @@ pub struct HeatMap {
 }
 
 /// Counts of `values` in `bins` equal bins over their finite range; non-finite values are
-/// counted and reported in the legend, not binned.
+/// counted and reported in the legend, not binned. When every finite value is the same, no
+/// bar is drawn on an invented spread: the figure states the value ("all 36 values: 0.01234
+/// m", the unit from the `[unit]` at the end of `x_label`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Histogram {
     pub title: String,

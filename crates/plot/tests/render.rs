@@ -583,6 +583,36 @@ fn histogram_renders() {
 }
 
 #[test]
+fn a_single_value_is_stated_not_binned() {
+    let mut v = vec![0.012_345_6; 36];
+    v.push(f64::NAN);
+    let h = histogram(v, 40);
+    let svg = h.render_svg().unwrap();
+    for text in [
+        "Overshoot",
+        "overshoot [m]",
+        "all 36 values: 0.01235 m",
+        "1 non-finite skipped",
+    ] {
+        assert!(has_text(&svg, text), "SVG lacks {text:?}");
+    }
+    assert!(!has_text(&svg, "count"), "an axis drawn for one value");
+    let img = Image::decode(&h.render_png().unwrap());
+    assert_eq!(
+        img.count((0, 800), (0, 500), near(PALETTE[0])),
+        0,
+        "a bar drawn"
+    );
+    assert_eq!(auvdive_plot::four_digits(1234.5678), "1235");
+    assert_eq!(auvdive_plot::four_digits(-2.5e-7), "-2.500e-7");
+    assert_eq!(auvdive_plot::four_digits(0.0), "0");
+    assert_eq!(
+        auvdive_plot::single_value_text(3, 0.5, "fraction [-]"),
+        "all 3 values: 0.5000"
+    );
+}
+
+#[test]
 fn histogram_edge_cases() {
     for h in [
         histogram(vec![], 10),

@@ -79,8 +79,8 @@ fn histograms(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<Vec<Bins>, Err
                 let x = (0..BINS).map(|k| lo + (k as f64 + 0.5) * w).collect();
                 (x, n.iter().map(|&k| k as f64).collect())
             }
-            // Every run gave the same value: one bar.
-            Some((lo, _)) => (vec![*lo], vec![n[0] as f64]),
+            // Every run gave the same value: stated by the caller, not drawn as a bar.
+            Some(_) => (Vec::new(), Vec::new()),
             None => (Vec::new(), Vec::new()),
         })
         .collect())
@@ -310,11 +310,20 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         charts.push(c.clone());
     }
 
+    let mut single = Vec::new();
     for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
+        let (label, scale) = METRIC_AXES[c];
+        if let Some(s) = stats_or_none(&agg, c).filter(|s| s.min == s.max) {
+            single.push(vec![
+                METRIC_COLUMNS[c].to_owned(),
+                auvdive_plot::single_value_text(s.n as usize, s.min * scale, label)
+                    .replacen("values", "runs", 1),
+            ]);
+            continue;
+        }
         if x.is_empty() {
             continue;
         }
-        let (label, scale) = METRIC_AXES[c];
         charts.push(HtmlChart {
             title: format!("Histogram of {} (completed runs)", METRIC_COLUMNS[c]),
             x_label: label.to_owned(),
@@ -461,14 +470,24 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         subtitle.push(' ');
         subtitle.push_str(&n);
     }
+    let single = (!single.is_empty()).then(|| HtmlTable {
+        caption: "Metrics with one value over the completed runs (no histogram)".into(),
+        header: vec!["metric".into(), "value".into()],
+        rows: single,
+    });
     Ok(HtmlReport {
         title: format!("auvdive sweep: {}", plan.name),
         subtitle,
         table,
-        tables: [Some(outcomes), sens_views.map(|v| v.0), Some(metrics)]
-            .into_iter()
-            .flatten()
-            .collect(),
+        tables: [
+            Some(outcomes),
+            single,
+            sens_views.map(|v| v.0),
+            Some(metrics),
+        ]
+        .into_iter()
+        .flatten()
+        .collect(),
         charts,
         charts_first: true,
     })
