@@ -4,6 +4,7 @@
 use auvdive_plot::{Figure, HeatMap, Histogram, Panel, Series, SeriesStyle};
 use auvdive_sim::output::{prepare_dir, write_atomic};
 use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
+use auvdive_sim::sweep::label::axis_title;
 use auvdive_sim::sweep::plan::{Distribution, Plan};
 use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
 use auvdive_sim::sweep::runner::run_sweep;
@@ -182,6 +183,29 @@ fn axis_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, bool) {
     }
 }
 
+/// Heat-map coordinates of an axis: its values on a continuous axis when they are evenly
+/// spaced numbers (a `linspace`, or a list that is one), else categories: equal cells at
+/// 0, 1, 2, ... labelled with the runs.csv cells of the values.
+fn heatmap_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, Vec<String>) {
+    let (x, numeric) = axis_coords(axis);
+    let span = x.last().copied().unwrap_or(0.0) - x.first().copied().unwrap_or(0.0);
+    let step = span / (x.len().max(2) - 1) as f64;
+    let even = matches!(
+        axis.values,
+        auvdive_sim::sweep::plan::AxisValues::Linspace { .. }
+    ) || x
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * span.abs());
+    if numeric && even {
+        return (x, Vec::new());
+    }
+    let mut buf = ryu::Buffer::new();
+    let ticks = (0..axis.len())
+        .map(|j| auvdive_sim::sweep::plan::cell(&axis.value(j), &mut buf))
+        .collect();
+    ((0..axis.len()).map(|i| i as f64).collect(), ticks)
+}
+
 fn save(
     dir: &Path,
     stem: &str,
@@ -215,17 +239,10 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     let varied: Vec<_> = plan.axes.iter().filter(|a| a.len() > 1).collect();
     if let Some(g) = &agg.grid {
         if varied.len() == 2 {
-            let (x, xn) = axis_coords(varied[1]);
-            let (y, yn) = axis_coords(varied[0]);
-            let label = |k: &str, n: bool| {
-                if n {
-                    k.to_owned()
-                } else {
-                    format!("index of {k}")
-                }
-            };
-            let x_label = label(&varied[1].key.full, xn);
-            let y_label = label(&varied[0].key.full, yn);
+            let (x, x_ticks) = heatmap_coords(varied[1]);
+            let (y, y_ticks) = heatmap_coords(varied[0]);
+            let x_label = axis_title(&varied[1].key.full);
+            let y_label = axis_title(&varied[0].key.full);
             for (stem, title, values, vlabel) in [
                 (
                     "heatmap_outcome",
@@ -250,12 +267,14 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                     value_label: vlabel.into(),
                     width: 900,
                     height: 650,
+                    x_ticks: x_ticks.clone(),
+                    y_ticks: y_ticks.clone(),
                 };
                 save(dir, stem, hm.render_png(), hm.render_svg())?;
             }
         } else if varied.len() == 1 {
             let (x, xn) = axis_coords(varied[0]);
-            let k = &varied[0].key.full;
+            let k = &axis_title(&varied[0].key.full);
             let fig = Figure {
                 title: format!("{}: RMS depth error over {k}", plan.name),
                 panels: vec![

@@ -473,6 +473,34 @@ fn sensitivity_ranks_every_dispersed_value_against_every_metric() {
 }
 
 #[test]
+fn heat_maps_put_uneven_grids_on_category_axes_titled_by_name_and_unit() {
+    let grid = "name = \"cat\"\nbase = \"base.toml\"\n\
+                [[grid]]\nkey = \"initial.z\"\nlinspace = { start = 9.0, stop = 11.0, n = 3 }\n\
+                [[grid]]\nkey = \"controller.gains.kp_z\"\nvalues = [0.1, 0.2, 1.0, 5.0]\n";
+    let d = setup("c.toml", grid);
+    ok(&auvdive(
+        &["sweep", "c.toml", "--out", "res", "--html"],
+        d.path(),
+    ));
+    let svg = read(d.path().join("res/heatmap_rms.svg"));
+    let texts = auvdive_plot::svg_texts(&svg);
+    let has = |t: &str| texts.iter().any(|x| x.text == t);
+    // Uneven values: one equal cell each, labelled with the value.
+    for t in ["0.1", "0.2", "1.0", "5.0"] {
+        assert!(has(t), "no category {t:?} in {texts:?}");
+    }
+    assert!(has("kp_z (controller.gains)"), "{texts:?}");
+    // The linspace stays a continuous axis with its unit.
+    assert!(has("z (initial) [m]"), "{texts:?}");
+    assert!(
+        has("9.5") || has("10.5"),
+        "the linspace axis is not continuous: {texts:?}"
+    );
+    let html = read(d.path().join("res/report.html"));
+    assert!(html.contains("kp_z (controller.gains)"));
+}
+
+#[test]
 fn bad_sweep_files_fail_before_any_run_naming_file_line_key_and_value() {
     let head = "name = \"b\"\nbase = \"base.toml\"\n";
     let grid =

@@ -99,6 +99,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         value_label: "RMS error [m]".into(),
         width: 900,
         height: 600,
+        ..HeatMap::default()
     };
     std::fs::write("/tmp/auvdive-plot-demo-heatmap.png", hm.render_png()?)?;
     std::fs::write("/tmp/auvdive-plot-demo-heatmap.svg", hm.render_svg()?)?;

@@ -55,12 +55,33 @@ fn edges(c: &[f64]) -> Vec<f64> {
     e
 }
 
+/// A tick label: the number, or on a category axis the name of the cell whose centre `v` is
+/// (none between cells).
+fn axis_tick(v: f64, (lo, hi): (f64, f64), c: &[f64], ticks: &[String]) -> String {
+    if ticks.is_empty() {
+        return tick_label(v, lo, hi);
+    }
+    c.iter()
+        .position(|x| (x - v).abs() < 1e-9 * (hi - lo).max(1.0))
+        .map(|i| ticks[i].clone())
+        .unwrap_or_default()
+}
+
 pub fn draw<DB: DrawingBackend>(
     hm: &HeatMap,
     root: &DrawingArea<DB, Shift>,
 ) -> Result<(), PlotError> {
     check_axis("x", &hm.x)?;
     check_axis("y", &hm.y)?;
+    for (name, ticks, c) in [("x", &hm.x_ticks, &hm.x), ("y", &hm.y_ticks, &hm.y)] {
+        if !ticks.is_empty() && ticks.len() != c.len() {
+            return Err(PlotError::LengthMismatch {
+                what: format!("heat map: {name}_ticks vs {name}"),
+                left: ticks.len(),
+                right: c.len(),
+            });
+        }
+    }
     let cells = hm.x.len().saturating_mul(hm.y.len());
     if hm.values.len() != cells {
         return Err(PlotError::LengthMismatch {
@@ -128,13 +149,18 @@ pub fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(backend)?;
     let (pw, ph) = chart.plotting_area().dim_in_pixel();
-    let fx = move |v: &f64| tick_label(*v, x0, x1);
-    let fy = move |v: &f64| tick_label(*v, y0, y1);
+    let fx = |v: &f64| axis_tick(*v, (x0, x1), &hm.x, &hm.x_ticks);
+    let fy = |v: &f64| axis_tick(*v, (y0, y1), &hm.y, &hm.y_ticks);
+    // Categories: at most one label per cell (the key points are then whole numbers).
+    let labels = |room: u32, hi: u32, c: &[f64], ticks: &[String]| {
+        let n = room.clamp(2, hi) as usize;
+        if ticks.is_empty() { n } else { n.min(c.len()) }
+    };
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_labels((pw / sz.px(90.0)).clamp(2, 12) as usize)
-        .y_labels((ph / sz.px(45.0)).clamp(2, 10) as usize)
+        .x_labels(labels(pw / sz.px(90.0), 12, &hm.x, &hm.x_ticks))
+        .y_labels(labels(ph / sz.px(45.0), 10, &hm.y, &hm.y_ticks))
         .x_label_formatter(&fx)
         .y_label_formatter(&fy)
         .label_style(tick_font.clone())

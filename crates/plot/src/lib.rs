@@ -184,6 +184,12 @@ pub struct HeatMap {
     pub value_label: String,
     pub width: u32,
     pub height: u32,
+    /// Category names of the columns: when not empty (one per `x`), the columns are
+    /// categories (pass `x` = 0, 1, 2, ...: equal cells) labelled with these instead of
+    /// numbers, for grid values that are not evenly spaced.
+    pub x_ticks: Vec<String>,
+    /// Category names of the rows, as [`Self::x_ticks`].
+    pub y_ticks: Vec<String>,
 }
 
 /// Counts of `values` in `bins` equal bins over their finite range; non-finite values are

@@ -486,7 +486,34 @@ fn heat_map(values: Vec<f64>, nx: usize, ny: usize) -> HeatMap {
         value_label: "RMS error [m]".into(),
         width: 800,
         height: 600,
+        ..HeatMap::default()
     }
+}
+
+#[test]
+fn category_axes_label_each_cell_with_its_value() {
+    // Values 100..111: the colour bar's ticks cannot be mistaken for cell positions.
+    let mut hm = heat_map((0..12).map(|k| 100.0 + f64::from(k)).collect(), 4, 3);
+    hm.x = vec![0.0, 1.0, 2.0, 3.0];
+    hm.x_ticks = ["0.1", "0.2", "1.0", "5.0"].map(String::from).into();
+    hm.y_ticks = ["rk4", "euler", "x"].map(String::from).into();
+    let svg = hm.render_svg().unwrap();
+    for t in ["0.1", "0.2", "1.0", "5.0", "rk4", "euler", "x"] {
+        assert!(has_text(&svg, t), "SVG lacks the category {t:?}");
+    }
+    // No numeric position ticks.
+    for t in ["0", "0.5", "1", "1.5", "2", "3"] {
+        assert!(!has_text(&svg, t), "SVG has the numeric tick {t:?}");
+    }
+    hm.x_ticks.pop();
+    assert!(matches!(
+        hm.render_svg(),
+        Err(PlotError::LengthMismatch {
+            left: 3,
+            right: 4,
+            ..
+        })
+    ));
 }
 
 #[test]

@@ -8,6 +8,7 @@ use super::{bad, chart, read_json, value_text};
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
+use auvdive_sim::sweep::label::axis_title;
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
 use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
@@ -146,8 +147,9 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
             let (y, x) = (labels(rows), labels(cols));
             let grid =
                 |v: &[f64]| -> Vec<Vec<f64>> { v.chunks(x.len()).map(<[f64]>::to_vec).collect() };
-            let xs = (cols.key.full.as_str(), x.as_slice());
-            let ys = (rows.key.full.as_str(), y.as_slice());
+            let (xt, yt) = (axis_title(&cols.key.full), axis_title(&rows.key.full));
+            let xs = (xt.as_str(), x.as_slice());
+            let ys = (yt.as_str(), y.as_slice());
             let charts = vec![
                 heatmap(
                     "Outcome map: fraction of runs completed".into(),
@@ -183,10 +185,10 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
                 })
                 .collect();
             let (x, label) = match nums {
-                Some(n) => (n, axis.key.full.clone()),
+                Some(n) => (n, axis_title(&axis.key.full)),
                 None => (
                     (0..axis.len()).map(|i| i as f64).collect(),
-                    format!("index of {}", axis.key.full),
+                    format!("index of {}", axis_title(&axis.key.full)),
                 ),
             };
             let charts = vec![

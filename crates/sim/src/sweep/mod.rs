@@ -11,6 +11,7 @@
 
 pub mod aggregate;
 pub mod file;
+pub mod label;
 pub mod merge;
 pub mod plan;
 pub mod row;
