@@ -198,7 +198,8 @@ fn chart_plot(c: &HtmlChart) -> Plot {
                         .marker(marker),
                 );
             }
-            x_axis = x_axis.type_(AxisType::Category);
+            // Long category names take the room they need below the bars.
+            x_axis = x_axis.type_(AxisType::Category).auto_margin(true);
         }
         ChartKind::Lines | ChartKind::Markers => {
             for (i, s) in c.series.iter().enumerate() {

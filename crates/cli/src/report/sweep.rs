@@ -8,7 +8,7 @@ use super::{bad, chart, read_json, value_text};
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
-use auvdive_sim::sweep::label::axis_title;
+use auvdive_sim::sweep::label::{axis_title, short_name};
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
 use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
@@ -269,12 +269,24 @@ fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
             color: Some(k),
         })
         .collect();
+    // Bars are labelled by the parameters' short names (the table has the keys) when those
+    // are unique.
+    let mut names: Vec<String> = order
+        .iter()
+        .map(|&i| short_name(&s.parameters[i].key))
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort();
+    sorted.dedup();
+    if sorted.len() < names.len() {
+        names = order.iter().map(|&i| s.parameters[i].key.clone()).collect();
+    }
     let chart = HtmlChart {
         title: "Sensitivity: Spearman ρ of each varied parameter with the depth error".into(),
         x_label: "parameter".into(),
         y_label: "Spearman ρ [-]".into(),
         series,
-        kind: ChartKind::CategoryBars(order.iter().map(|&i| s.parameters[i].key.clone()).collect()),
+        kind: ChartKind::CategoryBars(names),
         link_x: false,
         y_down: false,
         markers: Vec::new(),

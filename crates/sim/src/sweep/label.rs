@@ -38,16 +38,27 @@ fn name_segment(key: &str) -> &str {
         .unwrap_or(key)
 }
 
-/// An axis title for a varied key: "name (where)" and " \[unit\]" when known; an index
-/// stays with its name (`current_ned.0 (environment) [m/s]`).
-pub fn axis_title(key: &str) -> String {
+/// The parameter's name with any indices after it (`environment.current_ned.0` →
+/// `current_ned.0`), for tight spaces such as bar labels.
+pub fn short_name(key: &str) -> String {
     let parts: Vec<&str> = key.split('.').collect();
-    // The name and any indices after it.
+    parts[name_start(&parts)..].join(".")
+}
+
+/// Index of the name segment: the last one that is not an array index.
+fn name_start(parts: &[&str]) -> usize {
     let mut k = parts.len();
     while k > 1 && parts[k - 1].chars().all(|c| c.is_ascii_digit()) {
         k -= 1;
     }
-    let start = k.saturating_sub(1);
+    k.saturating_sub(1)
+}
+
+/// An axis title for a varied key: "name (where)" and " \[unit\]" when known; an index
+/// stays with its name (`current_ned.0 (environment) [m/s]`).
+pub fn axis_title(key: &str) -> String {
+    let parts: Vec<&str> = key.split('.').collect();
+    let start = name_start(&parts);
     let name = parts[start..].join(".");
     let mut title = if start == 0 {
         name
@@ -90,6 +101,8 @@ mod tests {
             "limit_deg (vehicle_file.actuators.stern_plane) [deg]"
         );
         assert_eq!(axis_title("seed"), "seed");
+        assert_eq!(short_name("environment.current_ned.0"), "current_ned.0");
+        assert_eq!(short_name("controller.gains.kp_z"), "kp_z");
         // Unknown names get no unit, not a guessed one.
         assert_eq!(unit("vehicle_file.hydrodynamics.m_uw"), None);
         assert_eq!(unit("controller.gains.zeta"), None);
