@@ -5,9 +5,11 @@ use auvdive_plot::{Figure, HeatMap, Histogram, Panel, Series, SeriesStyle};
 use auvdive_sim::output::{prepare_dir, write_atomic};
 use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
 use auvdive_sim::sweep::distribution::Distribution;
+use auvdive_sim::sweep::label::axis_title;
 use auvdive_sim::sweep::plan::Plan;
 use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
 use auvdive_sim::sweep::runner::run_sweep;
+use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{self, RUNS_CSV, SUMMARY, Shard};
 use auvdive_sim::sweep::{Keep, RunConfig};
 use serde::Serialize;
@@ -104,6 +106,8 @@ struct Summary<'a> {
     #[serde(flatten)]
     aggregate: &'a Aggregate,
     timing: Timing,
+    /// Appended after `timing`: the keys before it keep their order.
+    sensitivity: &'a Sensitivity,
 }
 
 fn describe(d: &Distribution) -> String {
@@ -129,6 +133,7 @@ fn write_summary(
     shard: Shard,
     agg: &Aggregate,
     timing: Timing,
+    sens: &Sensitivity,
 ) -> Result<(), auvdive_sim::Error> {
     let s = Summary {
         sweep: &plan.name,
@@ -157,6 +162,7 @@ fn write_summary(
             .collect(),
         aggregate: agg,
         timing,
+        sensitivity: sens,
     };
     let mut json = serde_json::to_vec_pretty(&s).unwrap_or_default();
     json.push(b'\n');
@@ -176,6 +182,29 @@ fn axis_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, bool) {
         Some(n) if n.windows(2).all(|w| w[1] > w[0]) => (n, true),
         _ => ((0..axis.len()).map(|i| i as f64).collect(), false),
     }
+}
+
+/// Heat-map coordinates of an axis: its values on a continuous axis when they are evenly
+/// spaced numbers (a `linspace`, or a list that is one), else categories: equal cells at
+/// 0, 1, 2, ... labelled with the runs.csv cells of the values.
+fn heatmap_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, Vec<String>) {
+    let (x, numeric) = axis_coords(axis);
+    let span = x.last().copied().unwrap_or(0.0) - x.first().copied().unwrap_or(0.0);
+    let step = span / (x.len().max(2) - 1) as f64;
+    let even = matches!(
+        axis.values,
+        auvdive_sim::sweep::plan::AxisValues::Linspace { .. }
+    ) || x
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * span.abs());
+    if numeric && even {
+        return (x, Vec::new());
+    }
+    let mut buf = ryu::Buffer::new();
+    let ticks = (0..axis.len())
+        .map(|j| auvdive_sim::sweep::plan::cell(&axis.value(j), &mut buf))
+        .collect();
+    ((0..axis.len()).map(|i| i as f64).collect(), ticks)
 }
 
 fn save(
@@ -211,17 +240,10 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     let varied: Vec<_> = plan.axes.iter().filter(|a| a.len() > 1).collect();
     if let Some(g) = &agg.grid {
         if varied.len() == 2 {
-            let (x, xn) = axis_coords(varied[1]);
-            let (y, yn) = axis_coords(varied[0]);
-            let label = |k: &str, n: bool| {
-                if n {
-                    k.to_owned()
-                } else {
-                    format!("index of {k}")
-                }
-            };
-            let x_label = label(&varied[1].key.full, xn);
-            let y_label = label(&varied[0].key.full, yn);
+            let (x, x_ticks) = heatmap_coords(varied[1]);
+            let (y, y_ticks) = heatmap_coords(varied[0]);
+            let x_label = axis_title(&varied[1].key.full);
+            let y_label = axis_title(&varied[0].key.full);
             for (stem, title, values, vlabel) in [
                 (
                     "heatmap_outcome",
@@ -246,12 +268,14 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
                     value_label: vlabel.into(),
                     width: 900,
                     height: 650,
+                    x_ticks: x_ticks.clone(),
+                    y_ticks: y_ticks.clone(),
                 };
                 save(dir, stem, hm.render_png(), hm.render_svg())?;
             }
         } else if varied.len() == 1 {
             let (x, xn) = axis_coords(varied[0]);
-            let k = &varied[0].key.full;
+            let k = &axis_title(&varied[0].key.full);
             let fig = Figure {
                 title: format!("{}: RMS depth error over {k}", plan.name),
                 panels: vec![
@@ -335,7 +359,54 @@ fn write_plots(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<(), auvdive_s
     Ok(())
 }
 
-fn report(agg: &Aggregate) {
+/// Most parameters listed by [`print_sensitivity`] (all of them are in summary.json).
+const PRINTED_PARAMETERS: usize = 12;
+
+/// The sensitivity table on stdout: the parameters by |ρ| with the RMS depth error.
+fn print_sensitivity(s: &Sensitivity) {
+    if let Some(n) = &s.note {
+        println!("sensitivity: {n}");
+        return;
+    }
+    if s.parameters.is_empty() {
+        return;
+    }
+    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+    let key = |i: &usize| {
+        s.rho(*i, "rms_depth_error")
+            .map_or(f64::NEG_INFINITY, f64::abs)
+    };
+    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let w = s
+        .parameters
+        .iter()
+        .map(|p| p.key.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(9);
+    println!(
+        "sensitivity: Spearman rank correlation over {} completed runs (all metrics in summary.json):",
+        s.runs
+    );
+    println!("  {:<w$}  rms_depth_error  max_depth_error", "parameter");
+    let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
+    for &i in order.iter().take(PRINTED_PARAMETERS) {
+        println!(
+            "  {:<w$}  {:>15}  {:>15}",
+            s.parameters[i].key,
+            rho(s.rho(i, "rms_depth_error")),
+            rho(s.rho(i, "max_depth_error"))
+        );
+    }
+    if order.len() > PRINTED_PARAMETERS {
+        println!(
+            "  ({} more in summary.json)",
+            order.len() - PRINTED_PARAMETERS
+        );
+    }
+}
+
+fn report(agg: &Aggregate, sens: &Sensitivity) {
     let o = &agg.outcomes;
     println!(
         "outcomes: {} completed, {} diverged, {} envelope-violated, {} held, {} invalid; fraction bounded {:.4}",
@@ -356,6 +427,7 @@ fn report(agg: &Aggregate) {
             agg.infeasible_runs
         );
     }
+    print_sensitivity(sens);
 }
 
 /// `auvdive sweep`; returns the exit code.
@@ -438,8 +510,10 @@ pub fn sweep(a: SweepArgs) -> i32 {
         );
         return 0;
     }
-    let agg = match aggregate(&dir, &plan) {
-        Ok(a) => a,
+    let (agg, sens) = match aggregate(&dir, &plan)
+        .and_then(|a| Ok((sensitivity(&dir, &plan, a.outcomes.completed)?, a)))
+    {
+        Ok((s, a)) => (a, s),
         Err(e) => return fail(&e),
     };
     let timing = Timing {
@@ -449,7 +523,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         threads: Some(threads),
         merged_shards: None,
     };
-    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing)
+    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing, &sens)
         .and_then(|()| write_plots(&dir, &plan, &agg))
     {
         return fail(&e);
@@ -461,7 +535,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
     if let Err(e) = written.and_then(|()| prepared.lock.finish()) {
         return fail(&e);
     }
-    report(&agg);
+    report(&agg, &sens);
     println!("wrote {}", dir.display());
     0
 }
@@ -483,8 +557,10 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
-    let agg = match aggregate(&out, &plan) {
-        Ok(a) => a,
+    let (agg, sens) = match aggregate(&out, &plan)
+        .and_then(|a| Ok((sensitivity(&out, &plan, a.outcomes.completed)?, a)))
+    {
+        Ok((s, a)) => (a, s),
         Err(e) => return fail(&e),
     };
     let timing = Timing {
@@ -494,13 +570,13 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         threads: None,
         merged_shards: Some(dirs.len()),
     };
-    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing)
+    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing, &sens)
         .and_then(|()| write_plots(&out, &plan, &agg))
         .and_then(|()| lock.finish())
     {
         return fail(&e);
     }
-    report(&agg);
+    report(&agg, &sens);
     println!("merged {} shards into {}", dirs.len(), out.display());
     0
 }

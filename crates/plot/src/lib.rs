@@ -40,7 +40,7 @@ mod style;
 mod svg_text;
 
 pub use data::DECIMATE_THRESHOLD;
-pub use histogram::bin_index;
+pub use histogram::{bin_index, four_digits, single_value_text};
 pub use style::{PALETTE, missing_glyphs};
 pub use svg_text::{SvgText, svg_texts};
 
@@ -184,10 +184,18 @@ pub struct HeatMap {
     pub value_label: String,
     pub width: u32,
     pub height: u32,
+    /// Category names of the columns: when not empty (one per `x`), the columns are
+    /// categories (pass `x` = 0, 1, 2, ...: equal cells) labelled with these instead of
+    /// numbers, for grid values that are not evenly spaced.
+    pub x_ticks: Vec<String>,
+    /// Category names of the rows, as [`Self::x_ticks`].
+    pub y_ticks: Vec<String>,
 }
 
 /// Counts of `values` in `bins` equal bins over their finite range; non-finite values are
-/// counted and reported in the legend, not binned.
+/// counted and reported in the legend, not binned. When every finite value is the same, no
+/// bar is drawn on an invented spread: the figure states the value ("all 36 values: 0.01234
+/// m", the unit from the `[unit]` at the end of `x_label`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Histogram {
     pub title: String,

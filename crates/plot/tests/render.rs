@@ -486,7 +486,34 @@ fn heat_map(values: Vec<f64>, nx: usize, ny: usize) -> HeatMap {
         value_label: "RMS error [m]".into(),
         width: 800,
         height: 600,
+        ..HeatMap::default()
     }
+}
+
+#[test]
+fn category_axes_label_each_cell_with_its_value() {
+    // Values 100..111: the colour bar's ticks cannot be mistaken for cell positions.
+    let mut hm = heat_map((0..12).map(|k| 100.0 + f64::from(k)).collect(), 4, 3);
+    hm.x = vec![0.0, 1.0, 2.0, 3.0];
+    hm.x_ticks = ["0.1", "0.2", "1.0", "5.0"].map(String::from).into();
+    hm.y_ticks = ["rk4", "euler", "x"].map(String::from).into();
+    let svg = hm.render_svg().unwrap();
+    for t in ["0.1", "0.2", "1.0", "5.0", "rk4", "euler", "x"] {
+        assert!(has_text(&svg, t), "SVG lacks the category {t:?}");
+    }
+    // No numeric position ticks.
+    for t in ["0", "0.5", "1", "1.5", "2", "3"] {
+        assert!(!has_text(&svg, t), "SVG has the numeric tick {t:?}");
+    }
+    hm.x_ticks.pop();
+    assert!(matches!(
+        hm.render_svg(),
+        Err(PlotError::LengthMismatch {
+            left: 3,
+            right: 4,
+            ..
+        })
+    ));
 }
 
 #[test]
@@ -580,6 +607,36 @@ fn histogram_renders() {
     let img = Image::decode(&h.render_png().unwrap());
     assert_eq!((img.width, img.height), (800, 500));
     assert!(img.count((100, 650), (50, 440), near(PALETTE[0])) > 50_000);
+}
+
+#[test]
+fn a_single_value_is_stated_not_binned() {
+    let mut v = vec![0.012_345_6; 36];
+    v.push(f64::NAN);
+    let h = histogram(v, 40);
+    let svg = h.render_svg().unwrap();
+    for text in [
+        "Overshoot",
+        "overshoot [m]",
+        "all 36 values: 0.01235 m",
+        "1 non-finite skipped",
+    ] {
+        assert!(has_text(&svg, text), "SVG lacks {text:?}");
+    }
+    assert!(!has_text(&svg, "count"), "an axis drawn for one value");
+    let img = Image::decode(&h.render_png().unwrap());
+    assert_eq!(
+        img.count((0, 800), (0, 500), near(PALETTE[0])),
+        0,
+        "a bar drawn"
+    );
+    assert_eq!(auvdive_plot::four_digits(1234.5678), "1235");
+    assert_eq!(auvdive_plot::four_digits(-2.5e-7), "-2.500e-7");
+    assert_eq!(auvdive_plot::four_digits(0.0), "0");
+    assert_eq!(
+        auvdive_plot::single_value_text(3, 0.5, "fraction [-]"),
+        "all 3 values: 0.5000"
+    );
 }
 
 #[test]

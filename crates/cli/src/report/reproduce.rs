@@ -152,5 +152,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         table,
         tables,
         charts,
+        // The paper's figures are what the page is for.
+        charts_first: true,
     })
 }

@@ -8,8 +8,10 @@ use super::{bad, chart, read_json, value_text};
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
+use auvdive_sim::sweep::label::{axis_title, short_name};
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
+use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
 use std::path::Path;
 
@@ -78,8 +80,8 @@ fn histograms(dir: &Path, plan: &Plan, agg: &Aggregate) -> Result<Vec<Bins>, Err
                 let x = (0..BINS).map(|k| lo + (k as f64 + 0.5) * w).collect();
                 (x, n.iter().map(|&k| k as f64).collect())
             }
-            // Every run gave the same value: one bar.
-            Some((lo, _)) => (vec![*lo], vec![n[0] as f64]),
+            // Every run gave the same value: stated by the caller, not drawn as a bar.
+            Some(_) => (Vec::new(), Vec::new()),
             None => (Vec::new(), Vec::new()),
         })
         .collect())
@@ -145,8 +147,9 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
             let (y, x) = (labels(rows), labels(cols));
             let grid =
                 |v: &[f64]| -> Vec<Vec<f64>> { v.chunks(x.len()).map(<[f64]>::to_vec).collect() };
-            let xs = (cols.key.full.as_str(), x.as_slice());
-            let ys = (rows.key.full.as_str(), y.as_slice());
+            let (xt, yt) = (axis_title(&cols.key.full), axis_title(&rows.key.full));
+            let xs = (xt.as_str(), x.as_slice());
+            let ys = (yt.as_str(), y.as_slice());
             let charts = vec![
                 heatmap(
                     "Outcome map: fraction of runs completed".into(),
@@ -182,10 +185,10 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
                 })
                 .collect();
             let (x, label) = match nums {
-                Some(n) => (n, axis.key.full.clone()),
+                Some(n) => (n, axis_title(&axis.key.full)),
                 None => (
                     (0..axis.len()).map(|i| i as f64).collect(),
-                    format!("index of {}", axis.key.full),
+                    format!("index of {}", axis_title(&axis.key.full)),
                 ),
             };
             let charts = vec![
@@ -219,6 +222,78 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
     }
 }
 
+/// The sensitivity table (parameters by |ρ| with the RMS depth error) and its bar chart of
+/// ρ with the RMS and the largest depth error.
+fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
+    if s.parameters.is_empty() {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+    let key = |i: &usize| {
+        s.rho(*i, "rms_depth_error")
+            .map_or(f64::NEG_INFINITY, f64::abs)
+    };
+    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
+    let mut header = vec!["parameter".to_owned()];
+    header.extend(METRIC_COLUMNS.iter().map(|m| format!("ρ {m}")));
+    let table = HtmlTable {
+        caption: format!(
+            "Sensitivity: Spearman rank correlation ρ [-] of each varied parameter with each \
+             metric over the {} completed runs (±1: the metric rises or falls with it; n/a: \
+             a constant metric)",
+            s.runs
+        ),
+        header,
+        rows: order
+            .iter()
+            .map(|&i| {
+                let p = &s.parameters[i];
+                let mut r = vec![p.key.clone()];
+                r.extend(p.spearman.iter().map(|v| rho(*v)));
+                r
+            })
+            .collect(),
+    };
+    let series = ["rms_depth_error", "max_depth_error"]
+        .iter()
+        .enumerate()
+        .map(|(k, m)| HtmlSeries {
+            name: format!("ρ with {m}"),
+            x: Vec::new(),
+            y: order
+                .iter()
+                .map(|&i| s.rho(i, m).unwrap_or(f64::NAN))
+                .collect(),
+            dashed: false,
+            color: Some(k),
+        })
+        .collect();
+    // Bars are labelled by the parameters' short names (the table has the keys) when those
+    // are unique.
+    let mut names: Vec<String> = order
+        .iter()
+        .map(|&i| short_name(&s.parameters[i].key))
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort();
+    sorted.dedup();
+    if sorted.len() < names.len() {
+        names = order.iter().map(|&i| s.parameters[i].key.clone()).collect();
+    }
+    let chart = HtmlChart {
+        title: "Sensitivity: Spearman ρ of each varied parameter with the depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Spearman ρ [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(names),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
+
 fn fmt(v: f64) -> String {
     if v.is_finite() {
         format!("{v:.6}")
@@ -242,13 +317,27 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let plan = Plan::load(&plan_path)?;
     let agg = aggregate(dir, &plan)?;
     let summary = read_json(&dir.join(SUMMARY))?;
+    let sens = sensitivity(dir, &plan, agg.outcomes.completed)?;
     let (mut charts, grid_note) = grid_charts(&plan, &agg);
+    let sens_views = sensitivity_views(&sens);
+    if let Some((_, c)) = &sens_views {
+        charts.push(c.clone());
+    }
 
+    let mut single = Vec::new();
     for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
+        let (label, scale) = METRIC_AXES[c];
+        if let Some(s) = stats_or_none(&agg, c).filter(|s| s.min == s.max) {
+            single.push(vec![
+                METRIC_COLUMNS[c].to_owned(),
+                auvdive_plot::single_value_text(s.n as usize, s.min * scale, label)
+                    .replacen("values", "runs", 1),
+            ]);
+            continue;
+        }
         if x.is_empty() {
             continue;
         }
-        let (label, scale) = METRIC_AXES[c];
         charts.push(HtmlChart {
             title: format!("Histogram of {} (completed runs)", METRIC_COLUMNS[c]),
             x_label: label.to_owned(),
@@ -267,7 +356,8 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         });
     }
     let e = &agg.envelope;
-    if !e.t.is_empty() {
+    // Percentiles across a grid's points mean nothing: the band only with dispersions.
+    if !e.t.is_empty() && !plan.draws.is_empty() {
         // The colours of the PNG envelope: median 0, 5–95 % 1, min/max 2.
         let s = |name: &str, y: &[f64], dashed, color| HtmlSeries {
             name: name.to_owned(),
@@ -377,6 +467,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             table.push((format!("timing.{k}"), value_text(v)));
         }
     }
+    if let Some(n) = &sens.note {
+        table.push(("sensitivity".into(), n.clone()));
+    }
+    for k in &sens.skipped {
+        table.push((format!("sensitivity: {} left out", k.key), k.reason.clone()));
+    }
     if let Some(v) = summary.get("auvdive_version") {
         table.push(("auvdive version".into(), value_text(v)));
     }
@@ -388,11 +484,25 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         subtitle.push(' ');
         subtitle.push_str(&n);
     }
+    let single = (!single.is_empty()).then(|| HtmlTable {
+        caption: "Metrics with one value over the completed runs (no histogram)".into(),
+        header: vec!["metric".into(), "value".into()],
+        rows: single,
+    });
     Ok(HtmlReport {
         title: format!("auvdive sweep: {}", plan.name),
         subtitle,
         table,
-        tables: vec![outcomes, metrics],
+        tables: [
+            Some(outcomes),
+            single,
+            sens_views.map(|v| v.0),
+            Some(metrics),
+        ]
+        .into_iter()
+        .flatten()
+        .collect(),
         charts,
+        charts_first: true,
     })
 }
