@@ -992,16 +992,18 @@ fn sweep_raw<'py>(
         };
         let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
         let agg = aggregate(&dir, &plan)?;
+        let sens =
+            auvdive_sim::sweep::sensitivity::sensitivity(&dir, &plan, agg.outcomes.completed)?;
         // Every run is done (no max_runs): `auvdive report DIR` may render it.
         prepared.lock.finish()?;
         let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
             .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;
-        Ok::<_, auvdive_sim::Error>((stats, agg, runs))
+        Ok::<_, auvdive_sim::Error>((stats, agg, sens, runs))
     });
     if temporary {
         let _ = std::fs::remove_dir_all(&dir);
     }
-    let (stats, agg, runs) = result.map_err(py_err)?;
+    let (stats, agg, sens, runs) = result.map_err(py_err)?;
     let mut summary = serde_json::json!({
         "sweep": plan.name,
         "description": plan.description,
@@ -1021,6 +1023,10 @@ fn sweep_raw<'py>(
         (summary.as_object_mut(), serde_json::to_value(&agg))
     {
         m.extend(a);
+        // As the CLI's summary.json: the sensitivity last.
+        if let Ok(v) = serde_json::to_value(&sens) {
+            m.insert("sensitivity".into(), v);
+        }
     }
     let d = PyDict::new(py);
     d.set_item("runs_csv", runs)?;
