@@ -24,6 +24,8 @@
 //! (mismatched lengths, zero size, invalid ranges) are [`PlotError`]s. Series longer than
 //! [`DECIMATE_THRESHOLD`] points are reduced to min/max per pixel column before drawing, so
 //! peaks survive.
+// Every public item says what it is, with its unit (clippy -D warnings makes this an error).
+#![warn(missing_docs)]
 
 mod data;
 mod encode;
@@ -53,15 +55,21 @@ pub enum PlotError {
     /// `x` and `y` (or grid and values) lengths disagree.
     #[error("{what}: lengths differ ({left} vs {right})")]
     LengthMismatch {
+        /// What was being drawn.
         what: String,
+        /// Length of the first (x, or the grid).
         left: usize,
+        /// Length of the second (y, or the values).
         right: usize,
     },
     /// Width or height is zero, too small for the layout, or larger than [`MAX_SIDE`].
     #[error("invalid image size {width}x{height}: {reason}")]
     InvalidSize {
+        /// Requested width \[px\].
         width: u32,
+        /// Requested height \[px\].
         height: u32,
+        /// Why it cannot be drawn.
         reason: String,
     },
     /// Other invalid input (empty figure, zero bins, non-increasing grid, bad range, ...).
@@ -95,8 +103,11 @@ pub enum SeriesStyle {
 pub struct Series {
     /// Legend text; an empty label keeps the series out of the legend.
     pub label: String,
+    /// Abscissae (time, or any x), in the panel's x unit.
     pub x: Vec<f64>,
+    /// Ordinates, as many as `x`; non-finite samples are gaps.
     pub y: Vec<f64>,
+    /// How the curve is drawn.
     pub style: SeriesStyle,
     /// Index into [`PALETTE`] (wraps); `None` takes the series' position in its panel.
     pub color: Option<usize>,
@@ -130,11 +141,14 @@ impl Series {
 /// One chart of a [`Figure`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Panel {
+    /// Panel title, above it.
     pub title: String,
     /// Axis descriptions with units, e.g. `"time t [s]"`, `"depth z [m]"`. When every panel has
     /// the same `x_label` it is printed once, under the bottom panel.
     pub x_label: String,
+    /// Y-axis title, with its unit.
     pub y_label: String,
+    /// The curves.
     pub series: Vec<Series>,
     /// Fixed y range `(min, max)`; `None` fits the data (and the `hlines`) with a small margin.
     /// Data outside a fixed range is clipped at the frame.
@@ -151,6 +165,7 @@ pub struct Panel {
 /// A vertical line at `x` across a panel, its label written beside it at the top.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Marker {
+    /// Where, in the panel's x unit (time \[s\] on a time panel).
     pub x: f64,
     /// Text beside the line, e.g. `"surfaced at 21.8 s"`.
     pub label: String,
@@ -163,9 +178,13 @@ pub struct Marker {
 /// panel in as many columns as fit. Labels are measured with the embedded font and never cut.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Figure {
+    /// Figure title, above the panels.
     pub title: String,
+    /// Panels, top to bottom, sharing the x range.
     pub panels: Vec<Panel>,
+    /// Width \[px\].
     pub width: u32,
+    /// Height \[px\].
     pub height: u32,
 }
 
@@ -174,15 +193,23 @@ pub struct Figure {
 /// values are drawn in a "failed" colour with a legend entry.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct HeatMap {
+    /// Title, above the map.
     pub title: String,
+    /// X-axis title, with its unit.
     pub x_label: String,
+    /// Y-axis title, with its unit.
     pub y_label: String,
+    /// Grid values along x, increasing.
     pub x: Vec<f64>,
+    /// Grid values along y, increasing.
     pub y: Vec<f64>,
+    /// One value per cell: `values[j * x.len() + i]` at `(x[i], y[j])`; non-finite is failed.
     pub values: Vec<f64>,
     /// Colour-bar description with units.
     pub value_label: String,
+    /// Width \[px\].
     pub width: u32,
+    /// Height \[px\].
     pub height: u32,
     /// Category names of the columns: when not empty (one per `x`), the columns are
     /// categories (pass `x` = 0, 1, 2, ...: equal cells) labelled with these instead of
@@ -198,11 +225,17 @@ pub struct HeatMap {
 /// m", the unit from the `[unit]` at the end of `x_label`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Histogram {
+    /// Title, above the histogram.
     pub title: String,
+    /// X-axis title, with its unit (the values' quantity).
     pub x_label: String,
+    /// The sample; non-finite values are counted in the legend, not binned.
     pub values: Vec<f64>,
+    /// Number of equal bins over the finite range.
     pub bins: usize,
+    /// Width \[px\].
     pub width: u32,
+    /// Height \[px\].
     pub height: u32,
 }
 
