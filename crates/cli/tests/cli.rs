@@ -527,3 +527,41 @@ fn set_changes_one_value_and_is_validated_like_the_file() {
         stderr(&o)
     );
 }
+
+/// Issue 15 item 4: the run page's table gives every metric with its unit, in degrees where
+/// the value is an angle, and to 4 significant digits (no 17-digit floats).
+#[test]
+fn the_run_page_table_has_units_and_four_digits() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(
+        &["run", "depth-pid-step", "--out", "r", "--html"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
+    for label in [
+        "RMS depth error [m]",
+        "max |θ| [deg]",
+        "stern plane at its limit [%]",
+        "IAE depth [m·s]",
+        "step: rise time, 10–90 % [s]",
+    ] {
+        assert!(
+            html.contains(&format!("<td>{label}</td>")),
+            "no row {label:?}"
+        );
+    }
+    let table = &html[html.find("<table").unwrap()..];
+    let table = &table[..table.find("</table>").unwrap()];
+    let long = table
+        .split(|c: char| !(c.is_ascii_digit() || c == '.'))
+        .find(|w| {
+            // Significant digits: those after the leading zeros (0.02505 has 4).
+            let significant = w.trim_start_matches(['0', '.']);
+            w.contains('.') && significant.chars().filter(char::is_ascii_digit).count() > 4
+        });
+    assert!(
+        long.is_none(),
+        "a number with more than 4 significant digits: {long:?}"
+    );
+}

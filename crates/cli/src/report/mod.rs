@@ -122,12 +122,84 @@ fn read_json(path: &Path) -> Result<serde_json::Value, Error> {
     }
 }
 
+/// A JSON value as table text: a float to 4 significant digits (integers, such as seeds and
+/// counts, in full), a string as it is, null as "-".
 fn value_text(v: &serde_json::Value) -> String {
     match v {
         serde_json::Value::String(s) => s.clone(),
         serde_json::Value::Null => "-".into(),
+        serde_json::Value::Number(n) if n.is_f64() => n
+            .as_f64()
+            .map_or_else(|| n.to_string(), auvdive_plot::four_digits),
         other => other.to_string(),
     }
+}
+
+const DEG: f64 = 180.0 / std::f64::consts::PI;
+
+/// How the run metrics of summary.json are shown, in this order: key, label with the display
+/// unit, and the factor from the SI value (radians are shown in degrees, fractions in per
+/// cent). The keys of `step_info` are python-control's.
+const METRIC_DISPLAY: &[(&str, &str, f64)] = &[
+    ("transient", "depth-error window from [s]", 1.0),
+    ("rms_depth_error", "RMS depth error [m]", 1.0),
+    ("max_depth_error", "max depth error [m]", 1.0),
+    ("settling_time", "settling time, |z − z_d| ≤ 0.1 m [s]", 1.0),
+    ("max_abs_theta", "max |θ| [deg]", DEG),
+    ("saturation_fraction", "stern plane at its limit [%]", 100.0),
+    ("control_effort", "control effort, RMS δₛ [deg]", DEG),
+    (
+        "delta_s_total_variation",
+        "total variation of δₛ [deg]",
+        DEG,
+    ),
+    ("max_abs_delta_s", "max |δₛ| [deg]", DEG),
+    ("max_abs_delta_s_cmd", "max |δₛ command| [deg]", DEG),
+    ("rms_heading_error", "RMS heading error [deg]", DEG),
+    ("max_heading_error", "max heading error [deg]", DEG),
+    ("iae_depth", "IAE depth [m·s]", 1.0),
+    ("ise_depth", "ISE depth [m²·s]", 1.0),
+    ("itae_depth", "ITAE depth [m·s²]", 1.0),
+    ("iae_heading", "IAE heading [deg·s]", DEG),
+    ("ise_heading", "ISE heading [deg²·s]", DEG * DEG),
+    ("itae_heading", "ITAE heading [deg·s²]", DEG),
+    ("RiseTime", "step: rise time, 10–90 % [s]", 1.0),
+    ("SettlingTime", "step: settling time, 2 % band [s]", 1.0),
+    ("SettlingMin", "step: settling min (from z0) [m]", 1.0),
+    ("SettlingMax", "step: settling max (from z0) [m]", 1.0),
+    ("Overshoot", "step: overshoot [%]", 1.0),
+    ("Undershoot", "step: undershoot [%]", 1.0),
+    ("Peak", "step: peak (from z0) [m]", 1.0),
+    ("PeakTime", "step: peak time [s]", 1.0),
+    ("SteadyStateValue", "step: size of the step [m]", 1.0),
+];
+
+/// The rows of summary.json's `metrics`, each labelled with its unit and shown in it, in the
+/// order of [`METRIC_DISPLAY`] (the step characteristics expanded); keys it does not know
+/// follow with their name and SI value.
+fn metric_rows(metrics: &serde_json::Value) -> Vec<(String, String)> {
+    let Some(m) = metrics.as_object() else {
+        return Vec::new();
+    };
+    let step = m.get("step_info").and_then(|v| v.as_object());
+    let get = |k: &str| m.get(k).or_else(|| step.and_then(|s| s.get(k)));
+    let mut rows: Vec<(String, String)> = METRIC_DISPLAY
+        .iter()
+        .filter_map(|(k, label, scale)| {
+            let v = get(k)?;
+            let text = match v.as_f64() {
+                Some(x) => auvdive_plot::four_digits(x * scale),
+                None => value_text(v),
+            };
+            Some(((*label).to_owned(), text))
+        })
+        .collect();
+    for (k, v) in m {
+        if k != "step_info" && !METRIC_DISPLAY.iter().any(|(d, ..)| d == k) {
+            rows.push((format!("metrics.{k} [SI]"), value_text(v)));
+        }
+    }
+    rows
 }
 
 fn series(name: &str, x: &[f64], y: Vec<f64>, dashed: bool) -> HtmlSeries {

@@ -1,7 +1,7 @@
 //! The report of a run directory (`auvdive run`): zoomable depth, depth error, pitch, fins,
 //! the controller's errors and adaptation, and the summary.
 
-use super::{chart, deg, depth_chart, read_json, read_timeseries, series, value_text};
+use super::{chart, deg, depth_chart, metric_rows, read_json, read_timeseries, series, value_text};
 use auvdive_plot::html::{HtmlReport, HtmlSeries};
 use auvdive_sim::error::Error;
 use std::path::Path;
@@ -28,7 +28,7 @@ fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
         ("simulated_time_s", "simulated time [s]"),
         ("steps", "plant steps"),
         ("rows", "rows"),
-        ("wall_time_s", "wall time [s]"),
+        ("wall_time_s", "wall time of the simulation [s]"),
         ("seed", "seed"),
         ("auvdive_version", "auvdive version"),
         ("scenario_hash", "scenario hash"),
@@ -37,10 +37,8 @@ fn table(summary: &serde_json::Value) -> Vec<(String, String)> {
             rows.push((label.to_owned(), v));
         }
     }
-    if let Some(m) = summary.get("metrics").and_then(|m| m.as_object()) {
-        for (k, v) in m {
-            rows.push((format!("metrics.{k}"), value_text(v)));
-        }
+    if let Some(m) = summary.get("metrics") {
+        rows.extend(metric_rows(m));
     }
     rows
 }
