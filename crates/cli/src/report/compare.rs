@@ -1,47 +1,16 @@
 //! The report of a comparison directory (`auvdive compare`): depth, depth error, pitch and
 //! fin angle of every controller overlaid, and the metrics table of `compare.csv`.
 
-use super::{Columns, bad, chart, deg, depth_chart, read_text, read_timeseries, series};
+use super::{
+    Columns, bad, chart, deg, depth_chart, metric_label, read_text, read_timeseries, series,
+};
+use auvdive_plot::four_digits;
 use auvdive_plot::html::{HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use std::path::Path;
 
 /// The metrics table `auvdive compare` writes.
 pub const COMPARE_CSV: &str = "compare.csv";
-
-/// `compare.csv` columns shown with a unit and a scale (SI in the file; degrees and percent
-/// on the page, as in `compare.md`); other columns are shown as they are.
-const METRIC_LABELS: &[(&str, &str, f64)] = &[
-    ("rms_depth_error", "RMS depth error [m]", 1.0),
-    ("max_depth_error", "max depth error [m]", 1.0),
-    ("settling_time", "settling time [s]", 1.0),
-    (
-        "max_abs_theta",
-        "max |theta| [deg]",
-        180.0 / std::f64::consts::PI,
-    ),
-    ("saturation_fraction", "fin saturated [%]", 100.0),
-    (
-        "control_effort",
-        "control effort RMS delta_s [deg]",
-        180.0 / std::f64::consts::PI,
-    ),
-    ("delta_s_total_variation", "TV of delta_s [rad]", 1.0),
-    (
-        "max_abs_delta_s_cmd",
-        "max |delta_s command| [deg]",
-        180.0 / std::f64::consts::PI,
-    ),
-];
-
-/// A number to 4 significant digits (the table is for reading; the CSV keeps every digit).
-fn short(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return v.to_string();
-    }
-    let digits = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    format!("{v:.digits$}")
-}
 
 /// `compare.csv`: its header and rows (the first cell of each names the controller).
 fn read_table(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Error> {
@@ -99,12 +68,14 @@ fn feasible_cell(cell: &str) -> String {
 }
 
 fn metrics_table(header: &[String], rows: &[Vec<String>]) -> HtmlTable {
-    let label = |h: &str| METRIC_LABELS.iter().find(|(c, _, _)| *c == h);
+    // compare.csv is SI; the page shows each metric in its display unit (degrees, per cent),
+    // as the run page does.
+    let label = |h: &str| metric_label(h);
     HtmlTable {
         caption: "Metrics".into(),
         header: header
             .iter()
-            .map(|h| label(h).map_or_else(|| h.clone(), |l| l.1.to_owned()))
+            .map(|h| label(h).map_or_else(|| h.clone(), |l| l.0.to_owned()))
             .collect(),
         rows: rows
             .iter()
@@ -113,7 +84,7 @@ fn metrics_table(header: &[String], rows: &[Vec<String>]) -> HtmlTable {
                     .zip(header)
                     .map(|(cell, h)| match (label(h), cell.parse::<f64>()) {
                         _ if h == "feasible" => feasible_cell(cell),
-                        (Some(l), Ok(v)) => short(v * l.2),
+                        (Some(l), Ok(v)) => four_digits(v * l.1),
                         (Some(_), Err(_)) if cell.is_empty() => "n/a".into(),
                         _ => cell.clone(),
                     })
@@ -207,11 +178,11 @@ mod tests {
                 .into(),
         ];
         let t = metrics_table(&header, &rows);
-        assert_eq!(t.header[2], "settling time [s]");
-        assert_eq!(t.header[3], "max |theta| [deg]");
+        assert_eq!(t.header[2], "settling time, |z − z_d| ≤ 0.1 m [s]");
+        assert_eq!(t.header[3], "max |θ| [deg]");
         assert_eq!(t.rows[0], ["pid", "completed", "n/a", "5.730"]);
         assert_eq!(t.rows[1], ["nn", "diverged", "12.50", "90.00"]);
-        assert_eq!(short(0.001234567), "0.001235");
-        assert_eq!(short(1234.4), "1234");
+        assert_eq!(four_digits(0.001234567), "0.001235");
+        assert_eq!(four_digits(1234.4), "1234");
     }
 }

@@ -174,6 +174,21 @@ const METRIC_DISPLAY: &[(&str, &str, f64)] = &[
     ("SteadyStateValue", "step: size of the step [m]", 1.0),
 ];
 
+/// The label (with its display unit) and the factor from SI of a metric, by its summary.json
+/// key or its `compare.csv` column (`step_rise_time` is the step's `RiseTime`, ...).
+fn metric_label(key: &str) -> Option<(&'static str, f64)> {
+    let key = match key {
+        "step_rise_time" => "RiseTime",
+        "step_settling_time" => "SettlingTime",
+        "step_overshoot" => "Overshoot",
+        other => other,
+    };
+    METRIC_DISPLAY
+        .iter()
+        .find(|(k, ..)| *k == key)
+        .map(|(_, label, scale)| (*label, *scale))
+}
+
 /// The rows of summary.json's `metrics`, each labelled with its unit and shown in it, in the
 /// order of [`METRIC_DISPLAY`] (the step characteristics expanded); keys it does not know
 /// follow with their name and SI value.
