@@ -4,7 +4,7 @@
 //! from the same streaming aggregate as `summary.json`, so the page agrees with it and its
 //! size does not grow with the number of runs.
 
-use super::{bad, chart, read_json, value_text};
+use super::{bad, chart, metric_label, read_json, value_text};
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
 use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
@@ -294,9 +294,10 @@ fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
     Some((table, chart))
 }
 
+/// A table number: 4 significant digits (runs.csv keeps every digit), "n/a" if not finite.
 fn fmt(v: f64) -> String {
     if v.is_finite() {
-        format!("{v:.6}")
+        auvdive_plot::four_digits(v)
     } else {
         "n/a".into()
     }
@@ -400,28 +401,33 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         .collect(),
     };
     let metrics = HtmlTable {
-        caption: "Metrics of the completed runs (runs.csv units: SI, rad)".into(),
+        caption: "Metrics of the completed runs (angles in degrees, fractions in per cent; \
+                  runs.csv keeps SI and radians)"
+            .into(),
         header: ["metric", "n", "min", "p5", "median", "p95", "max", "mean"]
             .map(String::from)
             .into(),
         rows: METRIC_COLUMNS
             .iter()
             .enumerate()
-            .map(|(c, name)| match stats_or_none(&agg, c) {
-                Some(s) => vec![
-                    (*name).to_owned(),
-                    s.n.to_string(),
-                    fmt(s.min),
-                    fmt(s.p5),
-                    fmt(s.p50),
-                    fmt(s.p95),
-                    fmt(s.max),
-                    fmt(s.mean),
-                ],
-                None => {
-                    let mut r = vec![(*name).to_owned(), "0".into()];
-                    r.extend(std::iter::repeat_n("n/a".to_owned(), 6));
-                    r
+            .map(|(c, name)| {
+                let (label, k) = metric_label(name).unwrap_or((name, 1.0));
+                match stats_or_none(&agg, c) {
+                    Some(s) => vec![
+                        label.to_owned(),
+                        s.n.to_string(),
+                        fmt(s.min * k),
+                        fmt(s.p5 * k),
+                        fmt(s.p50 * k),
+                        fmt(s.p95 * k),
+                        fmt(s.max * k),
+                        fmt(s.mean * k),
+                    ],
+                    None => {
+                        let mut r = vec![label.to_owned(), "0".into()];
+                        r.extend(std::iter::repeat_n("n/a".to_owned(), 6));
+                        r
+                    }
                 }
             })
             .collect(),
