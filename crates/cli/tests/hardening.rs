@@ -473,9 +473,12 @@ fn item19_sweeps_count_infeasible_runs_in_a_last_column() {
         lines.next().unwrap(),
         "run,controller.gains.fin_limit,outcome,detail,event_t,t_end,rms_depth_error,\
          max_depth_error,max_abs_theta,saturation_fraction,control_effort,\
-         delta_s_total_variation,max_abs_delta_s,rms_heading_error,max_heading_error,feasible"
+         delta_s_total_variation,max_abs_delta_s,rms_heading_error,max_heading_error,feasible,\
+         iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,\
+         step_settling_time,step_overshoot"
     );
-    let last: Vec<&str> = lines.map(|l| l.rsplit(',').next().unwrap()).collect();
+    // `feasible`, then the 9 control metrics appended after it (issue 15 item 4).
+    let last: Vec<&str> = lines.map(|l| l.rsplit(',').nth(9).unwrap()).collect();
     assert_eq!(last, ["true", "false", "false"], "{csv}");
     let s = summary_json(&dir.path().join("out/summary.json"));
     assert_eq!(s["infeasible_runs"], serde_json::json!(2), "{s}");

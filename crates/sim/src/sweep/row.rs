@@ -30,6 +30,38 @@ pub const OUTCOME_COLUMNS: [&str; 4] = ["outcome", "detail", "event_t", "t_end"]
 /// metrics, so the columns before it keep their places.
 pub const FEASIBLE_COLUMN: &str = "feasible";
 
+/// The control metrics of `runs.csv`, appended after [`FEASIBLE_COLUMN`] so the columns
+/// before them keep their places: the integral criteria of the depth and heading errors
+/// after the transient (SI, rad) and, for a `step` depth reference, python-control's rise
+/// time [s], settling time [s] and overshoot [%] (empty for other references).
+pub const CONTROL_METRIC_COLUMNS: [&str; 9] = [
+    "iae_depth",
+    "ise_depth",
+    "itae_depth",
+    "iae_heading",
+    "ise_heading",
+    "itae_heading",
+    "step_rise_time",
+    "step_settling_time",
+    "step_overshoot",
+];
+
+/// The values of [`CONTROL_METRIC_COLUMNS`] (NaN, written empty, where a run has none).
+pub fn control_metric_values(m: &Metrics) -> [f64; 9] {
+    let step = m.step_info;
+    [
+        m.iae_depth.unwrap_or(f64::NAN),
+        m.ise_depth.unwrap_or(f64::NAN),
+        m.itae_depth.unwrap_or(f64::NAN),
+        m.iae_heading.unwrap_or(f64::NAN),
+        m.ise_heading.unwrap_or(f64::NAN),
+        m.itae_heading.unwrap_or(f64::NAN),
+        step.and_then(|i| i.rise_time).unwrap_or(f64::NAN),
+        step.and_then(|i| i.settling_time).unwrap_or(f64::NAN),
+        step.map_or(f64::NAN, |i| i.overshoot),
+    ]
+}
+
 /// Outcome kind of a run whose drawn scenario failed validation.
 pub const INVALID: &str = "invalid";
 
@@ -81,6 +113,7 @@ pub fn runs_header(plan: &Plan) -> String {
     cols.extend(OUTCOME_COLUMNS.iter().map(|s| (*s).to_owned()));
     cols.extend(METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
     cols.push(FEASIBLE_COLUMN.to_owned());
+    cols.extend(CONTROL_METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
     let mut s = cols.join(",");
     s.push('\n');
     s
@@ -134,6 +167,10 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             } else {
                 "false"
             });
+            for v in control_metric_values(metrics) {
+                line.push(',');
+                push_f64(&mut line, v, &mut buf);
+            }
         }
         RunResult::Invalid(e) => {
             line.push(',');
@@ -141,7 +178,7 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             line.push(',');
             line.push_str(&csv_field(&super::plan::inner(e)));
             line.push_str(",,");
-            for _ in METRIC_COLUMNS {
+            for _ in METRIC_COLUMNS.iter().chain(&CONTROL_METRIC_COLUMNS) {
                 line.push(',');
             }
             line.push(',');
