@@ -33,7 +33,7 @@ pub const FEASIBLE_COLUMN: &str = "feasible";
 /// The control metrics of `runs.csv`, appended after [`FEASIBLE_COLUMN`] so the columns
 /// before them keep their places: the integral criteria of the depth and heading errors
 /// after the transient (SI, rad) and, for a `step` depth reference, python-control's rise
-/// time [s], settling time [s] and overshoot [%] (empty for other references).
+/// time \[s\], settling time \[s\] and overshoot [%] (empty for other references).
 pub const CONTROL_METRIC_COLUMNS: [&str; 9] = [
     "iae_depth",
     "ise_depth",
