@@ -842,19 +842,9 @@ impl PyVehicle {
         } else {
             full
         };
-        let rows = |m: &auvdive_core::nalgebra::DMatrix<f64>| -> Vec<Vec<f64>> {
-            (0..m.nrows())
-                .map(|i| (0..m.ncols()).map(|j| m[(i, j)]).collect())
-                .collect()
-        };
-        let raw = serde_json::json!({
-            "states": model.states,
-            "inputs": model.inputs,
-            "A": rows(&model.a),
-            "B": rows(&model.b),
-            "eigenvalues": model.eigenvalues(),
-            "trim": t,
-        });
+        // As `auvdive linearize` writes it to linearization.json, with the trim beside it.
+        let report = auvdive_sim::analysis::linearize::ModelReport::from(&model);
+        let raw = serde_json::json!({ "model": report, "trim": t });
         let raw = py
             .import("json")?
             .call_method1("loads", (raw.to_string(),))?;

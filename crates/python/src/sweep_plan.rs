@@ -13,7 +13,7 @@ use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 /// A validated sweep plan. Run `i` is a pure function of (sweep, seed, i), so any process
 /// computes the same line for it; the plan pickles as its text and directory.
@@ -141,7 +141,8 @@ impl PySweepPlan {
 pub struct PySweepWriter {
     plan: Arc<Plan>,
     dir: PathBuf,
-    prepared: Mutex<Option<Prepared>>,
+    /// The open files and the lock; `None` once finished or closed.
+    prepared: Option<Prepared>,
     next: u64,
 }
 
@@ -158,7 +159,7 @@ impl PySweepWriter {
             plan: Arc::clone(&plan.plan),
             dir: out,
             next: prepared.done,
-            prepared: Mutex::new(Some(prepared)),
+            prepared: Some(prepared),
         })
     }
 
@@ -188,8 +189,8 @@ impl PySweepWriter {
                 "append({i}): the lines are not run {i}'s (use SweepPlan.run({i}))"
             )));
         }
-        let mut guard = self.prepared.lock().unwrap_or_else(|p| p.into_inner());
-        let p = guard
+        let p = self
+            .prepared
             .as_mut()
             .ok_or_else(|| PyValueError::new_err("the writer is finished"))?;
         // depth_error.csv first, as the CLI's runner: resumption keeps the rows both hold.
@@ -208,8 +209,7 @@ impl PySweepWriter {
                 self.next, self.plan.total
             )));
         }
-        let mut guard = self.prepared.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some(p) = guard.take() {
+        if let Some(p) = self.prepared.take() {
             p.lock.finish().map_err(py_err)?;
         }
         Ok(())
@@ -217,9 +217,6 @@ impl PySweepWriter {
 
     /// Release the lock without finishing (the directory stays marked incomplete).
     fn close(&mut self) {
-        self.prepared
-            .lock()
-            .unwrap_or_else(|p| p.into_inner())
-            .take();
+        self.prepared = None;
     }
 }

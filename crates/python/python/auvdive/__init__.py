@@ -90,14 +90,15 @@ class LinearModel:
     """
 
     def __init__(self, raw: Dict[str, Any]) -> None:
-        self.states: List[str] = list(raw["states"])
-        self.inputs: List[str] = list(raw["inputs"])
+        model = raw["model"]  # as in linearization.json
+        self.states: List[str] = list(model["states"])
+        self.inputs: List[str] = list(model["inputs"])
         self.outputs: List[str] = list(self.states)
-        self.A = np.array(raw["A"], dtype=float).reshape(len(self.states), len(self.states))
-        self.B = np.array(raw["B"], dtype=float).reshape(len(self.states), len(self.inputs))
+        self.A = np.array(model["a"], dtype=float).reshape(len(self.states), len(self.states))
+        self.B = np.array(model["b"], dtype=float).reshape(len(self.states), len(self.inputs))
         self.C = np.eye(len(self.states))
         self.D = np.zeros((len(self.states), len(self.inputs)))
-        self.eigenvalues = np.array([complex(e["re"], e["im"]) for e in raw["eigenvalues"]])
+        self.eigenvalues = np.array([complex(e["re"], e["im"]) for e in model["eigenvalues"]])
         self.trim: Dict[str, Any] = raw["trim"]
 
     def to_control(self):
