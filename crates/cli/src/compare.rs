@@ -340,11 +340,7 @@ pub fn compare(
         return e.exit_code();
     }
     // From the files just written, so the page shows exactly what `auvdive report` would.
-    let written = match html {
-        true => crate::report::write_report(&dir).map(|_| ()),
-        false => Ok(()),
-    };
-    if let Err(e) = written.and_then(|()| lock.finish()) {
+    if let Err(e) = crate::report::finish_results(&dir, lock, html) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

@@ -410,11 +410,9 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
         md,
         "\n## Basis presets and derivative modes on the paper scenario\n\n{table}\n`paper` keeps exactly the printed terms; `complete` adds every known term the paper drops (docs/nn-backstepping.md).\n"
     );
-    let written = write_atomic(&dir.join("report.md"), md.as_bytes()).and_then(|()| match html {
-        true => crate::report::write_report(&dir).map(|_| ()),
-        false => Ok(()),
-    });
-    if let Err(e) = written.and_then(|()| lock.finish()) {
+    if let Err(e) = write_atomic(&dir.join("report.md"), md.as_bytes())
+        .and_then(|()| crate::report::finish_results(&dir, lock, html))
+    {
         return err(e);
     }
     println!("{md}");

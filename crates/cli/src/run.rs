@@ -218,11 +218,7 @@ pub fn run(
         eprintln!("error: {e}");
         return e.exit_code();
     }
-    let written = match html {
-        true => crate::report::write_report(&dir).map(|_| ()),
-        false => Ok(()),
-    };
-    if let Err(e) = written.and_then(|()| lock.finish()) {
+    if let Err(e) = crate::report::finish_results(&dir, lock, html) {
         eprintln!("error: {e}");
         return e.exit_code();
     }

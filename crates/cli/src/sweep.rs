@@ -528,11 +528,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
     {
         return fail(&e);
     }
-    let written = match a.html {
-        true => crate::report::write_report(&dir).map(|_| ()),
-        false => Ok(()),
-    };
-    if let Err(e) = written.and_then(|()| prepared.lock.finish()) {
+    if let Err(e) = crate::report::finish_results(&dir, prepared.lock, a.html) {
         return fail(&e);
     }
     report(&agg, &sens);

@@ -1,14 +1,19 @@
 //! "Did you mean …?": the closest of the known names to a mistyped one.
 
-/// `"did you mean `NAME`? "` for the known name closest to `typed` by edit distance, if one is
-/// close (at most 3 edits, or a third of its length); `""` otherwise.
-pub fn did_you_mean<'a>(typed: &str, known: impl IntoIterator<Item = &'a str>) -> String {
+/// The known name closest to `typed` by edit distance, if one is close (at most 3 edits, or a
+/// third of its length).
+pub fn closest<'a>(typed: &str, known: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     known
         .into_iter()
         .map(|n| (strsim::levenshtein(typed, n), n))
         .min()
         .filter(|(d, n)| *d <= 3.max(n.len() / 3))
-        .map_or(String::new(), |(_, n)| format!("did you mean `{n}`? "))
+        .map(|(_, n)| n)
+}
+
+/// `"did you mean `NAME`? "` for the [`closest`] known name, `""` when none is close.
+pub fn did_you_mean<'a>(typed: &str, known: impl IntoIterator<Item = &'a str>) -> String {
+    closest(typed, known).map_or(String::new(), |n| format!("did you mean `{n}`? "))
 }
 
 #[cfg(test)]

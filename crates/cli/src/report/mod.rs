@@ -285,6 +285,19 @@ pub fn write_report(dir: &Path) -> Result<PathBuf, Error> {
     Ok(path)
 }
 
+/// End a command's result set in `dir`: its report.html first when `html` (a view of the files
+/// just written), then the manifest that marks the set complete.
+pub fn finish_results(
+    dir: &Path,
+    lock: auvdive_sim::output::DirLock,
+    html: bool,
+) -> Result<(), Error> {
+    if html {
+        write_report(dir)?;
+    }
+    lock.finish()
+}
+
 /// `auvdive report DIR`; returns the exit code.
 pub fn report(dir: &Path) -> i32 {
     // A directory being written (a sweep still running) would be rendered half done. The

@@ -118,8 +118,9 @@ impl Scenario {
 /// Neither a file nor a built-in name: say which built-in name was probably meant.
 fn not_found(arg: &str) -> Error {
     let names: Vec<&str> = super::BUILTIN_SCENARIOS.iter().map(|(n, _)| *n).collect();
-    let hint = crate::suggest::did_you_mean(arg, names.iter().copied())
-        .replace("did you mean `", "did you mean the built-in scenario `");
+    let hint = crate::suggest::closest(arg, names.iter().copied()).map_or(String::new(), |n| {
+        format!("did you mean the built-in scenario `{n}`? ")
+    });
     Error::Parse {
         location: Location {
             file: arg.into(),
