@@ -18,22 +18,6 @@ use std::path::Path;
 /// Bars per metric histogram.
 const BINS: usize = 40;
 
-const RAD_TO_DEG: f64 = 180.0 / std::f64::consts::PI;
-
-/// Each `runs.csv` metric column: axis label, scale from the file's SI units (angles are
-/// shown in degrees on axes that say so).
-const METRIC_AXES: [(&str, f64); 9] = [
-    ("RMS depth error z - z_d [m]", 1.0),
-    ("max depth error |z - z_d| [m]", 1.0),
-    ("max |theta| [deg]", RAD_TO_DEG),
-    ("fin saturation fraction [-]", 1.0),
-    ("control effort RMS delta_s [deg]", RAD_TO_DEG),
-    ("total variation of delta_s [rad]", 1.0),
-    ("max |delta_s| [deg]", RAD_TO_DEG),
-    ("RMS heading error psi - psi_d [deg]", RAD_TO_DEG),
-    ("max heading error |psi - psi_d| [deg]", RAD_TO_DEG),
-];
-
 fn stats_or_none(agg: &Aggregate, c: usize) -> Option<Stats> {
     agg.metrics.get(METRIC_COLUMNS[c]).copied().flatten()
 }
@@ -327,7 +311,8 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
 
     let mut single = Vec::new();
     for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
-        let (label, scale) = METRIC_AXES[c];
+        // The table's labels and display units (one table for every page).
+        let (label, scale) = metric_label(METRIC_COLUMNS[c]).unwrap_or((METRIC_COLUMNS[c], 1.0));
         if let Some(s) = stats_or_none(&agg, c).filter(|s| s.min == s.max) {
             single.push(vec![
                 METRIC_COLUMNS[c].to_owned(),
