@@ -3,6 +3,7 @@
 //! each step it checks the envelope. A run that leaves its envelope is a result (an
 //! [`Outcome`]), not an error, and no non-finite value ever reaches an observer.
 
+use crate::control_loop::ControlLoop;
 use crate::controller::AnyController;
 use crate::events::{EventLog, MAX_FEASIBLE_FIN};
 use crate::faults;
@@ -10,9 +11,7 @@ pub use crate::observer::{Observer, Row};
 pub use crate::outcome::{Outcome, Violation};
 use crate::scenario::{Scenario, Stepping};
 use crate::sensors::Sensors;
-use crate::supervisor::Supervisor;
-use auvdive_core::controllers::Health;
-use auvdive_core::controllers::guard::InputGuard;
+use auvdive_core::controllers::{Health, Reference};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
 
@@ -53,14 +52,6 @@ fn first_non_finite_state(x: &PlantState) -> Option<&'static str> {
         return Some("n");
     }
     None
-}
-
-/// The first non-finite controller diagnostic.
-fn first_non_finite_diagnostic(diag: &[f64], diag_names: &[&'static str]) -> Option<&'static str> {
-    diag.iter()
-        .zip(diag_names)
-        .find(|(v, _)| !v.is_finite())
-        .map(|(_, n)| *n)
 }
 
 fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outcome> {
@@ -125,166 +116,217 @@ pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f
     }
 }
 
-/// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
-/// comparisons). `progress` is called with the step index every 10,000 steps.
-pub fn run_with(
-    scenario: &Scenario,
-    mut controller: AnyController,
-    observer: &mut impl Observer,
-    progress: &mut dyn FnMut(u64),
-) -> RunReport {
-    let st = &scenario.settings;
-    let plant = &scenario.plant;
-    let mut heading = scenario.heading.for_controller(&controller);
-    let mut guidance = scenario.reference.heading.guidance();
-    // Only a fin whose limit lies past ±90° can be commanded infeasibly: check those runs.
-    let fins = plant.actuators();
-    let fin_limits = (fins.stern_plane.limit > MAX_FEASIBLE_FIN
-        || fins.rudder.limit > MAX_FEASIBLE_FIN)
-        .then_some((fins.stern_plane.limit, fins.rudder.limit));
-    let names = scenario.diagnostic_names(&controller);
-    let n_depth = controller.diagnostic_names().len();
-    let mut diagnostics = vec![0.0; names.len()];
-    let mut sensors = Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed);
-    // Validated at load, so construction cannot fail; a failure would mean no guard at all.
-    let mut guard = InputGuard::new(scenario.guard, st.ts).ok();
-    let mut events = EventLog::new(&scenario.faults);
-    if let Some(note) = scenario.no_trim_note() {
-        events.note(0.0, note);
+/// One run in progress: the plant, the control loop and everything that changes from step to
+/// step. [`run_with`] drives it to the end; a co-simulation master (the closed-loop FMU) drives
+/// it one communication step at a time. The run is at step k once [`Self::visit`] has seen it.
+#[derive(Debug, Clone)]
+pub struct RunState<'s> {
+    scenario: &'s Scenario,
+    control: ControlLoop,
+    guidance: Option<crate::heading::Guidance<'s>>,
+    /// Stern-plane and rudder limits \[rad\] of a fin that can be commanded infeasibly.
+    fin_limits: Option<(f64, f64)>,
+    sensors: Sensors,
+    events: EventLog,
+    x: PlantState,
+    reference: Reference,
+    k: u64,
+    t_end: f64,
+    /// How the run ended, once it has.
+    outcome: Option<Outcome>,
+    controlled: bool,
+    recorded: Vec<f64>,
+}
+
+impl<'s> RunState<'s> {
+    /// `scenario` at t = 0 with `controller` (a fresh copy of the scenario's, or another one
+    /// for comparisons), before step 0 is visited.
+    pub fn new(scenario: &'s Scenario, controller: AnyController) -> Self {
+        let plant = &scenario.plant;
+        // Only a fin whose limit lies past ±90° can be commanded infeasibly: check those runs.
+        let fins = plant.actuators();
+        let fin_limits = (fins.stern_plane.limit > MAX_FEASIBLE_FIN
+            || fins.rudder.limit > MAX_FEASIBLE_FIN)
+            .then_some((fins.stern_plane.limit, fins.rudder.limit));
+        let control = ControlLoop::new(scenario, controller);
+        let mut events = EventLog::new(&scenario.faults);
+        if let Some(note) = scenario.no_trim_note() {
+            events.note(0.0, note);
+        }
+        let recorded =
+            Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + control.names().len());
+        Self {
+            scenario,
+            guidance: scenario.reference.heading.guidance(),
+            fin_limits,
+            sensors: Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed),
+            events,
+            x: scenario.initial,
+            reference: Reference::default(),
+            k: 0,
+            t_end: 0.0,
+            outcome: None,
+            controlled: false,
+            recorded,
+            control,
+        }
     }
-    let mut supervisor = Supervisor::new(scenario.fallbacks, plant.actuators().stern_plane.limit);
-    let mut x = scenario.initial;
-    let mut command = Actuators::default();
-    let mut health = Health::Ok;
-    let mut outcome = Outcome::Completed;
-    let mut t_end = 0.0;
-    let mut k = 0u64;
-    let mut recorded = Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + names.len());
-    let mut controlled = false;
-    loop {
+
+    /// Visit the current step: check the state, let the controller act when its period is due,
+    /// and show the row to `observer`. Returns false (and does not observe a row that holds a
+    /// non-finite value) once the run has ended.
+    pub fn visit(&mut self, observer: &mut impl Observer) -> bool {
+        if self.outcome.is_some() {
+            return false;
+        }
+        let (scenario, st) = (self.scenario, &self.scenario.settings);
+        let (k, x) = (self.k, &self.x);
         let t = k as f64 * st.h;
         let mut reference = scenario.reference.sample(t);
-        if let Some(g) = &guidance {
+        if let Some(g) = &self.guidance {
             g.apply(&mut reference);
         }
+        let non_finite = |variable| Outcome::EnvelopeViolated {
+            t,
+            what: Violation::NonFinite { variable },
+        };
         // The diagnostics only change at a controller update and are checked right after it.
-        if let Some(variable) = first_non_finite_state(&x) {
-            outcome = Outcome::EnvelopeViolated {
-                t,
-                what: Violation::NonFinite { variable },
-            };
-            break;
+        if let Some(variable) = first_non_finite_state(x) {
+            self.outcome = Some(non_finite(variable));
+            return false;
         }
-        let stop = check_envelope(scenario, t, &x, reference.z_d[0]);
+        let stop = check_envelope(scenario, t, x, reference.z_d[0]);
         if stop.is_none() && k.is_multiple_of(st.control_every) {
-            let m = sensors.measure(
-                t,
-                &x,
-                &faults::current_at(&scenario.faults, t, &scenario.environment),
-            );
-            events.note_water_track(t, sensors.water_track_lost());
-            if let Some(g) = &mut guidance {
+            let current = faults::current_at(&scenario.faults, t, &scenario.environment);
+            let m = self.sensors.measure(t, x, &current);
+            self.events
+                .note_water_track(t, self.sensors.water_track_lost());
+            if let Some(g) = &mut self.guidance {
                 g.update(&m);
                 g.apply(&mut reference);
             }
-            // On a refused frame the controller is not called: its adaptation is frozen, the
-            // command held (unless a fallback of the supervisor takes over).
-            (command, health) = supervisor.control(
-                t,
-                m,
-                &x,
-                &reference,
-                st.ts,
-                guard.as_mut(),
-                &mut events,
-                (command, health),
-                |m| {
-                    let (depth, heading_diag) = diagnostics.split_at_mut(n_depth);
-                    let (mut command, health) = controller.step(m, &reference, st.ts, depth);
-                    let Some(h) = heading.as_mut() else {
-                        return (command, health);
-                    };
-                    let out = h.step(m, &reference, st.ts);
-                    command.delta_r = out.delta_r;
-                    heading_diag.copy_from_slice(&out.diagnostics.values());
-                    (
-                        command,
-                        if health == Health::Ok {
-                            out.health
-                        } else {
-                            health
-                        },
-                    )
-                },
-            );
-            if let Some(variable) = first_non_finite_diagnostic(&diagnostics, &names) {
-                outcome = Outcome::EnvelopeViolated {
-                    t,
-                    what: Violation::NonFinite { variable },
-                };
-                break;
+            let bad = self
+                .control
+                .update(t, m, x, &reference, st.ts, &mut self.events);
+            if let Some(variable) = bad {
+                self.outcome = Some(non_finite(variable));
+                return false;
             }
             // As the fins take it: a limited fin clamps the command, whatever the law asked.
-            if let Some((s_lim, r_lim)) = fin_limits {
-                events.note_fin_command(
+            if let Some((s_lim, r_lim)) = self.fin_limits {
+                let command = self.control.command();
+                self.events.note_fin_command(
                     t,
                     command.delta_s.clamp(-s_lim, s_lim),
                     command.delta_r.clamp(-r_lim, r_lim),
                 );
             }
         }
-        controlled |= health == Health::Ok;
+        let health = self.control.health();
+        self.controlled |= health == Health::Ok;
         let row = Row {
             step: k,
             t,
-            state: &x,
-            command: &command,
+            state: x,
+            command: self.control.command(),
             reference: &reference,
             health,
-            diagnostics: &diagnostics,
-            controller: &controller,
-            plant,
+            diagnostics: self.control.diagnostics(),
+            controller: self.control.controller(),
+            plant: &scenario.plant,
         };
         // Every recorded value (thrust, z_d, ... and any column added later) and the unrecorded
         // reference derivatives, before anything is observed.
-        recorded.clear();
-        crate::recorder::TimeSeries::values(&row, &mut recorded);
-        if let Some(variable) = crate::finite::first_non_finite_column(&recorded, &names)
-            .or_else(|| crate::finite::first_non_finite_reference(&reference))
+        self.recorded.clear();
+        crate::recorder::TimeSeries::values(&row, &mut self.recorded);
+        if let Some(variable) =
+            crate::finite::first_non_finite_column(&self.recorded, self.control.names())
+                .or_else(|| crate::finite::first_non_finite_reference(&reference))
         {
-            outcome = Outcome::EnvelopeViolated {
-                t,
-                what: Violation::NonFinite { variable },
-            };
-            break;
+            self.outcome = Some(non_finite(variable));
+            return false;
         }
-        events.record(t, health);
+        self.events.record(t, health);
         observer.observe(&row);
-        t_end = t;
+        self.t_end = t;
+        self.reference = reference;
         if let Some(o) = stop {
-            outcome = o;
-            break;
+            self.outcome = Some(o);
+            return false;
         }
         if k == st.steps {
-            break;
+            self.outcome = Some(Outcome::Completed);
+            return false;
         }
-        if k.is_multiple_of(10_000) {
-            progress(k);
+        true
+    }
+
+    /// Integrate the plant one step h under the held command (after a [`Self::visit`] that
+    /// returned true).
+    pub fn advance(&mut self) {
+        let t = self.k as f64 * self.scenario.settings.h;
+        self.x = step_plant(self.scenario, &self.x, self.control.command(), t);
+        self.k += 1;
+    }
+
+    /// The step index k.
+    pub fn step(&self) -> u64 {
+        self.k
+    }
+
+    /// The plant state at step k.
+    pub fn state(&self) -> &PlantState {
+        &self.x
+    }
+
+    /// The reference of the last visited step.
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// The control loop (command, health, diagnostics of its last update).
+    pub fn control(&self) -> &ControlLoop {
+        &self.control
+    }
+
+    /// How the run ended, once it has.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.outcome.as_ref()
+    }
+
+    /// The report of the run so far (ended or not).
+    pub fn finish(self) -> RunReport {
+        let mut outcome = self.outcome.unwrap_or(Outcome::Completed);
+        if outcome == Outcome::Completed && !self.controlled {
+            outcome = Outcome::Held {
+                health: crate::finite::health_name(self.control.health()),
+            };
         }
-        x = step_plant(scenario, &x, &command, t);
-        k += 1;
+        RunReport {
+            outcome,
+            steps: self.k,
+            t_end: self.t_end,
+            events: self.events,
+        }
     }
-    if outcome == Outcome::Completed && !controlled {
-        outcome = Outcome::Held {
-            health: crate::finite::health_name(health),
-        };
+}
+
+/// Run `scenario` with `controller` (a fresh copy of the scenario's, or another one for
+/// comparisons). `progress` is called with the step index every 10,000 steps.
+pub fn run_with(
+    scenario: &Scenario,
+    controller: AnyController,
+    observer: &mut impl Observer,
+    progress: &mut dyn FnMut(u64),
+) -> RunReport {
+    let mut run = RunState::new(scenario, controller);
+    while run.visit(observer) {
+        if run.k.is_multiple_of(10_000) {
+            progress(run.k);
+        }
+        run.advance();
     }
-    RunReport {
-        outcome,
-        steps: k,
-        t_end,
-        events,
-    }
+    run.finish()
 }
 
 /// Run `scenario` with its own controller.

@@ -17,6 +17,7 @@ pub mod vehicle;
 pub use error::{Error, Result};
 pub mod analysis;
 pub mod channel;
+pub mod control_loop;
 pub mod controller;
 pub mod events;
 pub mod exact;

@@ -1,0 +1,123 @@
+//! The controller side of a run, as a vehicle computer would hold it: the depth law, the
+//! heading law beside it, the input guard and the supervisor's fallbacks, updated once per
+//! control period with a measurement. The executor drives it from the simulated sensors; the
+//! controller FMU (crate `auvdive-fmi`) drives it from an FMI master's inputs.
+
+use crate::controller::AnyController;
+use crate::events::EventLog;
+use crate::scenario::Scenario;
+use crate::supervisor::Supervisor;
+use auvdive_core::controllers::guard::InputGuard;
+use auvdive_core::controllers::heading::HeadingController;
+use auvdive_core::controllers::{Health, Measurement, Reference};
+use auvdive_core::state::{Actuators, PlantState};
+use auvdive_core::vehicles::Plant;
+
+/// The controllers of one run and what they last commanded.
+#[derive(Debug, Clone)]
+pub struct ControlLoop {
+    controller: AnyController,
+    heading: Option<HeadingController>,
+    guard: Option<InputGuard>,
+    supervisor: Supervisor,
+    names: Vec<&'static str>,
+    /// Depth diagnostics first (`n_depth` of them), then the heading law's.
+    diagnostics: Vec<f64>,
+    n_depth: usize,
+    command: Actuators,
+    health: Health,
+}
+
+impl ControlLoop {
+    /// The control loop of `scenario` around `controller` (its own, or another one for
+    /// comparisons), before its first update: zero command, health ok.
+    pub fn new(scenario: &Scenario, controller: AnyController) -> Self {
+        let names = scenario.diagnostic_names(&controller);
+        let n_depth = controller.diagnostic_names().len();
+        let stern_limit = scenario.plant.actuators().stern_plane.limit;
+        Self {
+            heading: scenario.heading.for_controller(&controller),
+            // Validated at load, so construction cannot fail; a failure would mean no guard.
+            guard: InputGuard::new(scenario.guard, scenario.settings.ts).ok(),
+            supervisor: Supervisor::new(scenario.fallbacks, stern_limit),
+            diagnostics: vec![0.0; names.len()],
+            names,
+            n_depth,
+            controller,
+            command: Actuators::default(),
+            health: Health::Ok,
+        }
+    }
+
+    /// One control period at `t` with measurement `m`, reference `reference` and period `ts`
+    /// \[s\]; `x` is the plant as the supervisor's fin watch sees it. On a refused frame the
+    /// controller is not called: its adaptation is frozen and the command held (unless a
+    /// fallback takes over). Returns the first non-finite diagnostic, if any.
+    pub fn update(
+        &mut self,
+        t: f64,
+        m: Measurement,
+        x: &PlantState,
+        reference: &Reference,
+        ts: f64,
+        events: &mut EventLog,
+    ) -> Option<&'static str> {
+        let (controller, heading) = (&mut self.controller, &mut self.heading);
+        let (depth, heading_diag) = self.diagnostics.split_at_mut(self.n_depth);
+        (self.command, self.health) = self.supervisor.control(
+            t,
+            m,
+            x,
+            reference,
+            ts,
+            self.guard.as_mut(),
+            events,
+            (self.command, self.health),
+            |m| {
+                let (mut command, health) = controller.step(m, reference, ts, depth);
+                let Some(h) = heading.as_mut() else {
+                    return (command, health);
+                };
+                let out = h.step(m, reference, ts);
+                command.delta_r = out.delta_r;
+                heading_diag.copy_from_slice(&out.diagnostics.values());
+                let health = if health == Health::Ok {
+                    out.health
+                } else {
+                    health
+                };
+                (command, health)
+            },
+        );
+        self.diagnostics
+            .iter()
+            .zip(&self.names)
+            .find(|(v, _)| !v.is_finite())
+            .map(|(_, n)| *n)
+    }
+
+    /// The command held since the last update.
+    pub fn command(&self) -> &Actuators {
+        &self.command
+    }
+
+    /// The health of the last update.
+    pub fn health(&self) -> Health {
+        self.health
+    }
+
+    /// The diagnostics of the last update, named by [`Self::names`].
+    pub fn diagnostics(&self) -> &[f64] {
+        &self.diagnostics
+    }
+
+    /// The diagnostic names: the depth controller's, then the heading law's.
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    /// The depth controller (for analyses of its internals).
+    pub fn controller(&self) -> &AnyController {
+        &self.controller
+    }
+}
