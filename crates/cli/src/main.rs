@@ -6,6 +6,7 @@
 mod bench;
 mod compare;
 mod figures;
+mod fmu;
 mod report;
 mod reproduce;
 mod run;
@@ -155,6 +156,28 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Write an FMI 3.0 FMU of a scenario: its controller (co-simulation), its vehicle (model
+    /// exchange and co-simulation) or the closed loop (co-simulation). See docs/fmi.md.
+    Fmu {
+        /// Scenario file or built-in name.
+        scenario: String,
+        /// What the FMU holds: controller, vehicle or closed-loop.
+        #[arg(long, value_name = "KIND", default_value = "closed-loop")]
+        what: String,
+        /// The .fmu file to write [default: out/<scenario name>-<KIND>.fmu].
+        #[arg(long, value_name = "FILE.fmu")]
+        out: Option<PathBuf>,
+        /// Overwrite an existing FMU file.
+        #[arg(long)]
+        force: bool,
+        /// The FMU library of this build [default: libauvdive_fmi.so beside the auvdive
+        /// executable; `cargo build --release` puts it there].
+        #[arg(long, value_name = "PATH")]
+        library: Option<PathBuf>,
+        /// Change one value of the scenario before export (as for `run`). Repeatable.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+    },
     /// Measure the speed of the plant derivative, the RK4 step and a whole scenario.
     Bench {
         /// Scenario to time [default: the built-in default].
@@ -248,6 +271,14 @@ fn main() -> ExitCode {
             force,
         } => trim::linearize(&scenario, trim.request(), out, force),
         Command::Bench { scenario, repeat } => bench::bench(scenario.as_deref(), repeat),
+        Command::Fmu {
+            scenario,
+            what,
+            out,
+            force,
+            library,
+            set,
+        } => fmu::fmu(&scenario, &what, &set, out, force, library),
     };
     ExitCode::from(code as u8)
 }

@@ -85,8 +85,22 @@ impl Scenario {
     /// The scenario of `src` with `overrides` applied in order, validated as a whole like a
     /// file. Its source names the overrides, and its hash covers them.
     pub fn from_source_with(src: &TomlSource, dir: &Path, overrides: &[Override]) -> Result<Self> {
+        Self::from_source_with_vehicle(src, dir, overrides, None)
+    }
+
+    /// [`Self::from_source_with`] with the vehicle file's text given (an FMU's resources).
+    pub fn from_source_with_vehicle(
+        src: &TomlSource,
+        dir: &Path,
+        overrides: &[Override],
+        vehicle: Option<&TomlSource>,
+    ) -> Result<Self> {
+        let load = |src: &TomlSource| {
+            let file = parse_toml(src)?;
+            Self::from_file_with_vehicle(src, dir, file, vehicle)
+        };
         if overrides.is_empty() {
-            return Self::from_source(src, dir);
+            return load(src);
         }
         let table: toml::Table = parse_toml(src)?;
         let mut root = toml::Value::Table(table);
@@ -104,7 +118,7 @@ impl Scenario {
         let sets: Vec<&str> = overrides.iter().map(|o| o.text.as_str()).collect();
         let changed = TomlSource::new(format!("{} --set {}", src.name, sets.join(" --set ")), text);
         // A line and column of the re-encoded text would point nowhere the user can look.
-        Self::from_source(&changed, dir).map_err(|mut e| {
+        load(&changed).map_err(|mut e| {
             if let Error::Parse { location, .. } | Error::Invalid { location, .. } = &mut e
                 && location.file == changed.name
             {
