@@ -1,6 +1,13 @@
 //! The FMI 3.0 C functions. Each checks its pointers, calls [`Instance`] inside
 //! `catch_unwind` (a panic becomes `fmi3Fatal`, never an unwind into the importing tool) and
 //! reports every refusal through the importer's logger, naming the function and the value.
+//!
+//! # Safety
+//! Every function is `unsafe`: its contract is the FMI 3.0 standard's. An instance pointer is
+//! one an fmi3Instantiate function returned and fmi3FreeInstance has not freed; arrays have the
+//! lengths passed beside them; strings are NUL-terminated; calls on one instance are not
+//! concurrent. NULL pointers are checked and refused.
+// The names are the standard's; the safety contract is the module's (above), not per function.
 #![allow(non_snake_case, clippy::missing_safety_doc)]
 
 use crate::instance::{Instance, Saved};
@@ -174,13 +181,13 @@ fn instantiate(
 
 /// FMI 3.0.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetVersion() -> *const c_char {
+pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
     c"3.0".as_ptr()
 }
 
 /// Logging is always on: only refusals and the end of a run are logged.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetDebugLogging(
+pub unsafe extern "C" fn fmi3SetDebugLogging(
     instance: *mut c_void,
     _logging_on: bool,
     _n: usize,
@@ -191,7 +198,7 @@ pub extern "C" fn fmi3SetDebugLogging(
 
 /// Instantiate a vehicle FMU for model exchange.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3InstantiateModelExchange(
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     name: *const c_char,
     token: *const c_char,
     resources: *const c_char,
@@ -205,7 +212,7 @@ pub extern "C" fn fmi3InstantiateModelExchange(
 
 /// Instantiate for co-simulation.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3InstantiateCoSimulation(
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     name: *const c_char,
     token: *const c_char,
     resources: *const c_char,
@@ -224,7 +231,7 @@ pub extern "C" fn fmi3InstantiateCoSimulation(
 
 /// Scheduled execution is not offered.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3InstantiateScheduledExecution(
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _name: *const c_char,
     _token: *const c_char,
     _resources: *const c_char,
@@ -244,7 +251,7 @@ pub extern "C" fn fmi3InstantiateScheduledExecution(
 
 /// Free an instance.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
+pub unsafe extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
     if !instance.is_null() {
         // SAFETY: a pointer from an fmi3Instantiate function, freed once (FMI's contract).
         drop(unsafe { Box::from_raw(instance.cast::<Handle>()) });
@@ -253,7 +260,7 @@ pub extern "C" fn fmi3FreeInstance(instance: *mut c_void) {
 
 /// Enter initialisation (startTime must be 0: scenarios start there).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3EnterInitializationMode(
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
     instance: *mut c_void,
     _tolerance_defined: bool,
     _tolerance: f64,
@@ -268,7 +275,7 @@ pub extern "C" fn fmi3EnterInitializationMode(
 
 /// Leave initialisation: the engine is built from the parameters set.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Status {
     with(instance, "fmi3ExitInitializationMode", |i| {
         i.exit_initialization().map(|_| OK)
     })
@@ -276,13 +283,13 @@ pub extern "C" fn fmi3ExitInitializationMode(instance: *mut c_void) -> Status {
 
 /// Event mode (model exchange): nothing happens at events.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3EnterEventMode(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: *mut c_void) -> Status {
     with(instance, "fmi3EnterEventMode", |_| Ok(OK))
 }
 
 /// Terminate.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3Terminate(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3Terminate(instance: *mut c_void) -> Status {
     with(instance, "fmi3Terminate", |i| {
         i.terminate();
         Ok(OK)
@@ -291,7 +298,7 @@ pub extern "C" fn fmi3Terminate(instance: *mut c_void) -> Status {
 
 /// Reset to the exported parameters.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3Reset(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3Reset(instance: *mut c_void) -> Status {
     with(instance, "fmi3Reset", |i| i.reset().map(|_| OK))
 }
 
@@ -306,7 +313,7 @@ fn check_counts(n_vr: usize, n_values: usize) -> Result<(), String> {
 
 /// Read Float64 variables.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetFloat64(
+pub unsafe extern "C" fn fmi3GetFloat64(
     instance: *mut c_void,
     vrs: *const u32,
     n_vr: usize,
@@ -326,7 +333,7 @@ pub extern "C" fn fmi3GetFloat64(
 
 /// Set Float64 inputs and parameters.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetFloat64(
+pub unsafe extern "C" fn fmi3SetFloat64(
     instance: *mut c_void,
     vrs: *const u32,
     n_vr: usize,
@@ -347,7 +354,7 @@ pub extern "C" fn fmi3SetFloat64(
 
 /// Read Int32 variables (the health code).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetInt32(
+pub unsafe extern "C" fn fmi3GetInt32(
     instance: *mut c_void,
     vrs: *const u32,
     n_vr: usize,
@@ -368,7 +375,7 @@ pub extern "C" fn fmi3GetInt32(
 
 /// No Int32 variable can be set (health, the only one, is an output).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetInt32(
+pub unsafe extern "C" fn fmi3SetInt32(
     instance: *mut c_void,
     _vrs: *const u32,
     n_vr: usize,
@@ -389,7 +396,7 @@ macro_rules! no_variables_of_type {
     ($get:ident, $set:ident, $t:ty, $name:literal) => {
         #[doc = concat!("No ", $name, " variables: refused unless empty.")]
         #[unsafe(no_mangle)]
-        pub extern "C" fn $get(
+        pub unsafe extern "C" fn $get(
             instance: *mut c_void,
             _vrs: *const u32,
             n_vr: usize,
@@ -401,7 +408,7 @@ macro_rules! no_variables_of_type {
 
         #[doc = concat!("No ", $name, " variables: refused unless empty.")]
         #[unsafe(no_mangle)]
-        pub extern "C" fn $set(
+        pub unsafe extern "C" fn $set(
             instance: *mut c_void,
             _vrs: *const u32,
             n_vr: usize,
@@ -434,7 +441,7 @@ no_variables_of_type!(fmi3GetString, fmi3SetString, *const c_char, "String");
 
 /// No Binary variables.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetBinary(
+pub unsafe extern "C" fn fmi3GetBinary(
     instance: *mut c_void,
     _vrs: *const u32,
     n_vr: usize,
@@ -447,7 +454,7 @@ pub extern "C" fn fmi3GetBinary(
 
 /// No Binary variables.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetBinary(
+pub unsafe extern "C" fn fmi3SetBinary(
     instance: *mut c_void,
     _vrs: *const u32,
     n_vr: usize,
@@ -460,7 +467,7 @@ pub extern "C" fn fmi3SetBinary(
 
 /// No clocks.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetClock(
+pub unsafe extern "C" fn fmi3GetClock(
     instance: *mut c_void,
     _vrs: *const u32,
     n_vr: usize,
@@ -471,7 +478,7 @@ pub extern "C" fn fmi3GetClock(
 
 /// No clocks.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetClock(
+pub unsafe extern "C" fn fmi3SetClock(
     instance: *mut c_void,
     _vrs: *const u32,
     n_vr: usize,
@@ -492,7 +499,7 @@ macro_rules! not_offered {
     ($($name:ident($($arg:ident: $t:ty),*);)*) => {$(
         #[doc = concat!("Not offered: `", stringify!($name), "` returns fmi3Error.")]
         #[unsafe(no_mangle)]
-        pub extern "C" fn $name(instance: *mut c_void, $($arg: $t),*) -> Status {
+        pub unsafe extern "C" fn $name(instance: *mut c_void, $($arg: $t),*) -> Status {
             $(let _ = $arg;)*
             not_offered(instance, stringify!($name))
         }
@@ -529,7 +536,7 @@ not_offered! {
 
 /// Save the state (controller and vehicle FMUs).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetFMUState(instance: *mut c_void, state: *mut *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3GetFMUState(instance: *mut c_void, state: *mut *mut c_void) -> Status {
     with(instance, "fmi3GetFMUState", |i| {
         if state.is_null() {
             return Err("FMUState is NULL".into());
@@ -550,7 +557,7 @@ pub extern "C" fn fmi3GetFMUState(instance: *mut c_void, state: *mut *mut c_void
 
 /// Restore a saved state.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> Status {
     with(instance, "fmi3SetFMUState", |i| {
         // SAFETY: a pointer fmi3GetFMUState returned for this FMU, not yet freed.
         let Some(saved) = (unsafe { state.cast::<Saved>().as_ref() }) else {
@@ -562,7 +569,10 @@ pub extern "C" fn fmi3SetFMUState(instance: *mut c_void, state: *mut c_void) -> 
 
 /// Free a saved state.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3FreeFMUState(instance: *mut c_void, state: *mut *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3FreeFMUState(
+    instance: *mut c_void,
+    state: *mut *mut c_void,
+) -> Status {
     with(instance, "fmi3FreeFMUState", |_| {
         // SAFETY: `state` is null or points to a pointer from fmi3GetFMUState (or null).
         unsafe {
@@ -579,7 +589,7 @@ pub extern "C" fn fmi3FreeFMUState(instance: *mut c_void, state: *mut *mut c_voi
 
 /// Nothing is discrete: no update needed, no next event.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3UpdateDiscreteStates(
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     instance: *mut c_void,
     needs_update: *mut bool,
     terminate: *mut bool,
@@ -604,13 +614,13 @@ pub extern "C" fn fmi3UpdateDiscreteStates(
 
 /// Continuous-time mode (model exchange).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3EnterContinuousTimeMode(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: *mut c_void) -> Status {
     with(instance, "fmi3EnterContinuousTimeMode", |_| Ok(OK))
 }
 
 /// No events follow an integrator step.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3CompletedIntegratorStep(
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: *mut c_void,
     _no_set_state_prior: bool,
     enter_event_mode: *mut bool,
@@ -628,13 +638,13 @@ pub extern "C" fn fmi3CompletedIntegratorStep(
 
 /// Set the time (model exchange).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetTime(instance: *mut c_void, time: f64) -> Status {
+pub unsafe extern "C" fn fmi3SetTime(instance: *mut c_void, time: f64) -> Status {
     with(instance, "fmi3SetTime", |i| i.set_time(time).map(|_| OK))
 }
 
 /// Set [η, ν] (model exchange).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3SetContinuousStates(
+pub unsafe extern "C" fn fmi3SetContinuousStates(
     instance: *mut c_void,
     states: *const f64,
     n: usize,
@@ -647,7 +657,7 @@ pub extern "C" fn fmi3SetContinuousStates(
 
 /// [η̇, ν̇] (model exchange).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetContinuousStateDerivatives(
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     instance: *mut c_void,
     derivatives: *mut f64,
     n: usize,
@@ -661,7 +671,7 @@ pub extern "C" fn fmi3GetContinuousStateDerivatives(
 
 /// No event indicators.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetEventIndicators(
+pub unsafe extern "C" fn fmi3GetEventIndicators(
     instance: *mut c_void,
     _indicators: *mut f64,
     n: usize,
@@ -673,7 +683,7 @@ pub extern "C" fn fmi3GetEventIndicators(
 
 /// [η, ν] (model exchange).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetContinuousStates(
+pub unsafe extern "C" fn fmi3GetContinuousStates(
     instance: *mut c_void,
     states: *mut f64,
     n: usize,
@@ -686,7 +696,7 @@ pub extern "C" fn fmi3GetContinuousStates(
 
 /// Nominal values: 1 for every state.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetNominalsOfContinuousStates(
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     instance: *mut c_void,
     nominals: *mut f64,
     n: usize,
@@ -700,7 +710,10 @@ pub extern "C" fn fmi3GetNominalsOfContinuousStates(
 
 /// No event indicators.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetNumberOfEventIndicators(instance: *mut c_void, n: *mut usize) -> Status {
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: *mut c_void,
+    n: *mut usize,
+) -> Status {
     with(instance, "fmi3GetNumberOfEventIndicators", |_| {
         // SAFETY: FMI passes a writable pointer (null is skipped).
         unsafe { put(n, 0) };
@@ -710,7 +723,10 @@ pub extern "C" fn fmi3GetNumberOfEventIndicators(instance: *mut c_void, n: *mut 
 
 /// 12 states in model exchange (η, ν), none otherwise.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3GetNumberOfContinuousStates(instance: *mut c_void, n: *mut usize) -> Status {
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: *mut c_void,
+    n: *mut usize,
+) -> Status {
     with(instance, "fmi3GetNumberOfContinuousStates", |i| {
         // SAFETY: FMI passes a writable pointer (null is skipped).
         unsafe { put(n, i.continuous_states()) };
@@ -720,7 +736,7 @@ pub extern "C" fn fmi3GetNumberOfContinuousStates(instance: *mut c_void, n: *mut
 
 /// Step mode needs no action (no event mode in co-simulation).
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Status {
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Status {
     with(instance, "fmi3EnterStepMode", |_| Ok(OK))
 }
 
@@ -728,7 +744,7 @@ pub extern "C" fn fmi3EnterStepMode(instance: *mut c_void) -> Status {
 /// closed loop). A run that ends (diverged, left its envelope, reached t_final) sets
 /// `terminateSimulation` and says why through the logger.
 #[unsafe(no_mangle)]
-pub extern "C" fn fmi3DoStep(
+pub unsafe extern "C" fn fmi3DoStep(
     instance: *mut c_void,
     t: f64,
     step: f64,

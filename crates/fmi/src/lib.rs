@@ -19,7 +19,7 @@
 #![warn(missing_docs)]
 
 pub mod description;
-mod ffi;
+pub mod ffi;
 mod instance;
 pub mod package;
 pub mod variables;

@@ -61,10 +61,27 @@ pub fn parse_token(token: &str) -> Option<(FmuKind, &str)> {
 
 /// The scenario of the resources' texts (as the library loads it).
 pub fn load_resources(scenario_text: &str, vehicle_text: &str) -> Result<Scenario> {
-    let src = TomlSource::new(format!("resources/{SCENARIO_RESOURCE}"), scenario_text);
-    let vehicle = TomlSource::new(format!("resources/{VEHICLE_RESOURCE}"), vehicle_text);
-    let file = auvdive_sim::toml_input::parse_toml(&src)?;
-    Scenario::from_file_with_vehicle(&src, Path::new("."), file, Some(&vehicle))
+    Scenario::from_texts(
+        &TomlSource::new(format!("resources/{SCENARIO_RESOURCE}"), scenario_text),
+        &TomlSource::new(format!("resources/{VEHICLE_RESOURCE}"), vehicle_text),
+    )
+}
+
+/// Write `resources/` of a `kind` FMU of `scenario` into `dir` and return the instantiation
+/// token (for tools that load the library without the zip, such as the step-cost example).
+pub fn write_resources(scenario: &Scenario, kind: FmuKind, dir: &Path) -> Result<String> {
+    let (scenario_text, vehicle_text) = scenario.to_texts()?;
+    for (name, text) in [
+        (SCENARIO_RESOURCE, &scenario_text),
+        (VEHICLE_RESOURCE, &vehicle_text),
+    ] {
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|e| Error::io(&path, e))?;
+    }
+    Ok(token(
+        kind,
+        &load_resources(&scenario_text, &vehicle_text)?.hash,
+    ))
 }
 
 fn refuse(scenario: &Scenario, key: &str, value: &str, message: &str) -> Error {
@@ -108,26 +125,8 @@ fn check_kind(scenario: &Scenario, kind: FmuKind) -> Result<()> {
 /// (`libauvdive_fmi.so` of this build). Nothing is left at `out` on failure.
 pub fn write_fmu(scenario: &Scenario, kind: FmuKind, library: &Path, out: &Path) -> Result<()> {
     check_kind(scenario, kind)?;
-    let encode = |what: &str, e: toml::ser::Error| {
-        refuse(
-            scenario,
-            what,
-            "{..}",
-            &format!("cannot be encoded as TOML: {e}"),
-        )
-    };
-    let vehicle_text = toml::to_string(&scenario.vehicle.file).map_err(|e| encode("vehicle", e))?;
-    let scenario_text = toml::to_string(&scenario.file).map_err(|e| encode("scenario", e))?;
-    // The library loads the resources, not the original files: they must mean the same.
+    let (scenario_text, vehicle_text) = scenario.to_texts()?;
     let inside = load_resources(&scenario_text, &vehicle_text)?;
-    if inside.file != scenario.file || inside.vehicle.file != scenario.vehicle.file {
-        return Err(refuse(
-            scenario,
-            "scenario",
-            "{..}",
-            "does not read back the same from the FMU's resources (a bug: please report it)",
-        ));
-    }
     let vars = variables(kind, &inside);
     let mut names = HashSet::new();
     if let Some(v) = vars.iter().find(|v| !names.insert(v.name.as_str())) {

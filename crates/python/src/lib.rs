@@ -155,6 +155,34 @@ fn from_text(name: &str, text: String) -> auvdive_sim::Result<Scenario> {
     Scenario::from_source(&src, Path::new("."))
 }
 
+/// What pickling keeps of a scenario: its two texts (every default written out), its source
+/// and its hash.
+type ScenarioState = (String, String, String, String);
+
+fn scenario_state(s: &Scenario) -> PyResult<ScenarioState> {
+    let (scenario, vehicle) = s.to_texts().map_err(py_err)?;
+    Ok((scenario, vehicle, s.source.clone(), s.hash.clone()))
+}
+
+/// The scenario of a [`ScenarioState`]; it keeps the hash of the scenario as first given.
+fn scenario_from_state(state: ScenarioState) -> PyResult<Scenario> {
+    let (scenario, vehicle, source, hash) = state;
+    let vehicle = TomlSource::new(format!("{source} (its vehicle)"), vehicle);
+    let mut s =
+        Scenario::from_texts(&TomlSource::new(source, scenario), &vehicle).map_err(py_err)?;
+    s.hash = hash;
+    Ok(s)
+}
+
+/// `__reduce__` of a class rebuilt by its `_from_state` static method.
+fn reduce_with<'py, T: pyo3::PyTypeInfo>(
+    py: Python<'py>,
+    state: impl IntoPyObject<'py>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let ctor = py.get_type::<T>().getattr("_from_state")?;
+    (ctor, (state,)).into_pyobject(py)
+}
+
 /// A scenario from a `Scenario`, a path (str or os.PathLike), a built-in name, TOML text or a
 /// dict.
 fn scenario_arg(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Arc<Scenario>> {
@@ -212,6 +240,20 @@ impl PyScenario {
         })
     }
 
+    /// Rebuild from what pickling stores.
+    #[staticmethod]
+    fn _from_state(state: ScenarioState) -> PyResult<Self> {
+        Ok(Self {
+            inner: Arc::new(scenario_from_state(state)?),
+        })
+    }
+
+    /// Pickles as the validated scenario's texts (every default written out), its source and
+    /// its hash: the unpickled scenario runs the same, wherever its files are.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        reduce_with::<Self>(py, scenario_state(&self.inner)?)
+    }
+
     /// The scenario's name.
     #[getter]
     fn name(&self) -> &str {
@@ -222,6 +264,13 @@ impl PyScenario {
     #[getter]
     fn source(&self) -> &str {
         &self.inner.source
+    }
+
+    /// SHA-256 (hex) of the scenario text and its vehicle text, as summary.json's
+    /// `scenario_hash`; a pickled scenario keeps it.
+    #[getter]
+    fn hash(&self) -> &str {
+        &self.inner.hash
     }
 
     /// Plant step h [s].
@@ -276,7 +325,7 @@ impl PyScenario {
 
     /// A fresh copy of the scenario's controller.
     fn controller(&self) -> PyController {
-        PyController::from_any(self.inner.controller.clone())
+        PyController::of_scenario(Arc::clone(&self.inner))
     }
 
     /// The scenario's plant (vehicle, plant form and environment).
@@ -546,20 +595,27 @@ fn wrap_sections(
 #[pyclass(module = "auvdive._auvdive", name = "Controller")]
 #[derive(Debug, Clone)]
 struct PyController {
+    /// The scenario whose controller this is (what pickling stores).
+    scenario: Arc<Scenario>,
     template: AnyController,
     c: AnyController,
     diagnostics: Vec<f64>,
     health: Health,
+    /// Stepped since construction or the last reset (its state is then not picklable).
+    stepped: bool,
 }
 
 impl PyController {
-    fn from_any(c: AnyController) -> Self {
+    fn of_scenario(scenario: Arc<Scenario>) -> Self {
+        let c = scenario.controller.clone();
         let n = c.diagnostic_names().len();
         Self {
+            scenario,
             template: c.clone(),
             c,
             diagnostics: vec![0.0; n],
             health: Health::Ok,
+            stepped: false,
         }
     }
 }
@@ -586,7 +642,28 @@ impl PyController {
         }
         let text = wrap_sections("python-controller", Some(t), None, None)?;
         let s = from_text("<auvdive.Controller>", text).map_err(py_err)?;
-        Ok(Self::from_any(s.controller))
+        Ok(Self::of_scenario(Arc::new(s)))
+    }
+
+    /// Rebuild from what pickling stores.
+    #[staticmethod]
+    fn _from_state(state: ScenarioState) -> PyResult<Self> {
+        Ok(Self::of_scenario(Arc::new(scenario_from_state(state)?)))
+    }
+
+    /// Pickles as its configuration (kind, gains, options), before it has stepped or after
+    /// `reset()`. A controller that has stepped holds adaptive state (weights, estimates,
+    /// filters) that is not serialisable: pickling it raises instead of silently resetting it;
+    /// `copy.deepcopy` keeps that state in-process.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        if self.stepped {
+            return Err(PyTypeError::new_err(
+                "a Controller that has stepped cannot be pickled: its adaptive state (weights, \
+                 estimates, filters) is not serialisable; pickle it before stepping or after \
+                 reset(), or copy.deepcopy it in-process",
+            ));
+        }
+        reduce_with::<Self>(py, scenario_state(&self.scenario)?)
     }
 
     /// One control period of `dt` [s]. `measurement`: (t, eta[6], nu[6]) or a dict with those
@@ -603,6 +680,7 @@ impl PyController {
         let r = self::reference(reference)?;
         let (cmd, health) = self.c.step(&m, &r, dt, &mut self.diagnostics);
         self.health = health;
+        self.stepped = true;
         Ok((cmd.delta_s, cmd.delta_r, cmd.n))
     }
 
@@ -611,6 +689,7 @@ impl PyController {
         self.c = self.template.clone();
         self.diagnostics.iter_mut().for_each(|d| *d = 0.0);
         self.health = Health::Ok;
+        self.stepped = false;
     }
 
     /// The controller's kind.
@@ -727,6 +806,19 @@ impl PyVehicle {
         Ok(Self {
             scenario: Arc::new(s),
         })
+    }
+
+    /// Rebuild from what pickling stores.
+    #[staticmethod]
+    fn _from_state(state: ScenarioState) -> PyResult<Self> {
+        Ok(Self {
+            scenario: Arc::new(scenario_from_state(state)?),
+        })
+    }
+
+    /// Pickles as its vehicle and options, written out in full.
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        reduce_with::<Self>(py, scenario_state(&self.scenario)?)
     }
 
     /// The vehicle's name.

@@ -35,6 +35,11 @@ class Scenario:
     @property
     def source(self) -> str: ...
     @property
+    def hash(self) -> str:
+        """SHA-256 of the scenario and vehicle texts (summary.json's scenario_hash)."""
+    def __reduce__(self) -> Any:
+        """Pickles as the validated texts: the copy runs the same without the files."""
+    @property
     def h(self) -> float:
         """Plant step [s]."""
     @property
@@ -87,6 +92,8 @@ class Controller:
     ) -> Tuple[float, float, float]:
         """One control period; returns (delta_s [rad], delta_r [rad], n [rpm])."""
     def reset(self) -> None: ...
+    def __reduce__(self) -> Any:
+        """Pickles its configuration; raises TypeError once it has stepped (until reset())."""
     @property
     def kind(self) -> str: ...
     @property

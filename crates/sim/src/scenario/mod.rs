@@ -3,6 +3,7 @@
 pub mod controllers;
 pub mod file;
 mod overrides;
+mod texts;
 mod trim;
 
 pub use overrides::Override;
@@ -186,6 +187,9 @@ pub struct Scenario {
     pub hash: String,
     /// The vehicle after the scenario's overrides.
     pub vehicle: Vehicle,
+    /// The vehicle file's text as read, before the scenario's overrides (what
+    /// [`Self::to_texts`] carries, so the overrides apply once when it is read back).
+    pub vehicle_text: String,
     /// The plant.
     pub plant: AnyPlant,
     /// Initial state.
@@ -362,6 +366,7 @@ impl Scenario {
             source: src.name.clone(),
             hash,
             vehicle,
+            vehicle_text,
             plant,
             initial,
             controller,
