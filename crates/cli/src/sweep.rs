@@ -3,16 +3,15 @@
 
 use auvdive_plot::{Figure, HeatMap, Histogram, Panel, Series, SeriesStyle};
 use auvdive_sim::output::{prepare_dir, write_atomic};
-use auvdive_sim::sweep::aggregate::{Aggregate, aggregate};
-use auvdive_sim::sweep::distribution::Distribution;
+use auvdive_sim::sweep::aggregate::Aggregate;
 use auvdive_sim::sweep::label::axis_title;
 use auvdive_sim::sweep::plan::Plan;
 use auvdive_sim::sweep::row::{RunResult, run_line, runs_header};
 use auvdive_sim::sweep::runner::run_sweep;
-use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
-use auvdive_sim::sweep::store::{self, RUNS_CSV, SUMMARY, Shard};
+use auvdive_sim::sweep::sensitivity::Sensitivity;
+use auvdive_sim::sweep::store::{self, RUNS_CSV, Shard};
+use auvdive_sim::sweep::summary::{Timing, summarize, write_summary};
 use auvdive_sim::sweep::{Keep, RunConfig};
-use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// `--keep-timeseries`.
@@ -65,108 +64,6 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
 fn fail(e: &auvdive_sim::Error) -> i32 {
     eprintln!("error: {e}");
     e.exit_code()
-}
-
-#[derive(Debug, Serialize)]
-struct AxisInfo<'a> {
-    key: &'a str,
-    values: &'a auvdive_sim::sweep::plan::AxisValues,
-}
-
-#[derive(Debug, Serialize)]
-struct DispersionInfo {
-    key: String,
-    distribution: String,
-}
-
-#[derive(Debug, Serialize)]
-struct Timing {
-    /// Wall time of this invocation [s] (of the runs it did, when resumed).
-    wall_time_s: Option<f64>,
-    /// Runs done by this invocation.
-    runs_timed: Option<u64>,
-    runs_per_second: Option<f64>,
-    threads: Option<usize>,
-    /// Shard directories merged.
-    merged_shards: Option<usize>,
-}
-
-#[derive(Debug, Serialize)]
-struct Summary<'a> {
-    sweep: &'a str,
-    description: &'a str,
-    base_scenario: &'a str,
-    auvdive_version: &'static str,
-    seed: u64,
-    runs_in_sweep: u64,
-    runs_per_point: u64,
-    shard: String,
-    grid: Vec<AxisInfo<'a>>,
-    dispersions: Vec<DispersionInfo>,
-    #[serde(flatten)]
-    aggregate: &'a Aggregate,
-    timing: Timing,
-    /// Appended after `timing`: the keys before it keep their order.
-    sensitivity: &'a Sensitivity,
-}
-
-fn describe(d: &Distribution) -> String {
-    match d {
-        Distribution::Uniform { lo, hi } => format!("uniform [{lo}, {hi})"),
-        Distribution::Relative { base, frac } => {
-            format!("uniform within +-{} % of {base}", frac * 100.0)
-        }
-        Distribution::Normal { mean, std } => format!("normal mean {mean} std {std}"),
-        Distribution::Horizontal { lo, hi } => {
-            format!("horizontal vector, speed uniform [{lo}, {hi}) m/s, direction uniform")
-        }
-        Distribution::Choice(options) => format!(
-            "one of {} options, equally likely (numbers written {{ uniform = [lo, hi] }} drawn)",
-            options.len()
-        ),
-    }
-}
-
-fn write_summary(
-    dir: &Path,
-    plan: &Plan,
-    shard: Shard,
-    agg: &Aggregate,
-    timing: Timing,
-    sens: &Sensitivity,
-) -> Result<(), auvdive_sim::Error> {
-    let s = Summary {
-        sweep: &plan.name,
-        description: &plan.description,
-        base_scenario: plan.base.name(),
-        auvdive_version: env!("CARGO_PKG_VERSION"),
-        seed: plan.seed,
-        runs_in_sweep: plan.total,
-        runs_per_point: plan.runs_per_point,
-        shard: shard.to_string(),
-        grid: plan
-            .axes
-            .iter()
-            .map(|a| AxisInfo {
-                key: &a.key.full,
-                values: &a.values,
-            })
-            .collect(),
-        dispersions: plan
-            .draws
-            .iter()
-            .map(|d| DispersionInfo {
-                key: d.key.full.clone(),
-                distribution: describe(&d.dist),
-            })
-            .collect(),
-        aggregate: agg,
-        timing,
-        sensitivity: sens,
-    };
-    let mut json = serde_json::to_vec_pretty(&s).unwrap_or_default();
-    json.push(b'\n');
-    write_atomic(&dir.join(SUMMARY), &json)
 }
 
 /// Numeric, strictly increasing axis values, else their indices (and whether they are).
@@ -510,10 +407,8 @@ pub fn sweep(a: SweepArgs) -> i32 {
         );
         return 0;
     }
-    let (agg, sens) = match aggregate(&dir, &plan)
-        .and_then(|a| Ok((sensitivity(&dir, &plan, a.outcomes.completed)?, a)))
-    {
-        Ok((s, a)) => (a, s),
+    let (agg, sens) = match summarize(&dir, &plan) {
+        Ok(r) => r,
         Err(e) => return fail(&e),
     };
     let timing = Timing {
@@ -553,10 +448,8 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         Ok(p) => p,
         Err(e) => return fail(&e),
     };
-    let (agg, sens) = match aggregate(&out, &plan)
-        .and_then(|a| Ok((sensitivity(&out, &plan, a.outcomes.completed)?, a)))
-    {
-        Ok((s, a)) => (a, s),
+    let (agg, sens) = match summarize(&out, &plan) {
+        Ok(r) => r,
         Err(e) => return fail(&e),
     };
     let timing = Timing {

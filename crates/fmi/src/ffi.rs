@@ -1,4 +1,4 @@
-//! The FMI 3.0 C functions. Each checks its pointers, calls [`Instance`] inside
+//! The FMI 3.0 C functions. Each checks its pointers, calls the safe `Instance` inside
 //! `catch_unwind` (a panic becomes `fmi3Fatal`, never an unwind into the importing tool) and
 //! reports every refusal through the importer's logger, naming the function and the value.
 //!

@@ -385,34 +385,37 @@ impl Instance {
     /// fmi3SetFloat64 of one variable: an input, or a parameter (validated like the file:
     /// a refused value leaves the parameter as it was).
     pub fn set(&mut self, vr: u32, value: f64) -> Result<(), Refusal> {
-        let v = self.variable(vr)?.clone();
+        let v = self.variable(vr)?;
         if !value.is_finite() {
             return Err(format!("{} = {value}: must be finite", v.name));
         }
         if v.ty != Type::Float64 && value.fract() != 0.0 {
             return Err(format!("{} = {value}: must be a whole number", v.name));
         }
-        let i = &mut self.inputs;
-        if set_reference(&mut i.reference, &v.slot, value) {
-            return self.input_allowed(&v);
+        if let Slot::Parameter(key) = &v.slot {
+            let key = key.clone();
+            return self.set_parameter(&key, value);
         }
-        match v.slot {
-            Slot::Parameter(ref key) => return self.set_parameter(key, value),
-            Slot::Eta(k) if self.kind == FmuKind::Controller => i.m.eta[k] = value,
-            Slot::Nu(k) if self.kind == FmuKind::Controller => i.m.nu[k] = value,
-            Slot::SurgeThroughWater => i.m.u_r = value,
-            Slot::Current(k) => i.current[k] = value,
-            Slot::SternCommand if self.kind == FmuKind::Vehicle => i.command.delta_s = value,
-            Slot::RudderCommand if self.kind == FmuKind::Vehicle => i.command.delta_r = value,
-            Slot::PropellerCommand if self.kind == FmuKind::Vehicle => i.command.n = value,
-            _ => return Err(format!("{} is not an input or a parameter", v.name)),
-        }
-        self.input_allowed(&v)
-    }
-
-    fn input_allowed(&self, v: &Variable) -> Result<(), Refusal> {
         if self.mode == Mode::Terminated {
             return Err(format!("{} set after fmi3Terminate", v.name));
+        }
+        // Borrowed apart: the table is read while the inputs change (no copy per call).
+        let Self {
+            vars, inputs: i, kind, ..
+        } = self;
+        let v = &vars[vr as usize];
+        if set_reference(&mut i.reference, &v.slot, value) {
+            return Ok(());
+        }
+        match v.slot {
+            Slot::Eta(k) if *kind == FmuKind::Controller => i.m.eta[k] = value,
+            Slot::Nu(k) if *kind == FmuKind::Controller => i.m.nu[k] = value,
+            Slot::SurgeThroughWater => i.m.u_r = value,
+            Slot::Current(k) => i.current[k] = value,
+            Slot::SternCommand if *kind == FmuKind::Vehicle => i.command.delta_s = value,
+            Slot::RudderCommand if *kind == FmuKind::Vehicle => i.command.delta_r = value,
+            Slot::PropellerCommand if *kind == FmuKind::Vehicle => i.command.n = value,
+            _ => return Err(format!("{} is not an input or a parameter", v.name)),
         }
         Ok(())
     }

@@ -8,6 +8,7 @@ use auvdive_sim::sweep::Plan;
 use auvdive_sim::sweep::row::{errors_header, runs_header};
 use auvdive_sim::sweep::runner::execute;
 use auvdive_sim::sweep::store::{self, ERRORS_CSV, Prepared, RUNS_CSV, Shard};
+use auvdive_sim::sweep::summary::{Timing, summarize, write_summary};
 use auvdive_sim::toml_input::TomlSource;
 use pyo3::exceptions::{PyIndexError, PyValueError};
 use pyo3::prelude::*;
@@ -144,6 +145,9 @@ pub struct PySweepWriter {
     /// The open files and the lock; `None` once finished or closed.
     prepared: Option<Prepared>,
     next: u64,
+    /// Runs already there when the writer opened, and when (for summary.json's timing).
+    first: u64,
+    started: std::time::Instant,
 }
 
 #[pymethods]
@@ -159,6 +163,8 @@ impl PySweepWriter {
             plan: Arc::clone(&plan.plan),
             dir: out,
             next: prepared.done,
+            first: prepared.done,
+            started: std::time::Instant::now(),
             prepared: Some(prepared),
         })
     }
@@ -200,8 +206,11 @@ impl PySweepWriter {
         Ok(())
     }
 
-    /// End the sweep: every run must be written; writes the manifest and releases the lock.
-    fn finish(&mut self) -> PyResult<()> {
+    /// End the sweep: every run must be written. Writes summary.json as `auvdive sweep` does
+    /// (aggregate, sensitivity, and the timing of the runs this writer wrote; `threads`: the
+    /// workers' threads, when known), then the manifest, and releases the lock.
+    #[pyo3(signature = (threads = None))]
+    fn finish(&mut self, threads: Option<usize>) -> PyResult<()> {
         if self.next != self.plan.total {
             return Err(PyValueError::new_err(format!(
                 "finish: {} of {} runs written (the directory stays marked incomplete; resume \
@@ -209,9 +218,21 @@ impl PySweepWriter {
                 self.next, self.plan.total
             )));
         }
-        if let Some(p) = self.prepared.take() {
-            p.lock.finish().map_err(py_err)?;
-        }
+        let Some(p) = self.prepared.take() else {
+            return Ok(());
+        };
+        let wall = self.started.elapsed().as_secs_f64();
+        let ran = self.next - self.first;
+        let timing = Timing {
+            wall_time_s: Some(wall),
+            runs_timed: Some(ran),
+            runs_per_second: Some(ran as f64 / wall.max(1e-9)),
+            threads,
+            merged_shards: None,
+        };
+        let (agg, sens) = summarize(&self.dir, &self.plan).map_err(py_err)?;
+        write_summary(&self.dir, &self.plan, Shard::ALL, &agg, timing, &sens).map_err(py_err)?;
+        p.lock.finish().map_err(py_err)?;
         Ok(())
     }
 

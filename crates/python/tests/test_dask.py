@@ -7,6 +7,7 @@ distributed is installed by `.ci/run`, which sets AUVDIVE_REQUIRE_DASK=1: missin
 from __future__ import annotations
 
 import os
+import json
 import pickle
 import signal
 import subprocess
@@ -87,6 +88,12 @@ def test_dask_sweep_is_byte_identical_to_the_cli(tmp_path: Path, cli: Path) -> N
     assert (out / "runs.csv").read_bytes() == expected
     assert (out / "depth_error.csv").read_bytes() == (tmp_path / "cli" / "depth_error.csv").read_bytes()
     assert (out / "manifest.json").exists() and not (out / ".auvdive-incomplete").exists()
+    # summary.json as the CLI's, but for how the runs were timed.
+    ours = json.loads((out / "summary.json").read_text())
+    theirs = json.loads((tmp_path / "cli" / "summary.json").read_text())
+    assert ours.pop("timing")["threads"] == 2 and ours["outcomes"]["completed"] > 0
+    theirs.pop("timing")
+    assert ours == theirs
     # The CLI reads it as a finished sweep.
     p = subprocess.run([str(cli), "report", str(out)], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr

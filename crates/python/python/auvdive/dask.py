@@ -2,10 +2,11 @@
 
 The runs are mapped in chunks over a ``distributed.Client``; this process writes their lines in
 run order into the same result directory ``auvdive sweep`` writes (inputs, ``shard.json``,
-``runs.csv``, ``depth_error.csv``, the lock, the incomplete mark and the manifest), so
-``runs.csv`` is byte-identical to the single-machine sweep whatever the number of workers.
-``summary.json`` and the plots are not written here: ``auvdive report DIR`` renders the
-directory, and ``auvdive.sweep`` or the CLI give the summary.
+``runs.csv``, ``depth_error.csv``, ``summary.json``, the lock, the incomplete mark and the
+manifest), so ``runs.csv`` is byte-identical to the single-machine sweep whatever the number of
+workers, and ``summary.json`` differs only in its timing. The PNG/SVG plots are not drawn here
+(the plotting crate is not part of the Python package): ``auvdive report DIR`` renders the
+directory as an interactive page.
 
 ``distributed`` is an optional dependency (``pip install "dask[distributed]"``), imported by the
 caller that makes the client; this module imports nothing of it.
@@ -63,7 +64,7 @@ def sweep(
                 writer.append(s + k, run, errors)
             if progress is not None:
                 progress(writer.done, total)
-        writer.finish()
+        writer.finish(threads=sum(client.nthreads().values()))
     finally:
         writer.close()
     return plan

@@ -19,6 +19,7 @@ pub mod row;
 pub mod runner;
 pub mod sensitivity;
 pub mod store;
+pub mod summary;
 
 pub use plan::Plan;
 pub use runner::{Keep, RunConfig, RunStats};
