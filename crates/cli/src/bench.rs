@@ -52,14 +52,8 @@ fn print_rate(label: &str, s: &Scenario, repeat: u32) {
 }
 
 /// Run the benchmark; returns the exit code.
-pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
-    let scenario = match crate::load_scenario(arg, &[]) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+pub fn bench(arg: Option<&str>, repeat: u32) -> Result<i32, auvdive_sim::Error> {
+    let scenario = crate::load_scenario(arg, &[])?;
     let plant = &scenario.plant;
     let env = &scenario.environment;
     let mut x = scenario.initial;
@@ -112,5 +106,5 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> i32 {
             print_rate("pvs-remus100-depth, RK4 h = 0.01 s", &rk, repeat);
         }
     }
-    0
+    Ok(0)
 }

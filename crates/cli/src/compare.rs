@@ -132,14 +132,8 @@ pub fn compare(
     out: Option<PathBuf>,
     force: bool,
     html: bool,
-) -> i32 {
-    let scenario = match crate::load_scenario(Some(arg), sets) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+) -> Result<i32, auvdive_sim::Error> {
+    let scenario = crate::load_scenario(Some(arg), sets)?;
     let kinds: Vec<&str> = controllers
         .split(',')
         .map(str::trim)
@@ -156,15 +150,13 @@ pub fn compare(
                     .join("; ");
                 built.push((k.to_string(), form, c));
             }
-            Err(e) => {
-                eprintln!("error: {e}");
-                return e.exit_code();
-            }
+            Err(e) => return Err(e),
         }
     }
     if built.is_empty() {
-        eprintln!("error: --controllers names no controller");
-        return 2;
+        return Err(auvdive_sim::Error::usage(
+            "--controllers names no controller",
+        ));
     }
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scenario.name())));
@@ -173,13 +165,7 @@ pub fn compare(
         files.push(crate::report::REPORT_FILE);
     }
     // Held until the results are complete: another writer into `dir` would mix them.
-    let lock = match prepare_dir(&dir, &files, force) {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+    let lock = prepare_dir(&dir, &files, force)?;
     let mut entries = Vec::new();
     for (kind, form, c) in built {
         eprintln!("running {} with {kind} ...", scenario.name());
@@ -336,21 +322,17 @@ pub fn compare(
         );
     }
     if let Some(e) = results.into_iter().find_map(Result::err) {
-        eprintln!("error: {e}");
-        return e.exit_code();
+        return Err(e);
     }
     // From the files just written, so the page shows exactly what `auvdive report` would.
-    if let Err(e) = crate::report::finish_results(&dir, lock, html) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    crate::report::finish_results(&dir, lock, html)?;
     println!("{md}");
     println!("wrote {}", dir.display());
-    if entries.iter().all(|e| e.outcome == "completed") {
+    Ok(if entries.iter().all(|e| e.outcome == "completed") {
         0
     } else {
         3
-    }
+    })
 }
 
 /// The integral criteria of every controller and, for a step reference, its step response

@@ -227,7 +227,9 @@ pub fn load_scenario(arg: Option<&str>, sets: &[String]) -> Result<Scenario, auv
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let code = match cli.command {
+    // Every command returns its exit code (0, or 3 for a run that diverged) or the error that
+    // stopped it; the error is printed here, once.
+    let result = match cli.command {
         Command::Run {
             scenario,
             out,
@@ -240,10 +242,9 @@ fn main() -> ExitCode {
             (Some(dir), Some(i)) => sweep::replay(&dir, i, out, force),
             (None, None) => run::run(scenario.as_deref(), &set, out, force, html),
             // clap's `requires` between the two is not enforced both ways: say it here.
-            _ => {
-                eprintln!("error: --run I and --from-sweep DIR go together (replay run I of DIR)");
-                2
-            }
+            _ => Err(auvdive_sim::Error::usage(
+                "--run I and --from-sweep DIR go together (replay run I of DIR)",
+            )),
         },
         Command::Report { dir } => report::report(&dir),
         Command::Sweep(args) => sweep::sweep(args),
@@ -260,7 +261,7 @@ fn main() -> ExitCode {
         Command::Check { scenarios, set } => check(&scenarios, &set),
         Command::List => {
             list();
-            0
+            Ok(0)
         }
         Command::Soak(args) => soak::soak(args),
         Command::Trim { scenario, trim } => trim::trim(&scenario, trim.request()),
@@ -280,10 +281,15 @@ fn main() -> ExitCode {
             set,
         } => fmu::fmu(&scenario, &what, &set, out, force, library),
     };
+    let code = result.unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        e.exit_code()
+    });
     ExitCode::from(code as u8)
 }
 
-fn check(paths: &[String], sets: &[String]) -> i32 {
+/// Checks every file and reports each bad one (so its errors are printed here, not by `main`).
+fn check(paths: &[String], sets: &[String]) -> Result<i32, auvdive_sim::Error> {
     let mut code = 0;
     for p in paths {
         match load_scenario(Some(p), sets) {
@@ -300,7 +306,7 @@ fn check(paths: &[String], sets: &[String]) -> i32 {
             }
         }
     }
-    code
+    Ok(code)
 }
 
 fn list() {

@@ -267,32 +267,20 @@ fn presets_table(base: &Scenario) -> String {
     md
 }
 
-fn err(e: auvdive_sim::Error) -> i32 {
-    eprintln!("error: {e}");
-    e.exit_code()
-}
-
 /// `auvdive reproduce`; returns the exit code.
-pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
+pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> Result<i32, auvdive_sim::Error> {
     let dir = out.unwrap_or_else(|| PathBuf::from("out/paper-reproduction"));
-    let scenarios = match ["paper", "paper-6dof-level", "paper-6dof-on-reference"]
+    let scenarios = ["paper", "paper-6dof-level", "paper-6dof-on-reference"]
         .iter()
         .map(|n| builtin(n))
-        .collect::<Result<Vec<_>, _>>()
-    {
-        Ok(s) => s,
-        Err(e) => return err(e),
-    };
+        .collect::<Result<Vec<_>, _>>()?;
     let mut all_files: Vec<&str> = FILES.to_vec();
     all_files.extend(RESULT_FILES);
     if html {
         all_files.push(crate::report::REPORT_FILE);
     }
     // Held until the results are complete: another writer into `dir` would mix them.
-    let lock = match prepare_dir(&dir, &all_files, force) {
-        Ok(l) => l,
-        Err(e) => return err(e),
-    };
+    let lock = prepare_dir(&dir, &all_files, force)?;
     let paper = &scenarios[0];
     eprintln!(
         "reproducing Li, Lee & Jun (2004), sec. 4.2: {} ...",
@@ -329,7 +317,7 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
         paper_figures(&dir, &s, g.as_ref(), &series, &weights, basis.as_ref()),
     ];
     if let Some(e) = steps.into_iter().find_map(Result::err) {
-        return err(e);
+        return Err(e);
     }
     let mut md = format!(
         "# Reproduction of Li, Lee & Jun (2004), sec. 4.2\n\nProduced by `auvdive reproduce` (auvdive {}). Scenario `scenarios/paper.toml`: {}\n\nThe paper simulates KRISO's ASUM AUV but publishes none of its coefficients; these runs use the same equations (40)-(43) on the REMUS 100 of Prestero (2001), the published vehicle of the same class. docs/paper-reproduction.md lists what the paper gives, what it leaves open and what auvdive chose.\n\n",
@@ -374,16 +362,9 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
     );
     for s6 in &scenarios[1..] {
         let sub = dir.join(s6.name());
-        let sub_lock = match prepare_dir(&sub, RESULT_FILES, true) {
-            Ok(l) => l,
-            Err(e) => return err(e),
-        };
+        let sub_lock = prepare_dir(&sub, RESULT_FILES, true)?;
         let (series, m, rep, wall) = simulate(s6);
-        if let Err(e) =
-            write_results(&sub, s6, &series, m, &rep, wall).and_then(|()| sub_lock.finish())
-        {
-            return err(e);
-        }
+        write_results(&sub, s6, &series, m, &rep, wall).and_then(|()| sub_lock.finish())?;
         let why = match &rep.outcome {
             Outcome::Completed => "it tracks".to_owned(),
             _ => format!(
@@ -403,22 +384,17 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> i32 {
     }
     eprintln!("comparing basis presets and derivative modes (6 runs) ...");
     let table = presets_table(paper);
-    if let Err(e) = write_atomic(&dir.join("presets.md"), table.as_bytes()) {
-        return err(e);
-    }
+    write_atomic(&dir.join("presets.md"), table.as_bytes())?;
     let _ = write!(
         md,
         "\n## Basis presets and derivative modes on the paper scenario\n\n{table}\n`paper` keeps exactly the printed terms; `complete` adds every known term the paper drops (docs/nn-backstepping.md).\n"
     );
-    if let Err(e) = write_atomic(&dir.join("report.md"), md.as_bytes())
-        .and_then(|()| crate::report::finish_results(&dir, lock, html))
-    {
-        return err(e);
-    }
+    write_atomic(&dir.join("report.md"), md.as_bytes())
+        .and_then(|()| crate::report::finish_results(&dir, lock, html))?;
     println!("{md}");
     println!("wrote {}", dir.display());
-    match report.outcome {
+    Ok(match report.outcome {
         Outcome::Completed => 0,
         _ => 3,
-    }
+    })
 }

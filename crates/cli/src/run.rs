@@ -183,27 +183,15 @@ pub fn run(
     out: Option<PathBuf>,
     force: bool,
     html: bool,
-) -> i32 {
-    let scenario = match crate::load_scenario(arg, sets) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+) -> Result<i32, auvdive_sim::Error> {
+    let scenario = crate::load_scenario(arg, sets)?;
     let dir = out.unwrap_or_else(|| PathBuf::from("out").join(scenario.name()));
     let mut files = RESULT_FILES.to_vec();
     if html {
         files.push(crate::report::REPORT_FILE);
     }
     // Held until the results are complete: another writer into `dir` would mix them.
-    let lock = match prepare_dir(&dir, &files, force) {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+    let lock = prepare_dir(&dir, &files, force)?;
     eprintln!(
         "running {} ({} s, h = {} s, Ts = {} s, {} on {})",
         scenario.name(),
@@ -214,14 +202,8 @@ pub fn run(
         scenario.vehicle.name
     );
     let (series, metrics, report, wall) = simulate(&scenario);
-    if let Err(e) = write_results(&dir, &scenario, &series, metrics, &report, wall) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
-    if let Err(e) = crate::report::finish_results(&dir, lock, html) {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    write_results(&dir, &scenario, &series, metrics, &report, wall)?;
+    crate::report::finish_results(&dir, lock, html)?;
     println!("outcome: {}", report.outcome.describe());
     if let Some((t, what)) = &report.events.infeasible {
         println!("{what} (t = {t:.2} s); summary.json says feasible: false");
@@ -233,8 +215,8 @@ pub fn run(
         series.rows(),
         wall
     );
-    match report.outcome {
+    Ok(match report.outcome {
         Outcome::Completed => 0,
         _ => 3,
-    }
+    })
 }

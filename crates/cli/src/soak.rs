@@ -128,23 +128,16 @@ fn values(e: Option<[f64; 5]>) -> String {
 }
 
 /// `auvdive soak`; returns the exit code.
-pub fn soak(args: SoakArgs) -> i32 {
-    let mut scenario = match crate::load_scenario(Some(&args.scenario), &[]) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+pub fn soak(args: SoakArgs) -> Result<i32, auvdive_sim::Error> {
+    let mut scenario = crate::load_scenario(Some(&args.scenario), &[])?;
     let h = scenario.settings.h;
     let t_final = args.hours * 3600.0;
     let steps = (t_final / h).round();
     if !(args.hours.is_finite() && args.hours > 0.0 && (1.0..=1e10).contains(&steps)) {
-        eprintln!(
-            "error: --hours {}: must be finite and > 0, and at most 1e10 steps of h = {h} s",
+        return Err(auvdive_sim::Error::usage(format!(
+            "--hours {}: must be finite and > 0, and at most 1e10 steps of h = {h} s",
             args.hours
-        );
-        return 2;
+        )));
     }
     scenario.settings.t_final = t_final;
     scenario.settings.steps = steps as u64;
@@ -230,11 +223,11 @@ pub fn soak(args: SoakArgs) -> i32 {
             _ => String::new(),
         }
     );
-    if obs.non_finite > 0 {
+    Ok(if obs.non_finite > 0 {
         1
     } else if report.outcome != Outcome::Completed {
         3
     } else {
         0
-    }
+    })
 }

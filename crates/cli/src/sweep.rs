@@ -61,11 +61,6 @@ fn parse_shard(s: &str) -> Result<Shard, String> {
     Shard::parse(s)
 }
 
-fn fail(e: &auvdive_sim::Error) -> i32 {
-    eprintln!("error: {e}");
-    e.exit_code()
-}
-
 /// Numeric, strictly increasing axis values, else their indices (and whether they are).
 fn axis_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, bool) {
     let nums: Option<Vec<f64>> = (0..axis.len())
@@ -328,18 +323,16 @@ fn report(agg: &Aggregate, sens: &Sensitivity) {
 }
 
 /// `auvdive sweep`; returns the exit code.
-pub fn sweep(a: SweepArgs) -> i32 {
-    let plan = match Plan::load(&a.sweep) {
-        Ok(p) => p,
-        Err(e) => return fail(&e),
-    };
+pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
+    let plan = Plan::load(&a.sweep)?;
     let shard = a.shard.unwrap_or(Shard::ALL);
     let threads = a
         .threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if threads == 0 || threads > 1024 {
-        eprintln!("error: --threads {threads}: must be in [1, 1024]");
-        return 2;
+        return Err(auvdive_sim::Error::usage(format!(
+            "--threads {threads}: must be in [1, 1024]"
+        )));
     }
     let dir = a.out.unwrap_or_else(|| {
         let d = PathBuf::from("out").join(format!("sweep-{}", plan.name));
@@ -350,10 +343,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         }
     });
     // Holds the directory's lock until the command returns (summary and plots included).
-    let mut prepared = match store::prepare(&dir, &plan, shard, a.force, a.resume) {
-        Ok(p) => p,
-        Err(e) => return fail(&e),
-    };
+    let mut prepared = store::prepare(&dir, &plan, shard, a.force, a.resume)?;
     let shard_total = shard.len(plan.total);
     eprintln!(
         "sweep {}: {} runs ({}{} per point) on base {}; shard {shard}: {} runs, {} done; {threads} threads -> {}",
@@ -391,7 +381,7 @@ pub fn sweep(a: SweepArgs) -> i32 {
         Ok(s) => s,
         Err(e) => {
             bar.abandon();
-            return fail(&e);
+            return Err(e);
         }
     };
     bar.finish_and_clear();
@@ -405,12 +395,9 @@ pub fn sweep(a: SweepArgs) -> i32 {
             "stopped with {} of {} runs done; continue with --resume",
             stats.done, stats.shard_total
         );
-        return 0;
+        return Ok(0);
     }
-    let (agg, sens) = match summarize(&dir, &plan) {
-        Ok(r) => r,
-        Err(e) => return fail(&e),
-    };
+    let (agg, sens) = summarize(&dir, &plan)?;
     let timing = Timing {
         wall_time_s: Some(stats.wall_time_s),
         runs_timed: Some(stats.ran),
@@ -418,21 +405,20 @@ pub fn sweep(a: SweepArgs) -> i32 {
         threads: Some(threads),
         merged_shards: None,
     };
-    if let Err(e) = write_summary(&dir, &plan, shard, &agg, timing, &sens)
-        .and_then(|()| write_plots(&dir, &plan, &agg))
-    {
-        return fail(&e);
-    }
-    if let Err(e) = crate::report::finish_results(&dir, prepared.lock, a.html) {
-        return fail(&e);
-    }
+    write_summary(&dir, &plan, shard, &agg, timing, &sens)
+        .and_then(|()| write_plots(&dir, &plan, &agg))?;
+    crate::report::finish_results(&dir, prepared.lock, a.html)?;
     report(&agg, &sens);
     println!("wrote {}", dir.display());
-    0
+    Ok(0)
 }
 
 /// `auvdive merge`; returns the exit code.
-pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
+pub fn merge(
+    dirs: &[PathBuf],
+    out: Option<PathBuf>,
+    force: bool,
+) -> Result<i32, auvdive_sim::Error> {
     let out = match out {
         Some(o) => o,
         None => match dirs
@@ -444,14 +430,8 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         },
     };
     // The lock on `out` is held until the merged set is complete (summary and plots included).
-    let (plan, lock) = match auvdive_sim::sweep::merge::merge(dirs, &out, force) {
-        Ok(p) => p,
-        Err(e) => return fail(&e),
-    };
-    let (agg, sens) = match summarize(&out, &plan) {
-        Ok(r) => r,
-        Err(e) => return fail(&e),
-    };
+    let (plan, lock) = auvdive_sim::sweep::merge::merge(dirs, &out, force)?;
+    let (agg, sens) = summarize(&out, &plan)?;
     let timing = Timing {
         wall_time_s: None,
         runs_timed: None,
@@ -459,56 +439,49 @@ pub fn merge(dirs: &[PathBuf], out: Option<PathBuf>, force: bool) -> i32 {
         threads: None,
         merged_shards: Some(dirs.len()),
     };
-    if let Err(e) = write_summary(&out, &plan, Shard::ALL, &agg, timing, &sens)
+    write_summary(&out, &plan, Shard::ALL, &agg, timing, &sens)
         .and_then(|()| write_plots(&out, &plan, &agg))
-        .and_then(|()| lock.finish())
-    {
-        return fail(&e);
-    }
+        .and_then(|()| lock.finish())?;
     report(&agg, &sens);
     println!("merged {} shards into {}", dirs.len(), out.display());
-    0
+    Ok(0)
 }
 
 /// `auvdive run --from-sweep DIR --run I`: run `I` alone, with the time series, summary
 /// and plots of `auvdive run`, plus `row.csv` (its runs.csv line, recomputed).
-pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 {
-    let plan = match Plan::load(&dir.join(store::SWEEP_FILE)) {
-        Ok(p) => p,
-        Err(e) => return fail(&e),
-    };
+pub fn replay(
+    dir: &Path,
+    index: u64,
+    out: Option<PathBuf>,
+    force: bool,
+) -> Result<i32, auvdive_sim::Error> {
+    let plan = Plan::load(&dir.join(store::SWEEP_FILE))?;
     if index >= plan.total {
-        eprintln!(
-            "error: --run {index}: the sweep in {} has runs 0 to {}",
+        return Err(auvdive_sim::Error::usage(format!(
+            "--run {index}: the sweep in {} has runs 0 to {}",
             dir.display(),
             plan.total - 1
-        );
-        return 2;
+        )));
     }
     let scenario = match plan.scenario(index) {
         Ok(s) => s,
         Err(e) => {
+            // Not an error of this command: the sweep recorded the run as invalid.
             eprintln!("run {index} is invalid: {e}");
-            return e.exit_code();
+            return Ok(e.exit_code());
         }
     };
     let out = out.unwrap_or_else(|| dir.join("replay").join(format!("run-{index:06}")));
     let mut files = crate::run::RESULT_FILES.to_vec();
     files.push("row.csv");
     // Held until the results are complete: another writer into `out` would mix them.
-    let lock = match prepare_dir(&out, &files, force) {
-        Ok(l) => l,
-        Err(e) => return fail(&e),
-    };
+    let lock = prepare_dir(&out, &files, force)?;
     let (series, metrics, rep, wall) = crate::run::simulate(&scenario);
     let line = run_line(&plan, index, RunResult::Ran(&rep, &metrics));
     let row = format!("{}{line}", runs_header(&plan));
-    if let Err(e) = crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
+    crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
         .and_then(|()| write_atomic(&out.join("row.csv"), row.as_bytes()))
-        .and_then(|()| lock.finish())
-    {
-        return fail(&e);
-    }
+        .and_then(|()| lock.finish())?;
     // Its stored line, read line by line (runs.csv may be large).
     let prefix = format!("{index},");
     let stored = std::fs::File::open(dir.join(RUNS_CSV)).ok().and_then(|f| {
@@ -529,8 +502,8 @@ pub fn replay(dir: &Path, index: u64, out: Option<PathBuf>, force: bool) -> i32 
         None => {}
     }
     println!("wrote {}", out.display());
-    match rep.outcome {
+    Ok(match rep.outcome {
         auvdive_sim::executor::Outcome::Completed => 0,
         _ => 3,
-    }
+    })
 }

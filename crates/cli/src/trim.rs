@@ -1,6 +1,7 @@
 //! `auvdive trim` and `auvdive linearize`: steady flight of a scenario's vehicle and the linear
 //! model about it (docs/trim-linearize.md).
 
+use auvdive_sim::Error;
 use auvdive_sim::analysis::linearize::{self, ModelReport};
 use auvdive_sim::analysis::trim::{Trim, TrimRequest};
 use auvdive_sim::output::{prepare_dir, write_atomic};
@@ -20,12 +21,9 @@ pub const LINEARIZE_FILES: &[&str] = &[
 /// Exit code when no trim exists (a result about the vehicle, like a divergence).
 pub const NO_TRIM: i32 = 3;
 
-/// Load the scenario and check the overrides; `Err(exit code)` after printing why.
-fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, i32> {
-    let scenario = crate::load_scenario(Some(arg), &[]).map_err(|e| {
-        eprintln!("error: {e}");
-        e.exit_code()
-    })?;
+/// Load the scenario and check the overrides.
+fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, Error> {
+    let scenario = crate::load_scenario(Some(arg), &[])?;
     for (flag, v) in [
         ("--speed", request.speed),
         ("--dive-rate", request.dive_rate),
@@ -34,39 +32,28 @@ fn setup(arg: &str, request: &TrimRequest) -> Result<Scenario, i32> {
         if let Some(v) = v
             && !v.is_finite()
         {
-            eprintln!("error: {flag} = {v}: must be finite");
-            return Err(2);
+            return Err(Error::usage(format!("{flag} = {v}: must be finite")));
         }
     }
     if let Some(u) = request.speed
         && u <= 0.0
     {
-        eprintln!("error: --speed = {u}: must be > 0 m/s");
-        return Err(2);
+        return Err(Error::usage(format!("--speed = {u}: must be > 0 m/s")));
     }
     let spec = scenario.trim_spec(request);
     if spec.speed <= 0.0 {
-        eprintln!(
-            "error: the scenario starts at u = {} m/s: give the speed through water with --speed",
+        return Err(Error::usage(format!(
+            "the scenario starts at u = {} m/s: give the speed through water with --speed",
             spec.speed
-        );
-        return Err(2);
+        )));
     }
     if spec.dive_rate.abs() >= spec.speed {
-        eprintln!(
-            "error: --dive-rate = {}: must be smaller in magnitude than the speed {} m/s",
+        return Err(Error::usage(format!(
+            "--dive-rate = {}: must be smaller in magnitude than the speed {} m/s",
             spec.dive_rate, spec.speed
-        );
-        return Err(2);
+        )));
     }
     Ok(scenario)
-}
-
-fn solve(scenario: &Scenario, request: &TrimRequest) -> Result<Trim, i32> {
-    scenario.trim(request).map_err(|e| {
-        println!("{}", e.describe());
-        NO_TRIM
-    })
 }
 
 /// The trim as lines for the user.
@@ -92,18 +79,23 @@ fn describe(t: &Trim, buoyancy_error: f64) -> String {
     )
 }
 
-/// The scenario `arg` and its trim for `request`, or the exit code already reported.
-fn trimmed(arg: &str, request: &TrimRequest) -> Result<(Scenario, Trim), i32> {
+/// The scenario `arg` and its trim for `request`; `None` when no trim exists (said on stdout:
+/// a result about the vehicle, exit code [`NO_TRIM`]).
+fn trimmed(arg: &str, request: &TrimRequest) -> Result<Option<(Scenario, Trim)>, Error> {
     let scenario = setup(arg, request)?;
-    let t = solve(&scenario, request)?;
-    Ok((scenario, t))
+    match scenario.trim(request) {
+        Ok(t) => Ok(Some((scenario, t))),
+        Err(e) => {
+            println!("{}", e.describe());
+            Ok(None)
+        }
+    }
 }
 
 /// `auvdive trim`; returns the exit code (0 trimmed, 3 no trim, 2 bad input).
-pub fn trim(arg: &str, request: TrimRequest) -> i32 {
-    let (scenario, t) = match trimmed(arg, &request) {
-        Ok(st) => st,
-        Err(code) => return code,
+pub fn trim(arg: &str, request: TrimRequest) -> Result<i32, Error> {
+    let Some((scenario, t)) = trimmed(arg, &request)? else {
+        return Ok(NO_TRIM);
     };
     let b = request
         .buoyancy_error
@@ -114,7 +106,7 @@ pub fn trim(arg: &str, request: TrimRequest) -> i32 {
         scenario.vehicle.name,
         describe(&t, b)
     );
-    0
+    Ok(0)
 }
 
 /// `linearization.json`.
@@ -139,21 +131,19 @@ struct Report<'a> {
 }
 
 /// `auvdive linearize`; returns the exit code.
-pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: bool) -> i32 {
-    let (scenario, t) = match trimmed(arg, &request) {
-        Ok(st) => st,
-        Err(code) => return code,
+pub fn linearize(
+    arg: &str,
+    request: TrimRequest,
+    out: Option<PathBuf>,
+    force: bool,
+) -> Result<i32, Error> {
+    let Some((scenario, t)) = trimmed(arg, &request)? else {
+        return Ok(NO_TRIM);
     };
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("linearize-{}", scenario.name())));
     // Held until the results are complete: another writer into `dir` would mix them.
-    let lock = match prepare_dir(&dir, LINEARIZE_FILES, force) {
-        Ok(l) => l,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-    };
+    let lock = prepare_dir(&dir, LINEARIZE_FILES, force)?;
     let vehicle = scenario.plant.vehicle();
     let full = linearize::full(vehicle, &t);
     let lon = full.longitudinal();
@@ -196,10 +186,7 @@ pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: b
         .into_iter()
         .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
         .and_then(|()| lock.finish());
-    if let Err(e) = written {
-        eprintln!("error: {e}");
-        return e.exit_code();
-    }
+    written?;
     println!(
         "trim of {} ({}):\n{}",
         scenario.name(),
@@ -225,5 +212,5 @@ pub fn linearize(arg: &str, request: TrimRequest, out: Option<PathBuf>, force: b
     );
     println!("eigenvalues (12 states): {}", fmt(&report.full));
     println!("wrote {}", dir.display());
-    0
+    Ok(0)
 }

@@ -280,6 +280,11 @@ fn a_grid_sweep_marks_failed_cells_keeps_their_series_and_plots() {
     assert_eq!(s["fraction_bounded"], 0.75);
     assert_eq!(s["failed_runs"], serde_json::json!([1]));
     assert_eq!(s["metrics"]["rms_depth_error"]["n"], 3);
+    // The control metrics appended to runs.csv have their percentiles too; a reference that
+    // is no step has no step metrics.
+    assert_eq!(s["metrics"]["iae_depth"]["n"], 3);
+    assert!(s["metrics"]["iae_depth"]["p50"].as_f64().unwrap() > 0.0);
+    assert!(s["metrics"]["step_rise_time"].is_null());
 
     ok(&auvdive(
         &[

@@ -401,7 +401,10 @@ impl Instance {
         }
         // Borrowed apart: the table is read while the inputs change (no copy per call).
         let Self {
-            vars, inputs: i, kind, ..
+            vars,
+            inputs: i,
+            kind,
+            ..
         } = self;
         let v = &vars[vr as usize];
         if set_reference(&mut i.reference, &v.slot, value) {

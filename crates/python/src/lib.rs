@@ -49,9 +49,9 @@ create_exception!(
 
 /// An `auvdive_sim::Error` as the Python exception of its exit code, with the CLI's message.
 fn py_err(e: auvdive_sim::Error) -> PyErr {
-    match e.exit_code() {
-        4 => OutputError::new_err(e.to_string()),
-        _ => InputError::new_err(e.to_string()),
+    match e.kind() {
+        auvdive_sim::ErrorKind::Output => OutputError::new_err(e.to_string()),
+        auvdive_sim::ErrorKind::Input => InputError::new_err(e.to_string()),
     }
 }
 

@@ -72,6 +72,12 @@ pub enum Error {
         /// What is missing or who left it unfinished, and what to do.
         reason: String,
     },
+    /// A command-line argument out of range or in conflict (the message says which and why).
+    #[error("{message}")]
+    Usage {
+        /// What is wrong, naming the flag and its value.
+        message: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -82,15 +88,41 @@ pub enum Error {
     },
 }
 
+/// What kind of failure an [`Error`] is: the CLI's exit code and Python's exception class.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// Bad input: a file, key, value or argument (exit code 2, Python `auvdive.InputError`).
+    Input,
+    /// A file that cannot be read or written, or a directory in use (exit code 4, Python
+    /// `auvdive.OutputError`).
+    Output,
+}
+
 impl Error {
-    /// Exit code for the CLI: 2 bad input, 4 I/O.
-    pub fn exit_code(&self) -> i32 {
+    /// What kind of failure this is.
+    pub fn kind(&self) -> ErrorKind {
         match self {
             Self::Parse { .. }
             | Self::Invalid { .. }
             | Self::OutputExists { .. }
-            | Self::Incomplete { .. } => 2,
-            Self::Io { .. } | Self::Locked { .. } => 4,
+            | Self::Incomplete { .. }
+            | Self::Usage { .. } => ErrorKind::Input,
+            Self::Io { .. } | Self::Locked { .. } => ErrorKind::Output,
+        }
+    }
+
+    /// Exit code for the CLI: 2 bad input, 4 I/O.
+    pub fn exit_code(&self) -> i32 {
+        match self.kind() {
+            ErrorKind::Input => 2,
+            ErrorKind::Output => 4,
+        }
+    }
+
+    /// A bad command-line argument.
+    pub fn usage(message: impl Into<String>) -> Self {
+        Self::Usage {
+            message: message.into(),
         }
     }
 

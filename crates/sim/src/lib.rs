@@ -14,7 +14,7 @@ pub mod reference;
 pub mod toml_input;
 pub mod vehicle;
 
-pub use error::{Error, Result};
+pub use error::{Error, ErrorKind, Result};
 pub mod analysis;
 pub mod channel;
 pub mod control_loop;

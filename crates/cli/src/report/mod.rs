@@ -299,25 +299,15 @@ pub fn finish_results(
 }
 
 /// `auvdive report DIR`; returns the exit code.
-pub fn report(dir: &Path) -> i32 {
+pub fn report(dir: &Path) -> Result<i32, auvdive_sim::Error> {
     // A directory being written (a sweep still running) would be rendered half done. The
     // lock is taken only on an existing directory: `report` never creates one.
-    let _lock = match dir.is_dir().then(|| auvdive_sim::output::lock_dir(dir)) {
-        Some(Err(e)) => {
-            eprintln!("error: {e}");
-            return e.exit_code();
-        }
-        lock => lock,
-    };
+    let _lock = dir
+        .is_dir()
+        .then(|| auvdive_sim::output::lock_dir(dir))
+        .transpose()?;
     // A set its writer never finished would be rendered as if it were the whole result.
-    match auvdive_sim::output::check_complete(dir).and_then(|()| write_report(dir)) {
-        Ok(p) => {
-            println!("wrote {}", p.display());
-            0
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            e.exit_code()
-        }
-    }
+    auvdive_sim::output::check_complete(dir)?;
+    println!("wrote {}", write_report(dir)?.display());
+    Ok(0)
 }

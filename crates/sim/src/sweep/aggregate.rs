@@ -8,7 +8,9 @@
 //! interpolated inside [`ENVELOPE_BINS`] bins between each time's min and max.
 
 use super::plan::Plan;
-use super::row::{FEASIBLE_COLUMN, INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS};
+use super::row::{
+    CONTROL_METRIC_COLUMNS, FEASIBLE_COLUMN, INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS,
+};
 use super::store::{ERRORS_CSV, RUNS_CSV, bad};
 use crate::error::{Error, Result};
 use serde::Serialize;
@@ -309,7 +311,23 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
     let mut counts = Counts::default();
     let mut failed_runs = Vec::new();
     let mut rows = 0u64;
-    let mut q = Quantiles::new(METRIC_COLUMNS.len(), METRIC_BINS);
+    // The metrics and their runs.csv columns: the first nine, then the control metrics
+    // appended after `feasible` (absent from directories written before them).
+    let cols: Vec<(usize, &'static str)> = METRIC_COLUMNS
+        .iter()
+        .enumerate()
+        .map(|(c, name)| (c_metrics + c, *name))
+        .chain(
+            CONTROL_METRIC_COLUMNS
+                .iter()
+                .enumerate()
+                .map(|(c, name)| (c_feasible + 1 + c, *name)),
+        )
+        .collect();
+    fn cell<'r>(rec: &'r csv::StringRecord, cols: &[(usize, &str)], c: usize) -> &'r str {
+        rec.get(cols[c].0).unwrap_or_default()
+    }
+    let mut q = Quantiles::new(cols.len(), METRIC_BINS);
 
     // Pass 1: counts, grid cells, min/max of each metric over completed runs.
     each_record(&runs_p, &mut |rec| {
@@ -356,8 +374,8 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
             }
         }
         if ok {
-            for c in 0..METRIC_COLUMNS.len() {
-                if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+            for c in 0..cols.len() {
+                if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
                     q.pass1(c, v);
                 }
             }
@@ -373,8 +391,8 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
         if &rec[c_outcome] != "completed" {
             return Ok(());
         }
-        for c in 0..METRIC_COLUMNS.len() {
-            if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+        for c in 0..cols.len() {
+            if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
                 q.pass2(c, v);
                 if c == 0 {
                     if seen_ok.is_multiple_of(stride) {
@@ -392,17 +410,17 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
         if &rec[c_outcome] != "completed" {
             return Ok(());
         }
-        for c in 0..METRIC_COLUMNS.len() {
-            if let Some(v) = num(&runs_p, &rec[c_metrics + c])? {
+        for c in 0..cols.len() {
+            if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
                 q.pass3(c, v);
             }
         }
         Ok(())
     })?;
-    let metrics = METRIC_COLUMNS
+    let metrics = cols
         .iter()
         .enumerate()
-        .map(|(c, name)| (*name, q.exact(c)))
+        .map(|(c, (_, name))| (*name, q.exact(c)))
         .collect();
     let grid = with_grid.then(|| GridCells {
         shape,

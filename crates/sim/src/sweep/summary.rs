@@ -129,4 +129,3 @@ pub fn write_summary(
     json.push(b'\n');
     write_atomic(&dir.join(SUMMARY), &json)
 }
-
