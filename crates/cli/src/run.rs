@@ -1,14 +1,13 @@
 //! `auvdive run`: one scenario, its time series, summary and plots.
 
 use crate::figures;
-use auvdive_sim::executor::{self, Outcome, RunReport};
-use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
+use auvdive_sim::executor::{Outcome, RunReport};
+use auvdive_sim::metrics::Metrics;
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
 use auvdive_sim::recorder::TimeSeries;
+use auvdive_sim::run::Summary;
 use auvdive_sim::scenario::Scenario;
-use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 /// The result files of a run, in the order they are written.
 #[cfg(not(feature = "pdf"))]
@@ -49,54 +48,10 @@ pub const RESULT_FILES: &[&str] = &[
     "track.pdf",
 ];
 
-/// `summary.json`.
-#[derive(Debug, Serialize)]
-pub struct Summary<'a> {
-    /// Scenario name.
-    pub scenario: &'a str,
-    /// Scenario file (or built-in name).
-    pub source: &'a str,
-    /// SHA-256 of the scenario and vehicle texts.
-    pub scenario_hash: &'a str,
-    /// Master seed.
-    pub seed: u64,
-    /// auvdive version.
-    pub auvdive_version: &'static str,
-    /// Vehicle name.
-    pub vehicle: &'a str,
-    /// Controller kind.
-    pub controller: &'static str,
-    /// How the run ended.
-    pub outcome: &'a Outcome,
-    /// One sentence on the outcome.
-    pub outcome_description: String,
-    /// Metrics.
-    pub metrics: Metrics,
-    /// Simulated time reached [s].
-    pub simulated_time_s: f64,
-    /// Plant steps taken.
-    pub steps: u64,
-    /// Rows in timeseries.csv.
-    pub rows: usize,
-    /// Wall time of the simulation [s].
-    pub wall_time_s: f64,
-    /// Fault starts/ends and controller fallbacks, with their times.
-    pub events: &'a [auvdive_sim::events::Event],
-    /// With faults: tolerated, degraded (which fallback, when) or aborted (why).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub fault_outcome: Option<auvdive_sim::events::FaultOutcome>,
-    /// False when a fin was commanded past ±90° (an unlimited fin): the data are kept, but
-    /// they are not a vehicle's.
-    pub feasible: bool,
-}
-
-/// Run a scenario with its recorder and metrics; returns the series, metrics, report and wall
-/// time. Shows a progress bar on a terminal for runs longer than 100,000 steps.
+/// Run a scenario with its recorder and metrics (`auvdive_sim::run::simulate`); returns the
+/// series, metrics, report and wall time. Shows a progress bar on a terminal for runs longer
+/// than 100,000 steps.
 pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
-    let names = scenario.diagnostic_names(&scenario.controller);
-    let series = TimeSeries::new(scenario.settings.record_every, &names);
-    let metrics = MetricsAccumulator::for_scenario(scenario);
-    let mut observers = (series, metrics);
     let bar = if scenario.settings.steps > 100_000 {
         indicatif::ProgressBar::new(scenario.settings.steps)
     } else {
@@ -106,13 +61,9 @@ pub fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
         indicatif::ProgressStyle::with_template("{bar:40} {percent:>3}% simulated, ETA {eta}")
             .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
-    let start = Instant::now();
-    let report = executor::run(scenario, &mut observers, &mut |k| bar.set_position(k));
-    let wall = start.elapsed().as_secs_f64();
+    let out = auvdive_sim::run::simulate(scenario, &mut |k| bar.set_position(k));
     bar.finish_and_clear();
-    let (mut series, metrics) = observers;
-    series.finish();
-    (series, metrics.metrics(), report, wall)
+    (out.series, out.metrics, out.report, out.wall_time_s)
 }
 
 /// Write the result files of a run into `dir` (already prepared).
@@ -125,34 +76,8 @@ pub fn write_results(
     wall: f64,
 ) -> Result<(), auvdive_sim::Error> {
     write_atomic(&dir.join("timeseries.csv"), &timeseries_csv(series))?;
-    let summary = Summary {
-        scenario: scenario.name(),
-        source: &scenario.source,
-        scenario_hash: &scenario.hash,
-        seed: scenario.file.seed,
-        auvdive_version: env!("CARGO_PKG_VERSION"),
-        vehicle: &scenario.vehicle.name,
-        controller: scenario.controller.name(),
-        outcome: &report.outcome,
-        outcome_description: report.outcome.describe(),
-        metrics,
-        simulated_time_s: report.t_end,
-        steps: report.steps,
-        rows: series.rows(),
-        wall_time_s: wall,
-        events: &report.events.events,
-        fault_outcome: (!scenario.faults.is_empty()).then(|| {
-            report.events.classify(
-                &report.outcome,
-                metrics.max_depth_error,
-                scenario.file.metrics.tolerated_depth_error,
-            )
-        }),
-        feasible: report.events.feasible(),
-    };
-    let mut json = serde_json::to_vec_pretty(&summary).unwrap_or_default();
-    json.push(b'\n');
-    write_atomic(&dir.join("summary.json"), &json)?;
+    let summary = Summary::new(scenario, report, metrics, series.rows(), wall);
+    write_atomic(&dir.join("summary.json"), &summary.to_json())?;
     figures::write_run_figures(dir, scenario, series, &report.outcome)
 }
 

@@ -11,9 +11,6 @@ use auvdive_core::nalgebra::Vector6;
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
 use auvdive_sim::controller::AnyController;
-use auvdive_sim::executor::{self, RunReport};
-use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
-use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::Scenario;
 use auvdive_sim::toml_input::TomlSource;
 use numpy::{PyArray1, PyArrayMethods};
@@ -23,7 +20,6 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::Instant;
 
 // Created in module `auvdive` (where users meet them), so they print as
 // `auvdive.InputError`, not `_auvdive.InputError`.
@@ -357,46 +353,23 @@ fn load(py: Python<'_>, scenario: &Bound<'_, PyAny>) -> PyResult<PyScenario> {
 // ---------------------------------------------------------------------------------------------
 // Runs
 
-/// The CLI's `simulate` (crates/cli/src/run.rs) without its progress bar: the same recorder,
-/// metrics and executor.
-fn simulate(scenario: &Scenario) -> (TimeSeries, Metrics, RunReport, f64) {
-    let names = scenario.diagnostic_names(&scenario.controller);
-    let series = TimeSeries::new(scenario.settings.record_every, &names);
-    let metrics = MetricsAccumulator::for_scenario(scenario);
-    let mut observers = (series, metrics);
-    let start = Instant::now();
-    let report = executor::run(scenario, &mut observers, &mut |_| {});
-    let wall = start.elapsed().as_secs_f64();
-    let (mut series, metrics) = observers;
-    series.finish();
-    (series, metrics.metrics(), report, wall)
-}
-
 /// Run a scenario. Returns a dict: `columns` (list), `data` (2-D float64 array, one row per
 /// recorded step, the columns of `timeseries.csv`), `state_columns` (how many leading columns
 /// are the fixed ones), `summary` (the fields of `summary.json`, as JSON text).
 #[pyfunction]
 fn run_raw<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
     let s = scenario_arg(py, scenario)?;
-    let (series, metrics, report, wall) = py.detach(|| simulate(&s));
-    let summary = serde_json::json!({
-        "scenario": s.name(),
-        "source": s.source,
-        "scenario_hash": s.hash,
-        "seed": s.file.seed,
-        "auvdive_version": env!("CARGO_PKG_VERSION"),
-        "vehicle": s.vehicle.name,
-        "controller": s.controller.name(),
-        "outcome": report.outcome,
-        "outcome_description": report.outcome.describe(),
-        "metrics": metrics,
-        "simulated_time_s": report.t_end,
-        "steps": report.steps,
-        "rows": series.rows(),
-        "wall_time_s": wall,
-        "events": report.events.events,
-        "feasible": report.events.feasible(),
-    });
+    let out = py.detach(|| auvdive_sim::run::simulate(&s, &mut |_| {}));
+    let summary = auvdive_sim::run::Summary::new(
+        &s,
+        &out.report,
+        out.metrics,
+        out.series.rows(),
+        out.wall_time_s,
+    );
+    let summary = serde_json::to_string(&summary)
+        .map_err(|e| PyValueError::new_err(format!("summary: {e}")))?;
+    let series = out.series;
     let rows = series.rows();
     let ncols = series.columns.len();
     let out = PyDict::new(py);
@@ -404,7 +377,7 @@ fn run_raw<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound
     out.set_item("state_columns", auvdive_sim::recorder::STATE_COLUMNS.len())?;
     let data = PyArray1::from_vec(py, series.data).reshape([rows, ncols])?;
     out.set_item("data", data)?;
-    out.set_item("summary", summary.to_string())?;
+    out.set_item("summary", summary)?;
     Ok(out)
 }
 

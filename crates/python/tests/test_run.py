@@ -45,6 +45,17 @@ def test_builtin_equals_cli(cli, tmp_path: Path, name: str) -> None:
     assert r.summary["scenario_hash"] == summary["scenario_hash"]
 
 
+def test_summary_has_every_field_of_summary_json(cli, tmp_path: Path) -> None:
+    # A faulted scenario: its summary has events and a fault_outcome, in Python as on disk.
+    path = SCENARIOS / "faults" / "fin-stuck.toml"
+    code, columns, data, summary = cli_result(cli, str(path), tmp_path)
+    r = auvdive.run(str(path))
+    assert_same(r, columns, data, summary)
+    assert set(r.summary) == set(summary)
+    assert r.summary["fault_outcome"] == summary["fault_outcome"]
+    assert r.summary["events"] == summary["events"] and summary["events"]
+
+
 def test_path_text_and_dict_equal_cli(cli, tmp_path: Path) -> None:
     path = SCENARIOS / "depth-pid-step.toml"
     code, columns, data, summary = cli_result(cli, str(path), tmp_path)

@@ -11,6 +11,7 @@
 
 pub mod error;
 pub mod reference;
+pub mod run;
 pub mod toml_input;
 pub mod vehicle;
 
