@@ -3,7 +3,7 @@
 //! control loop, measured in the same run, interleaved, for docs/fmi.md.
 //!
 //! ```text
-//! cargo run --release -p auvdive-fmi --example step_cost [SCENARIO] [ROUNDS]
+//! cargo run --release -p auvdive-fmi --example fmu_step_cost [SCENARIO] [ROUNDS]
 //! ```
 //!
 //! SCENARIO defaults to scenarios/robust/remus-paper-20deg.toml. Its closed loop is run

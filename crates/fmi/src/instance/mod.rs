@@ -2,6 +2,9 @@
 //! The fmi3 functions (`ffi.rs`) check pointers and translate to and from these calls; every
 //! refusal here is an `Err` with the message the logger gets.
 
+mod model_exchange;
+mod step;
+
 use crate::package::{SCENARIO_RESOURCE, VEHICLE_RESOURCE, load_resources, parse_token};
 use crate::variables::{FmuKind, Slot, Type, Variable, reference_value, set_reference, variables};
 use auvdive_core::controllers::{Measurement, Reference};
@@ -132,18 +135,6 @@ fn inputs_at_start(s: &Scenario) -> Inputs {
         command: x.actuators,
         current: s.environment.current_ned,
     }
-}
-
-/// How many steps of `h` make `step`, or a refusal.
-fn steps_in(step: f64, h: f64, what: &str) -> Result<u64, Refusal> {
-    let n = (step / h).round();
-    if !(step.is_finite() && n >= 1.0 && (n * h - step).abs() <= 1e-9 * step.max(h)) {
-        return Err(format!(
-            "fmi3DoStep: communicationStepSize = {step} s must be a whole multiple of the \
-             {what} {h} s"
-        ));
-    }
-    Ok(n as u64)
 }
 
 impl Instance {
@@ -451,177 +442,6 @@ impl Instance {
                 .map_err(|e| format!("parameter {key} = {value} refused: {e}"))?;
         self.overrides = overrides;
         self.scenario = scenario;
-        Ok(())
-    }
-
-    /// fmi3DoStep from `t` over `step`.
-    pub fn do_step(&mut self, t: f64, step: f64) -> Result<StepResult, Refusal> {
-        if self.mode != Mode::Running || self.model_exchange {
-            return Err(format!("fmi3DoStep in mode {:?}", self.mode));
-        }
-        if (t - self.time).abs() > 1e-9 * t.abs().max(1.0) {
-            return Err(format!(
-                "fmi3DoStep at currentCommunicationPoint = {t} s, but the FMU is at {} s",
-                self.time
-            ));
-        }
-        let st = &self.scenario.settings;
-        let (ts, h) = (st.ts, st.h);
-        let mut result = StepResult::default();
-        match &mut self.engine {
-            Engine::Controller(e) => {
-                let n = steps_in(step, ts, "controller period")?;
-                for j in 0..n {
-                    let tj = t + j as f64 * ts;
-                    let mut m = self.inputs.m;
-                    m.t = tj;
-                    // The fins as commanded: the supervisor's fin watch, were it on, would
-                    // see these (a controller FMU carries no fallbacks).
-                    let x = PlantState {
-                        eta: m.eta,
-                        nu: m.nu,
-                        actuators: *e.control.command(),
-                    };
-                    let reference = self.inputs.reference;
-                    if let Some(bad) = e.control.update(tj, m, &x, &reference, ts, &mut e.events) {
-                        result.terminate = true;
-                        result.message = Some(format!(
-                            "at t = {tj} s the controller's {bad} is not finite: the run is over"
-                        ));
-                        break;
-                    }
-                }
-            }
-            Engine::Vehicle(x) => {
-                let n = steps_in(step, h, "plant step h")?;
-                let mut s = self.scenario.clone();
-                s.environment.current_ned = self.inputs.current;
-                for j in 0..n {
-                    *x = step_plant(&s, x, &self.inputs.command, t + j as f64 * h);
-                }
-                if let Some(bad) = (0..6).find(|&k| !x.eta[k].is_finite() || !x.nu[k].is_finite()) {
-                    result.terminate = true;
-                    result.message = Some(format!("the vehicle's state {bad} is not finite"));
-                }
-            }
-            Engine::ClosedLoop(c) => {
-                let n = steps_in(step, h, "plant step h")?;
-                c.with_dependent_mut(|_, run| {
-                    for _ in 0..n {
-                        if run.outcome().is_some() {
-                            break;
-                        }
-                        run.advance();
-                        run.visit(&mut NoObserver);
-                    }
-                    if let Some(o) = run.outcome() {
-                        result.terminate = true;
-                        result.message = Some(format!("the run ended: {}", o.describe()));
-                    }
-                });
-            }
-            Engine::None => return Err("fmi3DoStep before initialisation".into()),
-        }
-        self.time = t + step;
-        Ok(result)
-    }
-
-    /// The number of continuous states (model exchange).
-    pub fn continuous_states(&self) -> usize {
-        if self.model_exchange { 12 } else { 0 }
-    }
-
-    /// fmi3SetTime.
-    pub fn set_time(&mut self, t: f64) -> Result<(), Refusal> {
-        if !t.is_finite() {
-            return Err(format!("fmi3SetTime({t}): must be finite"));
-        }
-        self.time = t;
-        Ok(())
-    }
-
-    /// fmi3GetContinuousStates: [η, ν].
-    pub fn get_states(&self, out: &mut [f64]) -> Result<(), Refusal> {
-        let x = self.plant_state();
-        self.check_states(out.len())?;
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = if k < 6 { x.eta[k] } else { x.nu[k - 6] };
-        }
-        Ok(())
-    }
-
-    /// fmi3SetContinuousStates.
-    pub fn set_states(&mut self, values: &[f64]) -> Result<(), Refusal> {
-        self.check_states(values.len())?;
-        if let Some(v) = values.iter().find(|v| !v.is_finite()) {
-            return Err(format!("fmi3SetContinuousStates: {v} is not finite"));
-        }
-        let Engine::Vehicle(x) = &mut self.engine else {
-            return Err("fmi3SetContinuousStates before initialisation".into());
-        };
-        for (k, v) in values.iter().enumerate() {
-            if k < 6 {
-                x.eta[k] = *v;
-            } else {
-                x.nu[k - 6] = *v;
-            }
-        }
-        Ok(())
-    }
-
-    /// fmi3GetContinuousStateDerivatives.
-    pub fn get_derivatives(&self, out: &mut [f64]) -> Result<(), Refusal> {
-        self.check_states(out.len())?;
-        let d = self.derivative(&self.plant_state());
-        for (k, o) in out.iter_mut().enumerate() {
-            *o = if k < 6 { d.eta_dot[k] } else { d.nu_dot[k - 6] };
-        }
-        if let Some(k) = out.iter().position(|v| !v.is_finite()) {
-            return Err(format!("the derivative of state {k} is not finite"));
-        }
-        Ok(())
-    }
-
-    fn check_states(&self, n: usize) -> Result<(), Refusal> {
-        if !self.model_exchange || n != 12 {
-            return Err(format!(
-                "{n} continuous states asked; this instance has {}",
-                self.continuous_states()
-            ));
-        }
-        Ok(())
-    }
-
-    /// fmi3GetFMUState.
-    pub fn save(&self) -> Result<Saved, Refusal> {
-        let engine = match &self.engine {
-            Engine::None => SavedEngine::None,
-            Engine::Controller(e) => SavedEngine::Controller(e.clone()),
-            Engine::Vehicle(x) => SavedEngine::Vehicle(*x),
-            Engine::ClosedLoop(_) => {
-                return Err("the closed-loop FMU cannot save its state".into());
-            }
-        };
-        Ok(Saved {
-            time: self.time,
-            inputs: self.inputs,
-            engine,
-        })
-    }
-
-    /// fmi3SetFMUState.
-    pub fn restore(&mut self, saved: &Saved) -> Result<(), Refusal> {
-        self.engine = match &saved.engine {
-            SavedEngine::None => Engine::None,
-            SavedEngine::Controller(e) => Engine::Controller(e.clone()),
-            SavedEngine::Vehicle(x) => Engine::Vehicle(*x),
-        };
-        self.mode = match self.engine {
-            Engine::None => Mode::Instantiated,
-            _ => Mode::Running,
-        };
-        self.time = saved.time;
-        self.inputs = saved.inputs;
         Ok(())
     }
 }
