@@ -1,0 +1,182 @@
+//! Random dispersions: a distribution per key, drawn per run from the run's own stream.
+
+use super::*;
+
+/// One dispersed key, validated (a `keys = [...]` entry gives one per key).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Draw {
+    /// Where it applies.
+    pub key: KeyPath,
+    /// What it draws.
+    pub dist: Distribution,
+    /// The `dispersion.N` entry it came from (for error locations).
+    pub entry: usize,
+    /// Reuses the previous draw's random numbers (`linked = true`).
+    pub linked: bool,
+}
+
+/// Uniform in [0, 1) from the top 53 bits.
+pub(super) fn unit(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+pub(super) fn dispersion(
+    src: &TomlSource,
+    d: usize,
+    disp: &Dispersion,
+    scen: &toml::Value,
+    veh: &toml::Value,
+) -> Result<Vec<Draw>> {
+    let here = format!("dispersion.{d}");
+    let keys: Vec<(String, String)> = match (&disp.key, &disp.keys) {
+        (Some(k), None) => vec![(format!("{here}.key"), k.clone())],
+        (None, Some(ks)) if !ks.is_empty() => ks
+            .iter()
+            .enumerate()
+            .map(|(j, k)| (format!("{here}.keys.{j}"), k.clone()))
+            .collect(),
+        _ => {
+            return Err(src.invalid(
+                &here,
+                "{..}",
+                "needs exactly one of `key` or a non-empty `keys`",
+            ));
+        }
+    };
+    // `linked` on a single `key` shares the previous dispersion's draw (e.g. the same option
+    // of two `choice`s); there must be one.
+    if disp.linked && disp.keys.is_none() && d == 0 {
+        return Err(src.invalid(
+            &format!("{here}.linked"),
+            true,
+            "needs `keys` (several keys sharing one draw) or a dispersion before it",
+        ));
+    }
+    let n_dist = [
+        disp.uniform.is_some(),
+        disp.normal.is_some(),
+        disp.relative.is_some(),
+        disp.horizontal_speed.is_some(),
+        disp.choice.is_some(),
+    ]
+    .iter()
+    .filter(|b| **b)
+    .count();
+    if n_dist != 1 {
+        return Err(src.invalid(
+            &here,
+            format!("{n_dist} distributions"),
+            "needs exactly one of `uniform`, `normal`, `relative`, `horizontal_speed` or `choice`",
+        ));
+    }
+    let mut out = Vec::with_capacity(keys.len());
+    for (j, (where_, k)) in keys.into_iter().enumerate() {
+        let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
+        let root = match key.target {
+            Target::Scenario => scen,
+            Target::Vehicle => veh,
+        };
+        let base = get(root, &key.parts);
+        let base_float = || match base {
+            Some(toml::Value::Float(f)) => Ok(*f),
+            Some(other) => Err(src.invalid(
+                &where_,
+                format!("{k:?}"),
+                &format!(
+                    "is a {} in the base scenario; dispersions need a float",
+                    other.type_str()
+                ),
+            )),
+            None => Err(src.invalid(
+                &where_,
+                format!("{k:?}"),
+                "has no value in the base scenario (a misspelt key, or an optional key: \
+                 give it a value in the base or use `uniform`)",
+            )),
+        };
+        let dist = if let Some([lo, hi]) = disp.uniform {
+            src.finite(&format!("{here}.uniform.0"), lo)?;
+            src.finite(&format!("{here}.uniform.1"), hi)?;
+            if lo >= hi {
+                return Err(src.invalid(
+                    &format!("{here}.uniform.1"),
+                    hi,
+                    &format!("must be > lo = {lo}"),
+                ));
+            }
+            Distribution::Uniform { lo, hi }
+        } else if let Some(n) = disp.normal {
+            let std = src.positive(&format!("{here}.normal.std"), n.std)?;
+            let mean = match n.mean {
+                Some(m) => src.finite(&format!("{here}.normal.mean"), m)?,
+                None => base_float()?,
+            };
+            Distribution::Normal { mean, std }
+        } else if let Some(pct) = disp.relative {
+            let pct = src.finite(&format!("{here}.relative"), pct)?;
+            if pct <= 0.0 || pct >= 100.0 {
+                return Err(src.invalid(
+                    &format!("{here}.relative"),
+                    pct,
+                    "must be a percentage in (0, 100): 100 % or more can flip a coefficient's sign",
+                ));
+            }
+            let b = base_float()?;
+            if b == 0.0 {
+                return Err(src.invalid(
+                    &where_,
+                    format!("{k:?}"),
+                    "is 0 in the base scenario: a relative dispersion cannot vary it",
+                ));
+            }
+            Distribution::Relative {
+                base: b,
+                frac: pct / 100.0,
+            }
+        } else if let Some([lo, hi]) = disp.horizontal_speed {
+            let k0 = format!("{here}.horizontal_speed.0");
+            let lo = src.in_range(&k0, lo, 0.0, 5.0)?;
+            let hi = src.in_range(&format!("{here}.horizontal_speed.1"), hi, 0.0, 5.0)?;
+            if lo >= hi {
+                return Err(src.invalid(
+                    &format!("{here}.horizontal_speed.1"),
+                    hi,
+                    &format!("must be > {lo}"),
+                ));
+            }
+            match base {
+                Some(toml::Value::Array(a)) if a.len() == 3 => {}
+                _ => {
+                    return Err(src.invalid(
+                        &where_,
+                        format!("{k:?}"),
+                        "horizontal_speed needs a 3-vector key such as `environment.current_ned`",
+                    ));
+                }
+            }
+            Distribution::Horizontal { lo, hi }
+        } else if let Some(options) = &disp.choice {
+            if options.is_empty() || options.len() > MAX_CHOICES {
+                return Err(src.invalid(
+                    &format!("{here}.choice"),
+                    options.len(),
+                    &format!("must list 1 to {MAX_CHOICES} options"),
+                ));
+            }
+            for (c, o) in options.iter().enumerate() {
+                check_templates(o)
+                    .map_err(|m| src.invalid(&format!("{here}.choice.{c}"), "{..}", &m))?;
+            }
+            Distribution::Choice(options.clone())
+        } else {
+            unreachable!("exactly one distribution checked above")
+        };
+        out.push(Draw {
+            key,
+            dist,
+            entry: d,
+            linked: disp.linked && (j > 0 || disp.keys.is_none()),
+        });
+    }
+    Ok(out)
+}
