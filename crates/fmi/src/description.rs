@@ -113,37 +113,23 @@ pub fn model_description(
         )),
         env!("CARGO_PKG_VERSION"),
     );
-    let state = "canGetAndSetFMUState";
-    match kind {
-        FmuKind::Controller => {
-            let _ = writeln!(
-                out,
-                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" {state}=\"true\" \
-                 fixedInternalStepSize=\"{}\" canHandleVariableCommunicationStepSize=\"true\"/>",
-                number(s.ts)
-            );
-        }
-        FmuKind::Vehicle => {
-            let _ = writeln!(
-                out,
-                "  <ModelExchange modelIdentifier=\"{MODEL_IDENTIFIER}\" {state}=\"true\"/>"
-            );
-            let _ = writeln!(
-                out,
-                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" {state}=\"true\" \
-                 fixedInternalStepSize=\"{}\" canHandleVariableCommunicationStepSize=\"true\"/>",
-                number(s.h)
-            );
-        }
-        FmuKind::ClosedLoop => {
-            let _ = writeln!(
-                out,
-                "  <CoSimulation modelIdentifier=\"{MODEL_IDENTIFIER}\" \
-                 fixedInternalStepSize=\"{}\" canHandleVariableCommunicationStepSize=\"true\"/>",
-                number(s.h)
-            );
-        }
+    // What each kind offers: model exchange, saved states, and its internal step.
+    let (model_exchange, saves_state, internal_step) = match kind {
+        FmuKind::Controller => (false, true, s.ts),
+        FmuKind::Vehicle => (true, true, s.h),
+        FmuKind::ClosedLoop => (false, false, s.h),
+    };
+    let id =
+        format!("modelIdentifier=\"{MODEL_IDENTIFIER}\" canGetAndSetFMUState=\"{saves_state}\"");
+    if model_exchange {
+        let _ = writeln!(out, "  <ModelExchange {id}/>");
     }
+    let _ = writeln!(
+        out,
+        "  <CoSimulation {id} fixedInternalStepSize=\"{}\" \
+         canHandleVariableCommunicationStepSize=\"true\"/>",
+        number(internal_step)
+    );
     out.push_str("  <UnitDefinitions>\n");
     for unit in UNITS {
         let _ = writeln!(out, "    <Unit name=\"{}\"/>", escape(unit));
