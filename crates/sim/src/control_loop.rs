@@ -6,7 +6,7 @@
 use crate::controller::AnyController;
 use crate::events::EventLog;
 use crate::scenario::Scenario;
-use crate::supervisor::Supervisor;
+use crate::supervisor::{Frame, Supervisor};
 use auvdive_core::controllers::guard::InputGuard;
 use auvdive_core::controllers::heading::HeadingController;
 use auvdive_core::controllers::{Health, Measurement, Reference};
@@ -64,12 +64,15 @@ impl ControlLoop {
     ) -> Option<&'static str> {
         let (controller, heading) = (&mut self.controller, &mut self.heading);
         let (depth, heading_diag) = self.diagnostics.split_at_mut(self.n_depth);
-        (self.command, self.health) = self.supervisor.control(
+        let frame = Frame {
             t,
-            m,
+            dt: ts,
             x,
-            reference,
-            ts,
+            r: reference,
+        };
+        (self.command, self.health) = self.supervisor.control(
+            &frame,
+            m,
             self.guard.as_mut(),
             events,
             (self.command, self.health),

@@ -97,6 +97,19 @@ enum Reckoning {
     Expired { frozen: Option<u64> },
 }
 
+/// What the supervisor is told of one control period besides the measurement.
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// Time of the period \[s\].
+    pub t: f64,
+    /// Controller period \[s\].
+    pub dt: f64,
+    /// The plant (its fin positions, for the surfacing watch).
+    pub x: &'a PlantState,
+    /// The reference of the period.
+    pub r: &'a Reference,
+}
+
 /// The supervisor's state for one run.
 #[derive(Debug, Clone)]
 pub struct Supervisor {
@@ -139,18 +152,13 @@ impl Supervisor {
         }
     }
 
-    /// One control period at `t`: the guard checks `m` (after any substitution), `step` runs
+    /// One control period `f`: the guard checks `m` (after any substitution), `step` runs
     /// the controller on an accepted frame; returns the command and the health to record.
-    /// `last` is the command and health held so far, `x` the plant (for the fin position
-    /// feedback).
-    #[allow(clippy::too_many_arguments)]
+    /// `last` is the command and health held so far.
     pub fn control(
         &mut self,
-        t: f64,
+        f: &Frame<'_>,
         mut m: Measurement,
-        x: &PlantState,
-        r: &Reference,
-        dt: f64,
         guard: Option<&mut InputGuard>,
         events: &mut EventLog,
         last: (Actuators, Health),
@@ -163,33 +171,31 @@ impl Supervisor {
             return step(&m);
         };
         if let Some(spec) = self.spec.depth_dead_reckoning {
-            self.reckon(t, dt, &mut m, r, guard, events, spec);
+            self.reckon(f, &mut m, guard, events, spec);
         }
-        let verdict = guard.check(&m, r, dt);
+        let verdict = guard.check(&m, f.r, f.dt);
         events.note_stale(guard.stale_channel());
         let out = match verdict {
             Some(h) => (last.0, h),
             None => step(&m),
         };
         if let Some(spec) = self.spec.surface {
-            return self.watch(t, dt, x, r, events, spec, out);
+            return self.watch(f, events, spec, out);
         }
         out
     }
 
     /// Dead reckoning: keep the anchor, engage on a refused depth, substitute the estimate,
     /// release on a fresh reading.
-    #[allow(clippy::too_many_arguments)]
     fn reckon(
         &mut self,
-        t: f64,
-        dt: f64,
+        f: &Frame<'_>,
         m: &mut Measurement,
-        r: &Reference,
         guard: &InputGuard,
         events: &mut EventLog,
         spec: DeadReckoningSpec,
     ) {
+        let (t, dt, r) = (f.t, f.dt, f.r);
         let z = m.eta[2];
         let zdot = if others_finite(m) {
             depth_rate(m)
@@ -278,17 +284,14 @@ impl Supervisor {
     }
 
     /// Abort to the surface when the controller stays held or the stern plane does not follow.
-    #[allow(clippy::too_many_arguments)]
     fn watch(
         &mut self,
-        t: f64,
-        dt: f64,
-        x: &PlantState,
-        r: &Reference,
+        f: &Frame<'_>,
         events: &mut EventLog,
         spec: SurfaceSpec,
         out: (Actuators, Health),
     ) -> (Actuators, Health) {
+        let (t, dt, x, r) = (f.t, f.dt, f.x, f.r);
         self.held_for = if out.1 == Health::Ok {
             0.0
         } else {
