@@ -83,8 +83,9 @@ fn run(s: &Scenario, t_from: f64) -> After {
 
 /// Paper trajectory in a 0.8 m/s head current, heading held: the ground surge is about 0.7 m/s
 /// while u_r stays near 1.5. Scheduled on the ground surge the pitch limit collapses (measured
-/// 14.6°, RMS 1.22 m); on u_r it stays at θ_max (34.4°, RMS 3.4 cm — the paper trajectory's
-/// 0.5 m/s dive rate over 0.7 m/s of ground speed is near what any pitch can give). (Before
+/// 14.8°, RMS 1.18 m); on u_r it stays at θ_max (34.4°, RMS 9.5 cm — the paper trajectory's
+/// 0.5 m/s dive rate over 0.7 m/s of ground speed is near what any pitch can give; 3.4 cm with
+/// the 1 s heave filter the defaults had before the realistic Monte Carlo's tail). (Before
 /// the heading channel the vehicle spiralled, and 0.5 m/s of current already showed it: 11.5°
 /// and 0.34 m against 34.4° and 1.1 cm.)
 #[test]
@@ -116,7 +117,7 @@ fn speed_through_water_keeps_the_pitch_limit_in_a_current() {
         ground.rms(),
         ground.min_theta_lim.to_degrees()
     );
-    assert!(water.min_theta_lim > 30f64.to_radians() && water.rms() < 0.05);
+    assert!(water.min_theta_lim > 30f64.to_radians() && water.rms() < 0.15);
     assert!(ground.min_theta_lim < 20f64.to_radians() && ground.rms() > 0.5);
 }
 

@@ -17,8 +17,9 @@ pub struct NnBacksteppingRobustGains {
     pub k1: f64,
     /// k₂ > 0, pitch error feedback [1/s]. Default 2 (eq. 43: 0.5).
     pub k2: f64,
-    /// k₃ > 0, pitch-rate error feedback [N·m·s/rad]. Default 20 (eq. 43: 0.5, which gives
-    /// b·k₃ = 0.06 s⁻¹ on REMUS; 20 gives 2.4 s⁻¹).
+    /// k₃ > 0, pitch-rate error feedback [N·m·s/rad]. Default 40 (eq. 43: 0.5, which gives
+    /// b·k₃ = 0.06 s⁻¹ on REMUS; 40 gives 4.8 s⁻¹; 20 until the realistic Monte Carlo's
+    /// development seed showed a pitch limit cycle on slow dives, see `heave_filter_tc`).
     pub k3: f64,
     /// u₀ > 0, design forward speed [m/s]. Default 1.5.
     pub u0: f64,
@@ -84,8 +85,9 @@ pub struct NnBacksteppingRobustGains {
     /// it q_lim = q_min + S(κ_q·|M_uuδs|·u_r²·δ_max/(J·k₂); q_max − q_min). Default 0.05.
     pub q_min: f64,
     /// κ_q > 0: the share of the fin's pitch acceleration the pitch-rate limit is sized for.
-    /// Default 0.3 (1 left a saturated pitch limit cycle at 1 m/s; 0.5 still one at about
-    /// 1 m/s in the realistic Monte Carlo's development seed).
+    /// Default 0.5 (1 left a saturated pitch limit cycle at 1 m/s; 0.3 from the realistic Monte
+    /// Carlo's development seed until the heave filter of `heave_filter_tc` removed the cycle's
+    /// cause, after which 0.5 gave the lower tail).
     pub q_limit_fin_fraction: f64,
     /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
     pub sat_order: u32,
@@ -122,7 +124,11 @@ pub struct NnBacksteppingRobustGains {
     /// Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward
     /// in α₁. Default 1.
     pub heave_feedforward: f64,
-    /// Time constant of the low-pass on the measured heave term \[s\] (0 = none). Default 1.
+    /// Time constant of the low-pass on the measured heave term \[s\] (0 = none). Default 3
+    /// (1 until the realistic Monte Carlo's development seed: on a slow dive the angle of
+    /// attack that every pitch change makes went through a 1 s filter into α₁ fast enough to
+    /// close a loop with the pitch-rate limit, a 5 s limit cycle with the fin between its
+    /// limits; 3 s leaves the heave to the slow depth loop).
     pub heave_filter_tc: f64,
     /// Constant part φ_z0 ≥ 0 of the depth bounding function φ_Δz [m/s]. Default 0.01.
     pub phi_z0: f64,
@@ -130,7 +136,7 @@ pub struct NnBacksteppingRobustGains {
     /// false is the ablation (the weights' σ-leak then leaves a steady error).
     pub trim_bias: bool,
     /// γ_τ > 0 [N·m·s/rad per s]: b̂̇_τ = γ_τ·v̄₃, projected onto |b̂_τ| ≤ |M_uuδs|·u_r²·δ_max.
-    /// Default 10 (with k₃ = 20 an integral time of 2 s on the pitch-rate error).
+    /// Default 10 (with k₃ = 40 an integral time of 4 s on the pitch-rate error).
     pub gamma_trim: f64,
     /// γ_z > 0 (eq. 17). Default 1.
     pub gamma_z: f64,
@@ -182,7 +188,7 @@ impl Default for NnBacksteppingRobustGains {
         Self {
             k1: 0.4,
             k2: 2.0,
-            k3: 20.0,
+            k3: 40.0,
             u0: 1.5,
             schedule_speed: true,
             u_floor: 0.5,
@@ -205,7 +211,7 @@ impl Default for NnBacksteppingRobustGains {
             cruise_speed_tc_down: 60.0,
             q_max: 0.5,
             q_min: 0.05,
-            q_limit_fin_fraction: 0.3,
+            q_limit_fin_fraction: 0.5,
             sat_order: 6,
             filter_omega_theta: 10.0,
             filter_omega_q: 20.0,
@@ -220,7 +226,7 @@ impl Default for NnBacksteppingRobustGains {
             prefilter_max_accel: 0.2,
             prefilter_max_correction: 0.1,
             heave_feedforward: 1.0,
-            heave_filter_tc: 1.0,
+            heave_filter_tc: 3.0,
             phi_z0: 0.01,
             trim_bias: true,
             gamma_trim: 10.0,
