@@ -27,6 +27,8 @@ mod diagnostics;
 mod filters;
 mod gains;
 mod schedule;
+mod stages;
+mod state;
 
 pub use controller::NnBacksteppingRobust;
 pub use diagnostics::NnBacksteppingRobustDiagnostics;

@@ -1,0 +1,491 @@
+//! The stages of one update of [`super::NnBacksteppingRobust`], in the order the law runs them:
+//! reference prefilter → heave → step 1 (α₁⁰, pitch limit, θ filter) → step 2 (α₂⁰, q filter)
+//! → step 3 (Φ, τ_q⁰, δs within the fin limits) → compensators ξ → bounded adaptation. Each is
+//! a pure function of the update's [`Update`] (gains, previous state, measured motion) and of
+//! what the stages before it returned; none writes the state, so a bad frame commits nothing.
+
+use super::filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+use super::gains::NnBacksteppingRobustGains;
+use super::schedule::SpeedSchedule;
+use super::state::State;
+use crate::controllers::Measurement;
+use crate::controllers::nn_backstepping::{
+    Basis, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
+    c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
+};
+use crate::math::{dot, sat};
+
+/// What one update reads of the measurement, resolved once.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Motion {
+    /// Time of the measurement \[s\].
+    pub t: f64,
+    /// z \[m\].
+    pub z: f64,
+    /// φ \[rad\].
+    pub roll: f64,
+    /// θ \[rad\].
+    pub theta: f64,
+    /// sinθ.
+    pub s_th: f64,
+    /// Ground surge u [m/s].
+    pub u: f64,
+    /// q [rad/s].
+    pub q: f64,
+    /// ν = (u, v, w, p, q, r).
+    pub nu: [f64; 6],
+    /// θ̇ = q cosφ − r sinφ [rad/s]: the paper's θ̇ = q holds only wings level; in a turn
+    /// q ≠ 0 at constant pitch.
+    pub theta_dot: f64,
+    /// Heave in the depth kinematics, w_z = (v sinφ + w cosφ)cosθ [m/s].
+    pub w_z: f64,
+    /// Measured depth rate ż = −u sinθ + w_z [m/s].
+    pub z_dot: f64,
+}
+
+impl Motion {
+    pub fn new(m: &Measurement) -> Self {
+        let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
+        let (u, v, w, q) = (m.nu[0], m.nu[1], m.nu[2], m.nu[4]);
+        let theta_dot = q * libm::cos(roll) - m.nu[5] * libm::sin(roll);
+        let (s_phi, c_phi) = libm::sincos(roll);
+        let (s_th, c_th) = libm::sincos(theta);
+        let w_z = (v * s_phi + w * c_phi) * c_th;
+        Self {
+            t: m.t,
+            z,
+            roll,
+            theta,
+            s_th,
+            u,
+            q,
+            nu: core::array::from_fn(|i| m.nu[i]),
+            theta_dot,
+            w_z,
+            z_dot: -u * s_th + w_z,
+        }
+    }
+}
+
+/// The heave stage's output.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Heave {
+    /// Low-passed w_z [m/s].
+    pub heave: f64,
+    /// Its rate [m/s²].
+    pub heave_dot: f64,
+    /// λ_h·ŵ_z, fed forward in α₁ [m/s].
+    pub heave_ff: f64,
+    /// φ_Δz = |u₀θ − u sinθ| + |w_z − λ_h ŵ_z| + φ_z0 [m/s].
+    pub phi_dz: f64,
+}
+
+/// Step 1's output.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Step1 {
+    pub x1_r: f64,
+    pub v1: f64,
+    /// tanh(v̄₁φ_Δz/σ_z).
+    pub tanh_s1: f64,
+    pub alpha1_raw: f64,
+    /// ė₁ = ż − ż_r [m/s].
+    pub e1_dot: f64,
+    pub theta_filter: CommandFilter,
+    /// θ̈_c [rad/s²].
+    pub theta_c_ddot: f64,
+    pub xi1_dot: f64,
+}
+
+/// Step 2's output.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Step2 {
+    pub x2: f64,
+    pub v2: f64,
+    pub alpha2_raw: f64,
+    pub q_filter: CommandFilter,
+}
+
+/// Step 3's output.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Step3 {
+    pub x3: f64,
+    pub v3: f64,
+    /// Φ (the first `n` entries).
+    pub phi: [f64; N_MAX],
+    pub n: usize,
+    /// Ŵᵀ·Φ.
+    pub w_phi: f64,
+    /// φ_q = φ_q0 + |q|.
+    pub phi_q: f64,
+    pub sw: Step3Switching,
+    /// τ_q⁰ [N·m].
+    pub tau_raw: f64,
+    /// δs before the fin limits \[rad\].
+    pub delta_s_unsat: f64,
+    /// δs \[rad\].
+    pub delta_s: f64,
+    pub saturated: bool,
+    /// What the fin delivers at the true speed [N·m].
+    pub tau: f64,
+}
+
+/// The adaptation stage's output: the estimates for the next update.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Adaptation {
+    pub c_hat_z: f64,
+    pub c_hat_b: f64,
+    pub c_hat_q: f64,
+    pub w_hat: [f64; N_MAX],
+    pub trim: f64,
+    /// b̂_τ over its bound.
+    pub trim_fraction: f64,
+    /// A projection acted.
+    pub projected: bool,
+}
+
+/// One update's inputs that every stage reads.
+pub(super) struct Update<'a> {
+    pub g: &'a NnBacksteppingRobustGains,
+    pub st: &'a State,
+    pub first: bool,
+    pub dt: f64,
+    pub mo: Motion,
+}
+
+impl Update<'_> {
+    /// The reference prefilter (smooth start from the measured depth and depth rate), or the
+    /// reference itself when it is off.
+    pub fn reference(&self, z_d: &[f64; 4], sched: &SpeedSchedule) -> Prefilter {
+        let g = self.g;
+        if !g.reference_prefilter {
+            Prefilter {
+                z: z_d[0],
+                z_dot: z_d[1],
+                z_ddot: z_d[2],
+            }
+        } else if self.first {
+            Prefilter {
+                z: self.mo.z,
+                z_dot: sat(self.mo.z_dot, sched.max_rate),
+                z_ddot: 0.0,
+            }
+        } else {
+            self.st.prefilter.step(
+                z_d,
+                self.dt,
+                &PrefilterGains {
+                    omega: g.prefilter_omega,
+                    accel: g.prefilter_accel,
+                    jerk: g.prefilter_jerk,
+                    max_rate: sched.max_rate,
+                    max_accel: sched.max_accel,
+                    max_correction: g.prefilter_max_correction,
+                },
+            )
+        }
+    }
+
+    /// Heave: the measured w_z (low-passed) is fed forward; the bounding function covers the
+    /// kinematic residual u₀θ − u sinθ and what the feedforward misses.
+    pub fn heave(&self, u0: f64) -> Heave {
+        let (g, mo) = (self.g, &self.mo);
+        let filtered = !self.first && g.heave_filter_tc != 0.0;
+        let heave = if filtered {
+            self.st.heave + self.dt / (g.heave_filter_tc + self.dt) * (mo.w_z - self.st.heave)
+        } else {
+            mo.w_z
+        };
+        let heave_ff = g.heave_feedforward * heave;
+        Heave {
+            heave,
+            heave_dot: if filtered {
+                (mo.w_z - heave) / g.heave_filter_tc
+            } else {
+                0.0
+            },
+            heave_ff,
+            phi_dz: libm::fabs(u0 * mo.theta - mo.u * mo.s_th)
+                + libm::fabs(mo.w_z - heave_ff)
+                + g.phi_z0,
+        }
+    }
+
+    /// Step 1: x̃₁ on the raw error, the robust term on the compensated one (eq. 11 twice:
+    /// once with ĉ_z = 0 for −(ż_r − λ_h ŵ_z − k₁x̃₁)/u₀, once with k₁ = 0 for the tanh term),
+    /// through the pitch limit θ_lim and the θ command filter.
+    pub fn step1(
+        &self,
+        params: (&StabilizerParams, &StabilizerParams),
+        xi: &[f64; 3],
+        pre: &Prefilter,
+        hv: &Heave,
+        theta_lim: f64,
+    ) -> Step1 {
+        let (g, st) = (self.g, self.st);
+        let (params, params_robust) = params;
+        let u0 = params.u0;
+        let x1_r = x1(self.mo.z, pre.z);
+        let v1 = x1_r - xi[0];
+        let tanh_s1 = switching(v1 * hv.phi_dz, params.sigma_z);
+        let alpha1_raw = alpha1(x1_r, pre.z_dot - hv.heave_ff, 0.0, hv.phi_dz, 0.0, params)
+            + alpha1(v1, 0.0, st.c_hat_z, hv.phi_dz, tanh_s1, params_robust);
+        let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.sat_order);
+        // The known rate of α₁⁰ (ż measured; z̈_r and ŵ̇_z from their filters; the rates of ĉ_z
+        // and u are left out), through the limit: α̇₁ˢ = S′(α₁⁰)·α̇₁⁰.
+        let e1_dot = self.mo.z_dot - pre.z_dot;
+        let alpha1_dot = (-pre.z_ddot + g.k1 * e1_dot + g.heave_feedforward * hv.heave_dot) / u0;
+        let alpha1_sat_dot = smooth_sat_slope(alpha1_raw, theta_lim, g.sat_order) * alpha1_dot;
+        let theta_filter = if self.first {
+            CommandFilter::at(alpha1_sat, alpha1_sat_dot)
+        } else {
+            st.theta_filter.step(
+                alpha1_sat,
+                alpha1_sat_dot,
+                self.dt,
+                g.filter_omega_theta,
+                g.filter_zeta,
+                g.theta_max,
+                None,
+            )
+        };
+        let theta_c_ddot = if self.first {
+            0.0
+        } else {
+            (theta_filter.v - st.theta_filter.v) / self.dt
+        };
+        let xi1_dot = if g.saturation_compensation {
+            -g.k1 * xi[0] - u0 * (theta_filter.x - alpha1_raw + xi[1])
+        } else {
+            0.0
+        };
+        Step1 {
+            x1_r,
+            v1,
+            tanh_s1,
+            alpha1_raw,
+            e1_dot,
+            theta_filter,
+            theta_c_ddot,
+            xi1_dot,
+        }
+    }
+
+    /// Step 2: no unknown term left (θ̇_c is known from the filter); through the pitch-rate
+    /// limit q_lim and the q command filter.
+    pub fn step2(&self, xi: &[f64; 3], s1: &Step1, u0: f64, q_lim: f64) -> Step2 {
+        let g = self.g;
+        let (theta_c, theta_c_dot) = (s1.theta_filter.x, s1.theta_filter.v);
+        let x2 = self.mo.theta - theta_c;
+        let v2 = x2 - xi[1];
+        let alpha2_raw = theta_c_dot - g.k2 * x2 + u0 * s1.v1;
+        let alpha2_dot = s1.theta_c_ddot - g.k2 * (self.mo.theta_dot - theta_c_dot)
+            + u0 * (s1.e1_dot - s1.xi1_dot);
+        let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.sat_order);
+        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.sat_order) * alpha2_dot;
+        let q_filter = if self.first {
+            CommandFilter::at(alpha2_sat, alpha2_sat_dot)
+        } else {
+            self.st.q_filter.step(
+                alpha2_sat,
+                alpha2_sat_dot,
+                self.dt,
+                g.filter_omega_q,
+                g.filter_zeta,
+                q_lim,
+                None,
+            )
+        };
+        Step2 {
+            x2,
+            v2,
+            alpha2_raw,
+            q_filter,
+        }
+    }
+
+    /// Step 3: Φ with b₃ = q̇_c, τ_q⁰ (eq. 28 on compensated errors plus −k₃x̃₃ and the trim
+    /// moment), δs by eq. 42 at the speed through water within the amplitude (and optional
+    /// rate) limit the design knows.
+    pub fn step3(
+        &self,
+        basis: &Basis,
+        p: &NnBacksteppingGains,
+        xi: &[f64; 3],
+        s2: &Step2,
+        u_r: f64,
+    ) -> Step3 {
+        let (g, st, mo) = (self.g, self.st, &self.mo);
+        let (q_c, q_c_dot) = (s2.q_filter.x, s2.q_filter.v);
+        let x3 = mo.theta_dot - q_c;
+        let v3 = x3 - xi[2];
+        let nu_dot = match (basis.uses_nu_dot(), st.prev_nu) {
+            (true, Some((t0, nu0))) => {
+                let h = if mo.t - t0 > 0.0 { mo.t - t0 } else { self.dt };
+                core::array::from_fn(|i| (mo.nu[i] - nu0[i]) / h)
+            }
+            _ => [0.0; 6],
+        };
+        let mut phi = [0.0; N_MAX];
+        let n = basis.eval(
+            &BasisInputs {
+                nu: mo.nu,
+                nu_dot,
+                roll: mo.roll,
+                theta: mo.theta,
+                b3: q_c_dot,
+            },
+            &mut phi,
+        );
+        let w_phi = dot(&st.w_hat[..n], &phi[..n]);
+        let phi_q = g.phi_q0 + libm::fabs(mo.q);
+        let sw = Step3Switching::new(v3, g.phi_b, phi_q, p);
+        let trim_used = if g.trim_bias { st.trim } else { 0.0 };
+        let tau_raw = tau_q(
+            s2.v2, v3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, p,
+        ) - g.k3 * x3
+            - trim_used;
+        let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u_r, g.u_floor);
+        let mut ds = sat(delta_s_unsat, g.fin_limit);
+        if let (Some(rate), false) = (g.fin_rate_limit, self.first) {
+            ds = sat(
+                st.delta_s + sat(ds - st.delta_s, rate * self.dt),
+                g.fin_limit,
+            );
+        }
+        Step3 {
+            x3,
+            v3,
+            phi,
+            n,
+            w_phi,
+            phi_q,
+            sw,
+            tau_raw,
+            delta_s_unsat,
+            delta_s: ds,
+            saturated: ds != delta_s_unsat,
+            // What the fin delivers at the true speed (not the floored one of the inversion):
+            // below u_floor the shortfall is a deficit for ξ₃, not an error the weights adapt on.
+            tau: g.m_uu_delta_s * u_r * u_r * ds,
+        }
+    }
+
+    /// The compensators for the next update (implicit in the decay, so stable for any k·dt):
+    /// ξ̇₁ = −k₁ξ₁ − u₀(θ_c − α₁⁰ + ξ₂), ξ̇₂ = −k₂ξ₂ + (q_c − α₂⁰) + ξ₃,
+    /// ξ̇₃ = b̂(−k₃ξ₃ + τ_q − τ_q⁰).
+    pub fn compensators(
+        &self,
+        xi: &[f64; 3],
+        u0: f64,
+        s1: &Step1,
+        s2: &Step2,
+        s3: &Step3,
+    ) -> [f64; 3] {
+        let (g, dt) = (self.g, self.dt);
+        if !g.saturation_compensation {
+            return [0.0; 3];
+        }
+        let b_hat = 1.0 / g.inertia_nominal;
+        [
+            (xi[0] - dt * u0 * (s1.theta_filter.x - s1.alpha1_raw + xi[1])) / (1.0 + g.k1 * dt),
+            (xi[1] + dt * (s2.q_filter.x - s2.alpha2_raw + xi[2])) / (1.0 + g.k2 * dt),
+            (xi[2] + dt * b_hat * (s3.tau - s3.tau_raw)) / (1.0 + b_hat * g.k3 * dt),
+        ]
+    }
+
+    /// Bounded adaptation: the paper's laws (17), (30) on the compensated errors, one Euler
+    /// step, then projection onto [0, c_max] and ‖Ŵ‖ ≤ W_max; the trim moment by integral
+    /// action on v̄₃ (so the fin's deficit, which ξ₃ carries, does not wind it up), projected
+    /// onto what the fin can give at this speed.
+    pub fn adapt(
+        &self,
+        (p, params): (&NnBacksteppingGains, &StabilizerParams),
+        w0: &[f64; N_MAX],
+        s1: &Step1,
+        phi_dz: f64,
+        s3: &Step3,
+        u_r: f64,
+    ) -> Adaptation {
+        let (g, st, dt) = (self.g, self.st, self.dt);
+        let mut projected = false;
+        let mut clamp = |x: f64, hi: f64| {
+            if x < 0.0 {
+                projected = true;
+                0.0
+            } else if x > hi {
+                projected = true;
+                hi
+            } else {
+                x
+            }
+        };
+        let c_hat_z = clamp(
+            euler(
+                st.c_hat_z,
+                c_hat_z_dot(s1.v1, phi_dz, st.c_hat_z, s1.tanh_s1, params),
+                dt,
+            ),
+            g.c_z_max,
+        );
+        let c_hat_b = clamp(
+            euler(
+                st.c_hat_b,
+                c_hat_b_dot(s3.v3, g.phi_b, st.c_hat_b, &s3.sw, p),
+                dt,
+            ),
+            g.c_b_max,
+        );
+        let c_hat_q = clamp(
+            euler(
+                st.c_hat_q,
+                c_hat_q_dot(s3.v3, s3.phi_q, st.c_hat_q, &s3.sw, p),
+                dt,
+            ),
+            g.c_q_max,
+        );
+        let n = s3.n;
+        let mut w_hat = st.w_hat;
+        for i in 0..n {
+            w_hat[i] = euler(
+                st.w_hat[i],
+                w_hat_dot(s3.phi[i], s3.v3, st.w_hat[i], w0[i], p),
+                dt,
+            );
+        }
+        // At the bound the fin has no trim left for the loop.
+        let trim_bound = libm::fabs(g.m_uu_delta_s) * u_r * u_r * g.fin_limit;
+        let (trim, trim_fraction) = if g.trim_bias {
+            let b = euler(st.trim, g.gamma_trim * s3.v3, dt);
+            let b = if b > trim_bound {
+                trim_bound
+            } else if b < -trim_bound {
+                -trim_bound
+            } else {
+                b
+            };
+            let fraction = if trim_bound > 0.0 {
+                b / trim_bound
+            } else {
+                0.0
+            };
+            (b, fraction)
+        } else {
+            (0.0, 0.0)
+        };
+        let norm = libm::sqrt(dot(&w_hat[..n], &w_hat[..n]));
+        if norm > g.w_max {
+            projected = true;
+            let k = g.w_max / norm;
+            w_hat[..n].iter_mut().for_each(|w| *w *= k);
+        }
+        Adaptation {
+            c_hat_z,
+            c_hat_b,
+            c_hat_q,
+            w_hat,
+            trim,
+            trim_fraction,
+            projected,
+        }
+    }
+}

@@ -1,0 +1,138 @@
+//! What the saturation-aware law keeps between updates, and what one update's stages
+//! produced: its diagnostics, whether all of it is finite, and the state it commits.
+
+use super::diagnostics::NnBacksteppingRobustDiagnostics;
+use super::filters::{CommandFilter, Prefilter};
+use super::schedule::SpeedSchedule;
+use super::stages::{Adaptation, Heave, Motion, Step1, Step2, Step3};
+use crate::controllers::Diagnostics;
+use crate::controllers::nn_backstepping::N_MAX;
+use crate::math::dot;
+
+/// Everything that evolves between steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct State {
+    pub started: bool,
+    pub prefilter: Prefilter,
+    /// Low-passed heave w_z [m/s].
+    pub heave: f64,
+    pub theta_filter: CommandFilter,
+    pub q_filter: CommandFilter,
+    pub xi: [f64; 3],
+    pub w_hat: [f64; N_MAX],
+    pub c_hat_z: f64,
+    pub c_hat_b: f64,
+    pub c_hat_q: f64,
+    /// Adaptive trim moment b̂_τ [N·m].
+    pub trim: f64,
+    /// The last fin command \[rad\].
+    pub delta_s: f64,
+    /// (t, ν) of the last update, for ν̇ in Φ.
+    pub prev_nu: Option<(f64, [f64; 6])>,
+    /// u_r of the last update [m/s].
+    pub u_prev: f64,
+    /// Filtered u̇_r [m/s²].
+    pub u_dot: f64,
+    /// Cruise speed ū [m/s].
+    pub u_cruise: f64,
+}
+
+/// Everything one update's stages returned.
+pub(super) struct Results {
+    pub sched: SpeedSchedule,
+    pub pre: Prefilter,
+    pub hv: Heave,
+    /// The compensators the update used (zero without saturation compensation).
+    pub xi: [f64; 3],
+    pub s1: Step1,
+    pub s2: Step2,
+    pub s3: Step3,
+    pub xi_next: [f64; 3],
+    pub ad: Adaptation,
+}
+
+impl Results {
+    /// The telemetry of the update; `x1` is the true depth error z − z_d \[m\], the estimates
+    /// are those of `st`, the ones the command used.
+    pub fn diagnostics(&self, x1: f64, st: &State) -> NnBacksteppingRobustDiagnostics {
+        let (s1, s2, s3, xi) = (&self.s1, &self.s2, &self.s3, &self.xi);
+        let n = s3.n;
+        NnBacksteppingRobustDiagnostics {
+            x1,
+            z_r: self.pre.z,
+            z_r_dot: self.pre.z_dot,
+            x1_r: s1.x1_r,
+            x2: s2.x2,
+            x3: s3.x3,
+            v1: s1.v1,
+            v2: s2.v2,
+            v3: s3.v3,
+            xi1: xi[0],
+            xi2: xi[1],
+            xi3: xi[2],
+            alpha1_raw: s1.alpha1_raw,
+            theta_lim: self.sched.theta_lim,
+            theta_c: s1.theta_filter.x,
+            theta_c_dot: s1.theta_filter.v,
+            alpha2_raw: s2.alpha2_raw,
+            q_c: s2.q_filter.x,
+            q_c_dot: s2.q_filter.v,
+            tau_q_raw: s3.tau_raw,
+            tau_q: s3.tau,
+            w_phi: s3.w_phi,
+            c_hat_z: st.c_hat_z,
+            c_hat_b: st.c_hat_b,
+            c_hat_q: st.c_hat_q,
+            w_hat_norm: libm::sqrt(dot(&st.w_hat[..n], &st.w_hat[..n])),
+            phi_dz: self.hv.phi_dz,
+            heave_ff: self.hv.heave_ff,
+            delta_s_unsat: s3.delta_s_unsat,
+            saturated: if s3.saturated { 1.0 } else { 0.0 },
+            projected: if self.ad.projected { 1.0 } else { 0.0 },
+            trim_fraction: self.ad.trim_fraction,
+        }
+    }
+
+    /// The command, the diagnostics and everything the update would commit are finite.
+    pub fn all_finite(&self, d: &NnBacksteppingRobustDiagnostics) -> bool {
+        let ad = &self.ad;
+        self.s3.delta_s.is_finite()
+            && d.all_finite()
+            && ad.w_hat[..self.s3.n].iter().all(|x| x.is_finite())
+            && self.xi_next.iter().all(|x| x.is_finite())
+            && self.hv.heave.is_finite()
+            && self.sched.u_dot.is_finite()
+            && self.sched.u_cruise.is_finite()
+            && self.pre.z.is_finite()
+            && self.pre.z_dot.is_finite()
+            && self.s1.theta_filter.v.is_finite()
+            && self.s2.q_filter.v.is_finite()
+            && ad.c_hat_z.is_finite()
+            && ad.c_hat_b.is_finite()
+            && ad.c_hat_q.is_finite()
+            && ad.trim.is_finite()
+    }
+
+    /// The state after the update with motion `mo` and speed through
+    /// water `u_r` [m/s].
+    pub fn next_state(&self, mo: &Motion, u_r: f64) -> State {
+        State {
+            started: true,
+            prefilter: self.pre,
+            heave: self.hv.heave,
+            theta_filter: self.s1.theta_filter,
+            q_filter: self.s2.q_filter,
+            xi: self.xi_next,
+            w_hat: self.ad.w_hat,
+            c_hat_z: self.ad.c_hat_z,
+            c_hat_b: self.ad.c_hat_b,
+            c_hat_q: self.ad.c_hat_q,
+            trim: self.ad.trim,
+            delta_s: self.s3.delta_s,
+            prev_nu: Some((mo.t, mo.nu)),
+            u_prev: u_r,
+            u_dot: self.sched.u_dot,
+            u_cruise: self.sched.u_cruise,
+        }
+    }
+}
