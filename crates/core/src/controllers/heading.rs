@@ -74,20 +74,23 @@ impl YawModel {
     serde(default, deny_unknown_fields)
 )]
 pub struct HeadingPidGains {
-    /// Proportional gain k_p [1/s²]. Default 1.0.
+    /// Proportional gain k_p [1/s²]. Default 2.0 (1.0 until the realistic Monte Carlo's
+    /// development seed: with ±30 % on the sway–yaw coefficients, one heading hold in nine
+    /// kept a limit cycle of up to ±9° at 1.7–2 m/s).
     pub kp: f64,
-    /// Integral gain k_i [1/s³]. Default 0.05.
+    /// Integral gain k_i [1/s³]. Default 0.1.
     pub ki: f64,
-    /// Derivative (yaw-rate error) gain k_d [1/s]. Default 2.0.
+    /// Derivative (yaw-rate error) gain k_d [1/s]. Default 4.0 (the sway–yaw coupling the
+    /// nominal model leaves out needs the damping).
     pub kd: f64,
 }
 
 impl Default for HeadingPidGains {
     fn default() -> Self {
         Self {
-            kp: 1.0,
-            ki: 0.05,
-            kd: 2.0,
+            kp: 2.0,
+            ki: 0.1,
+            kd: 4.0,
         }
     }
 }
