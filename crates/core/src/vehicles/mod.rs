@@ -6,6 +6,7 @@
 mod diving;
 mod error;
 mod fossen;
+mod mass_matrix;
 mod prestero;
 mod six_dof;
 

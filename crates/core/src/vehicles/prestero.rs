@@ -11,6 +11,7 @@
 //! precision except M_rp = −N_pq: K_ṗ − N_ṙ = 4.81 where he prints 4.86 (a rounding of his).
 #![allow(non_snake_case)]
 
+use super::mass_matrix::{Hints, Inverse, validated_inverse};
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::ActuatorSet;
 use crate::math::{EulerTrig, coriolis_force, skew, symmetric_part};
@@ -248,7 +249,14 @@ impl Prestero {
         m_a[(5, 1)] = -p.n_vdot;
         m_a[(5, 5)] = -p.n_rdot;
         let m = m_rb + m_a;
-        let m_inv = validated_inverse(&m)?;
+        let m_inv = validated_inverse(
+            &m,
+            Inverse::Cholesky,
+            Hints {
+                symmetric: "symmetric (check Y_rdot = N_vdot and Z_qdot = M_wdot)",
+                definite: "positive definite (check masses, inertias and added mass)",
+            },
+        )?;
         // Added-mass parts of the combined coefficients, read off C_A(ν)ν (see module doc).
         let lift = Lift {
             y_uv: p.y_uv,
@@ -391,26 +399,6 @@ impl Prestero {
             p.z_qdot,
             p.m_qdot - p.k_pdot,
         ]
-    }
-}
-
-/// M⁻¹ after checking M symmetric (to 1e-9 relative) and positive definite (Cholesky).
-fn validated_inverse(m: &Matrix6<f64>) -> Result<Matrix6<f64>, ParamError> {
-    let asym = (m - m.transpose()).abs().max();
-    if asym > 1e-9 * m.abs().max() {
-        return Err(ParamError {
-            name: "mass matrix (M_RB + M_A)",
-            value: asym,
-            requirement: "symmetric (check Y_rdot = N_vdot and Z_qdot = M_wdot)",
-        });
-    }
-    match m.cholesky() {
-        Some(ch) => Ok(ch.inverse()),
-        None => Err(ParamError {
-            name: "mass matrix (M_RB + M_A)",
-            value: m.determinant(),
-            requirement: "positive definite (check masses, inertias and added mass)",
-        }),
     }
 }
 
