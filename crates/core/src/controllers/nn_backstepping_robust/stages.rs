@@ -393,10 +393,34 @@ impl Update<'_> {
         ]
     }
 
+    /// The trim moment b̂_τ and its fraction of the bound: integral action on v̄₃ (so the fin's
+    /// deficit, which ξ₃ carries, does not wind it up), projected onto what the fin can give at
+    /// this speed, |b̂_τ| ≤ |M_uuδs|·u_r²·δ_max; at the bound the fin has no trim left for the
+    /// loop.
+    fn trim_moment(&self, v3: f64, u_r: f64) -> (f64, f64) {
+        let g = self.g;
+        if !g.trim_bias {
+            return (0.0, 0.0);
+        }
+        let trim_bound = libm::fabs(g.m_uu_delta_s) * u_r * u_r * g.fin_limit;
+        let b = euler(self.st.trim, g.gamma_trim * v3, self.dt);
+        let b = if b > trim_bound {
+            trim_bound
+        } else if b < -trim_bound {
+            -trim_bound
+        } else {
+            b
+        };
+        let fraction = if trim_bound > 0.0 {
+            b / trim_bound
+        } else {
+            0.0
+        };
+        (b, fraction)
+    }
+
     /// Bounded adaptation: the paper's laws (17), (30) on the compensated errors, one Euler
-    /// step, then projection onto [0, c_max] and ‖Ŵ‖ ≤ W_max; the trim moment by integral
-    /// action on v̄₃ (so the fin's deficit, which ξ₃ carries, does not wind it up), projected
-    /// onto what the fin can give at this speed.
+    /// step, then projection onto [0, c_max] and ‖Ŵ‖ ≤ W_max, and the trim moment.
     pub fn adapt(
         &self,
         (p, params): (&NnBacksteppingGains, &StabilizerParams),
@@ -452,26 +476,7 @@ impl Update<'_> {
                 dt,
             );
         }
-        // At the bound the fin has no trim left for the loop.
-        let trim_bound = libm::fabs(g.m_uu_delta_s) * u_r * u_r * g.fin_limit;
-        let (trim, trim_fraction) = if g.trim_bias {
-            let b = euler(st.trim, g.gamma_trim * s3.v3, dt);
-            let b = if b > trim_bound {
-                trim_bound
-            } else if b < -trim_bound {
-                -trim_bound
-            } else {
-                b
-            };
-            let fraction = if trim_bound > 0.0 {
-                b / trim_bound
-            } else {
-                0.0
-            };
-            (b, fraction)
-        } else {
-            (0.0, 0.0)
-        };
+        let (trim, trim_fraction) = self.trim_moment(s3.v3, u_r);
         let norm = libm::sqrt(dot(&w_hat[..n], &w_hat[..n]));
         if norm > g.w_max {
             projected = true;
