@@ -194,7 +194,7 @@ pub fn compare(
     }
     let tr = scenario.settings.transient;
     let mut csv = String::from(
-        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,step_settling_time,step_overshoot\n",
+        "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,step_settling_time,step_overshoot,heading_step_rise_time,heading_step_settling_time,heading_step_overshoot\n",
     );
     let mut md = format!(
         "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
@@ -205,7 +205,7 @@ pub fn compare(
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
             csv,
-            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{}",
+            "{},\"{}\",{},{},{},{},{},{},{},{},{},{},\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{}",
             e.kind,
             e.outcome.replace('"', "'"),
             cell(m.rms_depth_error),
@@ -229,6 +229,9 @@ pub fn compare(
             cell(m.step_info.and_then(|i| i.rise_time)),
             cell(m.step_info.and_then(|i| i.settling_time)),
             cell(m.step_info.map(|i| i.overshoot)),
+            cell(m.heading_step_info.and_then(|i| i.rise_time)),
+            cell(m.heading_step_info.and_then(|i| i.settling_time)),
+            cell(m.heading_step_info.map(|i| i.overshoot)),
         );
         let _ = writeln!(
             md,
@@ -370,6 +373,30 @@ fn integral_table(entries: &[Entry], transient: f64) -> String {
                 i.overshoot,
                 i.undershoot,
                 i.peak,
+                i.peak_time
+            );
+        }
+    }
+    if entries
+        .iter()
+        .any(|e| e.metrics.heading_step_info.is_some())
+    {
+        md.push_str(
+            "\nStep response of the heading (the same definitions on ssa(ψ − ψ0); times after the step).\n\n| controller | rise time [s] | settling time [s] | overshoot [%] | undershoot [%] | peak [deg] | peak time [s] |\n|---|---|---|---|---|---|---|\n",
+        );
+        for e in entries {
+            let Some(i) = e.metrics.heading_step_info else {
+                continue;
+            };
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1} |",
+                e.kind,
+                opt(i.rise_time, 1.0, 1),
+                opt(i.settling_time, 1.0, 1),
+                i.overshoot,
+                i.undershoot,
+                i.peak.to_degrees(),
                 i.peak_time
             );
         }

@@ -398,10 +398,13 @@ fn compare_says_which_form_of_the_peer_autopilot_ran() {
     let header = csv.lines().next().unwrap();
     assert!(
         // `feasible` (issue 14 item 19) is appended after `form`, the integral and step
-        // metrics (issue 15 item 4) after it.
+        // metrics (issue 15 item 4) after it, the heading step's after those.
         header.contains(
             ",max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,"
-        ) && header.ends_with(",step_rise_time,step_settling_time,step_overshoot"),
+        ) && header.ends_with(
+            ",step_rise_time,step_settling_time,step_overshoot,heading_step_rise_time,\
+             heading_step_settling_time,heading_step_overshoot"
+        ),
         "{header}"
     );
     let row = |k: &str| {

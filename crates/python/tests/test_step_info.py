@@ -83,6 +83,39 @@ def test_step_metrics_equal_python_control(name: str, changes: dict) -> None:
         )
 
 
+@pytest.mark.parametrize("psi0,psi1", [(0.0, 30.0), (170.0, -150.0)])
+def test_heading_step_metrics_equal_python_control(psi0: float, psi1: float) -> None:
+    """A heading step on the 6-DOF vehicle: summary's `heading_step_info` equals
+    python-control's on y = ssa(psi - psi0), also for a step across +-180 deg (170 -> -150 is a
+    40 deg turn to starboard)."""
+    doc = every_step("robust/remus-step-1p5.toml")
+    doc["reference"]["heading"] = {
+        "kind": "step", "psi0_deg": psi0, "psi1_deg": psi1, "t_step": 20.0,
+    }
+    doc.setdefault("initial", {})["psi_deg"] = psi0
+    r = auvdive.run(doc)
+    assert r.completed, r.outcome
+    ssa = lambda a: (a + math.pi) % (2 * math.pi) - math.pi
+    t, psi = r["t"], r["psi"]
+    after = t >= 20.0
+    y = ssa(psi[after] - math.radians(psi0))
+    T = t[after] - 20.0
+    step = ssa(math.radians(psi1 - psi0))
+    theirs = control.step_info(y, T, final_output=step)
+    ours = r.metrics["heading_step_info"]
+    assert ours is not None and set(ours) == set(KEYS)
+    assert math.isclose(ours["SteadyStateValue"], step, rel_tol=1e-12)
+    for k in KEYS:
+        assert ours[k] is not None, k
+        assert math.isclose(ours[k], theirs[k], rel_tol=1e-9, abs_tol=1e-12), (
+            k,
+            ours[k],
+            theirs[k],
+        )
+    # The depth step's own characteristics stay where they were.
+    assert r.metrics["step_info"] is not None
+
+
 def test_integral_criteria_equal_the_trapezoidal_rule() -> None:
     doc = every_step("depth-pid-step.toml")
     r = auvdive.run(doc)

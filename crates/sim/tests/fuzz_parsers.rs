@@ -172,6 +172,7 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
         "a scenario that validated panicked when run:\n{text}"
     );
     let (series, m) = r.unwrap();
+    let h = m.heading_step_info;
     let metrics = [
         ("transient", Some(m.transient)),
         ("rms_depth_error", m.rms_depth_error),
@@ -212,11 +213,32 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
             "step_info.SteadyStateValue",
             m.step_info.map(|i| i.steady_state_value),
         ),
+        ("heading_step_info.RiseTime", h.and_then(|i| i.rise_time)),
+        (
+            "heading_step_info.SettlingTime",
+            h.and_then(|i| i.settling_time),
+        ),
+        (
+            "heading_step_info.SettlingMin",
+            h.and_then(|i| i.settling_min),
+        ),
+        (
+            "heading_step_info.SettlingMax",
+            h.and_then(|i| i.settling_max),
+        ),
+        ("heading_step_info.Overshoot", h.map(|i| i.overshoot)),
+        ("heading_step_info.Undershoot", h.map(|i| i.undershoot)),
+        ("heading_step_info.Peak", h.map(|i| i.peak)),
+        ("heading_step_info.PeakTime", h.map(|i| i.peak_time)),
+        (
+            "heading_step_info.SteadyStateValue",
+            h.map(|i| i.steady_state_value),
+        ),
     ];
     // A metric added to summary.json must be added here too.
     let fields = serde_json::to_value(m).map_or(0, |v| v.as_object().map_or(0, |o| o.len()));
     prop_assert_eq!(
-        fields + 8,
+        fields + 16,
         metrics.len(),
         "Metrics has fields this check skips"
     );

@@ -174,9 +174,52 @@ const METRIC_DISPLAY: &[(&str, &str, f64)] = &[
     ("SteadyStateValue", "step: size of the step [m]", 1.0),
 ];
 
+/// How `heading_step_info` is shown: python-control's key, label, factor from SI (radians in
+/// degrees).
+const HEADING_STEP_DISPLAY: &[(&str, &str, f64)] = &[
+    ("RiseTime", "heading step: rise time, 10–90 % [s]", 1.0),
+    (
+        "SettlingTime",
+        "heading step: settling time, 2 % band [s]",
+        1.0,
+    ),
+    (
+        "SettlingMin",
+        "heading step: settling min (from ψ0) [deg]",
+        DEG,
+    ),
+    (
+        "SettlingMax",
+        "heading step: settling max (from ψ0) [deg]",
+        DEG,
+    ),
+    ("Overshoot", "heading step: overshoot [%]", 1.0),
+    ("Undershoot", "heading step: undershoot [%]", 1.0),
+    ("Peak", "heading step: peak (from ψ0) [deg]", DEG),
+    ("PeakTime", "heading step: peak time [s]", 1.0),
+    (
+        "SteadyStateValue",
+        "heading step: size of the step [deg]",
+        DEG,
+    ),
+];
+
 /// The label (with its display unit) and the factor from SI of a metric, by its summary.json
-/// key or its `compare.csv` column (`step_rise_time` is the step's `RiseTime`, ...).
+/// key or its `compare.csv` column (`step_rise_time` is the step's `RiseTime`, ...;
+/// `heading_step_rise_time` the heading step's).
 fn metric_label(key: &str) -> Option<(&'static str, f64)> {
+    if let Some(k) = key.strip_prefix("heading_step_") {
+        let k = match k {
+            "rise_time" => "RiseTime",
+            "settling_time" => "SettlingTime",
+            "overshoot" => "Overshoot",
+            _ => return None,
+        };
+        return HEADING_STEP_DISPLAY
+            .iter()
+            .find(|(d, ..)| *d == k)
+            .map(|(_, label, scale)| (*label, *scale));
+    }
     let key = match key {
         "step_rise_time" => "RiseTime",
         "step_settling_time" => "SettlingTime",
@@ -209,8 +252,19 @@ fn metric_rows(metrics: &serde_json::Value) -> Vec<(String, String)> {
             Some(((*label).to_owned(), text))
         })
         .collect();
+    if let Some(h) = m.get("heading_step_info").and_then(|v| v.as_object()) {
+        for (k, label, scale) in HEADING_STEP_DISPLAY {
+            let Some(v) = h.get(*k) else { continue };
+            let text = match v.as_f64() {
+                Some(x) => auvdive_plot::four_digits(x * scale),
+                None => value_text(v),
+            };
+            rows.push(((*label).to_owned(), text));
+        }
+    }
     for (k, v) in m {
-        if k != "step_info" && !METRIC_DISPLAY.iter().any(|(d, ..)| d == k) {
+        let known = ["step_info", "heading_step_info"].contains(&k.as_str());
+        if !known && !METRIC_DISPLAY.iter().any(|(d, ..)| d == k) {
             rows.push((format!("metrics.{k} [SI]"), value_text(v)));
         }
     }

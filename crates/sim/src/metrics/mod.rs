@@ -6,6 +6,7 @@ pub use step_info::{
     DepthStep, RISE_TIME_LIMITS, SETTLING_THRESHOLD, StepInfo, StepInfoAccumulator,
 };
 
+use crate::heading::HeadingReference;
 use crate::observer::{Observer, Row};
 use crate::reference::DepthTrajectory;
 use crate::scenario::Scenario;
@@ -62,6 +63,10 @@ pub struct Metrics {
     /// definitions in [`StepInfo`]); `None` for other references or a run that ended before
     /// the step.
     pub step_info: Option<StepInfo>,
+    /// The same characteristics of the heading after a `step` heading reference, on
+    /// y = ssa(ψ − ψ0) (radians from ψ0, so a step through ±180° is measured across it; a step
+    /// must be under 180°); `None` otherwise.
+    pub heading_step_info: Option<StepInfo>,
 }
 
 /// The integral criteria IAE, ISE and ITAE of one error signal, by the trapezoidal rule.
@@ -113,6 +118,9 @@ pub struct MetricsAccumulator {
     depth_integrals: Integrals,
     heading_integrals: Integrals,
     step: Option<StepInfoAccumulator>,
+    heading_step: Option<StepInfoAccumulator>,
+    /// ψ0 of a heading step \[rad\].
+    heading_step_origin: f64,
 }
 
 impl MetricsAccumulator {
@@ -126,6 +134,15 @@ impl MetricsAccumulator {
         );
         if let DepthTrajectory::Step { z0, z1, t_step } = scenario.reference.depth {
             m.step = Some(StepInfoAccumulator::new(DepthStep { z0, z1, t_step }));
+        }
+        if let HeadingReference::Step(psi0, psi1, t_step) = scenario.reference.heading {
+            // Measured from ψ0 as y = ssa(ψ − ψ0), the step as ssa(ψ1 − ψ0): the short way.
+            m.heading_step = Some(StepInfoAccumulator::new(DepthStep {
+                z0: 0.0,
+                z1: ssa(psi1 - psi0),
+                t_step,
+            }));
+            m.heading_step_origin = psi0;
         }
         m
     }
@@ -156,6 +173,8 @@ impl MetricsAccumulator {
             depth_integrals: Integrals::default(),
             heading_integrals: Integrals::default(),
             step: None,
+            heading_step: None,
+            heading_step_origin: 0.0,
         }
     }
 
@@ -186,6 +205,10 @@ impl MetricsAccumulator {
             ise_heading: (self.n_err > 0).then_some(self.heading_integrals.ise),
             itae_heading: (self.n_err > 0).then_some(self.heading_integrals.itae),
             step_info: self.step.as_ref().and_then(StepInfoAccumulator::step_info),
+            heading_step_info: self
+                .heading_step
+                .as_ref()
+                .and_then(StepInfoAccumulator::step_info),
         }
     }
 }
@@ -205,6 +228,9 @@ impl Observer for MetricsAccumulator {
         }
         if let Some(step) = &mut self.step {
             step.observe(row.t, row.state.eta[2]);
+        }
+        if let Some(step) = &mut self.heading_step {
+            step.observe(row.t, ssa(row.state.eta[5] - self.heading_step_origin));
         }
         self.first_t.get_or_insert(row.t);
         let outside = e.abs() > self.settling_band;

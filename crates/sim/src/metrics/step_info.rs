@@ -22,7 +22,8 @@ pub const SETTLING_THRESHOLD: f64 = 0.02;
 /// The rise-time limits, as fractions of the step.
 pub const RISE_TIME_LIMITS: (f64, f64) = (0.1, 0.9);
 
-/// A depth step of the reference: z_d = z0 before `t_step`, z1 from then on.
+/// A depth step of the reference: z_d = z0 before `t_step`, z1 from then on (a heading step
+/// uses it with z0 = 0 and z1 the signed turn \[rad\]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DepthStep {
     /// Depth before the step \[m\].
