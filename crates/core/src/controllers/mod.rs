@@ -212,7 +212,41 @@ impl<D: Copy> ControlOutput<D> {
     }
 }
 
-/// A depth (and heading) controller.
+/// A depth (and heading) controller: one `step` per control period, from what was measured and
+/// what is wanted to an actuator command, with its health and diagnostics. The simulator, the
+/// C ABI, Python and the FMUs all drive controllers through this trait. A minimal one (a
+/// complete example on a vehicle: `crates/sim/examples/custom_controller.rs`):
+///
+/// ```
+/// use auvdive_core::controllers::{
+///     check_inputs, ControlOutput, Controller, Health, Measurement, NoDiagnostics, Reference,
+/// };
+///
+/// /// δs = k·(z_d − z): dive when too shallow (δs > 0 pitches nose down).
+/// struct Proportional(f64);
+///
+/// impl Controller for Proportional {
+///     type Diagnostics = NoDiagnostics;
+///     fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
+///         if let Some(health) = check_inputs(m, r, dt) {
+///             return ControlOutput::depth(0.0, r.n_d, NoDiagnostics).held(health);
+///         }
+///         ControlOutput::depth(self.0 * (r.z_d[0] - m.eta[2]), r.n_d, NoDiagnostics)
+///     }
+///     fn reset(&mut self) {}
+/// }
+///
+/// let mut c = Proportional(0.1);
+/// let mut m = Measurement::default();
+/// m.eta[2] = 8.0;
+/// let r = Reference { z_d: [10.0, 0.0, 0.0, 0.0], n_d: 1500.0, ..Reference::default() };
+/// let out = c.step(&m, &r, 0.01);
+/// assert_eq!(out.health, Health::Ok);
+/// assert!((out.command.delta_s - 0.2).abs() < 1e-12);
+/// // A non-finite measurement is refused by the shared input check.
+/// m.eta[2] = f64::NAN;
+/// assert_eq!(c.step(&m, &r, 0.01).health, Health::HeldBadInput);
+/// ```
 pub trait Controller {
     /// Its diagnostics.
     type Diagnostics: Diagnostics;
