@@ -269,6 +269,7 @@ fn write_horizontal_figures(
             x_label: "east y [m]".into(),
             y_label: "north x [m]".into(),
             series: track,
+            equal_axes: true,
             ..Panel::default()
         }],
     )

@@ -579,6 +579,26 @@ fn draw_markers<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The ranges `x` and `y` widened about their centres so that one data unit spans as many
+/// pixels on both axes in a plotting area of `pw` × `ph` pixels (unchanged if either is not
+/// positive).
+pub(crate) fn equal_scale(
+    x: (f64, f64),
+    y: (f64, f64),
+    pw: i32,
+    ph: i32,
+) -> ((f64, f64), (f64, f64)) {
+    if pw <= 0 || ph <= 0 {
+        return (x, y);
+    }
+    let per_px = ((x.1 - x.0) / f64::from(pw)).max((y.1 - y.0) / f64::from(ph));
+    let widen = |(lo, hi): (f64, f64), px: i32| {
+        let (mid, half) = (0.5 * (lo + hi), 0.5 * per_px * f64::from(px));
+        (mid - half, mid + half)
+    };
+    (widen(x, pw), widen(y, ph))
+}
+
 pub fn draw<DB: DrawingBackend>(
     fig: &Figure,
     root: &DrawingArea<DB, Shift>,
@@ -608,8 +628,8 @@ pub fn draw<DB: DrawingBackend>(
         let marks = finite_range(p.markers.iter().map(|m| m.x));
         union(union(acc, data_ranges(p).0), marks)
     });
-    let (x0, x1) = pad_range(x_data, X_MARGIN);
-    let y_ranges: Vec<(f64, f64)> = panels
+    let (mut x0, mut x1) = pad_range(x_data, X_MARGIN);
+    let mut y_ranges: Vec<(f64, f64)> = panels
         .iter()
         .map(|p| match p.y_range {
             Some(r) => r,
@@ -677,6 +697,12 @@ pub fn draw<DB: DrawingBackend>(
             height: fig.height,
             reason: format!("too small for {n} panel(s) and their legends"),
         });
+    }
+
+    if n == 1 && panels[0].equal_axes && panels[0].y_range.is_none() {
+        let pw = below_w - legend_w as i32;
+        let ph = avail_h - below_h as i32;
+        ((x0, x1), y_ranges[0]) = equal_scale((x0, x1), y_ranges[0], pw, ph);
     }
 
     let areas = body.split_evenly((n, 1));

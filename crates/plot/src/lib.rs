@@ -160,6 +160,10 @@ pub struct Panel {
     pub y_down: bool,
     /// Vertical event markers, e.g. the time a run stopped early; each is labelled on the plot.
     pub markers: Vec<Marker>,
+    /// One metre is as long on both axes (a track in the horizontal plane): the shorter data
+    /// range is widened about its centre. Only in a figure of one panel, whose x range is its
+    /// own.
+    pub equal_axes: bool,
 }
 
 /// A vertical line at `x` across a panel, its label written beside it at the top.

@@ -888,3 +888,38 @@ fn pdf_is_a_whole_deterministic_document_with_the_text_drawn() {
             .starts_with(b"%PDF-")
     );
 }
+
+/// The numbers among a figure's texts (tick labels; the minus sign may be U+2212).
+fn numbers(svg: &str) -> Vec<f64> {
+    svg_texts(svg)
+        .iter()
+        .filter_map(|t| t.replace('\u{2212}', "-").parse::<f64>().ok())
+        .collect()
+}
+
+#[test]
+fn equal_axes_give_both_axes_one_scale() {
+    // A track 100 m east and 10 m north in a wide figure: with equal axes the north axis must
+    // span about as many metres per pixel as the east axis, so its ticks reach far below 0.
+    let track = |equal_axes| Figure {
+        title: "track".into(),
+        width: 800,
+        height: 400,
+        panels: vec![Panel {
+            x_label: "east y [m]".into(),
+            y_label: "north x [m]".into(),
+            series: vec![Series::line(
+                "track",
+                vec![0.0, 50.0, 100.0],
+                vec![0.0, 10.0, 10.0],
+            )],
+            equal_axes,
+            ..Panel::default()
+        }],
+    };
+    let plain = numbers(&track(false).render_svg().unwrap());
+    let equal = numbers(&track(true).render_svg().unwrap());
+    assert!(plain.iter().all(|v| *v >= 0.0), "{plain:?}");
+    let low = equal.iter().cloned().fold(f64::INFINITY, f64::min);
+    assert!(low <= -10.0, "the north axis was not widened: {equal:?}");
+}
