@@ -6,7 +6,7 @@ use auvdive_core::controllers::ReferenceFilter;
 use auvdive_plot::{Marker, Panel, Series};
 use auvdive_sim::controller::{AnyController, ControllerKind};
 use auvdive_sim::executor;
-use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND};
+use auvdive_sim::metrics::{Metrics, MetricsAccumulator, SETTLING_BAND, StepInfo};
 use auvdive_sim::output::{prepare_dir, timeseries_csv, write_atomic};
 use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::file::ControllerSection;
@@ -356,50 +356,51 @@ fn integral_table(entries: &[Entry], transient: f64) -> String {
             opt(m.iae_heading, 180.0 / std::f64::consts::PI, 2)
         );
     }
-    if entries.iter().any(|e| e.metrics.step_info.is_some()) {
-        md.push_str(
-            "\nStep response of the depth (python-control `step_info`: 10–90 % rise, 2 % settling band; times after the step, values from the depth before it).\n\n| controller | rise time [s] | settling time [s] | overshoot [%] | undershoot [%] | peak [m] | peak time [s] |\n|---|---|---|---|---|---|---|\n",
-        );
-        for e in entries {
-            let Some(i) = e.metrics.step_info else {
-                continue;
-            };
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {:.2} | {:.2} | {:.3} | {:.1} |",
-                e.kind,
-                opt(i.rise_time, 1.0, 1),
-                opt(i.settling_time, 1.0, 1),
-                i.overshoot,
-                i.undershoot,
-                i.peak,
-                i.peak_time
-            );
-        }
+    md.push_str(&step_table(
+        entries,
+        "the depth (python-control `step_info`: 10–90 % rise, 2 % settling band; times after the step, values from the depth before it)",
+        ("m", 1.0, 3),
+        |m| m.step_info,
+    ));
+    md.push_str(&step_table(
+        entries,
+        "the heading (the same definitions on ssa(ψ − ψ0); times after the step)",
+        ("deg", 180.0 / std::f64::consts::PI, 2),
+        |m| m.heading_step_info,
+    ));
+    md
+}
+
+/// The step-response table of `what` (empty when no controller has one): each controller's
+/// `info`, the peak in `peak` = (unit, factor from SI, decimals).
+fn step_table(
+    entries: &[Entry],
+    what: &str,
+    (unit, scale, digits): (&str, f64, usize),
+    info: fn(&Metrics) -> Option<StepInfo>,
+) -> String {
+    if !entries.iter().any(|e| info(&e.metrics).is_some()) {
+        return String::new();
     }
-    if entries
-        .iter()
-        .any(|e| e.metrics.heading_step_info.is_some())
-    {
-        md.push_str(
-            "\nStep response of the heading (the same definitions on ssa(ψ − ψ0); times after the step).\n\n| controller | rise time [s] | settling time [s] | overshoot [%] | undershoot [%] | peak [deg] | peak time [s] |\n|---|---|---|---|---|---|---|\n",
+    let mut md = format!(
+        "\nStep response of {what}.\n\n| controller | rise time [s] | settling time [s] | overshoot [%] | undershoot [%] | peak [{unit}] | peak time [s] |\n|---|---|---|---|---|---|---|\n"
+    );
+    for e in entries {
+        let Some(i) = info(&e.metrics) else {
+            continue;
+        };
+        let _ = writeln!(
+            md,
+            "| {} | {} | {} | {:.2} | {:.2} | {:.*} | {:.1} |",
+            e.kind,
+            opt(i.rise_time, 1.0, 1),
+            opt(i.settling_time, 1.0, 1),
+            i.overshoot,
+            i.undershoot,
+            digits,
+            i.peak * scale,
+            i.peak_time
         );
-        for e in entries {
-            let Some(i) = e.metrics.heading_step_info else {
-                continue;
-            };
-            let _ = writeln!(
-                md,
-                "| {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.1} |",
-                e.kind,
-                opt(i.rise_time, 1.0, 1),
-                opt(i.settling_time, 1.0, 1),
-                i.overshoot,
-                i.undershoot,
-                i.peak.to_degrees(),
-                i.peak_time
-            );
-        }
     }
     md
 }
