@@ -5,11 +5,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use crate::data::{
-    Bounds, DECIMATE_THRESHOLD, MAX_AXIS, MIN_SPAN, clip_polyline, decimate_line, decimate_points,
-    finite_range, finite_segments, pad_range, tick_label, union, usable,
-};
+use crate::data::{Bounds, MAX_AXIS, MIN_SPAN, finite_range, pad_range, tick_label, union, usable};
 use crate::encode::{Draw, Target, backend};
+use crate::ink::{Ink, Pen, dashes, stroke};
 use crate::style::{
     CAPTION_FONT, DESC_FONT, GRID_BOLD, GRID_LIGHT, HLINE, LEGEND_FONT, MARKER_FONT, Sizes,
     TICK_FONT, TITLE_FONT, palette,
@@ -406,104 +404,6 @@ pub(crate) fn tick_width<DB: DrawingBackend>(
     Ok(w)
 }
 
-/// A line pen in pixels.
-#[derive(Debug, Clone, Copy)]
-struct Pen {
-    color: RGBColor,
-    width: u32,
-    target: Target,
-}
-
-/// Strokes a pixel polyline on `root` (absolute backend coordinates).
-///
-/// SVG gets one `<polyline>` with a stroke width. The bitmap backend fills wide paths as one
-/// polygon, which smears across the plot when a path folds back on itself (noisy or decimated
-/// data), so there the line is drawn as `width × width` one-pixel passes (a square brush).
-fn stroke<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
-    pts: &[(i32, i32)],
-    pen: Pen,
-) -> Result<(), PlotError> {
-    if pts.len() < 2 {
-        return Ok(());
-    }
-    match pen.target {
-        Target::Svg => root
-            .draw(&PathElement::new(
-                pts.to_vec(),
-                pen.color.stroke_width(pen.width),
-            ))
-            .map_err(backend),
-        Target::Bitmap => {
-            let w = pen.width.max(1) as i32;
-            let o = -(w - 1) / 2;
-            for dx in 0..w {
-                for dy in 0..w {
-                    let shifted = pts.iter().map(|&(x, y)| (x + dx + o, y + dy + o));
-                    root.draw(&PathElement::new(
-                        shifted.collect::<Vec<_>>(),
-                        pen.color.stroke_width(1),
-                    ))
-                    .map_err(backend)?;
-                }
-            }
-            Ok(())
-        }
-    }
-}
-
-/// Cuts a pixel polyline into dashes of `on` pixels separated by `off` pixels.
-fn dashes(pts: &[(i32, i32)], on: f64, off: f64) -> Vec<Vec<(i32, i32)>> {
-    let round = |x: f64, y: f64| (x.round() as i32, y.round() as i32);
-    let mut out = Vec::new();
-    let Some(&first) = pts.first() else {
-        return out;
-    };
-    let mut cur = vec![first];
-    let mut drawing = true;
-    let mut left = on;
-    for w in pts.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let (dx, dy) = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
-        let len = dx.hypot(dy);
-        let mut t = 0.0;
-        while len - t > 1e-9 {
-            let step = left.min(len - t);
-            t += step;
-            left -= step;
-            let p = round(f64::from(a.0) + dx * t / len, f64::from(a.1) + dy * t / len);
-            if drawing {
-                cur.push(p);
-            }
-            if left <= 1e-9 {
-                if drawing {
-                    out.push(std::mem::take(&mut cur));
-                } else {
-                    cur = vec![p];
-                }
-                drawing = !drawing;
-                left = if drawing { on } else { off };
-            }
-        }
-    }
-    if drawing && cur.len() > 1 {
-        out.push(cur);
-    }
-    out
-}
-
-/// Maps data points to pixels, dropping consecutive duplicates.
-fn to_pixels(pts: &[(f64, f64)], map: impl Fn(&(f64, f64)) -> (i32, i32)) -> Vec<(i32, i32)> {
-    let mut out: Vec<(i32, i32)> = Vec::with_capacity(pts.len());
-    for p in pts {
-        let q = map(p);
-        if out.last() != Some(&q) {
-            out.push(q);
-        }
-    }
-    out
-}
-
 /// The panel as drawn: a `y_down` panel has its y values negated (ticks print them back), so
 /// larger values land lower on the page.
 fn displayed(p: &Panel) -> Cow<'_, Panel> {
@@ -752,75 +652,14 @@ pub fn draw<DB: DrawingBackend>(
         mesh.draw().map_err(backend)?;
 
         let bounds = Bounds { x0, x1, y0, y1 };
-        let lw = sz.px(2.0);
-        let (dash_on, dash_off) = (f64::from(sz.px(9.0)), f64::from(sz.px(5.0)));
         let map = |p: &(f64, f64)| chart.backend_coord(p);
-
-        for (y, _) in &panel.hlines {
-            if *y >= y0 && *y <= y1 {
-                let px = to_pixels(&[(x0, *y), (x1, *y)], map);
-                let pen = Pen {
-                    color: HLINE,
-                    width: sz.px(1.5),
-                    target,
-                };
-                for d in dashes(&px, f64::from(sz.px(7.0)), f64::from(sz.px(4.0))) {
-                    stroke(root, &d, pen)?;
-                }
-            }
-        }
-
-        for (i, s) in panel.series.iter().enumerate() {
-            let color = palette(s.color.unwrap_or(i));
-            let pen = Pen {
-                color,
-                width: lw,
-                target,
-            };
-            let segs = finite_segments(&s.x, &s.y);
-            let total: usize = segs.iter().map(Vec::len).sum();
-            let decimate = total > DECIMATE_THRESHOLD;
-            match s.style {
-                SeriesStyle::Line | SeriesStyle::Dashed => {
-                    for seg in segs {
-                        let seg = if decimate {
-                            decimate_line(&seg, x0, x1, pw as usize)
-                        } else {
-                            seg
-                        };
-                        for poly in clip_polyline(&seg, bounds) {
-                            let px = to_pixels(&poly, map);
-                            if px.len() == 1 {
-                                root.draw(&Circle::new(px[0], sz.px(1.5), color.filled()))
-                                    .map_err(backend)?;
-                            } else if s.style == SeriesStyle::Line {
-                                stroke(root, &px, pen)?;
-                            } else {
-                                for d in dashes(&px, dash_on, dash_off) {
-                                    stroke(root, &d, pen)?;
-                                }
-                            }
-                        }
-                    }
-                }
-                SeriesStyle::Points => {
-                    let pts: Vec<(f64, f64)> = segs
-                        .into_iter()
-                        .flatten()
-                        .filter(|&(x, y)| x >= x0 && x <= x1 && y >= y0 && y <= y1)
-                        .collect();
-                    let pts = if decimate {
-                        decimate_points(&pts, bounds, pw as usize, ph as usize)
-                    } else {
-                        pts
-                    };
-                    for p in to_pixels(&pts, map) {
-                        root.draw(&Circle::new(p, sz.px(3.0), color.filled()))
-                            .map_err(backend)?;
-                    }
-                }
-            }
-        }
+        let ink = Ink {
+            root,
+            sz: &sz,
+            target,
+        };
+        ink.hlines(panel, bounds, &map)?;
+        ink.series(panel, bounds, (pw, ph), &map)?;
 
         let (px, py) = chart.plotting_area().get_pixel_range();
         draw_markers(

@@ -34,6 +34,7 @@ mod heatmap;
 mod histogram;
 #[cfg(feature = "html")]
 pub mod html;
+mod ink;
 #[cfg(feature = "pdf")]
 mod pdf;
 #[cfg(feature = "pdf")]
