@@ -208,28 +208,29 @@ const HEADING_STEP_DISPLAY: &[(&str, &str, f64)] = &[
 /// key or its `compare.csv` column (`step_rise_time` is the step's `RiseTime`, ...;
 /// `heading_step_rise_time` the heading step's).
 fn metric_label(key: &str) -> Option<(&'static str, f64)> {
-    if let Some(k) = key.strip_prefix("heading_step_") {
-        let k = match k {
-            "rise_time" => "RiseTime",
-            "settling_time" => "SettlingTime",
-            "overshoot" => "Overshoot",
-            _ => return None,
-        };
-        return HEADING_STEP_DISPLAY
-            .iter()
-            .find(|(d, ..)| *d == k)
-            .map(|(_, label, scale)| (*label, *scale));
-    }
+    let (table, key) = match key.strip_prefix("heading_") {
+        Some(k) if k.starts_with("step_") => (HEADING_STEP_DISPLAY, k),
+        _ => (METRIC_DISPLAY, key),
+    };
     let key = match key {
         "step_rise_time" => "RiseTime",
         "step_settling_time" => "SettlingTime",
         "step_overshoot" => "Overshoot",
         other => other,
     };
-    METRIC_DISPLAY
+    table
         .iter()
         .find(|(k, ..)| *k == key)
         .map(|(_, label, scale)| (*label, *scale))
+}
+
+/// A metric's value in its display unit (`scale` from SI) to four significant digits, or its
+/// JSON text when it is not a number.
+fn shown(v: &serde_json::Value, scale: f64) -> String {
+    match v.as_f64() {
+        Some(x) => auvdive_plot::four_digits(x * scale),
+        None => value_text(v),
+    }
 }
 
 /// The rows of summary.json's `metrics`, each labelled with its unit and shown in it, in the
@@ -243,23 +244,13 @@ fn metric_rows(metrics: &serde_json::Value) -> Vec<(String, String)> {
     let get = |k: &str| m.get(k).or_else(|| step.and_then(|s| s.get(k)));
     let mut rows: Vec<(String, String)> = METRIC_DISPLAY
         .iter()
-        .filter_map(|(k, label, scale)| {
-            let v = get(k)?;
-            let text = match v.as_f64() {
-                Some(x) => auvdive_plot::four_digits(x * scale),
-                None => value_text(v),
-            };
-            Some(((*label).to_owned(), text))
-        })
+        .filter_map(|(k, label, scale)| Some(((*label).to_owned(), shown(get(k)?, *scale))))
         .collect();
     if let Some(h) = m.get("heading_step_info").and_then(|v| v.as_object()) {
         for (k, label, scale) in HEADING_STEP_DISPLAY {
-            let Some(v) = h.get(*k) else { continue };
-            let text = match v.as_f64() {
-                Some(x) => auvdive_plot::four_digits(x * scale),
-                None => value_text(v),
-            };
-            rows.push(((*label).to_owned(), text));
+            if let Some(v) = h.get(*k) {
+                rows.push(((*label).to_owned(), shown(v, *scale)));
+            }
         }
     }
     for (k, v) in m {

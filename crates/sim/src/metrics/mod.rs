@@ -118,9 +118,8 @@ pub struct MetricsAccumulator {
     depth_integrals: Integrals,
     heading_integrals: Integrals,
     step: Option<StepInfoAccumulator>,
-    heading_step: Option<StepInfoAccumulator>,
-    /// ψ0 of a heading step \[rad\].
-    heading_step_origin: f64,
+    /// ψ0 \[rad\] of a heading step and its accumulator.
+    heading_step: Option<(f64, StepInfoAccumulator)>,
 }
 
 impl MetricsAccumulator {
@@ -137,12 +136,12 @@ impl MetricsAccumulator {
         }
         if let HeadingReference::Step(psi0, psi1, t_step) = scenario.reference.heading {
             // Measured from ψ0 as y = ssa(ψ − ψ0), the step as ssa(ψ1 − ψ0): the short way.
-            m.heading_step = Some(StepInfoAccumulator::new(DepthStep {
+            let turn = DepthStep {
                 z0: 0.0,
                 z1: ssa(psi1 - psi0),
                 t_step,
-            }));
-            m.heading_step_origin = psi0;
+            };
+            m.heading_step = Some((psi0, StepInfoAccumulator::new(turn)));
         }
         m
     }
@@ -174,7 +173,6 @@ impl MetricsAccumulator {
             heading_integrals: Integrals::default(),
             step: None,
             heading_step: None,
-            heading_step_origin: 0.0,
         }
     }
 
@@ -205,10 +203,7 @@ impl MetricsAccumulator {
             ise_heading: (self.n_err > 0).then_some(self.heading_integrals.ise),
             itae_heading: (self.n_err > 0).then_some(self.heading_integrals.itae),
             step_info: self.step.as_ref().and_then(StepInfoAccumulator::step_info),
-            heading_step_info: self
-                .heading_step
-                .as_ref()
-                .and_then(StepInfoAccumulator::step_info),
+            heading_step_info: self.heading_step.as_ref().and_then(|(_, s)| s.step_info()),
         }
     }
 }
@@ -229,8 +224,8 @@ impl Observer for MetricsAccumulator {
         if let Some(step) = &mut self.step {
             step.observe(row.t, row.state.eta[2]);
         }
-        if let Some(step) = &mut self.heading_step {
-            step.observe(row.t, ssa(row.state.eta[5] - self.heading_step_origin));
+        if let Some((psi0, step)) = &mut self.heading_step {
+            step.observe(row.t, ssa(row.state.eta[5] - *psi0));
         }
         self.first_t.get_or_insert(row.t);
         let outside = e.abs() > self.settling_band;

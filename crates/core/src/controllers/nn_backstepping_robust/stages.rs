@@ -47,8 +47,8 @@ impl Motion {
     pub fn new(m: &Measurement) -> Self {
         let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
         let (u, v, w, q) = (m.nu[0], m.nu[1], m.nu[2], m.nu[4]);
-        let theta_dot = q * libm::cos(roll) - m.nu[5] * libm::sin(roll);
         let (s_phi, c_phi) = libm::sincos(roll);
+        let theta_dot = q * c_phi - m.nu[5] * s_phi;
         let (s_th, c_th) = libm::sincos(theta);
         let w_z = (v * s_phi + w * c_phi) * c_th;
         Self {

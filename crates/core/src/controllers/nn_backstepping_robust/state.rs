@@ -94,6 +94,7 @@ impl Results {
     }
 
     /// The command, the diagnostics and everything the update would commit are finite.
+    /// (The diagnostics `d` already hold z_r, ż_r and both command filters' x and v.)
     pub fn all_finite(&self, d: &NnBacksteppingRobustDiagnostics) -> bool {
         let ad = &self.ad;
         self.s3.delta_s.is_finite()
@@ -103,10 +104,6 @@ impl Results {
             && self.hv.heave.is_finite()
             && self.sched.u_dot.is_finite()
             && self.sched.u_cruise.is_finite()
-            && self.pre.z.is_finite()
-            && self.pre.z_dot.is_finite()
-            && self.s1.theta_filter.v.is_finite()
-            && self.s2.q_filter.v.is_finite()
             && ad.c_hat_z.is_finite()
             && ad.c_hat_b.is_finite()
             && ad.c_hat_q.is_finite()
