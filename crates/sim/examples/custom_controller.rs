@@ -8,7 +8,7 @@
 //! and rate command the stern plane.
 
 use auvdive_core::controllers::{
-    ControlOutput, Controller, Measurement, NoDiagnostics, check_inputs,
+    ControlOutput, Controller, Measurement, NoDiagnostics, Reference, check_inputs,
 };
 use auvdive_core::math::sat;
 use auvdive_sim::executor::step_plant;
@@ -29,12 +29,7 @@ struct PitchPd {
 impl Controller for PitchPd {
     type Diagnostics = NoDiagnostics;
 
-    fn step(
-        &mut self,
-        m: &Measurement,
-        r: &auvdive_core::controllers::Reference,
-        dt: f64,
-    ) -> ControlOutput<NoDiagnostics> {
+    fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
         if let Some(health) = check_inputs(m, r, dt) {
             // A real controller holds its last command; zero fins will do here.
             return ControlOutput::depth(0.0, r.n_d, NoDiagnostics).held(health);
