@@ -319,6 +319,12 @@ fn report(agg: &Aggregate, sens: &Sensitivity) {
             agg.infeasible_runs
         );
     }
+    if agg.no_trim_runs > 0 {
+        println!(
+            "no trim: {} runs ask for steady flight their vehicle cannot give (column no_trim = true in runs.csv; the event says why)",
+            agg.no_trim_runs
+        );
+    }
     print_sensitivity(sens);
 }
 
@@ -448,7 +454,8 @@ pub fn merge(
 }
 
 /// `auvdive run --from-sweep DIR --run I`: run `I` alone, with the time series, summary
-/// and plots of `auvdive run`, plus `row.csv` (its runs.csv line, recomputed).
+/// and plots of `auvdive run`, plus `row.csv` (its runs.csv line, recomputed) and the run as
+/// `scenario.toml` with `vehicle.toml` (to edit, `trim` or run again on their own).
 pub fn replay(
     dir: &Path,
     index: u64,
@@ -473,7 +480,11 @@ pub fn replay(
     };
     let out = out.unwrap_or_else(|| dir.join("replay").join(format!("run-{index:06}")));
     let mut files = crate::run::RESULT_FILES.to_vec();
-    files.push("row.csv");
+    files.extend([
+        "row.csv",
+        auvdive_sim::scenario::STANDALONE_SCENARIO,
+        auvdive_sim::scenario::STANDALONE_VEHICLE,
+    ]);
     // Held until the results are complete: another writer into `out` would mix them.
     let lock = prepare_dir(&out, &files, force)?;
     let (series, metrics, rep, wall) = crate::run::simulate(&scenario);
@@ -481,6 +492,7 @@ pub fn replay(
     let row = format!("{}{line}", runs_header(&plan));
     crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
         .and_then(|()| write_atomic(&out.join("row.csv"), row.as_bytes()))
+        .and_then(|()| scenario.write_standalone(&out).map(|_| ()))
         .and_then(|()| lock.finish())?;
     // Its stored line, read line by line (runs.csv may be large).
     let prefix = format!("{index},");

@@ -475,14 +475,63 @@ fn item19_sweeps_count_infeasible_runs_in_a_last_column() {
          max_depth_error,max_abs_theta,saturation_fraction,control_effort,\
          delta_s_total_variation,max_abs_delta_s,rms_heading_error,max_heading_error,feasible,\
          iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,\
-         step_settling_time,step_overshoot"
+         step_settling_time,step_overshoot,no_trim"
     );
-    // `feasible`, then the 9 control metrics appended after it (issue 15 item 4).
-    let last: Vec<&str> = lines.map(|l| l.rsplit(',').nth(9).unwrap()).collect();
+    // `feasible`, then the 9 control metrics appended after it (issue 15 item 4) and
+    // `no_trim` (issue 13).
+    let last: Vec<&str> = lines.map(|l| l.rsplit(',').nth(10).unwrap()).collect();
     assert_eq!(last, ["true", "false", "false"], "{csv}");
     let s = summary_json(&dir.path().join("out/summary.json"));
     assert_eq!(s["infeasible_runs"], serde_json::json!(2), "{s}");
     assert!(stdout(&o).contains("infeasible: 2 runs"), "{}", stdout(&o));
+}
+
+/// Issue 13: a run whose vehicle has no steady flight (here a 60 N buoyancy error the fins
+/// cannot hold at 1.5 m/s) is marked `no_trim` in runs.csv and counted in summary.json; its
+/// replay leaves `scenario.toml` and `vehicle.toml`, which run and trim on their own.
+#[test]
+fn sweeps_mark_runs_without_trim_and_replays_leave_a_scenario_file() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("base.toml"),
+        unlimited_fin(0.3).replace("stern_plane = { unlimited = true }\n", ""),
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("sweep.toml"),
+        grid_over("vehicle.buoyancy_error_n", "[0.0, 60.0]"),
+    )
+    .unwrap();
+    let o = auvdive(&["sweep", "sweep.toml", "--out", "out"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(dir.path().join("out/runs.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with(",no_trim"), "{csv}");
+    let last: Vec<&str> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap())
+        .collect();
+    assert_eq!(last, ["false", "true"], "{csv}");
+    let s = summary_json(&dir.path().join("out/summary.json"));
+    assert_eq!(s["no_trim_runs"], serde_json::json!(1), "{s}");
+    assert!(stdout(&o).contains("no trim: 1 runs"), "{}", stdout(&o));
+
+    let o = auvdive(
+        &["run", "--from-sweep", "out", "--run", "1", "--out", "r"],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let scenario = std::fs::read_to_string(dir.path().join("r/scenario.toml")).unwrap();
+    assert!(scenario.contains("file = \"vehicle.toml\""), "{scenario}");
+    assert!(scenario.contains("buoyancy_error_n = 60.0"), "{scenario}");
+    let o = auvdive(&["run", "r/scenario.toml", "--out", "again"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(dir.path().join("r/timeseries.csv")).unwrap(),
+        std::fs::read(dir.path().join("again/timeseries.csv")).unwrap()
+    );
+    let o = auvdive(&["trim", "r/scenario.toml"], dir.path());
+    assert_eq!(o.status.code(), Some(3), "{}", stdout(&o));
 }
 
 /// Item 19: `compare` marks an infeasible controller run in compare.md and in a `feasible`

@@ -98,8 +98,9 @@ fn stall_speed() -> f64 {
 }
 
 /// ±10 N leaves no trim on the paper trajectory's fast legs (the dive costs the speed the fin
-/// needs for the trim); with the default speed keeping (G = 0.5, chosen for ±5 N, where a
-/// trim exists) the vehicle slows to 0.47 m/s there. A vehicle known to be that far out of
+/// needs for the trim); with the default speed keeping (G = 0.5, chosen for ±5 N, whose
+/// fast legs are short enough to fly although they have no trim either) the vehicle slows to
+/// 0.47 m/s there. A vehicle known to be that far out of
 /// trim is flown with G = 4, which keeps u ≥ 1.1 m/s.
 const FAR_OUT_OF_TRIM_G: f64 = 4.0;
 

@@ -57,6 +57,9 @@ pub struct EventLog {
     pub aborted: Option<(f64, String)>,
     /// When a fin was first commanded past [`MAX_FEASIBLE_FIN`], and the event saying so.
     pub infeasible: Option<(f64, String)>,
+    /// Why the vehicle has no steady flight for the run's reference at its initial speed
+    /// ([`crate::scenario::Scenario::no_trim_note`]), logged at t = 0.
+    pub no_trim: Option<String>,
 }
 
 /// Largest fin command a run can mean physically \[rad\]: past ±90° a fin turns back on itself
@@ -76,6 +79,7 @@ impl EventLog {
             first_fallback: None,
             aborted: None,
             infeasible: None,
+            no_trim: None,
         }
     }
 
@@ -128,8 +132,14 @@ impl EventLog {
         });
     }
 
-    /// Something the run should say at `t` that is neither a fault nor a fallback (e.g. that
-    /// no trim exists).
+    /// The vehicle has no steady flight for the run (why): an event at t = 0, and the run's
+    /// `no_trim` cell.
+    pub fn note_no_trim(&mut self, why: String) {
+        self.no_trim = Some(why.clone());
+        self.note(0.0, why);
+    }
+
+    /// Something the run should say at `t` that is neither a fault nor a fallback.
     pub fn note(&mut self, t: f64, what: String) {
         self.events.push(Event { t, what });
     }

@@ -151,7 +151,7 @@ impl<'s> RunState<'s> {
         let control = ControlLoop::new(scenario, controller);
         let mut events = EventLog::new(&scenario.faults);
         if let Some(note) = scenario.no_trim_note() {
-            events.note(0.0, note);
+            events.note_no_trim(note);
         }
         let recorded =
             Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + control.names().len());

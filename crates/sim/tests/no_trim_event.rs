@@ -34,8 +34,11 @@ fn no_trim_within_the_fin_limit_is_an_event_and_a_trim_is_not() {
 
 #[test]
 fn a_dive_the_constant_thrust_vehicle_cannot_keep_its_speed_on_is_an_event() {
-    // The paper trajectory's 0.5 m/s climbs with 10 N of extra buoyancy need about twice the
-    // REMUS thrust (3.86 N); with 5 N they need a quarter more, which it can trade for speed.
+    // The paper trajectory's 0.475 m/s dives with 10 N of extra buoyancy need about twice the
+    // REMUS thrust (3.86 N). With 5 N they need two fifths more at 1.5 m/s and still more at
+    // every lower speed down to the fin limit: no steady flight either (this test once said
+    // the vehicle could trade the shortfall for speed; the trim at lower speeds says not).
+    // With 3 N it is short at 1.5 m/s but balances slower: no event.
     let run = |b: f64| {
         let text = std::fs::read_to_string(
             Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -60,5 +63,12 @@ fn a_dive_the_constant_thrust_vehicle_cannot_keep_its_speed_on_is_an_event() {
         e.iter().any(|w| w.contains("the propeller gives 3.86 N")),
         "{e:?}"
     );
-    assert!(run(5.0).is_empty(), "{:?}", run(5.0));
+    let e = run(5.0);
+    assert!(
+        e.iter()
+            .any(|w| w.contains("u = 0.522 to 1.500 m/s")
+                && w.contains("the propeller gives 3.86 N")),
+        "{e:?}"
+    );
+    assert!(run(3.0).is_empty(), "{:?}", run(3.0));
 }

@@ -210,3 +210,60 @@ fn matrix_csv_has_named_rows_and_columns() {
     assert_eq!(text, "row,w,q\nw,1.0,-0.5\nq,0,2.0\n");
     let _: VehicleModel = vehicle("remus100").model;
 }
+
+fn committed(name: &str, set: &[&str]) -> auvdive_sim::scenario::Scenario {
+    use auvdive_sim::scenario::{Override, Scenario};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/robust")
+        .join(name);
+    let set: Vec<Override> = set.iter().map(|s| Override::parse(s).unwrap()).collect();
+    Scenario::from_arg(path.to_str().unwrap(), &set).unwrap()
+}
+
+/// The no-trim event of a constant-thrust vehicle asks whether it can sustain the reference's
+/// fastest dive at any speed it may slow to, not only at its initial speed. On the paper
+/// trajectory (0.475 m/s) at 1.5 m/s the REMUS with +3 N is short of thrust but balances
+/// slower (at 1.1 m/s it has thrust to spare): no event. With +5 N it is short at every speed
+/// down to the fin limit (the dive against the buoyancy costs more as it slows): the event,
+/// which the former test (thrust short by half at the initial speed) missed.
+#[test]
+fn no_trim_event_asks_for_steady_flight_at_any_speed_the_vehicle_slows_to() {
+    use auvdive_sim::analysis::trim::TrimRequest;
+    let dive = |s: &auvdive_sim::scenario::Scenario, speed: f64| {
+        s.trim(&TrimRequest {
+            speed: Some(speed),
+            dive_rate: Some(0.475),
+            ..TrimRequest::default()
+        })
+    };
+    let settles = committed(
+        "remus-paper-buoyancy-plus5.toml",
+        &["vehicle.buoyancy_error_n=3.0"],
+    );
+    let at_start = dive(&settles, 1.5).unwrap();
+    assert!(
+        at_start.constant_thrust && at_start.thrust_deficit > 0.0,
+        "{at_start:?}"
+    );
+    assert!(dive(&settles, 1.1).unwrap().thrust_deficit < 0.0);
+    assert_eq!(settles.no_trim_note(), None);
+
+    let short = committed("remus-paper-buoyancy-plus5.toml", &[]);
+    let at_start = dive(&short, 1.5).unwrap();
+    let own = at_start.thrust - at_start.thrust_deficit;
+    assert!(
+        at_start.thrust_deficit > 0.0 && at_start.thrust_deficit < 0.5 * own,
+        "{at_start:?}"
+    );
+    for u in [1.3, 1.1, 0.95] {
+        assert!(dive(&short, u).unwrap().thrust_deficit > 0.0, "u = {u}");
+    }
+    assert!(matches!(dive(&short, 0.8), Err(NoTrim::FinLimit { .. })));
+    let note = short
+        .no_trim_note()
+        .expect("no steady flight on the fast legs");
+    assert!(
+        note.contains("u = 0.522 to 1.500 m/s") && note.contains("dive rate 0.475"),
+        "{note}"
+    );
+}

@@ -380,6 +380,10 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
                 "infeasible (a fin commanded beyond ±90°; also counted above)",
                 agg.infeasible_runs,
             ),
+            (
+                "no trim (no steady flight for the reference at the run's speed; also counted above)",
+                agg.no_trim_runs,
+            ),
         ]
         .iter()
         .map(|(k, n)| vec![(*k).to_owned(), n.to_string(), frac(*n)])

@@ -18,6 +18,7 @@ use reference_spec::reference;
 use sections::{environment, validate_fallbacks, validate_faults, validate_sensors};
 use settings::settings;
 pub use settings::{Envelope, MAX_H, MAX_RECORDED_BYTES, MAX_STEPS, RunSettings, Stepping};
+pub use texts::{STANDALONE_SCENARIO, STANDALONE_VEHICLE};
 use vehicle_section::vehicle;
 
 pub use controllers::{ControllerContext, build_controller, build_controller_for};

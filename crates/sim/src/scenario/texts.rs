@@ -8,6 +8,11 @@ use crate::error::{Error, Location, Result};
 use crate::toml_input::{TomlSource, parse_toml};
 use std::path::Path;
 
+/// The file names [`Scenario::write_standalone`] writes.
+pub const STANDALONE_SCENARIO: &str = "scenario.toml";
+/// See [`STANDALONE_SCENARIO`].
+pub const STANDALONE_VEHICLE: &str = "vehicle.toml";
+
 fn not_encodable(s: &Scenario, what: &str, e: toml::ser::Error) -> Error {
     Error::Invalid {
         location: Location {
@@ -46,6 +51,21 @@ impl Scenario {
             });
         }
         Ok((scenario, vehicle))
+    }
+
+    /// The scenario as two files that run on their own: `scenario.toml` naming `vehicle.toml`
+    /// beside it, written into `dir` (what a replayed sweep run leaves, so that one case of a
+    /// Monte Carlo can be edited, trimmed and run again). Returns the scenario file's path.
+    pub fn write_standalone(&self, dir: &Path) -> Result<std::path::PathBuf> {
+        let (_, vehicle) = self.to_texts()?;
+        let mut file = self.file.clone();
+        file.vehicle.builtin = None;
+        file.vehicle.file = Some(STANDALONE_VEHICLE.into());
+        let scenario = toml::to_string(&file).map_err(|e| not_encodable(self, "scenario", e))?;
+        let path = dir.join(STANDALONE_SCENARIO);
+        crate::output::write_atomic(&dir.join(STANDALONE_VEHICLE), vehicle.as_bytes())?;
+        crate::output::write_atomic(&path, scenario.as_bytes())?;
+        Ok(path)
     }
 
     /// The scenario of `scenario` with the vehicle `vehicle` (whatever vehicle the text names).

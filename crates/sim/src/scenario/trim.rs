@@ -5,6 +5,11 @@ use super::Scenario;
 use crate::analysis::trim::{NoTrim, Trim, TrimRequest, TrimSpec, solve};
 use crate::plant::AnyPlant;
 
+/// Lower speeds a constant-thrust vehicle short of thrust is tried at, evenly spaced.
+pub const SLOWER_SPEEDS: usize = 8;
+/// The slowest speed a trim is looked for at \[m/s\] (below it the fins hardly act).
+pub const MIN_TRIM_SPEED: f64 = 0.3;
+
 impl Scenario {
     /// The trim spec of `request` for this scenario's vehicle (which already carries the
     /// scenario's buoyancy error).
@@ -24,11 +29,14 @@ impl Scenario {
 
     /// Why a 6-DOF scenario has no steady flight at its initial speed with its buoyancy error —
     /// level, or at the reference's fastest climb or dive (sampled every second) — or `None`
-    /// (also on the diving plant and below 0.3 m/s). The executor logs it as an event at t = 0, so
+    /// (also on the diving plant and below 0.3 m/s). A constant-thrust vehicle short of thrust
+    /// there is also tried at 8 lower speeds, down to 1.1 × the dive rate (at
+    /// least 0.3 m/s): where it balances its thrust within the fin limit it settles
+    /// at that speed, which is steady flight. The executor logs it as an event at t = 0, so
     /// a run that cannot hold its depth says why instead of drifting silently.
     pub fn no_trim_note(&self) -> Option<String> {
         let u = self.initial.nu[0];
-        if !matches!(self.plant, AnyPlant::SixDof(_)) || u < 0.3 {
+        if !matches!(self.plant, AnyPlant::SixDof(_)) || u < MIN_TRIM_SPEED {
             return None;
         }
         let t_final = self.settings.t_final;
@@ -47,28 +55,43 @@ impl Scenario {
         } else {
             &[0.0]
         };
+        let b = self.file.vehicle.buoyancy_error_n;
         rates.iter().find_map(|&w| {
-            let request = TrimRequest {
-                dive_rate: Some(w),
-                ..TrimRequest::default()
+            let at = |speed: f64| {
+                self.trim(&TrimRequest {
+                    speed: Some(speed),
+                    dive_rate: Some(w),
+                    ..TrimRequest::default()
+                })
             };
-            let b = self.file.vehicle.buoyancy_error_n;
-            match self.trim(&request) {
-                Err(e @ (NoTrim::FinLimit { .. } | NoTrim::PropellerLimit { .. })) => Some(format!(
-                    "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {b} N: \
-                     the depth cannot be held there in steady flight",
-                    e.describe(),
-                )),
-                // A constant-thrust vehicle cannot keep its speed where it needs half as much
-                // thrust again as it has: it slows down, and the fins lose their authority with u².
-                Ok(t) if t.constant_thrust && t.thrust_deficit > 0.5 * (t.thrust - t.thrust_deficit) => {
+            match at(u) {
+                Err(e @ (NoTrim::FinLimit { .. } | NoTrim::PropellerLimit { .. })) => {
                     Some(format!(
-                        "no trim at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of \
-                         {b} N with the vehicle's thrust: it needs {:.2} N, the propeller gives {:.2} N \
-                         (the vehicle slows down there)",
-                        t.thrust,
-                        t.thrust - t.thrust_deficit
+                        "{} at u = {u:.3} m/s, dive rate {w:.3} m/s and a buoyancy error of {b} N: \
+                     the depth cannot be held there in steady flight",
+                        e.describe(),
                     ))
+                }
+                // A constant-thrust vehicle that needs more thrust than it has slows down
+                // until drag and thrust balance: steady flight exists if it does so at a lower
+                // speed within the fin limit, else the dive costs ever more speed (the pitch
+                // a dive rate needs steepens as u drops) and the fins lose their authority.
+                Ok(t) if t.constant_thrust && t.thrust_deficit > 0.0 => {
+                    let slowest = (1.1 * w.abs()).max(MIN_TRIM_SPEED);
+                    let settles = (1..=SLOWER_SPEEDS).any(|k| {
+                        let speed = u - (u - slowest) * k as f64 / SLOWER_SPEEDS as f64;
+                        at(speed).is_ok_and(|t| t.thrust_deficit <= 0.0)
+                    });
+                    (!settles).then(|| {
+                        format!(
+                            "no trim at u = {slowest:.3} to {u:.3} m/s, dive rate {w:.3} m/s and a \
+                             buoyancy error of {b} N with the vehicle's thrust: at {u:.3} m/s it \
+                             needs {:.2} N, the propeller gives {:.2} N, and slower it needs more \
+                             (or more fin than it has): the vehicle slows down and cannot follow",
+                            t.thrust,
+                            t.thrust - t.thrust_deficit
+                        )
+                    })
                 }
                 _ => None,
             }

@@ -9,7 +9,8 @@
 
 use super::plan::Plan;
 use super::row::{
-    CONTROL_METRIC_COLUMNS, FEASIBLE_COLUMN, INVALID, METRIC_COLUMNS, OUTCOME_COLUMNS,
+    CONTROL_METRIC_COLUMNS, FEASIBLE_COLUMN, INVALID, METRIC_COLUMNS, NO_TRIM_COLUMN,
+    OUTCOME_COLUMNS,
 };
 use super::store::{ERRORS_CSV, RUNS_CSV, bad};
 use crate::error::{Error, Result};
@@ -111,6 +112,9 @@ pub struct Aggregate {
     /// Runs (of any outcome) that commanded a fin past ±90°: their rows are kept, and
     /// counted here besides their outcome.
     pub infeasible_runs: u64,
+    /// Runs whose vehicle has no steady flight for their reference (`no_trim` = true in
+    /// runs.csv), counted besides their outcome.
+    pub no_trim_runs: u64,
     /// Grid cells (with a grid).
     #[serde(skip)]
     pub grid: Option<GridCells>,
@@ -302,6 +306,8 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
     let rms_col = c_metrics;
     let c_feasible = c_metrics + METRIC_COLUMNS.len();
     let mut infeasible_runs = 0u64;
+    let c_no_trim = c_feasible + 1 + CONTROL_METRIC_COLUMNS.len();
+    let mut no_trim_runs = 0u64;
     let shape: Vec<usize> = plan.axes.iter().map(|a| a.len() as usize).collect();
     let cells: usize = shape.iter().product();
     let with_grid = !plan.axes.is_empty();
@@ -358,6 +364,16 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
                 return Err(bad(
                     &runs_p,
                     &format!("`{other}` in column {FEASIBLE_COLUMN} is not true or false"),
+                ));
+            }
+        }
+        match rec.get(c_no_trim).unwrap_or_default() {
+            "false" | "" => {}
+            "true" => no_trim_runs += 1,
+            other => {
+                return Err(bad(
+                    &runs_p,
+                    &format!("`{other}` in column {NO_TRIM_COLUMN} is not true or false"),
                 ));
             }
         }
@@ -453,6 +469,7 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
         metrics,
         failed_runs,
         infeasible_runs,
+        no_trim_runs,
         grid,
         rms_sample,
         envelope: envelope(dir, plan)?,

@@ -46,6 +46,13 @@ pub const CONTROL_METRIC_COLUMNS: [&str; 9] = [
     "step_overshoot",
 ];
 
+/// Appended after [`CONTROL_METRIC_COLUMNS`]: `true` when the run's vehicle has no steady flight
+/// for its reference at its initial speed with its buoyancy error (the event of
+/// [`crate::scenario::Scenario::no_trim_note`]: a fin or propeller limit, or a constant-thrust
+/// vehicle that slows down), else `false`; empty for an invalid run. Such a run cannot hold the
+/// reference whatever the controller: tables report it apart.
+pub const NO_TRIM_COLUMN: &str = "no_trim";
+
 /// The values of [`CONTROL_METRIC_COLUMNS`] (NaN, written empty, where a run has none).
 pub fn control_metric_values(m: &Metrics) -> [f64; 9] {
     let step = m.step_info;
@@ -114,6 +121,7 @@ pub fn runs_header(plan: &Plan) -> String {
     cols.extend(METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
     cols.push(FEASIBLE_COLUMN.to_owned());
     cols.extend(CONTROL_METRIC_COLUMNS.iter().map(|s| (*s).to_owned()));
+    cols.push(NO_TRIM_COLUMN.to_owned());
     let mut s = cols.join(",");
     s.push('\n');
     s
@@ -171,6 +179,12 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
                 line.push(',');
                 push_f64(&mut line, v, &mut buf);
             }
+            line.push(',');
+            line.push_str(if report.events.no_trim.is_some() {
+                "true"
+            } else {
+                "false"
+            });
         }
         RunResult::Invalid(e) => {
             line.push(',');
@@ -181,7 +195,8 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
             for _ in METRIC_COLUMNS.iter().chain(&CONTROL_METRIC_COLUMNS) {
                 line.push(',');
             }
-            line.push(',');
+            // `feasible` and `no_trim`.
+            line.push_str(",,");
         }
     }
     line.push('\n');
