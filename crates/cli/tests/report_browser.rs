@@ -90,9 +90,10 @@ fn attr<'a>(dom: &'a str, name: &str) -> Option<&'a str> {
     Some(&body[start..start + body[start..].find('"')?])
 }
 
-/// Window height that shows every chart of a page with `charts` charts (and its tables).
+/// Window height that shows every chart of a page with `charts` charts (and its tables and
+/// a 3-D view).
 fn window(charts: usize) -> String {
-    format!("--window-size=1200,{}", 1000 + 380 * charts)
+    format!("--window-size=1200,{}", 1700 + 380 * charts)
 }
 
 /// Load `page` and check it drew all of its charts without a script error and that its
@@ -115,6 +116,13 @@ fn check_page(chromium: &Path, page: &Path, min_charts: usize) -> usize {
         page.display()
     );
     assert_eq!(attr(&dom, "data-plots"), Some(charts.to_string().as_str()));
+    // A page with the 3-D view (run pages) says it drew it.
+    let drawn = attr(&dom, "data-trajectory");
+    if html.contains("<canvas id=\"trajectory-0\"") {
+        assert_eq!(drawn, Some("drawn"), "{}: no 3-D view", page.display());
+    } else {
+        assert_eq!(drawn, None);
+    }
 
     let shot = page.with_extension("png");
     let profile = tempfile::tempdir().unwrap();
@@ -171,17 +179,24 @@ fn report_renders_in_headless_chromium() {
     check_page(&chromium, &page, 6);
     let html = std::fs::read_to_string(&page).unwrap();
 
-    // Negative control: without plotly.js nothing is drawn and the checks above fail.
-    let start = html
-        .find("<script type=\"text/javascript\">/**")
-        .expect("plotly block");
-    let end = start + html[start..].find("</script>").unwrap() + "</script>".len();
+    // Negative control: without plotly.js and the 3-D view's script nothing is drawn and the
+    // checks above fail.
+    let cut = |html: &str, from: &str| {
+        let start = html.find(from).expect("script block");
+        let end = start + html[start..].find("</script>").unwrap() + "</script>".len();
+        format!("{}{}", &html[..start], &html[end..])
+    };
     let broken = dir.join("broken.html");
-    std::fs::write(&broken, format!("{}{}", &html[..start], &html[end..])).unwrap();
+    let stripped = cut(
+        &cut(&html, "<script type=\"text/javascript\">/**"),
+        "<script>\n(function(){var D=",
+    );
+    std::fs::write(&broken, stripped).unwrap();
     let profile = tempfile::tempdir().unwrap();
     let out = browser(&chromium, profile.path(), &["--dump-dom"], &broken);
     let dom = String::from_utf8_lossy(&out.stdout);
     assert_ne!(attr(&dom, "data-ok"), Some("1"));
+    assert_eq!(attr(&dom, "data-trajectory"), None);
     assert!(attr(&dom, "data-error").is_some(), "no error recorded");
     let shot2 = tmp.path().join("broken.png");
     let arg = format!("--screenshot={}", shot2.display());
@@ -189,6 +204,34 @@ fn report_renders_in_headless_chromium() {
     browser(&chromium, profile.path(), &[&arg, &window(6)], &broken);
     let (pixels, _) = coloured(&shot2);
     assert!(pixels < 500, "{pixels} coloured pixels without plotly.js");
+}
+
+/// A 6-DOF run (a lawn-mower survey: turns, a depth change) draws its 3-D view: the page says
+/// so, and the canvas has the path's colour where the view sits.
+#[test]
+fn a_six_dof_run_page_draws_its_3d_view() {
+    let Some(chromium) = chromium() else {
+        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let scenario =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/remus-survey-waypoints.toml");
+    let dir = tmp.path().join("survey");
+    auvdive(
+        &[
+            "run",
+            scenario.to_str().unwrap(),
+            "--html",
+            "--out",
+            dir.to_str().unwrap(),
+        ],
+        tmp.path(),
+    );
+    let page = dir.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<canvas id=\"trajectory-0\""));
+    check_page(&chromium, &page, 5);
 }
 
 #[test]

@@ -110,6 +110,8 @@ pub struct HtmlReport {
     pub table: Vec<(String, String)>,
     /// Tables with a header row, after the summary table (a comparison's metrics).
     pub tables: Vec<HtmlTable>,
+    /// The 3-D trajectory view, drawn before the charts (runs of a vehicle in space).
+    pub trajectory: Option<crate::trajectory3d::HtmlTrajectory>,
     /// Charts, top to bottom.
     pub charts: Vec<HtmlChart>,
     /// Draw the charts first, then the tables (a sweep's long summary would otherwise push
@@ -347,6 +349,9 @@ pub fn render(report: &HtmlReport) -> String {
     if !report.charts_first {
         out.push_str(&tables);
     }
+    if let Some(tr) = &report.trajectory {
+        out.push_str(&tr.render("trajectory-0"));
+    }
     out.push_str(
         "<p class=\"note\">Drag to zoom (time series zoom together), double-click to reset; \
          click a legend entry to hide a line.</p>\n",
@@ -418,6 +423,7 @@ mod tests {
             }],
             tables: Vec::new(),
             charts_first: false,
+            trajectory: None,
         }
     }
 

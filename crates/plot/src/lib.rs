@@ -37,6 +37,8 @@ pub mod html;
 mod ink;
 #[cfg(feature = "pdf")]
 mod pdf;
+#[cfg(feature = "html")]
+pub mod trajectory3d;
 #[cfg(feature = "pdf")]
 pub use pdf::svg_to_pdf;
 mod style;

@@ -146,6 +146,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         );
     let note = md_lines.find(|l| !l.trim().is_empty()).unwrap_or_default();
     Ok(HtmlReport {
+        trajectory: None,
         title,
         subtitle: format!(
             "{} controllers: {}. {note}",

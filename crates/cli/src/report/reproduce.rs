@@ -144,6 +144,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         }]
     };
     Ok(HtmlReport {
+        trajectory: None,
         title: "auvdive reproduce: Li, Lee & Jun (2004), sec. 4.2".into(),
         subtitle: "The paper's scenario (eqs. 40–43) on REMUS 100 (the paper's ASUM \
                    coefficients are not published; docs/paper-reproduction.md). Figures 3–6 \

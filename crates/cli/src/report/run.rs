@@ -3,6 +3,7 @@
 
 use super::{chart, deg, depth_chart, metric_rows, read_json, read_timeseries, series, value_text};
 use auvdive_plot::html::{HtmlReport, HtmlSeries};
+use auvdive_plot::trajectory3d::HtmlTrajectory;
 use auvdive_sim::error::Error;
 use std::path::Path;
 
@@ -68,6 +69,27 @@ fn end_marker(summary: &serde_json::Value) -> Option<(f64, String)> {
         _ => return None,
     };
     Some((t, format!("{why} at {t:.1} s")))
+}
+
+/// Length the 3-D view draws the vehicle with \[m\] (about a REMUS 100's 1.33 m; the view
+/// draws it larger on long paths).
+const DRAWN_LENGTH: f64 = 1.5;
+
+/// The 3-D view of the path and attitude, when the time series has them.
+fn trajectory(ts: &super::Columns, t: &[f64]) -> Option<HtmlTrajectory> {
+    let col = |n: &str| ts.get(n).map(<[f64]>::to_vec);
+    Some(HtmlTrajectory {
+        title: "Trajectory in 3-D (north, east, depth down) and attitude".into(),
+        t: t.to_vec(),
+        x: col("x")?,
+        y: col("y")?,
+        z: col("z")?,
+        z_d: col("z_d"),
+        phi: col("phi")?,
+        theta: col("theta")?,
+        psi: col("psi")?,
+        length: DRAWN_LENGTH,
+    })
 }
 
 /// The report of the run whose results are in `dir`.
@@ -167,7 +189,9 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         .get("scenario")
         .and_then(|v| v.as_str())
         .map_or_else(|| dir.display().to_string(), str::to_owned);
+    let trajectory = trajectory(&ts, t);
     Ok(HtmlReport {
+        trajectory,
         title: format!("auvdive run: {name}"),
         subtitle: summary
             .get("outcome_description")

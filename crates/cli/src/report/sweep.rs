@@ -485,6 +485,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         rows: single,
     });
     Ok(HtmlReport {
+        trajectory: None,
         title: format!("auvdive sweep: {}", plan.name),
         subtitle,
         table,
