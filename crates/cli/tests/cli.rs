@@ -568,3 +568,23 @@ fn the_run_page_table_has_units_and_four_digits() {
         "a number with more than 4 significant digits: {long:?}"
     );
 }
+
+/// Issue 15 target: the paper run's page (all its charts and the 3-D view, plotly.js inside)
+/// stays at most 3 MB: the cartesian bundle of plotly.js and values drawn with 6 significant
+/// digits (the time series keeps full precision).
+#[test]
+fn the_paper_run_page_is_at_most_3_mb() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = auvdive(&["run", "paper", "--out", "r", "--html"], dir.path());
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let html = std::fs::read_to_string(dir.path().join("r/report.html")).unwrap();
+    assert!(html.len() <= 3_000_000, "{} bytes", html.len());
+    assert!(html.contains("<canvas id=\"trajectory-0\""));
+    // Full precision stays in the CSV: its values have more digits than the page draws.
+    let csv = std::fs::read_to_string(dir.path().join("r/timeseries.csv")).unwrap();
+    let long = csv
+        .split([',', '\n'])
+        .filter(|c| c.trim_start_matches('-').replace('.', "").len() > 10)
+        .count();
+    assert!(long > 1000, "{long} long values in the CSV");
+}

@@ -1,6 +1,9 @@
 //! Self-contained interactive HTML reports (feature `html`): one file with the plotly.js
-//! library and the data inside it, so it opens without network access. plotly.js comes from
-//! the `plotly` crate (its `plotly_embed_js` feature ships the library in the crate); the page
+//! library and the data inside it, so it opens without network access. The charts' JSON comes
+//! from the `plotly` crate; the library is plotly.js's cartesian bundle (v3.0.1, the version
+//! the crate targets; `assets/`, MIT licence beside it), which draws every trace type used
+//! here (scatter, bar, heat map) in 1.3 MB instead of the full bundle's 4.7 MB. Values are
+//! drawn with 6 significant digits ([`display`]; the CSV files keep full precision). The page
 //! around it (layout, the metrics table, linked x-zoom and a `data-ok` marker for tests) is
 //! ours.
 //!
@@ -157,9 +160,23 @@ fn hex(i: usize) -> String {
     format!("#{r:02X}{g:02X}{b:02X}")
 }
 
-/// Non-finite values as `None` (JSON `null`, a gap in the line).
+/// Significant digits a page draws values with.
+pub const DISPLAY_DIGITS: usize = 6;
+
+/// `v` rounded to [`DISPLAY_DIGITS`] significant digits: the nearest double to that decimal,
+/// which JSON then writes in at most that many digits (a page's size is mostly its numbers).
+pub fn display(v: f64) -> f64 {
+    if !v.is_finite() || v == 0.0 {
+        return v;
+    }
+    format!("{v:.*e}", DISPLAY_DIGITS - 1).parse().unwrap_or(v)
+}
+
+/// Non-finite values as `None` (JSON `null`, a gap in the line), the others for display.
 fn gaps(v: Vec<f64>) -> Vec<Option<f64>> {
-    v.into_iter().map(|y| y.is_finite().then_some(y)).collect()
+    v.into_iter()
+        .map(|y| y.is_finite().then(|| display(y)))
+        .collect()
 }
 
 fn chart_plot(c: &HtmlChart) -> Plot {
@@ -275,14 +292,12 @@ fn chart_plot(c: &HtmlChart) -> Plot {
 /// Height of every chart [px] (the page's CSS reserves it before plotly draws).
 const CHART_HEIGHT: usize = 320;
 
-/// The plotly.js `<script>` block of the `plotly` crate, without the MathJax block that
-/// `offline_js_sources` also returns (the report has no LaTeX).
+/// plotly.js's cartesian bundle, as published on npm (`plotly.js-cartesian-dist-min`).
+const PLOTLY_CARTESIAN: &str = include_str!("../assets/plotly-cartesian-3.0.1.min.js");
+
+/// The plotly.js `<script>` block.
 fn plotly_js() -> String {
-    let all = Plot::offline_js_sources();
-    match all.find("</script>") {
-        Some(i) => all[..i + "</script>".len()].to_owned(),
-        None => all,
-    }
+    format!("<script type=\"text/javascript\">{PLOTLY_CARTESIAN}</script>")
 }
 
 const STYLE: &str = "body{font-family:system-ui,-apple-system,'DejaVu Sans',sans-serif;margin:1.5em auto;max-width:1200px;color:#222;padding:0 1em}\
@@ -433,7 +448,10 @@ mod tests {
         assert!(html.starts_with("<!DOCTYPE html>"));
         assert!(html.contains("<title>run &lt;a&amp;b&gt;</title>"));
         // The library itself is inside, and nothing is loaded from elsewhere.
-        assert!(html.contains("plotly.js v"), "plotly.js is not embedded");
+        assert!(
+            html.contains("plotly.js (cartesian - minified) v3.0.1"),
+            "plotly.js is not embedded"
+        );
         // (plotly.js itself mentions CDN URLs of features the charts do not use.)
         assert!(!html.contains("<script src="));
         assert!(!html.contains("<link"));
@@ -450,6 +468,20 @@ mod tests {
         assert!(
             html.contains("\"text\":\"surfaced at 21.8 s\""),
             "no marker label"
+        );
+    }
+
+    #[test]
+    fn values_are_drawn_with_six_significant_digits() {
+        assert_eq!(display(1.234_567_89), 1.234_57);
+        assert_eq!(display(-0.000_123_456_789), -0.000_123_457);
+        assert_eq!(display(123_456_789.0), 123_457_000.0);
+        assert_eq!(display(0.1 + 0.2), 0.3);
+        assert_eq!(display(0.0), 0.0);
+        assert!(display(f64::NAN).is_nan());
+        assert_eq!(
+            gaps(vec![2.0 / 3.0, f64::INFINITY]),
+            vec![Some(0.666_667), None]
         );
     }
 

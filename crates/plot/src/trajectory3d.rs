@@ -7,7 +7,7 @@
 //! headless one without a GPU). After its first frame the page sets
 //! `data-trajectory="drawn"` on `<body>`, which a headless browser's `--dump-dom` shows.
 
-use crate::html::escape;
+use crate::html::{display, escape};
 
 /// Most samples of the path the page carries; longer runs are decimated (every k-th sample
 /// and the last), as the charts are.
@@ -63,14 +63,14 @@ impl HtmlTrajectory {
         idx
     }
 
-    /// The view's data as a JSON object (non-finite values as `null`).
+    /// The view's data as a JSON object (non-finite values as `null`, the others for display).
     fn data_json(&self) -> String {
         let idx = self.kept();
         let arr = |v: &[f64]| {
             let cells: Vec<String> = idx
                 .iter()
                 .map(|&i| match v.get(i) {
-                    Some(x) if x.is_finite() => format!("{x}"),
+                    Some(x) if x.is_finite() => format!("{}", display(*x)),
                     _ => "null".into(),
                 })
                 .collect();
