@@ -34,6 +34,10 @@ pub struct SweepFile {
     /// of controllers on the same cases). Default false: each run has its own draws.
     #[serde(default)]
     pub paired: bool,
+    /// How the dispersions spread over the runs of a grid point: `random` (default), `lhs`
+    /// (a Latin hypercube) or `sobol` (an Owen-scrambled Sobol sequence).
+    #[serde(default)]
+    pub sampling: super::plan::Sampling,
 }
 
 fn default_envelope_points() -> u64 {

@@ -66,6 +66,8 @@ struct Summary<'a> {
     timing: Timing,
     /// Appended after `timing`: the keys before it keep their order.
     sensitivity: &'a Sensitivity,
+    /// How the dispersions were spread (`random`, `lhs`, `sobol`); appended last.
+    sampling: &'static str,
 }
 
 /// A distribution in words.
@@ -124,6 +126,7 @@ pub fn write_summary(
         aggregate: agg,
         timing,
         sensitivity: sens,
+        sampling: plan.sampling.name(),
     };
     let mut json = serde_json::to_vec_pretty(&s).unwrap_or_default();
     json.push(b'\n');

@@ -3,15 +3,18 @@
 //!
 //! Run `i` is a pure function of (sweep, seed, i): grid point `i / runs_per_point` (the last
 //! axis fastest) and, for the dispersions, a ChaCha8 stream keyed by the master seed with
-//! stream number `i`. Thread count, sharding and resumption cannot change it.
+//! stream number `i`, placed by the sweep's [`Sampling`] design (row `i % runs_per_point`).
+//! Thread count, sharding and resumption cannot change it.
 
 mod axis;
 mod dispersion;
+mod sampling;
 
 use axis::axis;
 pub use axis::{Axis, AxisValues, MAX_CHECKED_PER_AXIS};
 pub use dispersion::Draw;
 use dispersion::{dispersion, unit};
+pub use sampling::{MAX_SOBOL_DIMENSIONS, MAX_SOBOL_RUNS, Sampling};
 
 // The axis and dispersion modules take these imports through `use super::*`.
 use super::distribution::{Distribution, MAX_CHOICES, check_templates, fill};
@@ -55,6 +58,8 @@ pub struct Plan {
     pub runs_per_point: u64,
     /// Every grid point sees the same draws (`paired = true`).
     pub paired: bool,
+    /// How the dispersions spread over a grid point's runs.
+    pub sampling: Sampling,
     /// Grid axes (slowest first).
     pub axes: Vec<Axis>,
     /// Dispersions, in drawing order.
@@ -258,6 +263,29 @@ impl Plan {
                 &format!("must be in [2, {MAX_ENVELOPE_POINTS}]"),
             ));
         }
+        if f.sampling == Sampling::Sobol {
+            let dims = 2 * draws.iter().filter(|d| !d.linked).count();
+            if runs_per_point > MAX_SOBOL_RUNS {
+                return Err(src.invalid(
+                    "sampling",
+                    "\"sobol\"",
+                    &format!(
+                        "a Sobol design holds at most {MAX_SOBOL_RUNS} runs per grid point, \
+                         this sweep has {runs_per_point} (use \"lhs\" or fewer runs)"
+                    ),
+                ));
+            }
+            if dims > MAX_SOBOL_DIMENSIONS {
+                return Err(src.invalid(
+                    "sampling",
+                    "\"sobol\"",
+                    &format!(
+                        "a Sobol design has at most {MAX_SOBOL_DIMENSIONS} coordinates (two per \
+                         dispersion that draws on its own), this sweep needs {dims}"
+                    ),
+                ));
+            }
+        }
         let tf = base.settings.t_final;
         let np = f.envelope_points;
         let envelope_times = (0..np).map(|k| tf * k as f64 / (np - 1) as f64).collect();
@@ -272,6 +300,7 @@ impl Plan {
             seed: f.seed,
             runs_per_point,
             paired: f.paired,
+            sampling: f.sampling,
             axes,
             draws,
             total,
@@ -407,9 +436,21 @@ impl Plan {
         });
         let mut out = Vec::with_capacity(self.draws.len());
         let mut u = [0.0; 2];
+        // Row r of the grid point's design (one design for all points when paired).
+        let (r, n) = (i % self.runs_per_point, self.runs_per_point);
+        let point = if self.paired {
+            0
+        } else {
+            i / self.runs_per_point + 1
+        };
+        let design = self.seed ^ point.wrapping_mul(0xD6E8_FEB8_6659_FD93);
+        let mut dim = 0;
         for d in &self.draws {
             if !d.linked {
-                u = [unit(&mut rng), unit(&mut rng)];
+                u = [unit(&mut rng), unit(&mut rng)].map(|v| {
+                    dim += 1;
+                    sampling::place(self.sampling, v, r, n, dim - 1, design)
+                });
             }
             match d.dist {
                 Distribution::Choice(ref options) => {
@@ -622,6 +663,56 @@ mod tests {
             (mean - 1.0).abs() < 1.0 && (sd - 2.0).abs() < 0.8,
             "{mean} {sd}"
         );
+    }
+
+    /// `sampling`: a Latin hypercube and a Sobol design put one run of a grid point in each of
+    /// its N strata of every dispersed value (random draws do not); `random` is the default
+    /// and draws exactly what a sweep without the key draws; a paired grid repeats one design
+    /// at every point, an unpaired one draws a design per point.
+    #[test]
+    fn sampling_designs_stratify_each_grid_point() {
+        let body = |sampling: &str| {
+            format!(
+                "seed = 11\nruns = 64\n{sampling}\n\
+                 [[grid]]\nkey = \"controller.gains.kp_z\"\nvalues = [0.1, 0.2]\n\
+                 [[dispersion]]\nkey = \"initial.theta_deg\"\nuniform = [-8.0, 8.0]\n\
+                 [[dispersion]]\nkey = \"environment.current_ned\"\nhorizontal_speed = [0.0, 0.5]\n"
+            )
+        };
+        // Strata of θ(0) (16 deg over 64 runs) hit by grid point `point`'s runs.
+        let strata = |p: &Plan, point: u64| {
+            let mut hit = vec![0u32; 64];
+            for r in 0..64 {
+                let theta: f64 = p.value_cells(point * 64 + r)[1].parse().unwrap();
+                hit[((theta + 8.0) / 16.0 * 64.0) as usize] += 1;
+            }
+            hit
+        };
+        let random = plan(&body(""));
+        assert_eq!(random.sampling, Sampling::Random);
+        let explicit = plan(&body("sampling = \"random\""));
+        assert!((0..128).all(|i| random.value_cells(i) == explicit.value_cells(i)));
+        assert!(strata(&random, 0).iter().any(|&c| c != 1));
+        for name in ["lhs", "sobol"] {
+            let p = plan(&body(&format!("sampling = \"{name}\"")));
+            for point in [0, 1] {
+                assert!(strata(&p, point).iter().all(|&c| c == 1), "{name}");
+            }
+            assert_ne!(p.value_cells(3)[1], p.value_cells(64 + 3)[1], "{name}");
+            let paired = plan(&body(&format!("sampling = \"{name}\"\npaired = true")));
+            assert_eq!(paired.value_cells(3)[1..], paired.value_cells(64 + 3)[1..]);
+            // The run's scenario carries the placed value.
+            let theta: f64 = p.value_cells(5)[1].parse().unwrap();
+            assert_eq!(p.scenario(5).unwrap().initial.eta[4], theta.to_radians());
+        }
+        let text = format!(
+            "name = \"u\"\nbase = \"depth-pid-step\"\n{}",
+            body("sampling = \"sobol\"").replace("runs = 64", "runs = 70000")
+        );
+        let e = Plan::from_source(TomlSource::new("u.toml", text), Path::new("."))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sampling") && e.contains("65536"), "{e}");
     }
 
     #[test]
