@@ -296,6 +296,61 @@ fn print_sensitivity(s: &Sensitivity) {
             order.len() - PRINTED_PARAMETERS
         );
     }
+    if let Some(sobol) = &s.sobol_indices {
+        print_sobol_indices(sobol);
+    }
+}
+
+/// Grid points whose Sobol indices are printed (all are in summary.json).
+const PRINTED_POINTS: usize = 8;
+
+/// The Sobol indices of the RMS depth error, per grid point, largest S_T first.
+fn print_sobol_indices(s: &auvdive_sim::sweep::sobol_indices::SobolIndices) {
+    if let Some(n) = &s.note {
+        println!("Sobol indices: {n}");
+        return;
+    }
+    const METRIC: &str = "rms_depth_error";
+    println!(
+        "Sobol indices of {METRIC} (Saltelli design, {} base rows per point; S1 alone, ST with interactions):",
+        s.base_rows
+    );
+    let idx = |v: Option<&Option<f64>>| {
+        v.copied()
+            .flatten()
+            .map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"))
+    };
+    for p in s.points.iter().take(PRINTED_POINTS) {
+        let at = if p.grid.is_empty() {
+            String::new()
+        } else {
+            format!(" at {}", p.grid.join(", "))
+        };
+        println!("  point {}{at} ({} rows complete):", p.point, p.rows);
+        let mut order: Vec<&_> = p.factors.iter().collect();
+        let st = |f: &&auvdive_sim::sweep::sobol_indices::FactorIndices| {
+            f.total
+                .get(METRIC)
+                .copied()
+                .flatten()
+                .unwrap_or(f64::NEG_INFINITY)
+        };
+        order.sort_by(|a, b| st(b).total_cmp(&st(a)));
+        for f in order.into_iter().take(PRINTED_PARAMETERS) {
+            println!(
+                "    {:<40}  S1 {:>7}  ST {:>7}",
+                f.key,
+                idx(f.first_order.get(METRIC)),
+                idx(f.total.get(METRIC))
+            );
+        }
+    }
+    if s.points.len() > PRINTED_POINTS {
+        println!(
+            "  ({} more points in summary.json)",
+            s.points.len() - PRINTED_POINTS
+        );
+    }
 }
 
 fn report(agg: &Aggregate, sens: &Sensitivity) {

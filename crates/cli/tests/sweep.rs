@@ -4,7 +4,7 @@
 //! sweeps parsed and run at small N. Scenarios are 1–2 s long so the file runs in seconds.
 
 mod common;
-use common::{FAILING_GRID_AXES, SHORT_BASE, auvdive};
+use common::{FAILING_GRID_AXES, SHORT_BASE, auvdive, stderr, stdout};
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
@@ -714,4 +714,63 @@ fn the_example_sweeps_parse_and_run_at_small_n() {
     ] {
         assert!(d.path().join("res").join(f).exists(), "{f}");
     }
+}
+
+/// Issue 15 item 5: a `sampling = "saltelli"` sweep reports first-order and total Sobol
+/// indices per metric in summary.json and on stdout. A dispersion that cannot act on the depth
+/// (the start's north position) gets exactly 0; the depth gain explains most of the variance.
+#[test]
+fn saltelli_sweeps_report_sobol_indices() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("s.toml"),
+        "name = \"salt\"\nbase = \"depth-pid-step\"\nseed = 3\nruns = 96\nsampling = \"saltelli\"\n\
+         [[dispersion]]\nkey = \"initial.z\"\nuniform = [8.0, 12.0]\n\
+         [[dispersion]]\nkey = \"initial.theta_deg\"\nuniform = [-5.0, 5.0]\n\
+         [[dispersion]]\nkey = \"initial.x\"\nuniform = [0.0, 100.0]\n\
+         [[dispersion]]\nkey = \"controller.gains.kp_z\"\nuniform = [0.1, 0.3]\n",
+    )
+    .unwrap();
+    let o = auvdive(
+        &[
+            "sweep",
+            "s.toml",
+            "--out",
+            "out",
+            "--keep-timeseries",
+            "none",
+        ],
+        dir.path(),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("Sobol indices of rms_depth_error"),
+        "{}",
+        stdout(&o)
+    );
+    let s: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(s["sampling"], "saltelli");
+    let sobol = &s["sensitivity"]["sobol_indices"];
+    assert_eq!(sobol["base_rows"], 16);
+    let point = &sobol["points"][0];
+    assert_eq!(point["rows"], 16);
+    let factor = |key: &str| {
+        point["factors"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|f| f["key"] == key)
+            .unwrap_or_else(|| panic!("no factor {key}: {point}"))
+            .clone()
+    };
+    let x = factor("initial.x");
+    assert_eq!(x["first_order"]["rms_depth_error"], 0.0);
+    assert_eq!(x["total"]["rms_depth_error"], 0.0);
+    let st = |key: &str| factor(key)["total"]["rms_depth_error"].as_f64().unwrap();
+    assert!(st("controller.gains.kp_z") > 0.5, "{point}");
+    assert!(st("initial.theta_deg") < 0.1, "{point}");
+    assert!(st("controller.gains.kp_z") > st("initial.z"), "{point}");
 }

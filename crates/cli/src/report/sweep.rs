@@ -12,6 +12,7 @@ use auvdive_sim::sweep::label::{axis_title, short_name};
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
 use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
+use auvdive_sim::sweep::sobol_indices::SobolIndices;
 use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
 use std::path::Path;
 
@@ -278,6 +279,87 @@ fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
     Some((table, chart))
 }
 
+/// Grid points whose Sobol indices get bars (the table has them all).
+const SOBOL_BAR_POINTS: usize = 4;
+
+/// The Sobol indices of a Saltelli sweep: a table (every point and factor, the RMS and the
+/// largest depth error) and bars of S₁ and S_T of the RMS depth error.
+fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
+    let first = s.points.first()?;
+    let idx = |v: Option<&Option<f64>>| v.copied().flatten();
+    let cell = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
+    let metrics = ["rms_depth_error", "max_depth_error"];
+    let mut header = vec!["grid point".to_owned(), "parameter".to_owned()];
+    for m in metrics {
+        header.push(format!("S₁ {m}"));
+        header.push(format!("S_T {m}"));
+    }
+    let label = |p: &auvdive_sim::sweep::sobol_indices::PointIndices| {
+        if p.grid.is_empty() {
+            "all".to_owned()
+        } else {
+            p.grid.join(", ")
+        }
+    };
+    let rows = s
+        .points
+        .iter()
+        .flat_map(|p| {
+            p.factors.iter().map(move |f| {
+                let mut r = vec![label(p), f.key.clone()];
+                for m in metrics {
+                    r.push(cell(idx(f.first_order.get(m))));
+                    r.push(cell(idx(f.total.get(m))));
+                }
+                r
+            })
+        })
+        .collect();
+    let table = HtmlTable {
+        caption: format!(
+            "Sobol indices [-] (Saltelli design, {} base rows per grid point): S₁ the share of \
+             the metric's variance a parameter explains alone, S_T with its interactions",
+            s.base_rows
+        ),
+        header,
+        rows,
+    };
+    let mut series = Vec::new();
+    for (k, p) in s.points.iter().take(SOBOL_BAR_POINTS).enumerate() {
+        let at = if s.points.len() > 1 {
+            format!(" ({})", label(p))
+        } else {
+            String::new()
+        };
+        for (which, name) in [(0, "S₁"), (1, "S_T")] {
+            series.push(HtmlSeries {
+                name: format!("{name}{at}"),
+                x: Vec::new(),
+                y: p.factors
+                    .iter()
+                    .map(|f| {
+                        let v = if which == 0 { &f.first_order } else { &f.total };
+                        idx(v.get("rms_depth_error")).unwrap_or(f64::NAN)
+                    })
+                    .collect(),
+                dashed: false,
+                color: Some(2 * k + which),
+            });
+        }
+    }
+    let chart = HtmlChart {
+        title: "Sobol indices of the RMS depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Sobol index [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(first.factors.iter().map(|f| short_name(&f.key)).collect()),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
+
 /// A table number: 4 significant digits (runs.csv keeps every digit), "n/a" if not finite.
 fn fmt(v: f64) -> String {
     if v.is_finite() {
@@ -306,6 +388,10 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let (mut charts, grid_note) = grid_charts(&plan, &agg);
     let sens_views = sensitivity_views(&sens);
     if let Some((_, c)) = &sens_views {
+        charts.push(c.clone());
+    }
+    let sobol_views = sens.sobol_indices.as_ref().and_then(sobol_views);
+    if let Some((_, c)) = &sobol_views {
         charts.push(c.clone());
     }
 
@@ -493,6 +579,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             Some(outcomes),
             single,
             sens_views.map(|v| v.0),
+            sobol_views.map(|v| v.0),
             Some(metrics),
         ]
         .into_iter()

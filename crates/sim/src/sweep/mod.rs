@@ -6,7 +6,8 @@
 //! [`crate::scenario::Scenario`], a pure function of (sweep, seed, i);
 //! [`runner::run_sweep`] runs a shard in parallel into a directory ([`store`]) with
 //! `runs.csv` streamed in run-index order; [`aggregate::aggregate`] summarises a directory
-//! from disk; [`sensitivity::sensitivity`] ranks which varied value drives which metric;
+//! from disk; [`sensitivity::sensitivity`] ranks which varied value drives which metric (and,
+//! for a Saltelli design, [`sobol_indices`] estimates the variance each one explains);
 //! [`merge::merge`] joins shards. See `docs/sweeps.md`.
 
 pub mod aggregate;
@@ -18,6 +19,7 @@ pub mod plan;
 pub mod row;
 pub mod runner;
 pub mod sensitivity;
+pub mod sobol_indices;
 pub mod store;
 pub mod summary;
 

@@ -77,6 +77,10 @@ pub struct Sensitivity {
     pub skipped: Vec<Skipped>,
     /// Why nothing was computed, when so.
     pub note: Option<String>,
+    /// First-order and total Sobol indices, for a `sampling = "saltelli"` sweep (appended
+    /// last in summary.json).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sobol_indices: Option<super::sobol_indices::SobolIndices>,
 }
 
 impl Sensitivity {
@@ -144,14 +148,22 @@ struct Column {
     not_numeric: Option<String>,
 }
 
-/// The sensitivity of `dir`'s completed runs (`completed` of them, from the aggregate).
+/// The sensitivity of `dir`'s completed runs (`completed` of them, from the aggregate): the
+/// rank correlations and, for a Saltelli design, the Sobol indices.
 pub fn sensitivity(dir: &Path, plan: &Plan, completed: u64) -> Result<Sensitivity> {
+    let mut out = rank_correlations(dir, plan, completed)?;
+    out.sobol_indices = super::sobol_indices::sobol_indices(dir, plan)?;
+    Ok(out)
+}
+
+fn rank_correlations(dir: &Path, plan: &Plan, completed: u64) -> Result<Sensitivity> {
     let mut out = Sensitivity {
         method: METHOD,
         runs: completed,
         parameters: Vec::new(),
         skipped: Vec::new(),
         note: None,
+        sobol_indices: None,
     };
     let names = plan.value_columns();
     if names.is_empty() {

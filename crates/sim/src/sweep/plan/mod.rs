@@ -263,15 +263,36 @@ impl Plan {
                 &format!("must be in [2, {MAX_ENVELOPE_POINTS}]"),
             ));
         }
-        if f.sampling == Sampling::Sobol {
-            let dims = 2 * draws.iter().filter(|d| !d.linked).count();
-            if runs_per_point > MAX_SOBOL_RUNS {
+        let factors = draws.iter().filter(|d| !d.linked).count();
+        if f.sampling == Sampling::Saltelli {
+            let block = factors as u64 + 2;
+            if factors == 0 || runs_per_point % block != 0 || runs_per_point / block < 2 {
+                let lo = (runs_per_point / block).max(2) * block;
+                return Err(src.invalid(
+                    "runs",
+                    runs_per_point,
+                    &format!(
+                        "a Saltelli design of {factors} dispersions that draw on their own needs \
+                         runs = N x ({factors} + 2) with N >= 2 base rows per grid point \
+                         (e.g. {lo} or {})",
+                        lo + block
+                    ),
+                ));
+            }
+        }
+        if matches!(f.sampling, Sampling::Sobol | Sampling::Saltelli) {
+            let (dims, rows) = if f.sampling == Sampling::Saltelli {
+                (4 * factors, runs_per_point / (factors as u64 + 2))
+            } else {
+                (2 * factors, runs_per_point)
+            };
+            if rows > MAX_SOBOL_RUNS {
                 return Err(src.invalid(
                     "sampling",
                     "\"sobol\"",
                     &format!(
-                        "a Sobol design holds at most {MAX_SOBOL_RUNS} runs per grid point, \
-                         this sweep has {runs_per_point} (use \"lhs\" or fewer runs)"
+                        "a Sobol design holds at most {MAX_SOBOL_RUNS} rows per grid point, \
+                         this sweep has {rows} (use \"lhs\" or fewer runs)"
                     ),
                 ));
             }
@@ -281,7 +302,8 @@ impl Plan {
                     "\"sobol\"",
                     &format!(
                         "a Sobol design has at most {MAX_SOBOL_DIMENSIONS} coordinates (two per \
-                         dispersion that draws on its own), this sweep needs {dims}"
+                         dispersion that draws on its own, four with saltelli), this sweep needs \
+                         {dims}"
                     ),
                 ));
             }
@@ -444,18 +466,37 @@ impl Plan {
             i / self.runs_per_point + 1
         };
         let design = self.seed ^ point.wrapping_mul(0xD6E8_FEB8_6659_FD93);
-        let mut dim = 0;
+        let factors = self.draws.iter().filter(|d| !d.linked).count();
+        let n_base = n / (factors as u64 + 2);
+        // Saltelli: each factor draws from its own stream (see `sampling`), also inside a
+        // `choice` option; otherwise everything comes from the run's stream.
+        let mut factor_rng: Option<ChaCha8Rng> = None;
+        let (mut dim, mut factor) = (0, 0);
         for d in &self.draws {
             if !d.linked {
-                u = [unit(&mut rng), unit(&mut rng)].map(|v| {
-                    dim += 1;
-                    sampling::place(self.sampling, v, r, n, dim - 1, design)
-                });
+                if self.sampling == Sampling::Saltelli {
+                    let (m, from_b) = sampling::saltelli_source(r, n_base, factor);
+                    let mut f = ChaCha8Rng::from_seed(key);
+                    f.set_stream(sampling::saltelli_stream(point, m, factor, from_b));
+                    let first = if from_b { 2 * factors } else { 0 } + 2 * factor;
+                    u = [unit(&mut f), unit(&mut f)];
+                    for (c, v) in u.iter_mut().enumerate() {
+                        *v = sampling::place(self.sampling, *v, m, n_base, first + c, design);
+                    }
+                    factor_rng = Some(f);
+                } else {
+                    u = [unit(&mut rng), unit(&mut rng)].map(|v| {
+                        dim += 1;
+                        sampling::place(self.sampling, v, r, n, dim - 1, design)
+                    });
+                }
+                factor += 1;
             }
+            let rng = factor_rng.as_mut().unwrap_or(&mut rng);
             match d.dist {
                 Distribution::Choice(ref options) => {
                     let k = ((u[0] * options.len() as f64) as usize).min(options.len() - 1);
-                    let v = fill(&options[k], &mut |lo, hi| lo + (hi - lo) * unit(&mut rng));
+                    let v = fill(&options[k], &mut |lo, hi| lo + (hi - lo) * unit(rng));
                     out.push((d.key.clone(), v));
                 }
                 Distribution::Uniform { lo, hi } => {
@@ -713,6 +754,48 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("sampling") && e.contains("65536"), "{e}");
+    }
+
+    /// A Saltelli design: block A_B^j repeats A's row exactly except in factor j, which is B's;
+    /// A and B differ in every factor; a `choice` option's inner numbers follow their factor;
+    /// `runs` must be N(k + 2).
+    #[test]
+    fn saltelli_blocks_swap_one_factor_at_a_time() {
+        let body = "seed = 2\nruns = 40\nsampling = \"saltelli\"\n\
+            [[dispersion]]\nkey = \"initial.theta_deg\"\nuniform = [-5.0, 5.0]\n\
+            [[dispersion]]\nkey = \"reference.depth\"\nchoice = [{ kind = \"constant\", z = { uniform = [5.0, 9.0] } }, { kind = \"constant\", z = { uniform = [11.0, 15.0] } }]\n\
+            [[dispersion]]\nkey = \"environment.current_ned\"\nhorizontal_speed = [0.0, 0.5]\n";
+        let p = plan(body);
+        // k = 3 factors, N = 40 / 5 = 8; the current is one factor of two columns (north,
+        // east).
+        let n = 8;
+        let cols = |i: u64| p.value_cells(i);
+        assert_eq!(cols(0).len(), 4, "{:?}", cols(0));
+        let factor_cols: [&[usize]; 3] = [&[0], &[1], &[2, 3]];
+        for m in 0..n {
+            let (a, b) = (cols(m), cols(n + m));
+            assert!(a[0] != b[0] && a[2] != b[2] && a[3] != b[3], "{a:?} {b:?}");
+            for (j, f) in factor_cols.iter().enumerate() {
+                let ab = cols((2 + j as u64) * n + m);
+                for c in 0..4 {
+                    let want = if f.contains(&c) { &b[c] } else { &a[c] };
+                    assert_eq!(&ab[c], want, "row {m}, factor {j}, column {c}");
+                }
+            }
+        }
+        let e = Plan::from_source(
+            TomlSource::new(
+                "u.toml",
+                format!(
+                    "name = \"u\"\nbase = \"depth-pid-step\"\n{}",
+                    body.replace("runs = 40", "runs = 42")
+                ),
+            ),
+            Path::new("."),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("runs") && e.contains("N x (3 + 2)"), "{e}");
     }
 
     #[test]

@@ -12,6 +12,13 @@
 //! - `sobol`: point r of the Owen-scrambled Sobol sequence (`sobol_burley`, 24-bit), with u
 //!   placing it inside its 2⁻²⁴ cell: each run fills the space left by the runs before it.
 //!
+//! - `saltelli`: Saltelli's design for Sobol indices over the k dispersions that draw on their
+//!   own (the factors): N base rows in blocks A, B and A_B^j (A with factor j from B), j = 1…k,
+//!   N(k + 2) runs per grid point; A and B are the two halves of a 4k-dimensional scrambled
+//!   Sobol design. A factor's uniforms (and the numbers drawn inside a `choice` option) come
+//!   from its own stream keyed by (row, factor, A or B), so A_B^j repeats A exactly except in
+//!   factor j ([`super::super::sobol_indices`] estimates the indices).
+//!
 //! A paired sweep uses one design for every grid point (the same cases); otherwise each grid
 //! point gets its own (keyed by the point), as each gets its own random draws.
 
@@ -28,11 +35,14 @@ pub enum Sampling {
     Lhs,
     /// An Owen-scrambled Sobol sequence over the runs of a grid point.
     Sobol,
+    /// Saltelli's A, B, A_B^j design for first-order and total Sobol indices.
+    Saltelli,
 }
 
 /// Most runs per grid point of a `sobol` design (the sequence's length).
 pub const MAX_SOBOL_RUNS: u64 = 1 << 16;
-/// Most coordinates of a `sobol` design (two per dispersion that draws on its own).
+/// Most coordinates of a `sobol` design (two per dispersion that draws on its own; a
+/// `saltelli` design needs four).
 pub const MAX_SOBOL_DIMENSIONS: usize = 256;
 
 impl Sampling {
@@ -42,8 +52,22 @@ impl Sampling {
             Self::Random => "random",
             Self::Lhs => "lhs",
             Self::Sobol => "sobol",
+            Self::Saltelli => "saltelli",
         }
     }
+}
+
+/// Where row `r` of a Saltelli design with `n_base` base rows takes factor `j` from: (base row
+/// m, whether from B). Block 0 is A, block 1 is B, block 2 + j is A_B^j.
+pub fn saltelli_source(r: u64, n_base: u64, j: usize) -> (u64, bool) {
+    let (block, m) = (r / n_base, r % n_base);
+    (m, block == 1 || block == 2 + j as u64)
+}
+
+/// The ChaCha8 stream of factor `j` of base row `m` (from B or A) at grid point `point`:
+/// the top bit set keeps it apart from the runs' own streams (run indices < 2^63).
+pub fn saltelli_stream(point: u64, m: u64, j: usize, from_b: bool) -> u64 {
+    (1 << 63) | (point << 32) | (m << 8) | ((j as u64) << 1) | u64::from(from_b)
 }
 
 /// Row `r` of a design of `n` rows (r < n) keyed by `key`: where the run's own uniform `u` of
@@ -55,7 +79,7 @@ pub fn place(sampling: Sampling, u: f64, r: u64, n: u64, dim: usize, key: u64) -
             let stratum = permute(r, n, splitmix(key ^ splitmix(dim as u64 + 1)));
             (stratum as f64 + u) / n as f64
         }
-        Sampling::Sobol => {
+        Sampling::Sobol | Sampling::Saltelli => {
             // The scramble seed takes 32 bits of the key; the sequence's index is < 2^16.
             let seed = (splitmix(key) >> 32) as u32;
             let s = f64::from(sobol_burley::sample(r as u32, dim as u32, seed));
