@@ -180,3 +180,86 @@ pub(super) fn dispersion(
     }
     Ok(out)
 }
+
+impl Plan {
+    /// The dispersed values of run `i`, drawn from stream `i` of the master seed.
+    pub fn draw_values(&self, i: u64) -> Assignments {
+        if self.draws.is_empty() {
+            return Vec::new();
+        }
+        let mut key = [0u8; 32];
+        key[..8].copy_from_slice(&self.seed.to_le_bytes());
+        let mut rng = ChaCha8Rng::from_seed(key);
+        // Paired: every grid point draws the same cases (run r of each point, stream r).
+        rng.set_stream(if self.paired {
+            i % self.runs_per_point
+        } else {
+            i
+        });
+        let mut out = Vec::with_capacity(self.draws.len());
+        let mut u = [0.0; 2];
+        // Row r of the grid point's design (one design for all points when paired).
+        let (r, n) = (i % self.runs_per_point, self.runs_per_point);
+        let point = if self.paired {
+            0
+        } else {
+            i / self.runs_per_point + 1
+        };
+        let design = self.seed ^ point.wrapping_mul(0xD6E8_FEB8_6659_FD93);
+        let factors = self.draws.iter().filter(|d| !d.linked).count();
+        let n_base = n / (factors as u64 + 2);
+        // Saltelli: each factor draws from its own stream (see `sampling`), also inside a
+        // `choice` option; otherwise everything comes from the run's stream.
+        let mut factor_rng: Option<ChaCha8Rng> = None;
+        let (mut dim, mut factor) = (0, 0);
+        for d in &self.draws {
+            if !d.linked {
+                if self.sampling == Sampling::Saltelli {
+                    let (m, from_b) = sampling::saltelli_source(r, n_base, factor);
+                    let mut f = ChaCha8Rng::from_seed(key);
+                    f.set_stream(sampling::saltelli_stream(point, m, factor, from_b));
+                    let first = if from_b { 2 * factors } else { 0 } + 2 * factor;
+                    u = [unit(&mut f), unit(&mut f)];
+                    for (c, v) in u.iter_mut().enumerate() {
+                        *v = sampling::place(self.sampling, *v, m, n_base, first + c, design);
+                    }
+                    factor_rng = Some(f);
+                } else {
+                    u = [unit(&mut rng), unit(&mut rng)].map(|v| {
+                        dim += 1;
+                        sampling::place(self.sampling, v, r, n, dim - 1, design)
+                    });
+                }
+                factor += 1;
+            }
+            let rng = factor_rng.as_mut().unwrap_or(&mut rng);
+            match d.dist {
+                Distribution::Choice(ref options) => {
+                    let k = ((u[0] * options.len() as f64) as usize).min(options.len() - 1);
+                    let v = fill(&options[k], &mut |lo, hi| lo + (hi - lo) * unit(rng));
+                    out.push((d.key.clone(), v));
+                }
+                Distribution::Uniform { lo, hi } => {
+                    out.push((d.key.clone(), toml::Value::Float(lo + (hi - lo) * u[0])));
+                }
+                Distribution::Relative { base, frac } => {
+                    let v = base * (1.0 + frac * (2.0 * u[0] - 1.0));
+                    out.push((d.key.clone(), toml::Value::Float(v)));
+                }
+                Distribution::Normal { mean, std } => {
+                    let z = libm::sqrt(-2.0 * libm::log(1.0 - u[0]))
+                        * libm::cos(2.0 * std::f64::consts::PI * u[1]);
+                    out.push((d.key.clone(), toml::Value::Float(mean + std * z)));
+                }
+                Distribution::Horizontal { lo, hi } => {
+                    let s = lo + (hi - lo) * u[0];
+                    let a = 2.0 * std::f64::consts::PI * u[1];
+                    out.push((d.key.child(0), toml::Value::Float(s * libm::cos(a))));
+                    out.push((d.key.child(1), toml::Value::Float(s * libm::sin(a))));
+                    out.push((d.key.child(2), toml::Value::Float(0.0)));
+                }
+            }
+        }
+        out
+    }
+}

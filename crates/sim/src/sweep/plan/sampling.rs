@@ -22,6 +22,8 @@
 //! A paired sweep uses one design for every grid point (the same cases); otherwise each grid
 //! point gets its own (keyed by the point), as each gets its own random draws.
 
+use crate::error::Result;
+use crate::toml_input::TomlSource;
 use serde::{Deserialize, Serialize};
 
 /// `sampling` of a sweep file.
@@ -117,6 +119,62 @@ pub fn permute(x: u64, n: u64, key: u64) -> u64 {
             return v;
         }
     }
+}
+
+/// Refuse a design the sweep cannot have: a Saltelli `runs` that is not N(k + 2), or a Sobol
+/// design longer or wider than the sequence.
+pub(super) fn check(
+    src: &TomlSource,
+    sampling: Sampling,
+    draws: &[super::Draw],
+    runs_per_point: u64,
+) -> Result<()> {
+    let factors = draws.iter().filter(|d| !d.linked).count();
+    if sampling == Sampling::Saltelli {
+        let block = factors as u64 + 2;
+        if factors == 0 || !runs_per_point.is_multiple_of(block) || runs_per_point / block < 2 {
+            let lo = (runs_per_point / block).max(2) * block;
+            return Err(src.invalid(
+                "runs",
+                runs_per_point,
+                &format!(
+                    "a Saltelli design of {factors} dispersions that draw on their own needs \
+                     runs = N x ({factors} + 2) with N >= 2 base rows per grid point \
+                     (e.g. {lo} or {})",
+                    lo + block
+                ),
+            ));
+        }
+    }
+    if matches!(sampling, Sampling::Sobol | Sampling::Saltelli) {
+        let (dims, rows) = if sampling == Sampling::Saltelli {
+            (4 * factors, runs_per_point / (factors as u64 + 2))
+        } else {
+            (2 * factors, runs_per_point)
+        };
+        if rows > MAX_SOBOL_RUNS {
+            return Err(src.invalid(
+                "sampling",
+                "\"sobol\"",
+                &format!(
+                    "a Sobol design holds at most {MAX_SOBOL_RUNS} rows per grid point, \
+                     this sweep has {rows} (use \"lhs\" or fewer runs)"
+                ),
+            ));
+        }
+        if dims > MAX_SOBOL_DIMENSIONS {
+            return Err(src.invalid(
+                "sampling",
+                "\"sobol\"",
+                &format!(
+                    "a Sobol design has at most {MAX_SOBOL_DIMENSIONS} coordinates (two per \
+                     dispersion that draws on its own, four with saltelli), this sweep needs \
+                     {dims}"
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
