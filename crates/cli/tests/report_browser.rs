@@ -234,6 +234,25 @@ fn a_six_dof_run_page_draws_its_3d_view() {
     check_page(&chromium, &page, 5);
 }
 
+/// The reproduction's page: Figures 3–6 and the bound, and the first 6-DOF run in 3-D.
+#[test]
+fn the_reproduction_page_draws_its_figures_and_3d_view() {
+    let Some(chromium) = chromium() else {
+        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("rep");
+    auvdive(
+        &["reproduce", "--html", "--out", dir.to_str().unwrap()],
+        tmp.path(),
+    );
+    let page = dir.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("The 6-DOF run paper-6dof-level in 3-D"));
+    check_page(&chromium, &page, 4);
+}
+
 #[test]
 fn compare_and_sweep_reports_render_in_headless_chromium() {
     let Some(chromium) = chromium() else {

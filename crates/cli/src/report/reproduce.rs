@@ -112,6 +112,18 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         .filter(|p| p.join("summary.json").is_file())
         .collect();
     subdirs.sort();
+    // The first 6-DOF run in 3-D (each run's own page has its view too).
+    let mut trajectory = None;
+    if let Some(d) = subdirs.first() {
+        let ts = read_timeseries(&d.join("timeseries.csv"))?;
+        let name = d
+            .file_name()
+            .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+        trajectory = super::run::trajectory(&ts, ts.get("t").unwrap_or_default()).map(|mut v| {
+            v.title = format!("The 6-DOF run {name} in 3-D (north, east, depth down) and attitude");
+            v
+        });
+    }
     for d in subdirs {
         let s = read_json(&d.join("summary.json"))?;
         let metric = |k: &str| {
@@ -144,7 +156,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         }]
     };
     Ok(HtmlReport {
-        trajectory: None,
+        trajectory,
         title: "auvdive reproduce: Li, Lee & Jun (2004), sec. 4.2".into(),
         subtitle: "The paper's scenario (eqs. 40–43) on REMUS 100 (the paper's ASUM \
                    coefficients are not published; docs/paper-reproduction.md). Figures 3–6 \

@@ -76,7 +76,7 @@ fn end_marker(summary: &serde_json::Value) -> Option<(f64, String)> {
 const DRAWN_LENGTH: f64 = 1.5;
 
 /// The 3-D view of the path and attitude, when the time series has them.
-fn trajectory(ts: &super::Columns, t: &[f64]) -> Option<HtmlTrajectory> {
+pub(super) fn trajectory(ts: &super::Columns, t: &[f64]) -> Option<HtmlTrajectory> {
     let col = |n: &str| ts.get(n).map(<[f64]>::to_vec);
     Some(HtmlTrajectory {
         title: "Trajectory in 3-D (north, east, depth down) and attitude".into(),
