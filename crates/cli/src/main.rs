@@ -10,6 +10,7 @@ mod fmu;
 mod report;
 mod reproduce;
 mod run;
+mod sensitivity;
 mod soak;
 mod sweep;
 mod trim;

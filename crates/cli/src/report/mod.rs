@@ -6,6 +6,7 @@
 mod compare;
 mod reproduce;
 mod run;
+mod sensitivity;
 mod sweep;
 
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlReport, HtmlSeries, render};

@@ -1,0 +1,161 @@
+//! The sensitivity views of a sweep's page: the Spearman table and bars and, for a Saltelli
+//! design, the Sobol indices.
+
+use auvdive_plot::html::{ChartKind, HtmlChart, HtmlSeries, HtmlTable};
+use auvdive_sim::sweep::label::short_name;
+use auvdive_sim::sweep::row::METRIC_COLUMNS;
+use auvdive_sim::sweep::sensitivity::Sensitivity;
+use auvdive_sim::sweep::sobol_indices::SobolIndices;
+
+/// The sensitivity table (parameters by |ρ| with the RMS depth error) and its bar chart of
+/// ρ with the RMS and the largest depth error.
+pub(super) fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart)> {
+    if s.parameters.is_empty() {
+        return None;
+    }
+    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+    let key = |i: &usize| {
+        s.rho(*i, "rms_depth_error")
+            .map_or(f64::NEG_INFINITY, f64::abs)
+    };
+    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
+    let mut header = vec!["parameter".to_owned()];
+    header.extend(METRIC_COLUMNS.iter().map(|m| format!("ρ {m}")));
+    let table = HtmlTable {
+        caption: format!(
+            "Sensitivity: Spearman rank correlation ρ [-] of each varied parameter with each \
+             metric over the {} completed runs (±1: the metric rises or falls with it; n/a: \
+             a constant metric)",
+            s.runs
+        ),
+        header,
+        rows: order
+            .iter()
+            .map(|&i| {
+                let p = &s.parameters[i];
+                let mut r = vec![p.key.clone()];
+                r.extend(p.spearman.iter().map(|v| rho(*v)));
+                r
+            })
+            .collect(),
+    };
+    let series = ["rms_depth_error", "max_depth_error"]
+        .iter()
+        .enumerate()
+        .map(|(k, m)| HtmlSeries {
+            name: format!("ρ with {m}"),
+            x: Vec::new(),
+            y: order
+                .iter()
+                .map(|&i| s.rho(i, m).unwrap_or(f64::NAN))
+                .collect(),
+            dashed: false,
+            color: Some(k),
+        })
+        .collect();
+    // Bars are labelled by the parameters' short names (the table has the keys) when those
+    // are unique.
+    let mut names: Vec<String> = order
+        .iter()
+        .map(|&i| short_name(&s.parameters[i].key))
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort();
+    sorted.dedup();
+    if sorted.len() < names.len() {
+        names = order.iter().map(|&i| s.parameters[i].key.clone()).collect();
+    }
+    let chart = HtmlChart {
+        title: "Sensitivity: Spearman ρ of each varied parameter with the depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Spearman ρ [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(names),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
+
+/// Grid points whose Sobol indices get bars (the table has them all).
+const SOBOL_BAR_POINTS: usize = 4;
+
+/// The Sobol indices of a Saltelli sweep: a table (every point and factor, the RMS and the
+/// largest depth error) and bars of S₁ and S_T of the RMS depth error.
+pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
+    let first = s.points.first()?;
+    let idx = |v: Option<&Option<f64>>| v.copied().flatten();
+    let cell = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
+    let metrics = ["rms_depth_error", "max_depth_error"];
+    let mut header = vec!["grid point".to_owned(), "parameter".to_owned()];
+    for m in metrics {
+        header.push(format!("S₁ {m}"));
+        header.push(format!("S_T {m}"));
+    }
+    let label = |p: &auvdive_sim::sweep::sobol_indices::PointIndices| {
+        if p.grid.is_empty() {
+            "all".to_owned()
+        } else {
+            p.grid.join(", ")
+        }
+    };
+    let rows = s
+        .points
+        .iter()
+        .flat_map(|p| {
+            p.factors.iter().map(move |f| {
+                let mut r = vec![label(p), f.key.clone()];
+                for m in metrics {
+                    r.push(cell(idx(f.first_order.get(m))));
+                    r.push(cell(idx(f.total.get(m))));
+                }
+                r
+            })
+        })
+        .collect();
+    let table = HtmlTable {
+        caption: format!(
+            "Sobol indices [-] (Saltelli design, {} base rows per grid point): S₁ the share of \
+             the metric's variance a parameter explains alone, S_T with its interactions",
+            s.base_rows
+        ),
+        header,
+        rows,
+    };
+    let mut series = Vec::new();
+    for (k, p) in s.points.iter().take(SOBOL_BAR_POINTS).enumerate() {
+        let at = if s.points.len() > 1 {
+            format!(" ({})", label(p))
+        } else {
+            String::new()
+        };
+        for (which, name) in [(0, "S₁"), (1, "S_T")] {
+            series.push(HtmlSeries {
+                name: format!("{name}{at}"),
+                x: Vec::new(),
+                y: p.factors
+                    .iter()
+                    .map(|f| {
+                        let v = if which == 0 { &f.first_order } else { &f.total };
+                        idx(v.get("rms_depth_error")).unwrap_or(f64::NAN)
+                    })
+                    .collect(),
+                dashed: false,
+                color: Some(2 * k + which),
+            });
+        }
+    }
+    let chart = HtmlChart {
+        title: "Sobol indices of the RMS depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Sobol index [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(first.factors.iter().map(|f| short_name(&f.key)).collect()),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
