@@ -356,26 +356,21 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
             k if k == INVALID => counts.invalid += 1,
             other => return Err(bad(&runs_p, &format!("unknown outcome `{other}`"))),
         }
-        // A directory written before the column existed has no such cell.
-        match rec.get(c_feasible).unwrap_or_default() {
-            "true" | "" => {}
-            "false" => infeasible_runs += 1,
-            other => {
-                return Err(bad(
-                    &runs_p,
-                    &format!("`{other}` in column {FEASIBLE_COLUMN} is not true or false"),
-                ));
-            }
+        // A directory written before a column existed has no such cell (None).
+        let flag = |c: usize, name: &str| match rec.get(c).unwrap_or_default() {
+            "" => Ok(None),
+            "true" => Ok(Some(true)),
+            "false" => Ok(Some(false)),
+            other => Err(bad(
+                &runs_p,
+                &format!("`{other}` in column {name} is not true or false"),
+            )),
+        };
+        if flag(c_feasible, FEASIBLE_COLUMN)? == Some(false) {
+            infeasible_runs += 1;
         }
-        match rec.get(c_no_trim).unwrap_or_default() {
-            "false" | "" => {}
-            "true" => no_trim_runs += 1,
-            other => {
-                return Err(bad(
-                    &runs_p,
-                    &format!("`{other}` in column {NO_TRIM_COLUMN} is not true or false"),
-                ));
-            }
+        if flag(c_no_trim, NO_TRIM_COLUMN)? == Some(true) {
+            no_trim_runs += 1;
         }
         let ok = kind == "completed";
         if !ok && failed_runs.len() < MAX_LISTED_FAILURES {
