@@ -72,3 +72,27 @@ fn a_dive_the_constant_thrust_vehicle_cannot_keep_its_speed_on_is_an_event() {
     );
     assert!(run(3.0).is_empty(), "{:?}", run(3.0));
 }
+
+/// A depth step asks for the rate that reaches the new depth by the start of the metrics'
+/// window. At 0.8 m/s the 10 → 30 m step of `remus-step-0p8` (t_step 20 s, window from 80 s)
+/// needs 0.333 m/s, which needs more than the 20° stern plane: the event. At 1 m/s
+/// (`remus-step-1ms`) the same step has a trim: none.
+#[test]
+fn a_step_the_vehicle_cannot_make_within_the_window_is_an_event() {
+    let load = |name: &str| {
+        Scenario::load(
+            &Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../scenarios/robust")
+                .join(name),
+        )
+        .unwrap()
+    };
+    let note = load("remus-step-0p8.toml")
+        .no_trim_note()
+        .expect("no trim at 0.8 m/s");
+    assert!(
+        note.contains("dive rate 0.333 m/s") && note.contains("no trim within the fin limit"),
+        "{note}"
+    );
+    assert_eq!(load("remus-step-1ms.toml").no_trim_note(), None);
+}

@@ -4,6 +4,7 @@
 use super::Scenario;
 use crate::analysis::trim::{NoTrim, Trim, TrimRequest, TrimSpec, solve};
 use crate::plant::AnyPlant;
+use crate::reference::DepthTrajectory;
 
 /// Lower speeds a constant-thrust vehicle short of thrust is tried at, evenly spaced.
 pub const SLOWER_SPEEDS: usize = 8;
@@ -27,8 +28,21 @@ impl Scenario {
         solve(self.plant.vehicle(), &self.trim_spec(request))
     }
 
+    /// The dive rate a depth step asks for \[m/s\]: its depth change over the time from the step
+    /// to the start of the metrics' window (`metrics.transient`), by when the depth should be
+    /// reached; 0 for other references, and for a step at or after that start.
+    fn step_rate(&self) -> f64 {
+        match self.reference.depth {
+            DepthTrajectory::Step { z0, z1, t_step } if self.settings.transient > t_step => {
+                (z1 - z0).abs() / (self.settings.transient - t_step)
+            }
+            _ => 0.0,
+        }
+    }
+
     /// Why a 6-DOF scenario has no steady flight at its initial speed with its buoyancy error —
-    /// level, or at the reference's fastest climb or dive (sampled every second) — or `None`
+    /// level, or at the reference's fastest climb or dive (sampled every second; for a depth
+    /// step, the rate that reaches the new depth by the start of the metrics' window) — or `None`
     /// (also on the diving plant and below 0.3 m/s). A constant-thrust vehicle short of thrust
     /// there is also tried at 8 lower speeds, down to 1.1 × the dive rate (at
     /// least 0.3 m/s): where it balances its thrust within the fin limit it settles
@@ -49,6 +63,7 @@ impl Scenario {
                     .abs()
             })
             .fold(0.0, f64::max)
+            .max(self.step_rate())
             .min(0.9 * u);
         let rates: &[f64] = if fastest > 0.0 {
             &[0.0, fastest, -fastest]
