@@ -232,6 +232,10 @@ fn a_six_dof_run_page_draws_its_3d_view() {
     let html = std::fs::read_to_string(&page).unwrap();
     assert!(html.contains("<canvas id=\"trajectory-0\""));
     check_page(&chromium, &page, 5);
+    // The screenshot stays in the test artefacts (target/tmp/) for a look at the 3-D view.
+    let kept = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-3d-survey.png");
+    std::fs::copy(page.with_extension("png"), &kept).unwrap();
+    println!("screenshot of the 3-D view: {}", kept.display());
 }
 
 /// The reproduction's page: Figures 3–6 and the bound, and the first 6-DOF run in 3-D.

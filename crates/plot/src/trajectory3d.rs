@@ -133,9 +133,10 @@ for(var i=0;i<n;i++){grow(D.x[i],D.y[i],D.z[i]);if(D.zd){grow(D.x[i],D.y[i],D.zd
 if(!(lo[0]<=hi[0])){lo=[0,0,0];hi=[1,1,1];}
 var c0=[(lo[0]+hi[0])/2,(lo[1]+hi[1])/2,(lo[2]+hi[2])/2];
 var hspan=Math.max(hi[0]-lo[0],hi[1]-lo[1]),dspan=hi[2]-lo[2];
-// Depth exaggeration: a 20 m dive along a 2 km track would be a flat line at 1:1.
+// Depth exaggeration: a 20 m dive along a 2 km track would be a flat line at 1:1; a depth
+// held to millimetres is not stretched into a dive (the span counts as at least 1 m).
 var zsel=document.getElementById(ID+'-zscale'),ezAuto=1;
-if(dspan>0){var want=0.35*hspan/dspan;[1,2,5,10,20,50,100,200,500,1000].forEach(function(v){if(v<=want){ezAuto=v;}});}
+if(dspan>0){var want=0.35*hspan/Math.max(dspan,1);[1,2,5,10,20,50,100,200,500,1000].forEach(function(v){if(v<=want){ezAuto=v;}});}
 zsel.options[1].textContent='depth ×'+ezAuto+' (auto)';
 var ez=ezAuto,R=1,L=1;
 function scale(){ez=zsel.value==='1'?1:ezAuto;R=Math.max(hspan,dspan*ez,2*D.length)/2;L=Math.max(D.length,R/6);}
@@ -184,9 +185,10 @@ function draw(){
   var o=[n0,e0];
   line([P(o[0],o[1],floor),P(o[0]+step,o[1],floor)],'#333',2);label('N '+step+' m',P(o[0]+step,o[1],floor),'#333');
   line([P(o[0],o[1],floor),P(o[0],o[1]+step,floor)],'#333',2);label('E',P(o[0],o[1]+step,floor),'#333');
-  line([P(o[0],o[1],lo[2]),P(o[0],o[1],floor)],'#999',1,[4,4]);
-  label('z = '+fmt(lo[2],1)+' m',P(o[0],o[1],lo[2]),'#555','right');
-  label('z = '+fmt(floor,1)+' m',P(o[0],o[1],floor),'#555','right');
+  var top=P(o[0],o[1],lo[2]),bottom=P(o[0],o[1],floor);
+  line([top,bottom],'#999',1,[4,4]);
+  if(Math.abs(top[1]-bottom[1])>14){label('z = '+fmt(lo[2],1)+' m',top,'#555','right');}
+  label('z = '+fmt(floor,1)+' m',bottom,'#555','right');
   var shadow=[],path=[],ahead=[],ref=[];
   for(var i=0;i<n;i++){
     var good=ok(D.x[i])&&ok(D.y[i])&&ok(D.z[i]);
