@@ -17,6 +17,8 @@ fn bin() -> PathBuf {
     PathBuf::from(env!("CARGO_BIN_EXE_auvdive"))
 }
 
+/// The browser, or `None` after saying the test is skipped (a failure instead with
+/// `AUVDIVE_REQUIRE_CHROMIUM=1`).
 fn chromium() -> Option<PathBuf> {
     let found = std::env::var_os("PATH").and_then(|path| {
         ["chromium", "chromium-browser"].iter().find_map(|name| {
@@ -30,6 +32,9 @@ fn chromium() -> Option<PathBuf> {
         found.is_some() || !required,
         "AUVDIVE_REQUIRE_CHROMIUM=1 but no chromium on PATH"
     );
+    if found.is_none() {
+        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
+    }
     found
 }
 
@@ -166,7 +171,6 @@ fn sweep_file() -> String {
 #[test]
 fn report_renders_in_headless_chromium() {
     let Some(chromium) = chromium() else {
-        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
@@ -211,7 +215,6 @@ fn report_renders_in_headless_chromium() {
 #[test]
 fn a_six_dof_run_page_draws_its_3d_view() {
     let Some(chromium) = chromium() else {
-        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
@@ -242,7 +245,6 @@ fn a_six_dof_run_page_draws_its_3d_view() {
 #[test]
 fn the_reproduction_page_draws_its_figures_and_3d_view() {
     let Some(chromium) = chromium() else {
-        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
@@ -260,7 +262,6 @@ fn the_reproduction_page_draws_its_figures_and_3d_view() {
 #[test]
 fn compare_and_sweep_reports_render_in_headless_chromium() {
     let Some(chromium) = chromium() else {
-        println!("skipped: no chromium on PATH (apt-get install chromium to run this test)");
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
