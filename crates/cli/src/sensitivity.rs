@@ -1,6 +1,9 @@
-//! The sensitivity of a sweep on stdout (`auvdive sweep` and `merge`): the Spearman ranks
-//! and, for a Saltelli design, the Sobol indices; summary.json holds every figure.
+//! The sensitivity of a sweep on stdout (`auvdive sweep` and `merge`) and as figures
+//! (`sensitivity.png/svg`, `sobol_indices.png/svg`): the Spearman ranks and, for a Saltelli
+//! design, the Sobol indices; summary.json holds every figure.
 
+use auvdive_plot::Bars;
+use auvdive_sim::sweep::label::short_name;
 use auvdive_sim::sweep::sensitivity::Sensitivity;
 use auvdive_sim::sweep::sobol_indices::{FactorIndices, SobolIndices};
 
@@ -104,4 +107,95 @@ fn print_sobol_indices(s: &SobolIndices) {
             s.points.len() - PRINTED_POINTS
         );
     }
+}
+
+/// The bars' names: the parameters' short names, or their keys when those repeat.
+fn names(keys: &[&str]) -> Vec<String> {
+    let short: Vec<String> = keys.iter().map(|k| short_name(k)).collect();
+    let mut unique = short.clone();
+    unique.sort();
+    unique.dedup();
+    if unique.len() == short.len() {
+        short
+    } else {
+        keys.iter().map(|k| (*k).to_owned()).collect()
+    }
+}
+
+/// `sensitivity.png/svg` (ρ of the parameters with the largest |ρ| with the RMS depth error,
+/// with the RMS and the largest depth error) and, for a Saltelli sweep, `sobol_indices.png/svg`
+/// (S₁ and S_T of the RMS depth error at the first grid point). Nothing without parameters.
+pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdive_sim::Error> {
+    if !s.parameters.is_empty() {
+        let mut order: Vec<usize> = (0..s.parameters.len()).collect();
+        let key = |i: &usize| {
+            s.rho(*i, "rms_depth_error")
+                .map_or(f64::NEG_INFINITY, f64::abs)
+        };
+        order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+        order.truncate(PRINTED_PARAMETERS);
+        let keys: Vec<&str> = order
+            .iter()
+            .map(|&i| s.parameters[i].key.as_str())
+            .collect();
+        let series = ["rms_depth_error", "max_depth_error"]
+            .iter()
+            .map(|m| {
+                let v = order
+                    .iter()
+                    .map(|&i| s.rho(i, m).unwrap_or(f64::NAN))
+                    .collect();
+                (format!("ρ with {m}"), v)
+            })
+            .collect();
+        let bars = Bars {
+            title: format!(
+                "Sensitivity: Spearman ρ over {} completed runs (largest |ρ| with the RMS depth error)",
+                s.runs
+            ),
+            x_label: "parameter".into(),
+            y_label: "Spearman ρ [-]".into(),
+            categories: names(&keys),
+            series,
+            y_range: Some((-1.0, 1.0)),
+            width: 1100,
+            height: 550,
+        };
+        crate::sweep::save(dir, "sensitivity", bars.render_png(), bars.render_svg())?;
+    }
+    let Some(p) = s.sobol_indices.as_ref().and_then(|x| x.points.first()) else {
+        return Ok(());
+    };
+    let keys: Vec<&str> = p.factors.iter().map(|f| f.key.as_str()).collect();
+    let index = |f: &FactorIndices, total: bool| {
+        let m = if total { &f.total } else { &f.first_order };
+        m.get("rms_depth_error")
+            .copied()
+            .flatten()
+            .unwrap_or(f64::NAN)
+    };
+    let bars = Bars {
+        title: format!(
+            "Sobol indices of the RMS depth error ({} of {} base rows complete)",
+            p.rows,
+            s.sobol_indices.as_ref().map_or(0, |x| x.base_rows)
+        ),
+        x_label: "parameter".into(),
+        y_label: "Sobol index [-]".into(),
+        categories: names(&keys),
+        series: vec![
+            (
+                "S₁ (alone)".into(),
+                p.factors.iter().map(|f| index(f, false)).collect(),
+            ),
+            (
+                "S_T (with interactions)".into(),
+                p.factors.iter().map(|f| index(f, true)).collect(),
+            ),
+        ],
+        y_range: None,
+        width: 1100,
+        height: 550,
+    };
+    crate::sweep::save(dir, "sobol_indices", bars.render_png(), bars.render_svg())
 }

@@ -99,7 +99,7 @@ fn heatmap_coords(axis: &auvdive_sim::sweep::plan::Axis) -> (Vec<f64>, Vec<Strin
     ((0..axis.len()).map(|i| i as f64).collect(), ticks)
 }
 
-fn save(
+pub(crate) fn save(
     dir: &Path,
     stem: &str,
     png: Result<Vec<u8>, auvdive_plot::PlotError>,
@@ -365,7 +365,8 @@ pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
         merged_shards: None,
     };
     write_summary(&dir, &plan, shard, &agg, timing, &sens)
-        .and_then(|()| write_plots(&dir, &plan, &agg))?;
+        .and_then(|()| write_plots(&dir, &plan, &agg))
+        .and_then(|()| crate::sensitivity::write_figures(&dir, &sens))?;
     crate::report::finish_results(&dir, prepared.lock, a.html)?;
     report(&agg, &sens);
     println!("wrote {}", dir.display());
@@ -400,6 +401,7 @@ pub fn merge(
     };
     write_summary(&out, &plan, Shard::ALL, &agg, timing, &sens)
         .and_then(|()| write_plots(&out, &plan, &agg))
+        .and_then(|()| crate::sensitivity::write_figures(&out, &sens))
         .and_then(|()| lock.finish())?;
     report(&agg, &sens);
     println!("merged {} shards into {}", dirs.len(), out.display());

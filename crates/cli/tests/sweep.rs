@@ -773,4 +773,22 @@ fn saltelli_sweeps_report_sobol_indices() {
     assert!(st("controller.gains.kp_z") > 0.5, "{point}");
     assert!(st("initial.theta_deg") < 0.1, "{point}");
     assert!(st("controller.gains.kp_z") > st("initial.z"), "{point}");
+    // Both as figures, every parameter named under its bars.
+    for stem in ["sensitivity", "sobol_indices"] {
+        assert!(
+            dir.path().join(format!("out/{stem}.png")).is_file(),
+            "{stem}.png"
+        );
+        let svg = std::fs::read_to_string(dir.path().join(format!("out/{stem}.svg"))).unwrap();
+        let texts: Vec<String> = auvdive_plot::svg_texts(&svg)
+            .into_iter()
+            .map(|t| t.text)
+            .collect();
+        for name in ["kp_z", "theta_deg", "x", "z"] {
+            assert!(
+                texts.iter().any(|t| t == name),
+                "{stem}: {name} in {texts:?}"
+            );
+        }
+    }
 }

@@ -27,6 +27,7 @@
 // Every public item says what it is, with its unit (clippy -D warnings makes this an error).
 #![warn(missing_docs)]
 
+mod bars;
 mod data;
 mod encode;
 mod figure;
@@ -278,6 +279,48 @@ impl HeatMap {
 
     /// Renders the heat map as a one-page PDF (feature `pdf`): its SVG, text in the
     /// embedded DejaVu Sans.
+    #[cfg(feature = "pdf")]
+    pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
+        pdf::svg_to_pdf(&self.render_svg()?)
+    }
+}
+
+/// Grouped bars over named categories: one group per category, one bar per series (e.g. the
+/// Spearman ρ of each swept parameter with two metrics), a zero line, the names under the
+/// groups (staggered in two rows when one would not hold them).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Bars {
+    /// Title, above the chart.
+    pub title: String,
+    /// X-axis title (what the categories are).
+    pub x_label: String,
+    /// Y-axis title, with its unit.
+    pub y_label: String,
+    /// The category names, left to right.
+    pub categories: Vec<String>,
+    /// (legend label, one value per category; non-finite: no bar).
+    pub series: Vec<(String, Vec<f64>)>,
+    /// Fixed y range (e.g. −1 to 1 for a correlation); `None` spans the values and 0.
+    pub y_range: Option<(f64, f64)>,
+    /// Width \[px\].
+    pub width: u32,
+    /// Height \[px\].
+    pub height: u32,
+}
+
+impl Bars {
+    /// Renders the chart as an SVG document.
+    pub fn render_svg(&self) -> Result<String, PlotError> {
+        encode::svg(self, self.width, self.height)
+    }
+
+    /// Renders the chart as an encoded PNG file (8-bit RGB).
+    pub fn render_png(&self) -> Result<Vec<u8>, PlotError> {
+        encode::png(self, self.width, self.height)
+    }
+
+    /// Renders the chart as a one-page PDF (feature `pdf`): its SVG, text in the embedded
+    /// DejaVu Sans.
     #[cfg(feature = "pdf")]
     pub fn render_pdf(&self) -> Result<Vec<u8>, PlotError> {
         pdf::svg_to_pdf(&self.render_svg()?)
