@@ -206,18 +206,20 @@ function draw(){
   slider.value=String(k);
   document.body.setAttribute('data-trajectory','drawn');
 }
+// The playback clock tp runs on its own: frames shorter than the samples' spacing add up.
+var tp=0;
 function tick(now){
   if(!playing){last=null;return;}
-  if(last!==null){var target=D.t[k]+(now-last)/1000*Number(speedSel.value);
-    while(k<n-1&&D.t[k+1]<=target){k++;}
+  if(last!==null){tp+=(now-last)/1000*Number(speedSel.value);
+    while(k<n-1&&D.t[k+1]<=tp){k++;}
     if(k>=n-1){playing=false;play.textContent='▶ play';}}
   last=now;draw();if(playing){requestAnimationFrame(tick);}
 }
 play.addEventListener('click',function(){
   if(playing){playing=false;play.textContent='▶ play';return;}
-  if(k>=n-1){k=0;}playing=true;play.textContent='❚❚ pause';requestAnimationFrame(tick);
+  if(k>=n-1){k=0;}tp=ok(D.t[k])?D.t[k]:0;playing=true;play.textContent='❚❚ pause';requestAnimationFrame(tick);
 });
-slider.addEventListener('input',function(){k=Number(slider.value);draw();});
+slider.addEventListener('input',function(){k=Number(slider.value);tp=ok(D.t[k])?D.t[k]:0;draw();});
 zsel.addEventListener('change',function(){scale();draw();});
 var drag=null;
 cv.addEventListener('pointerdown',function(e){drag=[e.clientX,e.clientY,view.az,view.el];cv.setPointerCapture(e.pointerId);cv.style.cursor='grabbing';});

@@ -9,8 +9,8 @@
 //! - `lhs`: (π(r) + u)/N, with π a keyed pseudo-random permutation of 0..N per coordinate (a
 //!   Feistel network, so no table is stored and any run is computed alone), N the runs per
 //!   grid point: every coordinate has exactly one run in each of its N equal strata;
-//! - `sobol`: point r of the Owen-scrambled Sobol sequence (`sobol_burley`, 24-bit), with u
-//!   placing it inside its 2⁻²⁴ cell: each run fills the space left by the runs before it.
+//! - `sobol`: point r of the Owen-scrambled Sobol sequence (`sobol_burley`, 23-bit: its f32
+//!   values are multiples of 2⁻²³), with u placing it inside its 2⁻²³ cell: each run fills the space left by the runs before it.
 //!
 //! - `saltelli`: Saltelli's design for Sobol indices over the k dispersions that draw on their
 //!   own (the factors): N base rows in blocks A, B and A_B^j (A with factor j from B), j = 1…k,
@@ -79,13 +79,14 @@ pub fn place(sampling: Sampling, u: f64, r: u64, n: u64, dim: usize, key: u64) -
         Sampling::Random => u,
         Sampling::Lhs => {
             let stratum = permute(r, n, splitmix(key ^ splitmix(dim as u64 + 1)));
-            (stratum as f64 + u) / n as f64
+            // (n − 1 + u)/n can round up to 1 for u just below 1: keep it in [0, 1).
+            ((stratum as f64 + u) / n as f64).min(1.0 - f64::EPSILON / 2.0)
         }
         Sampling::Sobol | Sampling::Saltelli => {
             // The scramble seed takes 32 bits of the key; the sequence's index is < 2^16.
             let seed = (splitmix(key) >> 32) as u32;
             let s = f64::from(sobol_burley::sample(r as u32, dim as u32, seed));
-            let cell = 1.0 / f64::from(1u32 << 24);
+            let cell = 1.0 / f64::from(1u32 << 23);
             (s + u * cell).min(1.0 - f64::EPSILON / 2.0)
         }
     }
@@ -155,7 +156,7 @@ pub(super) fn check(
         if rows > MAX_SOBOL_RUNS {
             return Err(src.invalid(
                 "sampling",
-                "\"sobol\"",
+                format!("\"{}\"", sampling.name()),
                 &format!(
                     "a Sobol design holds at most {MAX_SOBOL_RUNS} rows per grid point, \
                      this sweep has {rows} (use \"lhs\" or fewer runs)"
@@ -165,7 +166,7 @@ pub(super) fn check(
         if dims > MAX_SOBOL_DIMENSIONS {
             return Err(src.invalid(
                 "sampling",
-                "\"sobol\"",
+                format!("\"{}\"", sampling.name()),
                 &format!(
                     "a Sobol design has at most {MAX_SOBOL_DIMENSIONS} coordinates (two per \
                      dispersion that draws on its own, four with saltelli), this sweep needs \
