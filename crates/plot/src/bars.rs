@@ -8,8 +8,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{finite_range, pad_range, tick_label};
 use crate::encode::{Draw, Target, backend};
-use crate::figure::{LegendEntry, Placement, Sample, draw_placed, placement, tick_width};
-use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, TITLE_FONT, palette};
+use crate::figure::{LegendEntry, Sample, draw_placed, tick_width};
+use crate::frame::{text_height, titled_body, with_legend};
+use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, palette};
 use crate::{Bars, PlotError};
 
 impl Draw for Bars {
@@ -41,20 +42,13 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
         )));
     }
     let sz = Sizes::new(b.width, b.height);
-    let body = if b.title.is_empty() {
-        root.clone()
-    } else {
-        root.titled(&b.title, sz.bold(TITLE_FONT))
-            .map_err(backend)?
-    };
-    let (bw, bh) = body.dim_in_pixel();
-    if bw < 200 || bh < 100 {
-        return Err(PlotError::InvalidSize {
-            width: b.width,
-            height: b.height,
-            reason: "too small for a bar chart".into(),
-        });
-    }
+    let body = titled_body(
+        root,
+        &b.title,
+        (b.width, b.height),
+        (200, 100),
+        "a bar chart",
+    )?;
     let (y0, y1) = y_range(b);
     let entries = vec![
         b.series
@@ -68,31 +62,15 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
     ];
     let tick_font = sz.font(TICK_FONT);
     let desc_font = sz.font(DESC_FONT);
-    let text_h = root
-        .estimate_text_size("Ag[0-9]", &desc_font)
-        .map_err(backend)?
-        .1;
+    let text_h = text_height(root, &sz)?;
     let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
     // Two rows of category names, then the axis title.
     let x_area = 3 * text_h + sz.px(22.0);
     let margin = sz.px(10.0);
-    let place = placement(
-        root,
-        &entries,
-        bw,
-        bh as i32 - (x_area + 2 * margin) as i32,
-        bw as i32 - (y_area + 2 * margin) as i32,
-        &sz,
-    )?;
-    let (legend_w, below_h) = match &place {
-        Placement::Right { width, .. } => (*width, 0),
-        Placement::Below { height, .. } => (0, *height),
-        Placement::None => (0, 0),
-    };
-    let (upper, lower) = body.split_vertically(bh.saturating_sub(below_h));
-    let (plot_area, legend_area) = upper.split_horizontally(bw.saturating_sub(legend_w));
+    let framed = with_legend(root, &body, &entries, (x_area, y_area, margin), &sz)?;
+    let plot_area = &framed.plot;
 
-    let mut chart = ChartBuilder::on(&plot_area)
+    let mut chart = ChartBuilder::on(plot_area)
         .margin(margin)
         .x_label_area_size(x_area)
         .y_label_area_size(y_area)
@@ -170,9 +148,9 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
     }
     let (px, py) = chart.plotting_area().get_pixel_range();
     draw_placed(
-        &place,
-        &legend_area,
-        &lower,
+        &framed.place,
+        &framed.right,
+        &framed.below,
         &entries[0],
         (px.start, py.start),
         &sz,

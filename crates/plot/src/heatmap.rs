@@ -6,7 +6,8 @@ use plotters::prelude::*;
 use crate::data::{MAX_AXIS, MIN_SPAN, finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
 use crate::figure::{LegendEntry, LegendGrid, LegendStyle, Sample, draw_legend, tick_width};
-use crate::style::{DESC_FONT, FAILED, Sizes, TICK_FONT, TITLE_FONT, viridis};
+use crate::frame::{text_height, titled_body};
+use crate::style::{DESC_FONT, FAILED, Sizes, TICK_FONT, viridis};
 use crate::{HeatMap, PlotError};
 
 /// Colour-bar resolution (bands drawn).
@@ -91,20 +92,14 @@ pub fn draw<DB: DrawingBackend>(
         });
     }
     let sz = Sizes::new(hm.width, hm.height);
-    let body = if hm.title.is_empty() {
-        root.clone()
-    } else {
-        root.titled(&hm.title, sz.bold(TITLE_FONT))
-            .map_err(backend)?
-    };
-    let (bw, bh) = body.dim_in_pixel();
-    if bw < 260 || bh < 120 {
-        return Err(PlotError::InvalidSize {
-            width: hm.width,
-            height: hm.height,
-            reason: "too small for a heat map".into(),
-        });
-    }
+    let body = titled_body(
+        root,
+        &hm.title,
+        (hm.width, hm.height),
+        (260, 120),
+        "a heat map",
+    )?;
+    let bw = body.dim_in_pixel().0;
 
     let (ex, ey) = (edges(&hm.x), edges(&hm.y));
     let (x0, x1) = (ex[0], ex[ex.len() - 1]);
@@ -121,10 +116,7 @@ pub fn draw<DB: DrawingBackend>(
 
     let tick_font = sz.font(TICK_FONT);
     let desc_font = sz.font(DESC_FONT);
-    let text_h = root
-        .estimate_text_size("Ag[0-9]", &desc_font)
-        .map_err(backend)?
-        .1;
+    let text_h = text_height(root, &sz)?;
     let x_area = 2 * text_h + sz.px(18.0);
     let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
     let cb_labels = tick_width(root, v0, v1, &tick_font)? + text_h + sz.px(22.0);

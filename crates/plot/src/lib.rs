@@ -31,6 +31,7 @@ mod bars;
 mod data;
 mod encode;
 mod figure;
+mod frame;
 mod heatmap;
 mod histogram;
 #[cfg(feature = "html")]
