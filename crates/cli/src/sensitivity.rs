@@ -3,7 +3,7 @@
 //! design, the Sobol indices; summary.json holds every figure.
 
 use auvdive_plot::Bars;
-use auvdive_sim::sweep::label::short_name;
+use auvdive_sim::sweep::label::bar_names;
 use auvdive_sim::sweep::sensitivity::Sensitivity;
 use auvdive_sim::sweep::sobol_indices::{FactorIndices, SobolIndices};
 
@@ -19,12 +19,7 @@ pub fn print_sensitivity(s: &Sensitivity) {
     if s.parameters.is_empty() {
         return;
     }
-    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
-    let key = |i: &usize| {
-        s.rho(*i, "rms_depth_error")
-            .map_or(f64::NEG_INFINITY, f64::abs)
-    };
-    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let order = s.by_rms_rho();
     let w = s
         .parameters
         .iter()
@@ -71,11 +66,7 @@ fn print_sobol_indices(s: &SobolIndices) {
         "Sobol indices of {METRIC} (Saltelli design, {} base rows per point; S1 alone, ST with interactions):",
         s.base_rows
     );
-    let idx = |v: Option<&Option<f64>>| {
-        v.copied()
-            .flatten()
-            .map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"))
-    };
+    let idx = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
     for p in s.points.iter().take(PRINTED_POINTS) {
         let at = if p.grid.is_empty() {
             String::new()
@@ -84,20 +75,14 @@ fn print_sobol_indices(s: &SobolIndices) {
         };
         println!("  point {}{at} ({} rows complete):", p.point, p.rows);
         let mut order: Vec<&_> = p.factors.iter().collect();
-        let st = |f: &&FactorIndices| {
-            f.total
-                .get(METRIC)
-                .copied()
-                .flatten()
-                .unwrap_or(f64::NEG_INFINITY)
-        };
+        let st = |f: &&FactorIndices| f.total_of(METRIC).unwrap_or(f64::NEG_INFINITY);
         order.sort_by(|a, b| st(b).total_cmp(&st(a)));
         for f in order.into_iter().take(PRINTED_PARAMETERS) {
             println!(
                 "    {:<40}  S1 {:>7}  ST {:>7}",
                 f.key,
-                idx(f.first_order.get(METRIC)),
-                idx(f.total.get(METRIC))
+                idx(f.first(METRIC)),
+                idx(f.total_of(METRIC))
             );
         }
     }
@@ -109,30 +94,12 @@ fn print_sobol_indices(s: &SobolIndices) {
     }
 }
 
-/// The bars' names: the parameters' short names, or their keys when those repeat.
-fn names(keys: &[&str]) -> Vec<String> {
-    let short: Vec<String> = keys.iter().map(|k| short_name(k)).collect();
-    let mut unique = short.clone();
-    unique.sort();
-    unique.dedup();
-    if unique.len() == short.len() {
-        short
-    } else {
-        keys.iter().map(|k| (*k).to_owned()).collect()
-    }
-}
-
 /// `sensitivity.png/svg` (ρ of the parameters with the largest |ρ| with the RMS depth error,
 /// with the RMS and the largest depth error) and, for a Saltelli sweep, `sobol_indices.png/svg`
 /// (S₁ and S_T of the RMS depth error at the first grid point). Nothing without parameters.
 pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdive_sim::Error> {
     if !s.parameters.is_empty() {
-        let mut order: Vec<usize> = (0..s.parameters.len()).collect();
-        let key = |i: &usize| {
-            s.rho(*i, "rms_depth_error")
-                .map_or(f64::NEG_INFINITY, f64::abs)
-        };
-        order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+        let mut order = s.by_rms_rho();
         order.truncate(PRINTED_PARAMETERS);
         let keys: Vec<&str> = order
             .iter()
@@ -155,7 +122,7 @@ pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdi
             ),
             x_label: "parameter".into(),
             y_label: "Spearman ρ [-]".into(),
-            categories: names(&keys),
+            categories: bar_names(&keys),
             series,
             y_range: Some((-1.0, 1.0)),
             width: 1100,
@@ -167,13 +134,7 @@ pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdi
         return Ok(());
     };
     let keys: Vec<&str> = p.factors.iter().map(|f| f.key.as_str()).collect();
-    let index = |f: &FactorIndices, total: bool| {
-        let m = if total { &f.total } else { &f.first_order };
-        m.get("rms_depth_error")
-            .copied()
-            .flatten()
-            .unwrap_or(f64::NAN)
-    };
+    const METRIC: &str = "rms_depth_error";
     let bars = Bars {
         title: format!(
             "Sobol indices of the RMS depth error ({} of {} base rows complete)",
@@ -182,15 +143,21 @@ pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdi
         ),
         x_label: "parameter".into(),
         y_label: "Sobol index [-]".into(),
-        categories: names(&keys),
+        categories: bar_names(&keys),
         series: vec![
             (
                 "S₁ (alone)".into(),
-                p.factors.iter().map(|f| index(f, false)).collect(),
+                p.factors
+                    .iter()
+                    .map(|f| f.first(METRIC).unwrap_or(f64::NAN))
+                    .collect(),
             ),
             (
                 "S_T (with interactions)".into(),
-                p.factors.iter().map(|f| index(f, true)).collect(),
+                p.factors
+                    .iter()
+                    .map(|f| f.total_of(METRIC).unwrap_or(f64::NAN))
+                    .collect(),
             ),
         ],
         y_range: None,

@@ -2,7 +2,7 @@
 //! design, the Sobol indices.
 
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlSeries, HtmlTable};
-use auvdive_sim::sweep::label::short_name;
+use auvdive_sim::sweep::label::bar_names;
 use auvdive_sim::sweep::row::METRIC_COLUMNS;
 use auvdive_sim::sweep::sensitivity::Sensitivity;
 use auvdive_sim::sweep::sobol_indices::SobolIndices;
@@ -13,12 +13,7 @@ pub(super) fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart
     if s.parameters.is_empty() {
         return None;
     }
-    let mut order: Vec<usize> = (0..s.parameters.len()).collect();
-    let key = |i: &usize| {
-        s.rho(*i, "rms_depth_error")
-            .map_or(f64::NEG_INFINITY, f64::abs)
-    };
-    order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+    let order = s.by_rms_rho();
     let rho = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |r| format!("{r:+.3}"));
     let mut header = vec!["parameter".to_owned()];
     header.extend(METRIC_COLUMNS.iter().map(|m| format!("ρ {m}")));
@@ -54,18 +49,12 @@ pub(super) fn sensitivity_views(s: &Sensitivity) -> Option<(HtmlTable, HtmlChart
             color: Some(k),
         })
         .collect();
-    // Bars are labelled by the parameters' short names (the table has the keys) when those
-    // are unique.
-    let mut names: Vec<String> = order
+    // Bars are labelled by the parameters' short names (the table has the keys).
+    let keys: Vec<&str> = order
         .iter()
-        .map(|&i| short_name(&s.parameters[i].key))
+        .map(|&i| s.parameters[i].key.as_str())
         .collect();
-    let mut sorted = names.clone();
-    sorted.sort();
-    sorted.dedup();
-    if sorted.len() < names.len() {
-        names = order.iter().map(|&i| s.parameters[i].key.clone()).collect();
-    }
+    let names = bar_names(&keys);
     let chart = HtmlChart {
         title: "Sensitivity: Spearman ρ of each varied parameter with the depth error".into(),
         x_label: "parameter".into(),
@@ -86,7 +75,6 @@ const SOBOL_BAR_POINTS: usize = 4;
 /// largest depth error) and bars of S₁ and S_T of the RMS depth error.
 pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
     let first = s.points.first()?;
-    let idx = |v: Option<&Option<f64>>| v.copied().flatten();
     let cell = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
     let metrics = ["rms_depth_error", "max_depth_error"];
     let mut header = vec!["grid point".to_owned(), "parameter".to_owned()];
@@ -108,8 +96,8 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
             p.factors.iter().map(move |f| {
                 let mut r = vec![label(p), f.key.clone()];
                 for m in metrics {
-                    r.push(cell(idx(f.first_order.get(m))));
-                    r.push(cell(idx(f.total.get(m))));
+                    r.push(cell(f.first(m)));
+                    r.push(cell(f.total_of(m)));
                 }
                 r
             })
@@ -138,8 +126,12 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
                 y: p.factors
                     .iter()
                     .map(|f| {
-                        let v = if which == 0 { &f.first_order } else { &f.total };
-                        idx(v.get("rms_depth_error")).unwrap_or(f64::NAN)
+                        let v = if which == 0 {
+                            f.first("rms_depth_error")
+                        } else {
+                            f.total_of("rms_depth_error")
+                        };
+                        v.unwrap_or(f64::NAN)
                     })
                     .collect(),
                 dashed: false,
@@ -152,7 +144,13 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
         x_label: "parameter".into(),
         y_label: "Sobol index [-]".into(),
         series,
-        kind: ChartKind::CategoryBars(first.factors.iter().map(|f| short_name(&f.key)).collect()),
+        kind: ChartKind::CategoryBars(bar_names(
+            &first
+                .factors
+                .iter()
+                .map(|f| f.key.as_str())
+                .collect::<Vec<_>>(),
+        )),
         link_x: false,
         y_down: false,
         markers: Vec::new(),

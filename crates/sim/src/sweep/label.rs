@@ -45,6 +45,20 @@ pub fn short_name(key: &str) -> String {
     parts[name_start(&parts)..].join(".")
 }
 
+/// Labels for bars over `keys`: their short names ([`short_name`]) when those are unique,
+/// else the keys themselves.
+pub fn bar_names(keys: &[&str]) -> Vec<String> {
+    let short: Vec<String> = keys.iter().map(|k| short_name(k)).collect();
+    let mut unique = short.clone();
+    unique.sort();
+    unique.dedup();
+    if unique.len() == short.len() {
+        short
+    } else {
+        keys.iter().map(|k| (*k).to_owned()).collect()
+    }
+}
+
 /// Index of the name segment: the last one that is not an array index.
 fn name_start(parts: &[&str]) -> usize {
     let mut k = parts.len();
@@ -107,5 +121,17 @@ mod tests {
         assert_eq!(unit("vehicle_file.hydrodynamics.m_uw"), None);
         assert_eq!(unit("controller.gains.zeta"), None);
         assert_eq!(unit("propeller.n_rpm"), Some("rpm"));
+    }
+
+    #[test]
+    fn bars_take_short_names_unless_they_repeat() {
+        assert_eq!(
+            bar_names(&["initial.z", "controller.gains.kp_z"]),
+            ["z", "kp_z"]
+        );
+        assert_eq!(
+            bar_names(&["initial.z", "reference.depth.z"]),
+            ["initial.z", "reference.depth.z"]
+        );
     }
 }

@@ -84,6 +84,18 @@ pub struct Sensitivity {
 }
 
 impl Sensitivity {
+    /// Indices into [`Self::parameters`], the largest |ρ| with the RMS depth error first
+    /// (undefined ρ last): the order every table and chart lists them in.
+    pub fn by_rms_rho(&self) -> Vec<usize> {
+        let key = |i: &usize| {
+            self.rho(*i, "rms_depth_error")
+                .map_or(f64::NEG_INFINITY, f64::abs)
+        };
+        let mut order: Vec<usize> = (0..self.parameters.len()).collect();
+        order.sort_by(|a, b| key(b).total_cmp(&key(a)));
+        order
+    }
+
     /// ρ of `param` (index into [`Self::parameters`]) with metric column `metric`.
     pub fn rho(&self, param: usize, metric: &str) -> Option<f64> {
         let c = METRIC_COLUMNS.iter().position(|m| *m == metric)?;

@@ -40,6 +40,18 @@ pub struct FactorIndices {
     pub total: BTreeMap<&'static str, Option<f64>>,
 }
 
+impl FactorIndices {
+    /// S₁ of `metric`, if defined.
+    pub fn first(&self, metric: &str) -> Option<f64> {
+        self.first_order.get(metric).copied().flatten()
+    }
+
+    /// S_T of `metric`, if defined.
+    pub fn total_of(&self, metric: &str) -> Option<f64> {
+        self.total.get(metric).copied().flatten()
+    }
+}
+
 /// The indices of one grid point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PointIndices {
