@@ -138,17 +138,23 @@ pub fn escape(s: &str) -> String {
     out
 }
 
+/// The indices of every k-th of `n` samples and the last, so that at most `max` (plus the
+/// last) remain: how a page thins a long series.
+pub(crate) fn kept_indices(n: usize, max: usize) -> Vec<usize> {
+    let k = n.div_ceil(max.max(1)).max(1);
+    let mut idx: Vec<usize> = (0..n).step_by(k).collect();
+    if n > 0 && !(n - 1).is_multiple_of(k) {
+        idx.push(n - 1);
+    }
+    idx
+}
+
 /// Every k-th point (and the last) so that at most `max` remain.
 fn decimate(x: &[f64], y: &[f64], max: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = x.len().min(y.len());
-    let k = n.div_ceil(max.max(1)).max(1);
-    let mut xs: Vec<f64> = x[..n].iter().step_by(k).copied().collect();
-    let mut ys: Vec<f64> = y[..n].iter().step_by(k).copied().collect();
-    if n > 0 && !(n - 1).is_multiple_of(k) {
-        xs.push(x[n - 1]);
-        ys.push(y[n - 1]);
-    }
-    (xs, ys)
+    kept_indices(x.len().min(y.len()), max)
+        .into_iter()
+        .map(|i| (x[i], y[i]))
+        .unzip()
 }
 
 /// Marker lines: the figures' reference-line grey.

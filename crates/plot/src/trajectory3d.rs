@@ -7,7 +7,7 @@
 //! headless one without a GPU). After its first frame the page sets
 //! `data-trajectory="drawn"` on `<body>`, which a headless browser's `--dump-dom` shows.
 
-use crate::html::{display, escape};
+use crate::html::{display, escape, kept_indices};
 
 /// Most samples of the path the page carries; longer runs are decimated (every k-th sample
 /// and the last), as the charts are.
@@ -55,12 +55,7 @@ impl HtmlTrajectory {
         .map(|v| v.len())
         .min()
         .unwrap_or(0);
-        let k = n.div_ceil(MAX_SAMPLES).max(1);
-        let mut idx: Vec<usize> = (0..n).step_by(k).collect();
-        if n > 0 && idx.last() != Some(&(n - 1)) {
-            idx.push(n - 1);
-        }
-        idx
+        kept_indices(n, MAX_SAMPLES)
     }
 
     /// The view's data as a JSON object (non-finite values as `null`, the others for display).
