@@ -447,7 +447,7 @@ pub fn replay(
     let row = format!("{}{line}", runs_header(&plan));
     crate::run::write_results(&out, &scenario, &series, metrics, &rep, wall)
         .and_then(|()| write_atomic(&out.join("row.csv"), row.as_bytes()))
-        .and_then(|()| scenario.write_standalone(&out).map(|_| ()))
+        .and_then(|()| scenario.write_standalone(&out))
         .and_then(|()| lock.finish())?;
     // Its stored line, read line by line (runs.csv may be large).
     let prefix = format!("{index},");

@@ -55,17 +55,14 @@ impl Scenario {
 
     /// The scenario as two files that run on their own: `scenario.toml` naming `vehicle.toml`
     /// beside it, written into `dir` (what a replayed sweep run leaves, so that one case of a
-    /// Monte Carlo can be edited, trimmed and run again). Returns the scenario file's path.
-    pub fn write_standalone(&self, dir: &Path) -> Result<std::path::PathBuf> {
-        let (_, vehicle) = self.to_texts()?;
+    /// Monte Carlo can be edited, trimmed and run again).
+    pub fn write_standalone(&self, dir: &Path) -> Result<()> {
         let mut file = self.file.clone();
         file.vehicle.builtin = None;
         file.vehicle.file = Some(STANDALONE_VEHICLE.into());
         let scenario = toml::to_string(&file).map_err(|e| not_encodable(self, "scenario", e))?;
-        let path = dir.join(STANDALONE_SCENARIO);
-        crate::output::write_atomic(&dir.join(STANDALONE_VEHICLE), vehicle.as_bytes())?;
-        crate::output::write_atomic(&path, scenario.as_bytes())?;
-        Ok(path)
+        crate::output::write_atomic(&dir.join(STANDALONE_VEHICLE), self.vehicle_text.as_bytes())?;
+        crate::output::write_atomic(&dir.join(STANDALONE_SCENARIO), scenario.as_bytes())
     }
 
     /// The scenario of `scenario` with the vehicle `vehicle` (whatever vehicle the text names).
