@@ -57,9 +57,9 @@ pub struct EventLog {
     pub aborted: Option<(f64, String)>,
     /// When a fin was first commanded past [`MAX_FEASIBLE_FIN`], and the event saying so.
     pub infeasible: Option<(f64, String)>,
-    /// Why the vehicle has no steady flight for the run's reference at its initial speed
-    /// ([`crate::scenario::Scenario::no_trim_note`]), logged at t = 0.
-    pub no_trim: Option<String>,
+    /// The vehicle has no steady flight for the run's reference at its initial speed
+    /// ([`crate::scenario::Scenario::no_trim_note`]; the event at t = 0 says why).
+    pub no_trim: bool,
 }
 
 /// Largest fin command a run can mean physically \[rad\]: past ±90° a fin turns back on itself
@@ -79,7 +79,7 @@ impl EventLog {
             first_fallback: None,
             aborted: None,
             infeasible: None,
-            no_trim: None,
+            no_trim: false,
         }
     }
 
@@ -135,7 +135,7 @@ impl EventLog {
     /// The vehicle has no steady flight for the run (why): an event at t = 0, and the run's
     /// `no_trim` cell.
     pub fn note_no_trim(&mut self, why: String) {
-        self.no_trim = Some(why.clone());
+        self.no_trim = true;
         self.note(0.0, why);
     }
 

@@ -180,7 +180,7 @@ pub fn run_line(plan: &Plan, i: u64, result: RunResult<'_>) -> String {
                 push_f64(&mut line, v, &mut buf);
             }
             line.push(',');
-            line.push_str(if report.events.no_trim.is_some() {
+            line.push_str(if report.events.no_trim {
                 "true"
             } else {
                 "false"
