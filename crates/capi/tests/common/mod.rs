@@ -23,10 +23,16 @@ pub fn profile_dir() -> PathBuf {
 
 /// The static library built from this crate for this test run.
 pub fn staticlib() -> PathBuf {
+    // `cargo build` puts it in target/<profile>/; `cargo test` leaves the one it builds with
+    // the rlib in deps/ (cargo uplifts artifacts only for `build`).
     let mut p = profile_dir().join("libauvdive_capi.a");
     if !p.is_file() {
-        // `cargo test` builds only the rlib of this crate; build the staticlib in a target
-        // directory of its own (the test's own is locked by the running cargo).
+        p = profile_dir().join("deps").join("libauvdive_capi.a");
+    }
+    if !p.is_file() {
+        // Neither (a test binary run on its own): build the staticlib in a target directory
+        // of its own (the test's own is locked by the running cargo); this rebuilds every
+        // dependency, which is why the two places above are looked at first.
         let target = profile_dir().parent().unwrap().join("capi-staticlib");
         let release = profile_dir().file_name().is_some_and(|n| n == "release");
         let mut cmd = std::process::Command::new(std::env::var("CARGO").unwrap_or("cargo".into()));
