@@ -8,8 +8,9 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{finite_range, pad_range, tick_label};
 use crate::encode::{Draw, Target, backend};
-use crate::figure::{LegendEntry, Sample, draw_placed, tick_width};
+use crate::figure::tick_width;
 use crate::frame::{text_height, titled_body, with_legend};
+use crate::legend::{LegendEntry, Sample, draw_placed};
 use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, palette};
 use crate::{Bars, PlotError};
 

@@ -7,7 +7,7 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::encode::backend;
-use crate::figure::{LegendEntry, Placement, placement};
+use crate::legend::{LegendEntry, Placement, placement};
 use crate::style::{DESC_FONT, Sizes, TITLE_FONT};
 
 /// The area under `title` (all of `root` when it is empty), refused when it is smaller than

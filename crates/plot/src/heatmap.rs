@@ -5,8 +5,9 @@ use plotters::prelude::*;
 
 use crate::data::{MAX_AXIS, MIN_SPAN, finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
-use crate::figure::{LegendEntry, LegendGrid, LegendStyle, Sample, draw_legend, tick_width};
+use crate::figure::tick_width;
 use crate::frame::{text_height, titled_body};
+use crate::legend::{LegendEntry, LegendGrid, LegendStyle, Sample, draw_legend};
 use crate::style::{DESC_FONT, FAILED, Sizes, TICK_FONT, viridis};
 use crate::{HeatMap, PlotError};
 

@@ -37,6 +37,7 @@ mod histogram;
 #[cfg(feature = "html")]
 pub mod html;
 mod ink;
+mod legend;
 #[cfg(feature = "pdf")]
 mod pdf;
 #[cfg(feature = "html")]

@@ -50,6 +50,24 @@ impl ParamError {
         }
     }
 
+    /// Require a relation between values (`ok`), naming the value that breaks it.
+    pub fn require(
+        ok: bool,
+        name: &'static str,
+        value: f64,
+        requirement: &'static str,
+    ) -> Result<(), Self> {
+        if ok {
+            Ok(())
+        } else {
+            Err(Self {
+                name,
+                value,
+                requirement,
+            })
+        }
+    }
+
     /// Require a finite, non-negative value.
     pub fn non_negative(name: &'static str, value: f64) -> Result<f64, Self> {
         if value.is_finite() && value >= 0.0 {

@@ -257,6 +257,12 @@ impl Default for NnBacksteppingRobustGains {
 impl NnBacksteppingRobustGains {
     /// Check every value finite and in range; the error names the field.
     pub fn validate(&self) -> Result<(), ParamError> {
+        self.validate_ranges()?;
+        self.validate_relations()
+    }
+
+    /// Each value on its own: finite, and positive or non-negative.
+    fn validate_ranges(&self) -> Result<(), ParamError> {
         for (name, v) in [
             ("k1", self.k1),
             ("k2", self.k2),
@@ -319,87 +325,71 @@ impl NnBacksteppingRobustGains {
         ] {
             ParamError::non_negative(name, v)?;
         }
-        if !(0.0..=1.0).contains(&self.heave_feedforward) {
-            return Err(ParamError {
-                name: "heave_feedforward",
-                value: self.heave_feedforward,
-                requirement: "in [0, 1]",
-            });
-        }
-        if self.theta_min >= self.theta_max {
-            return Err(ParamError {
-                name: "theta_min",
-                value: self.theta_min,
-                requirement: "< theta_max",
-            });
-        }
-        if self.q_min >= self.q_max {
-            return Err(ParamError {
-                name: "q_min",
-                value: self.q_min,
-                requirement: "< q_max",
-            });
-        }
-        if self.pitch_limit_u_low >= self.pitch_limit_u_high {
-            return Err(ParamError {
-                name: "pitch_limit_u_low",
-                value: self.pitch_limit_u_low,
-                requirement: "< pitch_limit_u_high",
-            });
-        }
-        if self.pitch_limit_fin_fraction > 1.0 {
-            return Err(ParamError {
-                name: "pitch_limit_fin_fraction",
-                value: self.pitch_limit_fin_fraction,
-                requirement: "in (0, 1]",
-            });
-        }
-        if self.prefilter_pitch_fraction > 1.0 {
-            return Err(ParamError {
-                name: "prefilter_pitch_fraction",
-                value: self.prefilter_pitch_fraction,
-                requirement: "in (0, 1]",
-            });
-        }
+        Ok(())
+    }
+
+    /// Values against each other and the fixed bounds.
+    fn validate_relations(&self) -> Result<(), ParamError> {
+        ParamError::require(
+            (0.0..=1.0).contains(&self.heave_feedforward),
+            "heave_feedforward",
+            self.heave_feedforward,
+            "in [0, 1]",
+        )?;
+        ParamError::require(
+            self.theta_min < self.theta_max,
+            "theta_min",
+            self.theta_min,
+            "< theta_max",
+        )?;
+        ParamError::require(self.q_min < self.q_max, "q_min", self.q_min, "< q_max")?;
+        ParamError::require(
+            self.pitch_limit_u_low < self.pitch_limit_u_high,
+            "pitch_limit_u_low",
+            self.pitch_limit_u_low,
+            "< pitch_limit_u_high",
+        )?;
+        ParamError::require(
+            self.pitch_limit_fin_fraction <= 1.0,
+            "pitch_limit_fin_fraction",
+            self.pitch_limit_fin_fraction,
+            "in (0, 1]",
+        )?;
+        ParamError::require(
+            self.prefilter_pitch_fraction <= 1.0,
+            "prefilter_pitch_fraction",
+            self.prefilter_pitch_fraction,
+            "in (0, 1]",
+        )?;
         ParamError::finite("m_uu_delta_s", self.m_uu_delta_s)?;
-        if self.m_uu_delta_s == 0.0 {
-            return Err(ParamError {
-                name: "m_uu_delta_s",
-                value: self.m_uu_delta_s,
-                requirement: "finite and != 0",
-            });
-        }
+        ParamError::require(
+            self.m_uu_delta_s != 0.0,
+            "m_uu_delta_s",
+            self.m_uu_delta_s,
+            "finite and != 0",
+        )?;
         if let Some(rate) = self.fin_rate_limit {
             ParamError::positive("fin_rate_limit", rate)?;
         }
-        if self.sat_order < 2 || !self.sat_order.is_multiple_of(2) || self.sat_order > 16 {
-            return Err(ParamError {
-                name: "sat_order",
-                value: f64::from(self.sat_order),
-                requirement: "even, in 2..=16",
-            });
-        }
+        ParamError::require(
+            (2..=16).contains(&self.sat_order) && self.sat_order.is_multiple_of(2),
+            "sat_order",
+            f64::from(self.sat_order),
+            "even, in 2..=16",
+        )?;
         for (name, prior, max) in [
             ("c_z0", self.c_z0, self.c_z_max),
             ("c_b0", self.c_b0, self.c_b_max),
             ("c_q0", self.c_q0, self.c_q_max),
         ] {
-            if prior > max {
-                return Err(ParamError {
-                    name,
-                    value: prior,
-                    requirement: "<= its upper bound (c_*_max)",
-                });
-            }
+            ParamError::require(prior <= max, name, prior, "<= its upper bound (c_*_max)")?;
         }
-        if self.w_max <= self.inertia_nominal {
-            return Err(ParamError {
-                name: "w_max",
-                value: self.w_max,
-                requirement: "> inertia_nominal (the norm of the b3 prior)",
-            });
-        }
-        Ok(())
+        ParamError::require(
+            self.w_max > self.inertia_nominal,
+            "w_max",
+            self.w_max,
+            "> inertia_nominal (the norm of the b3 prior)",
+        )
     }
 
     /// The paper's gains struct carrying the values the reused final-step functions
@@ -476,40 +466,4 @@ impl Default for NnBacksteppingRobustOptions {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn default_is_valid_and_each_bad_field_is_named() {
-        NnBacksteppingRobustGains::default().validate().unwrap();
-        assert_eq!(NnBacksteppingRobustOptions::default().basis.size(), 18);
-        type Case = (&'static str, fn(&mut NnBacksteppingRobustGains));
-        let cases: [Case; 16] = [
-            ("k1", |g| g.k1 = 0.0),
-            ("fin_limit", |g| g.fin_limit = -0.1),
-            ("theta_max", |g| g.theta_max = f64::NAN),
-            ("a_w", |g| g.a_w = -1e-3),
-            ("w_max", |g| g.w_max = 1.0),
-            ("m_uu_delta_s", |g| g.m_uu_delta_s = 0.0),
-            ("fin_rate_limit", |g| g.fin_rate_limit = Some(0.0)),
-            ("sat_order", |g| g.sat_order = 3),
-            ("heave_feedforward", |g| g.heave_feedforward = 1.5),
-            ("c_q0", |g| g.c_q0 = 11.0),
-            ("theta_min", |g| g.theta_min = 0.7),
-            ("pitch_limit_u_low", |g| g.pitch_limit_u_low = 2.0),
-            ("prefilter_pitch_fraction", |g| {
-                g.prefilter_pitch_fraction = 1.5
-            }),
-            ("pitch_limit_fin_fraction", |g| {
-                g.pitch_limit_fin_fraction = 1.5
-            }),
-            ("fin_per_sin_pitch", |g| g.fin_per_sin_pitch = 0.0),
-            ("gamma_trim", |g| g.gamma_trim = -1.0),
-        ];
-        for (name, set) in cases {
-            let mut g = NnBacksteppingRobustGains::default();
-            set(&mut g);
-            assert_eq!(g.validate().unwrap_err().name, name);
-        }
-    }
-}
+mod tests;
