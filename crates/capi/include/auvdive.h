@@ -74,16 +74,24 @@
 #define AUVDIVE_KIND_OPEN_LOOP 4
 
 // Controller kind: the saturation-aware form of the paper's controller
-// (`nn-backstepping-robust`; from TOML only in this ABI version).
+// (`nn-backstepping-robust`).
 #define AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST 5
 
-// Controller kind: the sliding-mode baseline (`sliding-mode`; from TOML only in this ABI
-// version).
+// Controller kind: the sliding-mode baseline (`sliding-mode`).
 #define AUVDIVE_KIND_SLIDING_MODE 6
 
-// Controller kind: the plain backstepping baseline (`backstepping`; from TOML only in this ABI
-// version).
+// Controller kind: the plain backstepping baseline (`backstepping`).
 #define AUVDIVE_KIND_BACKSTEPPING 7
+
+// Controller kind: the scheduled LQR baseline (`lqr`). Not created through this ABI version:
+// its gains are designed from a vehicle model by the simulator.
+#define AUVDIVE_KIND_LQR 8
+
+// Pitch-limit schedule `fin-authority`: from the fin's authority ∝ u_r² (the default).
+#define AUVDIVE_PITCH_LIMIT_FIN_AUTHORITY 0
+
+// Pitch-limit schedule `speed-band`: the smoothstep between two speeds, tuned at 1.5 m/s.
+#define AUVDIVE_PITCH_LIMIT_SPEED_BAND 1
 
 // Most diagnostic values any controller reports per step (the length of
 // [`AuvdiveDiagnostics::values`]).
@@ -171,6 +179,48 @@
 // `auvdive_destroy`. It wraps core's registry dispatch directly.
 typedef struct AuvdiveController AuvdiveController;
 
+// What the controller is told each control period.
+typedef struct AuvdiveMeasurement {
+  // Time of the measurement [s].
+  double t;
+  // η = [x, y, z, φ, θ, ψ]: NED position [m] (z positive down, depth) and ZYX Euler angles
+  // [rad] (θ positive nose up).
+  double eta[6];
+  // ν = [u, v, w, p, q, r]: body-frame linear [m/s] and angular [rad/s] velocity.
+  double nu[6];
+} AuvdiveMeasurement;
+
+// The desired trajectory at one instant.
+typedef struct AuvdiveReference {
+  // [z_d, ż_d, z̈_d, z⃛_d]: desired depth [m] and its derivatives [m/s, m/s², m/s³].
+  double z_d[4];
+  // Desired heading ψ_d [rad].
+  double psi_d;
+  // Desired propeller speed [rpm].
+  double n_d;
+} AuvdiveReference;
+
+// One control period's actuator command.
+typedef struct AuvdiveCommand {
+  // Stern-plane angle δs [rad]; δs > 0 pitches REMUS nose down.
+  double delta_s;
+  // Rudder angle δr [rad].
+  double delta_r;
+  // Propeller speed n [rpm].
+  double n;
+} AuvdiveCommand;
+
+// One step's telemetry: `count` values whose names `auvdive_diagnostic_name` gives (SI units,
+// rad; the same columns as `timeseries.csv` after `health`).
+typedef struct AuvdiveDiagnostics {
+  // Number of valid entries in `values`.
+  uint32_t count;
+  // The controller kind (`AUVDIVE_KIND_*`) that wrote them.
+  uint32_t kind;
+  // The values; entries from `count` on are 0.
+  double values[AUVDIVE_MAX_DIAGNOSTICS];
+} AuvdiveDiagnostics;
+
 // Gains of the paper's NN adaptive backstepping controller (Li, Lee & Jun 2004). Fill with
 // `auvdive_nn_backstepping_gains_default` (eq. 43, REMUS 100 M_uuδs, u₀ = 1.5 m/s), then change
 // fields. Every field is validated at create.
@@ -243,6 +293,190 @@ typedef struct AuvdiveNnBacksteppingOptions {
   uint32_t blocks[AUVDIVE_MAX_BASIS_BLOCKS];
 } AuvdiveNnBacksteppingOptions;
 
+// Gains of the saturation-aware form of the paper's controller (`nn-backstepping-robust`, the one
+// to fly). Fill with `auvdive_nn_backstepping_robust_gains_default` (REMUS 100 at 1.5 m/s, 20°
+// stern plane), then change fields. Every field is validated at create.
+typedef struct AuvdiveNnBacksteppingRobustGains {
+  // k₁ > 0, depth error feedback [1/s]. Default 0.4 (eq. 43: 0.3; 0.6 until the realistic Monte
+  // Carlo's development seed showed a heavier tail).
+  double k1;
+  // k₂ > 0, pitch error feedback [1/s]. Default 2 (eq. 43: 0.5).
+  double k2;
+  // k₃ > 0, pitch-rate error feedback [N·m·s/rad]. Default 40 (eq. 43: 0.5, which gives b·k₃ =
+  // 0.06 s⁻¹ on REMUS; 40 gives 4.8 s⁻¹; 20 until the realistic Monte Carlo's development seed
+  // showed a pitch limit cycle on slow dives, see `heave_filter_tc`).
+  double k3;
+  // u₀ > 0, design forward speed [m/s]. Default 1.5.
+  double u0;
+  // Use the measured surge speed max(u, u_floor) as u₀ each step (gain scheduling), so the
+  // kinematic residual u₀θ − u sinθ stays O(θ³). Default true. C: 0 (false) or 1 (true).
+  uint32_t schedule_speed;
+  // Floor on u_r in δs = τ_q/(M_uuδs·u_r²) [m/s]. Default 0.5.
+  double u_floor;
+  // Schedule the pitch limit, the dive rate and the fin inversion on the ground surge ν[0]
+  // instead of the speed through water u_r (the ablation that shows why u_r is meant: in a
+  // current the ground surge swings with the heading and the pitch limit collapses). Default
+  // false. C: 0 (false) or 1 (true).
+  uint32_t schedule_on_ground_speed;
+  // M_uuδs ≠ 0, stern-plane moment coefficient [kg/rad]. Default −6.15 (REMUS 100).
+  double m_uu_delta_s;
+  // Nominal pitch inertia 1/b̂ = I_yy − M_q̇ > 0 [kg·m²]. Used by the fin-saturation compensator
+  // ξ₃ and as the prior W₀ of the b₃ weight (−1/b̂). Default 8.33 (REMUS 100).
+  double inertia_nominal;
+  // Stern-plane limit the design knows [rad]; the command never exceeds it. Default 20°.
+  double fin_limit;
+  // Optional stern-plane rate limit [rad/s] the design knows. Default `None`. C: 0 = none.
+  double fin_rate_limit;
+  // Pitch-command limit θ_max > 0 on α₁ (smooth saturation) at full speed [rad]. Default 0.6
+  // (34.4°).
+  double theta_max;
+  // Pitch-command limit at rest, 0 < θ_min < θ_max [rad]. Default 0.05.
+  double theta_min;
+  // How the pitch limit θ_lim follows the speed through water: `fin-authority` (default, from
+  // the vehicle: `fin_per_sin_pitch`, `pitch_limit_fin_fraction`) or `speed-band` (the former
+  // smoothstep between `pitch_limit_u_low` and `pitch_limit_u_high`, tuned at 1.5 m/s). C:
+  // `AUVDIVE_PITCH_LIMIT_FIN_AUTHORITY` (0) or `AUVDIVE_PITCH_LIMIT_SPEED_BAND` (1).
+  uint32_t pitch_limit_schedule;
+  // k_θ > 0 [rad·m²/s²]: the stern plane times u² that holds a steady pitch θ of a neutral
+  // vehicle, per unit sinθ: (z_gW − z_bB)/|M_uuδs − M_uw·Z_uuδs/Z_uw|. Default 0.411 (REMUS 100,
+  // Prestero: 5.86/|−6.15 − 24·(−9.64)/(−28.6)|).
+  double fin_per_sin_pitch;
+  // ρ ∈ (0, 1]: the fraction of the fin's authority the pitch limit may spend on holding the
+  // pitch (the rest is for the loop and the trim). Default 0.7.
+  double pitch_limit_fin_fraction;
+  // With `speed-band`: speed u_lo ≥ 0 below which the pitch limit is θ_min [m/s]. Default 0.9.
+  double pitch_limit_u_low;
+  // With `speed-band`: speed u_hi > u_lo from which the pitch limit is θ_max [m/s]; between, a
+  // smoothstep. Default 1.3.
+  double pitch_limit_u_high;
+  // Look-ahead T_p ≥ 0 [s]: the pitch limit is scheduled on u + T_p·min(u̇, 0), u̇ the
+  // low-passed measured surge acceleration. Default 3.
+  double pitch_limit_lookahead;
+  // Time constant of the low-pass on the measured surge acceleration [s]. Default 1.
+  double speed_filter_tc;
+  // G ≥ 0: a drop of u_r below the cruise speed ū counts G-fold in the pitch limit's speed, u_s
+  // = u_r + T_p·min(u̇, 0) − G·max(ū − u_r, 0) (0 = off). Default 0.5.
+  double speed_keeping_gain;
+  // Time constant with which ū follows a rising u_r [s]. Default 5.
+  double cruise_speed_tc_up;
+  // Time constant with which ū follows a falling u_r [s] (a new, slower cruise speed is accepted
+  // after about this long). Default 60.
+  double cruise_speed_tc_down;
+  // Pitch-rate command limit q_max > 0 on α₂ (smooth saturation) [rad/s], at full fin authority.
+  // Default 0.5.
+  double q_max;
+  // With `fin-authority`: the pitch-rate limit at rest, 0 < q_min < q_max [rad/s]; above it
+  // q_lim = q_min + S(κ_q·|M_uuδs|·u_r²·δ_max/(J·k₂); q_max − q_min). Default 0.05.
+  double q_min;
+  // κ_q > 0: the share of the fin's pitch acceleration the pitch-rate limit is sized for.
+  // Default 0.5 (1 left a saturated pitch limit cycle at 1 m/s; 0.3 from the realistic Monte
+  // Carlo's development seed until the heave filter of `heave_filter_tc` removed the cycle's
+  // cause, after which 0.5 gave the lower tail).
+  double q_limit_fin_fraction;
+  // Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
+  uint32_t sat_order;
+  // Natural frequency of the θ command filter [rad/s]. Default 10.
+  double filter_omega_theta;
+  // Natural frequency of the q command filter [rad/s]. Default 20.
+  double filter_omega_q;
+  // Damping ratio of both command filters. Default 1.
+  double filter_zeta;
+  // Compensated tracking errors (command-filter/saturation compensation ξ). Default true; false
+  // is the ablation that shows windup (ξ ≡ 0, adaptation driven by raw errors). C: 0 (false) or
+  // 1 (true).
+  uint32_t saturation_compensation;
+  // Smooth start: prefilter the reference from the measured initial depth. Default true. C: 0
+  // (false) or 1 (true).
+  uint32_t reference_prefilter;
+  // Prefilter position gain ω_r > 0 [1/s]. Default 0.2.
+  double prefilter_omega;
+  // Prefilter velocity gain a_r > 0 [1/s] (critically damped at 4ω_r). Default 0.8.
+  double prefilter_accel;
+  // Prefilter acceleration-smoothing gain j > prefilter_omega [1/s]. Default 3.
+  double prefilter_jerk;
+  // Cap on the prefiltered depth rate |ż_r| [m/s]; the rate used is the smaller of this and
+  // u·sin(κ_v·θ_lim(u)). Default 1.
+  double prefilter_max_rate;
+  // κ_v ∈ (0, 1]: the prefilter dives at most at u·sin(κ_v·θ_lim(u)), the rate the vehicle
+  // reaches at κ_v of its pitch limit (the rest is margin for the loop and for the angle of
+  // attack of the fin's lift, which slows the dive: 14 % at 1 m/s). Default 0.85.
+  double prefilter_pitch_fraction;
+  // Limit on the prefiltered acceleration |z̈_r| [m/s²]; must exceed |z̈_d| for tracking (0.11
+  // on the paper trajectory). Default 0.2.
+  double prefilter_max_accel;
+  // Limit on the prefilter's velocity correction a_r·(v* − ż_r) [m/s²]: how hard the reference
+  // may accelerate to match a start whose depth rate differs from ż_d. Default 0.1.
+  double prefilter_max_correction;
+  // Weight λ_h ∈ [0, 1] of the measured heave term w_z = (v sinφ + w cosφ)cosθ fed forward in
+  // α₁. Default 1.
+  double heave_feedforward;
+  // Time constant of the low-pass on the measured heave term [s] (0 = none). Default 3 (1 until
+  // the realistic Monte Carlo's development seed: on a slow dive the angle of attack that every
+  // pitch change makes went through a 1 s filter into α₁ fast enough to close a loop with the
+  // pitch-rate limit, a 5 s limit cycle with the fin between its limits; 3 s leaves the heave to
+  // the slow depth loop).
+  double heave_filter_tc;
+  // Constant part φ_z0 ≥ 0 of the depth bounding function φ_Δz [m/s]. Default 0.01.
+  double phi_z0;
+  // Adaptive trim moment b̂_τ (constant pitch-moment errors: buoyancy, CG). Default true; false
+  // is the ablation (the weights' σ-leak then leaves a steady error). C: 0 (false) or 1 (true).
+  uint32_t trim_bias;
+  // γ_τ > 0 [N·m·s/rad per s]: b̂̇_τ = γ_τ·v̄₃, projected onto |b̂_τ| ≤ |M_uuδs|·u_r²·δ_max.
+  // Default 10 (with k₃ = 40 an integral time of 4 s on the pitch-rate error).
+  double gamma_trim;
+  // γ_z > 0 (eq. 17). Default 1.
+  double gamma_z;
+  // a_z ≥ 0, σ-modification of ĉ_z. Default 0.3.
+  double a_z;
+  // σ_z > 0 in tanh(v̄₁φ_Δz/σ_z) [m²/s]. Default 0.01 (eq. 43: 5, which makes the term inert at
+  // centimetre errors).
+  double sigma_z;
+  // c_z0 ≥ 0, prior and initial ĉ_z. Default 0.
+  double c_z0;
+  // Upper bound of ĉ_z (projection onto [0, c_z_max]). Default 5.
+  double c_z_max;
+  // γ_b > 0. Default 1.
+  double gamma_b;
+  // a_b ≥ 0. Default 0.3.
+  double a_b;
+  // σ_b > 0. Default 5.
+  double sigma_b;
+  // φ_b > 0 (constant bounding function of d(b⁻¹)/dt). Default 1.
+  double phi_b;
+  // c_b0 ≥ 0. Default 0.
+  double c_b0;
+  // Upper bound of ĉ_b. Default 5.
+  double c_b_max;
+  // γ_q > 0. Default 1.
+  double gamma_q;
+  // a_q ≥ 0. Default 0.3.
+  double a_q;
+  // σ_q > 0. Default 0.05.
+  double sigma_q;
+  // Constant part φ_q0 > 0 of φ_q = φ_q0 + |q| (Assumption 3's bounding function). Default 1.
+  double phi_q0;
+  // c_q0 ≥ 0. Default 0.
+  double c_q0;
+  // Upper bound of ĉ_q. Default 10.
+  double c_q_max;
+  // Γ = γ_W·I > 0. Default 20 (eq. 43).
+  double gamma_w;
+  // a_W ≥ 0, σ-modification of Ŵ. Default 0.005 (eq. 43).
+  double a_w;
+  // Radius W_max > 0 of the projection ball ‖Ŵ‖ ≤ W_max. Must exceed the prior's norm. Default
+  // 40.
+  double w_max;
+} AuvdiveNnBacksteppingRobustGains;
+
+// Structural choices of `nn-backstepping-robust`: its basis, as block codes. Fill with
+// `auvdive_nn_backstepping_robust_options_default` (the 18-entry longitudinal basis).
+typedef struct AuvdiveNnBacksteppingRobustOptions {
+  // How many entries of `blocks` are used (1 to 12).
+  uint32_t n_blocks;
+  // Block codes `AUVDIVE_BLOCK_*`.
+  uint32_t blocks[AUVDIVE_MAX_BASIS_BLOCKS];
+} AuvdiveNnBacksteppingRobustOptions;
+
 // Gains of the cascaded depth PID (PI depth → pitch command, PD pitch → stern plane; PD
 // heading → rudder). Defaults (`auvdive_depth_pid_gains_default`) hold REMUS 100 at 1.5 m/s.
 typedef struct AuvdiveDepthPidGains {
@@ -302,6 +536,69 @@ typedef struct AuvdivePvsAutopilotGains {
   double k_sigma;
 } AuvdivePvsAutopilotGains;
 
+// The nominal pitch model of the `sliding-mode` and `backstepping` baselines. Defaults: REMUS 100
+// (Prestero 2001).
+typedef struct AuvdiveNominalPitchModel {
+  // J = I_yy − M_q̇ > 0 [kg·m²]. REMUS: 3.45 + 4.88 = 8.33.
+  double inertia;
+  // M_uw (combined, with the Munk moment) [kg]. REMUS: 24.0.
+  double m_uw;
+  // M_uq − m x_g [kg·m/rad]. REMUS: −2.0.
+  double m_uq;
+  // M_q|q| [kg·m²/rad²]. REMUS: −188.
+  double m_qq;
+  // M_w|w| [kg]. REMUS: 3.18.
+  double m_ww;
+  // m·z_g [kg·m]. REMUS: 30.48 × 0.0196 = 0.597.
+  double m_zg;
+  // z_g W − z_b B [N·m]. REMUS: 0.0196 × 299 = 5.86.
+  double bg_moment;
+  // M_uuδs ≠ 0 [kg/rad]. REMUS: −6.15.
+  double m_uu_delta_s;
+} AuvdiveNominalPitchModel;
+
+// Gains of the sliding-mode depth baseline (`sliding-mode`). Fill with
+// `auvdive_sliding_mode_gains_default` (REMUS 100 at 1.5 m/s). Every field is validated at create.
+typedef struct AuvdiveSlidingModeGains {
+  // Depth error → pitch gain k_z > 0 [1/s]. Default 0.6.
+  double k_z;
+  // Surface slope λ > 0 [1/s]. Default 2.
+  double lambda;
+  // Linear reaching gain k_s ≥ 0 [1/s]. Default 1.
+  double k_s;
+  // Switching gain η ≥ 0 [rad/s²]. Default 0.3.
+  double eta;
+  // Boundary-layer width Φ > 0 [rad/s]. Default 0.1.
+  double boundary_layer;
+  // Pitch-command limit [rad] (smooth). Default 0.5.
+  double theta_max;
+  // Stern-plane limit [rad]. Default 20°.
+  double fin_limit;
+  // Floor on u [m/s]. Default 0.5.
+  double u_floor;
+  // The nominal model.
+  struct AuvdiveNominalPitchModel model;
+} AuvdiveSlidingModeGains;
+
+// Gains of the plain backstepping baseline (`backstepping`). Fill with
+// `auvdive_backstepping_gains_default` (REMUS 100 at 1.5 m/s). Every field is validated at create.
+typedef struct AuvdiveBacksteppingGains {
+  // k₁ > 0 [1/s]. Default 0.6.
+  double k1;
+  // k₂ > 0 [1/s]. Default 2.
+  double k2;
+  // k₃ > 0 [1/s]. Default 3.
+  double k3;
+  // Pitch-command limit [rad] (smooth). Default 0.5.
+  double theta_max;
+  // Stern-plane limit [rad]. Default 20°.
+  double fin_limit;
+  // Floor on u [m/s]. Default 0.5.
+  double u_floor;
+  // The nominal model.
+  struct AuvdiveNominalPitchModel model;
+} AuvdiveBacksteppingGains;
+
 // Why a create call failed.
 typedef struct AuvdiveError {
   // The status code also returned (`AUVDIVE_ERR_*`).
@@ -314,48 +611,6 @@ typedef struct AuvdiveError {
   char message[AUVDIVE_ERROR_MESSAGE_LEN];
 } AuvdiveError;
 
-// What the controller is told each control period.
-typedef struct AuvdiveMeasurement {
-  // Time of the measurement [s].
-  double t;
-  // η = [x, y, z, φ, θ, ψ]: NED position [m] (z positive down, depth) and ZYX Euler angles
-  // [rad] (θ positive nose up).
-  double eta[6];
-  // ν = [u, v, w, p, q, r]: body-frame linear [m/s] and angular [rad/s] velocity.
-  double nu[6];
-} AuvdiveMeasurement;
-
-// The desired trajectory at one instant.
-typedef struct AuvdiveReference {
-  // [z_d, ż_d, z̈_d, z⃛_d]: desired depth [m] and its derivatives [m/s, m/s², m/s³].
-  double z_d[4];
-  // Desired heading ψ_d [rad].
-  double psi_d;
-  // Desired propeller speed [rpm].
-  double n_d;
-} AuvdiveReference;
-
-// One control period's actuator command.
-typedef struct AuvdiveCommand {
-  // Stern-plane angle δs [rad]; δs > 0 pitches REMUS nose down.
-  double delta_s;
-  // Rudder angle δr [rad].
-  double delta_r;
-  // Propeller speed n [rpm].
-  double n;
-} AuvdiveCommand;
-
-// One step's telemetry: `count` values whose names `auvdive_diagnostic_name` gives (SI units,
-// rad; the same columns as `timeseries.csv` after `health`).
-typedef struct AuvdiveDiagnostics {
-  // Number of valid entries in `values`.
-  uint32_t count;
-  // The controller kind (`AUVDIVE_KIND_*`) that wrote them.
-  uint32_t kind;
-  // The values; entries from `count` on are 0.
-  double values[AUVDIVE_MAX_DIAGNOSTICS];
-} AuvdiveDiagnostics;
-
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -365,60 +620,6 @@ const char *auvdive_version(void);
 
 // The ABI version the library was built with; compare with `AUVDIVE_ABI_VERSION`.
 uint32_t auvdive_abi_version(void);
-
-// Fill `out` with the default gains of the NN backstepping controller (eq. 43, REMUS 100).
-// Returns `AUVDIVE_OK` or `AUVDIVE_ERR_NULL`/`AUVDIVE_ERR_MISALIGNED`.
-//
-// # Safety
-// `out` is null or points to writable memory for the struct.
-int32_t auvdive_nn_backstepping_gains_default(struct AuvdiveNnBacksteppingGains *out);
-
-// Fill `out` with the default options (paper mode, paper bounding, `paper-69` basis).
-//
-// # Safety
-// `out` is null or points to writable memory for the struct.
-int32_t auvdive_nn_backstepping_options_default(struct AuvdiveNnBacksteppingOptions *out);
-
-// Fill `out` with the default depth-PID gains.
-//
-// # Safety
-// `out` is null or points to writable memory for the struct.
-int32_t auvdive_depth_pid_gains_default(struct AuvdiveDepthPidGains *out);
-
-// Fill `out` with the default PVS autopilot gains (the peer's).
-//
-// # Safety
-// `out` is null or points to writable memory for the struct.
-int32_t auvdive_pvs_autopilot_gains_default(struct AuvdivePvsAutopilotGains *out);
-
-// Create the paper's NN adaptive backstepping controller. `options` may be NULL (the
-// defaults). On success `*out` is the handle and the result is `AUVDIVE_OK`; on failure `*out`
-// is NULL, the result is an `AUVDIVE_ERR_*` code and `*error` (if not NULL) names the field.
-//
-// # Safety
-// Each pointer is null or valid for its type (`gains`, `options` readable; `out`, `error`
-// writable).
-int32_t auvdive_nn_backstepping_create(const struct AuvdiveNnBacksteppingGains *gains,
-                                       const struct AuvdiveNnBacksteppingOptions *options,
-                                       struct AuvdiveController **out,
-                                       struct AuvdiveError *error);
-
-// Create the cascaded depth PID. Results as `auvdive_nn_backstepping_create`.
-//
-// # Safety
-// Each pointer is null or valid for its type.
-int32_t auvdive_depth_pid_create(const struct AuvdiveDepthPidGains *gains,
-                                 struct AuvdiveController **out,
-                                 struct AuvdiveError *error);
-
-// Create the PythonVehicleSimulator depth and heading autopilot. Results as
-// `auvdive_nn_backstepping_create`.
-//
-// # Safety
-// Each pointer is null or valid for its type.
-int32_t auvdive_pvs_autopilot_create(const struct AuvdivePvsAutopilotGains *gains,
-                                     struct AuvdiveController **out,
-                                     struct AuvdiveError *error);
 
 // One control period of length `dt` [s]: reads `measurement` and `reference`, writes the
 // command to `command` and, if `diagnostics` is not NULL, the step's telemetry. Never
@@ -471,6 +672,111 @@ int32_t auvdive_diagnostic_name(const struct AuvdiveController *ctrl,
                                 uint32_t index,
                                 char *buf,
                                 size_t len);
+
+// Fill `out` with the default gains of the NN backstepping controller (eq. 43, REMUS 100).
+// Returns `AUVDIVE_OK` or `AUVDIVE_ERR_NULL`/`AUVDIVE_ERR_MISALIGNED`.
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_nn_backstepping_gains_default(struct AuvdiveNnBacksteppingGains *out);
+
+// Fill `out` with the default options (paper mode, paper bounding, `paper-69` basis).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_nn_backstepping_options_default(struct AuvdiveNnBacksteppingOptions *out);
+
+// Fill `out` with the default gains of `nn-backstepping-robust` (REMUS 100 at 1.5 m/s, 20°
+// stern plane).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_nn_backstepping_robust_gains_default(struct AuvdiveNnBacksteppingRobustGains *out);
+
+// Fill `out` with the default options of `nn-backstepping-robust` (its 18-entry basis).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_nn_backstepping_robust_options_default(struct AuvdiveNnBacksteppingRobustOptions *out);
+
+// Fill `out` with the default depth-PID gains.
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_depth_pid_gains_default(struct AuvdiveDepthPidGains *out);
+
+// Fill `out` with the default PVS autopilot gains (the peer's).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_pvs_autopilot_gains_default(struct AuvdivePvsAutopilotGains *out);
+
+// Fill `out` with the default sliding-mode gains (REMUS 100 at 1.5 m/s).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_sliding_mode_gains_default(struct AuvdiveSlidingModeGains *out);
+
+// Fill `out` with the default backstepping-baseline gains (REMUS 100 at 1.5 m/s).
+//
+// # Safety
+// `out` is null or points to writable memory for the struct.
+int32_t auvdive_backstepping_gains_default(struct AuvdiveBacksteppingGains *out);
+
+// Create the paper's NN adaptive backstepping controller. `options` may be NULL (the
+// defaults). On success `*out` is the handle and the result is `AUVDIVE_OK`; on failure `*out`
+// is NULL, the result is an `AUVDIVE_ERR_*` code and `*error` (if not NULL) names the field.
+//
+// # Safety
+// Each pointer is null or valid for its type (`gains`, `options` readable; `out`, `error`
+// writable).
+int32_t auvdive_nn_backstepping_create(const struct AuvdiveNnBacksteppingGains *gains,
+                                       const struct AuvdiveNnBacksteppingOptions *options,
+                                       struct AuvdiveController **out,
+                                       struct AuvdiveError *error);
+
+// Create `nn-backstepping-robust`, the saturation-aware form (the controller to fly).
+// `options` may be NULL (the defaults). Results as `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_nn_backstepping_robust_create(const struct AuvdiveNnBacksteppingRobustGains *gains,
+                                              const struct AuvdiveNnBacksteppingRobustOptions *options,
+                                              struct AuvdiveController **out,
+                                              struct AuvdiveError *error);
+
+// Create the cascaded depth PID. Results as `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_depth_pid_create(const struct AuvdiveDepthPidGains *gains,
+                                 struct AuvdiveController **out,
+                                 struct AuvdiveError *error);
+
+// Create the PythonVehicleSimulator depth and heading autopilot. Results as
+// `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_pvs_autopilot_create(const struct AuvdivePvsAutopilotGains *gains,
+                                     struct AuvdiveController **out,
+                                     struct AuvdiveError *error);
+
+// Create the sliding-mode depth baseline. Results as `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_sliding_mode_create(const struct AuvdiveSlidingModeGains *gains,
+                                    struct AuvdiveController **out,
+                                    struct AuvdiveError *error);
+
+// Create the plain backstepping baseline. Results as `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_backstepping_create(const struct AuvdiveBacksteppingGains *gains,
+                                    struct AuvdiveController **out,
+                                    struct AuvdiveError *error);
 
 // Create a controller from NUL-terminated UTF-8 TOML text holding a `[controller]` table in
 // the scenario files' schema (`kind = "nn-backstepping"`, `gains = {..}`, `mode`, `bounding`,

@@ -6,8 +6,9 @@
 //! `AUVDIVE_BLESS=1 cargo test -p auvdive-capi --test header`). See `docs/c-abi.md`.
 //!
 //! - Create a controller from a `#[repr(C)]` gains struct (`auvdive_nn_backstepping_create`,
-//!   `auvdive_depth_pid_create`, `auvdive_pvs_autopilot_create`) or, with the `std` feature
-//!   (default), from TOML text in the scenario files' `[controller]` schema
+//!   `auvdive_nn_backstepping_robust_create`, `auvdive_sliding_mode_create`,
+//!   `auvdive_backstepping_create`, `auvdive_depth_pid_create`, `auvdive_pvs_autopilot_create`;
+//!   each struct has its `*_default`) or, with the `std` feature (default), from TOML text in the scenario files' `[controller]` schema
 //!   (`auvdive_create_from_toml`). Every value is validated; a failure returns an
 //!   `AUVDIVE_ERR_*` code and fills an optional [`AuvdiveError`]. Create allocates the
 //!   controller once.
@@ -35,19 +36,25 @@
 
 extern crate alloc;
 
+mod create;
+mod gains;
+mod gains_baselines;
+mod gains_robust;
+mod mirror;
 mod types;
 
 #[cfg(feature = "std")]
 mod from_toml;
 
+pub use create::*;
 #[cfg(feature = "std")]
 pub use from_toml::auvdive_create_from_toml;
+pub use gains::*;
+pub use gains_baselines::*;
+pub use gains_robust::*;
 pub use types::*;
 
-use auvdive_core::controllers::{
-    AnyController, ControllerKind, DepthPid, DepthPidGains, Health, NnBackstepping,
-    NnBacksteppingGains, PvsAutopilot, PvsAutopilotGains,
-};
+use auvdive_core::controllers::{AnyController, ControllerKind, Health};
 use auvdive_core::vehicles::ParamError;
 use core::ffi::c_char;
 
@@ -95,14 +102,15 @@ pub const AUVDIVE_KIND_PVS_AUTOPILOT: u32 = 3;
 /// Controller kind: an open-loop schedule (`open-loop`; from TOML only).
 pub const AUVDIVE_KIND_OPEN_LOOP: u32 = 4;
 /// Controller kind: the saturation-aware form of the paper's controller
-/// (`nn-backstepping-robust`; from TOML only in this ABI version).
+/// (`nn-backstepping-robust`).
 pub const AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST: u32 = 5;
-/// Controller kind: the sliding-mode baseline (`sliding-mode`; from TOML only in this ABI
-/// version).
+/// Controller kind: the sliding-mode baseline (`sliding-mode`).
 pub const AUVDIVE_KIND_SLIDING_MODE: u32 = 6;
-/// Controller kind: the plain backstepping baseline (`backstepping`; from TOML only in this ABI
-/// version).
+/// Controller kind: the plain backstepping baseline (`backstepping`).
 pub const AUVDIVE_KIND_BACKSTEPPING: u32 = 7;
+/// Controller kind: the scheduled LQR baseline (`lqr`). Not created through this ABI version:
+/// its gains are designed from a vehicle model by the simulator.
+pub const AUVDIVE_KIND_LQR: u32 = 8;
 
 // The codes above are the registry's (core `controllers::registry`), and the diagnostics
 // buffer is core's size: a change there fails this build instead of the ABI.
@@ -114,6 +122,7 @@ const _: () = {
     assert!(AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST == ControllerKind::NnBacksteppingRobust as u32);
     assert!(AUVDIVE_KIND_SLIDING_MODE == ControllerKind::SlidingMode as u32);
     assert!(AUVDIVE_KIND_BACKSTEPPING == ControllerKind::Backstepping as u32);
+    assert!(AUVDIVE_KIND_LQR == ControllerKind::Lqr as u32);
     assert!(AUVDIVE_MAX_DIAGNOSTICS == auvdive_core::controllers::MAX_DIAGNOSTICS);
 };
 
@@ -326,186 +335,6 @@ pub extern "C" fn auvdive_version() -> *const c_char {
 #[unsafe(no_mangle)]
 pub extern "C" fn auvdive_abi_version() -> u32 {
     AUVDIVE_ABI_VERSION
-}
-
-/// Fill `out` with the default gains of the NN backstepping controller (eq. 43, REMUS 100).
-/// Returns `AUVDIVE_OK` or `AUVDIVE_ERR_NULL`/`AUVDIVE_ERR_MISALIGNED`.
-///
-/// # Safety
-/// `out` is null or points to writable memory for the struct.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_nn_backstepping_gains_default(
-    out: *mut AuvdiveNnBacksteppingGains,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    match unsafe { from_mut_ptr(out) } {
-        Ok(slot) => {
-            *slot = (&NnBacksteppingGains::default()).into();
-            AUVDIVE_OK
-        }
-        Err(code) => code,
-    }
-}
-
-/// Fill `out` with the default options (paper mode, paper bounding, `paper-69` basis).
-///
-/// # Safety
-/// `out` is null or points to writable memory for the struct.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_nn_backstepping_options_default(
-    out: *mut AuvdiveNnBacksteppingOptions,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    match unsafe { from_mut_ptr(out) } {
-        Ok(slot) => {
-            *slot = AuvdiveNnBacksteppingOptions::default();
-            AUVDIVE_OK
-        }
-        Err(code) => code,
-    }
-}
-
-/// Fill `out` with the default depth-PID gains.
-///
-/// # Safety
-/// `out` is null or points to writable memory for the struct.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_depth_pid_gains_default(out: *mut AuvdiveDepthPidGains) -> i32 {
-    // SAFETY: the caller's contract.
-    match unsafe { from_mut_ptr(out) } {
-        Ok(slot) => {
-            *slot = (&DepthPidGains::default()).into();
-            AUVDIVE_OK
-        }
-        Err(code) => code,
-    }
-}
-
-/// Fill `out` with the default PVS autopilot gains (the peer's).
-///
-/// # Safety
-/// `out` is null or points to writable memory for the struct.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_pvs_autopilot_gains_default(
-    out: *mut AuvdivePvsAutopilotGains,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    match unsafe { from_mut_ptr(out) } {
-        Ok(slot) => {
-            *slot = (&PvsAutopilotGains::default()).into();
-            AUVDIVE_OK
-        }
-        Err(code) => code,
-    }
-}
-
-/// Create the paper's NN adaptive backstepping controller. `options` may be NULL (the
-/// defaults). On success `*out` is the handle and the result is `AUVDIVE_OK`; on failure `*out`
-/// is NULL, the result is an `AUVDIVE_ERR_*` code and `*error` (if not NULL) names the field.
-///
-/// # Safety
-/// Each pointer is null or valid for its type (`gains`, `options` readable; `out`, `error`
-/// writable).
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_nn_backstepping_create(
-    gains: *const AuvdiveNnBacksteppingGains,
-    options: *const AuvdiveNnBacksteppingOptions,
-    out: *mut *mut AuvdiveController,
-    error: *mut AuvdiveError,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    let g = match unsafe { from_ptr(gains) } {
-        Ok(g) => *g,
-        // SAFETY: the caller's contract.
-        Err(code) => return unsafe { fail(out, error, pointer_error(code, "gains")) },
-    };
-    let o = if options.is_null() {
-        AuvdiveNnBacksteppingOptions::default()
-    } else {
-        // SAFETY: the caller's contract.
-        match unsafe { from_ptr(options) } {
-            Ok(o) => *o,
-            // SAFETY: the caller's contract.
-            Err(code) => return unsafe { fail(out, error, pointer_error(code, "options")) },
-        }
-    };
-    let built = g.to_core().and_then(|g| {
-        let o = o.to_core()?;
-        NnBackstepping::new(g, o)
-    });
-    match built {
-        // SAFETY: the caller's contract.
-        Ok(c) => unsafe {
-            install(
-                AuvdiveController::new(AnyController::NnBackstepping(c)),
-                out,
-                error,
-            )
-        },
-        // SAFETY: the caller's contract.
-        Err(e) => unsafe { fail(out, error, param_error("", &e)) },
-    }
-}
-
-/// Create the cascaded depth PID. Results as `auvdive_nn_backstepping_create`.
-///
-/// # Safety
-/// Each pointer is null or valid for its type.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_depth_pid_create(
-    gains: *const AuvdiveDepthPidGains,
-    out: *mut *mut AuvdiveController,
-    error: *mut AuvdiveError,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    let g = match unsafe { from_ptr(gains) } {
-        Ok(g) => DepthPidGains::from(g),
-        // SAFETY: the caller's contract.
-        Err(code) => return unsafe { fail(out, error, pointer_error(code, "gains")) },
-    };
-    match DepthPid::new(g) {
-        // SAFETY: the caller's contract.
-        Ok(c) => unsafe {
-            install(
-                AuvdiveController::new(AnyController::DepthPid(c)),
-                out,
-                error,
-            )
-        },
-        // SAFETY: the caller's contract.
-        Err(e) => unsafe { fail(out, error, param_error("", &e)) },
-    }
-}
-
-/// Create the PythonVehicleSimulator depth and heading autopilot. Results as
-/// `auvdive_nn_backstepping_create`.
-///
-/// # Safety
-/// Each pointer is null or valid for its type.
-#[unsafe(no_mangle)]
-pub unsafe extern "C" fn auvdive_pvs_autopilot_create(
-    gains: *const AuvdivePvsAutopilotGains,
-    out: *mut *mut AuvdiveController,
-    error: *mut AuvdiveError,
-) -> i32 {
-    // SAFETY: the caller's contract.
-    let g = match unsafe { from_ptr(gains) } {
-        Ok(g) => PvsAutopilotGains::from(g),
-        // SAFETY: the caller's contract.
-        Err(code) => return unsafe { fail(out, error, pointer_error(code, "gains")) },
-    };
-    match PvsAutopilot::new(g) {
-        // SAFETY: the caller's contract.
-        Ok(c) => unsafe {
-            install(
-                AuvdiveController::new(AnyController::PvsAutopilot(c)),
-                out,
-                error,
-            )
-        },
-        // SAFETY: the caller's contract.
-        Err(e) => unsafe { fail(out, error, param_error("", &e)) },
-    }
 }
 
 /// One control period of length `dt` [s]: reads `measurement` and `reference`, writes the

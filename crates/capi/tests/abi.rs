@@ -7,13 +7,16 @@
     clippy::result_large_err
 )]
 
+mod common;
+
 use auvdive_capi::*;
 use auvdive_core::controllers::nn_backstepping::BasisBlock;
 use auvdive_core::controllers::{
     Controller, Diagnostics, Measurement, NnBackstepping, NnBacksteppingDiagnostics,
     NnBacksteppingGains, NnBacksteppingOptions, Reference,
 };
-use std::ffi::{CStr, CString, c_char};
+use common::{destroy, from_toml, sample, step};
+use std::ffi::{CStr, c_char};
 use std::ptr::{null, null_mut};
 
 fn nn_gains() -> AuvdiveNnBacksteppingGains {
@@ -44,50 +47,6 @@ fn create_nn(
         assert_eq!(err.code, rc);
         Err(err)
     }
-}
-
-fn from_toml(text: &str) -> Result<*mut AuvdiveController, AuvdiveError> {
-    let text = CString::new(text).unwrap();
-    let mut out = null_mut();
-    let mut err = AuvdiveError::default();
-    // SAFETY: a NUL-terminated string and valid pointers.
-    let rc = unsafe { auvdive_create_from_toml(text.as_ptr(), &mut out, &mut err) };
-    if rc == AUVDIVE_OK {
-        Ok(out)
-    } else {
-        assert!(out.is_null());
-        assert_eq!(err.code, rc);
-        Err(err)
-    }
-}
-
-fn destroy(c: *mut AuvdiveController) {
-    // SAFETY: a live handle, destroyed once.
-    unsafe { auvdive_destroy(c) }
-}
-
-fn sample(t: f64) -> (AuvdiveMeasurement, AuvdiveReference) {
-    (
-        AuvdiveMeasurement {
-            t,
-            eta: [0.0, 0.0, 7.0 + 0.2 * t.sin(), 0.0, 0.03, 0.0],
-            nu: [1.5, 0.0, 0.0, 0.0, 0.01 * t.cos(), 0.0],
-        },
-        AuvdiveReference {
-            z_d: [7.0, 0.0, 0.0, 0.0],
-            psi_d: 0.0,
-            n_d: 1500.0,
-        },
-    )
-}
-
-fn step(c: *mut AuvdiveController, t: f64, dt: f64) -> (i32, AuvdiveCommand, AuvdiveDiagnostics) {
-    let (m, r) = sample(t);
-    let mut cmd = AuvdiveCommand::default();
-    let mut d = AuvdiveDiagnostics::default();
-    // SAFETY: valid pointers and a live handle.
-    let h = unsafe { auvdive_step(c, &m, &r, dt, &mut cmd, &mut d) };
-    (h, cmd, d)
 }
 
 #[test]

@@ -8,6 +8,13 @@ use auvdive_sim::recorder::TimeSeries;
 use auvdive_sim::scenario::Scenario;
 use std::path::PathBuf;
 
+use auvdive_capi::{
+    AUVDIVE_OK, AuvdiveCommand, AuvdiveController, AuvdiveDiagnostics, AuvdiveError,
+    AuvdiveMeasurement, AuvdiveReference, auvdive_create_from_toml, auvdive_destroy, auvdive_step,
+};
+use std::ffi::CString;
+use std::ptr::null_mut;
+
 /// `target/<profile>/`: the test executable lives in `target/<profile>/deps/`, whatever the
 /// target directory is (`CARGO_TARGET_DIR`, `--target-dir` or the workspace's `target/`).
 pub fn profile_dir() -> PathBuf {
@@ -115,4 +122,55 @@ pub fn record_paper() -> (Scenario, Vec<RecordedStep>) {
         })
         .collect();
     (scenario, steps)
+}
+
+/// A handle made from TOML text by `auvdive_create_from_toml`, or its error.
+// The error is the C struct the ABI fills.
+#[allow(clippy::result_large_err)]
+pub fn from_toml(text: &str) -> Result<*mut AuvdiveController, AuvdiveError> {
+    let text = CString::new(text).unwrap();
+    let mut out = null_mut();
+    let mut err = AuvdiveError::default();
+    // SAFETY: a NUL-terminated string and valid pointers.
+    let rc = unsafe { auvdive_create_from_toml(text.as_ptr(), &mut out, &mut err) };
+    if rc == AUVDIVE_OK {
+        Ok(out)
+    } else {
+        assert!(out.is_null());
+        assert_eq!(err.code, rc);
+        Err(err)
+    }
+}
+
+pub fn destroy(c: *mut AuvdiveController) {
+    // SAFETY: a live handle, destroyed once.
+    unsafe { auvdive_destroy(c) }
+}
+
+pub fn sample(t: f64) -> (AuvdiveMeasurement, AuvdiveReference) {
+    (
+        AuvdiveMeasurement {
+            t,
+            eta: [0.0, 0.0, 7.0 + 0.2 * t.sin(), 0.0, 0.03, 0.0],
+            nu: [1.5, 0.0, 0.0, 0.0, 0.01 * t.cos(), 0.0],
+        },
+        AuvdiveReference {
+            z_d: [7.0, 0.0, 0.0, 0.0],
+            psi_d: 0.0,
+            n_d: 1500.0,
+        },
+    )
+}
+
+pub fn step(
+    c: *mut AuvdiveController,
+    t: f64,
+    dt: f64,
+) -> (i32, AuvdiveCommand, AuvdiveDiagnostics) {
+    let (m, r) = sample(t);
+    let mut cmd = AuvdiveCommand::default();
+    let mut d = AuvdiveDiagnostics::default();
+    // SAFETY: valid pointers and a live handle.
+    let h = unsafe { auvdive_step(c, &m, &r, dt, &mut cmd, &mut d) };
+    (h, cmd, d)
 }
