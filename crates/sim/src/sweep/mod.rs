@@ -16,6 +16,7 @@ pub mod file;
 pub mod label;
 pub mod merge;
 pub mod plan;
+mod quantiles;
 pub mod row;
 pub mod runner;
 pub mod sensitivity;
