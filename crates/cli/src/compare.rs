@@ -13,7 +13,7 @@ use auvdive_sim::scenario::file::ControllerSection;
 use auvdive_sim::scenario::{Scenario, build_controller_for};
 use auvdive_sim::toml_input::{TomlSource, parse_toml};
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The files `compare` writes.
 pub const COMPARE_FILES: &[&str] = &[
@@ -134,30 +134,7 @@ pub fn compare(
     html: bool,
 ) -> Result<i32, auvdive_sim::Error> {
     let scenario = crate::load_scenario(Some(arg), sets)?;
-    let kinds: Vec<&str> = controllers
-        .split(',')
-        .map(str::trim)
-        .filter(|k| !k.is_empty())
-        .collect();
-    let mut built = Vec::new();
-    for k in &kinds {
-        match controller_for(&scenario, k) {
-            Ok((c, gains)) => {
-                let form = [auvdive_sim::controller::form(&c), gains.to_owned()]
-                    .into_iter()
-                    .filter(|f| !f.is_empty())
-                    .collect::<Vec<_>>()
-                    .join("; ");
-                built.push((k.to_string(), form, c));
-            }
-            Err(e) => return Err(e),
-        }
-    }
-    if built.is_empty() {
-        return Err(auvdive_sim::Error::usage(
-            "--controllers names no controller",
-        ));
-    }
+    let built = build_controllers(&scenario, controllers)?;
     let dir =
         out.unwrap_or_else(|| PathBuf::from("out").join(format!("compare-{}", scenario.name())));
     let mut files = COMPARE_FILES.to_vec();
@@ -166,41 +143,101 @@ pub fn compare(
     }
     // Held until the results are complete: another writer into `dir` would mix them.
     let lock = prepare_dir(&dir, &files, force)?;
-    let mut entries = Vec::new();
-    for (kind, form, c) in built {
-        eprintln!("running {} with {kind} ...", scenario.name());
-        let mut obs = (
-            TimeSeries::new(
-                scenario.settings.record_every,
-                &scenario.diagnostic_names(&c),
-            ),
-            MetricsAccumulator::for_scenario(&scenario),
+    let entries: Vec<Entry> = built
+        .into_iter()
+        .map(|(kind, form, c)| run_entry(&scenario, kind, form, c))
+        .collect();
+    let md = compare_md(&scenario, &entries);
+    let mut results = vec![
+        write_atomic(&dir.join("compare.csv"), compare_csv(&entries).as_bytes()),
+        write_atomic(&dir.join("compare.md"), md.as_bytes()),
+    ];
+    results.extend(write_overlays(&dir, &scenario, &entries));
+    for e in &entries {
+        let sub = dir.join(&e.kind);
+        results.push(
+            std::fs::create_dir_all(&sub)
+                .map_err(|err| auvdive_sim::Error::io(&sub, err))
+                .and_then(|_| {
+                    write_atomic(&sub.join("timeseries.csv"), &timeseries_csv(&e.series))
+                }),
         );
-        let report = executor::run_with(&scenario, c, &mut obs, &mut |_| {});
-        let (mut series, m) = obs;
-        series.finish();
-        entries.push(Entry {
-            kind,
-            form,
-            series,
-            metrics: m.metrics(),
-            outcome: report.outcome.describe(),
-            end: crate::figures::outcome_marker(&report.outcome),
-            infeasible: report
-                .events
-                .infeasible
-                .map(|(t, what)| format!("{what} at t = {t:.2} s")),
-        });
     }
-    let tr = scenario.settings.transient;
+    if let Some(e) = results.into_iter().find_map(Result::err) {
+        return Err(e);
+    }
+    // From the files just written, so the page shows exactly what `auvdive report` would.
+    crate::report::finish_results(&dir, lock, html)?;
+    println!("{md}");
+    println!("wrote {}", dir.display());
+    Ok(if entries.iter().all(|e| e.outcome == "completed") {
+        0
+    } else {
+        3
+    })
+}
+
+/// The controllers `--controllers` names, each with its form ("peer reference filter; gains
+/// …"), built for the scenario.
+fn build_controllers(
+    scenario: &Scenario,
+    controllers: &str,
+) -> Result<Vec<(String, String, AnyController)>, auvdive_sim::Error> {
+    let mut built = Vec::new();
+    for k in controllers
+        .split(',')
+        .map(str::trim)
+        .filter(|k| !k.is_empty())
+    {
+        let (c, gains) = controller_for(scenario, k)?;
+        let form = [auvdive_sim::controller::form(&c), gains.to_owned()]
+            .into_iter()
+            .filter(|f| !f.is_empty())
+            .collect::<Vec<_>>()
+            .join("; ");
+        built.push((k.to_string(), form, c));
+    }
+    if built.is_empty() {
+        return Err(auvdive_sim::Error::usage(
+            "--controllers names no controller",
+        ));
+    }
+    Ok(built)
+}
+
+/// One controller's run of the scenario.
+fn run_entry(scenario: &Scenario, kind: String, form: String, c: AnyController) -> Entry {
+    eprintln!("running {} with {kind} ...", scenario.name());
+    let mut obs = (
+        TimeSeries::new(
+            scenario.settings.record_every,
+            &scenario.diagnostic_names(&c),
+        ),
+        MetricsAccumulator::for_scenario(scenario),
+    );
+    let report = executor::run_with(scenario, c, &mut obs, &mut |_| {});
+    let (mut series, m) = obs;
+    series.finish();
+    Entry {
+        kind,
+        form,
+        series,
+        metrics: m.metrics(),
+        outcome: report.outcome.describe(),
+        end: crate::figures::outcome_marker(&report.outcome),
+        infeasible: report
+            .events
+            .infeasible
+            .map(|(t, what)| format!("{what} at t = {t:.2} s")),
+    }
+}
+
+/// compare.csv: one row per controller (the column names are a contract: append only).
+fn compare_csv(entries: &[Entry]) -> String {
     let mut csv = String::from(
         "controller,outcome,rms_depth_error,max_depth_error,settling_time,max_abs_theta,saturation_fraction,control_effort,delta_s_total_variation,max_abs_delta_s_cmd,rms_heading_error,max_heading_error,form,feasible,iae_depth,ise_depth,itae_depth,iae_heading,ise_heading,itae_heading,step_rise_time,step_settling_time,step_overshoot,heading_step_rise_time,heading_step_settling_time,heading_step_overshoot\n",
     );
-    let mut md = format!(
-        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-        scenario.name()
-    );
-    for e in &entries {
+    for e in entries {
         let m = &e.metrics;
         let cell = |v: Option<f64>| v.map_or(String::new(), |v| v.to_string());
         let _ = writeln!(
@@ -233,6 +270,19 @@ pub fn compare(
             cell(m.heading_step_info.and_then(|i| i.settling_time)),
             cell(m.heading_step_info.map(|i| i.overshoot)),
         );
+    }
+    csv
+}
+
+/// compare.md: the metrics table and the integral criteria.
+fn compare_md(scenario: &Scenario, entries: &[Entry]) -> String {
+    let tr = scenario.settings.transient;
+    let mut md = format!(
+        "# {} — controller comparison\n\nDepth-error metrics after t = {tr} s; settling = |z − z_d| ≤ {SETTLING_BAND} m for the rest of the run.\n\n| controller | form | outcome | RMS depth error [m] | max depth error [m] | settling time [s] | max abs theta [deg] | fin saturated [%] | control effort RMS delta_s [deg] | TV of delta_s [rad] | max abs delta_s command [deg] | RMS heading error [deg] | max heading error [deg] |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        scenario.name()
+    );
+    for e in entries {
+        let m = &e.metrics;
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | {} | {:.2} | {:.1} | {:.2} | {:.3} | {:.2} | {} | {} |",
@@ -251,7 +301,16 @@ pub fn compare(
             opt(m.max_heading_error, 180.0 / std::f64::consts::PI, 2)
         );
     }
-    md.push_str(&integral_table(&entries, tr));
+    md.push_str(&integral_table(entries, tr));
+    md
+}
+
+/// The overlays of every controller: depth error, pitch and stern plane.
+fn write_overlays(
+    dir: &Path,
+    scenario: &Scenario,
+    entries: &[Entry],
+) -> Vec<Result<(), auvdive_sim::Error>> {
     let overlay = |f: &dyn Fn(&TimeSeries) -> Vec<f64>| -> Vec<Series> {
         entries
             .iter()
@@ -290,20 +349,18 @@ pub fn compare(
         "δₛ [deg]",
         overlay(&|s| col_deg(s, "delta_s")),
     );
-    if let Some(l) = stern_limit_deg(&scenario) {
+    if let Some(l) = stern_limit_deg(scenario) {
         fins.hlines = fin_limit_lines(l);
     }
-    let mut results = vec![
-        write_atomic(&dir.join("compare.csv"), csv.as_bytes()),
-        write_atomic(&dir.join("compare.md"), md.as_bytes()),
+    vec![
         write_figure(
-            &dir,
+            dir,
             "depth_error",
             &format!("{name}: depth error"),
             marked(panel("Depth error", "z − z_d [m]", overlay(&depth_err))),
         ),
         write_figure(
-            &dir,
+            dir,
             "pitch",
             &format!("{name}: pitch"),
             marked(panel(
@@ -312,30 +369,8 @@ pub fn compare(
                 overlay(&|s| col_deg(s, "theta")),
             )),
         ),
-        write_figure(&dir, "fins", &format!("{name}: stern plane"), marked(fins)),
-    ];
-    for e in &entries {
-        let sub = dir.join(&e.kind);
-        results.push(
-            std::fs::create_dir_all(&sub)
-                .map_err(|err| auvdive_sim::Error::io(&sub, err))
-                .and_then(|_| {
-                    write_atomic(&sub.join("timeseries.csv"), &timeseries_csv(&e.series))
-                }),
-        );
-    }
-    if let Some(e) = results.into_iter().find_map(Result::err) {
-        return Err(e);
-    }
-    // From the files just written, so the page shows exactly what `auvdive report` would.
-    crate::report::finish_results(&dir, lock, html)?;
-    println!("{md}");
-    println!("wrote {}", dir.display());
-    Ok(if entries.iter().all(|e| e.outcome == "completed") {
-        0
-    } else {
-        3
-    })
+        write_figure(dir, "fins", &format!("{name}: stern plane"), marked(fins)),
+    ]
 }
 
 /// The integral criteria of every controller and, for a step reference, its step response

@@ -380,4 +380,3 @@ pub fn envelope(dir: &Path, plan: &Plan) -> Result<EnvelopeBand> {
 pub fn not_a_sweep(dir: &Path) -> Error {
     bad(dir, "holds no sweep (no runs.csv)")
 }
-
