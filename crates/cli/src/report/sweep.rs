@@ -11,7 +11,7 @@ use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
 use auvdive_sim::sweep::label::axis_title;
 use auvdive_sim::sweep::plan::{Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
-use auvdive_sim::sweep::sensitivity::sensitivity;
+use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
 use std::path::Path;
 
@@ -244,11 +244,57 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         charts.push(c.clone());
     }
 
+    let (histograms, single) = histogram_charts(dir, &plan, &agg)?;
+    charts.extend(histograms);
+    charts.extend(envelope_chart(&plan, &agg));
+    let o = &agg.outcomes;
+    let table = run_table(&plan, &agg, &summary, &sens);
+    let mut subtitle = format!(
+        "{} runs: {} completed, {} diverged, {} envelope-violated, {} invalid.",
+        agg.runs, o.completed, o.diverged, o.envelope_violated, o.invalid
+    );
+    if let Some(n) = grid_note {
+        subtitle.push(' ');
+        subtitle.push_str(&n);
+    }
+    let single = (!single.is_empty()).then(|| HtmlTable {
+        caption: "Metrics with one value over the completed runs (no histogram)".into(),
+        header: vec!["metric".into(), "value".into()],
+        rows: single,
+    });
+    Ok(HtmlReport {
+        trajectory: None,
+        title: format!("auvdive sweep: {}", plan.name),
+        subtitle,
+        table,
+        tables: [
+            Some(outcomes_table(&agg)),
+            single,
+            sens_views.map(|v| v.0),
+            sobol_views.map(|v| v.0),
+            Some(metrics_table(&agg)),
+        ]
+        .into_iter()
+        .flatten()
+        .collect(),
+        charts,
+        charts_first: true,
+    })
+}
+
+/// A histogram of each metric over the completed runs, and the rows of the metrics that took
+/// one value only (no histogram to draw).
+fn histogram_charts(
+    dir: &Path,
+    plan: &Plan,
+    agg: &Aggregate,
+) -> Result<(Vec<HtmlChart>, Vec<Vec<String>>), Error> {
+    let mut charts = Vec::new();
     let mut single = Vec::new();
-    for (c, (x, y)) in histograms(dir, &plan, &agg)?.into_iter().enumerate() {
+    for (c, (x, y)) in histograms(dir, plan, agg)?.into_iter().enumerate() {
         // The table's labels and display units (one table for every page).
         let (label, scale) = metric_label(METRIC_COLUMNS[c]).unwrap_or((METRIC_COLUMNS[c], 1.0));
-        if let Some(s) = stats_or_none(&agg, c).filter(|s| s.min == s.max) {
+        if let Some(s) = stats_or_none(agg, c).filter(|s| s.min == s.max) {
             single.push(vec![
                 METRIC_COLUMNS[c].to_owned(),
                 auvdive_plot::single_value_text(s.n as usize, s.min * scale, label)
@@ -276,33 +322,42 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             markers: Vec::new(),
         });
     }
-    let e = &agg.envelope;
-    // Percentiles across a grid's points mean nothing: the band only with dispersions.
-    if !e.t.is_empty() && !plan.draws.is_empty() {
-        // The colours of the PNG envelope: median 0, 5–95 % 1, min/max 2.
-        let s = |name: &str, y: &[f64], dashed, color| HtmlSeries {
-            name: name.to_owned(),
-            x: e.t.clone(),
-            y: y.to_vec(),
-            dashed,
-            color: Some(color),
-        };
-        charts.push(chart(
-            &format!("Depth error across the {} runs", agg.runs),
-            "z − z_d [m]",
-            vec![
-                s("max", &e.max, true, 2),
-                s("95 %", &e.p95, false, 1),
-                s("median", &e.p50, false, 0),
-                s("5 %", &e.p5, false, 1),
-                s("min", &e.min, true, 2),
-            ],
-        ));
-    }
+    Ok((charts, single))
+}
 
+/// The depth-error band across the runs (only with dispersions: percentiles across a grid's
+/// points mean nothing).
+fn envelope_chart(plan: &Plan, agg: &Aggregate) -> Option<HtmlChart> {
+    let e = &agg.envelope;
+    if e.t.is_empty() || plan.draws.is_empty() {
+        return None;
+    }
+    // The colours of the PNG envelope: median 0, 5–95 % 1, min/max 2.
+    let s = |name: &str, y: &[f64], dashed, color| HtmlSeries {
+        name: name.to_owned(),
+        x: e.t.clone(),
+        y: y.to_vec(),
+        dashed,
+        color: Some(color),
+    };
+    Some(chart(
+        &format!("Depth error across the {} runs", agg.runs),
+        "z − z_d [m]",
+        vec![
+            s("max", &e.max, true, 2),
+            s("95 %", &e.p95, false, 1),
+            s("median", &e.p50, false, 0),
+            s("5 %", &e.p5, false, 1),
+            s("min", &e.min, true, 2),
+        ],
+    ))
+}
+
+/// How the runs ended.
+fn outcomes_table(agg: &Aggregate) -> HtmlTable {
     let o = &agg.outcomes;
     let frac = |n: u64| fmt(n as f64 / agg.runs.max(1) as f64);
-    let outcomes = HtmlTable {
+    HtmlTable {
         caption: "Outcomes".into(),
         header: vec!["outcome".into(), "runs".into(), "fraction".into()],
         rows: [
@@ -323,8 +378,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         .iter()
         .map(|(k, n)| vec![(*k).to_owned(), n.to_string(), frac(*n)])
         .collect(),
-    };
-    let metrics = HtmlTable {
+    }
+}
+
+/// Percentiles of each metric over the completed runs, in display units.
+fn metrics_table(agg: &Aggregate) -> HtmlTable {
+    HtmlTable {
         caption: "Metrics of the completed runs (angles in degrees, fractions in per cent; \
                   runs.csv keeps SI and radians)"
             .into(),
@@ -336,7 +395,7 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             .enumerate()
             .map(|(c, name)| {
                 let (label, k) = metric_label(name).unwrap_or((name, 1.0));
-                match stats_or_none(&agg, c) {
+                match stats_or_none(agg, c) {
                     Some(s) => vec![
                         label.to_owned(),
                         s.n.to_string(),
@@ -355,8 +414,17 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
                 }
             })
             .collect(),
-    };
+    }
+}
 
+/// The key–value table at the top of the page: the sweep, its grid and dispersions, failed
+/// runs, timing, sensitivity notes and the version.
+fn run_table(
+    plan: &Plan,
+    agg: &Aggregate,
+    summary: &serde_json::Value,
+    sens: &Sensitivity,
+) -> Vec<(String, String)> {
     let mut buf = ryu::Buffer::new();
     let mut table = vec![
         ("sweep".into(), plan.name.clone()),
@@ -406,35 +474,5 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     if let Some(v) = summary.get("auvdive_version") {
         table.push(("auvdive version".into(), value_text(v)));
     }
-    let mut subtitle = format!(
-        "{} runs: {} completed, {} diverged, {} envelope-violated, {} invalid.",
-        agg.runs, o.completed, o.diverged, o.envelope_violated, o.invalid
-    );
-    if let Some(n) = grid_note {
-        subtitle.push(' ');
-        subtitle.push_str(&n);
-    }
-    let single = (!single.is_empty()).then(|| HtmlTable {
-        caption: "Metrics with one value over the completed runs (no histogram)".into(),
-        header: vec!["metric".into(), "value".into()],
-        rows: single,
-    });
-    Ok(HtmlReport {
-        trajectory: None,
-        title: format!("auvdive sweep: {}", plan.name),
-        subtitle,
-        table,
-        tables: [
-            Some(outcomes),
-            single,
-            sens_views.map(|v| v.0),
-            sobol_views.map(|v| v.0),
-            Some(metrics),
-        ]
-        .into_iter()
-        .flatten()
-        .collect(),
-        charts,
-        charts_first: true,
-    })
+    table
 }
