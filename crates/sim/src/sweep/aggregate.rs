@@ -153,64 +153,103 @@ fn num(path: &Path, s: &str) -> Result<Option<f64>> {
         .map_err(|_| bad(path, &format!("`{s}` is not a number")))
 }
 
-/// Aggregate `dir`'s runs.csv and depth_error.csv.
-pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
-    let runs_p = dir.join(RUNS_CSV);
-    let nv = plan.value_columns().len();
-    let c_outcome = 1 + nv;
-    let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
-    let rms_col = c_metrics;
-    let c_feasible = c_metrics + METRIC_COLUMNS.len();
-    let mut infeasible_runs = 0u64;
-    let c_no_trim = c_feasible + 1 + CONTROL_METRIC_COLUMNS.len();
-    let mut no_trim_runs = 0u64;
-    let shape: Vec<usize> = plan.axes.iter().map(|a| a.len() as usize).collect();
-    let cells: usize = shape.iter().product();
-    let with_grid = !plan.axes.is_empty();
-    let mut grid_runs = vec![0u64; if with_grid { cells } else { 0 }];
-    let mut grid_ok = grid_runs.clone();
-    let mut grid_rms = vec![0.0f64; grid_runs.len()];
-    let mut counts = Counts::default();
-    let mut failed_runs = Vec::new();
-    let mut rows = 0u64;
-    // The metrics and their runs.csv columns: the first nine, then the control metrics
-    // appended after `feasible` (absent from directories written before them).
-    let cols: Vec<(usize, &'static str)> = METRIC_COLUMNS
-        .iter()
-        .enumerate()
-        .map(|(c, name)| (c_metrics + c, *name))
-        .chain(
-            CONTROL_METRIC_COLUMNS
-                .iter()
-                .enumerate()
-                .map(|(c, name)| (c_feasible + 1 + c, *name)),
-        )
-        .collect();
-    fn cell<'r>(rec: &'r csv::StringRecord, cols: &[(usize, &str)], c: usize) -> &'r str {
-        rec.get(cols[c].0).unwrap_or_default()
-    }
-    let mut q = Quantiles::new(cols.len(), METRIC_BINS);
+/// Where the columns an aggregate reads are in runs.csv.
+struct Columns {
+    outcome: usize,
+    rms: usize,
+    feasible: usize,
+    no_trim: usize,
+    /// The metrics and their columns: the first nine, then the control metrics appended
+    /// after `feasible` (absent from directories written before them).
+    metrics: Vec<(usize, &'static str)>,
+}
 
-    // Pass 1: counts, grid cells, min/max of each metric over completed runs.
-    each_record(&runs_p, &mut |rec| {
-        rows += 1;
+impl Columns {
+    fn of(plan: &Plan) -> Self {
+        let outcome = 1 + plan.value_columns().len();
+        let c_metrics = outcome + OUTCOME_COLUMNS.len();
+        let feasible = c_metrics + METRIC_COLUMNS.len();
+        let metrics = METRIC_COLUMNS
+            .iter()
+            .enumerate()
+            .map(|(c, name)| (c_metrics + c, *name))
+            .chain(
+                CONTROL_METRIC_COLUMNS
+                    .iter()
+                    .enumerate()
+                    .map(|(c, name)| (feasible + 1 + c, *name)),
+            )
+            .collect();
+        Self {
+            outcome,
+            rms: c_metrics,
+            feasible,
+            no_trim: feasible + 1 + CONTROL_METRIC_COLUMNS.len(),
+            metrics,
+        }
+    }
+
+    /// Metric `c`'s cell of `rec` ("" where the column is absent).
+    fn metric<'r>(&self, rec: &'r csv::StringRecord, c: usize) -> &'r str {
+        rec.get(self.metrics[c].0).unwrap_or_default()
+    }
+}
+
+/// What the first pass counts: outcomes, flags, failed runs and the grid's cells.
+struct Tally {
+    rows: u64,
+    counts: Counts,
+    infeasible_runs: u64,
+    no_trim_runs: u64,
+    failed_runs: Vec<u64>,
+    grid_runs: Vec<u64>,
+    grid_ok: Vec<u64>,
+    grid_rms: Vec<f64>,
+}
+
+impl Tally {
+    fn new(plan: &Plan) -> Self {
+        let cells: usize = plan.axes.iter().map(|a| a.len() as usize).product();
+        let cells = if plan.axes.is_empty() { 0 } else { cells };
+        Self {
+            rows: 0,
+            counts: Counts::default(),
+            infeasible_runs: 0,
+            no_trim_runs: 0,
+            failed_runs: Vec::new(),
+            grid_runs: vec![0; cells],
+            grid_ok: vec![0; cells],
+            grid_rms: vec![0.0; cells],
+        }
+    }
+
+    /// Count one record; true when the run completed.
+    fn add(
+        &mut self,
+        rec: &csv::StringRecord,
+        cols: &Columns,
+        plan: &Plan,
+        path: &Path,
+    ) -> Result<bool> {
+        self.rows += 1;
         let i: u64 = rec[0]
             .parse()
-            .map_err(|_| bad(&runs_p, &format!("`{}` is not a run index", &rec[0])))?;
+            .map_err(|_| bad(path, &format!("`{}` is not a run index", &rec[0])))?;
         if i >= plan.total {
             return Err(bad(
-                &runs_p,
+                path,
                 &format!("run {i} is beyond the sweep's {} runs", plan.total),
             ));
         }
-        let kind = &rec[c_outcome];
+        let kind = &rec[cols.outcome];
+        let counts = &mut self.counts;
         match kind {
             "completed" => counts.completed += 1,
             "diverged" => counts.diverged += 1,
             "envelope-violated" => counts.envelope_violated += 1,
             "held" => counts.held += 1,
             k if k == INVALID => counts.invalid += 1,
-            other => return Err(bad(&runs_p, &format!("unknown outcome `{other}`"))),
+            other => return Err(bad(path, &format!("unknown outcome `{other}`"))),
         }
         // A directory written before a column existed has no such cell (None).
         let flag = |c: usize, name: &str| match rec.get(c).unwrap_or_default() {
@@ -218,34 +257,78 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
             "true" => Ok(Some(true)),
             "false" => Ok(Some(false)),
             other => Err(bad(
-                &runs_p,
+                path,
                 &format!("`{other}` in column {name} is not true or false"),
             )),
         };
-        if flag(c_feasible, FEASIBLE_COLUMN)? == Some(false) {
-            infeasible_runs += 1;
+        if flag(cols.feasible, FEASIBLE_COLUMN)? == Some(false) {
+            self.infeasible_runs += 1;
         }
-        if flag(c_no_trim, NO_TRIM_COLUMN)? == Some(true) {
-            no_trim_runs += 1;
+        if flag(cols.no_trim, NO_TRIM_COLUMN)? == Some(true) {
+            self.no_trim_runs += 1;
         }
         let ok = kind == "completed";
-        if !ok && failed_runs.len() < MAX_LISTED_FAILURES {
-            failed_runs.push(i);
+        if !ok && self.failed_runs.len() < MAX_LISTED_FAILURES {
+            self.failed_runs.push(i);
         }
-        if with_grid {
+        if !self.grid_runs.is_empty() {
             let cell = (i / plan.runs_per_point) as usize;
-            grid_runs[cell] += 1;
+            self.grid_runs[cell] += 1;
             if ok {
-                grid_ok[cell] += 1;
-                grid_rms[cell] += num(&runs_p, &rec[rms_col])?.unwrap_or(f64::NAN);
+                self.grid_ok[cell] += 1;
+                self.grid_rms[cell] += num(path, &rec[cols.rms])?.unwrap_or(f64::NAN);
             }
         }
-        if ok {
-            for c in 0..cols.len() {
-                if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
-                    q.pass1(c, v);
-                }
+        Ok(ok)
+    }
+
+    /// The grid's cells (None without a grid).
+    fn grid(&self, plan: &Plan) -> Option<GridCells> {
+        (!plan.axes.is_empty()).then(|| GridCells {
+            shape: plan.axes.iter().map(|a| a.len() as usize).collect(),
+            fraction_bounded: self
+                .grid_runs
+                .iter()
+                .zip(&self.grid_ok)
+                .map(|(&n, &k)| {
+                    if n == 0 {
+                        f64::NAN
+                    } else {
+                        k as f64 / n as f64
+                    }
+                })
+                .collect(),
+            mean_rms: self
+                .grid_ok
+                .iter()
+                .zip(&self.grid_rms)
+                .map(|(&k, &s)| if k == 0 { f64::NAN } else { s / k as f64 })
+                .collect(),
+            runs: self.grid_runs.clone(),
+        })
+    }
+}
+
+/// Aggregate `dir`'s runs.csv and depth_error.csv.
+pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
+    let runs_p = dir.join(RUNS_CSV);
+    let cols = Columns::of(plan);
+    let mut tally = Tally::new(plan);
+    let mut q = Quantiles::new(cols.metrics.len(), METRIC_BINS);
+    // Every metric of a completed run through `f(channel, value)`.
+    let each_metric = |rec: &csv::StringRecord, f: &mut dyn FnMut(usize, f64)| -> Result<()> {
+        for c in 0..cols.metrics.len() {
+            if let Some(v) = num(&runs_p, cols.metric(rec, c))? {
+                f(c, v);
             }
+        }
+        Ok(())
+    };
+
+    // Pass 1: counts, grid cells, min/max of each metric over completed runs.
+    each_record(&runs_p, &mut |rec| {
+        if tally.add(rec, &cols, plan, &runs_p)? {
+            each_metric(rec, &mut |c, v| q.pass1(c, v))?;
         }
         Ok(())
     })?;
@@ -255,73 +338,47 @@ pub fn aggregate(dir: &Path, plan: &Plan) -> Result<Aggregate> {
     let mut rms_sample = Vec::new();
     let mut seen_ok = 0u64;
     each_record(&runs_p, &mut |rec| {
-        if &rec[c_outcome] != "completed" {
+        if &rec[cols.outcome] != "completed" {
             return Ok(());
         }
-        for c in 0..cols.len() {
-            if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
-                q.pass2(c, v);
-                if c == 0 {
-                    if seen_ok.is_multiple_of(stride) {
-                        rms_sample.push(v);
-                    }
-                    seen_ok += 1;
+        each_metric(rec, &mut |c, v| {
+            q.pass2(c, v);
+            if c == 0 {
+                if seen_ok.is_multiple_of(stride) {
+                    rms_sample.push(v);
                 }
+                seen_ok += 1;
             }
-        }
-        Ok(())
+        })
     })?;
     // Pass 3: the values of the bins holding the wanted order statistics.
     q.start_pass3();
     each_record(&runs_p, &mut |rec| {
-        if &rec[c_outcome] != "completed" {
+        if &rec[cols.outcome] != "completed" {
             return Ok(());
         }
-        for c in 0..cols.len() {
-            if let Some(v) = num(&runs_p, cell(rec, &cols, c))? {
-                q.pass3(c, v);
-            }
-        }
-        Ok(())
+        each_metric(rec, &mut |c, v| q.pass3(c, v))
     })?;
     let metrics = cols
+        .metrics
         .iter()
         .enumerate()
         .map(|(c, (_, name))| (*name, q.exact(c)))
         .collect();
-    let grid = with_grid.then(|| GridCells {
-        shape,
-        fraction_bounded: grid_runs
-            .iter()
-            .zip(&grid_ok)
-            .map(|(&n, &k)| {
-                if n == 0 {
-                    f64::NAN
-                } else {
-                    k as f64 / n as f64
-                }
-            })
-            .collect(),
-        mean_rms: grid_ok
-            .iter()
-            .zip(&grid_rms)
-            .map(|(&k, &s)| if k == 0 { f64::NAN } else { s / k as f64 })
-            .collect(),
-        runs: grid_runs,
-    });
+    let rows = tally.rows;
     Ok(Aggregate {
         runs: rows,
         fraction_bounded: if rows == 0 {
             f64::NAN
         } else {
-            counts.completed as f64 / rows as f64
+            tally.counts.completed as f64 / rows as f64
         },
-        outcomes: counts,
+        grid: tally.grid(plan),
+        outcomes: tally.counts,
         metrics,
-        failed_runs,
-        infeasible_runs,
-        no_trim_runs,
-        grid,
+        failed_runs: tally.failed_runs,
+        infeasible_runs: tally.infeasible_runs,
+        no_trim_runs: tally.no_trim_runs,
         rms_sample,
         envelope: envelope(dir, plan)?,
     })
