@@ -28,7 +28,39 @@ pub(super) fn dispersion(
     veh: &toml::Value,
 ) -> Result<Vec<Draw>> {
     let here = format!("dispersion.{d}");
-    let keys: Vec<(String, String)> = match (&disp.key, &disp.keys) {
+    let keys = dispersion_keys(src, &here, d, disp)?;
+    let mut out = Vec::with_capacity(keys.len());
+    for (j, (where_, k)) in keys.into_iter().enumerate() {
+        let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
+        let root = match key.target {
+            Target::Scenario => scen,
+            Target::Vehicle => veh,
+        };
+        let base = get(root, &key.parts);
+        let at = KeyAt {
+            here: &here,
+            where_: &where_,
+            key: &k,
+        };
+        out.push(Draw {
+            key,
+            dist: distribution(src, &at, disp, base)?,
+            entry: d,
+            linked: disp.linked && (j > 0 || disp.keys.is_none()),
+        });
+    }
+    Ok(out)
+}
+
+/// The keys of dispersion `d` with where each is written, after checking that it names keys
+/// and exactly one distribution.
+fn dispersion_keys(
+    src: &TomlSource,
+    here: &str,
+    d: usize,
+    disp: &Dispersion,
+) -> Result<Vec<(String, String)>> {
+    let keys = match (&disp.key, &disp.keys) {
         (Some(k), None) => vec![(format!("{here}.key"), k.clone())],
         (None, Some(ks)) if !ks.is_empty() => ks
             .iter()
@@ -37,7 +69,7 @@ pub(super) fn dispersion(
             .collect(),
         _ => {
             return Err(src.invalid(
-                &here,
+                here,
                 "{..}",
                 "needs exactly one of `key` or a non-empty `keys`",
             ));
@@ -64,121 +96,148 @@ pub(super) fn dispersion(
     .count();
     if n_dist != 1 {
         return Err(src.invalid(
-            &here,
+            here,
             format!("{n_dist} distributions"),
             "needs exactly one of `uniform`, `normal`, `relative`, `horizontal_speed` or `choice`",
         ));
     }
-    let mut out = Vec::with_capacity(keys.len());
-    for (j, (where_, k)) in keys.into_iter().enumerate() {
-        let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
-        let root = match key.target {
-            Target::Scenario => scen,
-            Target::Vehicle => veh,
-        };
-        let base = get(root, &key.parts);
-        let base_float = || match base {
-            Some(toml::Value::Float(f)) => Ok(*f),
-            Some(other) => Err(src.invalid(
-                &where_,
-                format!("{k:?}"),
-                &format!(
-                    "is a {} in the base scenario; dispersions need a float",
-                    other.type_str()
-                ),
-            )),
-            None => Err(src.invalid(
-                &where_,
-                format!("{k:?}"),
-                "has no value in the base scenario (a misspelt key, or an optional key: \
+    Ok(keys)
+}
+
+/// Where a dispersed key is written: the dispersion (`dispersion.N`), the key's own place
+/// (`dispersion.N.key`, `dispersion.N.keys.J`) and the key.
+struct KeyAt<'a> {
+    here: &'a str,
+    where_: &'a str,
+    key: &'a str,
+}
+
+/// The distribution a dispersion gives one key whose base value is `base`, checked.
+fn distribution(
+    src: &TomlSource,
+    at: &KeyAt,
+    disp: &Dispersion,
+    base: Option<&toml::Value>,
+) -> Result<Distribution> {
+    let KeyAt {
+        here,
+        where_,
+        key: k,
+    } = *at;
+    let base_float = || match base {
+        Some(toml::Value::Float(f)) => Ok(*f),
+        Some(other) => Err(src.invalid(
+            where_,
+            format!("{k:?}"),
+            &format!(
+                "is a {} in the base scenario; dispersions need a float",
+                other.type_str()
+            ),
+        )),
+        None => Err(src.invalid(
+            where_,
+            format!("{k:?}"),
+            "has no value in the base scenario (a misspelt key, or an optional key: \
                  give it a value in the base or use `uniform`)",
-            )),
+        )),
+    };
+    let dist = if let Some([lo, hi]) = disp.uniform {
+        src.finite(&format!("{here}.uniform.0"), lo)?;
+        src.finite(&format!("{here}.uniform.1"), hi)?;
+        if lo >= hi {
+            return Err(src.invalid(
+                &format!("{here}.uniform.1"),
+                hi,
+                &format!("must be > lo = {lo}"),
+            ));
+        }
+        Distribution::Uniform { lo, hi }
+    } else if let Some(n) = disp.normal {
+        let std = src.positive(&format!("{here}.normal.std"), n.std)?;
+        let mean = match n.mean {
+            Some(m) => src.finite(&format!("{here}.normal.mean"), m)?,
+            None => base_float()?,
         };
-        let dist = if let Some([lo, hi]) = disp.uniform {
-            src.finite(&format!("{here}.uniform.0"), lo)?;
-            src.finite(&format!("{here}.uniform.1"), hi)?;
-            if lo >= hi {
-                return Err(src.invalid(
-                    &format!("{here}.uniform.1"),
-                    hi,
-                    &format!("must be > lo = {lo}"),
-                ));
-            }
-            Distribution::Uniform { lo, hi }
-        } else if let Some(n) = disp.normal {
-            let std = src.positive(&format!("{here}.normal.std"), n.std)?;
-            let mean = match n.mean {
-                Some(m) => src.finite(&format!("{here}.normal.mean"), m)?,
-                None => base_float()?,
-            };
-            Distribution::Normal { mean, std }
-        } else if let Some(pct) = disp.relative {
-            let pct = src.finite(&format!("{here}.relative"), pct)?;
-            if pct <= 0.0 || pct >= 100.0 {
-                return Err(src.invalid(
-                    &format!("{here}.relative"),
-                    pct,
-                    "must be a percentage in (0, 100): 100 % or more can flip a coefficient's sign",
-                ));
-            }
-            let b = base_float()?;
-            if b == 0.0 {
-                return Err(src.invalid(
-                    &where_,
-                    format!("{k:?}"),
-                    "is 0 in the base scenario: a relative dispersion cannot vary it",
-                ));
-            }
-            Distribution::Relative {
-                base: b,
-                frac: pct / 100.0,
-            }
-        } else if let Some([lo, hi]) = disp.horizontal_speed {
-            let k0 = format!("{here}.horizontal_speed.0");
-            let lo = src.in_range(&k0, lo, 0.0, 5.0)?;
-            let hi = src.in_range(&format!("{here}.horizontal_speed.1"), hi, 0.0, 5.0)?;
-            if lo >= hi {
-                return Err(src.invalid(
-                    &format!("{here}.horizontal_speed.1"),
-                    hi,
-                    &format!("must be > {lo}"),
-                ));
-            }
-            match base {
-                Some(toml::Value::Array(a)) if a.len() == 3 => {}
-                _ => {
-                    return Err(src.invalid(
-                        &where_,
-                        format!("{k:?}"),
-                        "horizontal_speed needs a 3-vector key such as `environment.current_ned`",
-                    ));
-                }
-            }
-            Distribution::Horizontal { lo, hi }
-        } else if let Some(options) = &disp.choice {
-            if options.is_empty() || options.len() > MAX_CHOICES {
-                return Err(src.invalid(
-                    &format!("{here}.choice"),
-                    options.len(),
-                    &format!("must list 1 to {MAX_CHOICES} options"),
-                ));
-            }
-            for (c, o) in options.iter().enumerate() {
-                check_templates(o)
-                    .map_err(|m| src.invalid(&format!("{here}.choice.{c}"), "{..}", &m))?;
-            }
-            Distribution::Choice(options.clone())
-        } else {
-            unreachable!("exactly one distribution checked above")
-        };
-        out.push(Draw {
-            key,
-            dist,
-            entry: d,
-            linked: disp.linked && (j > 0 || disp.keys.is_none()),
-        });
+        Distribution::Normal { mean, std }
+    } else if let Some(pct) = disp.relative {
+        let pct = src.finite(&format!("{here}.relative"), pct)?;
+        if pct <= 0.0 || pct >= 100.0 {
+            return Err(src.invalid(
+                &format!("{here}.relative"),
+                pct,
+                "must be a percentage in (0, 100): 100 % or more can flip a coefficient's sign",
+            ));
+        }
+        let b = base_float()?;
+        if b == 0.0 {
+            return Err(src.invalid(
+                where_,
+                format!("{k:?}"),
+                "is 0 in the base scenario: a relative dispersion cannot vary it",
+            ));
+        }
+        Distribution::Relative {
+            base: b,
+            frac: pct / 100.0,
+        }
+    } else if let Some(speeds) = disp.horizontal_speed {
+        horizontal(src, at, speeds, base)?
+    } else if let Some(options) = &disp.choice {
+        choice(src, here, options)?
+    } else {
+        unreachable!("exactly one distribution checked above")
+    };
+    Ok(dist)
+}
+
+/// A horizontal current of speed in `[lo, hi]` from any direction, on a 3-vector key.
+fn horizontal(
+    src: &TomlSource,
+    at: &KeyAt,
+    [lo, hi]: [f64; 2],
+    base: Option<&toml::Value>,
+) -> Result<Distribution> {
+    let KeyAt {
+        here,
+        where_,
+        key: k,
+    } = *at;
+    let k0 = format!("{here}.horizontal_speed.0");
+    let lo = src.in_range(&k0, lo, 0.0, 5.0)?;
+    let hi = src.in_range(&format!("{here}.horizontal_speed.1"), hi, 0.0, 5.0)?;
+    if lo >= hi {
+        return Err(src.invalid(
+            &format!("{here}.horizontal_speed.1"),
+            hi,
+            &format!("must be > {lo}"),
+        ));
     }
-    Ok(out)
+    match base {
+        Some(toml::Value::Array(a)) if a.len() == 3 => {}
+        _ => {
+            return Err(src.invalid(
+                where_,
+                format!("{k:?}"),
+                "horizontal_speed needs a 3-vector key such as `environment.current_ned`",
+            ));
+        }
+    }
+    Ok(Distribution::Horizontal { lo, hi })
+}
+
+/// One of `options` (tables whose `{ uniform = [..] }` templates draw their own values).
+fn choice(src: &TomlSource, here: &str, options: &[toml::Value]) -> Result<Distribution> {
+    if options.is_empty() || options.len() > MAX_CHOICES {
+        return Err(src.invalid(
+            &format!("{here}.choice"),
+            options.len(),
+            &format!("must list 1 to {MAX_CHOICES} options"),
+        ));
+    }
+    for (c, o) in options.iter().enumerate() {
+        check_templates(o).map_err(|m| src.invalid(&format!("{here}.choice.{c}"), "{..}", &m))?;
+    }
+    Ok(Distribution::Choice(options.to_vec()))
 }
 
 impl Plan {
