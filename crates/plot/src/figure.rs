@@ -246,14 +246,52 @@ pub fn draw<DB: DrawingBackend>(
         });
     }
     let panels: Vec<Cow<'_, Panel>> = fig.panels.iter().map(displayed).collect();
+    let (mut x_range, mut y_ranges) = ranges(&panels);
+    let entries: Vec<Vec<LegendEntry>> = panels
+        .iter()
+        .zip(&y_ranges)
+        .map(|(p, r)| legend_entries(p, *r))
+        .collect();
+    let layout = Layout::new(root, &panels, &y_ranges, &entries, (bw, bh), &sz)?;
+    let panel_h = (bh / n as u32) as i32;
+    if panel_h - (layout.below_h as i32) < MIN_PANEL_HEIGHT as i32 {
+        return Err(PlotError::InvalidSize {
+            width: fig.width,
+            height: fig.height,
+            reason: format!("too small for {n} panel(s) and their legends"),
+        });
+    }
+    if n == 1 && panels[0].equal_axes && panels[0].y_range.is_none() {
+        let pw = layout.below_w - layout.legend_w as i32;
+        let ph = layout.avail_h - layout.below_h as i32;
+        (x_range, y_ranges[0]) = equal_scale(x_range, y_ranges[0], pw, ph);
+    }
+    let areas = body.split_evenly((n, 1));
+    for (k, (panel, area)) in panels.iter().zip(&areas).enumerate() {
+        let ranges = (x_range, y_ranges[k]);
+        let x_area = layout.x_area(&panels, k);
+        draw_panel(
+            root,
+            area,
+            panel,
+            x_area,
+            ranges,
+            &entries[k],
+            &layout,
+            &sz,
+            target,
+        )?;
+    }
+    Ok(())
+}
 
-    // Shared x range (the data and the markers); per-panel y ranges.
+/// The shared x range (the data and the markers) and each panel's y range.
+fn ranges(panels: &[Cow<'_, Panel>]) -> ((f64, f64), Vec<(f64, f64)>) {
     let x_data = panels.iter().fold(None, |acc, p| {
         let marks = finite_range(p.markers.iter().map(|m| m.x));
         union(union(acc, data_ranges(p).0), marks)
     });
-    let (mut x0, mut x1) = pad_range(x_data, X_MARGIN);
-    let mut y_ranges: Vec<(f64, f64)> = panels
+    let y_ranges = panels
         .iter()
         .map(|p| match p.y_range {
             Some(r) => r,
@@ -263,147 +301,184 @@ pub fn draw<DB: DrawingBackend>(
             }
         })
         .collect();
+    (pad_range(x_data, X_MARGIN), y_ranges)
+}
 
-    // Layout shared by all panels, so the x axes line up.
-    let entries: Vec<Vec<LegendEntry>> = panels
-        .iter()
-        .zip(&y_ranges)
-        .map(|(p, r)| legend_entries(p, *r))
-        .collect();
-    let tick_font = sz.font(TICK_FONT);
-    let desc_font = sz.font(DESC_FONT);
-    let text_h = root
-        .estimate_text_size("Ag[0-9]", &desc_font)
-        .map_err(backend)?
-        .1;
-    let caption_h = root
-        .estimate_text_size("Ag[0-9]", &sz.bold(CAPTION_FONT))
-        .map_err(backend)?
-        .1;
-    let mut y_tick_w = 0;
-    for &(lo, hi) in &y_ranges {
-        y_tick_w = y_tick_w.max(tick_width(root, lo, hi, &tick_font)?);
+/// The layout every panel shares, so the x axes line up: label areas, margins, fonts and
+/// where the legends go.
+struct Layout {
+    tick_font: TextStyle<'static>,
+    desc_font: TextStyle<'static>,
+    text_h: u32,
+    y_area: u32,
+    /// True when every panel has the same x label (then only the last one prints it).
+    same_x: bool,
+    /// Gaps of the x label area: under the tick labels, and above the axis label [px].
+    x_gaps: (u32, u32),
+    /// Left, right, top and bottom margins [px].
+    margins: (u32, u32, u32, u32),
+    /// Height a panel's plot may take at least, legends aside [px].
+    avail_h: i32,
+    /// Width of the band below a panel [px].
+    below_w: i32,
+    place: Placement,
+    legend_w: u32,
+    below_h: u32,
+}
+
+impl Layout {
+    fn new<DB: DrawingBackend>(
+        root: &DrawingArea<DB, Shift>,
+        panels: &[Cow<'_, Panel>],
+        y_ranges: &[(f64, f64)],
+        entries: &[Vec<LegendEntry>],
+        (bw, bh): (u32, u32),
+        sz: &Sizes,
+    ) -> Result<Self, PlotError> {
+        let n = panels.len();
+        let tick_font = sz.font(TICK_FONT);
+        let desc_font = sz.font(DESC_FONT);
+        let text_h = root
+            .estimate_text_size("Ag[0-9]", &desc_font)
+            .map_err(backend)?
+            .1;
+        let caption_h = root
+            .estimate_text_size("Ag[0-9]", &sz.bold(CAPTION_FONT))
+            .map_err(backend)?
+            .1;
+        let mut y_tick_w = 0;
+        for &(lo, hi) in y_ranges {
+            y_tick_w = y_tick_w.max(tick_width(root, lo, hi, &tick_font)?);
+        }
+        let any_y_desc = panels.iter().any(|p| !p.y_label.is_empty());
+        let y_area = y_tick_w + sz.px(14.0) + if any_y_desc { text_h + sz.px(8.0) } else { 0 };
+        let same_x = panels.windows(2).all(|w| w[0].x_label == w[1].x_label);
+        let margins = (sz.px(6.0), sz.px(14.0), sz.px(6.0), sz.px(4.0));
+        let mut layout = Self {
+            tick_font,
+            desc_font,
+            text_h,
+            y_area,
+            same_x,
+            x_gaps: (sz.px(12.0), sz.px(6.0)),
+            margins,
+            avail_h: 0,
+            below_w: bw as i32 - (y_area + margins.0 + margins.1) as i32,
+            place: Placement::None,
+            legend_w: 0,
+            below_h: 0,
+        };
+        let panel_h = (bh / n as u32) as i32;
+        layout.avail_h = (0..n)
+            .map(|k| {
+                let cap = if panels[k].title.is_empty() {
+                    0
+                } else {
+                    caption_h as i32 + sz.px(10.0) as i32
+                };
+                panel_h - cap - layout.x_area(panels, k).1 as i32 - (margins.2 + margins.3) as i32
+            })
+            .min()
+            .unwrap_or(0);
+        layout.place = placement(root, entries, bw, layout.avail_h, layout.below_w, sz)?;
+        (layout.legend_w, layout.below_h) = match &layout.place {
+            Placement::Right { width, .. } => (*width, 0),
+            Placement::Below { height, .. } => (0, *height),
+            Placement::None => (0, 0),
+        };
+        Ok(layout)
     }
-    let any_y_desc = panels.iter().any(|p| !p.y_label.is_empty());
-    let y_area = y_tick_w + sz.px(14.0) + if any_y_desc { text_h + sz.px(8.0) } else { 0 };
-    let same_x = panels.windows(2).all(|w| w[0].x_label == w[1].x_label);
-    let x_area_of = |k: usize| {
-        let show = !panels[k].x_label.is_empty() && (!same_x || k + 1 == n);
+
+    /// Whether panel `k` prints its x label, and the height of its x label area [px].
+    fn x_area(&self, panels: &[Cow<'_, Panel>], k: usize) -> (bool, u32) {
+        let show = !panels[k].x_label.is_empty() && (!self.same_x || k + 1 == panels.len());
+        let (gap, desc_gap) = self.x_gaps;
         (
             show,
-            text_h + sz.px(12.0) + if show { text_h + sz.px(6.0) } else { 0 },
+            self.text_h + gap + if show { self.text_h + desc_gap } else { 0 },
         )
-    };
-    let (margin_l, margin_r, margin_t, margin_b) =
-        (sz.px(6.0), sz.px(14.0), sz.px(6.0), sz.px(4.0));
-    let panel_h = (bh / n as u32) as i32;
-    let avail_h = (0..n)
-        .map(|k| {
-            let cap = if panels[k].title.is_empty() {
-                0
-            } else {
-                caption_h as i32 + sz.px(10.0) as i32
-            };
-            panel_h - cap - x_area_of(k).1 as i32 - (margin_t + margin_b) as i32
-        })
-        .min()
-        .unwrap_or(0);
-    let below_w = bw as i32 - (y_area + margin_l + margin_r) as i32;
-    let place = placement(root, &entries, bw, avail_h, below_w, &sz)?;
-    let (legend_w, below_h) = match &place {
-        Placement::Right { width, .. } => (*width, 0),
-        Placement::Below { height, .. } => (0, *height),
-        Placement::None => (0, 0),
-    };
-    if panel_h - (below_h as i32) < MIN_PANEL_HEIGHT as i32 {
-        return Err(PlotError::InvalidSize {
-            width: fig.width,
-            height: fig.height,
-            reason: format!("too small for {n} panel(s) and their legends"),
-        });
     }
+}
 
-    if n == 1 && panels[0].equal_axes && panels[0].y_range.is_none() {
-        let pw = below_w - legend_w as i32;
-        let ph = avail_h - below_h as i32;
-        ((x0, x1), y_ranges[0]) = equal_scale((x0, x1), y_ranges[0], pw, ph);
+/// Panel `k` in its `area`: axes, grid, lines, series, markers and legend.
+#[allow(clippy::too_many_arguments)]
+fn draw_panel<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    area: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    (show_x_desc, x_area): (bool, u32),
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    legend: &[LegendEntry],
+    layout: &Layout,
+    sz: &Sizes,
+    target: Target,
+) -> Result<(), PlotError> {
+    let (aw, ah) = area.dim_in_pixel();
+    let (upper, lower) = area.split_vertically(ah.saturating_sub(layout.below_h));
+    let (plot_area, legend_area) = upper.split_horizontally(aw.saturating_sub(layout.legend_w));
+
+    let mut builder = ChartBuilder::on(&plot_area);
+    builder
+        .margin_top(layout.margins.2)
+        .margin_bottom(layout.margins.3)
+        .margin_left(layout.margins.0)
+        .margin_right(layout.margins.1)
+        .x_label_area_size(x_area)
+        .y_label_area_size(layout.y_area);
+    if !panel.title.is_empty() {
+        builder.caption(&panel.title, sz.bold(CAPTION_FONT));
     }
+    let mut chart = builder
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(backend)?;
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
 
-    let areas = body.split_evenly((n, 1));
-    for (k, (panel, area)) in panels.iter().zip(&areas).enumerate() {
-        let (aw, ah) = area.dim_in_pixel();
-        let (upper, lower) = area.split_vertically(ah.saturating_sub(below_h));
-        let (plot_area, legend_area) = upper.split_horizontally(aw.saturating_sub(legend_w));
-        let (show_x_desc, x_area) = x_area_of(k);
-        let (y0, y1) = y_ranges[k];
-
-        let mut builder = ChartBuilder::on(&plot_area);
-        builder
-            .margin_top(margin_t)
-            .margin_bottom(margin_b)
-            .margin_left(margin_l)
-            .margin_right(margin_r)
-            .x_label_area_size(x_area)
-            .y_label_area_size(y_area);
-        if !panel.title.is_empty() {
-            builder.caption(&panel.title, sz.bold(CAPTION_FONT));
-        }
-        let mut chart = builder
-            .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(backend)?;
-        let (pw, ph) = chart.plotting_area().dim_in_pixel();
-
-        let sign = if panel.y_down { -1.0 } else { 1.0 };
-        let fx = move |v: &f64| tick_label(*v, x0, x1);
-        let fy = move |v: &f64| tick_label(sign * *v, y0, y1);
-        let mut mesh = chart.configure_mesh();
-        mesh.x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
-            .y_labels((ph / sz.px(45.0)).clamp(3, 10) as usize)
-            .x_label_formatter(&fx)
-            .y_label_formatter(&fy)
-            .label_style(tick_font.clone())
-            .axis_desc_style(desc_font.clone())
-            .bold_line_style(GRID_BOLD.stroke_width(1))
-            .light_line_style(GRID_LIGHT.stroke_width(1))
-            .max_light_lines(4)
-            .axis_style(BLACK.stroke_width(1));
-        if show_x_desc {
-            mesh.x_desc(&panel.x_label);
-        }
-        if !panel.y_label.is_empty() {
-            mesh.y_desc(&panel.y_label);
-        }
-        mesh.draw().map_err(backend)?;
-
-        let bounds = Bounds { x0, x1, y0, y1 };
-        let map = |p: &(f64, f64)| chart.backend_coord(p);
-        let ink = Ink {
-            root,
-            sz: &sz,
-            target,
-        };
-        ink.hlines(panel, bounds, &map)?;
-        ink.series(panel, bounds, (pw, ph), &map)?;
-
-        let (px, py) = chart.plotting_area().get_pixel_range();
-        draw_markers(
-            root,
-            panel,
-            (x0, x1),
-            (px.clone(), py.clone()),
-            |x| chart.backend_coord(&(x, y0)).0,
-            &sz,
-            target,
-        )?;
-
-        draw_placed(
-            &place,
-            &legend_area,
-            &lower,
-            &entries[k],
-            (px.start, py.start),
-            &sz,
-        )?;
+    let sign = if panel.y_down { -1.0 } else { 1.0 };
+    let fx = move |v: &f64| tick_label(*v, x0, x1);
+    let fy = move |v: &f64| tick_label(sign * *v, y0, y1);
+    let mut mesh = chart.configure_mesh();
+    mesh.x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
+        .y_labels((ph / sz.px(45.0)).clamp(3, 10) as usize)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(layout.tick_font.clone())
+        .axis_desc_style(layout.desc_font.clone())
+        .bold_line_style(GRID_BOLD.stroke_width(1))
+        .light_line_style(GRID_LIGHT.stroke_width(1))
+        .max_light_lines(4)
+        .axis_style(BLACK.stroke_width(1));
+    if show_x_desc {
+        mesh.x_desc(&panel.x_label);
     }
+    if !panel.y_label.is_empty() {
+        mesh.y_desc(&panel.y_label);
+    }
+    mesh.draw().map_err(backend)?;
+
+    let bounds = Bounds { x0, x1, y0, y1 };
+    let map = |p: &(f64, f64)| chart.backend_coord(p);
+    let ink = Ink { root, sz, target };
+    ink.hlines(panel, bounds, &map)?;
+    ink.series(panel, bounds, (pw, ph), &map)?;
+
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    draw_markers(
+        root,
+        panel,
+        (x0, x1),
+        (px.clone(), py.clone()),
+        |x| chart.backend_coord(&(x, y0)).0,
+        sz,
+        target,
+    )?;
+
+    draw_placed(
+        &layout.place,
+        &legend_area,
+        &lower,
+        legend,
+        (px.start, py.start),
+        sz,
+    )?;
     Ok(())
 }
