@@ -199,69 +199,11 @@ impl Scenario {
         check_name(src, &file.name)?;
         let settings = settings(src, &file)?;
         let (vehicle, vehicle_text) = vehicle(src, dir, &file, vehicle_src)?;
-        let plant = match (file.vehicle.plant, file.vehicle.diving) {
-            (PlantKind::SixDof, Some(_)) => {
-                return Err(src.invalid(
-                    "vehicle.diving",
-                    "{..}",
-                    "is only allowed with plant = \"diving\"",
-                ));
-            }
-            (PlantKind::SixDof, None) => AnyPlant::SixDof(SixDof::new(vehicle.model.clone())),
-            (PlantKind::Diving, d) => {
-                let d = d.unwrap_or_default();
-                AnyPlant::Diving(DivingModel::new(
-                    vehicle.model.clone(),
-                    DivingOptions {
-                        surge: match d.surge {
-                            Mode::Held => SurgeMode::Held,
-                            Mode::Dynamic => SurgeMode::Dynamic,
-                        },
-                        heave: match d.heave {
-                            Mode::Held => HeaveMode::Held,
-                            Mode::Dynamic => HeaveMode::Dynamic,
-                        },
-                        kinematics: match d.kinematics {
-                            KinematicsKind::Paper => Kinematics::Paper,
-                            KinematicsKind::Full => Kinematics::Full,
-                        },
-                    },
-                ))
-            }
-        };
-        if settings.stepping == Stepping::PeerEuler {
-            let fossen = matches!(vehicle.model, crate::vehicle::VehicleModel::Fossen(_));
-            if !fossen || !matches!(plant, AnyPlant::SixDof(_)) || settings.control_every != 1 {
-                return Err(src.invalid(
-                    "timing.integrator",
-                    "\"peer-euler\"",
-                    "needs the fossen vehicle, plant = \"six-dof\" and ts = h",
-                ));
-            }
-            if file.environment.current_ned[2] != 0.0 {
-                return Err(src.invalid(
-                    "environment.current_ned.2",
-                    file.environment.current_ned[2],
-                    "must be 0 with integrator = \"peer-euler\" (the peer has no vertical current)",
-                ));
-            }
-        }
+        let plant = plant(src, &file, &vehicle)?;
+        check_peer_euler(src, &file, &settings, &vehicle, &plant)?;
         let initial = initial(src, &file, &settings.envelope)?;
         initial_fins_within_limits(src, &file, &initial, &vehicle)?;
-        // `lqr` is designed on the vehicle as named, not as a sweep perturbed it (a design
-        // knows the nominal model only), and without the scenario's ballast error.
-        let nominal = match (&file.controller.law, vehicle_src) {
-            (ControllerSection::Lqr { .. }, Some(_)) => {
-                Some(self::vehicle(src, dir, &file, None)?.0.model)
-            }
-            _ => None,
-        };
-        let context = ControllerContext {
-            vehicle: nominal.as_ref().unwrap_or(&vehicle.model),
-            buoyancy_delta: -file.vehicle.buoyancy_error_n,
-            ts: settings.ts,
-        };
-        let controller = build_controller_for(src, &file.controller.law, &context)?;
+        let controller = controller_of(src, dir, &file, vehicle_src, &vehicle, &settings)?;
         let heading = crate::heading::HeadingChannel::new(
             src,
             file.controller.heading.as_ref(),
@@ -270,25 +212,8 @@ impl Scenario {
         )?;
         let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
-        validate_sensors(src, &file.sensors)?;
-        validate_faults(src, &file)?;
-        file.guard
-            .validate()
-            .map_err(|e| src.param_error("guard", &e))?;
-        src.positive(
-            "metrics.tolerated_depth_error",
-            file.metrics.tolerated_depth_error,
-        )?;
-        validate_fallbacks(src, &file.fallbacks)?;
-        let mut hasher = Sha256::new();
-        hasher.update(src.text.as_bytes());
-        hasher.update([0u8]);
-        hasher.update(vehicle_text.as_bytes());
-        let hash = hasher
-            .finalize()
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
+        validate_sections(src, &file)?;
+        let hash = source_hash(src, &vehicle_text);
         let scenario = Self {
             sensors: file.sensors,
             faults: file.faults.clone(),
@@ -339,4 +264,119 @@ impl Scenario {
     pub fn name(&self) -> &str {
         &self.file.name
     }
+}
+
+/// The plant the `[vehicle]` section asks for, on the resolved vehicle.
+fn plant(src: &TomlSource, file: &ScenarioFile, vehicle: &Vehicle) -> Result<AnyPlant> {
+    Ok(match (file.vehicle.plant, file.vehicle.diving) {
+        (PlantKind::SixDof, Some(_)) => {
+            return Err(src.invalid(
+                "vehicle.diving",
+                "{..}",
+                "is only allowed with plant = \"diving\"",
+            ));
+        }
+        (PlantKind::SixDof, None) => AnyPlant::SixDof(SixDof::new(vehicle.model.clone())),
+        (PlantKind::Diving, d) => {
+            let d = d.unwrap_or_default();
+            AnyPlant::Diving(DivingModel::new(
+                vehicle.model.clone(),
+                DivingOptions {
+                    surge: match d.surge {
+                        Mode::Held => SurgeMode::Held,
+                        Mode::Dynamic => SurgeMode::Dynamic,
+                    },
+                    heave: match d.heave {
+                        Mode::Held => HeaveMode::Held,
+                        Mode::Dynamic => HeaveMode::Dynamic,
+                    },
+                    kinematics: match d.kinematics {
+                        KinematicsKind::Paper => Kinematics::Paper,
+                        KinematicsKind::Full => Kinematics::Full,
+                    },
+                },
+            ))
+        }
+    })
+}
+
+/// The peer's Euler stepping exists only where the peer has it.
+fn check_peer_euler(
+    src: &TomlSource,
+    file: &ScenarioFile,
+    settings: &RunSettings,
+    vehicle: &Vehicle,
+    plant: &AnyPlant,
+) -> Result<()> {
+    if settings.stepping == Stepping::PeerEuler {
+        let fossen = matches!(vehicle.model, crate::vehicle::VehicleModel::Fossen(_));
+        if !fossen || !matches!(plant, AnyPlant::SixDof(_)) || settings.control_every != 1 {
+            return Err(src.invalid(
+                "timing.integrator",
+                "\"peer-euler\"",
+                "needs the fossen vehicle, plant = \"six-dof\" and ts = h",
+            ));
+        }
+        if file.environment.current_ned[2] != 0.0 {
+            return Err(src.invalid(
+                "environment.current_ned.2",
+                file.environment.current_ned[2],
+                "must be 0 with integrator = \"peer-euler\" (the peer has no vertical current)",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The `[controller]` section's controller, designed where it needs the vehicle.
+fn controller_of(
+    src: &TomlSource,
+    dir: &Path,
+    file: &ScenarioFile,
+    vehicle_src: Option<&TomlSource>,
+    vehicle: &Vehicle,
+    settings: &RunSettings,
+) -> Result<AnyController> {
+    // `lqr` is designed on the vehicle as named, not as a sweep perturbed it (a design
+    // knows the nominal model only), and without the scenario's ballast error.
+    let nominal = match (&file.controller.law, vehicle_src) {
+        (ControllerSection::Lqr { .. }, Some(_)) => {
+            Some(self::vehicle(src, dir, file, None)?.0.model)
+        }
+        _ => None,
+    };
+    let context = ControllerContext {
+        vehicle: nominal.as_ref().unwrap_or(&vehicle.model),
+        buoyancy_delta: -file.vehicle.buoyancy_error_n,
+        ts: settings.ts,
+    };
+    build_controller_for(src, &file.controller.law, &context)
+}
+
+/// The sections checked as a whole (no values kept from them here).
+fn validate_sections(src: &TomlSource, file: &ScenarioFile) -> Result<()> {
+    validate_sensors(src, &file.sensors)?;
+    validate_faults(src, file)?;
+    file.guard
+        .validate()
+        .map_err(|e| src.param_error("guard", &e))?;
+    src.positive(
+        "metrics.tolerated_depth_error",
+        file.metrics.tolerated_depth_error,
+    )?;
+    validate_fallbacks(src, &file.fallbacks)?;
+    Ok(())
+}
+
+/// SHA-256 of the scenario's text and its vehicle's, as hex.
+fn source_hash(src: &TomlSource, vehicle_text: &str) -> String {
+    let mut hasher = Sha256::new();
+    hasher.update(src.text.as_bytes());
+    hasher.update([0u8]);
+    hasher.update(vehicle_text.as_bytes());
+    hasher
+        .finalize()
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
