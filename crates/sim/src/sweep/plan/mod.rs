@@ -118,22 +118,7 @@ impl Plan {
         crate::scenario::check_name(&src, &f.name)?;
         let (base_src, base_dir) = base_source(&src, dir, &f.base)?;
         let base = Scenario::from_source(&base_src, &base_dir)?;
-        let (vehicle_src, vehicle_is_file) =
-            match (&base.file.vehicle.builtin, &base.file.vehicle.file) {
-                (_, Some(p)) => (TomlSource::read(&base_dir.join(p))?, true),
-                (Some(n), None) => {
-                    let text = BUILTIN_VEHICLES
-                        .iter()
-                        .find(|(b, _)| b == n)
-                        .map(|b| b.1)
-                        .unwrap_or_default();
-                    (
-                        TomlSource::new(format!("<built-in vehicle {n}>"), text),
-                        false,
-                    )
-                }
-                (None, None) => unreachable!("validated by Scenario::from_source"),
-            };
+        let (vehicle_src, vehicle_is_file) = vehicle_source(&base, &base_dir)?;
         let vfile = VehicleFile::parse(&vehicle_src)?;
         let materialize = |what: &str, r: std::result::Result<toml::Value, toml::ser::Error>| {
             r.map_err(|e| src.invalid("base", what, &format!("cannot be re-encoded: {e}")))
@@ -158,65 +143,8 @@ impl Plan {
                 "a sweep needs at least one [[grid]] axis or [[dispersion]]",
             ));
         }
-        let mut seen: Vec<&str> = Vec::new();
-        for (k, where_) in axes
-            .iter()
-            .enumerate()
-            .map(|(a, x)| (&x.key.full, format!("grid.{a}.key")))
-            .chain(
-                draws
-                    .iter()
-                    .map(|d| (&d.key.full, format!("dispersion.{}", d.entry))),
-            )
-        {
-            if seen.contains(&k.as_str()) {
-                return Err(src.invalid(
-                    &where_,
-                    format!("{k:?}"),
-                    "is varied twice (each key may appear in one grid axis or dispersion)",
-                ));
-            }
-            seen.push(k);
-        }
-        let runs_per_point = match (f.runs, axes.is_empty()) {
-            (None, false) => 1,
-            (None, true) => {
-                return Err(src.invalid(
-                    "runs",
-                    "(missing)",
-                    "is required for a sweep without a grid (the number of random runs)",
-                ));
-            }
-            (Some(0), _) => return Err(src.invalid("runs", 0, "must be >= 1")),
-            (Some(n), _) if n > MAX_RUNS => {
-                return Err(src.invalid("runs", n, &format!("must be <= {MAX_RUNS}")));
-            }
-            (Some(n), _) if n > 1 && draws.is_empty() => {
-                return Err(src.invalid(
-                    "runs",
-                    n,
-                    "repeats identical runs: runs > 1 needs a [[dispersion]]",
-                ));
-            }
-            (Some(n), _) => n,
-        };
-        let total = axes
-            .iter()
-            .try_fold(runs_per_point, |acc, a| acc.checked_mul(a.len()))
-            .filter(|t| *t <= MAX_RUNS)
-            .ok_or_else(|| {
-                src.invalid(
-                    "runs",
-                    runs_per_point,
-                    &format!(
-                        "times the grid size ({}) exceeds {MAX_RUNS} runs",
-                        axes.iter()
-                            .map(|a| a.len().to_string())
-                            .collect::<Vec<_>>()
-                            .join(" x ")
-                    ),
-                )
-            })?;
+        check_varied_once(&src, &axes, &draws)?;
+        let (runs_per_point, total) = run_counts(&src, f.runs, &axes, &draws)?;
         if !(2..=MAX_ENVELOPE_POINTS).contains(&f.envelope_points) {
             return Err(src.invalid(
                 "envelope_points",
@@ -318,6 +246,101 @@ impl Plan {
         }
         Ok(())
     }
+}
+
+/// The base scenario's vehicle text, and whether it is a file (else a built-in).
+fn vehicle_source(base: &Scenario, base_dir: &Path) -> Result<(TomlSource, bool)> {
+    Ok(
+        match (&base.file.vehicle.builtin, &base.file.vehicle.file) {
+            (_, Some(p)) => (TomlSource::read(&base_dir.join(p))?, true),
+            (Some(n), None) => {
+                let text = BUILTIN_VEHICLES
+                    .iter()
+                    .find(|(b, _)| b == n)
+                    .map(|b| b.1)
+                    .unwrap_or_default();
+                (
+                    TomlSource::new(format!("<built-in vehicle {n}>"), text),
+                    false,
+                )
+            }
+            (None, None) => unreachable!("validated by Scenario::from_source"),
+        },
+    )
+}
+
+/// Each key is varied by one grid axis or dispersion only.
+fn check_varied_once(src: &TomlSource, axes: &[Axis], draws: &[Draw]) -> Result<()> {
+    let mut seen: Vec<&str> = Vec::new();
+    for (k, where_) in axes
+        .iter()
+        .enumerate()
+        .map(|(a, x)| (&x.key.full, format!("grid.{a}.key")))
+        .chain(
+            draws
+                .iter()
+                .map(|d| (&d.key.full, format!("dispersion.{}", d.entry))),
+        )
+    {
+        if seen.contains(&k.as_str()) {
+            return Err(src.invalid(
+                &where_,
+                format!("{k:?}"),
+                "is varied twice (each key may appear in one grid axis or dispersion)",
+            ));
+        }
+        seen.push(k);
+    }
+    Ok(())
+}
+
+/// Runs per grid point and in all, checked against [`MAX_RUNS`].
+fn run_counts(
+    src: &TomlSource,
+    runs: Option<u64>,
+    axes: &[Axis],
+    draws: &[Draw],
+) -> Result<(u64, u64)> {
+    let runs_per_point = match (runs, axes.is_empty()) {
+        (None, false) => 1,
+        (None, true) => {
+            return Err(src.invalid(
+                "runs",
+                "(missing)",
+                "is required for a sweep without a grid (the number of random runs)",
+            ));
+        }
+        (Some(0), _) => return Err(src.invalid("runs", 0, "must be >= 1")),
+        (Some(n), _) if n > MAX_RUNS => {
+            return Err(src.invalid("runs", n, &format!("must be <= {MAX_RUNS}")));
+        }
+        (Some(n), _) if n > 1 && draws.is_empty() => {
+            return Err(src.invalid(
+                "runs",
+                n,
+                "repeats identical runs: runs > 1 needs a [[dispersion]]",
+            ));
+        }
+        (Some(n), _) => n,
+    };
+    let total = axes
+        .iter()
+        .try_fold(runs_per_point, |acc, a| acc.checked_mul(a.len()))
+        .filter(|t| *t <= MAX_RUNS)
+        .ok_or_else(|| {
+            src.invalid(
+                "runs",
+                runs_per_point,
+                &format!(
+                    "times the grid size ({}) exceeds {MAX_RUNS} runs",
+                    axes.iter()
+                        .map(|a| a.len().to_string())
+                        .collect::<Vec<_>>()
+                        .join(" x ")
+                ),
+            )
+        })?;
+    Ok((runs_per_point, total))
 }
 
 #[cfg(test)]
