@@ -243,42 +243,13 @@ impl Controller for NnBackstepping {
         let g = self.gains;
         let opt = self.options;
         let st = &self.state;
-        let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
-        let (u, q) = (m.nu[0], m.nu[4]);
+        let (roll, theta) = (m.eta[3], m.eta[4]);
+        let u = m.nu[0];
         let nu: [f64; 6] = core::array::from_fn(|i| m.nu[i]);
         let nu_dot = self.nu_dot(m.t, &nu, dt);
 
         // Steps 1 and 2: errors, α₁, α₂ and the ĉ_z, ĉ_z2 rates.
-        let inputs = StabilizerInputs {
-            z,
-            theta,
-            q,
-            z_d: r.z_d[0],
-            z_d1: r.z_d[1],
-            z_d2: r.z_d[2],
-            c_hat_z: st.c_hat_z,
-            c_hat_z2: st.c_hat_z2,
-            u,
-        };
-        let s = eq::stabilizers(&inputs, &self.params, opt.mode, opt.bounding);
-        let parts =
-            partials::stabilizer_partials(&inputs, &s, &self.params, opt.mode, opt.bounding);
-        let b3 = partials::b3(
-            &parts.alpha2,
-            &B3Rates {
-                theta,
-                q,
-                z_d1: r.z_d[1],
-                z_d2: r.z_d[2],
-                z_d3: r.z_d[3],
-                c_hat_z_dot: s.c_hat_z_dot,
-                c_hat_z2_dot: s.c_hat_z2_dot,
-            },
-            g.u0,
-            opt.mode,
-        );
-        let phi_q = eq::phi_q(parts.alpha2[Var::Z as usize], s.phi_dz, opt.bounding);
-        let x3 = eq::x3(q, s.alpha2);
+        let Steps12 { s, b3, phi_q, x3 } = self.steps_1_2(m, r);
 
         // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer, and one pass
         // over the N weights gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and
@@ -294,18 +265,19 @@ impl Controller for NnBackstepping {
             },
             phi,
         );
-        let (mut w_phi, mut w_sq, mut finite) = (0.0, 0.0, true);
-        for (((next_w, &w), &phi_i), &w0_i) in w_next[..n]
-            .iter_mut()
-            .zip(&w_hat[..n])
-            .zip(&phi[..n])
-            .zip(&self.w0[..n])
-        {
-            w_phi += w * phi_i;
-            w_sq += w * w;
-            *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, &g), dt);
-            finite &= next_w.is_finite();
-        }
+        let WeightPass {
+            w_phi,
+            w_sq,
+            mut finite,
+        } = weight_pass(
+            &mut w_next[..n],
+            &w_hat[..n],
+            &phi[..n],
+            &self.w0[..n],
+            x3,
+            &g,
+            dt,
+        );
         let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
         let tau = eq::tau_q(
             s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
@@ -316,21 +288,7 @@ impl Controller for NnBackstepping {
             None => (delta_s_unsat, false),
         };
 
-        // Adaptation laws (17), (25), (30), one forward-Euler step of length dt.
-        let next = Adaptive {
-            c_hat_z: eq::euler(st.c_hat_z, s.c_hat_z_dot, dt),
-            c_hat_z2: eq::euler(st.c_hat_z2, s.c_hat_z2_dot, dt),
-            c_hat_b: eq::euler(
-                st.c_hat_b,
-                eq::c_hat_b_dot(x3, g.phi_b, st.c_hat_b, &sw, &g),
-                dt,
-            ),
-            c_hat_q: eq::euler(
-                st.c_hat_q,
-                eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, &sw, &g),
-                dt,
-            ),
-        };
+        let next = adapt(st, &s, x3, phi_q, &sw, &g, dt);
         finite &= next.c_hat_z.is_finite()
             && next.c_hat_z2.is_finite()
             && next.c_hat_b.is_finite()
@@ -383,5 +341,112 @@ impl Controller for NnBackstepping {
         self.weights = Weights::new(&self.w0);
         self.memory = NuDotMemory::default();
         self.last = ControlOutput::default();
+    }
+}
+
+/// Steps 1 and 2 of one control period: the stabilizers (errors, α₁, α₂, the ĉ_z and ĉ_z2
+/// rates), and the b₃, φ_q and x₃ step 3 needs.
+struct Steps12 {
+    s: eq::Stabilizers<f64>,
+    b3: f64,
+    phi_q: f64,
+    x3: f64,
+}
+
+impl NnBackstepping {
+    fn steps_1_2(&self, m: &Measurement, r: &Reference) -> Steps12 {
+        let (g, opt, st) = (&self.gains, &self.options, &self.state);
+        let (z, theta) = (m.eta[2], m.eta[4]);
+        let (u, q) = (m.nu[0], m.nu[4]);
+        let inputs = StabilizerInputs {
+            z,
+            theta,
+            q,
+            z_d: r.z_d[0],
+            z_d1: r.z_d[1],
+            z_d2: r.z_d[2],
+            c_hat_z: st.c_hat_z,
+            c_hat_z2: st.c_hat_z2,
+            u,
+        };
+        let s = eq::stabilizers(&inputs, &self.params, opt.mode, opt.bounding);
+        let parts =
+            partials::stabilizer_partials(&inputs, &s, &self.params, opt.mode, opt.bounding);
+        let b3 = partials::b3(
+            &parts.alpha2,
+            &B3Rates {
+                theta,
+                q,
+                z_d1: r.z_d[1],
+                z_d2: r.z_d[2],
+                z_d3: r.z_d[3],
+                c_hat_z_dot: s.c_hat_z_dot,
+                c_hat_z2_dot: s.c_hat_z2_dot,
+            },
+            g.u0,
+            opt.mode,
+        );
+        let phi_q = eq::phi_q(parts.alpha2[Var::Z as usize], s.phi_dz, opt.bounding);
+        let x3 = eq::x3(q, s.alpha2);
+        Steps12 { s, b3, phi_q, x3 }
+    }
+}
+
+/// What one pass over the N weights gives: ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot`
+/// does) and whether every next weight is finite.
+struct WeightPass {
+    w_phi: f64,
+    w_sq: f64,
+    finite: bool,
+}
+
+/// ŴᵀΦ, |Ŵ|² and the law (30) step of Ŵ into `w_next`, in one pass.
+fn weight_pass(
+    w_next: &mut [f64],
+    w_hat: &[f64],
+    phi: &[f64],
+    w0: &[f64],
+    x3: f64,
+    g: &NnBacksteppingGains,
+    dt: f64,
+) -> WeightPass {
+    let (mut w_phi, mut w_sq, mut finite) = (0.0, 0.0, true);
+    for (((next_w, &w), &phi_i), &w0_i) in w_next.iter_mut().zip(w_hat).zip(phi).zip(w0) {
+        w_phi += w * phi_i;
+        w_sq += w * w;
+        *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, g), dt);
+        finite &= next_w.is_finite();
+    }
+    WeightPass {
+        w_phi,
+        w_sq,
+        finite,
+    }
+}
+
+/// Adaptation laws (17), (25), (30): one forward-Euler step of length `dt` of ĉ_z, ĉ_z2, ĉ_b
+/// and ĉ_q.
+fn adapt(
+    st: &Adaptive,
+    s: &eq::Stabilizers<f64>,
+    x3: f64,
+    phi_q: f64,
+    sw: &eq::Step3Switching,
+    g: &NnBacksteppingGains,
+    dt: f64,
+) -> Adaptive {
+    Adaptive {
+        c_hat_z: eq::euler(st.c_hat_z, s.c_hat_z_dot, dt),
+        c_hat_z2: eq::euler(st.c_hat_z2, s.c_hat_z2_dot, dt),
+        c_hat_b: eq::euler(
+            st.c_hat_b,
+            eq::c_hat_b_dot(x3, g.phi_b, st.c_hat_b, sw, g),
+            dt,
+        ),
+        c_hat_q: eq::euler(
+            st.c_hat_q,
+            eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, sw, g),
+            dt,
+        ),
     }
 }
