@@ -199,57 +199,7 @@ fn lqr_controller(
 
 fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> {
     match c {
-        ControllerSection::OpenLoop { schedule } => {
-            if schedule.is_empty()
-                || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
-            {
-                return Err(src.invalid(
-                    "controller.schedule",
-                    schedule.len(),
-                    &format!(
-                        "must hold 1 to {} segments",
-                        auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
-                    ),
-                ));
-            }
-            let mut segs = Vec::with_capacity(schedule.len());
-            for (i, s) in schedule.iter().enumerate() {
-                let k = |n: &str| format!("controller.schedule.{i}.{n}");
-                let t = src.non_negative(&k("t"), s.t)?;
-                if let Some(prev) = segs.last().map(|p: &OpenLoopSegment| p.t_start)
-                    && t <= prev
-                {
-                    return Err(src.invalid(
-                        &k("t"),
-                        t,
-                        &format!("must be > the previous segment's t = {prev}"),
-                    ));
-                }
-                segs.push(OpenLoopSegment {
-                    t_start: t,
-                    command: Actuators {
-                        delta_s: deg2rad(src.in_range(
-                            &k("delta_s_deg"),
-                            s.delta_s_deg,
-                            -90.0,
-                            90.0,
-                        )?),
-                        delta_r: deg2rad(src.in_range(
-                            &k("delta_r_deg"),
-                            s.delta_r_deg,
-                            -90.0,
-                            90.0,
-                        )?),
-                        n: src.in_range(&k("rpm"), s.rpm, -1e5, 1e5)?,
-                    },
-                });
-            }
-            // Checked above, so construction cannot fail.
-            let ol = OpenLoop::new(&segs).ok_or_else(|| {
-                src.invalid("controller.schedule", segs.len(), "is not a valid schedule")
-            })?;
-            Ok(AnyController::OpenLoop(ol))
-        }
+        ControllerSection::OpenLoop { schedule } => open_loop(src, schedule),
         ControllerSection::DepthPid { gains } => DepthPid::new(*gains)
             .map(AnyController::DepthPid)
             .map_err(|e| src.param_error("controller.gains", &e)),
@@ -303,6 +253,47 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
             "is designed from a vehicle: it needs a scenario",
         )),
     }
+}
+
+/// The `open-loop` schedule: 1 to `OPEN_LOOP_MAX_SEGMENTS` segments with increasing start
+/// times, fins within ±90° (the file's degrees, radians inside).
+fn open_loop(src: &TomlSource, schedule: &[SegmentFile]) -> Result<AnyController> {
+    if schedule.is_empty() || schedule.len() > auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS {
+        return Err(src.invalid(
+            "controller.schedule",
+            schedule.len(),
+            &format!(
+                "must hold 1 to {} segments",
+                auvdive_core::controllers::OPEN_LOOP_MAX_SEGMENTS
+            ),
+        ));
+    }
+    let mut segs = Vec::with_capacity(schedule.len());
+    for (i, s) in schedule.iter().enumerate() {
+        let k = |n: &str| format!("controller.schedule.{i}.{n}");
+        let t = src.non_negative(&k("t"), s.t)?;
+        if let Some(prev) = segs.last().map(|p: &OpenLoopSegment| p.t_start)
+            && t <= prev
+        {
+            return Err(src.invalid(
+                &k("t"),
+                t,
+                &format!("must be > the previous segment's t = {prev}"),
+            ));
+        }
+        segs.push(OpenLoopSegment {
+            t_start: t,
+            command: Actuators {
+                delta_s: deg2rad(src.in_range(&k("delta_s_deg"), s.delta_s_deg, -90.0, 90.0)?),
+                delta_r: deg2rad(src.in_range(&k("delta_r_deg"), s.delta_r_deg, -90.0, 90.0)?),
+                n: src.in_range(&k("rpm"), s.rpm, -1e5, 1e5)?,
+            },
+        });
+    }
+    // Checked above, so construction cannot fail.
+    let ol = OpenLoop::new(&segs)
+        .ok_or_else(|| src.invalid("controller.schedule", segs.len(), "is not a valid schedule"))?;
+    Ok(AnyController::OpenLoop(ol))
 }
 
 fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
