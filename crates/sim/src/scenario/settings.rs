@@ -2,6 +2,7 @@
 //! limits, and the bounds every run must keep.
 
 use super::*;
+use crate::scenario::file::TimingSection;
 
 /// Largest recorded time series a run may hold in memory \[bytes\] (about 2 GB: 5 million rows
 /// of the paper run's 50 columns).
@@ -65,6 +66,53 @@ pub struct RunSettings {
 
 pub(super) fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings> {
     let t = &f.timing;
+    let Timing {
+        t_final,
+        h,
+        ts,
+        steps,
+        control_every,
+    } = timing(src, t)?;
+    if f.output.every == 0 {
+        return Err(src.invalid("output.every", 0, "must be >= 1"));
+    }
+    let envelope = envelope(src, f)?;
+    let transient = src.non_negative("metrics.transient", f.metrics.transient)?;
+    if transient >= t_final {
+        return Err(src.invalid(
+            "metrics.transient",
+            transient,
+            &format!("must be < timing.t_final = {t_final}"),
+        ));
+    }
+    Ok(RunSettings {
+        t_final,
+        h,
+        ts,
+        control_every,
+        steps,
+        stepping: match t.integrator {
+            IntegratorKind::Rk4 => Stepping::Integrate(Integrator::Rk4),
+            IntegratorKind::Euler => Stepping::Integrate(Integrator::Euler),
+            IntegratorKind::PeerEuler => Stepping::PeerEuler,
+        },
+        record_every: f.output.every,
+        envelope,
+        transient,
+    })
+}
+
+/// The checked `[timing]` section.
+struct Timing {
+    t_final: f64,
+    h: f64,
+    ts: f64,
+    steps: u64,
+    control_every: u64,
+}
+
+/// `[timing]`: t_final, h, ts, each checked, with the number of steps and ts/h.
+fn timing(src: &TomlSource, t: &TimingSection) -> Result<Timing> {
     let t_final = src.positive("timing.t_final", t.t_final)?;
     let h = src.positive("timing.h", t.h)?;
     if h > MAX_H {
@@ -114,9 +162,17 @@ pub(super) fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings
             &format!("must be a whole multiple (>= 1) of h = {h}"),
         ));
     }
-    if f.output.every == 0 {
-        return Err(src.invalid("output.every", 0, "must be >= 1"));
-    }
+    Ok(Timing {
+        t_final,
+        h,
+        ts,
+        steps: steps_f as u64,
+        control_every: ratio_f as u64,
+    })
+}
+
+/// `[envelope]`: the bounds a run must stay within, checked (radians inside).
+fn envelope(src: &TomlSource, f: &ScenarioFile) -> Result<Envelope> {
     let e = &f.envelope;
     let envelope = Envelope {
         max_pitch: deg2rad(src.in_range("envelope.max_pitch_deg", e.max_pitch_deg, 1.0, 89.0)?),
@@ -146,27 +202,5 @@ pub(super) fn settings(src: &TomlSource, f: &ScenarioFile) -> Result<RunSettings
         };
         return Err(src.invalid(key, value, &message));
     }
-    let transient = src.non_negative("metrics.transient", f.metrics.transient)?;
-    if transient >= t_final {
-        return Err(src.invalid(
-            "metrics.transient",
-            transient,
-            &format!("must be < timing.t_final = {t_final}"),
-        ));
-    }
-    Ok(RunSettings {
-        t_final,
-        h,
-        ts,
-        control_every: ratio_f as u64,
-        steps: steps_f as u64,
-        stepping: match t.integrator {
-            IntegratorKind::Rk4 => Stepping::Integrate(Integrator::Rk4),
-            IntegratorKind::Euler => Stepping::Integrate(Integrator::Euler),
-            IntegratorKind::PeerEuler => Stepping::PeerEuler,
-        },
-        record_every: f.output.every,
-        envelope,
-        transient,
-    })
+    Ok(envelope)
 }
