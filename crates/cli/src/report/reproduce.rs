@@ -1,8 +1,9 @@
 //! The report of a paper reproduction (`auvdive reproduce`): the paper's Figures 3–6 from
 //! `figures.csv`, the Lyapunov function, the summary of the paper run, and the 6-DOF runs.
 
-use super::{chart, deg, read_columns, read_json, read_timeseries, series, value_text};
-use auvdive_plot::html::{HtmlReport, HtmlTable};
+use super::{Columns, chart, deg, read_columns, read_json, read_timeseries, series, value_text};
+use auvdive_plot::html::{HtmlChart, HtmlReport, HtmlTable};
+use auvdive_plot::trajectory3d::HtmlTrajectory;
 use auvdive_sim::error::Error;
 use std::path::Path;
 
@@ -14,6 +15,26 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let fig = read_columns(&dir.join(FIGURES_CSV), "`auvdive reproduce`", true)?;
     let ts = read_timeseries(&dir.join("timeseries.csv"))?;
     let summary = read_json(&dir.join("summary.json"))?;
+    let charts = paper_charts(&fig, &ts);
+    let table = summary_table(&summary);
+    let (trajectory, tables) = six_dof_runs(dir)?;
+    Ok(HtmlReport {
+        trajectory,
+        title: "auvdive reproduce: Li, Lee & Jun (2004), sec. 4.2".into(),
+        subtitle: "The paper's scenario (eqs. 40–43) on REMUS 100 (the paper's ASUM \
+                   coefficients are not published; docs/paper-reproduction.md). Figures 3–6 \
+                   from figures.csv, every 10th control step."
+            .into(),
+        table,
+        tables,
+        charts,
+        // The paper's figures are what the page is for.
+        charts_first: true,
+    })
+}
+
+/// Figures 3–6 of the paper (and V₃) from figures.csv and the run's time series.
+fn paper_charts(fig: &Columns, ts: &Columns) -> Vec<HtmlChart> {
     let t = fig.get("t").unwrap_or_default();
     let col = |n: &str| fig.get(n).map(<[f64]>::to_vec).unwrap_or_default();
     let mut charts = vec![
@@ -78,6 +99,11 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             vec![series("V₃", t, v3, false)],
         ));
     }
+    charts
+}
+
+/// The run's key facts from its summary.json.
+fn summary_table(summary: &serde_json::Value) -> Vec<(String, String)> {
     let mut table = Vec::new();
     for (key, label) in [
         ("scenario", "scenario"),
@@ -104,6 +130,12 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             }
         }
     }
+    table
+}
+
+/// The 6-DOF runs beside the paper's (one subdirectory each): the first one's 3-D view, and
+/// a table of them all.
+fn six_dof_runs(dir: &Path) -> Result<(Option<HtmlTrajectory>, Vec<HtmlTable>), Error> {
     let mut six_dof = Vec::new();
     let mut subdirs: Vec<_> = std::fs::read_dir(dir)
         .map_err(|e| Error::io(dir, e))?
@@ -155,17 +187,5 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             rows: six_dof,
         }]
     };
-    Ok(HtmlReport {
-        trajectory,
-        title: "auvdive reproduce: Li, Lee & Jun (2004), sec. 4.2".into(),
-        subtitle: "The paper's scenario (eqs. 40–43) on REMUS 100 (the paper's ASUM \
-                   coefficients are not published; docs/paper-reproduction.md). Figures 3–6 \
-                   from figures.csv, every 10th control step."
-            .into(),
-        table,
-        tables,
-        charts,
-        // The paper's figures are what the page is for.
-        charts_first: true,
-    })
+    Ok((trajectory, tables))
 }
