@@ -9,7 +9,7 @@ use auvdive_core::controllers::nn_backstepping::{Basis, BasisPreset, DerivativeM
 use auvdive_plot::{Series, SeriesStyle};
 use auvdive_sim::controller::AnyController;
 use auvdive_sim::executor::{self, Outcome};
-use auvdive_sim::metrics::MetricsAccumulator;
+use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
 use auvdive_sim::output::{fmt_f64, prepare_dir, write_atomic};
 use auvdive_sim::paper::{Guarantee, PaperObserver, PaperSamples, guarantee};
 use auvdive_sim::recorder::TimeSeries;
@@ -332,55 +332,13 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> Result<i32, a
     );
     md.push_str("Figures: `figure3` (true F and its approximation W_hat^T Phi), `figure4` (x1, x2, x3), `figure5` (delta_s), `figure6` (the weights largest at the end), as PNG and SVG; data in `figures.csv` (every 10th control step) and `timeseries.csv`.\n\n");
     if let Some(g) = &g {
-        let _ = writeln!(
-            md,
-            "## The guarantee (eqs. 31-39), constants estimated after the run\n\n\
-             W by least squares of F on Phi (RMS reconstruction error epsilon = {:.4} N m; the network's own RMS(F - W_hat^T Phi) = {:.4} N m); c_z = {} (Delta_z = phi_Dz exactly when u = u0), c_b = {} (b constant), c_q = {:.4e} (max |eps + Delta_q/b - phi_q/b| / |phi_q| where |phi_q| > 1 % of its max: the paper's phi_q does not bound Delta_q = q cos(10t), so Assumption 3 holds only with a large c_q), b = {:.5} 1/(kg m^2).\n\n\
-             - lambda = {:.4} 1/s (eq. 34), rho = {:.4e} (eq. 35), mu = rho/lambda = {:.4e} (eq. 36); V3 ends at {:.4e} and peaks at {:.4e}.\n\
-             - zeta = {:.4e} (eq. 39): |x1| <= sqrt(zeta/k1) = {:.3} m (eq. 38), against a measured max |x1| after 100 s of {}.\n\n\
-             The bounds are valid but loose: see `guarantee.png`.\n",
-            g.eps_rms,
-            g.approx_rms,
-            g.c_z,
-            g.c_b,
-            g.c_q,
-            g.b,
-            g.lambda,
-            g.rho,
-            g.mu,
-            g.v3.last().copied().unwrap_or(f64::NAN),
-            g.v3.iter().fold(0.0f64, |a, b| a.max(*b)),
-            g.zeta,
-            g.x1_bound,
-            metrics
-                .max_depth_error
-                .map_or("n/a".into(), |v| format!("{v:.4} m")),
-        );
+        md.push_str(&guarantee_md(g, &metrics));
     }
     md.push_str(
         "## The same controller on the full 6-DOF REMUS (true kinematics, 20 deg fins)\n\n",
     );
     for s6 in &scenarios[1..] {
-        let sub = dir.join(s6.name());
-        let sub_lock = prepare_dir(&sub, RESULT_FILES, true)?;
-        let (series, m, rep, wall) = simulate(s6);
-        write_results(&sub, s6, &series, m, &rep, wall).and_then(|()| sub_lock.finish())?;
-        let why = match &rep.outcome {
-            Outcome::Completed => "it tracks".to_owned(),
-            _ => format!(
-                "the fins saturate ({:.0} % of the time at the limit), the adaptation winds up and the vehicle leaves its envelope",
-                100.0 * m.saturation_fraction
-            ),
-        };
-        let _ = writeln!(
-            md,
-            "- `{}` ({}): **{}** — {}. {}",
-            s6.name(),
-            s6.file.description,
-            rep.outcome.describe(),
-            why,
-            metrics_line(&m)
-        );
+        md.push_str(&six_dof_run(&dir, s6)?);
     }
     eprintln!("comparing basis presets and derivative modes (6 runs) ...");
     let table = presets_table(paper);
@@ -397,4 +355,57 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> Result<i32, a
         Outcome::Completed => 0,
         _ => 3,
     })
+}
+
+/// The guarantee section of report.md (eqs. 31–39), its constants estimated after the run.
+fn guarantee_md(g: &Guarantee, metrics: &Metrics) -> String {
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "## The guarantee (eqs. 31-39), constants estimated after the run\n\n\
+         W by least squares of F on Phi (RMS reconstruction error epsilon = {:.4} N m; the network's own RMS(F - W_hat^T Phi) = {:.4} N m); c_z = {} (Delta_z = phi_Dz exactly when u = u0), c_b = {} (b constant), c_q = {:.4e} (max |eps + Delta_q/b - phi_q/b| / |phi_q| where |phi_q| > 1 % of its max: the paper's phi_q does not bound Delta_q = q cos(10t), so Assumption 3 holds only with a large c_q), b = {:.5} 1/(kg m^2).\n\n\
+         - lambda = {:.4} 1/s (eq. 34), rho = {:.4e} (eq. 35), mu = rho/lambda = {:.4e} (eq. 36); V3 ends at {:.4e} and peaks at {:.4e}.\n\
+         - zeta = {:.4e} (eq. 39): |x1| <= sqrt(zeta/k1) = {:.3} m (eq. 38), against a measured max |x1| after 100 s of {}.\n\n\
+         The bounds are valid but loose: see `guarantee.png`.\n",
+        g.eps_rms,
+        g.approx_rms,
+        g.c_z,
+        g.c_b,
+        g.c_q,
+        g.b,
+        g.lambda,
+        g.rho,
+        g.mu,
+        g.v3.last().copied().unwrap_or(f64::NAN),
+        g.v3.iter().fold(0.0f64, |a, b| a.max(*b)),
+        g.zeta,
+        g.x1_bound,
+        metrics
+            .max_depth_error
+            .map_or("n/a".into(), |v| format!("{v:.4} m")),
+    );
+    md
+}
+
+/// One 6-DOF run of the paper's controller, written to its subdirectory, as a report.md line.
+fn six_dof_run(dir: &Path, s6: &Scenario) -> Result<String, auvdive_sim::Error> {
+    let sub = dir.join(s6.name());
+    let sub_lock = prepare_dir(&sub, RESULT_FILES, true)?;
+    let (series, m, rep, wall) = simulate(s6);
+    write_results(&sub, s6, &series, m, &rep, wall).and_then(|()| sub_lock.finish())?;
+    let why = match &rep.outcome {
+        Outcome::Completed => "it tracks".to_owned(),
+        _ => format!(
+            "the fins saturate ({:.0} % of the time at the limit), the adaptation winds up and the vehicle leaves its envelope",
+            100.0 * m.saturation_fraction
+        ),
+    };
+    Ok(format!(
+        "- `{}` ({}): **{}** — {}. {}\n",
+        s6.name(),
+        s6.file.description,
+        rep.outcome.describe(),
+        why,
+        metrics_line(&m)
+    ))
 }
