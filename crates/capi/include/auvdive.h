@@ -83,9 +83,20 @@
 // Controller kind: the plain backstepping baseline (`backstepping`).
 #define AUVDIVE_KIND_BACKSTEPPING 7
 
-// Controller kind: the scheduled LQR baseline (`lqr`). Not created through this ABI version:
-// its gains are designed from a vehicle model by the simulator.
+// Controller kind: the scheduled LQR baseline (`lqr`), its schedule designed from a vehicle
+// model (`auvdive_lqr_gains_from_toml`).
 #define AUVDIVE_KIND_LQR 8
+
+// The most design speeds an `AuvdiveLqrGains` schedule holds.
+#define AUVDIVE_LQR_MAX_SPEEDS 16
+
+// Anti-windup `conditional`: integrate only inside the depth-error clamp and not while the fin
+// is saturated in the direction the integral pushes it.
+#define AUVDIVE_ANTI_WINDUP_CONDITIONAL 0
+
+// Anti-windup `back-calculation`: the saturation excess bleeds the integral with time constant
+// `tracking_time`.
+#define AUVDIVE_ANTI_WINDUP_BACK_CALCULATION 1
 
 // Pitch-limit schedule `fin-authority`: from the fin's authority ∝ u_r² (the default).
 #define AUVDIVE_PITCH_LIMIT_FIN_AUTHORITY 0
@@ -611,6 +622,47 @@ typedef struct AuvdiveError {
   char message[AUVDIVE_ERROR_MESSAGE_LEN];
 } AuvdiveError;
 
+// One design speed of an `lqr` schedule (as `auvdive_lqr_gains_from_toml` designs it).
+typedef struct AuvdiveLqrPoint {
+  // Speed through water U [m/s].
+  double speed;
+  // State feedback K on [w − w_ff, q, e_z, θ − θ_ff, ξ] [rad·s/m, rad·s/rad, rad/m, rad/rad,
+  // rad/(m·s)].
+  double k[5];
+  // Level-flight trim θ₀ [rad].
+  double theta_trim;
+  // Level-flight trim w₀ [m/s].
+  double w_trim;
+  // Level-flight trim δs₀ [rad].
+  double delta_s_trim;
+  // ∂θ/∂W of the trim family [rad·s/m].
+  double theta_per_dive_rate;
+  // ∂w/∂W of the trim family [1].
+  double w_per_dive_rate;
+  // ∂δs/∂W of the trim family [rad·s/m].
+  double delta_s_per_dive_rate;
+  // Clamp e_max on the depth error fed back [m].
+  double depth_error_max;
+} AuvdiveLqrPoint;
+
+// Gains of the `lqr` baseline: the design points (sorted by strictly increasing speed; the
+// first `len` are used) and the limits. Fill with `auvdive_lqr_gains_from_toml` on a host, or
+// from numbers it printed. Every field is validated at create.
+typedef struct AuvdiveLqrGains {
+  // The design points.
+  struct AuvdiveLqrPoint schedule[AUVDIVE_LQR_MAX_SPEEDS];
+  // Number of design points (1 to 16).
+  uint32_t len;
+  // Stern-plane limit [rad].
+  double fin_limit;
+  // |ξ| limit [m·s].
+  double integral_limit;
+  // `AUVDIVE_ANTI_WINDUP_CONDITIONAL` or `AUVDIVE_ANTI_WINDUP_BACK_CALCULATION`.
+  uint32_t anti_windup;
+  // With back-calculation: the tracking time constant T_t > 0 [s]; else ignored.
+  double tracking_time;
+} AuvdiveLqrGains;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -778,11 +830,21 @@ int32_t auvdive_backstepping_create(const struct AuvdiveBacksteppingGains *gains
                                     struct AuvdiveController **out,
                                     struct AuvdiveError *error);
 
+// Create the `lqr` baseline from a designed schedule. Results as
+// `auvdive_nn_backstepping_create`.
+//
+// # Safety
+// Each pointer is null or valid for its type.
+int32_t auvdive_lqr_create(const struct AuvdiveLqrGains *gains,
+                           struct AuvdiveController **out,
+                           struct AuvdiveError *error);
+
 // Create a controller from NUL-terminated UTF-8 TOML text holding a `[controller]` table in
 // the scenario files' schema (`kind = "nn-backstepping"`, `gains = {..}`, `mode`, `bounding`,
 // `basis`; `depth-pid`; `pvs-autopilot`; `nn-backstepping-robust`; `sliding-mode`;
-// `backstepping`; `open-loop` with `schedule`). Other top-level tables
-// are ignored, so a whole scenario file may be passed. Results as
+// `backstepping`; `open-loop` with `schedule`; `lqr`, which is designed from a vehicle, so for
+// it the text is a whole scenario file). Other top-level tables are ignored, so a whole
+// scenario file may be passed. Results as
 // `auvdive_nn_backstepping_create`; parse errors give `AUVDIVE_ERR_PARSE` with the line and
 // column in `error->message`. Allocates (host use; needs the `std` feature).
 //
@@ -791,6 +853,18 @@ int32_t auvdive_backstepping_create(const struct AuvdiveBacksteppingGains *gains
 int32_t auvdive_create_from_toml(const char *toml,
                                  struct AuvdiveController **out,
                                  struct AuvdiveError *error);
+
+// Design the `lqr` schedule of a whole scenario (NUL-terminated UTF-8 TOML, `[controller]
+// kind = "lqr"`, its vehicle and timing) into `*out`, for `auvdive_lqr_create` on a target
+// without std: design on the host, ship the numbers. Returns `AUVDIVE_OK` or an
+// `AUVDIVE_ERR_*` code with `*error` (if not NULL) filled; `*out` is written only on success.
+// Allocates (host use; needs the `std` feature).
+//
+// # Safety
+// `toml` is null or a NUL-terminated string; `out` and `error` are null or writable.
+int32_t auvdive_lqr_gains_from_toml(const char *toml,
+                                    struct AuvdiveLqrGains *out,
+                                    struct AuvdiveError *error);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -1,17 +1,18 @@
-//! Default gains and create functions: every controller kind except `open-loop` (a schedule, from
-//! TOML) and `lqr` (designed from a vehicle model, see `docs/c-abi.md`) can be made from plain
-//! structs, without TOML, std or any allocation but the handle's.
+//! Default gains and create functions: every controller kind but `open-loop` (a schedule, from
+//! TOML) can be made from plain structs, without TOML, std or any allocation but the handle's.
+//! `lqr` has no defaults: its schedule is designed from a vehicle model on a host
+//! (`auvdive_lqr_gains_from_toml`).
 
 use crate::{
     AUVDIVE_OK, AnyController, AuvdiveBacksteppingGains, AuvdiveController, AuvdiveDepthPidGains,
-    AuvdiveError, AuvdiveNnBacksteppingGains, AuvdiveNnBacksteppingOptions,
+    AuvdiveError, AuvdiveLqrGains, AuvdiveNnBacksteppingGains, AuvdiveNnBacksteppingOptions,
     AuvdiveNnBacksteppingRobustGains, AuvdiveNnBacksteppingRobustOptions, AuvdivePvsAutopilotGains,
     AuvdiveSlidingModeGains, fail, from_mut_ptr, from_ptr, install, param_error, pointer_error,
 };
 use auvdive_core::controllers::{
-    Backstepping, BacksteppingGains, DepthPid, DepthPidGains, NnBackstepping, NnBacksteppingGains,
-    NnBacksteppingRobust, NnBacksteppingRobustGains, PvsAutopilot, PvsAutopilotGains, SlidingMode,
-    SlidingModeGains,
+    Backstepping, BacksteppingGains, DepthPid, DepthPidGains, Lqr, NnBackstepping,
+    NnBacksteppingGains, NnBacksteppingRobust, NnBacksteppingRobustGains, PvsAutopilot,
+    PvsAutopilotGains, SlidingMode, SlidingModeGains,
 };
 use auvdive_core::vehicles::ParamError;
 
@@ -291,6 +292,25 @@ pub unsafe extern "C" fn auvdive_backstepping_create(
     unsafe {
         create(gains, out, error, |g| {
             Backstepping::new(g.to_core()?).map(AnyController::Backstepping)
+        })
+    }
+}
+
+/// Create the `lqr` baseline from a designed schedule. Results as
+/// `auvdive_nn_backstepping_create`.
+///
+/// # Safety
+/// Each pointer is null or valid for its type.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn auvdive_lqr_create(
+    gains: *const AuvdiveLqrGains,
+    out: *mut *mut AuvdiveController,
+    error: *mut AuvdiveError,
+) -> i32 {
+    // SAFETY: the caller's contract.
+    unsafe {
+        create(gains, out, error, |g| {
+            Lqr::new(g.to_core()?).map(AnyController::Lqr)
         })
     }
 }

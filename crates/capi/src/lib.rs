@@ -7,8 +7,9 @@
 //!
 //! - Create a controller from a `#[repr(C)]` gains struct (`auvdive_nn_backstepping_create`,
 //!   `auvdive_nn_backstepping_robust_create`, `auvdive_sliding_mode_create`,
-//!   `auvdive_backstepping_create`, `auvdive_depth_pid_create`, `auvdive_pvs_autopilot_create`;
-//!   each struct has its `*_default`) or, with the `std` feature (default), from TOML text in the scenario files' `[controller]` schema
+//!   `auvdive_backstepping_create`, `auvdive_depth_pid_create`, `auvdive_pvs_autopilot_create`,
+//!   `auvdive_lqr_create`; each struct but the LQR schedule has its `*_default`, the schedule is
+//!   designed on a host by `auvdive_lqr_gains_from_toml`) or, with the `std` feature (default), from TOML text in the scenario files' `[controller]` schema
 //!   (`auvdive_create_from_toml`). Every value is validated; a failure returns an
 //!   `AUVDIVE_ERR_*` code and fills an optional [`AuvdiveError`]. Create allocates the
 //!   controller once.
@@ -39,6 +40,7 @@ extern crate alloc;
 mod create;
 mod gains;
 mod gains_baselines;
+mod gains_lqr;
 mod gains_robust;
 mod mirror;
 mod types;
@@ -48,9 +50,10 @@ mod from_toml;
 
 pub use create::*;
 #[cfg(feature = "std")]
-pub use from_toml::auvdive_create_from_toml;
+pub use from_toml::{auvdive_create_from_toml, auvdive_lqr_gains_from_toml};
 pub use gains::*;
 pub use gains_baselines::*;
+pub use gains_lqr::*;
 pub use gains_robust::*;
 pub use types::*;
 
@@ -108,8 +111,8 @@ pub const AUVDIVE_KIND_NN_BACKSTEPPING_ROBUST: u32 = 5;
 pub const AUVDIVE_KIND_SLIDING_MODE: u32 = 6;
 /// Controller kind: the plain backstepping baseline (`backstepping`).
 pub const AUVDIVE_KIND_BACKSTEPPING: u32 = 7;
-/// Controller kind: the scheduled LQR baseline (`lqr`). Not created through this ABI version:
-/// its gains are designed from a vehicle model by the simulator.
+/// Controller kind: the scheduled LQR baseline (`lqr`), its schedule designed from a vehicle
+/// model (`auvdive_lqr_gains_from_toml`).
 pub const AUVDIVE_KIND_LQR: u32 = 8;
 
 // The codes above are the registry's (core `controllers::registry`), and the diagnostics

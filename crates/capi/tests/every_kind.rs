@@ -15,7 +15,7 @@ use auvdive_core::controllers::{
     BacksteppingGains, NnBacksteppingRobustGains, NnBacksteppingRobustOptions, SlidingModeGains,
 };
 use common::{destroy, from_toml, step};
-use std::ffi::CStr;
+use std::ffi::{CStr, CString};
 use std::ptr::null;
 
 /// `Ok(handle)` or the create call's error (with `*out` checked NULL).
@@ -172,4 +172,42 @@ fn c_only_encodings_refuse_other_bits() {
     );
     let e = made(|out, err| unsafe { auvdive_sliding_mode_create(null(), out, err) });
     assert_eq!(e.unwrap_err().code, AUVDIVE_ERR_NULL);
+}
+
+/// A whole scenario: `lqr` is designed from its vehicle at the controller period.
+const LQR_SCENARIO: &str = "name = \"lqr-c\"\n[vehicle]\nbuiltin = \"remus100\"\n\
+plant = \"six-dof\"\n[controller]\nkind = \"lqr\"\n[reference]\n\
+depth = { kind = \"constant\", z = 10.0 }\n[timing]\nt_final = 10.0\nh = 0.01\n";
+
+fn lqr_design(text: &str) -> Result<AuvdiveLqrGains, AuvdiveError> {
+    let text = CString::new(text).unwrap();
+    let mut g = std::mem::MaybeUninit::<AuvdiveLqrGains>::uninit();
+    let mut err = AuvdiveError::default();
+    let rc = unsafe { auvdive_lqr_gains_from_toml(text.as_ptr(), g.as_mut_ptr(), &mut err) };
+    if rc == AUVDIVE_OK {
+        Ok(unsafe { g.assume_init() })
+    } else {
+        assert_eq!(err.code, rc);
+        Err(err)
+    }
+}
+
+#[test]
+fn lqr_designed_on_a_host_flies_from_plain_structs() {
+    let g = lqr_design(LQR_SCENARIO).unwrap();
+    assert!(g.len >= 2, "a schedule of {} speeds", g.len);
+    let plain = made(|out, err| unsafe { auvdive_lqr_create(&g, out, err) }).unwrap();
+    assert_eq!(unsafe { auvdive_kind(plain) }, AUVDIVE_KIND_LQR as i32);
+    assert_same_steps(plain, from_toml(LQR_SCENARIO).unwrap());
+
+    let mut bad = g;
+    bad.anti_windup = 2;
+    let e = made(|out, err| unsafe { auvdive_lqr_create(&bad, out, err) }).unwrap_err();
+    assert_eq!(field(&e), "anti_windup");
+    let mut bad = g;
+    bad.len = 0;
+    let e = made(|out, err| unsafe { auvdive_lqr_create(&bad, out, err) }).unwrap_err();
+    assert_eq!(field(&e), "schedule");
+    let e = lqr_design("[controller]\nkind = \"depth-pid\"\n").unwrap_err();
+    assert_eq!(e.code, AUVDIVE_ERR_PARSE);
 }
