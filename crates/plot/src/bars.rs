@@ -94,6 +94,33 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
         .axis_style(BLACK.stroke_width(1))
         .draw()
         .map_err(backend)?;
+    draw_bars(&mut chart, b, (y0, y1))?;
+    draw_categories(root, plot_area, &chart, b, y0, (&tick_font, text_h), &sz)?;
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    draw_placed(
+        &framed.place,
+        &framed.right,
+        &framed.below,
+        &entries[0],
+        (px.start, py.start),
+        &sz,
+    )
+}
+
+type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// Each series' bars side by side in their category's slot, from 0 (clamped to the range), and
+/// the zero line when the range spans it.
+fn draw_bars<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    b: &Bars,
+    (y0, y1): (f64, f64),
+) -> Result<(), PlotError> {
+    let n = b.categories.len();
     let m = b.series.len() as f64;
     for (k, (_, values)) in b.series.iter().enumerate() {
         let color = palette(k);
@@ -120,19 +147,32 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
             )))
             .map_err(backend)?;
     }
-    // Category names under their groups; staggered when one row would not hold them.
+    Ok(())
+}
+
+/// Category names under their groups; staggered when one row would not hold them.
+fn draw_categories<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    plot_area: &DrawingArea<DB, Shift>,
+    chart: &Chart<'_, DB>,
+    b: &Bars,
+    y0: f64,
+    (tick_font, text_h): (&TextStyle<'static>, u32),
+    sz: &Sizes,
+) -> Result<(), PlotError> {
+    let n = b.categories.len();
     let slot = chart.plotting_area().dim_in_pixel().0 as f64 / n as f64;
     let widest = b
         .categories
         .iter()
-        .map(|c| root.estimate_text_size(c, &tick_font).map(|s| s.0))
+        .map(|c| root.estimate_text_size(c, tick_font).map(|s| s.0))
         .collect::<Result<Vec<_>, _>>()
         .map_err(backend)?
         .into_iter()
         .max()
         .unwrap_or(0);
     let staggered = widest as f64 > 0.95 * slot;
-    let font = tick_font.pos(Pos::new(HPos::Center, VPos::Top));
+    let font = tick_font.clone().pos(Pos::new(HPos::Center, VPos::Top));
     for (i, c) in b.categories.iter().enumerate() {
         let (x, y) = chart.backend_coord(&(i as f64 + 0.5, y0));
         let row = if staggered && i % 2 == 1 { text_h } else { 0 };
@@ -147,15 +187,7 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
             ))
             .map_err(backend)?;
     }
-    let (px, py) = chart.plotting_area().get_pixel_range();
-    draw_placed(
-        &framed.place,
-        &framed.right,
-        &framed.below,
-        &entries[0],
-        (px.start, py.start),
-        &sz,
-    )
+    Ok(())
 }
 
 #[cfg(test)]

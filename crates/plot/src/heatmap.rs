@@ -69,10 +69,8 @@ fn axis_tick(v: f64, (lo, hi): (f64, f64), c: &[f64], ticks: &[String]) -> Strin
         .unwrap_or_default()
 }
 
-pub fn draw<DB: DrawingBackend>(
-    hm: &HeatMap,
-    root: &DrawingArea<DB, Shift>,
-) -> Result<(), PlotError> {
+/// The heat map's shape: ticks and values against the axes.
+fn validate(hm: &HeatMap) -> Result<(), PlotError> {
     check_axis("x", &hm.x)?;
     check_axis("y", &hm.y)?;
     for (name, ticks, c) in [("x", &hm.x_ticks, &hm.x), ("y", &hm.y_ticks, &hm.y)] {
@@ -92,6 +90,31 @@ pub fn draw<DB: DrawingBackend>(
             right: cells,
         });
     }
+    Ok(())
+}
+
+/// A range lo..hi.
+type Span = (f64, f64);
+
+/// The x and y ranges the cells cover, checked drawable.
+fn spans(ex: &[f64], ey: &[f64]) -> Result<(Span, Span), PlotError> {
+    let (x0, x1) = (ex[0], ex[ex.len() - 1]);
+    let (y0, y1) = (ey[0], ey[ey.len() - 1]);
+    for (name, a, b) in [("x", x0, x1), ("y", y0, y1)] {
+        if !(b - a >= MIN_SPAN && a.abs().max(b.abs()) <= MAX_AXIS) {
+            return Err(PlotError::InvalidInput(format!(
+                "heat map: {name} cells span {a}..{b}, outside ±1e300 or too narrow"
+            )));
+        }
+    }
+    Ok(((x0, x1), (y0, y1)))
+}
+
+pub fn draw<DB: DrawingBackend>(
+    hm: &HeatMap,
+    root: &DrawingArea<DB, Shift>,
+) -> Result<(), PlotError> {
+    validate(hm)?;
     let sz = Sizes::new(hm.width, hm.height);
     let body = titled_body(
         root,
@@ -103,15 +126,7 @@ pub fn draw<DB: DrawingBackend>(
     let bw = body.dim_in_pixel().0;
 
     let (ex, ey) = (edges(&hm.x), edges(&hm.y));
-    let (x0, x1) = (ex[0], ex[ex.len() - 1]);
-    let (y0, y1) = (ey[0], ey[ey.len() - 1]);
-    for (name, a, b) in [("x", x0, x1), ("y", y0, y1)] {
-        if !(b - a >= MIN_SPAN && a.abs().max(b.abs()) <= MAX_AXIS) {
-            return Err(PlotError::InvalidInput(format!(
-                "heat map: {name} cells span {a}..{b}, outside ±1e300 or too narrow"
-            )));
-        }
-    }
+    let ((x0, x1), (y0, y1)) = spans(&ex, &ey)?;
     let (v0, v1) = pad_range(finite_range(hm.values.iter().copied()), 0.0);
     let failed = hm.values.iter().filter(|v| !usable(**v)).count();
 

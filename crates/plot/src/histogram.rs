@@ -99,6 +99,33 @@ fn draw_single<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The legend: count and bins, and what was left out.
+fn legend(
+    h: &Histogram,
+    color: RGBColor,
+    finite: usize,
+    skipped: usize,
+    no_finite: bool,
+) -> Vec<LegendEntry> {
+    let mut entries = vec![LegendEntry {
+        sample: Sample::Box(color),
+        label: format!("n = {finite}, {} bins", h.bins),
+    }];
+    if skipped > 0 {
+        entries.push(LegendEntry {
+            sample: Sample::None,
+            label: format!("{skipped} non-finite skipped"),
+        });
+    }
+    if no_finite {
+        entries.push(LegendEntry {
+            sample: Sample::None,
+            label: "no finite values".into(),
+        });
+    }
+    entries
+}
+
 pub fn draw<DB: DrawingBackend>(
     h: &Histogram,
     root: &DrawingArea<DB, Shift>,
@@ -137,22 +164,7 @@ pub fn draw<DB: DrawingBackend>(
     let (y0, y1) = (0.0, (max_count.max(1) as f64) * 1.08);
 
     let color = palette(0);
-    let mut entries = vec![LegendEntry {
-        sample: Sample::Box(color),
-        label: format!("n = {finite}, {} bins", h.bins),
-    }];
-    if skipped > 0 {
-        entries.push(LegendEntry {
-            sample: Sample::None,
-            label: format!("{skipped} non-finite skipped"),
-        });
-    }
-    if binned.is_none() {
-        entries.push(LegendEntry {
-            sample: Sample::None,
-            label: "no finite values".into(),
-        });
-    }
+    let entries = legend(h, color, finite, skipped, binned.is_none());
     let tick_font = sz.font(TICK_FONT);
     let desc_font = sz.font(DESC_FONT);
     let text_h = text_height(root, &sz)?;
