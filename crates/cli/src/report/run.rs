@@ -1,8 +1,10 @@
 //! The report of a run directory (`auvdive run`): zoomable depth, depth error, pitch, fins,
 //! the controller's errors and adaptation, and the summary.
 
-use super::{chart, deg, depth_chart, metric_rows, read_json, read_timeseries, series, value_text};
-use auvdive_plot::html::{HtmlReport, HtmlSeries};
+use super::{
+    Columns, chart, deg, depth_chart, metric_rows, read_json, read_timeseries, series, value_text,
+};
+use auvdive_plot::html::{HtmlChart, HtmlReport, HtmlSeries};
 use auvdive_plot::trajectory3d::HtmlTrajectory;
 use auvdive_sim::error::Error;
 use std::path::Path;
@@ -97,6 +99,37 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
     let ts = read_timeseries(&dir.join("timeseries.csv"))?;
     let summary = read_json(&dir.join("summary.json"))?;
     let t = ts.get("t").unwrap_or_default();
+    let mut charts = state_charts(&ts, t);
+    charts.extend(other_diagnostics(&ts, t));
+    // A run that stopped early: its end marked on every time series.
+    if let Some(m) = end_marker(&summary) {
+        for c in &mut charts {
+            c.markers = vec![m.clone()];
+        }
+    }
+    let name = summary
+        .get("scenario")
+        .and_then(|v| v.as_str())
+        .map_or_else(|| dir.display().to_string(), str::to_owned);
+    let trajectory = trajectory(&ts, t);
+    Ok(HtmlReport {
+        trajectory,
+        title: format!("auvdive run: {name}"),
+        subtitle: summary
+            .get("outcome_description")
+            .and_then(|v| v.as_str())
+            .map(|o| format!("Outcome: {o}. {} recorded rows.", t.len()))
+            .unwrap_or_default(),
+        table: table(&summary),
+        tables: Vec::new(),
+        charts,
+        charts_first: false,
+    })
+}
+
+/// Depth, depth error, pitch, fins, the backstepping errors and the adaptation, where the run
+/// recorded them.
+fn state_charts(ts: &Columns, t: &[f64]) -> Vec<HtmlChart> {
     let col = |n: &str| ts.get(n).map(<[f64]>::to_vec);
     let mut charts = Vec::new();
     let (z, z_d) = (col("z"), col("z_d"));
@@ -156,7 +189,11 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
             adaptation,
         ));
     }
-    // The remaining diagnostics (after `health`), whatever the controller.
+    charts
+}
+
+/// The diagnostics after `health` that no other chart shows, whatever the controller.
+fn other_diagnostics(ts: &Columns, t: &[f64]) -> Option<HtmlChart> {
     let first_diag = ts.names.iter().position(|n| n == "health").map(|i| i + 1);
     let shown: Vec<&str> = ERRORS
         .iter()
@@ -164,43 +201,18 @@ pub fn build(dir: &Path) -> Result<HtmlReport, Error> {
         .chain(ADAPTATION.iter().copied())
         .chain(["alpha1"])
         .collect();
-    if let Some(k) = first_diag {
-        let rest: Vec<HtmlSeries> = ts.names[k..]
-            .iter()
-            .zip(&ts.values[k..])
-            .filter(|(n, _)| !shown.contains(&n.as_str()))
-            .map(|(n, v)| series(n, t, v.clone(), false))
-            .collect();
-        if !rest.is_empty() {
-            charts.push(chart(
-                "Other controller diagnostics (click the legend to show or hide)",
-                "[SI]",
-                rest,
-            ));
-        }
-    }
-    // A run that stopped early: its end marked on every time series.
-    if let Some(m) = end_marker(&summary) {
-        for c in &mut charts {
-            c.markers = vec![m.clone()];
-        }
-    }
-    let name = summary
-        .get("scenario")
-        .and_then(|v| v.as_str())
-        .map_or_else(|| dir.display().to_string(), str::to_owned);
-    let trajectory = trajectory(&ts, t);
-    Ok(HtmlReport {
-        trajectory,
-        title: format!("auvdive run: {name}"),
-        subtitle: summary
-            .get("outcome_description")
-            .and_then(|v| v.as_str())
-            .map(|o| format!("Outcome: {o}. {} recorded rows.", t.len()))
-            .unwrap_or_default(),
-        table: table(&summary),
-        tables: Vec::new(),
-        charts,
-        charts_first: false,
+    let k = first_diag?;
+    let rest: Vec<HtmlSeries> = ts.names[k..]
+        .iter()
+        .zip(&ts.values[k..])
+        .filter(|(n, _)| !shown.contains(&n.as_str()))
+        .map(|(n, v)| series(n, t, v.clone(), false))
+        .collect();
+    (!rest.is_empty()).then(|| {
+        chart(
+            "Other controller diagnostics (click the legend to show or hide)",
+            "[SI]",
+            rest,
+        )
     })
 }
