@@ -224,7 +224,7 @@ impl<'s> RunState<'s> {
         }
         let health = self.control.health();
         self.controlled |= health == Health::Ok;
-        let row = Row {
+        let mut row = Row {
             step: k,
             t,
             state: x,
@@ -234,6 +234,7 @@ impl<'s> RunState<'s> {
             diagnostics: self.control.diagnostics(),
             controller: self.control.controller(),
             plant: &scenario.plant,
+            values: &[],
         };
         // Every recorded value (thrust, z_d, ... and any column added later) and the unrecorded
         // reference derivatives, before anything is observed.
@@ -247,6 +248,7 @@ impl<'s> RunState<'s> {
             return false;
         }
         self.events.record(t, health);
+        row.values = &self.recorded;
         observer.observe(&row);
         self.t_end = t;
         self.reference = reference;

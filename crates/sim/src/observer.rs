@@ -28,6 +28,10 @@ pub struct Row<'a> {
     pub controller: &'a AnyController,
     /// The plant (for derived outputs such as [`Row::thrust`]).
     pub plant: &'a crate::plant::AnyPlant,
+    /// Every recorded value of this step in `timeseries.csv` column order, as
+    /// [`crate::recorder::TimeSeries::values`] computes them (once per step, for the
+    /// executor's finiteness check; observers copy them instead of computing them again).
+    pub values: &'a [f64],
 }
 
 impl Row<'_> {

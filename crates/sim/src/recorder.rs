@@ -88,8 +88,9 @@ impl TimeSeries {
         }
     }
 
-    /// Append the values of `row` in column order (also the executor's finiteness check of
-    /// every recorded value, so a new column is checked by being recorded).
+    /// Append the values of `row` in column order. The executor computes them once per step,
+    /// checks every one finite (so a new column is checked by being recorded) and hands them
+    /// to the observers as [`Row::values`].
     pub fn values(row: &Row<'_>, out: &mut Vec<f64>) {
         let s = row.state;
         out.push(row.t);
@@ -116,9 +117,9 @@ impl Observer for TimeSeries {
     fn observe(&mut self, row: &Row<'_>) {
         self.pending.clear();
         if row.step.is_multiple_of(self.every) {
-            Self::values(row, &mut self.data);
+            self.data.extend_from_slice(row.values);
         } else {
-            Self::values(row, &mut self.pending);
+            self.pending.extend_from_slice(row.values);
         }
         self.last_step = Some(row.step);
     }
