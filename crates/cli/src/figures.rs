@@ -128,48 +128,74 @@ pub fn write_run_figures(
         }
         panels
     };
-    let t = col(series, "t");
-    let z = col(series, "z");
-    let z_d = col(series, "z_d");
-    let err: Vec<f64> = z.iter().zip(&z_d).map(|(a, b)| a - b).collect();
     let name = scenario.name();
     write_figure(
         dir,
         "depth",
         &format!("{name}: depth"),
-        marked(vec![
-            depth_panel(
-                "Depth (z positive down)",
-                "depth z [m]",
-                vec![
-                    Series::line("z", t.clone(), z),
-                    Series::line("z_d (reference)", t.clone(), z_d).with_style(SeriesStyle::Dashed),
-                ],
-            ),
-            panel(
-                "Depth error",
-                "z − z_d [m]",
-                vec![Series::line("z − z_d", t.clone(), err)],
-            ),
-        ]),
+        marked(depth_panels(series)),
     )?;
     write_figure(
         dir,
         "pitch",
         &format!("{name}: pitch"),
-        marked(vec![
-            panel(
-                "Pitch angle (nose up positive)",
-                "θ [deg]",
-                vec![Series::line("θ", t.clone(), col_deg(series, "theta"))],
-            ),
-            panel(
-                "Pitch rate",
-                "q [deg/s]",
-                vec![Series::line("q", t.clone(), col_deg(series, "q"))],
-            ),
-        ]),
+        marked(pitch_panels(series)),
     )?;
+    write_figure(
+        dir,
+        "fins",
+        &format!("{name}: fins"),
+        marked(fin_panels(scenario, series)),
+    )?;
+    if matches!(scenario.plant, auvdive_sim::plant::AnyPlant::SixDof(_)) {
+        write_horizontal_figures(dir, scenario, series, marked)?;
+    }
+    Ok(())
+}
+
+/// depth.png: the depth against its reference, and the depth error.
+fn depth_panels(series: &TimeSeries) -> Vec<Panel> {
+    let t = col(series, "t");
+    let z = col(series, "z");
+    let z_d = col(series, "z_d");
+    let err: Vec<f64> = z.iter().zip(&z_d).map(|(a, b)| a - b).collect();
+    vec![
+        depth_panel(
+            "Depth (z positive down)",
+            "depth z [m]",
+            vec![
+                Series::line("z", t.clone(), z),
+                Series::line("z_d (reference)", t.clone(), z_d).with_style(SeriesStyle::Dashed),
+            ],
+        ),
+        panel(
+            "Depth error",
+            "z − z_d [m]",
+            vec![Series::line("z − z_d", t.clone(), err)],
+        ),
+    ]
+}
+
+/// pitch.png: the pitch angle and rate.
+fn pitch_panels(series: &TimeSeries) -> Vec<Panel> {
+    let t = col(series, "t");
+    vec![
+        panel(
+            "Pitch angle (nose up positive)",
+            "θ [deg]",
+            vec![Series::line("θ", t.clone(), col_deg(series, "theta"))],
+        ),
+        panel(
+            "Pitch rate",
+            "q [deg/s]",
+            vec![Series::line("q", t.clone(), col_deg(series, "q"))],
+        ),
+    ]
+}
+
+/// fins.png: the stern plane (with its limit) and the rudder, commanded and actual.
+fn fin_panels(scenario: &Scenario, series: &TimeSeries) -> Vec<Panel> {
+    let t = col(series, "t");
     let mut stern = panel(
         "Stern plane (δₛ > 0 pitches nose down)",
         "δₛ [deg]",
@@ -182,27 +208,18 @@ pub fn write_run_figures(
     if let Some(l) = stern_limit_deg(scenario) {
         stern.hlines = fin_limit_lines(l);
     }
-    write_figure(
-        dir,
-        "fins",
-        &format!("{name}: fins"),
-        marked(vec![
-            stern,
-            panel(
-                "Rudder",
-                "δᵣ [deg]",
-                vec![
-                    Series::line("δᵣ command", t.clone(), col_deg(series, "delta_r_cmd"))
-                        .with_style(SeriesStyle::Dashed),
-                    Series::line("δᵣ actual", t.clone(), col_deg(series, "delta_r")),
-                ],
-            ),
-        ]),
-    )?;
-    if matches!(scenario.plant, auvdive_sim::plant::AnyPlant::SixDof(_)) {
-        write_horizontal_figures(dir, scenario, series, marked)?;
-    }
-    Ok(())
+    vec![
+        stern,
+        panel(
+            "Rudder",
+            "δᵣ [deg]",
+            vec![
+                Series::line("δᵣ command", t.clone(), col_deg(series, "delta_r_cmd"))
+                    .with_style(SeriesStyle::Dashed),
+                Series::line("δᵣ actual", t, col_deg(series, "delta_r")),
+            ],
+        ),
+    ]
 }
 
 /// The horizontal-plane figures of a 6-DOF run.
