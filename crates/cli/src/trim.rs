@@ -2,7 +2,7 @@
 //! model about it (docs/trim-linearize.md).
 
 use auvdive_sim::Error;
-use auvdive_sim::analysis::linearize::{self, ModelReport};
+use auvdive_sim::analysis::linearize::{self, LinearModel, ModelReport};
 use auvdive_sim::analysis::trim::{Trim, TrimRequest};
 use auvdive_sim::output::{prepare_dir, write_atomic};
 use auvdive_sim::scenario::Scenario;
@@ -161,9 +161,39 @@ pub fn linearize(
         full: ModelReport::from(&full),
         longitudinal: ModelReport::from(&lon),
     };
-    let mut json = serde_json::to_vec_pretty(&report).unwrap_or_default();
+    let files = linearize_files(&report, &full, &lon);
+    let written = files
+        .into_iter()
+        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
+        .and_then(|()| lock.finish());
+    written?;
+    println!(
+        "trim of {} ({}):\n{}",
+        scenario.name(),
+        scenario.vehicle.name,
+        describe(&t, report.buoyancy_error_n)
+    );
+    println!(
+        "eigenvalues (pitch/heave/depth [w, q, z, theta]): {}",
+        eigenvalues_text(&report.longitudinal)
+    );
+    println!(
+        "eigenvalues (12 states): {}",
+        eigenvalues_text(&report.full)
+    );
+    println!("wrote {}", dir.display());
+    Ok(0)
+}
+
+/// The files of `auvdive linearize`: the report as JSON, A and B of both models as CSV.
+fn linearize_files(
+    report: &Report,
+    full: &LinearModel,
+    lon: &LinearModel,
+) -> [(&'static str, Vec<u8>); 5] {
+    let mut json = serde_json::to_vec_pretty(report).unwrap_or_default();
     json.push(b'\n');
-    let files: [(&str, Vec<u8>); 5] = [
+    [
         ("linearization.json", json),
         (
             "A.csv",
@@ -181,36 +211,20 @@ pub fn linearize(
             "B_longitudinal.csv",
             linearize::matrix_csv(&lon.b, &lon.states, &lon.inputs),
         ),
-    ];
-    let written = files
-        .into_iter()
-        .try_for_each(|(name, bytes)| write_atomic(&dir.join(name), &bytes))
-        .and_then(|()| lock.finish());
-    written?;
-    println!(
-        "trim of {} ({}):\n{}",
-        scenario.name(),
-        scenario.vehicle.name,
-        describe(&t, report.buoyancy_error_n)
-    );
-    let fmt = |m: &ModelReport| {
-        m.eigenvalues
-            .iter()
-            .map(|e| {
-                if e.im == 0.0 {
-                    format!("{:.4}", e.re)
-                } else {
-                    format!("{:.4}{:+.4}i", e.re, e.im)
-                }
-            })
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    println!(
-        "eigenvalues (pitch/heave/depth [w, q, z, theta]): {}",
-        fmt(&report.longitudinal)
-    );
-    println!("eigenvalues (12 states): {}", fmt(&report.full));
-    println!("wrote {}", dir.display());
-    Ok(0)
+    ]
+}
+
+/// Eigenvalues as `re` or `re±imi`, four decimals, comma-separated.
+fn eigenvalues_text(m: &ModelReport) -> String {
+    m.eigenvalues
+        .iter()
+        .map(|e| {
+            if e.im == 0.0 {
+                format!("{:.4}", e.re)
+            } else {
+                format!("{:.4}{:+.4}i", e.re, e.im)
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
