@@ -315,14 +315,7 @@ fn report(agg: &Aggregate, sens: &Sensitivity) {
 pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
     let plan = Plan::load(&a.sweep)?;
     let shard = a.shard.unwrap_or(Shard::ALL);
-    let threads = a
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    if threads == 0 || threads > 1024 {
-        return Err(auvdive_sim::Error::usage(format!(
-            "--threads {threads}: must be in [1, 1024]"
-        )));
-    }
+    let threads = threads(a.threads)?;
     let dir = a.out.unwrap_or_else(|| {
         let d = PathBuf::from("out").join(format!("sweep-{}", plan.name));
         if shard.count > 1 {
@@ -348,12 +341,7 @@ pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
         prepared.done,
         dir.display()
     );
-    let bar = indicatif::ProgressBar::new(shard_total);
-    bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
-    bar.set_position(prepared.done);
+    let bar = progress_bar(shard_total, prepared.done);
     let cfg = RunConfig {
         threads,
         shard,
@@ -401,6 +389,29 @@ pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
     report(&agg, &sens);
     println!("wrote {}", dir.display());
     Ok(0)
+}
+
+/// `--threads`, by default the number of cores; 1 to 1024.
+fn threads(threads: Option<usize>) -> Result<usize, auvdive_sim::Error> {
+    let threads =
+        threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if threads == 0 || threads > 1024 {
+        return Err(auvdive_sim::Error::usage(format!(
+            "--threads {threads}: must be in [1, 1024]"
+        )));
+    }
+    Ok(threads)
+}
+
+/// The progress bar of a sweep's runs, starting at those already done.
+fn progress_bar(total: u64, done: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(total);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs, {per_sec}, ETA {eta}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar.set_position(done);
+    bar
 }
 
 /// `auvdive merge`; returns the exit code.
