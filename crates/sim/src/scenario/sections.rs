@@ -89,9 +89,14 @@ pub(super) fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> 
             | K::PropellerLoss {} => {}
         }
     }
-    // Steps stack: each within its limit, many together could still exceed it. Refuse what
-    // they can add up to if all were active at once (with the scenario's own current and
-    // buoyancy error), so the limits mean what they say.
+    check_fault_sums(src, f)
+}
+
+/// Steps stack: each within its limit, many together could still exceed it. Refuse what they
+/// can add up to if all were active at once (with the scenario's own current and buoyancy
+/// error), so the limits mean what they say.
+fn check_fault_sums(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
+    use crate::faults::FaultKind as K;
     let mut current = f.environment.current_ned.map(f64::abs);
     let mut buoyancy = f.vehicle.buoyancy_error_n.abs();
     for fault in &f.faults {
