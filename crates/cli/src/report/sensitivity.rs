@@ -5,7 +5,7 @@ use auvdive_plot::html::{ChartKind, HtmlChart, HtmlSeries, HtmlTable};
 use auvdive_sim::sweep::label::bar_names;
 use auvdive_sim::sweep::row::METRIC_COLUMNS;
 use auvdive_sim::sweep::sensitivity::Sensitivity;
-use auvdive_sim::sweep::sobol_indices::SobolIndices;
+use auvdive_sim::sweep::sobol_indices::{PointIndices, SobolIndices};
 
 /// The sensitivity table (parameters by |ρ| with the RMS depth error) and its bar chart of
 /// ρ with the RMS and the largest depth error.
@@ -75,6 +75,38 @@ const SOBOL_BAR_POINTS: usize = 4;
 /// largest depth error) and bars of S₁ and S_T of the RMS depth error.
 pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
     let first = s.points.first()?;
+    let table = sobol_table(s);
+    let series = sobol_series(s);
+    let chart = HtmlChart {
+        title: "Sobol indices of the RMS depth error".into(),
+        x_label: "parameter".into(),
+        y_label: "Sobol index [-]".into(),
+        series,
+        kind: ChartKind::CategoryBars(bar_names(
+            &first
+                .factors
+                .iter()
+                .map(|f| f.key.as_str())
+                .collect::<Vec<_>>(),
+        )),
+        link_x: false,
+        y_down: false,
+        markers: Vec::new(),
+    };
+    Some((table, chart))
+}
+
+/// A grid point's name in the tables and legends ("all" without a grid).
+fn point_label(p: &PointIndices) -> String {
+    if p.grid.is_empty() {
+        "all".to_owned()
+    } else {
+        p.grid.join(", ")
+    }
+}
+
+/// S₁ and S_T of both depth metrics for each parameter at each grid point.
+fn sobol_table(s: &SobolIndices) -> HtmlTable {
     let cell = |v: Option<f64>| v.map_or_else(|| "n/a".to_owned(), |x| format!("{x:.3}"));
     let metrics = ["rms_depth_error", "max_depth_error"];
     let mut header = vec!["grid point".to_owned(), "parameter".to_owned()];
@@ -82,19 +114,12 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
         header.push(format!("S₁ {m}"));
         header.push(format!("S_T {m}"));
     }
-    let label = |p: &auvdive_sim::sweep::sobol_indices::PointIndices| {
-        if p.grid.is_empty() {
-            "all".to_owned()
-        } else {
-            p.grid.join(", ")
-        }
-    };
     let rows = s
         .points
         .iter()
         .flat_map(|p| {
             p.factors.iter().map(move |f| {
-                let mut r = vec![label(p), f.key.clone()];
+                let mut r = vec![point_label(p), f.key.clone()];
                 for m in metrics {
                     r.push(cell(f.first(m)));
                     r.push(cell(f.total_of(m)));
@@ -103,7 +128,7 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
             })
         })
         .collect();
-    let table = HtmlTable {
+    HtmlTable {
         caption: format!(
             "Sobol indices [-] (Saltelli design, {} base rows per grid point): S₁ the share of \
              the metric's variance a parameter explains alone, S_T with its interactions",
@@ -111,11 +136,15 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
         ),
         header,
         rows,
-    };
+    }
+}
+
+/// The chart's bars: S₁ and S_T of the RMS depth error at the first grid points.
+fn sobol_series(s: &SobolIndices) -> Vec<HtmlSeries> {
     let mut series = Vec::new();
     for (k, p) in s.points.iter().take(SOBOL_BAR_POINTS).enumerate() {
         let at = if s.points.len() > 1 {
-            format!(" ({})", label(p))
+            format!(" ({})", point_label(p))
         } else {
             String::new()
         };
@@ -139,21 +168,5 @@ pub(super) fn sobol_views(s: &SobolIndices) -> Option<(HtmlTable, HtmlChart)> {
             });
         }
     }
-    let chart = HtmlChart {
-        title: "Sobol indices of the RMS depth error".into(),
-        x_label: "parameter".into(),
-        y_label: "Sobol index [-]".into(),
-        series,
-        kind: ChartKind::CategoryBars(bar_names(
-            &first
-                .factors
-                .iter()
-                .map(|f| f.key.as_str())
-                .collect::<Vec<_>>(),
-        )),
-        link_x: false,
-        y_down: false,
-        markers: Vec::new(),
-    };
-    Some((table, chart))
+    series
 }
