@@ -7,9 +7,9 @@
 use super::{bad, chart, metric_label, read_json, value_text};
 use auvdive_plot::html::{ChartKind, HtmlChart, HtmlHeatmap, HtmlReport, HtmlSeries, HtmlTable};
 use auvdive_sim::error::Error;
-use auvdive_sim::sweep::aggregate::{Aggregate, Stats, aggregate, each_record};
+use auvdive_sim::sweep::aggregate::{Aggregate, GridCells, Stats, aggregate, each_record};
 use auvdive_sim::sweep::label::axis_title;
-use auvdive_sim::sweep::plan::{Plan, cell};
+use auvdive_sim::sweep::plan::{Axis, Plan, cell};
 use auvdive_sim::sweep::row::{METRIC_COLUMNS, OUTCOME_COLUMNS};
 use auvdive_sim::sweep::sensitivity::{Sensitivity, sensitivity};
 use auvdive_sim::sweep::store::{RUNS_CSV, SUMMARY, SWEEP_FILE};
@@ -120,81 +120,11 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
     let Some(g) = &agg.grid else {
         return (Vec::new(), None);
     };
-    let mut buf = ryu::Buffer::new();
     // Single-value axes do not change the cells' row-major order: map over the others.
     let varied: Vec<_> = plan.axes.iter().filter(|a| a.len() > 1).collect();
     match varied.as_slice() {
-        [rows, cols] => {
-            let mut labels = |a: &auvdive_sim::sweep::plan::Axis| -> Vec<String> {
-                (0..a.len()).map(|j| cell(&a.value(j), &mut buf)).collect()
-            };
-            let (y, x) = (labels(rows), labels(cols));
-            let grid =
-                |v: &[f64]| -> Vec<Vec<f64>> { v.chunks(x.len()).map(<[f64]>::to_vec).collect() };
-            let (xt, yt) = (axis_title(&cols.key.full), axis_title(&rows.key.full));
-            let xs = (xt.as_str(), x.as_slice());
-            let ys = (yt.as_str(), y.as_slice());
-            let charts = vec![
-                heatmap(
-                    "Outcome map: fraction of runs completed".into(),
-                    xs,
-                    ys,
-                    HtmlHeatmap {
-                        z: grid(&g.fraction_bounded),
-                        value_label: "completed fraction".into(),
-                        range: Some((0.0, 1.0)),
-                        ..HtmlHeatmap::default()
-                    },
-                ),
-                heatmap(
-                    "RMS depth error of the completed runs (blank: none completed)".into(),
-                    xs,
-                    ys,
-                    HtmlHeatmap {
-                        z: grid(&g.mean_rms),
-                        value_label: "RMS z - z_d [m]".into(),
-                        range: None,
-                        ..HtmlHeatmap::default()
-                    },
-                ),
-            ];
-            (charts, None)
-        }
-        [axis] => {
-            // Numeric values on a numeric axis; anything else by index.
-            let nums: Option<Vec<f64>> = (0..axis.len())
-                .map(|j| {
-                    let v = axis.value(j);
-                    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
-                })
-                .collect();
-            let (x, label) = match nums {
-                Some(n) => (n, axis_title(&axis.key.full)),
-                None => (
-                    (0..axis.len()).map(|i| i as f64).collect(),
-                    format!("index of {}", axis_title(&axis.key.full)),
-                ),
-            };
-            let charts = vec![
-                points(
-                    "Fraction of runs completed",
-                    &label,
-                    "completed fraction",
-                    "completed",
-                    &x,
-                    &g.fraction_bounded,
-                ),
-                points(
-                    "Mean RMS depth error of the completed runs",
-                    &label,
-                    "RMS z - z_d [m]",
-                    "RMS",
-                    &x,
-                    &g.mean_rms,
-                ),
-            ];
-            (charts, None)
-        }
+        [rows, cols] => (grid_maps(g, rows, cols), None),
+        [axis] => (grid_points(g, axis), None),
         [] => (Vec::new(), None),
         more => (
             Vec::new(),
@@ -204,6 +134,78 @@ fn grid_charts(plan: &Plan, agg: &Aggregate) -> (Vec<HtmlChart>, Option<String>)
             )),
         ),
     }
+}
+
+/// Two varied axes: the outcome and RMS maps (rows the first axis, columns the second).
+fn grid_maps(g: &GridCells, rows: &Axis, cols: &Axis) -> Vec<HtmlChart> {
+    let mut buf = ryu::Buffer::new();
+    let mut labels =
+        |a: &Axis| -> Vec<String> { (0..a.len()).map(|j| cell(&a.value(j), &mut buf)).collect() };
+    let (y, x) = (labels(rows), labels(cols));
+    let grid = |v: &[f64]| -> Vec<Vec<f64>> { v.chunks(x.len()).map(<[f64]>::to_vec).collect() };
+    let (xt, yt) = (axis_title(&cols.key.full), axis_title(&rows.key.full));
+    let xs = (xt.as_str(), x.as_slice());
+    let ys = (yt.as_str(), y.as_slice());
+    vec![
+        heatmap(
+            "Outcome map: fraction of runs completed".into(),
+            xs,
+            ys,
+            HtmlHeatmap {
+                z: grid(&g.fraction_bounded),
+                value_label: "completed fraction".into(),
+                range: Some((0.0, 1.0)),
+                ..HtmlHeatmap::default()
+            },
+        ),
+        heatmap(
+            "RMS depth error of the completed runs (blank: none completed)".into(),
+            xs,
+            ys,
+            HtmlHeatmap {
+                z: grid(&g.mean_rms),
+                value_label: "RMS z - z_d [m]".into(),
+                range: None,
+                ..HtmlHeatmap::default()
+            },
+        ),
+    ]
+}
+
+/// One varied axis: the completed fraction and the mean RMS error over it, as points.
+fn grid_points(g: &GridCells, axis: &Axis) -> Vec<HtmlChart> {
+    // Numeric values on a numeric axis; anything else by index.
+    let nums: Option<Vec<f64>> = (0..axis.len())
+        .map(|j| {
+            let v = axis.value(j);
+            v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+        })
+        .collect();
+    let (x, label) = match nums {
+        Some(n) => (n, axis_title(&axis.key.full)),
+        None => (
+            (0..axis.len()).map(|i| i as f64).collect(),
+            format!("index of {}", axis_title(&axis.key.full)),
+        ),
+    };
+    vec![
+        points(
+            "Fraction of runs completed",
+            &label,
+            "completed fraction",
+            "completed",
+            &x,
+            &g.fraction_bounded,
+        ),
+        points(
+            "Mean RMS depth error of the completed runs",
+            &label,
+            "RMS z - z_d [m]",
+            "RMS",
+            &x,
+            &g.mean_rms,
+        ),
+    ]
 }
 
 /// A table number: 4 significant digits (runs.csv keeps every digit), "n/a" if not finite.
