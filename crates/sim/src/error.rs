@@ -25,12 +25,15 @@ impl std::fmt::Display for Location {
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// The file is not valid TOML or does not fit the schema (unknown key, wrong type, …).
-    #[error("{location}: {message}")]
+    #[error("{location}: {message}{}", quoted_at(quoted))]
     Parse {
         /// Where.
         location: Location,
         /// The parser's message, with the offending key.
         message: String,
+        /// The offending text as the file has it, where it is safe to quote (shown after the
+        /// message as `` (at `…`) ``); `None` for generated or unquotable text.
+        quoted: Option<String>,
     },
     /// A key parsed but its value is out of range.
     #[error("{location}: key `{key}` = {value}: {message}")]
@@ -137,3 +140,10 @@ impl Error {
 
 /// Result with [`Error`].
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// The `` (at `…`) `` suffix of a parse error that quotes its token.
+fn quoted_at(quoted: &Option<String>) -> String {
+    quoted
+        .as_deref()
+        .map_or_else(String::new, |t| format!(" (at `{t}`)"))
+}

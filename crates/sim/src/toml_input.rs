@@ -42,6 +42,7 @@ impl TomlSource {
                         line_col: None,
                     },
                     message: "no such file".to_owned(),
+                    quoted: None,
                 }
             } else {
                 Error::io(path, e)
@@ -54,6 +55,7 @@ impl TomlSource {
                     line_col: None,
                 },
                 message: "is not a regular file".to_owned(),
+                quoted: None,
             });
         }
         if meta.len() > MAX_INPUT_BYTES {
@@ -66,6 +68,7 @@ impl TomlSource {
                     "file is {} bytes; input files are limited to {MAX_INPUT_BYTES} bytes",
                     meta.len()
                 ),
+                quoted: None,
             });
         }
         // Read at most the limit, whatever the file claims to be (it may grow meanwhile).
@@ -84,6 +87,7 @@ impl TomlSource {
                 line_col: None,
             },
             message: format!("not valid UTF-8 (byte {})", e.utf8_error().valid_up_to()),
+            quoted: None,
         })?;
         Ok(Self { name, text })
     }
@@ -247,6 +251,7 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
                 "text is {} bytes; input files are limited to {MAX_INPUT_BYTES} bytes",
                 src.text.len()
             ),
+            quoted: None,
         });
     }
     toml::from_str(&src.text).map_err(|e| {
@@ -255,12 +260,13 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
         // A file that is not TOML at all (a binary, /proc/self/environ, a credentials file)
         // may be anything: say so, and quote none of it.
         let quoted = span.clone().and_then(|s| src.text.get(s)).map(token);
-        let with_token = |m: String| match &quoted {
-            Some(t) if !t.is_empty() => format!("{m} (at `{t}`)"),
-            _ => m,
-        };
-        let message = if !looks_like_text(&src.text) {
-            "is not a TOML file (it holds control characters); its content is not quoted".into()
+        let token = || quoted.clone().filter(|t| !t.is_empty());
+        let (message, quoted) = if !looks_like_text(&src.text) {
+            (
+                "is not a TOML file (it holds control characters); its content is not quoted"
+                    .into(),
+                None,
+            )
         } else if toml::from_str::<toml::Table>(&src.text).is_err() {
             let m = format!(
                 "is not valid TOML ({})",
@@ -270,13 +276,13 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             // file that is not TOML from its first line on may be anything.
             let start = span.map_or(0, |s| s.start);
             if toml_before(&src.text, start) {
-                with_token(m)
+                (m, token())
             } else {
-                format!("{m}; its content is not quoted")
+                (format!("{m}; its content is not quoted"), None)
             }
         } else {
             // Valid TOML that does not fit the schema: quote the offending key or value.
-            with_token(cut_quoted_string(e.message().trim()))
+            (cut_quoted_string(e.message().trim()), token())
         };
         Error::Parse {
             location: Location {
@@ -284,6 +290,7 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
                 line_col,
             },
             message,
+            quoted,
         }
     })
 }

@@ -35,6 +35,7 @@ fn bad(path: &Path, line_col: Option<(usize, usize)>, message: String) -> Error 
             line_col,
         },
         message,
+        quoted: None,
     }
 }
 

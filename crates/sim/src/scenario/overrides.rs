@@ -145,5 +145,6 @@ fn not_found(arg: &str) -> Error {
              `auvdive list` describes them)",
             names.join(", ")
         ),
+        quoted: None,
     }
 }

@@ -129,6 +129,7 @@ pub fn bad(path: &Path, message: &str) -> Error {
             line_col: None,
         },
         message: message.to_owned(),
+        quoted: None,
     }
 }
 

@@ -29,10 +29,7 @@ pub fn cell(v: &toml::Value, buf: &mut ryu::Buffer) -> String {
 /// An error of a generated scenario without its (meaningless) location.
 pub fn inner(e: &Error) -> String {
     match e {
-        Error::Parse { message, .. } => match message.find(" (at `") {
-            Some(i) => message[..i].to_owned(),
-            None => message.clone(),
-        },
+        Error::Parse { message, .. } => message.clone(),
         Error::Invalid {
             key,
             value,
