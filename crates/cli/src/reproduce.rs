@@ -6,7 +6,7 @@ use crate::figures::{col, panel, write_figure};
 use crate::run::{RESULT_FILES, metrics_line, simulate, write_results};
 use auvdive_core::controllers::NnBacksteppingOptions;
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisPreset, DerivativeMode};
-use auvdive_plot::{Series, SeriesStyle};
+use auvdive_plot::{Panel, Series, SeriesStyle};
 use auvdive_sim::controller::AnyController;
 use auvdive_sim::executor::{self, Outcome};
 use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
@@ -157,6 +157,26 @@ fn paper_figures(
             )],
         )],
     )?;
+    write_figure(
+        dir,
+        "figure6",
+        "Figure 6: network weight estimates",
+        vec![figure6_panel(s, weights, basis)],
+    )?;
+    if let Some(g) = g {
+        write_figure(
+            dir,
+            "guarantee",
+            "The theorem's bounds against the measured errors",
+            guarantee_panels(s, g),
+        )?;
+    }
+    Ok(())
+}
+
+/// Figure 6: the weights largest at the end, named by their basis terms.
+fn figure6_panel(s: &PaperSamples, weights: &[usize], basis: Option<&Basis>) -> Panel {
+    let t = s.t.clone();
     let lines = weights
         .iter()
         .map(|w| {
@@ -167,42 +187,34 @@ fn paper_figures(
             )
         })
         .collect();
-    write_figure(
-        dir,
-        "figure6",
-        "Figure 6: network weight estimates",
-        vec![panel(
-            &format!(
-                "The {} weights largest at t = {} s",
-                weights.len(),
-                t.last().copied().unwrap_or(0.0)
-            ),
-            "Ŵ [-]",
-            lines,
-        )],
-    )?;
-    if let Some(g) = g {
-        let abs_x1: Vec<f64> = s.x[0].iter().map(|v| v.abs()).collect();
-        let mut v3 = panel(
-            "V₃ (eq. 31) along the run",
-            "V₃",
-            vec![Series::line("V₃", t.clone(), g.v3.clone())],
-        );
-        v3.hlines = vec![(g.mu, "μ = ρ/λ (eq. 36)".into())];
-        let mut x1 = panel(
-            "Depth error against the guarantee",
-            "|x₁| [m]",
-            vec![Series::line("|x₁|", t, abs_x1)],
-        );
-        x1.hlines = vec![(g.x1_bound, "√(ζ/k₁) (eqs. 38–39)".into())];
-        write_figure(
-            dir,
-            "guarantee",
-            "The theorem's bounds against the measured errors",
-            vec![v3, x1],
-        )?;
-    }
-    Ok(())
+    panel(
+        &format!(
+            "The {} weights largest at t = {} s",
+            weights.len(),
+            t.last().copied().unwrap_or(0.0)
+        ),
+        "Ŵ [-]",
+        lines,
+    )
+}
+
+/// V₃ against its ultimate bound μ, and |x₁| against √(ζ/k₁).
+fn guarantee_panels(s: &PaperSamples, g: &Guarantee) -> Vec<Panel> {
+    let t = s.t.clone();
+    let abs_x1: Vec<f64> = s.x[0].iter().map(|v| v.abs()).collect();
+    let mut v3 = panel(
+        "V₃ (eq. 31) along the run",
+        "V₃",
+        vec![Series::line("V₃", t.clone(), g.v3.clone())],
+    );
+    v3.hlines = vec![(g.mu, "μ = ρ/λ (eq. 36)".into())];
+    let mut x1 = panel(
+        "Depth error against the guarantee",
+        "|x₁| [m]",
+        vec![Series::line("|x₁|", t, abs_x1)],
+    );
+    x1.hlines = vec![(g.x1_bound, "√(ζ/k₁) (eqs. 38–39)".into())];
+    vec![v3, x1]
 }
 
 /// RMS over the samples with t ≥ `from`.
