@@ -249,7 +249,25 @@ fn chart_plot(c: &HtmlChart) -> Plot {
             }
         }
     }
-    let markers = c.markers.iter().filter(|(x, _)| x.is_finite());
+    let (shapes, notes) = marker_shapes(&c.markers);
+    plot.set_layout(
+        Layout::new()
+            .title(Title::with_text(&c.title))
+            .shapes(shapes)
+            .annotations(notes)
+            .height(CHART_HEIGHT)
+            .margin(Margin::new().left(70).right(20).top(40).bottom(45))
+            .x_axis(x_axis)
+            .y_axis(y_axis)
+            .colorway(PALETTE.iter().enumerate().map(|(i, _)| hex(i)).collect()),
+    );
+    plot.set_configuration(Configuration::new().responsive(true).display_logo(false));
+    plot
+}
+
+/// Each finite marker as a dashed vertical line over the whole chart with its label at the top.
+fn marker_shapes(markers: &[(f64, String)]) -> (Vec<Shape>, Vec<Annotation>) {
+    let markers = markers.iter().filter(|(x, _)| x.is_finite());
     let shapes: Vec<Shape> = markers
         .clone()
         .map(|(x, _)| {
@@ -280,19 +298,7 @@ fn chart_plot(c: &HtmlChart) -> Plot {
                 .show_arrow(false)
         })
         .collect();
-    plot.set_layout(
-        Layout::new()
-            .title(Title::with_text(&c.title))
-            .shapes(shapes)
-            .annotations(notes)
-            .height(CHART_HEIGHT)
-            .margin(Margin::new().left(70).right(20).top(40).bottom(45))
-            .x_axis(x_axis)
-            .y_axis(y_axis)
-            .colorway(PALETTE.iter().enumerate().map(|(i, _)| hex(i)).collect()),
-    );
-    plot.set_configuration(Configuration::new().responsive(true).display_logo(false));
-    plot
+    (shapes, notes)
 }
 
 /// Height of every chart [px] (the page's CSS reserves it before plotly draws).
