@@ -340,39 +340,7 @@ pub fn render(report: &HtmlReport) -> String {
             escape(&report.subtitle)
         ));
     }
-    let mut tables = String::new();
-    {
-        let out = &mut tables;
-        if !report.table.is_empty() {
-            out.push_str("<table>\n");
-            for (k, v) in &report.table {
-                out.push_str(&format!(
-                    "<tr><td>{}</td><td>{}</td></tr>\n",
-                    escape(k),
-                    escape(v)
-                ));
-            }
-            out.push_str("</table>\n");
-        }
-        for t in &report.tables {
-            if !t.caption.is_empty() {
-                out.push_str(&format!("<h2>{}</h2>\n", escape(&t.caption)));
-            }
-            out.push_str("<table class=\"grid\">\n<tr>");
-            for h in &t.header {
-                out.push_str(&format!("<th>{}</th>", escape(h)));
-            }
-            out.push_str("</tr>\n");
-            for row in &t.rows {
-                out.push_str("<tr>");
-                for cell in row {
-                    out.push_str(&format!("<td>{}</td>", escape(cell)));
-                }
-                out.push_str("</tr>\n");
-            }
-            out.push_str("</table>\n");
-        }
-    }
+    let tables = tables_html(report);
     if !report.charts_first {
         out.push_str(&tables);
     }
@@ -383,8 +351,56 @@ pub fn render(report: &HtmlReport) -> String {
         "<p class=\"note\">Drag to zoom (time series zoom together), double-click to reset; \
          click a legend entry to hide a line.</p>\n",
     );
+    out.push_str(&charts_html(&report.charts));
+    if report.charts_first {
+        out.push_str(&tables);
+    }
+    out.push_str("</body>\n</html>\n");
+    out
+}
+
+/// The key–value table and the captioned tables of a page.
+fn tables_html(report: &HtmlReport) -> String {
+    let mut tables = String::new();
+    let out = &mut tables;
+    if !report.table.is_empty() {
+        out.push_str("<table>\n");
+        for (k, v) in &report.table {
+            out.push_str(&format!(
+                "<tr><td>{}</td><td>{}</td></tr>\n",
+                escape(k),
+                escape(v)
+            ));
+        }
+        out.push_str("</table>\n");
+    }
+    for t in &report.tables {
+        if !t.caption.is_empty() {
+            out.push_str(&format!("<h2>{}</h2>\n", escape(&t.caption)));
+        }
+        out.push_str("<table class=\"grid\">\n<tr>");
+        for h in &t.header {
+            out.push_str(&format!("<th>{}</th>", escape(h)));
+        }
+        out.push_str("</tr>\n");
+        for row in &t.rows {
+            out.push_str("<tr>");
+            for cell in row {
+                out.push_str(&format!("<td>{}</td>", escape(cell)));
+            }
+            out.push_str("</tr>\n");
+        }
+        out.push_str("</table>\n");
+    }
+    tables
+}
+
+/// Every chart in its box, and the script that zooms the linked time axes together and
+/// marks the page drawn (`data-ok`) when every chart is.
+fn charts_html(charts: &[HtmlChart]) -> String {
+    let mut out = String::new();
     let mut linked = Vec::new();
-    for (i, c) in report.charts.iter().enumerate() {
+    for (i, c) in charts.iter().enumerate() {
         let id = format!("chart-{i}");
         out.push_str(&format!("<div class=\"chart\" id=\"{id}-box\">\n"));
         let mut html = chart_plot(c).to_inline_html(Some(&id));
@@ -412,12 +428,8 @@ document.body.setAttribute('data-plots',String(plots));\n\
 if(window.__errors.length===0&&plots==={}){{document.body.setAttribute('data-ok','1');}}\n\
 }})();\n</script>\n",
         linked.join(","),
-        report.charts.len()
+        charts.len()
     ));
-    if report.charts_first {
-        out.push_str(&tables);
-    }
-    out.push_str("</body>\n</html>\n");
     out
 }
 
