@@ -2,6 +2,7 @@
 //! buoyancy.
 
 use super::*;
+use crate::scenario::file::VehicleSection;
 
 pub(super) fn apply_fin_override(
     src: &TomlSource,
@@ -36,7 +37,42 @@ pub(super) fn vehicle(
     given: Option<&TomlSource>,
 ) -> Result<(Vehicle, String)> {
     let v = &f.vehicle;
-    let vsrc = match (&v.builtin, &v.file) {
+    let vsrc = vehicle_source(src, dir, v, given)?;
+    let mut vfile = VehicleFile::parse(&vsrc)?;
+    // The vehicle file on its own first, so its errors name it rather than an override.
+    Vehicle::from_file(&vsrc, vfile.clone())?;
+    apply_buoyancy_error(src, &mut vfile, v.buoyancy_error_n)?;
+    let actuators = vfile.actuators_mut();
+    apply_fin_override(
+        src,
+        "vehicle.stern_plane",
+        &mut actuators.stern_plane,
+        &v.stern_plane,
+    )?;
+    apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
+    // An unlimited fin is a scenario's choice (the paper states no limit); vehicle files
+    // must give finite limits, so validate with the file's limits and then lift them.
+    let mut vehicle = Vehicle::from_file(&vsrc, vfile)?;
+    let mut set = *auvdive_core::vehicles::RigidBodyModel::actuators(&vehicle.model);
+    if v.stern_plane.unlimited {
+        set.stern_plane.limit = f64::INFINITY;
+    }
+    if v.rudder.unlimited {
+        set.rudder.limit = f64::INFINITY;
+    }
+    vehicle.model.set_actuators(set);
+    Ok((vehicle, vsrc.text))
+}
+
+/// The vehicle text a `[vehicle]` section names: `given` (a sweep's perturbed copy), a
+/// built-in by name, or a file relative to the scenario's directory.
+fn vehicle_source(
+    src: &TomlSource,
+    dir: &Path,
+    v: &VehicleSection,
+    given: Option<&TomlSource>,
+) -> Result<TomlSource> {
+    Ok(match (&v.builtin, &v.file) {
         _ if let Some(g) = given => g.clone(),
         (Some(name), None) => {
             let Some((n, text)) = crate::vehicle::BUILTIN_VEHICLES
@@ -77,12 +113,14 @@ pub(super) fn vehicle(
                 "needs exactly one of `builtin` or `file`",
             ));
         }
-    };
-    let mut vfile = VehicleFile::parse(&vsrc)?;
-    // The vehicle file on its own first, so its errors name it rather than an override.
-    Vehicle::from_file(&vsrc, vfile.clone())?;
-    let buoyancy_error = src.finite("vehicle.buoyancy_error_n", v.buoyancy_error_n)?;
-    match &mut vfile {
+    })
+}
+
+/// The scenario's buoyancy error added to the vehicle's buoyancy (Prestero; the Fossen model
+/// has W = B by construction and refuses one).
+fn apply_buoyancy_error(src: &TomlSource, vfile: &mut VehicleFile, error_n: f64) -> Result<()> {
+    let buoyancy_error = src.finite("vehicle.buoyancy_error_n", error_n)?;
+    match vfile {
         VehicleFile::Prestero { hydrodynamics, .. } => {
             if buoyancy_error.abs() >= hydrodynamics.weight {
                 return Err(src.invalid(
@@ -106,24 +144,5 @@ pub(super) fn vehicle(
             }
         }
     }
-    let actuators = vfile.actuators_mut();
-    apply_fin_override(
-        src,
-        "vehicle.stern_plane",
-        &mut actuators.stern_plane,
-        &v.stern_plane,
-    )?;
-    apply_fin_override(src, "vehicle.rudder", &mut actuators.rudder, &v.rudder)?;
-    // An unlimited fin is a scenario's choice (the paper states no limit); vehicle files
-    // must give finite limits, so validate with the file's limits and then lift them.
-    let mut vehicle = Vehicle::from_file(&vsrc, vfile)?;
-    let mut set = *auvdive_core::vehicles::RigidBodyModel::actuators(&vehicle.model);
-    if v.stern_plane.unlimited {
-        set.stern_plane.limit = f64::INFINITY;
-    }
-    if v.rudder.unlimited {
-        set.rudder.limit = f64::INFINITY;
-    }
-    vehicle.model.set_actuators(set);
-    Ok((vehicle, vsrc.text))
+    Ok(())
 }
