@@ -223,21 +223,7 @@ impl Problem {
 
 /// Solve steady flight of `vehicle` (its 6-DOF equations) for `spec`.
 pub fn solve(vehicle: &VehicleModel, spec: &TrimSpec) -> Result<Trim, NoTrim> {
-    if !(spec.speed.is_finite() && spec.speed > 0.0) {
-        return Err(NoTrim::BadSpec {
-            what: "the speed through water must be finite and > 0",
-        });
-    }
-    if !(spec.dive_rate.is_finite() && spec.buoyancy_delta.is_finite()) {
-        return Err(NoTrim::BadSpec {
-            what: "the dive rate and the buoyancy error must be finite",
-        });
-    }
-    if spec.dive_rate.abs() >= spec.speed {
-        return Err(NoTrim::BadSpec {
-            what: "the dive rate must be smaller in magnitude than the speed",
-        });
-    }
+    check_spec(spec)?;
     let constant_thrust = has_constant_thrust(vehicle);
     let actuators = *RigidBodyModel::actuators(vehicle);
     let problem = Problem {
@@ -251,32 +237,8 @@ pub fn solve(vehicle: &VehicleModel, spec: &TrimSpec) -> Result<Trim, NoTrim> {
         0.5 * actuators.propeller.limit.min(1e4)
     };
     let mut x = Vector4::new(-(spec.dive_rate / spec.speed).asin(), 0.0, 0.0, p0);
+    let (r, iterations) = newton(&problem, &mut x);
     let norm = |r: &Vector4<f64>| r.amax();
-    let mut r = problem.residual(&x);
-    let mut iterations = 0;
-    while iterations < MAX_ITERATIONS && norm(&r) > 0.01 * TRIM_TOLERANCE {
-        iterations += 1;
-        let Some(dx) = problem.jacobian(&x).lu().solve(&(-r)) else {
-            break;
-        };
-        // Backtracking: take the largest of 1, 1/2, … that reduces max|r|.
-        let mut step = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
-            let xn = x + dx * step;
-            let rn = problem.residual(&xn);
-            if rn.iter().all(|v| v.is_finite()) && norm(&rn) < norm(&r) {
-                x = xn;
-                r = rn;
-                accepted = true;
-                break;
-            }
-            step *= 0.5;
-        }
-        if !accepted {
-            break;
-        }
-    }
     let residual = norm(&r);
     if residual.is_nan() || residual > TRIM_TOLERANCE {
         return Err(NoTrim::NotConverged {
@@ -319,6 +281,59 @@ pub fn solve(vehicle: &VehicleModel, spec: &TrimSpec) -> Result<Trim, NoTrim> {
     };
     trim.thrust = vehicle.thrust(spec.speed, &trim.state().actuators) + deficit;
     Ok(trim)
+}
+
+/// A speed, dive rate and buoyancy error a trim can be asked for.
+fn check_spec(spec: &TrimSpec) -> Result<(), NoTrim> {
+    if !(spec.speed.is_finite() && spec.speed > 0.0) {
+        return Err(NoTrim::BadSpec {
+            what: "the speed through water must be finite and > 0",
+        });
+    }
+    if !(spec.dive_rate.is_finite() && spec.buoyancy_delta.is_finite()) {
+        return Err(NoTrim::BadSpec {
+            what: "the dive rate and the buoyancy error must be finite",
+        });
+    }
+    if spec.dive_rate.abs() >= spec.speed {
+        return Err(NoTrim::BadSpec {
+            what: "the dive rate must be smaller in magnitude than the speed",
+        });
+    }
+    Ok(())
+}
+
+/// Newton's method with backtracking from `x` (updated in place): the last residual and the
+/// number of iterations. It stops at 1 % of the tolerance, after `MAX_ITERATIONS`, or when no
+/// step of 1, 1/2, … reduces max|r|.
+fn newton(problem: &Problem, x: &mut Vector4<f64>) -> (Vector4<f64>, usize) {
+    let norm = |r: &Vector4<f64>| r.amax();
+    let mut r = problem.residual(x);
+    let mut iterations = 0;
+    while iterations < MAX_ITERATIONS && norm(&r) > 0.01 * TRIM_TOLERANCE {
+        iterations += 1;
+        let Some(dx) = problem.jacobian(x).lu().solve(&(-r)) else {
+            break;
+        };
+        // Backtracking: take the largest of 1, 1/2, … that reduces max|r|.
+        let mut step = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let xn = *x + dx * step;
+            let rn = problem.residual(&xn);
+            if rn.iter().all(|v| v.is_finite()) && norm(&rn) < norm(&r) {
+                *x = xn;
+                r = rn;
+                accepted = true;
+                break;
+            }
+            step *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    (r, iterations)
 }
 
 /// What a user asks of a scenario's trim; `None` keeps the scenario's value.
