@@ -188,41 +188,7 @@ fn rank_correlations(dir: &Path, plan: &Plan, completed: u64) -> Result<Sensitiv
         ));
         return Ok(out);
     }
-    let c_outcome = 1 + names.len();
-    let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
-    let mut params: Vec<Column> = names
-        .into_iter()
-        .map(|key| Column {
-            key,
-            values: Vec::with_capacity(completed as usize),
-            not_numeric: None,
-        })
-        .collect();
-    let mut metrics = vec![Vec::with_capacity(completed as usize); METRIC_COLUMNS.len()];
-    let path = dir.join(RUNS_CSV);
-    each_record(&path, &mut |rec| {
-        if rec.get(c_outcome) != Some("completed") {
-            return Ok(());
-        }
-        for (c, col) in params.iter_mut().enumerate() {
-            if col.not_numeric.is_some() {
-                continue;
-            }
-            let s = rec.get(1 + c).unwrap_or_default();
-            match s.parse::<f64>() {
-                Ok(v) if v.is_finite() => col.values.push(v),
-                _ => {
-                    col.not_numeric = Some(format!("not numeric (`{s}`)"));
-                    col.values = Vec::new();
-                }
-            }
-        }
-        for (c, m) in metrics.iter_mut().enumerate() {
-            let v = rec.get(c_metrics + c).and_then(|s| s.parse::<f64>().ok());
-            m.push(v.filter(|v| v.is_finite()).unwrap_or(f64::NAN));
-        }
-        Ok(())
-    })?;
+    let (params, metrics) = read_columns(dir, names, completed)?;
     // Ranks of the metrics without an empty cell, computed once.
     let full_ranks: Vec<Option<Vec<f64>>> = metrics
         .iter()
@@ -267,6 +233,51 @@ fn rank_correlations(dir: &Path, plan: &Plan, completed: u64) -> Result<Sensitiv
         });
     }
     Ok(out)
+}
+
+/// The varied values (`names`, in runs.csv order) and the metrics of the completed runs; a
+/// parameter with a cell that is not a finite number is marked and its values dropped.
+fn read_columns(
+    dir: &Path,
+    names: Vec<String>,
+    completed: u64,
+) -> Result<(Vec<Column>, Vec<Vec<f64>>)> {
+    let c_outcome = 1 + names.len();
+    let c_metrics = c_outcome + OUTCOME_COLUMNS.len();
+    let mut params: Vec<Column> = names
+        .into_iter()
+        .map(|key| Column {
+            key,
+            values: Vec::with_capacity(completed as usize),
+            not_numeric: None,
+        })
+        .collect();
+    let mut metrics = vec![Vec::with_capacity(completed as usize); METRIC_COLUMNS.len()];
+    let path = dir.join(RUNS_CSV);
+    each_record(&path, &mut |rec| {
+        if rec.get(c_outcome) != Some("completed") {
+            return Ok(());
+        }
+        for (c, col) in params.iter_mut().enumerate() {
+            if col.not_numeric.is_some() {
+                continue;
+            }
+            let s = rec.get(1 + c).unwrap_or_default();
+            match s.parse::<f64>() {
+                Ok(v) if v.is_finite() => col.values.push(v),
+                _ => {
+                    col.not_numeric = Some(format!("not numeric (`{s}`)"));
+                    col.values = Vec::new();
+                }
+            }
+        }
+        for (c, m) in metrics.iter_mut().enumerate() {
+            let v = rec.get(c_metrics + c).and_then(|s| s.parse::<f64>().ok());
+            m.push(v.filter(|v| v.is_finite()).unwrap_or(f64::NAN));
+        }
+        Ok(())
+    })?;
+    Ok((params, metrics))
 }
 
 #[cfg(test)]
