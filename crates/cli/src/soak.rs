@@ -4,8 +4,9 @@
 //! non-finite value (exit 1) or a run that ends before its time (exit 3) is not a pass.
 
 use auvdive_sim::controller::AnyController;
-use auvdive_sim::executor::{self, Observer, Outcome, Row, Violation};
+use auvdive_sim::executor::{self, Observer, Outcome, Row, RunReport, Violation};
 use auvdive_sim::reference::DepthTrajectory;
+use auvdive_sim::scenario::Scenario;
 use clap::Args;
 use std::io::IsTerminal;
 use std::time::Instant;
@@ -158,16 +159,7 @@ pub fn soak(args: SoakArgs) -> Result<i32, auvdive_sim::Error> {
         scenario.settings.steps,
         scenario.controller.kind(),
     );
-    let bar = indicatif::ProgressBar::new(scenario.settings.steps);
-    if !std::io::stderr().is_terminal() {
-        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
-    }
-    bar.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{bar:40} {percent:>3}% of simulated time, {elapsed} elapsed, ETA {eta}",
-        )
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-    );
+    let bar = progress_bar(scenario.settings.steps);
     let mut obs = Soak {
         non_finite: 0,
         held: 0,
@@ -190,6 +182,40 @@ pub fn soak(args: SoakArgs) -> Result<i32, auvdive_sim::Error> {
     ) {
         obs.non_finite += 1;
     }
+    print_report(&scenario, &report, &obs, wall, (rss_start, rss_end));
+    Ok(if obs.non_finite > 0 {
+        1
+    } else if report.outcome != Outcome::Completed {
+        3
+    } else {
+        0
+    })
+}
+
+/// The progress of the simulated time (hidden when stderr is not a terminal).
+fn progress_bar(steps: u64) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(steps);
+    if !std::io::stderr().is_terminal() {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {percent:>3}% of simulated time, {elapsed} elapsed, ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// The soak's findings: outcome, speed, non-finite values, held steps, the adaptive
+/// estimates' ranges and the resident memory at start, 1 h and end.
+fn print_report(
+    scenario: &Scenario,
+    report: &RunReport,
+    obs: &Soak,
+    wall: f64,
+    (rss_start, rss_end): (Option<u64>, Option<u64>),
+) {
     println!("outcome: {}", report.outcome.describe());
     println!(
         "simulated {:.1} s ({:.3} h) in {wall:.1} s wall ({:.0} steps/s)",
@@ -223,11 +249,4 @@ pub fn soak(args: SoakArgs) -> Result<i32, auvdive_sim::Error> {
             _ => String::new(),
         }
     );
-    Ok(if obs.non_finite > 0 {
-        1
-    } else if report.outcome != Outcome::Completed {
-        3
-    } else {
-        0
-    })
 }
