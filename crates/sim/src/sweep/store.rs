@@ -251,66 +251,7 @@ pub fn prepare(
     let err_p = dir.join(ERRORS_CSV);
     let inputs = stored_inputs(plan)?;
     if resume && runs_p.exists() {
-        let lock = crate::output::lock_dir(dir)?;
-        // Incomplete until the continued sweep finishes, even if it was complete before.
-        lock.begin()?;
-        for (name, text) in &inputs {
-            let p = dir.join(name);
-            let stored = std::fs::read_to_string(&p).unwrap_or_default();
-            if &stored != text {
-                return Err(bad(
-                    &p,
-                    "differs from the sweep being resumed: --resume continues only the same sweep \
-                     (use --force to start over)",
-                ));
-            }
-        }
-        let stored_shard = Shard::read(dir)?;
-        if stored_shard != shard {
-            return Err(bad(
-                &dir.join(SHARD_FILE),
-                &format!("holds shard {stored_shard}, not {shard}"),
-            ));
-        }
-        let (h1, n1) = complete_lines(&runs_p, shard)?;
-        let (h2, n2) = if err_p.exists() {
-            complete_lines(&err_p, shard)?
-        } else {
-            (Vec::new(), 0)
-        };
-        if h1 != runs_header(plan).as_bytes() {
-            return Err(bad(&runs_p, "has another header than this sweep's"));
-        }
-        // Rows both files hold (depth_error.csv is written first, runs.csv second).
-        let done = if h2 == errors_header(plan).as_bytes() {
-            n1.min(n2)
-        } else {
-            0
-        };
-        if done > shard.len(plan.total) {
-            return Err(bad(&runs_p, "holds more runs than the sweep has"));
-        }
-        for (p, header) in [(&runs_p, runs_header(plan)), (&err_p, errors_header(plan))] {
-            if done == 0 {
-                write_atomic(p, header.as_bytes())?;
-            } else {
-                let off = offset_after(p, done)?;
-                let f = std::fs::OpenOptions::new()
-                    .write(true)
-                    .open(p)
-                    .map_err(|e| Error::io(p, e))?;
-                f.set_len(off).map_err(|e| Error::io(p, e))?;
-            }
-        }
-        // Both describe the finished sweep, which the runs now continued are not (yet).
-        let _ = std::fs::remove_file(dir.join(SUMMARY));
-        let _ = std::fs::remove_file(dir.join(crate::output::REPORT_FILE));
-        return Ok(Prepared {
-            done,
-            runs: open_append(&runs_p)?,
-            errors: open_append(&err_p)?,
-            lock,
-        });
+        return resume_in(dir, plan, shard, &inputs);
     }
     let lock = crate::output::prepare_dir(dir, SWEEP_FILES, force)?;
     if force {
@@ -324,6 +265,78 @@ pub fn prepare(
     write_atomic(&err_p, errors_header(plan).as_bytes())?;
     Ok(Prepared {
         done: 0,
+        runs: open_append(&runs_p)?,
+        errors: open_append(&err_p)?,
+        lock,
+    })
+}
+
+/// `--resume` in a directory holding runs: the same sweep and shard, or an error; both files
+/// cut back to the rows they both hold.
+fn resume_in(
+    dir: &Path,
+    plan: &Plan,
+    shard: Shard,
+    inputs: &[(&'static str, String)],
+) -> Result<Prepared> {
+    let runs_p = dir.join(RUNS_CSV);
+    let err_p = dir.join(ERRORS_CSV);
+    let lock = crate::output::lock_dir(dir)?;
+    // Incomplete until the continued sweep finishes, even if it was complete before.
+    lock.begin()?;
+    for (name, text) in inputs {
+        let p = dir.join(name);
+        let stored = std::fs::read_to_string(&p).unwrap_or_default();
+        if &stored != text {
+            return Err(bad(
+                &p,
+                "differs from the sweep being resumed: --resume continues only the same sweep \
+                 (use --force to start over)",
+            ));
+        }
+    }
+    let stored_shard = Shard::read(dir)?;
+    if stored_shard != shard {
+        return Err(bad(
+            &dir.join(SHARD_FILE),
+            &format!("holds shard {stored_shard}, not {shard}"),
+        ));
+    }
+    let (h1, n1) = complete_lines(&runs_p, shard)?;
+    let (h2, n2) = if err_p.exists() {
+        complete_lines(&err_p, shard)?
+    } else {
+        (Vec::new(), 0)
+    };
+    if h1 != runs_header(plan).as_bytes() {
+        return Err(bad(&runs_p, "has another header than this sweep's"));
+    }
+    // Rows both files hold (depth_error.csv is written first, runs.csv second).
+    let done = if h2 == errors_header(plan).as_bytes() {
+        n1.min(n2)
+    } else {
+        0
+    };
+    if done > shard.len(plan.total) {
+        return Err(bad(&runs_p, "holds more runs than the sweep has"));
+    }
+    for (p, header) in [(&runs_p, runs_header(plan)), (&err_p, errors_header(plan))] {
+        if done == 0 {
+            write_atomic(p, header.as_bytes())?;
+        } else {
+            let off = offset_after(p, done)?;
+            let f = std::fs::OpenOptions::new()
+                .write(true)
+                .open(p)
+                .map_err(|e| Error::io(p, e))?;
+            f.set_len(off).map_err(|e| Error::io(p, e))?;
+        }
+    }
+    // Both describe the finished sweep, which the runs now continued are not (yet).
+    let _ = std::fs::remove_file(dir.join(SUMMARY));
+    let _ = std::fs::remove_file(dir.join(crate::output::REPORT_FILE));
+    Ok(Prepared {
+        done,
         runs: open_append(&runs_p)?,
         errors: open_append(&err_p)?,
         lock,
