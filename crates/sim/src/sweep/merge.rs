@@ -70,49 +70,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Plan, DirLock
     let Some(first) = dirs.first() else {
         return Err(bad(out, "merge needs at least one shard directory"));
     };
-    // A directory without the sweep's files is not a sweep (bad input, exit 2), not an I/O
-    // failure.
-    let read = |d: &Path, f: &str| {
-        let p = d.join(f);
-        std::fs::read(&p).map_err(|e| match e.kind() {
-            std::io::ErrorKind::NotFound => bad(
-                &p,
-                "no such file: not a sweep directory (`auvdive sweep` writes it)",
-            ),
-            _ => Error::io(&p, e),
-        })
-    };
-    let inputs: Vec<(&str, Vec<u8>)> = [SWEEP_FILE, BASE_FILE, VEHICLE_FILE]
-        .iter()
-        .map(|f| read(first, f).map(|t| (*f, t)))
-        .collect::<Result<_>>()?;
-    let mut shards = Vec::new();
-    for d in dirs {
-        // A shard killed or stopped early would merge as a sweep with runs missing.
-        crate::output::check_complete(d)?;
-        for (f, text) in &inputs {
-            if &read(d, f)? != text {
-                return Err(bad(
-                    &d.join(f),
-                    &format!(
-                        "differs from {}: not a shard of the same sweep",
-                        first.join(f).display()
-                    ),
-                ));
-            }
-        }
-        let s = Shard::read(d)?;
-        if let Some((_, o)) = shards
-            .iter()
-            .find(|(_, o): &&(PathBuf, Shard)| o.index == s.index)
-        {
-            return Err(bad(
-                &d.join(SHARD_FILE),
-                &format!("shard {s} is given twice ({o})"),
-            ));
-        }
-        shards.push((d.clone(), s));
-    }
+    let (inputs, shards) = read_shards(first, dirs)?;
     let plan = Plan::load(&first.join(SWEEP_FILE))?;
     if canonical(out).is_some_and(|o| dirs.iter().any(|d| canonical(d) == Some(o.clone()))) {
         return Err(bad(
@@ -149,6 +107,58 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(Plan, DirLock
         copy_kept(&d.join(RUNS_DIR), &out.join(RUNS_DIR))?;
     }
     Ok((plan, lock))
+}
+
+/// A sweep's input files by name, as bytes.
+type Inputs = Vec<(&'static str, Vec<u8>)>;
+
+/// The sweep's input files (from the first shard) and every shard with its index, checked:
+/// complete, the same inputs, no index twice.
+fn read_shards(first: &Path, dirs: &[PathBuf]) -> Result<(Inputs, Vec<(PathBuf, Shard)>)> {
+    // A directory without the sweep's files is not a sweep (bad input, exit 2), not an I/O
+    // failure.
+    let read = |d: &Path, f: &str| {
+        let p = d.join(f);
+        std::fs::read(&p).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => bad(
+                &p,
+                "no such file: not a sweep directory (`auvdive sweep` writes it)",
+            ),
+            _ => Error::io(&p, e),
+        })
+    };
+    let inputs: Inputs = [SWEEP_FILE, BASE_FILE, VEHICLE_FILE]
+        .iter()
+        .map(|f| read(first, f).map(|t| (*f, t)))
+        .collect::<Result<_>>()?;
+    let mut shards = Vec::new();
+    for d in dirs {
+        // A shard killed or stopped early would merge as a sweep with runs missing.
+        crate::output::check_complete(d)?;
+        for (f, text) in &inputs {
+            if &read(d, f)? != text {
+                return Err(bad(
+                    &d.join(f),
+                    &format!(
+                        "differs from {}: not a shard of the same sweep",
+                        first.join(f).display()
+                    ),
+                ));
+            }
+        }
+        let s = Shard::read(d)?;
+        if let Some((_, o)) = shards
+            .iter()
+            .find(|(_, o): &&(PathBuf, Shard)| o.index == s.index)
+        {
+            return Err(bad(
+                &d.join(SHARD_FILE),
+                &format!("shard {s} is given twice ({o})"),
+            ));
+        }
+        shards.push((d.clone(), s));
+    }
+    Ok((inputs, shards))
 }
 
 fn canonical(p: &Path) -> Option<PathBuf> {
