@@ -234,29 +234,40 @@ pub fn reference(
                 integral_gain,
             }),
         ) => {
-            let d = LosGains::default();
-            let gains = LosGains {
-                lookahead: src.in_range(
-                    "reference.heading.lookahead",
-                    lookahead.unwrap_or(d.lookahead),
-                    1e-3,
-                    1e5,
-                )?,
-                acceptance_radius: src.in_range(
-                    "reference.heading.acceptance_radius",
-                    acceptance_radius.unwrap_or(d.acceptance_radius),
-                    1e-3,
-                    1e5,
-                )?,
-                integral_gain: src.in_range(
-                    "reference.heading.integral_gain",
-                    integral_gain.unwrap_or(d.integral_gain),
-                    0.0,
-                    10.0,
-                )?,
-            };
+            let gains = los_gains(src, *lookahead, *acceptance_radius, *integral_gain)?;
             waypoints(src, points, gains, start)?
         }
+    })
+}
+
+/// The line-of-sight guidance gains of a waypoint heading, each checked; defaults where the
+/// file gives none.
+fn los_gains(
+    src: &TomlSource,
+    lookahead: Option<f64>,
+    acceptance_radius: Option<f64>,
+    integral_gain: Option<f64>,
+) -> Result<LosGains> {
+    let d = LosGains::default();
+    Ok(LosGains {
+        lookahead: src.in_range(
+            "reference.heading.lookahead",
+            lookahead.unwrap_or(d.lookahead),
+            1e-3,
+            1e5,
+        )?,
+        acceptance_radius: src.in_range(
+            "reference.heading.acceptance_radius",
+            acceptance_radius.unwrap_or(d.acceptance_radius),
+            1e-3,
+            1e5,
+        )?,
+        integral_gain: src.in_range(
+            "reference.heading.integral_gain",
+            integral_gain.unwrap_or(d.integral_gain),
+            0.0,
+            10.0,
+        )?,
     })
 }
 
