@@ -8,7 +8,7 @@ use auvdive_core::controllers::NnBacksteppingOptions;
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisPreset, DerivativeMode};
 use auvdive_plot::{Panel, Series, SeriesStyle};
 use auvdive_sim::controller::AnyController;
-use auvdive_sim::executor::{self, Outcome};
+use auvdive_sim::executor::{self, Outcome, RunReport};
 use auvdive_sim::metrics::{Metrics, MetricsAccumulator};
 use auvdive_sim::output::{fmt_f64, prepare_dir, write_atomic};
 use auvdive_sim::paper::{Guarantee, PaperObserver, PaperSamples, guarantee};
@@ -299,21 +299,13 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> Result<i32, a
         paper.file.description
     );
     // The paper run, with its standard results and the paper's quantities every 10th step.
-    let names = paper.diagnostic_names(&paper.controller);
-    let mut obs = (
-        (
-            TimeSeries::new(paper.settings.record_every, &names),
-            PaperObserver::new(paper, 10),
-        ),
-        MetricsAccumulator::for_scenario(paper),
-    );
-    let start = std::time::Instant::now();
-    let report = executor::run(paper, &mut obs, &mut |_| {});
-    let wall = start.elapsed().as_secs_f64();
-    let ((mut series, pobs), metrics) = obs;
-    series.finish();
-    let metrics = metrics.metrics();
-    let s = pobs.samples;
+    let PaperRun {
+        series,
+        samples: s,
+        metrics,
+        report,
+        wall,
+    } = run_paper(paper);
     let g = guarantee(paper, &s);
     let weights = largest_weights(&s, FIG6_WEIGHTS);
     let basis = match &paper.controller {
@@ -367,6 +359,41 @@ pub fn reproduce(out: Option<PathBuf>, force: bool, html: bool) -> Result<i32, a
         Outcome::Completed => 0,
         _ => 3,
     })
+}
+
+/// The paper scenario's run: its time series and metrics, and the paper's quantities every
+/// 10th step.
+struct PaperRun {
+    series: TimeSeries,
+    samples: PaperSamples,
+    metrics: Metrics,
+    report: RunReport,
+    /// Wall time of the simulation [s].
+    wall: f64,
+}
+
+fn run_paper(paper: &Scenario) -> PaperRun {
+    let names = paper.diagnostic_names(&paper.controller);
+    let mut obs = (
+        (
+            TimeSeries::new(paper.settings.record_every, &names),
+            PaperObserver::new(paper, 10),
+        ),
+        MetricsAccumulator::for_scenario(paper),
+    );
+    let start = std::time::Instant::now();
+    let report = executor::run(paper, &mut obs, &mut |_| {});
+    let wall = start.elapsed().as_secs_f64();
+    let ((mut series, pobs), metrics) = obs;
+    series.finish();
+    let metrics = metrics.metrics();
+    PaperRun {
+        series,
+        samples: pobs.samples,
+        metrics,
+        report,
+        wall,
+    }
 }
 
 /// The guarantee section of report.md (eqs. 31–39), its constants estimated after the run.
