@@ -202,22 +202,55 @@ pub fn draw<DB: DrawingBackend>(
     };
     let cb_bottom = (py.end - base.1 - legend_h).max(top + 20);
     let (cb_area, legend_area) = column.split_vertically(cb_bottom);
-    let mut cb = ChartBuilder::on(&cb_area)
+    let fonts = (&tick_font, &desc_font);
+    draw_colorbar(
+        &cb_area,
+        (top, cb_bottom),
+        cb_labels,
+        (v0, v1),
+        &hm.value_label,
+        fonts,
+        &sz,
+    )?;
+    if failed > 0 {
+        draw_legend(
+            &legend_area,
+            &[failed_entry],
+            (st.inset, sz.px(6.0) as i32),
+            grid,
+            &st,
+        )?;
+    }
+    Ok(())
+}
+
+/// The colour bar of values `v0..v1` in `area`, from `top` to `bottom` [px], its labels in
+/// `labels_w` pixels on the right.
+fn draw_colorbar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (top, bottom): (i32, i32),
+    labels_w: u32,
+    (v0, v1): (f64, f64),
+    value_label: &str,
+    (tick_font, desc_font): (&TextStyle<'static>, &TextStyle<'static>),
+    sz: &Sizes,
+) -> Result<(), PlotError> {
+    let mut cb = ChartBuilder::on(area)
         .margin_top(top.max(0) as u32)
         .margin_bottom(0)
         .margin_right(sz.px(4.0))
-        .right_y_label_area_size(cb_labels)
+        .right_y_label_area_size(labels_w)
         .build_cartesian_2d(0.0..1.0, v0..v1)
         .map_err(backend)?;
     let fv = move |v: &f64| tick_label(*v, v0, v1);
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
-        .y_labels(((cb_bottom - top).max(0) as u32 / sz.px(40.0)).clamp(2, 10) as usize)
+        .y_labels(((bottom - top).max(0) as u32 / sz.px(40.0)).clamp(2, 10) as usize)
         .y_label_formatter(&fv)
         .label_style(tick_font.clone())
         .axis_desc_style(desc_font.clone())
-        .y_desc(&hm.value_label)
+        .y_desc(value_label)
         .axis_style(BLACK.stroke_width(1))
         .draw()
         .map_err(backend)?;
@@ -228,14 +261,5 @@ pub fn draw<DB: DrawingBackend>(
         Rectangle::new([(0.0, a), (1.0, a + step)], color.filled())
     }))
     .map_err(backend)?;
-    if failed > 0 {
-        draw_legend(
-            &legend_area,
-            &[failed_entry],
-            (st.inset, sz.px(6.0) as i32),
-            grid,
-            &st,
-        )?;
-    }
     Ok(())
 }
