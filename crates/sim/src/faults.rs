@@ -4,6 +4,8 @@
 //! [`crate::events::FaultOutcome`]: tolerated, degraded (a named fallback engaged, with the time) or aborted.
 
 use crate::channel::Channel;
+use crate::error::Result;
+use crate::toml_input::TomlSource;
 use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::environment::Environment;
 use auvdive_core::nalgebra::Vector3;
@@ -140,6 +142,47 @@ pub struct Fault {
 }
 
 impl Fault {
+    /// Fault `i` of `[[faults]]` in range on its own; errors name `faults.I.KEY`.
+    pub fn validate(&self, src: &TomlSource, i: usize) -> Result<()> {
+        use FaultKind as K;
+        let k = |n: &str| format!("faults.{i}.{n}");
+        src.non_negative(&k("t_start"), self.t_start)?;
+        if let Some(d) = self.duration {
+            src.positive(&k("duration"), d)?;
+        }
+        match self.kind {
+            K::SensorGlitch { offset, .. } => {
+                src.finite(&k("offset"), offset)?;
+            }
+            K::SensorDelayed { delay_s, .. } => {
+                src.in_range(&k("delay_s"), delay_s, 0.0, 10.0)?;
+            }
+            K::FinStuck { angle_deg, .. } => {
+                src.in_range(&k("angle_deg"), angle_deg, -90.0, 90.0)?;
+            }
+            K::FinSlow { rate_deg_s, .. } => {
+                src.positive(&k("rate_deg_s"), rate_deg_s)?;
+            }
+            K::FinWeak { effectiveness, .. } => {
+                src.in_range(&k("effectiveness"), effectiveness, 0.0, 1.0)?;
+            }
+            K::CurrentStep { delta_ned } => {
+                for (j, v) in delta_ned.iter().enumerate() {
+                    src.in_range(&k(&format!("delta_ned.{j}")), *v, -5.0, 5.0)?;
+                }
+            }
+            K::BuoyancyStep { delta_n } => {
+                src.in_range(&k("delta_n"), delta_n, -1000.0, 1000.0)?;
+            }
+            K::SensorOff { .. }
+            | K::SensorStuck { .. }
+            | K::SensorNan { .. }
+            | K::FinJammed { .. }
+            | K::PropellerLoss {} => {}
+        }
+        Ok(())
+    }
+
     /// Active at time `t`.
     pub fn active(&self, t: f64) -> bool {
         t >= self.t_start && self.duration.is_none_or(|d| t < self.t_start + d)

@@ -14,7 +14,9 @@
 //! zero (u_r = u).
 
 use crate::channel::Channel;
+use crate::error::Result;
 use crate::faults::{Fault, FaultKind};
+use crate::toml_input::TomlSource;
 use auvdive_core::controllers::Measurement;
 use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::Vector3;
@@ -64,6 +66,24 @@ pub struct SensorsSection {
 }
 
 impl SensorsSection {
+    /// Every channel's model in range; errors name `sensors.CHANNEL.KEY`.
+    pub fn validate(&self, src: &TomlSource) -> Result<()> {
+        for c in crate::channel::Channel::ALL {
+            let Some(spec) = self.get(c) else { continue };
+            let k = |n: &str| format!("sensors.{}.{n}", c.name());
+            src.non_negative(&k("noise_std"), spec.noise_std)?;
+            src.finite(&k("bias"), spec.bias)?;
+            src.finite(&k("drift_per_s"), spec.drift_per_s)?;
+            src.non_negative(&k("quantization"), spec.quantization)?;
+            src.in_range(&k("delay_s"), spec.delay_s, 0.0, 10.0)?;
+            if !(spec.dropout.is_finite() && (0.0..1.0).contains(&spec.dropout)) {
+                return Err(src.invalid(&k("dropout"), spec.dropout, "must be in [0, 1)"));
+            }
+            src.non_negative(&k("rate_hz"), spec.rate_hz)?;
+        }
+        Ok(())
+    }
+
     /// The spec of `c`.
     pub fn get(&self, c: Channel) -> Option<&SensorSpec> {
         match c {

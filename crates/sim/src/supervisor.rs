@@ -14,7 +14,9 @@
 //!   been more than `fin_error_deg` from its (limited) command for `fin_error_time` seconds (a
 //!   jammed or stuck fin). Outcome `aborted`, with the reason.
 
+use crate::error::Result;
 use crate::events::EventLog;
+use crate::toml_input::TomlSource;
 use auvdive_core::controllers::guard::{InputGuard, StaleChannel};
 use auvdive_core::controllers::{Health, Measurement, Reference};
 use auvdive_core::state::{Actuators, PlantState};
@@ -28,6 +30,29 @@ pub struct FallbacksSection {
     pub depth_dead_reckoning: Option<DeadReckoningSpec>,
     /// Abort to the surface on a persistently held controller or a fin that does not follow.
     pub surface: Option<SurfaceSpec>,
+}
+
+impl FallbacksSection {
+    /// Every fallback's numbers in range; errors name `fallbacks.KIND.KEY`.
+    pub fn validate(&self, src: &TomlSource) -> Result<()> {
+        if let Some(d) = self.depth_dead_reckoning {
+            src.positive(
+                "fallbacks.depth_dead_reckoning.max_duration",
+                d.max_duration,
+            )?;
+        }
+        if let Some(s) = self.surface {
+            let k = |n: &str| format!("fallbacks.surface.{n}");
+            src.positive(&k("after_held"), s.after_held)?;
+            src.in_range(&k("fin_error_deg"), s.fin_error_deg, 0.1, 90.0)?;
+            src.positive(&k("fin_error_time"), s.fin_error_time)?;
+            src.in_range(&k("stern_plane_deg"), s.stern_plane_deg, -90.0, 90.0)?;
+            if let Some(rpm) = s.rpm {
+                src.in_range(&k("rpm"), rpm, -1e5, 1e5)?;
+            }
+        }
+        Ok(())
+    }
 }
 
 /// `[fallbacks.depth_dead_reckoning]`.

@@ -15,7 +15,7 @@ use initial::{initial, initial_fins_within_limits};
 pub use overrides::Override;
 pub use reference_spec::ReferenceSpec;
 use reference_spec::reference;
-use sections::{environment, validate_fallbacks, validate_faults, validate_sensors};
+use sections::{environment, validate_faults};
 use settings::settings;
 pub use settings::{Envelope, MAX_H, MAX_RECORDED_BYTES, MAX_STEPS, RunSettings, Stepping};
 pub use texts::{STANDALONE_SCENARIO, STANDALONE_VEHICLE};
@@ -355,7 +355,7 @@ fn controller_of(
 
 /// The sections checked as a whole (no values kept from them here).
 fn validate_sections(src: &TomlSource, file: &ScenarioFile) -> Result<()> {
-    validate_sensors(src, &file.sensors)?;
+    file.sensors.validate(src)?;
     validate_faults(src, file)?;
     file.guard
         .validate()
@@ -364,7 +364,7 @@ fn validate_sections(src: &TomlSource, file: &ScenarioFile) -> Result<()> {
         "metrics.tolerated_depth_error",
         file.metrics.tolerated_depth_error,
     )?;
-    validate_fallbacks(src, &file.fallbacks)?;
+    file.fallbacks.validate(src)?;
     Ok(())
 }
 

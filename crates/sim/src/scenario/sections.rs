@@ -1,50 +1,11 @@
-//! The sections validated as a whole: `[sensors]`, `[fallbacks]`, `[[faults]]` and
-//! `[environment]`.
+//! Checks across sections: `[[faults]]` against the timing, the current and the buoyancy
+//! error; `[environment]`. (`[sensors]`, `[fallbacks]` and each fault check themselves beside
+//! their types.)
 
 use super::*;
 
-pub(super) fn validate_sensors(src: &TomlSource, s: &crate::sensors::SensorsSection) -> Result<()> {
-    for c in crate::channel::Channel::ALL {
-        let Some(spec) = s.get(c) else { continue };
-        let k = |n: &str| format!("sensors.{}.{n}", c.name());
-        src.non_negative(&k("noise_std"), spec.noise_std)?;
-        src.finite(&k("bias"), spec.bias)?;
-        src.finite(&k("drift_per_s"), spec.drift_per_s)?;
-        src.non_negative(&k("quantization"), spec.quantization)?;
-        src.in_range(&k("delay_s"), spec.delay_s, 0.0, 10.0)?;
-        if !(spec.dropout.is_finite() && (0.0..1.0).contains(&spec.dropout)) {
-            return Err(src.invalid(&k("dropout"), spec.dropout, "must be in [0, 1)"));
-        }
-        src.non_negative(&k("rate_hz"), spec.rate_hz)?;
-    }
-    Ok(())
-}
-
-pub(super) fn validate_fallbacks(
-    src: &TomlSource,
-    f: &crate::supervisor::FallbacksSection,
-) -> Result<()> {
-    if let Some(d) = f.depth_dead_reckoning {
-        src.positive(
-            "fallbacks.depth_dead_reckoning.max_duration",
-            d.max_duration,
-        )?;
-    }
-    if let Some(s) = f.surface {
-        let k = |n: &str| format!("fallbacks.surface.{n}");
-        src.positive(&k("after_held"), s.after_held)?;
-        src.in_range(&k("fin_error_deg"), s.fin_error_deg, 0.1, 90.0)?;
-        src.positive(&k("fin_error_time"), s.fin_error_time)?;
-        src.in_range(&k("stern_plane_deg"), s.stern_plane_deg, -90.0, 90.0)?;
-        if let Some(rpm) = s.rpm {
-            src.in_range(&k("rpm"), rpm, -1e5, 1e5)?;
-        }
-    }
-    Ok(())
-}
-
+/// `[[faults]]`: each fault on its own, then what they do together with the rest of the file.
 pub(super) fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> {
-    use crate::faults::FaultKind as K;
     if !f.faults.is_empty() && f.timing.integrator == IntegratorKind::PeerEuler {
         return Err(src.invalid(
             "faults",
@@ -53,41 +14,7 @@ pub(super) fn validate_faults(src: &TomlSource, f: &ScenarioFile) -> Result<()> 
         ));
     }
     for (i, fault) in f.faults.iter().enumerate() {
-        let k = |n: &str| format!("faults.{i}.{n}");
-        src.non_negative(&k("t_start"), fault.t_start)?;
-        if let Some(d) = fault.duration {
-            src.positive(&k("duration"), d)?;
-        }
-        match fault.kind {
-            K::SensorGlitch { offset, .. } => {
-                src.finite(&k("offset"), offset)?;
-            }
-            K::SensorDelayed { delay_s, .. } => {
-                src.in_range(&k("delay_s"), delay_s, 0.0, 10.0)?;
-            }
-            K::FinStuck { angle_deg, .. } => {
-                src.in_range(&k("angle_deg"), angle_deg, -90.0, 90.0)?;
-            }
-            K::FinSlow { rate_deg_s, .. } => {
-                src.positive(&k("rate_deg_s"), rate_deg_s)?;
-            }
-            K::FinWeak { effectiveness, .. } => {
-                src.in_range(&k("effectiveness"), effectiveness, 0.0, 1.0)?;
-            }
-            K::CurrentStep { delta_ned } => {
-                for (j, v) in delta_ned.iter().enumerate() {
-                    src.in_range(&k(&format!("delta_ned.{j}")), *v, -5.0, 5.0)?;
-                }
-            }
-            K::BuoyancyStep { delta_n } => {
-                src.in_range(&k("delta_n"), delta_n, -1000.0, 1000.0)?;
-            }
-            K::SensorOff { .. }
-            | K::SensorStuck { .. }
-            | K::SensorNan { .. }
-            | K::FinJammed { .. }
-            | K::PropellerLoss {} => {}
-        }
+        fault.validate(src, i)?;
     }
     check_fault_sums(src, f)
 }
