@@ -245,6 +245,24 @@ struct ChannelState {
 }
 
 impl ChannelState {
+    /// A new sample of the channel's model from the (delayed) truth `v`: bias, drift, noise,
+    /// quantization; it is held until the next one.
+    fn sample(&mut self, mut v: [f64; 3], t: f64) -> [f64; 3] {
+        let s = self.spec;
+        for vi in &mut v {
+            let mut y = *vi + s.bias + s.drift_per_s * t;
+            if s.noise_std > 0.0 {
+                y += s.noise_std * self.gaussian();
+            }
+            if s.quantization > 0.0 {
+                y = (y / s.quantization).round() * s.quantization;
+            }
+            *vi = y;
+        }
+        self.held = Some(v);
+        v
+    }
+
     fn gaussian(&mut self) -> f64 {
         // Box–Muller on two uniforms in (0, 1]; libm's log and cos, so the noise has the same
         // bits on every machine.
@@ -267,6 +285,52 @@ pub struct Sensors {
     fired: Vec<bool>,
     /// The water-track channel's check and fallback, when it has a model or a fault.
     water_track: Option<WaterTrack>,
+}
+
+/// The sensor faults of channel `c` active at `t` on its output: off, stuck (from the first
+/// active step), glitch offsets, and a NaN frame at its start.
+fn apply_faults(
+    faults: &[Fault],
+    fired: &mut [bool],
+    c: Channel,
+    t: f64,
+    st: &mut ChannelState,
+    out: &mut [f64; 3],
+) {
+    for (i, f) in faults.iter().enumerate() {
+        if sensor_of(&f.kind) != Some(c) {
+            continue;
+        }
+        let active = f.active(t);
+        match f.kind {
+            FaultKind::SensorOff { .. } if active => *out = [f64::NAN; 3],
+            FaultKind::SensorStuck { .. } => {
+                if active {
+                    let v = match st.stuck {
+                        Some((j, v)) if j == i => v,
+                        _ => {
+                            st.stuck = Some((i, *out));
+                            *out
+                        }
+                    };
+                    *out = v;
+                } else if matches!(st.stuck, Some((j, _)) if j == i) {
+                    st.stuck = None;
+                }
+            }
+            FaultKind::SensorGlitch { offset, .. } if active => {
+                for v in out.iter_mut() {
+                    *v += offset;
+                }
+            }
+            // One frame: the first measurement at or after t_start.
+            FaultKind::SensorNan { .. } if t >= f.t_start && !fired[i] => {
+                fired[i] = true;
+                *out = [f64::NAN; 3];
+            }
+            _ => {}
+        }
+    }
 }
 
 impl Sensors {
@@ -360,57 +424,9 @@ impl Sensors {
             let dropped = due && st.spec.dropout > 0.0 && st.uniform() < st.spec.dropout;
             let mut out = match (due && !dropped, st.held) {
                 (false, Some(h)) => h,
-                _ => {
-                    let s = st.spec;
-                    let mut v = delayed;
-                    for vi in &mut v {
-                        let mut y = *vi + s.bias + s.drift_per_s * t;
-                        if s.noise_std > 0.0 {
-                            y += s.noise_std * st.gaussian();
-                        }
-                        if s.quantization > 0.0 {
-                            y = (y / s.quantization).round() * s.quantization;
-                        }
-                        *vi = y;
-                    }
-                    st.held = Some(v);
-                    v
-                }
+                _ => st.sample(delayed, t),
             };
-            for (i, f) in self.faults.iter().enumerate() {
-                if sensor_of(&f.kind) != Some(c) {
-                    continue;
-                }
-                let active = f.active(t);
-                match f.kind {
-                    FaultKind::SensorOff { .. } if active => out = [f64::NAN; 3],
-                    FaultKind::SensorStuck { .. } => {
-                        if active {
-                            let v = match st.stuck {
-                                Some((j, v)) if j == i => v,
-                                _ => {
-                                    st.stuck = Some((i, out));
-                                    out
-                                }
-                            };
-                            out = v;
-                        } else if matches!(st.stuck, Some((j, _)) if j == i) {
-                            st.stuck = None;
-                        }
-                    }
-                    FaultKind::SensorGlitch { offset, .. } if active => {
-                        for v in &mut out {
-                            *v += offset;
-                        }
-                    }
-                    // One frame: the first measurement at or after t_start.
-                    FaultKind::SensorNan { .. } if t >= f.t_start && !self.fired[i] => {
-                        self.fired[i] = true;
-                        out = [f64::NAN; 3];
-                    }
-                    _ => {}
-                }
-            }
+            apply_faults(&self.faults, &mut self.fired, c, t, st, &mut out);
             write(c, &out, &mut m);
         }
         if let Some(w) = &mut self.water_track {
