@@ -47,16 +47,18 @@ unsafe fn read_or_default<T: Copy + Default>(p: *const T, name: &str) -> Result<
         .map_err(|code| pointer_error(code, name))
 }
 
-/// Read `gains`, build the controller with `build` and hand it to `out`: what every create
-/// function does after reading its arguments.
+/// Read `gains` and `options` (NULL: the defaults), build the controller with `build` and hand
+/// it to `out`: what every create function does. A bad `gains` pointer is reported before a bad
+/// `options` pointer.
 ///
 /// # Safety
-/// `gains` is null or readable; `out` and `error` are null or writable.
-unsafe fn create<G: Copy>(
+/// `gains` and `options` are null or readable; `out` and `error` are null or writable.
+unsafe fn create_with_options<G: Copy, O: Copy + Default>(
     gains: *const G,
+    options: *const O,
     out: *mut *mut AuvdiveController,
     error: *mut AuvdiveError,
-    build: impl FnOnce(G) -> Result<AnyController, ParamError>,
+    build: impl FnOnce(G, O) -> Result<AnyController, ParamError>,
 ) -> i32 {
     // SAFETY: the caller's contract.
     let g = match unsafe { from_ptr(gains) } {
@@ -64,12 +66,32 @@ unsafe fn create<G: Copy>(
         // SAFETY: the caller's contract.
         Err(code) => return unsafe { fail(out, error, pointer_error(code, "gains")) },
     };
-    match build(g) {
+    // SAFETY: the caller's contract.
+    let o = match unsafe { read_or_default(options, "options") } {
+        Ok(o) => o,
+        // SAFETY: the caller's contract.
+        Err(e) => return unsafe { fail(out, error, e) },
+    };
+    match build(g, o) {
         // SAFETY: the caller's contract.
         Ok(c) => unsafe { install(AuvdiveController::new(c), out, error) },
         // SAFETY: the caller's contract.
         Err(e) => unsafe { fail(out, error, param_error("", &e)) },
     }
+}
+
+/// [`create_with_options`] for a controller without options.
+///
+/// # Safety
+/// As [`create_with_options`].
+unsafe fn create<G: Copy>(
+    gains: *const G,
+    out: *mut *mut AuvdiveController,
+    error: *mut AuvdiveError,
+    build: impl FnOnce(G) -> Result<AnyController, ParamError>,
+) -> i32 {
+    // SAFETY: the caller's contract; a NULL `options` is never read.
+    unsafe { create_with_options(gains, core::ptr::null::<()>(), out, error, |g, ()| build(g)) }
 }
 
 /// Fill `out` with the default gains of the NN backstepping controller (eq. 43, REMUS 100).
@@ -183,14 +205,8 @@ pub unsafe extern "C" fn auvdive_nn_backstepping_create(
     error: *mut AuvdiveError,
 ) -> i32 {
     // SAFETY: the caller's contract.
-    let o = match unsafe { read_or_default(options, "options") } {
-        Ok(o) => o,
-        // SAFETY: the caller's contract.
-        Err(e) => return unsafe { fail(out, error, e) },
-    };
-    // SAFETY: the caller's contract.
     unsafe {
-        create(gains, out, error, |g| {
+        create_with_options(gains, options, out, error, |g, o| {
             NnBackstepping::new(g.to_core()?, o.to_core()?).map(AnyController::NnBackstepping)
         })
     }
@@ -209,14 +225,8 @@ pub unsafe extern "C" fn auvdive_nn_backstepping_robust_create(
     error: *mut AuvdiveError,
 ) -> i32 {
     // SAFETY: the caller's contract.
-    let o = match unsafe { read_or_default(options, "options") } {
-        Ok(o) => o,
-        // SAFETY: the caller's contract.
-        Err(e) => return unsafe { fail(out, error, e) },
-    };
-    // SAFETY: the caller's contract.
     unsafe {
-        create(gains, out, error, |g| {
+        create_with_options(gains, options, out, error, |g, o| {
             NnBacksteppingRobust::new(g.to_core()?, o.to_core()?)
                 .map(AnyController::NnBacksteppingRobust)
         })

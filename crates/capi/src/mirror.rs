@@ -7,6 +7,7 @@
 //! with 0 for "none" for `Option<f64>`, `u32` codes for enums. Each is checked at create, since
 //! a C caller can put any bits in a field.
 
+use crate::types::option_error;
 use auvdive_core::vehicles::ParamError;
 
 /// A C field type and the core field type it stands for.
@@ -37,11 +38,7 @@ impl CField<bool> for u32 {
         match self {
             0 => Ok(false),
             1 => Ok(true),
-            v => Err(ParamError {
-                name,
-                value: f64::from(*v),
-                requirement: "0 (false) or 1 (true)",
-            }),
+            v => Err(option_error(name, *v, "0 (false) or 1 (true)")),
         }
     }
 }
