@@ -77,16 +77,13 @@ struct Soak {
 
 impl Observer for Soak {
     fn observe(&mut self, row: &Row<'_>) {
-        let s = row.state;
-        let finite = row.t.is_finite()
-            && s.eta.iter().chain(s.nu.iter()).all(|v| v.is_finite())
-            && [s.actuators.delta_s, s.actuators.delta_r, s.actuators.n]
-                .iter()
-                .chain(&[row.command.delta_s, row.command.delta_r, row.command.n])
-                .chain(&[row.thrust(), row.reference.psi_d, row.reference.n_d])
-                .chain(&row.reference.z_d)
-                .chain(row.diagnostics)
-                .all(|v| v.is_finite());
+        // Every recorded value, and the reference values that have no column.
+        let r = row.reference;
+        let finite = row
+            .values
+            .iter()
+            .chain(&[r.z_d[2], r.z_d[3], r.n_d])
+            .all(|v| v.is_finite());
         if !finite {
             self.non_finite += 1;
         }
