@@ -112,6 +112,13 @@ struct KeyAt<'a> {
     key: &'a str,
 }
 
+impl KeyAt<'_> {
+    /// The error for this key: it is written at `where_`, its value shown is the key.
+    fn invalid(&self, src: &TomlSource, message: &str) -> crate::Error {
+        src.invalid(self.where_, format!("{:?}", self.key), message)
+    }
+}
+
 /// The distribution a dispersion gives one key whose base value is `base`, checked.
 fn distribution(
     src: &TomlSource,
@@ -119,24 +126,18 @@ fn distribution(
     disp: &Dispersion,
     base: Option<&toml::Value>,
 ) -> Result<Distribution> {
-    let KeyAt {
-        here,
-        where_,
-        key: k,
-    } = *at;
+    let here = at.here;
     let base_float = || match base {
         Some(toml::Value::Float(f)) => Ok(*f),
-        Some(other) => Err(src.invalid(
-            where_,
-            format!("{k:?}"),
+        Some(other) => Err(at.invalid(
+            src,
             &format!(
                 "is a {} in the base scenario; dispersions need a float",
                 other.type_str()
             ),
         )),
-        None => Err(src.invalid(
-            where_,
-            format!("{k:?}"),
+        None => Err(at.invalid(
+            src,
             "has no value in the base scenario (a misspelt key, or an optional key: \
                  give it a value in the base or use `uniform`)",
         )),
@@ -170,9 +171,8 @@ fn distribution(
         }
         let b = base_float()?;
         if b == 0.0 {
-            return Err(src.invalid(
-                where_,
-                format!("{k:?}"),
+            return Err(at.invalid(
+                src,
                 "is 0 in the base scenario: a relative dispersion cannot vary it",
             ));
         }
@@ -197,11 +197,7 @@ fn horizontal(
     [lo, hi]: [f64; 2],
     base: Option<&toml::Value>,
 ) -> Result<Distribution> {
-    let KeyAt {
-        here,
-        where_,
-        key: k,
-    } = *at;
+    let here = at.here;
     let k0 = format!("{here}.horizontal_speed.0");
     let lo = src.in_range(&k0, lo, 0.0, 5.0)?;
     let hi = src.in_range(&format!("{here}.horizontal_speed.1"), hi, 0.0, 5.0)?;
@@ -215,9 +211,8 @@ fn horizontal(
     match base {
         Some(toml::Value::Array(a)) if a.len() == 3 => {}
         _ => {
-            return Err(src.invalid(
-                where_,
-                format!("{k:?}"),
+            return Err(at.invalid(
+                src,
                 "horizontal_speed needs a 3-vector key such as `environment.current_ned`",
             ));
         }
