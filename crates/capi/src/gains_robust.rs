@@ -4,7 +4,11 @@
 use crate::mirror::{CField, mirror};
 use crate::types::{AUVDIVE_MAX_BASIS_BLOCKS, basis_from_codes, codes_of, option_error};
 use auvdive_core::controllers::nn_backstepping_robust::PitchLimitSchedule;
-use auvdive_core::controllers::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
+use auvdive_core::controllers::{
+    NnBacksteppingRobustGains, NnBacksteppingRobustOptions, RobustAdaptationGains,
+    RobustCommandFilterGains, RobustDesignGains, RobustHeaveGains, RobustLimitGains,
+    RobustPrefilterGains,
+};
 use auvdive_core::vehicles::ParamError;
 
 /// Pitch-limit schedule `fin-authority`: from the fin's authority ∝ u_r² (the default).
@@ -207,7 +211,12 @@ pub struct AuvdiveNnBacksteppingRobustGains {
 }
 
 mirror!(AuvdiveNnBacksteppingRobustGains => NnBacksteppingRobustGains {
-    k1, k2, k3, u0, schedule_speed, u_floor, schedule_on_ground_speed, m_uu_delta_s, inertia_nominal, fin_limit, fin_rate_limit, theta_max, theta_min, pitch_limit_schedule, fin_per_sin_pitch, pitch_limit_fin_fraction, pitch_limit_u_low, pitch_limit_u_high, pitch_limit_lookahead, speed_filter_tc, speed_keeping_gain, cruise_speed_tc_up, cruise_speed_tc_down, q_max, q_min, q_limit_fin_fraction, sat_order, filter_omega_theta, filter_omega_q, filter_zeta, saturation_compensation, reference_prefilter, prefilter_omega, prefilter_accel, prefilter_jerk, prefilter_max_rate, prefilter_pitch_fraction, prefilter_max_accel, prefilter_max_correction, heave_feedforward, heave_filter_tc, phi_z0, trim_bias, gamma_trim, gamma_z, a_z, sigma_z, c_z0, c_z_max, gamma_b, a_b, sigma_b, phi_b, c_b0, c_b_max, gamma_q, a_q, sigma_q, phi_q0, c_q0, c_q_max, gamma_w, a_w, w_max
+    design: RobustDesignGains { k1, k2, k3, u0, schedule_speed, u_floor, schedule_on_ground_speed, m_uu_delta_s, inertia_nominal, fin_limit, fin_rate_limit, sat_order },
+    limits: RobustLimitGains { theta_max, theta_min, pitch_limit_schedule, fin_per_sin_pitch, pitch_limit_fin_fraction, pitch_limit_u_low, pitch_limit_u_high, pitch_limit_lookahead, speed_filter_tc, speed_keeping_gain, cruise_speed_tc_up, cruise_speed_tc_down, q_max, q_min, q_limit_fin_fraction },
+    command_filter: RobustCommandFilterGains { filter_omega_theta, filter_omega_q, filter_zeta, saturation_compensation },
+    prefilter: RobustPrefilterGains { reference_prefilter, prefilter_omega, prefilter_accel, prefilter_jerk, prefilter_max_rate, prefilter_pitch_fraction, prefilter_max_accel, prefilter_max_correction },
+    heave: RobustHeaveGains { heave_feedforward, heave_filter_tc },
+    adaptation: RobustAdaptationGains { phi_z0, trim_bias, gamma_trim, gamma_z, a_z, sigma_z, c_z0, c_z_max, gamma_b, a_b, sigma_b, phi_b, c_b0, c_b_max, gamma_q, a_q, sigma_q, phi_q0, c_q0, c_q_max, gamma_w, a_w, w_max },
 });
 
 /// Structural choices of `nn-backstepping-robust`: its basis, as block codes. Fill with

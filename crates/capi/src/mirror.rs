@@ -58,7 +58,45 @@ impl CField<Option<f64>> for f64 {
 /// Generates, for a C struct and the core struct it mirrors field by field:
 /// `impl CField<Core> for C` (so mirrors nest), `From<&Core> for C` and `C::to_core()`. With
 /// `..DEFAULT` after the list, core fields the C struct does not have take DEFAULT's values.
+///
+/// A core struct made of tables (`design: RobustDesignGains { k1, .. }, limits: ..`) is
+/// mirrored by one flat C struct whose fields are the tables' fields.
 macro_rules! mirror {
+    (@conversions $c:ident => $core:ident) => {
+        impl From<&$core> for $c {
+            fn from(core: &$core) -> Self {
+                $crate::mirror::CField::from_core(core)
+            }
+        }
+
+        impl $c {
+            /// The core's struct, every C-only encoding (flags, codes, 0 for none) checked;
+            /// the values themselves are checked by the core's validation at create.
+            pub fn to_core(&self) -> Result<$core, auvdive_core::vehicles::ParamError> {
+                $crate::mirror::CField::to_core(self, stringify!($c))
+            }
+        }
+    };
+    ($c:ident => $core:ident { $($t:ident: $tt:ident { $($f:ident),* $(,)? }),* $(,)? }) => {
+        impl $crate::mirror::CField<$core> for $c {
+            fn from_core(core: &$core) -> Self {
+                Self { $($($f: $crate::mirror::CField::from_core(&core.$t.$f),)*)* }
+            }
+
+            fn to_core(
+                &self,
+                _name: &'static str,
+            ) -> Result<$core, auvdive_core::vehicles::ParamError> {
+                Ok($core {
+                    $($t: $tt {
+                        $($f: $crate::mirror::CField::to_core(&self.$f, stringify!($f))?,)*
+                    },)*
+                })
+            }
+        }
+
+        $crate::mirror::mirror!(@conversions $c => $core);
+    };
     ($c:ident => $core:ident { $($f:ident),* $(,)? } $(..$rest:expr)?) => {
         impl $crate::mirror::CField<$core> for $c {
             fn from_core(core: &$core) -> Self {
@@ -76,19 +114,7 @@ macro_rules! mirror {
             }
         }
 
-        impl From<&$core> for $c {
-            fn from(core: &$core) -> Self {
-                $crate::mirror::CField::from_core(core)
-            }
-        }
-
-        impl $c {
-            /// The core's struct, every C-only encoding (flags, codes, 0 for none) checked;
-            /// the values themselves are checked by the core's validation at create.
-            pub fn to_core(&self) -> Result<$core, auvdive_core::vehicles::ParamError> {
-                $crate::mirror::CField::to_core(self, stringify!($c))
-            }
-        }
+        $crate::mirror::mirror!(@conversions $c => $core);
     };
 }
 

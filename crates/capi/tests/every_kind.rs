@@ -112,13 +112,14 @@ fn plain_structs_step_as_the_toml_controllers() {
 
 #[test]
 fn the_structs_hold_every_core_value() {
-    let core = NnBacksteppingRobustGains {
-        schedule_speed: false,
-        fin_rate_limit: Some(0.3),
-        pitch_limit_schedule: PitchLimitSchedule::SpeedBand,
-        saturation_compensation: false,
-        sat_order: 6,
-        ..NnBacksteppingRobustGains::default()
+    let core = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.design.schedule_speed = false;
+        g.design.fin_rate_limit = Some(0.3);
+        g.limits.pitch_limit_schedule = PitchLimitSchedule::SpeedBand;
+        g.command_filter.saturation_compensation = false;
+        g.design.sat_order = 6;
+        g
     };
     assert_eq!(
         AuvdiveNnBacksteppingRobustGains::from(&core)

@@ -217,13 +217,22 @@ impl TrimArgs {
 pub const DEFAULT_SCENARIO: &str = BUILTIN_SCENARIOS[0].0;
 
 /// A scenario from a path, or a built-in name when no such file exists, with `sets`
-/// (`--set KEY=VALUE`) applied.
+/// (`--set KEY=VALUE`) applied. Its notes (deprecated keys) go to stderr.
 pub fn load_scenario(arg: Option<&str>, sets: &[String]) -> Result<Scenario, auvdive_sim::Error> {
     let overrides = sets
         .iter()
         .map(|s| Override::parse(s))
         .collect::<Result<Vec<_>, _>>()?;
-    Scenario::from_arg(arg.unwrap_or(DEFAULT_SCENARIO), &overrides)
+    let scenario = Scenario::from_arg(arg.unwrap_or(DEFAULT_SCENARIO), &overrides)?;
+    print_notes(&scenario.notes);
+    Ok(scenario)
+}
+
+/// What a file should say differently, once, on stderr.
+pub fn print_notes(notes: &[String]) {
+    for n in notes {
+        eprintln!("note: {n}");
+    }
 }
 
 fn main() -> ExitCode {

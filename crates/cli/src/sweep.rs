@@ -314,6 +314,7 @@ fn report(agg: &Aggregate, sens: &Sensitivity) {
 /// `auvdive sweep`; returns the exit code.
 pub fn sweep(a: SweepArgs) -> Result<i32, auvdive_sim::Error> {
     let plan = Plan::load(&a.sweep)?;
+    crate::print_notes(&plan.notes());
     let shard = a.shard.unwrap_or(Shard::ALL);
     let threads = threads(a.threads)?;
     let dir = a.out.unwrap_or_else(|| {

@@ -47,9 +47,10 @@ fn plant(limit_deg: f64) -> SixDof<Prestero> {
 }
 
 fn windup_run(compensation: bool) -> (Windup, NnBacksteppingRobustGains) {
-    let gains = NnBacksteppingRobustGains {
-        saturation_compensation: compensation,
-        ..Default::default()
+    let gains = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.command_filter.saturation_compensation = compensation;
+        g
     };
     let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
     let (normal, weak) = (plant(20.0), plant(LOW));
@@ -77,7 +78,7 @@ fn windup_run(compensation: bool) -> (Windup, NnBacksteppingRobustGains) {
             .unwrap();
         let reference: Reference = robust::paper_reference(t);
         let out = c.step(&Measurement::still_water(t, x.eta, x.nu), &reference, h);
-        assert!(out.command.delta_s.abs() <= c.gains().fin_limit);
+        assert!(out.command.delta_s.abs() <= c.gains().design.fin_limit);
         if lost && out.command.delta_s.abs() >= LOW.to_radians() * (1.0 - 1e-9) {
             r.saturated_s += h;
         }
@@ -131,8 +132,12 @@ fn saturation_compensation_prevents_windup_and_its_absence_shows_it() {
     assert!(off.saturated_s >= 10.0, "{off:?}");
     // Bounds hold, and with compensation the estimates barely move, tracking recovers.
     assert!(!on.diverged);
-    assert!(on.max_w <= g.w_max + 1e-9);
-    assert!(on.max_c[0] <= g.c_z_max && on.max_c[1] <= g.c_b_max && on.max_c[2] <= g.c_q_max);
+    assert!(on.max_w <= g.adaptation.w_max + 1e-9);
+    assert!(
+        on.max_c[0] <= g.adaptation.c_z_max
+            && on.max_c[1] <= g.adaptation.c_b_max
+            && on.max_c[2] <= g.adaptation.c_q_max
+    );
     assert!(on.rms_recovered <= 0.02, "{on:?}");
     // Without compensation the adaptation winds up: far larger weight drift.
     assert!(
@@ -144,13 +149,14 @@ fn saturation_compensation_prevents_windup_and_its_absence_shows_it() {
 /// Level hold at 10 m for 1000 s with a 3 N buoyancy error (a constant, unexcited regressor
 /// and a persistent residual), σ-modification off; returns (max ‖Ŵ‖, projected steps).
 fn hold(w_max: f64) -> (f64, usize) {
-    let gains = NnBacksteppingRobustGains {
-        a_w: 0.0,
-        w_max,
+    let gains = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.adaptation.a_w = 0.0;
+        g.adaptation.w_max = w_max;
         // The trim moment would take the buoyancy's pitch moment and leave the weights
         // nothing to drift on.
-        trim_bias: false,
-        ..Default::default()
+        g.adaptation.trim_bias = false;
+        g
     };
     let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
     let s = Scenario {

@@ -46,20 +46,21 @@ fn frame() -> impl Strategy<Value = (Measurement, Reference)> {
 }
 
 fn robust(choice: u8, k: f64, sigma: f64, limit: f64) -> NnBacksteppingRobust {
-    let g = NnBacksteppingRobustGains {
-        k1: k,
-        k2: 2.0 * k,
-        k3: 30.0 * k,
-        sigma_z: sigma,
-        sigma_q: sigma,
-        sigma_b: sigma,
-        fin_limit: limit,
-        fin_rate_limit: if choice & 1 != 0 { Some(0.5) } else { None },
-        saturation_compensation: choice & 2 == 0,
-        reference_prefilter: choice & 4 == 0,
-        schedule_speed: choice & 8 == 0,
-        heave_filter_tc: if choice & 16 != 0 { 0.0 } else { 1.0 },
-        ..Default::default()
+    let g = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.design.k1 = k;
+        g.design.k2 = 2.0 * k;
+        g.design.k3 = 30.0 * k;
+        g.adaptation.sigma_z = sigma;
+        g.adaptation.sigma_q = sigma;
+        g.adaptation.sigma_b = sigma;
+        g.design.fin_limit = limit;
+        g.design.fin_rate_limit = if choice & 1 != 0 { Some(0.5) } else { None };
+        g.command_filter.saturation_compensation = choice & 2 == 0;
+        g.prefilter.reference_prefilter = choice & 4 == 0;
+        g.design.schedule_speed = choice & 8 == 0;
+        g.heave.heave_filter_tc = if choice & 16 != 0 { 0.0 } else { 1.0 };
+        g
     };
     NnBacksteppingRobust::new(g, NnBacksteppingRobustOptions::default()).unwrap()
 }
@@ -139,11 +140,11 @@ proptest! {
         let mut r = robust(choice, k, sigma, limit);
         check(&mut r, frames, limit)?;
         prop_assert!(r.w_hat().iter().all(|w| w.is_finite()));
-        prop_assert!(r.w_hat_norm() <= r.gains().w_max + 1e-9);
+        prop_assert!(r.w_hat_norm() <= r.gains().adaptation.w_max + 1e-9);
         let g = *r.gains();
-        prop_assert!((0.0..=g.c_z_max).contains(&r.c_hat_z()));
-        prop_assert!((0.0..=g.c_b_max).contains(&r.c_hat_b()));
-        prop_assert!((0.0..=g.c_q_max).contains(&r.c_hat_q()));
+        prop_assert!((0.0..=g.adaptation.c_z_max).contains(&r.c_hat_z()));
+        prop_assert!((0.0..=g.adaptation.c_b_max).contains(&r.c_hat_b()));
+        prop_assert!((0.0..=g.adaptation.c_q_max).contains(&r.c_hat_q()));
         check(&mut sliding(k, sigma, limit), frames, limit)?;
         check(&mut backstepping(k, limit), frames, limit)?;
         check(&mut depth_pid(k, limit), frames, limit)?;

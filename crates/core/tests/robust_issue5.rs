@@ -17,11 +17,12 @@ use auvdive_core::vehicles::RigidBodyModel;
 use robust::{Outcome, Scenario};
 
 fn robust_run(s: &Scenario, speed_keeping_gain: f64) -> (Outcome, NnBacksteppingRobustGains) {
-    let gains = NnBacksteppingRobustGains {
-        m_uu_delta_s: robust::vehicle(s).params().m_uu_ds,
-        fin_limit: s.fin_limit_deg.to_radians(),
-        speed_keeping_gain,
-        ..NnBacksteppingRobustGains::default()
+    let gains = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.design.m_uu_delta_s = robust::vehicle(s).params().m_uu_ds;
+        g.design.fin_limit = s.fin_limit_deg.to_radians();
+        g.limits.speed_keeping_gain = speed_keeping_gain;
+        g
     };
     let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
     (robust::run(s, &mut c), gains)
@@ -38,7 +39,12 @@ fn pvs_run(s: &Scenario) -> Outcome {
 
 /// Robust completes below the surface within its fin limit; returns (robust, pvs) RMS.
 fn check(s: &Scenario) -> (Outcome, Outcome) {
-    check_with(s, NnBacksteppingRobustGains::default().speed_keeping_gain)
+    check_with(
+        s,
+        NnBacksteppingRobustGains::default()
+            .limits
+            .speed_keeping_gain,
+    )
 }
 
 /// [`check`] with the speed-keeping gain G given.
@@ -66,7 +72,7 @@ fn check_with(s: &Scenario, speed_keeping_gain: f64) -> (Outcome, Outcome) {
         o.describe()
     );
     assert!(o.min_z >= -2.0, "{}: surfaced (z = {} m)", s.name, o.min_z);
-    assert!(o.max_cmd_delta_s <= gains.fin_limit);
+    assert!(o.max_cmd_delta_s <= gains.design.fin_limit);
     assert!(
         o.rms_after_60 < p.rms_after_60,
         "{}: robust RMS {} m, pvs {} m",
@@ -94,7 +100,9 @@ fn a_50_m_step_from_rest_dives_at_the_rate_the_pitch_limit_allows() {
 /// The former speed band's lower edge (0.9 m/s), kept as the stall line: below it the fin's
 /// authority (∝ u²) is a third of what it is at cruise.
 fn stall_speed() -> f64 {
-    NnBacksteppingRobustGains::default().pitch_limit_u_low
+    NnBacksteppingRobustGains::default()
+        .limits
+        .pitch_limit_u_low
 }
 
 /// ±10 N leaves no trim on the paper trajectory's fast legs (the dive costs the speed the fin

@@ -67,10 +67,11 @@ fn comparison_table() {
             "nn-backstepping-robust",
             limit,
             NnBacksteppingRobust::new(
-                NnBacksteppingRobustGains {
-                    fin_limit: limit,
-                    m_uu_delta_s: m,
-                    ..Default::default()
+                {
+                    let mut g = NnBacksteppingRobustGains::default();
+                    g.design.fin_limit = limit;
+                    g.design.m_uu_delta_s = m;
+                    g
                 },
                 NnBacksteppingRobustOptions::default(),
             )

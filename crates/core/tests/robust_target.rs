@@ -13,10 +13,11 @@ use robust::Scenario;
 #[test]
 fn robust_tracks_the_paper_trajectory_on_six_dof_remus() {
     let s = Scenario::PAPER;
-    let gains = NnBacksteppingRobustGains {
-        m_uu_delta_s: robust::vehicle(&s).params().m_uu_ds,
-        fin_limit: s.fin_limit_deg.to_radians(),
-        ..NnBacksteppingRobustGains::default()
+    let gains = {
+        let mut g = NnBacksteppingRobustGains::default();
+        g.design.m_uu_delta_s = robust::vehicle(&s).params().m_uu_ds;
+        g.design.fin_limit = s.fin_limit_deg.to_radians();
+        g
     };
     let mut c = NnBacksteppingRobust::new(gains, NnBacksteppingRobustOptions::default()).unwrap();
     let mut max_w: f64 = 0.0;
@@ -35,5 +36,5 @@ fn robust_tracks_the_paper_trajectory_on_six_dof_remus() {
     );
     assert!(o.diverged_at.is_none() && o.unhealthy_steps == 0 && !o.non_finite_command);
     assert!(o.rms_after_60 <= 0.02, "RMS {} m", o.rms_after_60);
-    assert!(o.max_cmd_delta_s <= gains.fin_limit);
+    assert!(o.max_cmd_delta_s <= gains.design.fin_limit);
 }

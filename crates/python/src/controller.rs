@@ -216,6 +216,7 @@ impl PyController {
     #[new]
     #[pyo3(signature = (kind, gains = None, **options))]
     fn new(
+        py: Python<'_>,
         kind: &str,
         gains: Option<&Bound<'_, PyDict>>,
         options: Option<&Bound<'_, PyDict>>,
@@ -233,6 +234,7 @@ impl PyController {
         }
         let text = wrap_sections("python-controller", Some(t), None, None)?;
         let s = from_text("<auvdive.Controller>", text).map_err(py_err)?;
+        crate::scenario::warn_notes(py, &s.notes)?;
         Ok(Self::of_scenario(Arc::new(s)))
     }
 

@@ -68,7 +68,20 @@ pub(crate) fn scenario_arg(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<A
             obj.get_type().name()?
         )));
     };
-    loaded.map(Arc::new).map_err(py_err)
+    let loaded = loaded.map_err(py_err)?;
+    warn_notes(py, &loaded.notes)?;
+    Ok(Arc::new(loaded))
+}
+
+/// A scenario's notes (deprecated keys) as `DeprecationWarning`s.
+pub(crate) fn warn_notes(py: Python<'_>, notes: &[String]) -> PyResult<()> {
+    let category = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+    for n in notes {
+        let message = std::ffi::CString::new(n.as_str())
+            .map_err(|_| PyValueError::new_err("a note holds a NUL byte"))?;
+        PyErr::warn(py, &category, &message, 1)?;
+    }
+    Ok(())
 }
 
 /// A validated scenario: parse once, run or inspect many times.

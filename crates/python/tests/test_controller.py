@@ -148,3 +148,20 @@ def test_a_copied_controller_keeps_its_state_and_steps_on_alone() -> None:
     assert fresh.step(m, (10.0, 0.0, 1500.0), 0.01) != c.step(m, (10.0, 0.0, 1500.0), 0.01)
     s = auvdive.load("paper")
     assert copy.deepcopy(s).name == s.name and copy.copy(auvdive.Vehicle()).name == "remus100"
+
+
+def test_flat_robust_gains_warn_and_step_as_their_tables():
+    # The robust gains are in tables; the flat form of earlier releases still works, with a
+    # DeprecationWarning naming the key and where it belongs now.
+    with pytest.warns(DeprecationWarning, match=r"`controller.gains.q_min` is deprecated.*"
+                      r"`controller.gains.limits.q_min`"):
+        flat = auvdive.Controller("nn-backstepping-robust", gains={"k1": 0.5, "q_min": 0.04})
+    nested = auvdive.Controller(
+        "nn-backstepping-robust", gains={"design": {"k1": 0.5}, "limits": {"q_min": 0.04}})
+    default = auvdive.Controller("nn-backstepping-robust")
+    m = (0.0, [0, 0, 10.5, 0, 0.02, 0], [1.5, 0, 0.01, 0, 0.001, 0])
+    r = ([10.0, 0.1, 0, 0], 0.0, 1200.0)
+    steps = [(flat.step(m, r, 0.01), nested.step(m, r, 0.01), default.step(m, r, 0.01))
+             for _ in range(20)]
+    assert all(a == b for a, b, _ in steps)
+    assert any(a != c for a, _, c in steps), "k1 = 0.5 should differ from the default 0.4"

@@ -42,7 +42,7 @@ def test_a_pickled_vehicle_has_the_same_derivative():
 
 
 def test_a_controller_pickles_before_it_steps_and_refuses_after():
-    c = auvdive.Controller("nn-backstepping-robust", gains={"k1": 0.4})
+    c = auvdive.Controller("nn-backstepping-robust", gains={"design": {"k1": 0.4}})
     back = pickle.loads(pickle.dumps(c))
     m = (0.0, [0, 0, 10.5, 0, 0.02, 0], [1.5, 0, 0.01, 0, 0.001, 0])
     r = ([10.0, 0.1, 0, 0], 0.0, 1200.0)
@@ -53,7 +53,7 @@ def test_a_controller_pickles_before_it_steps_and_refuses_after():
     c.reset()
     again = pickle.loads(pickle.dumps(c))
     assert again.step(m, r, 0.01) == auvdive.Controller(
-        "nn-backstepping-robust", gains={"k1": 0.4}).step(m, r, 0.01)
+        "nn-backstepping-robust", gains={"design": {"k1": 0.4}}).step(m, r, 0.01)
 
 
 def test_run_results_pickle_as_data():

@@ -116,6 +116,31 @@ impl TomlSource {
         span.map(|s| self.line_col(s.start))
     }
 
+    /// The keys written in the table (or inline table) at the dotted path `table`, in file
+    /// order; empty when there is no such table.
+    pub fn keys_of(&self, table: &str) -> Vec<String> {
+        let Ok(doc) = self.text.parse::<toml_edit::Document<String>>() else {
+            return Vec::new();
+        };
+        let mut node = Node::Item(doc.as_item());
+        for part in table.split('.') {
+            match node.child(part) {
+                Some((next, _)) => node = next,
+                None => return Vec::new(),
+            }
+        }
+        use toml_edit::{Item, Value};
+        match node {
+            Node::Item(Item::Table(t)) | Node::Table(t) => {
+                t.iter().map(|(k, _)| k.to_owned()).collect()
+            }
+            Node::Item(Item::Value(Value::InlineTable(t))) | Node::Value(Value::InlineTable(t)) => {
+                t.iter().map(|(k, _)| k.to_owned()).collect()
+            }
+            _ => Vec::new(),
+        }
+    }
+
     /// The location of `key` in this file.
     pub fn location(&self, key: &str) -> Location {
         Location {

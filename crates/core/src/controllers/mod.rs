@@ -27,7 +27,8 @@ pub use nn_backstepping::{
 };
 pub use nn_backstepping_robust::{
     NnBacksteppingRobust, NnBacksteppingRobustDiagnostics, NnBacksteppingRobustGains,
-    NnBacksteppingRobustOptions,
+    NnBacksteppingRobustOptions, RobustAdaptationGains, RobustCommandFilterGains,
+    RobustDesignGains, RobustHeaveGains, RobustLimitGains, RobustPrefilterGains,
 };
 pub use open_loop::{OPEN_LOOP_MAX_SEGMENTS, OpenLoop, OpenLoopSegment};
 pub use pvs_autopilot::{

@@ -239,7 +239,7 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
             };
             NnBacksteppingRobust::new(*gains, options)
                 .map(AnyController::NnBacksteppingRobust)
-                .map_err(|e| src.param_error("controller.gains", &e))
+                .map_err(|e| src.param_error(&robust_gains_table(src, e.name), &e))
         }
         ControllerSection::SlidingMode { gains } => SlidingMode::new(*gains)
             .map(AnyController::SlidingMode)
@@ -253,6 +253,34 @@ fn controller(src: &TomlSource, c: &ControllerSection) -> Result<AnyController> 
             "is designed from a vehicle: it needs a scenario",
         )),
     }
+}
+
+/// Where the robust gain `name` is written: directly under `controller.gains` when the file
+/// has it there (the flat form), else in its table (`controller.gains.limits`).
+fn robust_gains_table(src: &TomlSource, name: &str) -> String {
+    match NnBacksteppingRobustGains::table_of(name) {
+        Some(t) if src.locate(&format!("controller.gains.{name}")).is_none() => {
+            format!("controller.gains.{t}")
+        }
+        _ => "controller.gains".into(),
+    }
+}
+
+/// The gains of an `nn-backstepping-robust` controller written directly under
+/// `controller.gains` (the form before the tables, deprecated): each as written, and the key
+/// it is now (`controller.gains.k1` → `controller.gains.design.k1`).
+pub fn flat_robust_gains(src: &TomlSource) -> Vec<(String, String)> {
+    src.keys_of("controller.gains")
+        .into_iter()
+        .filter_map(|k| {
+            NnBacksteppingRobustGains::table_of(&k).map(|t| {
+                (
+                    format!("controller.gains.{k}"),
+                    format!("controller.gains.{t}.{k}"),
+                )
+            })
+        })
+        .collect()
 }
 
 /// The `open-loop` schedule: 1 to `OPEN_LOOP_MAX_SEGMENTS` segments with increasing start
@@ -327,3 +355,6 @@ fn nn_basis(src: &TomlSource, spec: &BasisSpec) -> Result<Basis> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;

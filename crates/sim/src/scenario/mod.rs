@@ -144,6 +144,9 @@ pub struct Scenario {
     pub guard: auvdive_core::controllers::guard::GuardSettings,
     /// The supervisor's fallbacks.
     pub fallbacks: crate::supervisor::FallbacksSection,
+    /// What the file should say differently (deprecated keys, with the file's line), for the
+    /// user: `auvdive` prints each once as a `note:`.
+    pub notes: Vec<String>,
 }
 
 impl Scenario {
@@ -214,6 +217,7 @@ impl Scenario {
         let environment = environment(src, &file)?;
         validate_sections(src, &file)?;
         let hash = source_hash(src, &vehicle_text);
+        let notes = notes(src, &file);
         let scenario = Self {
             sensors: file.sensors,
             faults: file.faults.clone(),
@@ -231,6 +235,7 @@ impl Scenario {
             reference,
             environment,
             settings,
+            notes,
         };
         scenario.check_recorded_size(src)?;
         Ok(scenario)
@@ -369,6 +374,26 @@ fn validate_sections(src: &TomlSource, file: &ScenarioFile) -> Result<()> {
 }
 
 /// SHA-256 of the scenario's text and its vehicle's, as hex.
+/// The file's deprecated keys, each with the key that replaces it.
+fn notes(src: &TomlSource, file: &ScenarioFile) -> Vec<String> {
+    if !matches!(
+        file.controller.law,
+        ControllerSection::NnBacksteppingRobust { .. }
+    ) {
+        return Vec::new();
+    }
+    controllers::flat_robust_gains(src)
+        .into_iter()
+        .map(|(flat, nested)| {
+            format!(
+                "{}: `{flat}` is deprecated: write it as `{nested}` (the robust gains are in \
+                 tables now; the flat key is read until the next release)",
+                src.location(&flat)
+            )
+        })
+        .collect()
+}
+
 fn source_hash(src: &TomlSource, vehicle_text: &str) -> String {
     let mut hasher = Sha256::new();
     hasher.update(src.text.as_bytes());

@@ -42,29 +42,29 @@ impl NnBacksteppingRobust {
         let mut k = 0;
         for block in options.basis.blocks() {
             if *block == BasisBlock::B3 {
-                w0[k] = -gains.inertia_nominal;
+                w0[k] = -gains.design.inertia_nominal;
             }
             k += block.size();
         }
         let w0_norm = libm::sqrt(w0.iter().map(|w| w * w).sum::<f64>());
-        if w0_norm >= gains.w_max {
+        if w0_norm >= gains.adaptation.w_max {
             return Err(ParamError {
                 name: "w_max",
-                value: gains.w_max,
+                value: gains.adaptation.w_max,
                 requirement: "> the norm of the weight prior",
             });
         }
         let params = StabilizerParams {
-            u0: gains.u0,
-            k1: gains.k1,
-            k2: gains.k2,
-            sigma_z: gains.sigma_z,
-            sigma_z2: gains.sigma_z,
-            gamma_z: gains.gamma_z,
-            a_z: gains.a_z,
-            gamma_z2: gains.gamma_z,
-            a_z2: gains.a_z,
-            c_z0: gains.c_z0,
+            u0: gains.design.u0,
+            k1: gains.design.k1,
+            k2: gains.design.k2,
+            sigma_z: gains.adaptation.sigma_z,
+            sigma_z2: gains.adaptation.sigma_z,
+            gamma_z: gains.adaptation.gamma_z,
+            a_z: gains.adaptation.a_z,
+            gamma_z2: gains.adaptation.gamma_z,
+            a_z2: gains.adaptation.a_z,
+            c_z0: gains.adaptation.c_z0,
         };
         let mut c = Self {
             gains,
@@ -111,7 +111,7 @@ impl NnBacksteppingRobust {
     /// authority); later commands stay within it.
     pub fn set_fin_limit(&mut self, limit: f64) -> Result<(), ParamError> {
         ParamError::positive("fin_limit", limit)?;
-        self.gains.fin_limit = limit;
+        self.gains.design.fin_limit = limit;
         self.paper.fin_limit = Some(limit);
         Ok(())
     }
@@ -185,15 +185,19 @@ impl Controller for NnBacksteppingRobust {
         let first = !st.started;
         // u₀ of the design model: the measured surge speed (floored) when scheduled.
         let (mut params, mut params_robust) = (self.params, self.params_robust);
-        if g.schedule_speed {
-            let u_s = if mo.u > g.u_floor { mo.u } else { g.u_floor };
+        if g.design.schedule_speed {
+            let u_s = if mo.u > g.design.u_floor {
+                mo.u
+            } else {
+                g.design.u_floor
+            };
             params.u0 = u_s;
             params_robust.u0 = u_s;
         }
         let u0 = params.u0;
         // Fin lift, the dive rate and the stall all go with the speed through water; the depth
         // kinematics (u₀ above) with the ground surge.
-        let u_r = if g.schedule_on_ground_speed {
+        let u_r = if g.design.schedule_on_ground_speed {
             mo.u
         } else {
             m.u_r
@@ -213,7 +217,7 @@ impl Controller for NnBacksteppingRobust {
         };
         let pre = up.reference(&r.z_d, &sched);
         let hv = up.heave(u0);
-        let xi = if g.saturation_compensation {
+        let xi = if g.command_filter.saturation_compensation {
             st.xi
         } else {
             [0.0; 3]
@@ -255,9 +259,9 @@ impl Controller for NnBacksteppingRobust {
             q_filter: CommandFilter::default(),
             xi: [0.0; 3],
             w_hat: self.w0,
-            c_hat_z: g.c_z0,
-            c_hat_b: g.c_b0,
-            c_hat_q: g.c_q0,
+            c_hat_z: g.adaptation.c_z0,
+            c_hat_b: g.adaptation.c_b0,
+            c_hat_q: g.adaptation.c_q0,
             trim: 0.0,
             delta_s: 0.0,
             prev_nu: None,

@@ -36,4 +36,8 @@ pub use filters::{
     CommandFilter, Prefilter, PrefilterGains, pitch_limit, pitch_limit_fin, smooth_sat,
     smooth_sat_slope,
 };
-pub use gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PitchLimitSchedule};
+pub use gains::{
+    NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PitchLimitSchedule,
+    RobustAdaptationGains, RobustCommandFilterGains, RobustDesignGains, RobustHeaveGains,
+    RobustLimitGains, RobustPrefilterGains,
+};

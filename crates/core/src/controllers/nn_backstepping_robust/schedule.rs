@@ -40,12 +40,12 @@ impl SpeedSchedule {
         let (u_dot, u_cruise) = match prev {
             None => (0.0, u_r),
             Some((u_prev, u_dot_prev, u_cruise_prev)) => {
-                let u_dot =
-                    u_dot_prev + dt / (g.speed_filter_tc + dt) * ((u_r - u_prev) / dt - u_dot_prev);
+                let u_dot = u_dot_prev
+                    + dt / (g.limits.speed_filter_tc + dt) * ((u_r - u_prev) / dt - u_dot_prev);
                 let tc = if u_r > u_cruise_prev {
-                    g.cruise_speed_tc_up
+                    g.limits.cruise_speed_tc_up
                 } else {
-                    g.cruise_speed_tc_down
+                    g.limits.cruise_speed_tc_down
                 };
                 (
                     u_dot,
@@ -57,56 +57,57 @@ impl SpeedSchedule {
         // drop below it (a pitched vehicle that is not neutral losing thrust to (B − W)·sinθ)
         // counts G-fold in the schedule, so the limit closes before the speed is gone.
         let speed_loss = if u_cruise > u_r { u_cruise - u_r } else { 0.0 };
-        let u_sched = u_r + g.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
-            - g.speed_keeping_gain * speed_loss;
-        let theta_lim = match g.pitch_limit_schedule {
+        let u_sched = u_r + g.limits.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
+            - g.limits.speed_keeping_gain * speed_loss;
+        let theta_lim = match g.limits.pitch_limit_schedule {
             PitchLimitSchedule::FinAuthority => pitch_limit_fin(
                 u_sched,
-                g.fin_limit,
-                g.fin_per_sin_pitch,
-                g.pitch_limit_fin_fraction,
-                g.theta_min,
-                g.theta_max,
-                g.sat_order,
+                g.design.fin_limit,
+                g.limits.fin_per_sin_pitch,
+                g.limits.pitch_limit_fin_fraction,
+                g.limits.theta_min,
+                g.limits.theta_max,
+                g.design.sat_order,
             ),
             PitchLimitSchedule::SpeedBand => pitch_limit(
                 u_sched,
-                g.theta_min,
-                g.theta_max,
-                g.pitch_limit_u_low,
-                g.pitch_limit_u_high,
+                g.limits.theta_min,
+                g.limits.theta_max,
+                g.limits.pitch_limit_u_low,
+                g.limits.pitch_limit_u_high,
             ),
         };
         let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
-        let dive_rate = u_pos * libm::sin(g.prefilter_pitch_fraction * theta_lim);
-        let max_rate = if dive_rate < g.prefilter_max_rate {
+        let dive_rate = u_pos * libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim);
+        let max_rate = if dive_rate < g.prefilter.prefilter_max_rate {
             dive_rate
         } else {
-            g.prefilter_max_rate
+            g.prefilter.prefilter_max_rate
         };
         // Pitch-rate limit from the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch
         // loop (bandwidth k₂) asks q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the
         // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
-        let (q_lim, max_accel) = match g.pitch_limit_schedule {
+        let (q_lim, max_accel) = match g.limits.pitch_limit_schedule {
             PitchLimitSchedule::FinAuthority => {
-                let q_fin = g.q_limit_fin_fraction
-                    * libm::fabs(g.m_uu_delta_s)
+                let q_fin = g.limits.q_limit_fin_fraction
+                    * libm::fabs(g.design.m_uu_delta_s)
                     * u_pos
                     * u_pos
-                    * g.fin_limit
-                    / (g.inertia_nominal * g.k2);
-                let q_lim = g.q_min + smooth_sat(q_fin, g.q_max - g.q_min, g.sat_order);
-                let turn = g.prefilter_pitch_fraction * u_pos * q_lim;
+                    * g.design.fin_limit
+                    / (g.design.inertia_nominal * g.design.k2);
+                let q_lim = g.limits.q_min
+                    + smooth_sat(q_fin, g.limits.q_max - g.limits.q_min, g.design.sat_order);
+                let turn = g.prefilter.prefilter_pitch_fraction * u_pos * q_lim;
                 (
                     q_lim,
-                    if turn < g.prefilter_max_accel {
+                    if turn < g.prefilter.prefilter_max_accel {
                         turn
                     } else {
-                        g.prefilter_max_accel
+                        g.prefilter.prefilter_max_accel
                     },
                 )
             }
-            PitchLimitSchedule::SpeedBand => (g.q_max, g.prefilter_max_accel),
+            PitchLimitSchedule::SpeedBand => (g.limits.q_max, g.prefilter.prefilter_max_accel),
         };
         Self {
             u_dot,

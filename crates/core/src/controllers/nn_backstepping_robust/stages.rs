@@ -157,7 +157,7 @@ impl Update<'_> {
     /// reference itself when it is off.
     pub fn reference(&self, z_d: &[f64; 4], sched: &SpeedSchedule) -> Prefilter {
         let g = self.g;
-        if !g.reference_prefilter {
+        if !g.prefilter.reference_prefilter {
             Prefilter {
                 z: z_d[0],
                 z_dot: z_d[1],
@@ -174,12 +174,12 @@ impl Update<'_> {
                 z_d,
                 self.dt,
                 &PrefilterGains {
-                    omega: g.prefilter_omega,
-                    accel: g.prefilter_accel,
-                    jerk: g.prefilter_jerk,
+                    omega: g.prefilter.prefilter_omega,
+                    accel: g.prefilter.prefilter_accel,
+                    jerk: g.prefilter.prefilter_jerk,
                     max_rate: sched.max_rate,
                     max_accel: sched.max_accel,
-                    max_correction: g.prefilter_max_correction,
+                    max_correction: g.prefilter.prefilter_max_correction,
                 },
             )
         }
@@ -189,24 +189,24 @@ impl Update<'_> {
     /// kinematic residual u₀θ − u sinθ and what the feedforward misses.
     pub fn heave(&self, u0: f64) -> Heave {
         let (g, mo) = (self.g, &self.mo);
-        let filtered = !self.first && g.heave_filter_tc != 0.0;
+        let filtered = !self.first && g.heave.heave_filter_tc != 0.0;
         let heave = if filtered {
-            self.st.heave + self.dt / (g.heave_filter_tc + self.dt) * (mo.w_z - self.st.heave)
+            self.st.heave + self.dt / (g.heave.heave_filter_tc + self.dt) * (mo.w_z - self.st.heave)
         } else {
             mo.w_z
         };
-        let heave_ff = g.heave_feedforward * heave;
+        let heave_ff = g.heave.heave_feedforward * heave;
         Heave {
             heave,
             heave_dot: if filtered {
-                (mo.w_z - heave) / g.heave_filter_tc
+                (mo.w_z - heave) / g.heave.heave_filter_tc
             } else {
                 0.0
             },
             heave_ff,
             phi_dz: libm::fabs(u0 * mo.theta - mo.u * mo.s_th)
                 + libm::fabs(mo.w_z - heave_ff)
-                + g.phi_z0,
+                + g.adaptation.phi_z0,
         }
     }
 
@@ -229,12 +229,14 @@ impl Update<'_> {
         let tanh_s1 = switching(v1 * hv.phi_dz, params.sigma_z);
         let alpha1_raw = alpha1(x1_r, pre.z_dot - hv.heave_ff, 0.0, hv.phi_dz, 0.0, params)
             + alpha1(v1, 0.0, st.c_hat_z, hv.phi_dz, tanh_s1, params_robust);
-        let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.sat_order);
+        let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.design.sat_order);
         // The known rate of α₁⁰ (ż measured; z̈_r and ŵ̇_z from their filters; the rates of ĉ_z
         // and u are left out), through the limit: α̇₁ˢ = S′(α₁⁰)·α̇₁⁰.
         let e1_dot = self.mo.z_dot - pre.z_dot;
-        let alpha1_dot = (-pre.z_ddot + g.k1 * e1_dot + g.heave_feedforward * hv.heave_dot) / u0;
-        let alpha1_sat_dot = smooth_sat_slope(alpha1_raw, theta_lim, g.sat_order) * alpha1_dot;
+        let alpha1_dot =
+            (-pre.z_ddot + g.design.k1 * e1_dot + g.heave.heave_feedforward * hv.heave_dot) / u0;
+        let alpha1_sat_dot =
+            smooth_sat_slope(alpha1_raw, theta_lim, g.design.sat_order) * alpha1_dot;
         let theta_filter = if self.first {
             CommandFilter::at(alpha1_sat, alpha1_sat_dot)
         } else {
@@ -242,9 +244,9 @@ impl Update<'_> {
                 alpha1_sat,
                 alpha1_sat_dot,
                 self.dt,
-                g.filter_omega_theta,
-                g.filter_zeta,
-                g.theta_max,
+                g.command_filter.filter_omega_theta,
+                g.command_filter.filter_zeta,
+                g.limits.theta_max,
                 None,
             )
         };
@@ -253,8 +255,8 @@ impl Update<'_> {
         } else {
             (theta_filter.v - st.theta_filter.v) / self.dt
         };
-        let xi1_dot = if g.saturation_compensation {
-            -g.k1 * xi[0] - u0 * (theta_filter.x - alpha1_raw + xi[1])
+        let xi1_dot = if g.command_filter.saturation_compensation {
+            -g.design.k1 * xi[0] - u0 * (theta_filter.x - alpha1_raw + xi[1])
         } else {
             0.0
         };
@@ -277,11 +279,11 @@ impl Update<'_> {
         let (theta_c, theta_c_dot) = (s1.theta_filter.x, s1.theta_filter.v);
         let x2 = self.mo.theta - theta_c;
         let v2 = x2 - xi[1];
-        let alpha2_raw = theta_c_dot - g.k2 * x2 + u0 * s1.v1;
-        let alpha2_dot = s1.theta_c_ddot - g.k2 * (self.mo.theta_dot - theta_c_dot)
+        let alpha2_raw = theta_c_dot - g.design.k2 * x2 + u0 * s1.v1;
+        let alpha2_dot = s1.theta_c_ddot - g.design.k2 * (self.mo.theta_dot - theta_c_dot)
             + u0 * (s1.e1_dot - s1.xi1_dot);
-        let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.sat_order);
-        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.sat_order) * alpha2_dot;
+        let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.design.sat_order);
+        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.design.sat_order) * alpha2_dot;
         let q_filter = if self.first {
             CommandFilter::at(alpha2_sat, alpha2_sat_dot)
         } else {
@@ -289,8 +291,8 @@ impl Update<'_> {
                 alpha2_sat,
                 alpha2_sat_dot,
                 self.dt,
-                g.filter_omega_q,
-                g.filter_zeta,
+                g.command_filter.filter_omega_q,
+                g.command_filter.filter_zeta,
                 q_lim,
                 None,
             )
@@ -337,19 +339,27 @@ impl Update<'_> {
             &mut phi,
         );
         let w_phi = dot(&st.w_hat[..n], &phi[..n]);
-        let phi_q = g.phi_q0 + libm::fabs(mo.q);
-        let sw = Step3Switching::new(v3, g.phi_b, phi_q, p);
-        let trim_used = if g.trim_bias { st.trim } else { 0.0 };
+        let phi_q = g.adaptation.phi_q0 + libm::fabs(mo.q);
+        let sw = Step3Switching::new(v3, g.adaptation.phi_b, phi_q, p);
+        let trim_used = if g.adaptation.trim_bias { st.trim } else { 0.0 };
         let tau_raw = tau_q(
-            s2.v2, v3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, p,
-        ) - g.k3 * x3
+            s2.v2,
+            v3,
+            w_phi,
+            st.c_hat_b,
+            st.c_hat_q,
+            g.adaptation.phi_b,
+            phi_q,
+            &sw,
+            p,
+        ) - g.design.k3 * x3
             - trim_used;
-        let delta_s_unsat = delta_s(tau_raw, g.m_uu_delta_s, u_r, g.u_floor);
-        let mut ds = sat(delta_s_unsat, g.fin_limit);
-        if let (Some(rate), false) = (g.fin_rate_limit, self.first) {
+        let delta_s_unsat = delta_s(tau_raw, g.design.m_uu_delta_s, u_r, g.design.u_floor);
+        let mut ds = sat(delta_s_unsat, g.design.fin_limit);
+        if let (Some(rate), false) = (g.design.fin_rate_limit, self.first) {
             ds = sat(
                 st.delta_s + sat(ds - st.delta_s, rate * self.dt),
-                g.fin_limit,
+                g.design.fin_limit,
             );
         }
         Step3 {
@@ -366,7 +376,7 @@ impl Update<'_> {
             saturated: ds != delta_s_unsat,
             // What the fin delivers at the true speed (not the floored one of the inversion):
             // below u_floor the shortfall is a deficit for ξ₃, not an error the weights adapt on.
-            tau: g.m_uu_delta_s * u_r * u_r * ds,
+            tau: g.design.m_uu_delta_s * u_r * u_r * ds,
         }
     }
 
@@ -382,14 +392,15 @@ impl Update<'_> {
         s3: &Step3,
     ) -> [f64; 3] {
         let (g, dt) = (self.g, self.dt);
-        if !g.saturation_compensation {
+        if !g.command_filter.saturation_compensation {
             return [0.0; 3];
         }
-        let b_hat = 1.0 / g.inertia_nominal;
+        let b_hat = 1.0 / g.design.inertia_nominal;
         [
-            (xi[0] - dt * u0 * (s1.theta_filter.x - s1.alpha1_raw + xi[1])) / (1.0 + g.k1 * dt),
-            (xi[1] + dt * (s2.q_filter.x - s2.alpha2_raw + xi[2])) / (1.0 + g.k2 * dt),
-            (xi[2] + dt * b_hat * (s3.tau - s3.tau_raw)) / (1.0 + b_hat * g.k3 * dt),
+            (xi[0] - dt * u0 * (s1.theta_filter.x - s1.alpha1_raw + xi[1]))
+                / (1.0 + g.design.k1 * dt),
+            (xi[1] + dt * (s2.q_filter.x - s2.alpha2_raw + xi[2])) / (1.0 + g.design.k2 * dt),
+            (xi[2] + dt * b_hat * (s3.tau - s3.tau_raw)) / (1.0 + b_hat * g.design.k3 * dt),
         ]
     }
 
@@ -399,11 +410,11 @@ impl Update<'_> {
     /// loop.
     fn trim_moment(&self, v3: f64, u_r: f64) -> (f64, f64) {
         let g = self.g;
-        if !g.trim_bias {
+        if !g.adaptation.trim_bias {
             return (0.0, 0.0);
         }
-        let trim_bound = libm::fabs(g.m_uu_delta_s) * u_r * u_r * g.fin_limit;
-        let b = euler(self.st.trim, g.gamma_trim * v3, self.dt);
+        let trim_bound = libm::fabs(g.design.m_uu_delta_s) * u_r * u_r * g.design.fin_limit;
+        let b = euler(self.st.trim, g.adaptation.gamma_trim * v3, self.dt);
         let b = if b > trim_bound {
             trim_bound
         } else if b < -trim_bound {
@@ -449,15 +460,15 @@ impl Update<'_> {
                 c_hat_z_dot(s1.v1, phi_dz, st.c_hat_z, s1.tanh_s1, params),
                 dt,
             ),
-            g.c_z_max,
+            g.adaptation.c_z_max,
         );
         let c_hat_b = clamp(
             euler(
                 st.c_hat_b,
-                c_hat_b_dot(s3.v3, g.phi_b, st.c_hat_b, &s3.sw, p),
+                c_hat_b_dot(s3.v3, g.adaptation.phi_b, st.c_hat_b, &s3.sw, p),
                 dt,
             ),
-            g.c_b_max,
+            g.adaptation.c_b_max,
         );
         let c_hat_q = clamp(
             euler(
@@ -465,7 +476,7 @@ impl Update<'_> {
                 c_hat_q_dot(s3.v3, s3.phi_q, st.c_hat_q, &s3.sw, p),
                 dt,
             ),
-            g.c_q_max,
+            g.adaptation.c_q_max,
         );
         let n = s3.n;
         let mut w_hat = st.w_hat;
@@ -478,9 +489,9 @@ impl Update<'_> {
         }
         let (trim, trim_fraction) = self.trim_moment(s3.v3, u_r);
         let norm = libm::sqrt(dot(&w_hat[..n], &w_hat[..n]));
-        if norm > g.w_max {
+        if norm > g.adaptation.w_max {
             projected = true;
-            let k = g.w_max / norm;
+            let k = g.adaptation.w_max / norm;
             w_hat[..n].iter_mut().for_each(|w| *w *= k);
         }
         Adaptation {

@@ -103,6 +103,34 @@ fn base_source(src: &TomlSource, dir: &Path, base: &str) -> Result<(TomlSource, 
 }
 
 impl Plan {
+    /// The base scenario's notes, and one for each sweep key that sets a gain of the robust
+    /// controller in its flat, deprecated form (`controller.gains.k1`).
+    pub fn notes(&self) -> Vec<String> {
+        use auvdive_core::controllers::NnBacksteppingRobustGains;
+        let mut notes = self.base.notes.clone();
+        if !matches!(
+            self.base.file.controller.law,
+            crate::scenario::file::ControllerSection::NnBacksteppingRobust { .. }
+        ) {
+            return notes;
+        }
+        let keys = self.axes.iter().map(|a| &a.key);
+        for key in keys.chain(self.draws.iter().map(|d| &d.key)) {
+            let Some(name) = key.full.strip_prefix("controller.gains.") else {
+                continue;
+            };
+            if let Some(table) = NnBacksteppingRobustGains::table_of(name) {
+                notes.push(format!(
+                    "{}: sweep key `{}` is deprecated: its key is `controller.gains.{table}.{name}` \
+                     now (the flat key is read until the next release; runs.csv names the column \
+                     by the key as written)",
+                    self.sweep_src.name, key.full
+                ));
+            }
+        }
+        notes
+    }
+
     /// Load and validate a sweep file, its base scenario and vehicle; the first grid point,
     /// every grid value and run 0 are validated as scenarios, so a key path outside the
     /// schema fails here, before any run.
