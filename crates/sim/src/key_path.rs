@@ -26,6 +26,27 @@ pub struct KeyPath {
 }
 
 impl KeyPath {
+    /// A flat gains key of the robust controller (`controller.gains.k3`, the form before its
+    /// tables, deprecated) as the key of the field in its table (`controller.gains.design.k3`)
+    /// when `scenario` (a file's TOML) has that controller; `full` keeps the key as written
+    /// (runs.csv's column).
+    pub fn resolve_flat_gains(mut self, scenario: &toml::Value) -> Self {
+        let robust = get(scenario, &["controller".into(), "kind".into()])
+            .and_then(toml::Value::as_str)
+            == Some("nn-backstepping-robust");
+        if robust
+            && matches!(self.target, Target::Scenario)
+            && let [c, g, name] = self.parts.as_slice()
+            && c == "controller"
+            && g == "gains"
+            && let Some(table) =
+                auvdive_core::controllers::NnBacksteppingRobustGains::table_of(name)
+        {
+            self.parts.insert(2, table.to_owned());
+        }
+        self
+    }
+
     /// Parse a dotted key path; the error says what is wrong with it.
     pub fn parse(s: &str) -> std::result::Result<Self, String> {
         let (target, rest) = match s.strip_prefix(VEHICLE_PREFIX) {

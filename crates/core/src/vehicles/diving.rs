@@ -14,8 +14,13 @@ use crate::math::EulerTrig;
 use crate::state::{PlantState, StateDerivative};
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-/// Surge in the reduced model.
+/// Surge in the reduced model (`held`, `dynamic` in a scenario file).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum SurgeMode {
     /// u is held at the initial value (the paper's constant forward speed u₀).
     Held,
@@ -23,8 +28,13 @@ pub enum SurgeMode {
     Dynamic,
 }
 
-/// Heave in the reduced model.
+/// Heave in the reduced model (`held`, `dynamic`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum HeaveMode {
     /// w is held at its initial value (zero in the paper).
     Held,
@@ -32,8 +42,13 @@ pub enum HeaveMode {
     Dynamic,
 }
 
-/// Depth kinematics of the reduced model.
+/// Depth kinematics of the reduced model (`paper`, `full`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "kebab-case")
+)]
 pub enum Kinematics {
     /// ż = −u·sinθ (the paper's simulation: Δz = u₀θ − u·sinθ).
     Paper,
@@ -41,8 +56,13 @@ pub enum Kinematics {
     Full,
 }
 
-/// How the reduced model is reduced.
+/// How the reduced model is reduced. Default: the paper's (u and w held, ż = −u·sinθ).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 pub struct DivingOptions {
     /// Surge held or dynamic.
     pub surge: SurgeMode,
@@ -50,6 +70,16 @@ pub struct DivingOptions {
     pub heave: HeaveMode,
     /// Depth kinematics.
     pub kinematics: Kinematics,
+}
+
+impl Default for DivingOptions {
+    fn default() -> Self {
+        Self {
+            surge: SurgeMode::Held,
+            heave: HeaveMode::Held,
+            kinematics: Kinematics::Paper,
+        }
+    }
 }
 
 /// The reduced diving plant around a vehicle.

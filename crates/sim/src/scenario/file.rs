@@ -66,59 +66,6 @@ pub enum PlantKind {
     Diving,
 }
 
-/// Surge, heave and kinematics of the reduced model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DivingSection {
-    /// `held` (u = u(0), the paper) or `dynamic`. Default `held`.
-    #[serde(default = "held")]
-    pub surge: Mode,
-    /// `held` (w = w(0), the paper) or `dynamic`. Default `held`.
-    #[serde(default = "held")]
-    pub heave: Mode,
-    /// `paper` (ż = −u·sinθ) or `full` (ż = −u·sinθ + w·cosθ). Default `paper`.
-    #[serde(default = "paper_kinematics")]
-    pub kinematics: KinematicsKind,
-}
-
-impl Default for DivingSection {
-    fn default() -> Self {
-        Self {
-            surge: Mode::Held,
-            heave: Mode::Held,
-            kinematics: KinematicsKind::Paper,
-        }
-    }
-}
-
-fn held() -> Mode {
-    Mode::Held
-}
-
-fn paper_kinematics() -> KinematicsKind {
-    KinematicsKind::Paper
-}
-
-/// Held or dynamic.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Mode {
-    /// Held at the initial value.
-    Held,
-    /// Integrated from its equation of motion.
-    Dynamic,
-}
-
-/// Depth kinematics of the reduced model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum KinematicsKind {
-    /// ż = −u·sinθ.
-    Paper,
-    /// ż = −u·sinθ + w·cosθ.
-    Full,
-}
-
 /// A scenario's overrides of one fin of the vehicle file.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -145,8 +92,10 @@ pub struct VehicleSection {
     /// `six-dof` (default) or `diving`.
     #[serde(default)]
     pub plant: PlantKind,
-    /// Options of the reduced diving model (with `plant = "diving"`).
-    pub diving: Option<DivingSection>,
+    /// Options of the reduced diving model (with `plant = "diving"`): `surge` and `heave`
+    /// `held` (the paper, default) or `dynamic`; `kinematics` `paper` (ż = −u·sinθ, default) or
+    /// `full` (ż = −u·sinθ + w·cosθ).
+    pub diving: Option<auvdive_core::vehicles::DivingOptions>,
     /// Buoyancy minus weight \[N\] added to the vehicle file's B (a ballast error). Default 0.
     #[serde(default)]
     pub buoyancy_error_n: f64,

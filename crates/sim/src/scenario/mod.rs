@@ -37,12 +37,9 @@ use auvdive_core::integrators::Integrator;
 use auvdive_core::math::deg2rad;
 use auvdive_core::nalgebra::{Vector3, Vector6};
 use auvdive_core::state::{Actuators, PlantState};
-use auvdive_core::vehicles::{
-    DivingModel, DivingOptions, HeaveMode, Kinematics, SixDof, SurgeMode,
-};
+use auvdive_core::vehicles::{DivingModel, SixDof};
 use file::{
-    ControllerSection, FinOverride, IntegratorKind, KinematicsKind, Mode, PitchDisturbanceFile,
-    PlantKind, ScenarioFile,
+    ControllerSection, FinOverride, IntegratorKind, PitchDisturbanceFile, PlantKind, ScenarioFile,
 };
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
@@ -282,26 +279,10 @@ fn plant(src: &TomlSource, file: &ScenarioFile, vehicle: &Vehicle) -> Result<Any
             ));
         }
         (PlantKind::SixDof, None) => AnyPlant::SixDof(SixDof::new(vehicle.model.clone())),
-        (PlantKind::Diving, d) => {
-            let d = d.unwrap_or_default();
-            AnyPlant::Diving(DivingModel::new(
-                vehicle.model.clone(),
-                DivingOptions {
-                    surge: match d.surge {
-                        Mode::Held => SurgeMode::Held,
-                        Mode::Dynamic => SurgeMode::Dynamic,
-                    },
-                    heave: match d.heave {
-                        Mode::Held => HeaveMode::Held,
-                        Mode::Dynamic => HeaveMode::Dynamic,
-                    },
-                    kinematics: match d.kinematics {
-                        KinematicsKind::Paper => Kinematics::Paper,
-                        KinematicsKind::Full => Kinematics::Full,
-                    },
-                },
-            ))
-        }
+        (PlantKind::Diving, d) => AnyPlant::Diving(DivingModel::new(
+            vehicle.model.clone(),
+            d.unwrap_or_default(),
+        )),
     })
 }
 

@@ -105,7 +105,8 @@ impl Scenario {
         let table: toml::Table = parse_toml(src)?;
         let mut root = toml::Value::Table(table);
         for o in overrides {
-            set(&mut root, &o.key.parts, o.value.clone())
+            let key = o.key.clone().resolve_flat_gains(&root);
+            set(&mut root, &key.parts, o.value.clone())
                 .map_err(|m| refused(&o.text, &o.key.full, m))?;
         }
         let text = toml::to_string(&root).map_err(|e| {

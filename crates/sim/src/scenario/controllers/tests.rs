@@ -141,3 +141,17 @@ fn bad_gains_name_the_key() {
         assert!(e.contains(want), "{gains}: {e}");
     }
 }
+
+#[test]
+fn a_flat_set_reaches_the_field_in_its_table() {
+    // `--set controller.gains.fin_limit=…` on a file that has `gains.design.fin_limit`.
+    let set = crate::scenario::Override::parse("controller.gains.fin_limit=0.3").unwrap();
+    let text = BASE.to_owned();
+    let s = Scenario::from_source_with(
+        &TomlSource::new("g.toml", text.as_str()),
+        Path::new("."),
+        &[set],
+    )
+    .unwrap();
+    assert_eq!(gains(&s).design.fin_limit, 0.3);
+}

@@ -32,6 +32,7 @@ pub(super) fn dispersion(
     let mut out = Vec::with_capacity(keys.len());
     for (j, (where_, k)) in keys.into_iter().enumerate() {
         let key = KeyPath::parse(&k).map_err(|m| src.invalid(&where_, format!("{k:?}"), &m))?;
+        let key = key.resolve_flat_gains(scen);
         let root = match key.target {
             Target::Scenario => scen,
             Target::Vehicle => veh,

@@ -103,23 +103,49 @@ fn base_source(src: &TomlSource, dir: &Path, base: &str) -> Result<(TomlSource, 
 }
 
 impl Plan {
-    /// The base scenario's notes, and one for each sweep key that sets a gain of the robust
-    /// controller in its flat, deprecated form (`controller.gains.k1`).
+    /// The base scenario's notes, and one for each part of the sweep that sets a gain of the
+    /// robust controller in its flat, deprecated form: a key (`controller.gains.k1`) or a grid
+    /// value that is a controller or a gains table.
     pub fn notes(&self) -> Vec<String> {
         use auvdive_core::controllers::NnBacksteppingRobustGains;
         let mut notes = self.base.notes.clone();
-        if !matches!(
+        let base_robust = matches!(
             self.base.file.controller.law,
             crate::scenario::file::ControllerSection::NnBacksteppingRobust { .. }
-        ) {
-            return notes;
+        );
+        let robust = |v: &toml::Value| {
+            v.get("kind").and_then(toml::Value::as_str) == Some("nn-backstepping-robust")
+        };
+        for (a, axis) in self.axes.iter().enumerate() {
+            for j in 0..axis.len() {
+                let value = axis.value(j);
+                let gains = match axis.key.full.as_str() {
+                    "controller" if robust(&value) => value.get("gains"),
+                    "controller.gains" if base_robust => Some(&value),
+                    _ => None,
+                };
+                let names = gains
+                    .and_then(toml::Value::as_table)
+                    .into_iter()
+                    .flat_map(|g| g.keys());
+                for name in names {
+                    if let Some(table) = NnBacksteppingRobustGains::table_of(name) {
+                        notes.push(format!(
+                            "{}: grid.{a}.values.{j}: gains key `{name}` is deprecated: write it \
+                             in the `{table}` table (`gains.{table}.{name}`; the flat key is read \
+                             until the next release)",
+                            self.sweep_src.location(&format!("grid.{a}.values.{j}")),
+                        ));
+                    }
+                }
+            }
         }
         let keys = self.axes.iter().map(|a| &a.key);
         for key in keys.chain(self.draws.iter().map(|d| &d.key)) {
             let Some(name) = key.full.strip_prefix("controller.gains.") else {
                 continue;
             };
-            if let Some(table) = NnBacksteppingRobustGains::table_of(name) {
+            if let Some(table) = NnBacksteppingRobustGains::table_of(name).filter(|_| base_robust) {
                 notes.push(format!(
                     "{}: sweep key `{}` is deprecated: its key is `controller.gains.{table}.{name}` \
                      now (the flat key is read until the next release; runs.csv names the column \
@@ -158,7 +184,12 @@ impl Plan {
             .grid
             .iter()
             .enumerate()
-            .map(|(a, g)| axis(&src, a, g))
+            .map(|(a, g)| {
+                axis(&src, a, g).map(|mut axis| {
+                    axis.key = axis.key.resolve_flat_gains(&base_value);
+                    axis
+                })
+            })
             .collect::<Result<Vec<_>>>()?;
         let mut draws = Vec::new();
         for (d, disp) in f.dispersion.iter().enumerate() {

@@ -216,3 +216,45 @@ fn choices_draw_whole_tables_linked_and_paired() {
         assert!(e.contains("dispersion.0.choice.1"), "{e}");
     }
 }
+
+#[test]
+fn flat_robust_gains_in_a_sweep_are_noted_once_each() {
+    // A grid of controllers (one robust with a flat gain, one in tables, one other kind with
+    // the same name) and a flat key on a robust base.
+    let p = plan(
+        "[[grid]]\nkey = \"controller\"\nvalues = [\
+         { kind = \"nn-backstepping-robust\", gains = { q_min = 0.04 } },\
+         { kind = \"nn-backstepping-robust\", gains.limits = { q_min = 0.04 } },\
+         { kind = \"backstepping\", gains = { k1 = 0.5 } }]\n",
+    );
+    assert_eq!(p.notes().len(), 1, "{:?}", p.notes());
+    assert!(
+        p.notes()[0].starts_with("u.toml:")
+            && p.notes()[0].contains("grid.0.values.0: gains key `q_min` is deprecated")
+            && p.notes()[0].contains("`gains.limits.q_min`"),
+        "{}",
+        p.notes()[0]
+    );
+    let text = "name = \"u\"\nbase = \"../../scenarios/robust/remus-paper-20deg.toml\"\n\
+                [[grid]]\nkey = \"controller.gains.k3\"\nvalues = [30.0, 40.0]\n\
+                [[grid]]\nkey = \"controller.gains.design.k1\"\nvalues = [0.4]\n";
+    let p = Plan::from_source(TomlSource::new("u.toml", text), Path::new(".")).unwrap();
+    assert_eq!(p.notes().len(), 1, "{:?}", p.notes());
+    assert!(
+        p.notes()[0].contains("sweep key `controller.gains.k3` is deprecated")
+            && p.notes()[0].contains("`controller.gains.design.k3`"),
+        "{}",
+        p.notes()[0]
+    );
+    // The flat key sets the field in its table of the base (which has every table written
+    // out), and runs.csv keeps the key as written.
+    for (i, k3) in [(0, 30.0), (1, 40.0)] {
+        match p.scenario(i).unwrap().controller {
+            crate::controller::AnyController::NnBacksteppingRobust(c) => {
+                assert_eq!(c.gains().design.k3, k3)
+            }
+            other => panic!("{}", other.kind()),
+        }
+    }
+    assert_eq!(p.axes[0].key.full, "controller.gains.k3");
+}
