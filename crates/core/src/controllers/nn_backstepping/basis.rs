@@ -329,48 +329,58 @@ impl Basis {
         let g_lon = [s_th, c_phi, c_th];
         let v_lon = [v[0], v[2], v[4]];
         let mut k = 0;
-        let mut push = |val: f64| {
-            out[k] = val;
-            k += 1;
+        // Whole blocks at a time: one bounds check per block, and the products of a block can
+        // be formed side by side (each entry is the same single product either way).
+        let mut put = |vals: &[f64]| {
+            out[k..k + vals.len()].copy_from_slice(vals);
+            k += vals.len();
         };
         for block in self.blocks() {
             match block {
-                BasisBlock::V => v.iter().for_each(|&a| push(a)),
-                BasisBlock::VDot => x.nu_dot.iter().for_each(|&a| push(a)),
-                BasisBlock::VKronV => kron(v, v, &mut push),
-                BasisBlock::VUnique => {
-                    for i in 0..6 {
-                        for j in i..6 {
-                            push(v[i] * v[j]);
-                        }
-                    }
-                }
-                BasisBlock::G => g.iter().for_each(|&a| push(a)),
-                BasisBlock::GKronG => kron(&g, &g, &mut push),
-                BasisBlock::B3 => push(x.b3),
-                BasisBlock::Bias => push(1.0),
-                BasisBlock::WAbsW => push(v[2] * v[2].abs()),
-                BasisBlock::QAbsQ => push(v[4] * v[4].abs()),
-                BasisBlock::VLon => v_lon.iter().for_each(|&a| push(a)),
-                BasisBlock::VDotLon => [x.nu_dot[0], x.nu_dot[2], x.nu_dot[4]]
-                    .iter()
-                    .for_each(|&a| push(a)),
-                BasisBlock::VLonKronVLon => kron(&v_lon, &v_lon, &mut push),
-                BasisBlock::GLon => g_lon.iter().for_each(|&a| push(a)),
-                BasisBlock::GLonKronGLon => kron(&g_lon, &g_lon, &mut push),
+                BasisBlock::V => put(v),
+                BasisBlock::VDot => put(&x.nu_dot),
+                BasisBlock::VKronV => put(&kron::<6, 36>(v, v)),
+                BasisBlock::VUnique => put(&v_unique(v)),
+                BasisBlock::G => put(&g),
+                BasisBlock::GKronG => put(&kron::<4, 16>(&g, &g)),
+                BasisBlock::B3 => put(&[x.b3]),
+                BasisBlock::Bias => put(&[1.0]),
+                BasisBlock::WAbsW => put(&[v[2] * v[2].abs()]),
+                BasisBlock::QAbsQ => put(&[v[4] * v[4].abs()]),
+                BasisBlock::VLon => put(&v_lon),
+                BasisBlock::VDotLon => put(&[x.nu_dot[0], x.nu_dot[2], x.nu_dot[4]]),
+                BasisBlock::VLonKronVLon => put(&kron::<3, 9>(&v_lon, &v_lon)),
+                BasisBlock::GLon => put(&g_lon),
+                BasisBlock::GLonKronGLon => put(&kron::<3, 9>(&g_lon, &g_lon)),
             }
         }
         k
     }
 }
 
-/// a ⊗ b in row-major order.
-fn kron(a: &[f64], b: &[f64], push: &mut impl FnMut(f64)) {
-    for &ai in a {
-        for &bj in b {
-            push(ai * bj);
+/// v_i·v_j for i ≤ j, row by row (21 entries).
+fn v_unique(v: &[f64; 6]) -> [f64; 21] {
+    let mut out = [0.0; 21];
+    let mut k = 0;
+    for i in 0..6 {
+        for j in i..6 {
+            out[k] = v[i] * v[j];
+            k += 1;
         }
     }
+    out
+}
+
+/// a ⊗ b in row-major order (`NN` = N², which stable Rust cannot write as a const expression).
+fn kron<const N: usize, const NN: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; NN] {
+    debug_assert_eq!(NN, N * N);
+    let mut out = [0.0; NN];
+    for (row, &ai) in out.chunks_exact_mut(N).zip(a) {
+        for (o, &bj) in row.iter_mut().zip(b) {
+            *o = ai * bj;
+        }
+    }
+    out
 }
 
 #[cfg(test)]

@@ -410,12 +410,17 @@ fn weight_pass(
     g: &NnBacksteppingGains,
     dt: f64,
 ) -> WeightPass {
-    let (mut w_phi, mut w_sq, mut finite) = (0.0, 0.0, true);
+    // Two passes: the weights' steps are independent of each other (the compiler can do
+    // several at once), the sums are not (each is summed in index order, as `math::dot` does).
+    let mut finite = true;
     for (((next_w, &w), &phi_i), &w0_i) in w_next.iter_mut().zip(w_hat).zip(phi).zip(w0) {
-        w_phi += w * phi_i;
-        w_sq += w * w;
         *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, g), dt);
         finite &= next_w.is_finite();
+    }
+    let (mut w_phi, mut w_sq) = (0.0, 0.0);
+    for (&w, &phi_i) in w_hat.iter().zip(phi) {
+        w_phi += w * phi_i;
+        w_sq += w * w;
     }
     WeightPass {
         w_phi,
