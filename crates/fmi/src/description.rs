@@ -88,6 +88,45 @@ fn derivative_of(v: &Variable) -> Option<usize> {
     }
 }
 
+/// `<UnitDefinitions>` (every unit of the tables) and `<LogCategories>`.
+fn units_and_log_categories(out: &mut String) {
+    out.push_str("  <UnitDefinitions>\n");
+    for unit in UNITS {
+        let _ = writeln!(out, "    <Unit name=\"{}\"/>", escape(unit));
+    }
+    out.push_str("  </UnitDefinitions>\n");
+    out.push_str("  <LogCategories>\n");
+    out.push_str(
+        "    <Category name=\"logStatusError\" description=\"refused calls and bad values\"/>\n",
+    );
+    out.push_str("    <Category name=\"logEvents\" description=\"how a run ended\"/>\n");
+    out.push_str("  </LogCategories>\n");
+}
+
+/// `<ModelStructure>`: the outputs, the state derivatives and the initial unknowns.
+fn model_structure(out: &mut String, variables: &[Variable]) {
+    out.push_str("  <ModelStructure>\n");
+    for v in variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        let _ = writeln!(out, "    <Output valueReference=\"{}\"/>", v.vr);
+    }
+    for v in variables.iter().filter(|v| derivative_of(v).is_some()) {
+        let _ = writeln!(
+            out,
+            "    <ContinuousStateDerivative valueReference=\"{}\"/>",
+            v.vr
+        );
+    }
+    for v in variables.iter().filter(|v| {
+        (v.causality == Causality::Output && v.start.is_none()) || derivative_of(v).is_some()
+    }) {
+        let _ = writeln!(out, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
+    }
+    out.push_str("  </ModelStructure>\n");
+}
+
 /// The `modelDescription.xml` of a `kind` FMU of `scenario` with `variables`;
 /// `token` is the instantiation token the library checks.
 pub fn model_description(
@@ -130,17 +169,7 @@ pub fn model_description(
          canHandleVariableCommunicationStepSize=\"true\"/>",
         number(internal_step)
     );
-    out.push_str("  <UnitDefinitions>\n");
-    for unit in UNITS {
-        let _ = writeln!(out, "    <Unit name=\"{}\"/>", escape(unit));
-    }
-    out.push_str("  </UnitDefinitions>\n");
-    out.push_str("  <LogCategories>\n");
-    out.push_str(
-        "    <Category name=\"logStatusError\" description=\"refused calls and bad values\"/>\n",
-    );
-    out.push_str("    <Category name=\"logEvents\" description=\"how a run ended\"/>\n");
-    out.push_str("  </LogCategories>\n");
+    units_and_log_categories(&mut out);
     let step = match kind {
         FmuKind::Controller => s.ts,
         FmuKind::Vehicle | FmuKind::ClosedLoop => s.h * s.record_every as f64,
@@ -155,26 +184,9 @@ pub fn model_description(
     for v in variables {
         variable(&mut out, v, variables);
     }
-    out.push_str("  </ModelVariables>\n  <ModelStructure>\n");
-    for v in variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-    {
-        let _ = writeln!(out, "    <Output valueReference=\"{}\"/>", v.vr);
-    }
-    for v in variables.iter().filter(|v| derivative_of(v).is_some()) {
-        let _ = writeln!(
-            out,
-            "    <ContinuousStateDerivative valueReference=\"{}\"/>",
-            v.vr
-        );
-    }
-    for v in variables.iter().filter(|v| {
-        (v.causality == Causality::Output && v.start.is_none()) || derivative_of(v).is_some()
-    }) {
-        let _ = writeln!(out, "    <InitialUnknown valueReference=\"{}\"/>", v.vr);
-    }
-    out.push_str("  </ModelStructure>\n</fmiModelDescription>\n");
+    out.push_str("  </ModelVariables>\n");
+    model_structure(&mut out, variables);
+    out.push_str("</fmiModelDescription>\n");
     debug_assert!(variables.iter().filter(|v| is_state(&v.slot)).count() <= 12);
     out
 }

@@ -126,8 +126,15 @@ pub fn draw<DB: DrawingBackend>(
     let bw = body.dim_in_pixel().0;
 
     let (ex, ey) = (edges(&hm.x), edges(&hm.y));
-    let ((x0, x1), (y0, y1)) = spans(&ex, &ey)?;
+    let (x, (y0, y1)) = spans(&ex, &ey)?;
     let (v0, v1) = pad_range(finite_range(hm.values.iter().copied()), 0.0);
+    let cells = Cells {
+        ex,
+        ey,
+        x,
+        y: (y0, y1),
+        v: (v0, v1),
+    };
     let failed = hm.values.iter().filter(|v| !usable(**v)).count();
 
     let tick_font = sz.font(TICK_FONT);
@@ -136,21 +143,113 @@ pub fn draw<DB: DrawingBackend>(
     let x_area = 2 * text_h + sz.px(18.0);
     let y_area = tick_width(root, y0, y1, &tick_font)? + text_h + sz.px(22.0);
     let cb_labels = tick_width(root, v0, v1, &tick_font)? + text_h + sz.px(22.0);
-    let failed_entry = LegendEntry {
-        sample: Sample::Box(FAILED),
-        label: format!("failed ({failed})"),
-    };
-    let st = LegendStyle::new(&sz, 1.0);
-    let grid = LegendGrid::column(1, st.entry_width(root, &[failed_entry.label.as_str()])?);
-    let legend_w = if failed > 0 {
-        (st.inset + grid.size(&st).0) as u32 + sz.px(4.0)
+    let legend = FailedLegend::new(root, failed, &sz)?;
+    let cb_w = (sz.px(30.0) + cb_labels).max(legend.width);
+    let (main, column) = body.split_horizontally(bw.saturating_sub(cb_w + sz.px(10.0)));
+
+    let py = draw_map(
+        &main,
+        hm,
+        &cells,
+        (x_area, y_area),
+        (&tick_font, &desc_font),
+        &sz,
+    )?;
+
+    // Colour bar, its top aligned with the map; the failed legend underneath.
+    let base = column.get_base_pixel();
+    let top = py.start - base.1;
+    let legend_h = if failed > 0 {
+        legend.grid.size(&legend.style).1 + sz.px(12.0) as i32
     } else {
         0
     };
-    let cb_w = (sz.px(30.0) + cb_labels).max(legend_w);
-    let (main, column) = body.split_horizontally(bw.saturating_sub(cb_w + sz.px(10.0)));
+    let cb_bottom = (py.end - base.1 - legend_h).max(top + 20);
+    let (cb_area, legend_area) = column.split_vertically(cb_bottom);
+    let fonts = (&tick_font, &desc_font);
+    draw_colorbar(
+        &cb_area,
+        (top, cb_bottom),
+        cb_labels,
+        (v0, v1),
+        &hm.value_label,
+        fonts,
+        &sz,
+    )?;
+    if failed > 0 {
+        draw_legend(
+            &legend_area,
+            &[legend.entry],
+            (legend.style.inset, sz.px(6.0) as i32),
+            legend.grid,
+            &legend.style,
+        )?;
+    }
+    Ok(())
+}
 
-    let mut chart = ChartBuilder::on(&main)
+/// The legend entry for failed cells, and its layout (no width when no cell failed).
+struct FailedLegend {
+    entry: LegendEntry,
+    style: LegendStyle,
+    grid: LegendGrid,
+    width: u32,
+}
+
+impl FailedLegend {
+    fn new<DB: DrawingBackend>(
+        root: &DrawingArea<DB, Shift>,
+        failed: usize,
+        sz: &Sizes,
+    ) -> Result<Self, PlotError> {
+        let entry = LegendEntry {
+            sample: Sample::Box(FAILED),
+            label: format!("failed ({failed})"),
+        };
+        let style = LegendStyle::new(sz, 1.0);
+        let grid = LegendGrid::column(1, style.entry_width(root, &[entry.label.as_str()])?);
+        let width = if failed > 0 {
+            (style.inset + grid.size(&style).0) as u32 + sz.px(4.0)
+        } else {
+            0
+        };
+        Ok(Self {
+            entry,
+            style,
+            grid,
+            width,
+        })
+    }
+}
+
+/// Where the cells go: their edges, and the ranges the cells and the values span.
+struct Cells {
+    ex: Vec<f64>,
+    ey: Vec<f64>,
+    x: Span,
+    y: Span,
+    v: Span,
+}
+
+/// The map in `main`: axes (`label_areas` = x, y label room \[px\]) and one rectangle per
+/// cell. Returns the plotting area's vertical pixel range (the colour bar aligns with it).
+fn draw_map<DB: DrawingBackend>(
+    main: &DrawingArea<DB, Shift>,
+    hm: &HeatMap,
+    cells: &Cells,
+    (x_area, y_area): (u32, u32),
+    (tick_font, desc_font): (&TextStyle<'static>, &TextStyle<'static>),
+    sz: &Sizes,
+) -> Result<std::ops::Range<i32>, PlotError> {
+    let Cells {
+        ex,
+        ey,
+        x: (x0, x1),
+        y: (y0, y1),
+        v: (v0, v1),
+    } = cells;
+    let ((x0, x1), (y0, y1), (v0, v1)) = ((*x0, *x1), (*y0, *y1), (*v0, *v1));
+    let mut chart = ChartBuilder::on(main)
         .margin(sz.px(10.0))
         .x_label_area_size(x_area)
         .y_label_area_size(y_area)
@@ -191,37 +290,7 @@ pub fn draw<DB: DrawingBackend>(
         }))
         .map_err(backend)?;
 
-    // Colour bar, its top aligned with the map; the failed legend underneath.
-    let (_, py) = chart.plotting_area().get_pixel_range();
-    let base = column.get_base_pixel();
-    let top = py.start - base.1;
-    let legend_h = if failed > 0 {
-        grid.size(&st).1 + sz.px(12.0) as i32
-    } else {
-        0
-    };
-    let cb_bottom = (py.end - base.1 - legend_h).max(top + 20);
-    let (cb_area, legend_area) = column.split_vertically(cb_bottom);
-    let fonts = (&tick_font, &desc_font);
-    draw_colorbar(
-        &cb_area,
-        (top, cb_bottom),
-        cb_labels,
-        (v0, v1),
-        &hm.value_label,
-        fonts,
-        &sz,
-    )?;
-    if failed > 0 {
-        draw_legend(
-            &legend_area,
-            &[failed_entry],
-            (st.inset, sz.px(6.0) as i32),
-            grid,
-            &st,
-        )?;
-    }
-    Ok(())
+    Ok(chart.plotting_area().get_pixel_range().1)
 }
 
 /// The colour bar of values `v0..v1` in `area`, from `top` to `bottom` [px], its labels in

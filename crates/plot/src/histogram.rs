@@ -1,6 +1,7 @@
 //! Counts of a sample in equal bins.
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
@@ -126,6 +127,69 @@ fn legend(
     entries
 }
 
+/// The axes: numbers along x, whole counts up y, a grid of horizontal lines.
+fn draw_axes<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    h: &Histogram,
+    (x0, x1): (f64, f64),
+    (tick_font, desc_font): (&TextStyle<'static>, &TextStyle<'static>),
+    sz: &Sizes,
+) -> Result<(), PlotError> {
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
+    let fx = move |v: &f64| tick_label(*v, x0, x1);
+    // Counts are integers: no fractional tick labels.
+    let fy = move |v: &f64| {
+        if v.fract().abs() < 1e-9 {
+            format!("{v:.0}")
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
+        .y_labels((ph / sz.px(45.0)).clamp(2, 10) as usize)
+        .x_label_formatter(&fx)
+        .y_label_formatter(&fy)
+        .label_style(tick_font.clone())
+        .axis_desc_style(desc_font.clone())
+        .x_desc(&h.x_label)
+        .y_desc("count")
+        .bold_line_style(GRID_BOLD.stroke_width(1))
+        .light_line_style(TRANSPARENT)
+        .axis_style(BLACK.stroke_width(1))
+        .draw()
+        .map_err(backend)?;
+    Ok(())
+}
+
+/// The bars of `counts` over `lo..hi` (equal widths), white-outlined when `outlined`.
+fn draw_bars<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    ((lo, hi), counts): &((f64, f64), Vec<u64>),
+    color: RGBColor,
+    outlined: bool,
+) -> Result<(), PlotError> {
+    let w = (hi - lo) / counts.len() as f64;
+    let bars = counts.iter().enumerate().filter(|(_, c)| **c > 0);
+    chart
+        .draw_series(bars.clone().map(|(i, &c)| {
+            let a = lo + w * i as f64;
+            Rectangle::new([(a, 0.0), (a + w, c as f64)], color.filled())
+        }))
+        .map_err(backend)?;
+    if outlined {
+        chart
+            .draw_series(bars.map(|(i, &c)| {
+                let a = lo + w * i as f64;
+                Rectangle::new([(a, 0.0), (a + w, c as f64)], WHITE.stroke_width(1))
+            }))
+            .map_err(backend)?;
+    }
+    Ok(())
+}
+
 pub fn draw<DB: DrawingBackend>(
     h: &Histogram,
     root: &DrawingArea<DB, Shift>,
@@ -181,51 +245,12 @@ pub fn draw<DB: DrawingBackend>(
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(backend)?;
-    let (pw, ph) = chart.plotting_area().dim_in_pixel();
-    let fx = move |v: &f64| tick_label(*v, x0, x1);
-    // Counts are integers: no fractional tick labels.
-    let fy = move |v: &f64| {
-        if v.fract().abs() < 1e-9 {
-            format!("{v:.0}")
-        } else {
-            String::new()
-        }
-    };
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels((pw / sz.px(90.0)).clamp(3, 12) as usize)
-        .y_labels((ph / sz.px(45.0)).clamp(2, 10) as usize)
-        .x_label_formatter(&fx)
-        .y_label_formatter(&fy)
-        .label_style(tick_font.clone())
-        .axis_desc_style(desc_font.clone())
-        .x_desc(&h.x_label)
-        .y_desc("count")
-        .bold_line_style(GRID_BOLD.stroke_width(1))
-        .light_line_style(TRANSPARENT)
-        .axis_style(BLACK.stroke_width(1))
-        .draw()
-        .map_err(backend)?;
+    let pw = chart.plotting_area().dim_in_pixel().0;
+    draw_axes(&mut chart, h, (x0, x1), (&tick_font, &desc_font), &sz)?;
 
-    if let Some(((lo, hi), counts)) = &binned {
-        let w = (hi - lo) / h.bins as f64;
-        let bars = counts.iter().enumerate().filter(|(_, c)| **c > 0);
-        chart
-            .draw_series(bars.clone().map(|(i, &c)| {
-                let a = lo + w * i as f64;
-                Rectangle::new([(a, 0.0), (a + w, c as f64)], color.filled())
-            }))
-            .map_err(backend)?;
+    if let Some(binned) = &binned {
         // Thin white outlines separate adjacent bars (skipped when bars are under ~3 px).
-        if pw as usize >= 3 * h.bins {
-            chart
-                .draw_series(bars.map(|(i, &c)| {
-                    let a = lo + w * i as f64;
-                    Rectangle::new([(a, 0.0), (a + w, c as f64)], WHITE.stroke_width(1))
-                }))
-                .map_err(backend)?;
-        }
+        draw_bars(&mut chart, binned, color, pw as usize >= 3 * h.bins)?;
     }
 
     let (px, py) = chart.plotting_area().get_pixel_range();

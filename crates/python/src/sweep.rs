@@ -45,25 +45,14 @@ pub(crate) fn sweep_plan(obj: &Bound<'_, PyAny>) -> PyResult<auvdive_sim::sweep:
     auvdive_sim::sweep::Plan::from_source(src, &dir).map_err(py_err)
 }
 
-/// Run a sweep file with the CLI's runner (rayon workers, without the GIL) into `out` (or a
-/// temporary directory, removed afterwards). Returns a dict: `runs_csv` (the text of
-/// runs.csv), `aggregate` (JSON text of the summary the CLI writes), `ran`, `wall_time_s`,
-/// `threads`, `dir` (None when temporary).
-#[pyfunction]
-#[pyo3(signature = (sweep, threads = None, out = None, force = false, keep = "none"))]
-pub(crate) fn sweep_raw<'py>(
-    py: Python<'py>,
-    sweep: &Bound<'py, PyAny>,
+/// `threads` (default: the machine's) and `keep` checked; `keep` other than "none" needs an
+/// output directory (`has_out`).
+fn sweep_options(
     threads: Option<usize>,
-    out: Option<PathBuf>,
-    force: bool,
     keep: &str,
-) -> PyResult<Bound<'py, PyDict>> {
-    use auvdive_sim::sweep::aggregate::aggregate;
-    use auvdive_sim::sweep::runner::run_sweep;
-    use auvdive_sim::sweep::store::{self, RUNS_CSV, Shard};
-    use auvdive_sim::sweep::{Keep, RunConfig};
-    let plan = sweep_plan(sweep)?;
+    has_out: bool,
+) -> PyResult<(usize, auvdive_sim::sweep::Keep)> {
+    use auvdive_sim::sweep::Keep;
     let threads =
         threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     if threads == 0 || threads > 1024 {
@@ -81,35 +70,21 @@ pub(crate) fn sweep_raw<'py>(
             )));
         }
     };
-    let temporary = out.is_none();
-    if temporary && keep != Keep::None {
+    if !has_out && keep != Keep::None {
         return Err(PyValueError::new_err(
             "keep = \"failed\" or \"all\" needs out = DIR (time series are kept there)",
         ));
     }
-    let dir = out.clone().unwrap_or_else(temp_sweep_dir);
-    let result = py.detach(|| {
-        let mut prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
-        let cfg = RunConfig {
-            threads,
-            shard: Shard::ALL,
-            keep,
-            max_runs: None,
-        };
-        let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
-        let agg = aggregate(&dir, &plan)?;
-        let sens =
-            auvdive_sim::sweep::sensitivity::sensitivity(&dir, &plan, agg.outcomes.completed)?;
-        // Every run is done (no max_runs): `auvdive report DIR` may render it.
-        prepared.lock.finish()?;
-        let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
-            .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;
-        Ok::<_, auvdive_sim::Error>((stats, agg, sens, runs))
-    });
-    if temporary {
-        let _ = std::fs::remove_dir_all(&dir);
-    }
-    let (stats, agg, sens, runs) = result.map_err(py_err)?;
+    Ok((threads, keep))
+}
+
+/// The summary `sweep_raw` returns: the plan, then the aggregate's fields at the top level and
+/// the sensitivity last, as in the CLI's summary.json.
+fn summary_json(
+    plan: &auvdive_sim::sweep::plan::Plan,
+    agg: &auvdive_sim::sweep::aggregate::Aggregate,
+    sens: &auvdive_sim::sweep::sensitivity::Sensitivity,
+) -> serde_json::Value {
     let mut summary = serde_json::json!({
         "sweep": plan.name,
         "description": plan.description,
@@ -124,16 +99,61 @@ pub(crate) fn sweep_raw<'py>(
         })).collect::<Vec<_>>(),
         "dispersions": plan.draws.iter().map(|d| d.key.full.clone()).collect::<Vec<_>>(),
     });
-    // The aggregate's fields at the top level, as in the CLI's summary.json.
     if let (Some(m), Ok(serde_json::Value::Object(a))) =
-        (summary.as_object_mut(), serde_json::to_value(&agg))
+        (summary.as_object_mut(), serde_json::to_value(agg))
     {
         m.extend(a);
         // As the CLI's summary.json: the sensitivity last.
-        if let Ok(v) = serde_json::to_value(&sens) {
+        if let Ok(v) = serde_json::to_value(sens) {
             m.insert("sensitivity".into(), v);
         }
     }
+    summary
+}
+
+/// Run a sweep file with the CLI's runner (rayon workers, without the GIL) into `out` (or a
+/// temporary directory, removed afterwards). Returns a dict: `runs_csv` (the text of
+/// runs.csv), `aggregate` (JSON text of the summary the CLI writes), `ran`, `wall_time_s`,
+/// `threads`, `dir` (None when temporary).
+#[pyfunction]
+#[pyo3(signature = (sweep, threads = None, out = None, force = false, keep = "none"))]
+pub(crate) fn sweep_raw<'py>(
+    py: Python<'py>,
+    sweep: &Bound<'py, PyAny>,
+    threads: Option<usize>,
+    out: Option<PathBuf>,
+    force: bool,
+    keep: &str,
+) -> PyResult<Bound<'py, PyDict>> {
+    use auvdive_sim::sweep::RunConfig;
+    use auvdive_sim::sweep::runner::run_sweep;
+    use auvdive_sim::sweep::store::{self, RUNS_CSV, Shard};
+    let plan = sweep_plan(sweep)?;
+    crate::scenario::warn_notes(py, &plan.notes())?;
+    let (threads, keep) = sweep_options(threads, keep, out.is_some())?;
+    let temporary = out.is_none();
+    let dir = out.clone().unwrap_or_else(temp_sweep_dir);
+    let result = py.detach(|| {
+        let mut prepared = store::prepare(&dir, &plan, Shard::ALL, force, false)?;
+        let cfg = RunConfig {
+            threads,
+            shard: Shard::ALL,
+            keep,
+            max_runs: None,
+        };
+        let stats = run_sweep(&plan, &dir, &mut prepared, cfg, &mut |_, _| {})?;
+        let (agg, sens) = auvdive_sim::sweep::summary::summarize(&dir, &plan)?;
+        // Every run is done (no max_runs): `auvdive report DIR` may render it.
+        prepared.lock.finish()?;
+        let runs = std::fs::read_to_string(dir.join(RUNS_CSV))
+            .map_err(|e| auvdive_sim::Error::io(dir.join(RUNS_CSV), e))?;
+        Ok::<_, auvdive_sim::Error>((stats, agg, sens, runs))
+    });
+    if temporary {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let (stats, agg, sens, runs) = result.map_err(py_err)?;
+    let summary = summary_json(&plan, &agg, &sens);
     let d = PyDict::new(py);
     d.set_item("runs_csv", runs)?;
     d.set_item("summary", summary.to_string())?;

@@ -180,7 +180,7 @@ impl<'s> RunState<'s> {
             return false;
         }
         let (scenario, st) = (self.scenario, &self.scenario.settings);
-        let (k, x) = (self.k, &self.x);
+        let k = self.k;
         let t = k as f64 * st.h;
         let mut reference = scenario.reference.sample(t);
         if let Some(g) = &self.guidance {
@@ -191,43 +191,24 @@ impl<'s> RunState<'s> {
             what: Violation::NonFinite { variable },
         };
         // The diagnostics only change at a controller update and are checked right after it.
-        if let Some(variable) = first_non_finite_state(x) {
+        if let Some(variable) = first_non_finite_state(&self.x) {
             self.outcome = Some(non_finite(variable));
             return false;
         }
-        let stop = check_envelope(scenario, t, x, reference.z_d[0]);
-        if stop.is_none() && k.is_multiple_of(st.control_every) {
-            let current = faults::current_at(&scenario.faults, t, &scenario.environment);
-            let m = self.sensors.measure(t, x, &current);
-            self.events
-                .note_water_track(t, self.sensors.water_track_lost());
-            if let Some(g) = &mut self.guidance {
-                g.update(&m);
-                g.apply(&mut reference);
-            }
-            let bad = self
-                .control
-                .update(t, m, x, &reference, st.ts, &mut self.events);
-            if let Some(variable) = bad {
-                self.outcome = Some(non_finite(variable));
-                return false;
-            }
-            // As the fins take it: a limited fin clamps the command, whatever the law asked.
-            if let Some((s_lim, r_lim)) = self.fin_limits {
-                let command = self.control.command();
-                self.events.note_fin_command(
-                    t,
-                    command.delta_s.clamp(-s_lim, s_lim),
-                    command.delta_r.clamp(-r_lim, r_lim),
-                );
-            }
+        let stop = check_envelope(scenario, t, &self.x, reference.z_d[0]);
+        if stop.is_none()
+            && k.is_multiple_of(st.control_every)
+            && let Some(variable) = self.control_update(t, &mut reference)
+        {
+            self.outcome = Some(non_finite(variable));
+            return false;
         }
         let health = self.control.health();
         self.controlled |= health == Health::Ok;
         let mut row = Row {
             step: k,
             t,
-            state: x,
+            state: &self.x,
             command: self.control.command(),
             reference: &reference,
             health,
@@ -261,6 +242,37 @@ impl<'s> RunState<'s> {
             return false;
         }
         true
+    }
+
+    /// A control period at `t`: sense, steer the guidance, update the controllers and note
+    /// the fin command. Returns the diagnostic that came out non-finite, if one did.
+    fn control_update(&mut self, t: f64, reference: &mut Reference) -> Option<&'static str> {
+        let scenario = self.scenario;
+        let x = &self.x;
+        let current = faults::current_at(&scenario.faults, t, &scenario.environment);
+        let m = self.sensors.measure(t, x, &current);
+        self.events
+            .note_water_track(t, self.sensors.water_track_lost());
+        if let Some(g) = &mut self.guidance {
+            g.update(&m);
+            g.apply(reference);
+        }
+        let bad = self
+            .control
+            .update(t, m, x, reference, scenario.settings.ts, &mut self.events);
+        if bad.is_some() {
+            return bad;
+        }
+        // As the fins take it: a limited fin clamps the command, whatever the law asked.
+        if let Some((s_lim, r_lim)) = self.fin_limits {
+            let command = self.control.command();
+            self.events.note_fin_command(
+                t,
+                command.delta_s.clamp(-s_lim, s_lim),
+                command.delta_r.clamp(-r_lim, r_lim),
+            );
+        }
+        None
     }
 
     /// Integrate the plant one step h under the held command (after a [`Self::visit`] that

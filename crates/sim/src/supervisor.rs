@@ -242,20 +242,9 @@ impl Supervisor {
                     && let Some((_, z0)) = self.anchor
                     && depth_refused()
                 {
-                    let frozen = z.is_finite().then(|| z.to_bits());
-                    let why = if frozen.is_some() {
-                        "depth sensor frozen"
-                    } else {
-                        "depth sensor non-finite"
-                    };
                     let est = z0 + self.since_anchor + zdot * dt;
-                    self.reckoning = Reckoning::On {
-                        since: t,
-                        z: est,
-                        frozen,
-                    };
+                    self.engage_reckoning(t, z, est, events);
                     m.eta[2] = est;
-                    events.fallback_engaged(t, DEAD_RECKONING, why);
                 }
             }
             Reckoning::On {
@@ -299,12 +288,35 @@ impl Supervisor {
             }
         }
         if z.is_finite() && self.reckoning == Reckoning::Off {
-            if self.anchor.is_none_or(|(b, _)| b != z.to_bits()) {
-                self.anchor = Some((z.to_bits(), z));
-                self.since_anchor = 0.0;
-            } else if zdot.is_finite() {
-                self.since_anchor += zdot * dt;
-            }
+            self.move_anchor(z, zdot, dt);
+        }
+    }
+
+    /// Start dead reckoning at `t` from the estimate `est` \[m\]; `z` is the refused reading
+    /// (a frozen one is remembered, so that only a new value ends the reckoning).
+    fn engage_reckoning(&mut self, t: f64, z: f64, est: f64, events: &mut EventLog) {
+        let frozen = z.is_finite().then(|| z.to_bits());
+        let why = if frozen.is_some() {
+            "depth sensor frozen"
+        } else {
+            "depth sensor non-finite"
+        };
+        self.reckoning = Reckoning::On {
+            since: t,
+            z: est,
+            frozen,
+        };
+        events.fallback_engaged(t, DEAD_RECKONING, why);
+    }
+
+    /// A trusted depth `z`: a new reading is the anchor, a repeated one is carried on by the
+    /// depth rate (a sensor that updates slower than the controller repeats its value).
+    fn move_anchor(&mut self, z: f64, zdot: f64, dt: f64) {
+        if self.anchor.is_none_or(|(b, _)| b != z.to_bits()) {
+            self.anchor = Some((z.to_bits(), z));
+            self.since_anchor = 0.0;
+        } else if zdot.is_finite() {
+            self.since_anchor += zdot * dt;
         }
     }
 

@@ -280,6 +280,68 @@ struct HeadingState {
     model: Option<[f64; 3]>,
 }
 
+/// What a law asks of the yaw loop: (heading error e \[rad\], the yaw rate it steers to
+/// \[rad/s\], the yaw acceleration it commands \[rad/s²\]).
+type YawDemand = (f64, f64, f64);
+
+impl HeadingPidGains {
+    /// ṙ = ṙ_d − k_p·e − k_d·ė − k_i·∫e, e = ssa(ψ − ψ_d).
+    fn accel(&self, psi: f64, yaw_rate: f64, e_int: f64, r: &Reference) -> YawDemand {
+        let e = ssa(psi - r.psi_d);
+        let e_dot = yaw_rate - r.r_d[0];
+        let a = r.r_d[1] - self.kp * e - self.kd * e_dot - self.ki * e_int;
+        (e, r.r_d[0], a)
+    }
+}
+
+impl HeadingBacksteppingGains {
+    /// The yaw-rate command α₁ (limited to r_d ± r_max) and the second step's acceleration.
+    fn accel(&self, psi: f64, yaw_rate: f64, e_int: f64, r: &Reference) -> YawDemand {
+        let x1 = ssa(psi - r.psi_d);
+        let alpha_free = r.r_d[0] - self.k1 * x1 - self.ki * e_int;
+        let alpha1 = r.r_d[0] + sat(alpha_free - r.r_d[0], self.r_max);
+        let alpha1_dot = if alpha1 == alpha_free {
+            r.r_d[1] - self.k1 * (yaw_rate - r.r_d[0]) - self.ki * x1
+        } else {
+            r.r_d[1]
+        };
+        let x2 = yaw_rate - alpha1;
+        (x1, alpha1, alpha1_dot - x1 - self.k2 * x2)
+    }
+}
+
+impl HeadingIsmcGains {
+    /// The sliding-mode acceleration on the reference model's (ψ_d, r_d, a_d), and the
+    /// model's next state.
+    fn accel(
+        &self,
+        psi: f64,
+        yaw_rate: f64,
+        state: &HeadingState,
+        r: &Reference,
+        dt: f64,
+    ) -> (YawDemand, [f64; 3]) {
+        let [psi_d, r_d, a_d] = state.model.unwrap_or([psi, 0.0, 0.0]);
+        let e = ssa(psi - psi_d);
+        let e_dot = yaw_rate - r_d;
+        let lam = self.lambda;
+        let sigma = e_dot + 2.0 * lam * e + lam * lam * state.e_int;
+        let v_r = r_d - 2.0 * lam * e - lam * lam * state.e_int;
+        let v_r_dot = a_d - 2.0 * lam * e_dot - lam * lam * e;
+        let a = v_r_dot - self.k_sigma * sigma - self.eta * sat(sigma / self.phi_b, 1.0);
+        // Third-order reference model (Fossen 2021, eq. 16.479), forward Euler.
+        let wn = self.omega;
+        let zeta2 = 2.0 * self.zeta + 1.0;
+        let j_d = wn * wn * wn * ssa(r.psi_d - psi_d) - zeta2 * wn * wn * r_d - zeta2 * wn * a_d;
+        let model = [
+            ssa(psi_d + dt * r_d),
+            sat(r_d + dt * a_d, self.r_max),
+            a_d + dt * j_d,
+        ];
+        ((e, v_r, a), model)
+    }
+}
+
 /// A heading channel: law, yaw model, settings and state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadingController {
@@ -336,44 +398,12 @@ impl HeadingController {
         };
         let mut next = self.state;
         let (e, r_ref, a_cmd) = match self.law {
-            HeadingLaw::Pid(g) => {
-                let e = ssa(psi - r.psi_d);
-                let e_dot = yaw_rate - r.r_d[0];
-                let a = r.r_d[1] - g.kp * e - g.kd * e_dot - g.ki * self.state.e_int;
-                (e, r.r_d[0], a)
-            }
-            HeadingLaw::Backstepping(g) => {
-                let x1 = ssa(psi - r.psi_d);
-                let alpha_free = r.r_d[0] - g.k1 * x1 - g.ki * self.state.e_int;
-                let alpha1 = r.r_d[0] + sat(alpha_free - r.r_d[0], g.r_max);
-                let alpha1_dot = if alpha1 == alpha_free {
-                    r.r_d[1] - g.k1 * (yaw_rate - r.r_d[0]) - g.ki * x1
-                } else {
-                    r.r_d[1]
-                };
-                let x2 = yaw_rate - alpha1;
-                (x1, alpha1, alpha1_dot - x1 - g.k2 * x2)
-            }
+            HeadingLaw::Pid(g) => g.accel(psi, yaw_rate, self.state.e_int, r),
+            HeadingLaw::Backstepping(g) => g.accel(psi, yaw_rate, self.state.e_int, r),
             HeadingLaw::Ismc(g) => {
-                let [psi_d, r_d, a_d] = self.state.model.unwrap_or([psi, 0.0, 0.0]);
-                let e = ssa(psi - psi_d);
-                let e_dot = yaw_rate - r_d;
-                let lam = g.lambda;
-                let sigma = e_dot + 2.0 * lam * e + lam * lam * self.state.e_int;
-                let v_r = r_d - 2.0 * lam * e - lam * lam * self.state.e_int;
-                let v_r_dot = a_d - 2.0 * lam * e_dot - lam * lam * e;
-                let a = v_r_dot - g.k_sigma * sigma - g.eta * sat(sigma / g.phi_b, 1.0);
-                // Third-order reference model (Fossen 2021, eq. 16.479), forward Euler.
-                let wn = g.omega;
-                let zeta2 = 2.0 * g.zeta + 1.0;
-                let j_d =
-                    wn * wn * wn * ssa(r.psi_d - psi_d) - zeta2 * wn * wn * r_d - zeta2 * wn * a_d;
-                next.model = Some([
-                    ssa(psi_d + dt * r_d),
-                    sat(r_d + dt * a_d, g.r_max),
-                    a_d + dt * j_d,
-                ]);
-                (e, v_r, a)
+                let (out, model) = g.accel(psi, yaw_rate, &self.state, r, dt);
+                next.model = Some(model);
+                out
             }
         };
         let delta_r_unsat = self.model.rudder(a_cmd, u, yaw_rate);

@@ -197,36 +197,14 @@ pub fn design_at(
     if !lon.a.iter().chain(lon.b.iter()).all(|v| v.is_finite()) {
         return Err(err("speeds", speed, "the linear model is not finite here"));
     }
+    // The longitudinal model (w, q, z, θ) with the depth error's integral ξ̇ = z − z_d.
     let mut a = DMatrix::zeros(5, 5);
     a.view_mut((0, 0), (4, 4)).copy_from(&lon.a);
-    a[(4, 2)] = 1.0; // ξ̇ = z − z_d
+    a[(4, 2)] = 1.0;
     let mut b = DMatrix::zeros(5, 1);
     b.view_mut((0, 0), (4, 1)).copy_from(&lon.b);
     let (phi, gamma) = zoh(&a, &b, ts);
-    let q = DMatrix::from_diagonal(&DVector::from_vec(vec![
-        d.q_w, d.q_q, d.q_z, d.q_theta, d.q_xi,
-    ]));
-    let r = DMatrix::from_element(1, 1, d.r_delta_s);
-    let p = dare(&phi, &gamma, &q, &r).ok_or_else(|| {
-        err(
-            "speeds",
-            speed,
-            "the Riccati equation has no stabilising solution here (no fin authority?)",
-        )
-    })?;
-    let k = gain(&phi, &gamma, &r, &p)
-        .ok_or_else(|| err("r_delta_s", d.r_delta_s, "makes R + ΓᵀPΓ singular"))?;
-    if !k.iter().all(|v| v.is_finite()) {
-        return Err(err("speeds", speed, "the gains are not finite here"));
-    }
-    let closed_loop: Vec<f64> = (&phi - &gamma * &k)
-        .complex_eigenvalues()
-        .iter()
-        .map(|c| c.norm())
-        .collect();
-    if !closed_loop.iter().all(|m| *m < 1.0) {
-        return Err(err("speeds", speed, "the designed loop is not stable"));
-    }
+    let Regulator { k, p, closed_loop } = regulator(&phi, &gamma, d, speed)?;
     let kk = [k[(0, 0)], k[(0, 1)], k[(0, 2)], k[(0, 3)], k[(0, 4)]];
     let s_theta = (down.theta - up.theta) / (2.0 * dw);
     let s_w = (down.w - up.w) / (2.0 * dw);
@@ -261,6 +239,111 @@ pub fn design_at(
     })
 }
 
+impl LqrDesign {
+    /// Every weight and limit in range; the error names the key.
+    pub fn validate(&self) -> Result<(), DesignError> {
+        for (key, v) in [
+            ("q_w", self.q_w),
+            ("q_q", self.q_q),
+            ("q_z", self.q_z),
+            ("q_theta", self.q_theta),
+            ("q_xi", self.q_xi),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(err(key, v, "must be finite and >= 0"));
+            }
+        }
+        for (key, v) in [
+            ("q_z", self.q_z),
+            ("q_xi", self.q_xi),
+            ("r_delta_s", self.r_delta_s),
+            ("pitch_max", self.pitch_max),
+            ("integral_limit", self.integral_limit),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(key, v, "must be finite and > 0"));
+            }
+        }
+        if self.speeds.is_empty() || self.speeds.len() > LQR_MAX_SPEEDS {
+            return Err(err(
+                "speeds",
+                self.speeds.len() as f64,
+                format!("must list 1 to {LQR_MAX_SPEEDS} speeds"),
+            ));
+        }
+        let mut last = 0.0;
+        for (i, &u) in self.speeds.iter().enumerate() {
+            if !(u.is_finite() && u > last && u <= 10.0) {
+                return Err(err(
+                    &format!("speeds.{i}"),
+                    u,
+                    "must be in (0, 10] m/s and strictly increasing",
+                ));
+            }
+            last = u;
+        }
+        if let Some(l) = self.fin_limit
+            && !(l.is_finite() && l > 0.0)
+        {
+            return Err(err("fin_limit", l, "must be finite and > 0 [rad]"));
+        }
+        if let AntiWindup::BackCalculation { tracking_time } = self.anti_windup
+            && !(tracking_time.is_finite() && tracking_time > 0.0)
+        {
+            return Err(err(
+                "anti_windup.tracking_time",
+                tracking_time,
+                "must be finite and > 0 [s]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The discrete LQR of one speed.
+struct Regulator {
+    /// The gain K (1 × 5).
+    k: DMatrix<f64>,
+    /// The Riccati solution P.
+    p: DMatrix<f64>,
+    /// |eigenvalues| of Φ − ΓK, each below 1.
+    closed_loop: Vec<f64>,
+}
+
+/// The LQR of (Φ, Γ) with the design's weights, checked finite and stable at `speed`.
+fn regulator(
+    phi: &DMatrix<f64>,
+    gamma: &DMatrix<f64>,
+    d: &LqrDesign,
+    speed: f64,
+) -> Result<Regulator, DesignError> {
+    let q = DMatrix::from_diagonal(&DVector::from_vec(vec![
+        d.q_w, d.q_q, d.q_z, d.q_theta, d.q_xi,
+    ]));
+    let r = DMatrix::from_element(1, 1, d.r_delta_s);
+    let p = dare(phi, gamma, &q, &r).ok_or_else(|| {
+        err(
+            "speeds",
+            speed,
+            "the Riccati equation has no stabilising solution here (no fin authority?)",
+        )
+    })?;
+    let k = gain(phi, gamma, &r, &p)
+        .ok_or_else(|| err("r_delta_s", d.r_delta_s, "makes R + ΓᵀPΓ singular"))?;
+    if !k.iter().all(|v| v.is_finite()) {
+        return Err(err("speeds", speed, "the gains are not finite here"));
+    }
+    let closed_loop: Vec<f64> = (phi - gamma * &k)
+        .complex_eigenvalues()
+        .iter()
+        .map(|c| c.norm())
+        .collect();
+    if !closed_loop.iter().all(|m| *m < 1.0) {
+        return Err(err("speeds", speed, "the designed loop is not stable"));
+    }
+    Ok(Regulator { k, p, closed_loop })
+}
+
 /// The `lqr` gains for `vehicle` (its 6-DOF model with `buoyancy_delta` added, 0 for the
 /// nominal vehicle) at controller period `ts` \[s\].
 pub fn design(
@@ -269,64 +352,13 @@ pub fn design(
     ts: f64,
     d: &LqrDesign,
 ) -> Result<LqrGains, DesignError> {
-    for (key, v) in [
-        ("q_w", d.q_w),
-        ("q_q", d.q_q),
-        ("q_z", d.q_z),
-        ("q_theta", d.q_theta),
-        ("q_xi", d.q_xi),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(err(key, v, "must be finite and >= 0"));
-        }
-    }
-    for (key, v) in [
-        ("q_z", d.q_z),
-        ("q_xi", d.q_xi),
-        ("r_delta_s", d.r_delta_s),
-        ("pitch_max", d.pitch_max),
-        ("integral_limit", d.integral_limit),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(err(key, v, "must be finite and > 0"));
-        }
-    }
-    if d.speeds.is_empty() || d.speeds.len() > LQR_MAX_SPEEDS {
-        return Err(err(
-            "speeds",
-            d.speeds.len() as f64,
-            format!("must list 1 to {LQR_MAX_SPEEDS} speeds"),
-        ));
-    }
-    let mut last = 0.0;
-    for (i, &u) in d.speeds.iter().enumerate() {
-        if !(u.is_finite() && u > last && u <= 10.0) {
-            return Err(err(
-                &format!("speeds.{i}"),
-                u,
-                "must be in (0, 10] m/s and strictly increasing",
-            ));
-        }
-        last = u;
-    }
+    d.validate()?;
     let vehicle_limit = RigidBodyModel::actuators(vehicle).stern_plane.limit;
     let fin_limit = match d.fin_limit {
-        Some(l) if !(l.is_finite() && l > 0.0) => {
-            return Err(err("fin_limit", l, "must be finite and > 0 [rad]"));
-        }
         Some(l) => l,
         None if vehicle_limit.is_finite() => vehicle_limit,
         None => core::f64::consts::FRAC_PI_4,
     };
-    if let AntiWindup::BackCalculation { tracking_time } = d.anti_windup
-        && !(tracking_time.is_finite() && tracking_time > 0.0)
-    {
-        return Err(err(
-            "anti_windup.tracking_time",
-            tracking_time,
-            "must be finite and > 0 [s]",
-        ));
-    }
     let mut points = Vec::with_capacity(d.speeds.len());
     let mut first_error = None;
     for &u in &d.speeds {

@@ -127,6 +127,87 @@ pub fn execute(plan: &Plan, i: u64, keep: Keep, dir: &Path) -> Result<Executed> 
     })
 }
 
+/// The runs handed to workers: the next run to take, and how far ahead of the last run written
+/// a worker may go (a bounded window, so memory stays flat however slow one run is).
+struct Window {
+    next: AtomicU64,
+    written: Mutex<u64>,
+    advanced: Condvar,
+    aborted: AtomicBool,
+    size: u64,
+}
+
+impl Window {
+    fn new(first: u64, size: u64) -> Self {
+        Self {
+            next: AtomicU64::new(first),
+            written: Mutex::new(first),
+            advanced: Condvar::new(),
+            aborted: AtomicBool::new(false),
+            size,
+        }
+    }
+
+    /// The next run below `end` once it is inside the window; `None` when none is left or
+    /// the sweep was aborted.
+    fn take(&self, end: u64) -> Option<u64> {
+        let k = self.next.fetch_add(1, Ordering::Relaxed);
+        if k >= end {
+            return None;
+        }
+        let mut w = self.written.lock().unwrap_or_else(|p| p.into_inner());
+        while k >= *w + self.size && !self.aborted.load(Ordering::Relaxed) {
+            w = self.advanced.wait(w).unwrap_or_else(|p| p.into_inner());
+        }
+        drop(w);
+        (!self.aborted.load(Ordering::Relaxed)).then_some(k)
+    }
+
+    /// Runs below `w` are written: the window moves on.
+    fn written(&self, w: u64) {
+        *self.written.lock().unwrap_or_else(|p| p.into_inner()) = w;
+        self.advanced.notify_all();
+    }
+
+    /// Stop handing out runs and wake every waiting worker.
+    fn abort(&self) {
+        self.aborted.store(true, Ordering::Relaxed);
+        self.advanced.notify_all();
+    }
+}
+
+/// Append each executed run's lines to depth_error.csv and runs.csv (`files`, in that order:
+/// resumption keeps the rows both files hold) in run order, as results come in in any order.
+/// Returns the runs written so far.
+fn write_in_order(
+    rx: &mpsc::Receiver<(u64, Result<Executed>)>,
+    span: std::ops::Range<u64>,
+    window: &Window,
+    files: [(&mut std::fs::File, &Path); 2],
+    progress: &mut dyn FnMut(u64),
+) -> Result<u64> {
+    let [(errors, errors_p), (runs, runs_p)] = files;
+    let mut pending: BTreeMap<u64, Executed> = BTreeMap::new();
+    let mut w = span.start;
+    while w < span.end {
+        let Ok((k, r)) = rx.recv() else {
+            return Err(Error::io(
+                errors_p.parent().unwrap_or(errors_p),
+                std::io::Error::other("a sweep worker stopped unexpectedly"),
+            ));
+        };
+        pending.insert(k, r?);
+        while let Some(x) = pending.remove(&w) {
+            append_line(errors, errors_p, &x.errors)?;
+            append_line(runs, runs_p, &x.run)?;
+            w += 1;
+            window.written(w);
+            progress(w);
+        }
+    }
+    Ok(w)
+}
+
 /// Run the shard's remaining runs into `dir` (prepared by [`super::store::prepare`]);
 /// `progress(done, shard_total)` is called on the calling thread after each written run.
 pub fn run_sweep(
@@ -148,11 +229,7 @@ pub fn run_sweep(
         .num_threads(threads)
         .build()
         .map_err(|e| Error::io(dir, std::io::Error::other(e.to_string())))?;
-    let window = WINDOW_PER_THREAD * threads as u64;
-    let next = AtomicU64::new(first);
-    let written = Mutex::new(first);
-    let advanced = Condvar::new();
-    let abort = AtomicBool::new(false);
+    let window = Window::new(first, WINDOW_PER_THREAD * threads as u64);
     let (tx, rx) = mpsc::channel::<(u64, Result<Executed>)>();
     let Prepared { runs, errors, .. } = prepared;
     let runs_p = dir.join(RUNS_CSV);
@@ -160,23 +237,9 @@ pub fn run_sweep(
 
     let result = pool.in_place_scope(|scope| {
         for _ in 0..threads {
-            let tx = tx.clone();
-            let (next, written, advanced, abort) = (&next, &written, &advanced, &abort);
+            let (tx, window) = (tx.clone(), &window);
             scope.spawn(move |_| {
-                loop {
-                    let k = next.fetch_add(1, Ordering::Relaxed);
-                    if k >= end {
-                        break;
-                    }
-                    {
-                        let mut w = written.lock().unwrap_or_else(|p| p.into_inner());
-                        while k >= *w + window && !abort.load(Ordering::Relaxed) {
-                            w = advanced.wait(w).unwrap_or_else(|p| p.into_inner());
-                        }
-                    }
-                    if abort.load(Ordering::Relaxed) {
-                        break;
-                    }
+                while let Some(k) = window.take(end) {
                     let r = execute(plan, cfg.shard.run_index(k), cfg.keep, dir);
                     if tx.send((k, r)).is_err() {
                         break;
@@ -185,40 +248,14 @@ pub fn run_sweep(
             });
         }
         drop(tx);
-        let mut pending: BTreeMap<u64, Executed> = BTreeMap::new();
-        let mut w = first;
-        let stop = |e: Error| {
-            abort.store(true, Ordering::Relaxed);
-            advanced.notify_all();
-            Err(e)
-        };
-        while w < end {
-            let Ok((k, r)) = rx.recv() else {
-                return stop(Error::io(
-                    dir,
-                    std::io::Error::other("a sweep worker stopped unexpectedly"),
-                ));
-            };
-            match r {
-                Ok(x) => {
-                    pending.insert(k, x);
-                }
-                Err(e) => return stop(e),
-            }
-            while let Some(x) = pending.remove(&w) {
-                // depth_error.csv first: resumption keeps the rows both files hold.
-                if let Err(e) = append_line(errors, &errors_p, &x.errors)
-                    .and_then(|()| append_line(runs, &runs_p, &x.run))
-                {
-                    return stop(e);
-                }
-                w += 1;
-                *written.lock().unwrap_or_else(|p| p.into_inner()) = w;
-                advanced.notify_all();
-                progress(w, shard_total);
-            }
-        }
-        Ok(w)
+        let files = [
+            (&mut *errors, errors_p.as_path()),
+            (&mut *runs, runs_p.as_path()),
+        ];
+        write_in_order(&rx, first..end, &window, files, &mut |w| {
+            progress(w, shard_total)
+        })
+        .inspect_err(|_| window.abort())
     });
     let done = result?;
     runs.sync_all().map_err(|e| Error::io(&runs_p, e))?;

@@ -37,22 +37,7 @@ impl SpeedSchedule {
         // Scheduled on the speed expected `pitch_limit_lookahead` ahead when it is falling: a
         // buoyancy-stalled vehicle loses speed seconds after it pitched, and once u is low the
         // fin can no longer bring the pitch back, so the limit has to act while u still falls.
-        let (u_dot, u_cruise) = match prev {
-            None => (0.0, u_r),
-            Some((u_prev, u_dot_prev, u_cruise_prev)) => {
-                let u_dot = u_dot_prev
-                    + dt / (g.limits.speed_filter_tc + dt) * ((u_r - u_prev) / dt - u_dot_prev);
-                let tc = if u_r > u_cruise_prev {
-                    g.limits.cruise_speed_tc_up
-                } else {
-                    g.limits.cruise_speed_tc_down
-                };
-                (
-                    u_dot,
-                    u_cruise_prev + dt / (tc + dt) * (u_r - u_cruise_prev),
-                )
-            }
-        };
+        let (u_dot, u_cruise) = speed_filters(g, prev, u_r, dt);
         // Speed keeping: the cruise speed ū follows u_r up quickly and down slowly, and a
         // drop below it (a pitched vehicle that is not neutral losing thrust to (B − W)·sinθ)
         // counts G-fold in the schedule, so the limit closes before the speed is gone.
@@ -84,31 +69,7 @@ impl SpeedSchedule {
         } else {
             g.prefilter.prefilter_max_rate
         };
-        // Pitch-rate limit from the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch
-        // loop (bandwidth k₂) asks q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the
-        // reference then levels off no harder than the vehicle can turn its flight path, u_r·q_lim.
-        let (q_lim, max_accel) = match g.limits.pitch_limit_schedule {
-            PitchLimitSchedule::FinAuthority => {
-                let q_fin = g.limits.q_limit_fin_fraction
-                    * libm::fabs(g.design.m_uu_delta_s)
-                    * u_pos
-                    * u_pos
-                    * g.design.fin_limit
-                    / (g.design.inertia_nominal * g.design.k2);
-                let q_lim = g.limits.q_min
-                    + smooth_sat(q_fin, g.limits.q_max - g.limits.q_min, g.design.sat_order);
-                let turn = g.prefilter.prefilter_pitch_fraction * u_pos * q_lim;
-                (
-                    q_lim,
-                    if turn < g.prefilter.prefilter_max_accel {
-                        turn
-                    } else {
-                        g.prefilter.prefilter_max_accel
-                    },
-                )
-            }
-            PitchLimitSchedule::SpeedBand => (g.limits.q_max, g.prefilter.prefilter_max_accel),
-        };
+        let (q_lim, max_accel) = pitch_rate_limit(g, u_pos);
         Self {
             u_dot,
             u_cruise,
@@ -117,5 +78,58 @@ impl SpeedSchedule {
             q_lim,
             max_accel,
         }
+    }
+}
+
+/// (u̇_r, ū): the low-passed surge acceleration and the cruise speed after this update.
+fn speed_filters(
+    g: &NnBacksteppingRobustGains,
+    prev: Option<(f64, f64, f64)>,
+    u_r: f64,
+    dt: f64,
+) -> (f64, f64) {
+    let l = &g.limits;
+    match prev {
+        None => (0.0, u_r),
+        Some((u_prev, u_dot_prev, u_cruise_prev)) => {
+            let u_dot =
+                u_dot_prev + dt / (l.speed_filter_tc + dt) * ((u_r - u_prev) / dt - u_dot_prev);
+            let tc = if u_r > u_cruise_prev {
+                l.cruise_speed_tc_up
+            } else {
+                l.cruise_speed_tc_down
+            };
+            (
+                u_dot,
+                u_cruise_prev + dt / (tc + dt) * (u_r - u_cruise_prev),
+            )
+        }
+    }
+}
+
+/// (q_lim, the prefilter's largest acceleration) at speed `u_pos` = max(u_r, 0).
+///
+/// From the fin's pitch acceleration |M_uuδs|·u_r²·δ_max/J: the pitch loop (bandwidth k₂) asks
+/// q̇ ≈ k₂·q, so q_lim = κ_q·that/k₂ keeps it inside the fin; the reference then levels off no
+/// harder than the vehicle can turn its flight path, u_r·q_lim.
+fn pitch_rate_limit(g: &NnBacksteppingRobustGains, u_pos: f64) -> (f64, f64) {
+    let (d, l, p) = (&g.design, &g.limits, &g.prefilter);
+    match l.pitch_limit_schedule {
+        PitchLimitSchedule::FinAuthority => {
+            let q_fin =
+                l.q_limit_fin_fraction * libm::fabs(d.m_uu_delta_s) * u_pos * u_pos * d.fin_limit
+                    / (d.inertia_nominal * d.k2);
+            let q_lim = l.q_min + smooth_sat(q_fin, l.q_max - l.q_min, d.sat_order);
+            let turn = p.prefilter_pitch_fraction * u_pos * q_lim;
+            (
+                q_lim,
+                if turn < p.prefilter_max_accel {
+                    turn
+                } else {
+                    p.prefilter_max_accel
+                },
+            )
+        }
+        PitchLimitSchedule::SpeedBand => (l.q_max, p.prefilter_max_accel),
     }
 }
