@@ -240,7 +240,9 @@ def test_a_communication_step_that_is_not_whole_periods_is_refused(tmp_path):
 def test_a_run_that_leaves_its_envelope_says_so_and_stops(tmp_path):
     # The paper's printed law on the 15 deg REMUS pitches past the envelope within 20 s.
     scenario = SCENARIOS / "robust" / "remus-paper-15deg.toml"
-    paper = "controller.kind=nn-backstepping"
+    # The whole controller table: the file's robust gains are in tables the paper's law does
+    # not have; its fin limit is the one the file gives the robust design.
+    paper = 'controller={ kind = "nn-backstepping", gains = { fin_limit = 0.2617993877991494 } }'
     run = auvdive("run", scenario, "--set", paper, "--out", tmp_path / "r", "--force")
     assert run.returncode == 3, run.stderr
     log = []

@@ -164,10 +164,32 @@ pub fn set_reference(r: &mut Reference, slot: &Slot, v: f64) -> bool {
 /// and booleans are not parameters (they stay as exported).
 pub fn controller_parameters(scenario: &Scenario) -> Vec<(String, f64)> {
     let mut out = Vec::new();
-    if let Ok(value) = toml::Value::try_from(&scenario.file.controller) {
+    if let Ok(mut value) = toml::Value::try_from(&scenario.file.controller) {
+        flat_robust_gains(&mut value);
         flatten("controller", &value, &mut out);
     }
     out
+}
+
+/// The robust controller's gains as one flat table: its FMU parameters keep the names of the
+/// release before the gains' tables (`controller.gains.k1`); a value set goes into its table
+/// (`KeyPath::resolve_flat_gains`).
+fn flat_robust_gains(controller: &mut toml::Value) {
+    if controller.get("kind").and_then(toml::Value::as_str) != Some("nn-backstepping-robust") {
+        return;
+    }
+    let Some(gains) = controller
+        .get_mut("gains")
+        .and_then(toml::Value::as_table_mut)
+    else {
+        return;
+    };
+    let tables = std::mem::take(gains);
+    for (_, table) in tables {
+        if let toml::Value::Table(fields) = table {
+            gains.extend(fields);
+        }
+    }
 }
 
 fn flatten(prefix: &str, value: &toml::Value, out: &mut Vec<(String, f64)>) {
