@@ -100,121 +100,24 @@ fn a_pitch_runaway_exits_3_with_data_and_no_nan() {
     assert!(summary["outcome"]["t"].as_f64().unwrap() > 0.0);
 }
 
-/// (what, scenario text, words the message must contain).
+/// (what, scenario text, words the message must contain): one of each kind of failure end to
+/// end (schema, range, a file that cannot be read). Every other bad input is a unit test beside
+/// its section's check (`crates/sim/src/scenario/tests.rs`).
 fn bad_cases() -> Vec<(&'static str, Vec<u8>, Vec<&'static str>)> {
     let r = |from: &str, to: &str| BASE.replace(from, to).into_bytes();
     vec![
         ("h = 0", r("h = 0.01", "h = 0.0"), vec!["timing.h", "0"]),
         (
-            "h < 0",
-            r("h = 0.01", "h = -0.01"),
-            vec!["timing.h", "-0.01"],
-        ),
-        ("h = nan", r("h = 0.01", "h = nan"), vec!["timing.h", "NaN"]),
-        (
-            "h too coarse",
-            r("h = 0.01", "h = 0.5"),
-            vec!["timing.h", "0.5"],
-        ),
-        (
-            "t_final = inf",
-            r("t_final = 2.0", "t_final = inf"),
-            vec!["timing.t_final", "inf"],
-        ),
-        (
-            "t_final < h",
-            r("t_final = 2.0", "t_final = 0.001"),
-            vec!["timing.t_final", "0.001"],
-        ),
-        (
-            "ts not a multiple",
-            r("h = 0.01", "h = 0.01\nts = 0.015"),
-            vec!["timing.ts", "0.015"],
-        ),
-        (
             "unknown key",
             r("h = 0.01", "h = 0.01\nstep = 3"),
             vec!["step", "s.toml:15:"],
         ),
-        (
-            "misspelled key",
-            r("t_final = 2.0", "t_fianl = 2.0"),
-            vec!["t_fianl"],
-        ),
-        (
-            "duplicate key",
-            r("h = 0.01", "h = 0.01\nh = 0.02"),
-            vec!["duplicate", "h"],
-        ),
-        (
-            "missing table",
-            r("[timing]\nt_final = 2.0\nh = 0.01\n", ""),
-            vec!["timing"],
-        ),
-        ("wrong type", r("h = 0.01", "h = \"fast\""), vec!["fast"]),
         ("empty file", Vec::new(), vec!["missing"]),
         ("not UTF-8", vec![0xff, 0xfe, 0x00, 0x41], vec!["UTF-8"]),
-        (
-            "unknown vehicle",
-            r("builtin = \"remus100\"", "builtin = \"remus9000\""),
-            vec!["vehicle.builtin", "remus9000"],
-        ),
         (
             "missing vehicle file",
             r("builtin = \"remus100\"", "file = \"nope.toml\""),
             vec!["nope.toml"],
-        ),
-        (
-            "negative gain",
-            r(
-                "kind = \"depth-pid\"",
-                "kind = \"depth-pid\"\ngains = { kp_z = -1.0 }",
-            ),
-            vec!["controller.gains.kp_z", "-1"],
-        ),
-        (
-            "fin limit 0",
-            r("[initial]", "stern_plane = { limit_deg = 0.0 }\n[initial]"),
-            vec!["vehicle.stern_plane.limit_deg", "0"],
-        ),
-        (
-            "rate limit < 0",
-            r(
-                "[initial]",
-                "stern_plane = { rate_limit_deg_s = -5.0 }\n[initial]",
-            ),
-            vec!["vehicle.stern_plane.rate_limit_deg_s", "-5"],
-        ),
-        (
-            "reference above surface",
-            r(
-                "{ kind = \"constant\", z = 10.0 }",
-                "{ kind = \"constant\", z = -3.0 }",
-            ),
-            vec!["reference.depth", "-3", "surface"],
-        ),
-        (
-            "initial pitch outside envelope",
-            r("z = 10.0\nu = 1.5", "z = 10.0\nu = 1.5\ntheta_deg = 95.0"),
-            vec!["initial.theta_deg", "95"],
-        ),
-        (
-            "every = 0",
-            r("[timing]", "[output]\nevery = 0\n[timing]"),
-            vec!["output.every", "0"],
-        ),
-        (
-            "bad name",
-            r("name = \"t\"", "name = \"../evil\""),
-            vec!["name", "evil"],
-        ),
-        (
-            "buoyancy error too large",
-            r(
-                "builtin = \"remus100\"",
-                "builtin = \"remus100\"\nbuoyancy_error_n = 1000.0",
-            ),
-            vec!["vehicle.buoyancy_error_n", "1000"],
         ),
     ]
 }

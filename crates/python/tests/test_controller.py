@@ -153,9 +153,13 @@ def test_a_copied_controller_keeps_its_state_and_steps_on_alone() -> None:
 def test_flat_robust_gains_warn_and_step_as_their_tables():
     # The robust gains are in tables; the flat form of earlier releases still works, with a
     # DeprecationWarning naming the key and where it belongs now.
-    with pytest.warns(DeprecationWarning, match=r"`controller.gains.q_min` is deprecated.*"
-                      r"`controller.gains.limits.q_min`"):
+    with pytest.warns(DeprecationWarning) as caught:
         flat = auvdive.Controller("nn-backstepping-robust", gains={"k1": 0.5, "q_min": 0.04})
+    messages = [str(w.message) for w in caught]
+    assert len(messages) == 2, messages
+    for flat_key, new_key in [("k1", "design.k1"), ("q_min", "limits.q_min")]:
+        assert any(f"`controller.gains.{flat_key}` is deprecated" in m
+                   and f"`controller.gains.{new_key}`" in m for m in messages), messages
     nested = auvdive.Controller(
         "nn-backstepping-robust", gains={"design": {"k1": 0.5}, "limits": {"q_min": 0.04}})
     default = auvdive.Controller("nn-backstepping-robust")

@@ -386,3 +386,6 @@ fn source_hash(src: &TomlSource, vehicle_text: &str) -> String {
         .map(|b| format!("{b:02x}"))
         .collect()
 }
+
+#[cfg(test)]
+mod tests;
