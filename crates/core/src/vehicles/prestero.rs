@@ -164,90 +164,10 @@ impl Prestero {
     /// inertia ≤ 0, or an inertia matrix that is not symmetric positive definite.
     pub fn new(params: PresteroParams, actuators: ActuatorSet) -> Result<Self, ParamError> {
         let p = params;
-        ParamError::positive("weight", p.weight)?;
-        ParamError::positive("buoyancy", p.buoyancy)?;
-        ParamError::positive("gravity", p.gravity)?;
-        for (name, v) in [
-            ("inertia[0]", p.inertia[0]),
-            ("inertia[1]", p.inertia[1]),
-            ("inertia[2]", p.inertia[2]),
-        ] {
-            ParamError::positive(name, v)?;
-        }
-        for (name, v) in [
-            ("r_g[0]", p.r_g[0]),
-            ("r_g[1]", p.r_g[1]),
-            ("r_g[2]", p.r_g[2]),
-            ("r_b[0]", p.r_b[0]),
-            ("r_b[1]", p.r_b[1]),
-            ("r_b[2]", p.r_b[2]),
-            ("x_udot", p.x_udot),
-            ("y_vdot", p.y_vdot),
-            ("y_rdot", p.y_rdot),
-            ("z_wdot", p.z_wdot),
-            ("z_qdot", p.z_qdot),
-            ("k_pdot", p.k_pdot),
-            ("m_wdot", p.m_wdot),
-            ("m_qdot", p.m_qdot),
-            ("n_vdot", p.n_vdot),
-            ("n_rdot", p.n_rdot),
-            ("x_uu", p.x_uu),
-            ("y_vv", p.y_vv),
-            ("y_rr", p.y_rr),
-            ("z_ww", p.z_ww),
-            ("z_qq", p.z_qq),
-            ("k_pp", p.k_pp),
-            ("m_ww", p.m_ww),
-            ("m_qq", p.m_qq),
-            ("n_vv", p.n_vv),
-            ("n_rr", p.n_rr),
-            ("y_uv", p.y_uv),
-            ("y_ur", p.y_ur),
-            ("z_uw", p.z_uw),
-            ("z_uq", p.z_uq),
-            ("m_uw", p.m_uw),
-            ("m_uq", p.m_uq),
-            ("n_uv", p.n_uv),
-            ("n_ur", p.n_ur),
-            ("z_uu_ds", p.z_uu_ds),
-            ("m_uu_ds", p.m_uu_ds),
-            ("y_uu_dr", p.y_uu_dr),
-            ("n_uu_dr", p.n_uu_dr),
-        ] {
-            ParamError::finite(name, v)?;
-        }
-        match p.propulsion {
-            Propulsion::Constant { x_prop, k_prop } => {
-                ParamError::finite("x_prop", x_prop)?;
-                ParamError::finite("k_prop", k_prop)?;
-            }
-            Propulsion::Rpm { c_t, c_q } => {
-                ParamError::finite("c_t", c_t)?;
-                ParamError::finite("c_q", c_q)?;
-            }
-        }
+        p.validate()?;
         let mass = p.weight / p.gravity;
-        let r_g = Vector3::from(p.r_g);
-        let mut m_rb = Matrix6::zeros();
-        m_rb.fixed_view_mut::<3, 3>(0, 0)
-            .copy_from(&(Matrix3::identity() * mass));
-        m_rb.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&(-mass * skew(&r_g)));
-        m_rb.fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&(mass * skew(&r_g)));
-        m_rb.fixed_view_mut::<3, 3>(3, 3)
-            .copy_from(&Matrix3::from_diagonal(&Vector3::from(p.inertia)));
-        let mut m_a = Matrix6::zeros();
-        m_a[(0, 0)] = -p.x_udot;
-        m_a[(1, 1)] = -p.y_vdot;
-        m_a[(1, 5)] = -p.y_rdot;
-        m_a[(2, 2)] = -p.z_wdot;
-        m_a[(2, 4)] = -p.z_qdot;
-        m_a[(3, 3)] = -p.k_pdot;
-        m_a[(4, 2)] = -p.m_wdot;
-        m_a[(4, 4)] = -p.m_qdot;
-        m_a[(5, 1)] = -p.n_vdot;
-        m_a[(5, 5)] = -p.n_rdot;
+        let m_rb = rigid_body_mass(&p, mass);
+        let m_a = added_mass(&p);
         let m = m_rb + m_a;
         let m_inv = validated_inverse(
             &m,
@@ -257,17 +177,7 @@ impl Prestero {
                 definite: "positive definite (check masses, inertias and added mass)",
             },
         )?;
-        // Added-mass parts of the combined coefficients, read off C_A(ν)ν (see module doc).
-        let lift = Lift {
-            y_uv: p.y_uv,
-            y_ur: p.y_ur - p.x_udot,
-            z_uw: p.z_uw,
-            z_uq: p.z_uq + p.x_udot,
-            m_uw: p.m_uw - (p.x_udot - p.z_wdot),
-            m_uq: p.m_uq + p.z_qdot,
-            n_uv: p.n_uv - (p.y_vdot - p.x_udot),
-            n_ur: p.n_ur - p.y_rdot,
-        };
+        let lift = Lift::of(&p);
         Ok(Self {
             params,
             actuators,
@@ -476,5 +386,123 @@ impl RigidBodyModel for Prestero {
 
     fn n_uu_delta_r(&self) -> f64 {
         self.params.n_uu_dr
+    }
+}
+
+impl PresteroParams {
+    /// Every coefficient finite, and the masses and inertias positive; the error names the key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let p = self;
+        ParamError::positive("weight", p.weight)?;
+        ParamError::positive("buoyancy", p.buoyancy)?;
+        ParamError::positive("gravity", p.gravity)?;
+        for (name, v) in [
+            ("inertia[0]", p.inertia[0]),
+            ("inertia[1]", p.inertia[1]),
+            ("inertia[2]", p.inertia[2]),
+        ] {
+            ParamError::positive(name, v)?;
+        }
+        for (name, v) in [
+            ("r_g[0]", p.r_g[0]),
+            ("r_g[1]", p.r_g[1]),
+            ("r_g[2]", p.r_g[2]),
+            ("r_b[0]", p.r_b[0]),
+            ("r_b[1]", p.r_b[1]),
+            ("r_b[2]", p.r_b[2]),
+            ("x_udot", p.x_udot),
+            ("y_vdot", p.y_vdot),
+            ("y_rdot", p.y_rdot),
+            ("z_wdot", p.z_wdot),
+            ("z_qdot", p.z_qdot),
+            ("k_pdot", p.k_pdot),
+            ("m_wdot", p.m_wdot),
+            ("m_qdot", p.m_qdot),
+            ("n_vdot", p.n_vdot),
+            ("n_rdot", p.n_rdot),
+            ("x_uu", p.x_uu),
+            ("y_vv", p.y_vv),
+            ("y_rr", p.y_rr),
+            ("z_ww", p.z_ww),
+            ("z_qq", p.z_qq),
+            ("k_pp", p.k_pp),
+            ("m_ww", p.m_ww),
+            ("m_qq", p.m_qq),
+            ("n_vv", p.n_vv),
+            ("n_rr", p.n_rr),
+            ("y_uv", p.y_uv),
+            ("y_ur", p.y_ur),
+            ("z_uw", p.z_uw),
+            ("z_uq", p.z_uq),
+            ("m_uw", p.m_uw),
+            ("m_uq", p.m_uq),
+            ("n_uv", p.n_uv),
+            ("n_ur", p.n_ur),
+            ("z_uu_ds", p.z_uu_ds),
+            ("m_uu_ds", p.m_uu_ds),
+            ("y_uu_dr", p.y_uu_dr),
+            ("n_uu_dr", p.n_uu_dr),
+        ] {
+            ParamError::finite(name, v)?;
+        }
+        match p.propulsion {
+            Propulsion::Constant { x_prop, k_prop } => {
+                ParamError::finite("x_prop", x_prop)?;
+                ParamError::finite("k_prop", k_prop)?;
+            }
+            Propulsion::Rpm { c_t, c_q } => {
+                ParamError::finite("c_t", c_t)?;
+                ParamError::finite("c_q", c_q)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// M_RB: the rigid body's mass and inertia about the body origin, CG at r_g.
+fn rigid_body_mass(p: &PresteroParams, mass: f64) -> Matrix6<f64> {
+    let r_g = Vector3::from(p.r_g);
+    let mut m_rb = Matrix6::zeros();
+    m_rb.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(Matrix3::identity() * mass));
+    m_rb.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&(-mass * skew(&r_g)));
+    m_rb.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&(mass * skew(&r_g)));
+    m_rb.fixed_view_mut::<3, 3>(3, 3)
+        .copy_from(&Matrix3::from_diagonal(&Vector3::from(p.inertia)));
+    m_rb
+}
+
+/// M_A: the added mass, −(the acceleration derivatives).
+fn added_mass(p: &PresteroParams) -> Matrix6<f64> {
+    let mut m_a = Matrix6::zeros();
+    m_a[(0, 0)] = -p.x_udot;
+    m_a[(1, 1)] = -p.y_vdot;
+    m_a[(1, 5)] = -p.y_rdot;
+    m_a[(2, 2)] = -p.z_wdot;
+    m_a[(2, 4)] = -p.z_qdot;
+    m_a[(3, 3)] = -p.k_pdot;
+    m_a[(4, 2)] = -p.m_wdot;
+    m_a[(4, 4)] = -p.m_qdot;
+    m_a[(5, 1)] = -p.n_vdot;
+    m_a[(5, 5)] = -p.n_rdot;
+    m_a
+}
+
+impl Lift {
+    /// The combined lift coefficients with their added-mass parts, read off C_A(ν)ν (see the
+    /// module doc).
+    fn of(p: &PresteroParams) -> Self {
+        Lift {
+            y_uv: p.y_uv,
+            y_ur: p.y_ur - p.x_udot,
+            z_uw: p.z_uw,
+            z_uq: p.z_uq + p.x_udot,
+            m_uw: p.m_uw - (p.x_udot - p.z_wdot),
+            m_uq: p.m_uq + p.z_qdot,
+            n_uv: p.n_uv - (p.y_vdot - p.x_udot),
+            n_ur: p.n_ur - p.y_rdot,
+        }
     }
 }

@@ -38,6 +38,211 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 mod hydro;
 mod params;
 mod peer;
+
+impl FossenParams {
+    /// Every number finite and in range; the error names the key.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        let p = self;
+        ParamError::positive("length", p.length)?;
+        ParamError::positive("diameter", p.diameter)?;
+        if p.diameter >= p.length {
+            return Err(ParamError {
+                name: "diameter",
+                value: p.diameter,
+                requirement: "smaller than length (a prolate spheroid)",
+            });
+        }
+        for (name, v) in [
+            ("rho", p.rho),
+            ("gravity", p.gravity),
+            ("cd_hull", p.cd_hull),
+            ("lift_area_factor", p.lift_area_factor),
+            ("oswald_efficiency", p.oswald_efficiency),
+            ("propeller_diameter", p.propeller_diameter),
+            ("ja_max", p.ja_max),
+            ("roll_torque_divisor", p.roll_torque_divisor),
+            ("t_surge", p.t_surge),
+            ("t_sway", p.t_sway),
+            ("t_heave", p.t_heave),
+            ("t_yaw", p.t_yaw),
+            ("rudder_limit_deg", p.rudder_limit_deg),
+            ("stern_plane_limit_deg", p.stern_plane_limit_deg),
+            ("n_max", p.n_max),
+            ("fin_time_constant", p.fin_time_constant),
+            ("propeller_time_constant", p.propeller_time_constant),
+        ] {
+            ParamError::positive(name, v)?;
+        }
+        for (name, v) in [
+            ("r44", p.r44),
+            ("rudder_area", p.rudder_area),
+            ("stern_plane_area", p.stern_plane_area),
+            ("zeta_roll", p.zeta_roll),
+            ("zeta_pitch", p.zeta_pitch),
+            ("damping_fade_rate", p.damping_fade_rate),
+            ("advance_speed_factor", p.advance_speed_factor),
+        ] {
+            ParamError::non_negative(name, v)?;
+        }
+        for (name, v) in [
+            ("r_bg[0]", p.r_bg[0]),
+            ("r_bg[1]", p.r_bg[1]),
+            ("r_bg[2]", p.r_bg[2]),
+            ("r_bb[0]", p.r_bb[0]),
+            ("r_bb[1]", p.r_bb[1]),
+            ("r_bb[2]", p.r_bb[2]),
+            ("cl_rudder", p.cl_rudder),
+            ("cl_stern_plane", p.cl_stern_plane),
+            ("x_rudder", p.x_rudder),
+            ("x_stern_plane", p.x_stern_plane),
+            ("kt_0", p.kt_0),
+            ("kq_0", p.kq_0),
+            ("kt_max", p.kt_max),
+            ("kq_max", p.kq_max),
+        ] {
+            ParamError::finite(name, v)?;
+        }
+        p.validate_shape()
+    }
+
+    /// The values checked against fixed bounds of their own, and the stability condition.
+    fn validate_shape(&self) -> Result<(), ParamError> {
+        let p = self;
+        if !(p.lift_stall_blend.is_finite() && (0.0..=1.0).contains(&p.lift_stall_blend)) {
+            return Err(ParamError {
+                name: "lift_stall_blend",
+                value: p.lift_stall_blend,
+                requirement: "in [0, 1]",
+            });
+        }
+        if !(p.thrust_deduction.is_finite() && (0.0..1.0).contains(&p.thrust_deduction)) {
+            return Err(ParamError {
+                name: "thrust_deduction",
+                value: p.thrust_deduction,
+                requirement: "in [0, 1)",
+            });
+        }
+        // Bounded above too: the integral is evaluated four times per RK4 step, and 2³² strips
+        // would never finish a step (issue 14 item 8).
+        if !(1..=MAX_CROSSFLOW_STRIPS).contains(&p.crossflow_strips) {
+            return Err(ParamError {
+                name: "crossflow_strips",
+                value: f64::from(p.crossflow_strips),
+                requirement: "in [1, 1000]",
+            });
+        }
+        // CG not above the CB, so the roll and pitch natural frequencies are real.
+        ParamError::non_negative("r_bg[2] - r_bb[2]", p.r_bg[2] - p.r_bb[2])?;
+        Ok(())
+    }
+}
+
+/// The hull as a prolate spheroid (PVS `__init__`, Fossen 2021 sec. 8.4.2), in the peer's order
+/// of operations.
+#[derive(Debug, Clone, Copy)]
+struct Hull {
+    /// Lift reference area [m²].
+    s_lift: f64,
+    /// Zero-lift drag coefficient on `s_lift`.
+    cd_0: f64,
+    /// Mass of the displaced water \[kg\].
+    mass: f64,
+    /// Roll inertia [kg·m²].
+    ix: f64,
+    /// Pitch (and yaw) inertia [kg·m²].
+    iy: f64,
+    /// M_RB about the body origin, CG at r_bg.
+    m_rb: Matrix6<f64>,
+    /// Weight \[N\].
+    weight: f64,
+}
+
+impl Hull {
+    fn of(p: &FossenParams) -> Self {
+        let a = p.length / 2.0;
+        let b = p.diameter / 2.0;
+        let s_lift = p.lift_area_factor * p.length * p.diameter;
+        let cd_0 = p.cd_hull * core::f64::consts::PI * sq(b) / s_lift;
+        let mass = 4.0 / 3.0 * core::f64::consts::PI * p.rho * a * sq(b);
+        let ix = (2.0 / 5.0) * mass * sq(b);
+        let iy = (1.0 / 5.0) * mass * (sq(a) + sq(b));
+        let iz = iy;
+        let m_cg = Matrix6::from_diagonal(&Vector6::new(mass, mass, mass, ix, iy, iz));
+        let mut h = Matrix6::identity();
+        h.fixed_view_mut::<3, 3>(0, 3)
+            .copy_from(&skew(&Vector3::from(p.r_bg)).transpose());
+        let m_rb = h.transpose() * m_cg * h;
+        let weight = mass * p.gravity;
+        Self {
+            s_lift,
+            cd_0,
+            mass,
+            ix,
+            iy,
+            m_rb,
+            weight,
+        }
+    }
+}
+
+/// M_A from Lamb's k-factors of a prolate spheroid (Fossen 2021, sec. 8.4.2; PVS `__init__`).
+fn added_mass(p: &FossenParams, hull: &Hull) -> Matrix6<f64> {
+    let (a, b) = (p.length / 2.0, p.diameter / 2.0);
+    let (mass, ix, iy) = (hull.mass, hull.ix, hull.iy);
+    let e = libm::sqrt(1.0 - sq(b / a));
+    let log_e = libm::log((1.0 + e) / (1.0 - e));
+    let alpha_0 = (2.0 * (1.0 - sq(e)) / libm::pow(e, 3.0)) * (0.5 * log_e - e);
+    let beta_0 = 1.0 / sq(e) - (1.0 - sq(e)) / (2.0 * libm::pow(e, 3.0)) * log_e;
+    let k1 = alpha_0 / (2.0 - alpha_0);
+    let k2 = beta_0 / (2.0 - beta_0);
+    let k_prime = libm::pow(e, 4.0) * (beta_0 - alpha_0)
+        / ((2.0 - sq(e)) * (2.0 * sq(e) - (2.0 - sq(e)) * (beta_0 - alpha_0)));
+    Matrix6::from_diagonal(&Vector6::new(
+        mass * k1,
+        mass * k2,
+        mass * k2,
+        p.r44 * ix,
+        k_prime * iy,
+        k_prime * iy,
+    ))
+}
+
+/// The linear damping of each degree of freedom: time constants in surge, sway, heave and yaw,
+/// damping ratios at the natural frequencies in roll and pitch (PVS `__init__` and `dynamics`).
+fn linear_damping(p: &FossenParams, m: &Matrix6<f64>, weight: f64, gm: f64) -> [f64; 6] {
+    let w_roll = libm::sqrt(weight * gm / m[(3, 3)]);
+    let w_pitch = libm::sqrt(weight * gm / m[(4, 4)]);
+    [
+        m[(0, 0)] / p.t_surge,
+        m[(1, 1)] / p.t_sway,
+        m[(2, 2)] / p.t_heave,
+        m[(3, 3)] * 2.0 * p.zeta_roll * w_roll,
+        m[(4, 4)] * 2.0 * p.zeta_pitch * w_pitch,
+        m[(5, 5)] / p.t_yaw,
+    ]
+}
+
+/// The fins' and the propeller's limits and lags, and the fin limits in radians.
+fn actuators(p: &FossenParams) -> (ActuatorSet, f64, f64) {
+    let delta_r_max = deg2rad(p.rudder_limit_deg);
+    let delta_s_max = deg2rad(p.stern_plane_limit_deg);
+    let fin = |limit| ActuatorParams {
+        limit,
+        rate_limit: None,
+        time_constant: Some(p.fin_time_constant),
+    };
+    let actuators = ActuatorSet {
+        stern_plane: fin(delta_s_max),
+        rudder: fin(delta_r_max),
+        propeller: ActuatorParams {
+            limit: p.n_max,
+            rate_limit: None,
+            time_constant: Some(p.propeller_time_constant),
+        },
+    };
+    (actuators, delta_r_max, delta_s_max)
+}
+
 #[cfg(test)]
 mod tests;
 
@@ -101,124 +306,19 @@ impl Fossen {
     /// M_A from Lamb's k-factors, M = M_RB + M_A (checked symmetric positive definite) and M⁻¹.
     pub fn new(params: FossenParams) -> Result<Self, ParamError> {
         let p = params;
-        ParamError::positive("length", p.length)?;
-        ParamError::positive("diameter", p.diameter)?;
-        if p.diameter >= p.length {
-            return Err(ParamError {
-                name: "diameter",
-                value: p.diameter,
-                requirement: "smaller than length (a prolate spheroid)",
-            });
-        }
-        for (name, v) in [
-            ("rho", p.rho),
-            ("gravity", p.gravity),
-            ("cd_hull", p.cd_hull),
-            ("lift_area_factor", p.lift_area_factor),
-            ("oswald_efficiency", p.oswald_efficiency),
-            ("propeller_diameter", p.propeller_diameter),
-            ("ja_max", p.ja_max),
-            ("roll_torque_divisor", p.roll_torque_divisor),
-            ("t_surge", p.t_surge),
-            ("t_sway", p.t_sway),
-            ("t_heave", p.t_heave),
-            ("t_yaw", p.t_yaw),
-            ("rudder_limit_deg", p.rudder_limit_deg),
-            ("stern_plane_limit_deg", p.stern_plane_limit_deg),
-            ("n_max", p.n_max),
-            ("fin_time_constant", p.fin_time_constant),
-            ("propeller_time_constant", p.propeller_time_constant),
-        ] {
-            ParamError::positive(name, v)?;
-        }
-        for (name, v) in [
-            ("r44", p.r44),
-            ("rudder_area", p.rudder_area),
-            ("stern_plane_area", p.stern_plane_area),
-            ("zeta_roll", p.zeta_roll),
-            ("zeta_pitch", p.zeta_pitch),
-            ("damping_fade_rate", p.damping_fade_rate),
-            ("advance_speed_factor", p.advance_speed_factor),
-        ] {
-            ParamError::non_negative(name, v)?;
-        }
-        for (name, v) in [
-            ("r_bg[0]", p.r_bg[0]),
-            ("r_bg[1]", p.r_bg[1]),
-            ("r_bg[2]", p.r_bg[2]),
-            ("r_bb[0]", p.r_bb[0]),
-            ("r_bb[1]", p.r_bb[1]),
-            ("r_bb[2]", p.r_bb[2]),
-            ("cl_rudder", p.cl_rudder),
-            ("cl_stern_plane", p.cl_stern_plane),
-            ("x_rudder", p.x_rudder),
-            ("x_stern_plane", p.x_stern_plane),
-            ("kt_0", p.kt_0),
-            ("kq_0", p.kq_0),
-            ("kt_max", p.kt_max),
-            ("kq_max", p.kq_max),
-        ] {
-            ParamError::finite(name, v)?;
-        }
-        if !(p.lift_stall_blend.is_finite() && (0.0..=1.0).contains(&p.lift_stall_blend)) {
-            return Err(ParamError {
-                name: "lift_stall_blend",
-                value: p.lift_stall_blend,
-                requirement: "in [0, 1]",
-            });
-        }
-        if !(p.thrust_deduction.is_finite() && (0.0..1.0).contains(&p.thrust_deduction)) {
-            return Err(ParamError {
-                name: "thrust_deduction",
-                value: p.thrust_deduction,
-                requirement: "in [0, 1)",
-            });
-        }
-        // Bounded above too: the integral is evaluated four times per RK4 step, and 2³² strips
-        // would never finish a step (issue 14 item 8).
-        if !(1..=MAX_CROSSFLOW_STRIPS).contains(&p.crossflow_strips) {
-            return Err(ParamError {
-                name: "crossflow_strips",
-                value: f64::from(p.crossflow_strips),
-                requirement: "in [1, 1000]",
-            });
-        }
-        // CG not above the CB, so the roll and pitch natural frequencies are real.
-        let gm = ParamError::non_negative("r_bg[2] - r_bb[2]", p.r_bg[2] - p.r_bb[2])?;
-
-        // Hull (PVS `__init__`, Fossen 2021 sec. 8.4.2), in the peer's order of operations.
-        let a = p.length / 2.0;
-        let b = p.diameter / 2.0;
-        let s_lift = p.lift_area_factor * p.length * p.diameter;
-        let cd_0 = p.cd_hull * core::f64::consts::PI * sq(b) / s_lift;
-        let mass = 4.0 / 3.0 * core::f64::consts::PI * p.rho * a * sq(b);
-        let ix = (2.0 / 5.0) * mass * sq(b);
-        let iy = (1.0 / 5.0) * mass * (sq(a) + sq(b));
-        let iz = iy;
-        let m_cg = Matrix6::from_diagonal(&Vector6::new(mass, mass, mass, ix, iy, iz));
-        let mut h = Matrix6::identity();
-        h.fixed_view_mut::<3, 3>(0, 3)
-            .copy_from(&skew(&Vector3::from(p.r_bg)).transpose());
-        let m_rb = h.transpose() * m_cg * h;
-        let weight = mass * p.gravity;
-
-        // Lamb's k-factors of a prolate spheroid (Fossen 2021, sec. 8.4.2; PVS `__init__`).
-        let e = libm::sqrt(1.0 - sq(b / a));
-        let log_e = libm::log((1.0 + e) / (1.0 - e));
-        let alpha_0 = (2.0 * (1.0 - sq(e)) / libm::pow(e, 3.0)) * (0.5 * log_e - e);
-        let beta_0 = 1.0 / sq(e) - (1.0 - sq(e)) / (2.0 * libm::pow(e, 3.0)) * log_e;
-        let k1 = alpha_0 / (2.0 - alpha_0);
-        let k2 = beta_0 / (2.0 - beta_0);
-        let k_prime = libm::pow(e, 4.0) * (beta_0 - alpha_0)
-            / ((2.0 - sq(e)) * (2.0 * sq(e) - (2.0 - sq(e)) * (beta_0 - alpha_0)));
-        let m_a = Matrix6::from_diagonal(&Vector6::new(
-            mass * k1,
-            mass * k2,
-            mass * k2,
-            p.r44 * ix,
-            k_prime * iy,
-            k_prime * iy,
-        ));
+        p.validate()?;
+        // CG not above the CB, so the roll and pitch natural frequencies are real (checked).
+        let gm = p.r_bg[2] - p.r_bb[2];
+        let hull = Hull::of(&p);
+        let Hull {
+            s_lift,
+            cd_0,
+            mass,
+            m_rb,
+            weight,
+            ..
+        } = hull;
+        let m_a = added_mass(&p, &hull);
         let m = m_rb + m_a;
         let m_inv = validated_inverse(
             &m,
@@ -229,34 +329,9 @@ impl Fossen {
             },
         )?;
 
-        // Natural frequencies and linear damping (PVS `__init__` and `dynamics`).
-        let w_roll = libm::sqrt(weight * gm / m[(3, 3)]);
-        let w_pitch = libm::sqrt(weight * gm / m[(4, 4)]);
-        let d_lin = [
-            m[(0, 0)] / p.t_surge,
-            m[(1, 1)] / p.t_sway,
-            m[(2, 2)] / p.t_heave,
-            m[(3, 3)] * 2.0 * p.zeta_roll * w_roll,
-            m[(4, 4)] * 2.0 * p.zeta_pitch * w_pitch,
-            m[(5, 5)] / p.t_yaw,
-        ];
+        let d_lin = linear_damping(&p, &m, weight, gm);
         let cd_2d = hoerner(p.diameter, p.diameter);
-        let delta_r_max = deg2rad(p.rudder_limit_deg);
-        let delta_s_max = deg2rad(p.stern_plane_limit_deg);
-        let fin = |limit| ActuatorParams {
-            limit,
-            rate_limit: None,
-            time_constant: Some(p.fin_time_constant),
-        };
-        let actuators = ActuatorSet {
-            stern_plane: fin(delta_s_max),
-            rudder: fin(delta_r_max),
-            propeller: ActuatorParams {
-                limit: p.n_max,
-                rate_limit: None,
-                time_constant: Some(p.propeller_time_constant),
-            },
-        };
+        let (actuators, delta_r_max, delta_s_max) = actuators(&p);
         Ok(Self {
             params,
             actuators,
