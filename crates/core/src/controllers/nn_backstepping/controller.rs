@@ -21,6 +21,15 @@ struct Adaptive {
     c_hat_q: f64,
 }
 
+impl Adaptive {
+    fn all_finite(&self) -> bool {
+        self.c_hat_z.is_finite()
+            && self.c_hat_z2.is_finite()
+            && self.c_hat_b.is_finite()
+            && self.c_hat_q.is_finite()
+    }
+}
+
 /// Ŵ and the Φ of the step that produced it, double-buffered: a step writes its Φ and the
 /// next Ŵ into the back pair and commits by flipping `front`, so no N_MAX-long array is
 /// copied per step and a held step leaves the committed pair as it was.
@@ -251,9 +260,9 @@ impl Controller for NnBackstepping {
         // Steps 1 and 2: errors, α₁, α₂ and the ĉ_z, ĉ_z2 rates.
         let Steps12 { s, b3, phi_q, x3 } = self.steps_1_2(m, r);
 
-        // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer, and one pass
-        // over the N weights gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and
-        // the law (30) step of Ŵ.
+        // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer; the weight pass
+        // gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and the law (30) step
+        // of Ŵ.
         let (w_hat, phi, w_next) = self.weights.back();
         let n = opt.basis.eval(
             &BasisInputs {
@@ -283,16 +292,10 @@ impl Controller for NnBackstepping {
             s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
         );
         let delta_s_unsat = eq::delta_s(tau, g.m_uu_delta_s, u, g.u_floor);
-        let (delta_s, saturated) = match g.fin_limit {
-            Some(limit) => (sat(delta_s_unsat, limit), delta_s_unsat.abs() > limit),
-            None => (delta_s_unsat, false),
-        };
+        let (delta_s, saturated) = fin_limited(delta_s_unsat, g.fin_limit);
 
         let next = adapt(st, &s, x3, phi_q, &sw, &g, dt);
-        finite &= next.c_hat_z.is_finite()
-            && next.c_hat_z2.is_finite()
-            && next.c_hat_b.is_finite()
-            && next.c_hat_q.is_finite();
+        finite &= next.all_finite();
 
         let diagnostics = NnBacksteppingDiagnostics {
             x1: s.x1,
@@ -426,6 +429,14 @@ fn weight_pass(
         w_phi,
         w_sq,
         finite,
+    }
+}
+
+/// δs within the fin limit the design knows (none: unlimited), and whether it was cut.
+fn fin_limited(delta_s: f64, limit: Option<f64>) -> (f64, bool) {
+    match limit {
+        Some(limit) => (sat(delta_s, limit), delta_s.abs() > limit),
+        None => (delta_s, false),
     }
 }
 
