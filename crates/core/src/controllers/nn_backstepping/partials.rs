@@ -114,6 +114,68 @@ fn d2phi_dtheta2(theta: f64, u: f64, u0: f64, bounding: Bounding) -> f64 {
     }
 }
 
+/// Step 1's values and gradients the complete α̇₁ terms need.
+struct Step1Gradients {
+    s1: f64,
+    t1: f64,
+    sech1: f64,
+    /// ∇φ.
+    phi: Grad,
+    /// ∇φ′.
+    dphi: Grad,
+    /// ∇s₁.
+    g_s1: Grad,
+    /// ∇T₁.
+    g_t1: Grad,
+}
+
+/// ∇E of the α̇₁ terms the printed law leaves out (`complete` mode).
+fn complete_terms(
+    x: &StabilizerInputs<f64>,
+    s: &Stabilizers<f64>,
+    p: &StabilizerParams,
+    g: &Step1Gradients,
+) -> Grad {
+    let (u0, sz) = (p.u0, p.sigma_z);
+    let (phi, dphi) = (s.phi_dz, s.dphi_dz_dtheta);
+    let c1 = x.c_hat_z;
+    let (s1, t1, sech1) = (g.s1, g.t1, g.sech1);
+    let (g_phi, g_dphi, g_s1, g_t1) = (g.phi, g.dphi, g.g_s1, g.g_t1);
+    let g_c1 = unit(Var::CHatZ);
+    // E = −z̈_d/u₀ + m·ĉ̇_z + h·q, with
+    //   m = ∂α₁/∂ĉ_z = φT₁/u₀:                ∇m = (T₁∇φ + φ∇T₁)/u₀,
+    //   ĉ̇_z = γ_z[σ_z s₁T₁ − a_z(ĉ_z − c_z0)]: ∇ĉ̇_z = γ_zσ_z(T₁∇s₁ + s₁∇T₁) − γ_z a_z e_ĉz,
+    //   h = ∂α₁/∂θ = ĉ_z G φ′/u₀, G = T₁ + s₁S₁: ∇G = 2S₁(1 − s₁T₁)∇s₁,
+    //                                           ∇h = (Gφ′e_ĉz + ĉ_zφ′∇G + ĉ_zG∇φ′)/u₀.
+    let m = s.dalpha1_dc_hat_z;
+    let g_m = lin(t1 / u0, &g_phi, phi / u0, &g_t1);
+    let cz_dot = s.c_hat_z_dot;
+    let g_cz_dot = lin3(
+        p.gamma_z * sz * t1,
+        &g_s1,
+        p.gamma_z * sz * s1,
+        &g_t1,
+        -p.gamma_z * p.a_z,
+        &g_c1,
+    );
+    let gg = t1 + s1 * sech1;
+    let g_gg = scale(2.0 * sech1 * (1.0 - s1 * t1), &g_s1);
+    let h = s.dalpha1_dtheta;
+    let g_h = lin3(
+        gg * dphi / u0,
+        &g_c1,
+        c1 * dphi / u0,
+        &g_gg,
+        c1 * gg / u0,
+        &g_dphi,
+    );
+    let g_zd2 = unit(Var::ZdDdot);
+    let g_q = unit(Var::Q);
+    core::array::from_fn(|i| {
+        -g_zd2[i] / u0 + cz_dot * g_m[i] + m * g_cz_dot[i] + x.q * g_h[i] + h * g_q[i]
+    })
+}
+
 /// Gradients of α₁ (eq. 11) and α₂ (eq. 20) at `x`, given the values `s` computed there by
 /// [`super::equations::stabilizers`] with the same `p`, `mode`, `bounding`.
 pub fn stabilizer_partials(
@@ -169,38 +231,18 @@ pub fn stabilizer_partials(
     // Printed part of α̇₁: A = −a(ż_d + u₀θ):  ∇A = −(ż_d + u₀θ)∇a − a(e_żd + u₀e_θ).
     let mut g_known = lin3(-(x.z_d1 + u0 * x.theta), &g_a, -a, &g_zd1, -a * u0, &e_th);
     if mode == DerivativeMode::Complete {
-        // E = −z̈_d/u₀ + m·ĉ̇_z + h·q, with
-        //   m = ∂α₁/∂ĉ_z = φT₁/u₀:                ∇m = (T₁∇φ + φ∇T₁)/u₀,
-        //   ĉ̇_z = γ_z[σ_z s₁T₁ − a_z(ĉ_z − c_z0)]: ∇ĉ̇_z = γ_zσ_z(T₁∇s₁ + s₁∇T₁) − γ_z a_z e_ĉz,
-        //   h = ∂α₁/∂θ = ĉ_z G φ′/u₀, G = T₁ + s₁S₁: ∇G = 2S₁(1 − s₁T₁)∇s₁,
-        //                                           ∇h = (Gφ′e_ĉz + ĉ_zφ′∇G + ĉ_zG∇φ′)/u₀.
-        let m = s.dalpha1_dc_hat_z;
-        let g_m = lin(t1 / u0, &g_phi, phi / u0, &g_t1);
-        let cz_dot = s.c_hat_z_dot;
-        let g_cz_dot = lin3(
-            p.gamma_z * sz * t1,
-            &g_s1,
-            p.gamma_z * sz * s1,
-            &g_t1,
-            -p.gamma_z * p.a_z,
-            &g_c1,
-        );
-        let gg = t1 + s1 * sech1;
-        let g_gg = scale(2.0 * sech1 * (1.0 - s1 * t1), &g_s1);
-        let h = s.dalpha1_dtheta;
-        let g_h = lin3(
-            gg * dphi / u0,
-            &g_c1,
-            c1 * dphi / u0,
-            &g_gg,
-            c1 * gg / u0,
-            &g_dphi,
-        );
-        let g_zd2 = unit(Var::ZdDdot);
-        let g_q = unit(Var::Q);
+        let step1 = Step1Gradients {
+            s1,
+            t1,
+            sech1,
+            phi: g_phi,
+            dphi: g_dphi,
+            g_s1,
+            g_t1,
+        };
+        let e = complete_terms(x, s, p, &step1);
         for i in 0..NV {
-            g_known[i] +=
-                -g_zd2[i] / u0 + cz_dot * g_m[i] + m * g_cz_dot[i] + x.q * g_h[i] + h * g_q[i];
+            g_known[i] += e[i];
         }
     }
     // x₂ = θ − α₁:  ∇x₂ = e_θ − ∇α₁.
