@@ -19,6 +19,7 @@ use sections::{environment, validate_faults};
 use settings::settings;
 pub use settings::{Envelope, MAX_H, MAX_RECORDED_BYTES, MAX_STEPS, RunSettings, Stepping};
 pub use texts::{STANDALONE_SCENARIO, STANDALONE_VEHICLE};
+pub use vehicle_section::GivenVehicle;
 use vehicle_section::vehicle;
 
 pub use controllers::{ControllerContext, build_controller, build_controller_for};
@@ -196,6 +197,28 @@ impl Scenario {
         file: ScenarioFile,
         vehicle_src: Option<&TomlSource>,
     ) -> Result<Self> {
+        Self::from_file_given(src, dir, file, vehicle_src.map(GivenVehicle::Text))
+    }
+
+    /// [`Self::from_file_with_vehicle`] with the vehicle file already parsed (and valid on
+    /// its own): what a sweep's runs over one vehicle use, so it is read once.
+    pub fn from_file_with_parsed_vehicle(
+        src: &TomlSource,
+        dir: &Path,
+        file: ScenarioFile,
+        vehicle_src: &TomlSource,
+        vehicle_file: &crate::vehicle::VehicleFile,
+    ) -> Result<Self> {
+        let given = GivenVehicle::Parsed(vehicle_src, vehicle_file);
+        Self::from_file_given(src, dir, file, Some(given))
+    }
+
+    fn from_file_given(
+        src: &TomlSource,
+        dir: &Path,
+        file: ScenarioFile,
+        vehicle_src: Option<GivenVehicle<'_>>,
+    ) -> Result<Self> {
         check_name(src, &file.name)?;
         let settings = settings(src, &file)?;
         let (vehicle, vehicle_text) = vehicle(src, dir, &file, vehicle_src)?;
@@ -319,7 +342,7 @@ fn controller_of(
     src: &TomlSource,
     dir: &Path,
     file: &ScenarioFile,
-    vehicle_src: Option<&TomlSource>,
+    vehicle_src: Option<GivenVehicle<'_>>,
     vehicle: &Vehicle,
     settings: &RunSettings,
 ) -> Result<AnyController> {

@@ -29,18 +29,35 @@ pub(super) fn apply_fin_override(
     Ok(())
 }
 
+/// The vehicle a scenario is given instead of the one its `[vehicle]` section names.
+#[derive(Debug, Clone, Copy)]
+pub enum GivenVehicle<'a> {
+    /// A vehicle file's text (a sweep's perturbed copy, an FMU's resource).
+    Text(&'a TomlSource),
+    /// A text and its file, already parsed and checked on its own: a sweep's many runs over
+    /// one vehicle read it once.
+    Parsed(&'a TomlSource, &'a crate::vehicle::VehicleFile),
+}
+
 /// The vehicle with the scenario's overrides, and the vehicle file's text (for the hash).
 pub(super) fn vehicle(
     src: &TomlSource,
     dir: &Path,
     f: &ScenarioFile,
-    given: Option<&TomlSource>,
+    given: Option<GivenVehicle<'_>>,
 ) -> Result<(Vehicle, String)> {
     let v = &f.vehicle;
-    let vsrc = vehicle_source(src, dir, v, given)?;
-    let mut vfile = VehicleFile::parse(&vsrc)?;
-    // The vehicle file on its own first, so its errors name it rather than an override.
-    Vehicle::from_file(&vsrc, vfile.clone())?;
+    let (vsrc, mut vfile) = match given {
+        Some(GivenVehicle::Parsed(vsrc, vfile)) => (vsrc.clone(), vfile.clone()),
+        given => {
+            let text = given.map(|(GivenVehicle::Text(t) | GivenVehicle::Parsed(t, _))| t);
+            let vsrc = vehicle_source(src, dir, v, text)?;
+            let vfile = VehicleFile::parse(&vsrc)?;
+            // The vehicle file on its own first, so its errors name it rather than an override.
+            Vehicle::from_file(&vsrc, vfile.clone())?;
+            (vsrc, vfile)
+        }
+    };
     apply_buoyancy_error(src, &mut vfile, v.buoyancy_error_n)?;
     let actuators = vfile.actuators_mut();
     apply_fin_override(

@@ -154,16 +154,27 @@ impl Plan {
                 format!("<vehicle of sweep {} {label}>", self.name),
                 encode(&v, "vehicle_file")?,
             )),
-            // A varied vehicle is resolved from its name as `run` does (and validated there).
-            None if vehicle_varied => None,
-            None => Some(self.vehicle_src.clone()),
+            None => None,
         };
         let src = TomlSource::new(
             format!("<scenario of sweep {} {label}>", self.name),
             encode(&scen, "scenario")?,
         );
         let file: ScenarioFile = parse_toml(&src)?;
-        Scenario::from_file_with_vehicle(&src, &self.base_dir, file, vsrc.as_ref())
+        let dir = &self.base_dir;
+        match vsrc {
+            Some(v) => Scenario::from_file_with_vehicle(&src, dir, file, Some(&v)),
+            // A varied vehicle is resolved from its name as `run` does (and validated there).
+            None if vehicle_varied => Scenario::from_file_with_vehicle(&src, dir, file, None),
+            // The base's vehicle, read once for the whole sweep.
+            None => Scenario::from_file_with_parsed_vehicle(
+                &src,
+                dir,
+                file,
+                &self.vehicle_src,
+                &self.vehicle_file,
+            ),
+        }
     }
 
     /// Whether the run's `vehicle.builtin` differs from the base's; a new builtin replaces

@@ -70,6 +70,8 @@ pub struct Plan {
     pub envelope_times: Vec<f64>,
     base_dir: PathBuf,
     base_value: toml::Value,
+    /// The base's vehicle file, parsed once for every run that does not perturb it.
+    vehicle_file: VehicleFile,
     vehicle_value: toml::Value,
 }
 
@@ -234,6 +236,7 @@ impl Plan {
             base_dir,
             base_value,
             vehicle_value,
+            vehicle_file: vfile,
         };
         plan.check_upfront()?;
         Ok(plan)

@@ -258,3 +258,25 @@ fn flat_robust_gains_in_a_sweep_are_noted_once_each() {
     }
     assert_eq!(p.axes[0].key.full, "controller.gains.k3");
 }
+
+#[test]
+fn runs_over_the_base_vehicle_build_what_its_text_builds() {
+    // The base's vehicle is parsed once for the sweep; each run's scenario must be the one
+    // its texts read back as (`to_texts` checks the file and the vehicle file equal).
+    let p = plan(
+        "seed = 3\nruns = 4\n[[dispersion]]\nkey = \"vehicle.buoyancy_error_n\"\n\
+         uniform = [-5.0, 5.0]\n",
+    );
+    for i in 0..4 {
+        let s = p.scenario(i).unwrap();
+        assert_eq!(s.vehicle_text, p.vehicle_src.text);
+        let (text, vehicle) = s.to_texts().unwrap();
+        let back = Scenario::from_texts(
+            &TomlSource::new("back.toml", text.as_str()),
+            &TomlSource::new("vehicle.toml", vehicle.as_str()),
+        )
+        .unwrap();
+        assert_eq!(back.vehicle.file, s.vehicle.file, "run {i}");
+        assert_eq!(back.initial, s.initial, "run {i}");
+    }
+}
