@@ -80,7 +80,7 @@ pub fn write_resources(scenario: &Scenario, kind: FmuKind, dir: &Path) -> Result
     }
     Ok(token(
         kind,
-        &load_resources(&scenario_text, &vehicle_text)?.hash,
+        load_resources(&scenario_text, &vehicle_text)?.hash(),
     ))
 }
 
@@ -137,7 +137,7 @@ pub fn write_fmu(scenario: &Scenario, kind: FmuKind, library: &Path, out: &Path)
             "gives two FMU variables the same name",
         ));
     }
-    let xml = model_description(kind, &inside, &vars, &token(kind, &inside.hash));
+    let xml = model_description(kind, &inside, &vars, &token(kind, inside.hash()));
     let lib = std::fs::read(library).map_err(|e| Error::io(library, e))?;
     let bytes = zip_fmu(&[
         ("modelDescription.xml", xml.as_bytes()),

@@ -53,8 +53,8 @@ fn an_fmu_holds_its_description_library_and_scenario_and_is_the_same_bytes_twice
 fn the_token_names_the_kind_and_the_scenario_hash() {
     let s = scenario("scenarios/paper.toml");
     for kind in [FmuKind::Controller, FmuKind::Vehicle, FmuKind::ClosedLoop] {
-        let t = token(kind, &s.hash);
-        assert_eq!(parse_token(&t), Some((kind, s.hash.as_str())));
+        let t = token(kind, s.hash());
+        assert_eq!(parse_token(&t), Some((kind, s.hash())));
     }
     assert_eq!(parse_token("auvdive:plant:abc"), None);
     assert_eq!(parse_token("{8c4e810f-3df3-4a00-8276-176fa3c9f000}"), None);

@@ -20,7 +20,7 @@ pub(crate) type ScenarioState = (String, String, String, String);
 
 pub(crate) fn scenario_state(s: &Scenario) -> PyResult<ScenarioState> {
     let (scenario, vehicle) = s.to_texts().map_err(py_err)?;
-    Ok((scenario, vehicle, s.source.clone(), s.hash.clone()))
+    Ok((scenario, vehicle, s.source.clone(), s.hash().to_owned()))
 }
 
 /// The scenario of a [`ScenarioState`]; it keeps the hash of the scenario as first given.
@@ -29,7 +29,7 @@ pub(crate) fn scenario_from_state(state: ScenarioState) -> PyResult<Scenario> {
     let vehicle = TomlSource::new(format!("{source} (its vehicle)"), vehicle);
     let mut s =
         Scenario::from_texts(&TomlSource::new(source, scenario), &vehicle).map_err(py_err)?;
-    s.hash = hash;
+    s.keep_hash(hash);
     Ok(s)
 }
 
@@ -142,7 +142,7 @@ impl PyScenario {
     /// `scenario_hash`; a pickled scenario keeps it.
     #[getter]
     fn hash(&self) -> &str {
-        &self.inner.hash
+        self.inner.hash()
     }
 
     /// Plant step h [s].

@@ -97,7 +97,7 @@ impl<'a> Summary<'a> {
         Self {
             scenario: scenario.name(),
             source: &scenario.source,
-            scenario_hash: &scenario.hash,
+            scenario_hash: scenario.hash(),
             seed: scenario.file.seed,
             auvdive_version: env!("CARGO_PKG_VERSION"),
             vehicle: &scenario.vehicle.name,

@@ -154,11 +154,11 @@ impl Instance {
         let scenario_text = read(resources, SCENARIO_RESOURCE)?;
         let vehicle_text = read(resources, VEHICLE_RESOURCE)?;
         let scenario = load_resources(&scenario_text, &vehicle_text).map_err(|e| e.to_string())?;
-        if scenario.hash != hash {
+        if scenario.hash() != hash {
             return Err(format!(
                 "instantiationToken {token:?} does not match the scenario in {} (hash {})",
                 resources.display(),
-                scenario.hash
+                scenario.hash()
             ));
         }
         Ok(Self {

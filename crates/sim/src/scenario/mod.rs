@@ -113,8 +113,11 @@ pub struct Scenario {
     pub file: ScenarioFile,
     /// Where it came from.
     pub source: String,
-    /// SHA-256 of the scenario text and the vehicle text (hex).
-    pub hash: String,
+    /// The scenario text as read (what [`Self::hash`] covers with the vehicle text).
+    source_text: String,
+    /// SHA-256 of the scenario text and the vehicle text (hex), computed when first asked for
+    /// (a sweep builds thousands of scenarios and needs none of their hashes).
+    hash: std::sync::OnceLock<String>,
     /// The vehicle after the scenario's overrides.
     pub vehicle: Vehicle,
     /// The vehicle file's text as read, before the scenario's overrides (what
@@ -148,6 +151,19 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// SHA-256 of the scenario text and the vehicle text (hex): what `summary.json` calls
+    /// `scenario_hash`.
+    pub fn hash(&self) -> &str {
+        self.hash
+            .get_or_init(|| source_hash(&self.source_text, &self.vehicle_text))
+    }
+
+    /// Keep `hash` as this scenario's hash: a scenario rebuilt from its texts (a pickle, an
+    /// FMU's resources) keeps the hash of the files it was first read from.
+    pub fn keep_hash(&mut self, hash: String) {
+        self.hash = std::sync::OnceLock::from(hash);
+    }
+
     /// The diagnostic columns of a run of this scenario with `controller` (its own or another,
     /// for comparisons): the controller's, then the heading channel's when one steers beside it.
     pub fn diagnostic_names(&self, controller: &AnyController) -> Vec<&'static str> {
@@ -236,7 +252,6 @@ impl Scenario {
         let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
         validate_sections(src, &file)?;
-        let hash = source_hash(src, &vehicle_text);
         let notes = notes(src, &file);
         let scenario = Self {
             sensors: file.sensors,
@@ -245,7 +260,8 @@ impl Scenario {
             fallbacks: file.fallbacks,
             file,
             source: src.name.clone(),
-            hash,
+            source_text: src.text.clone(),
+            hash: std::sync::OnceLock::new(),
             vehicle,
             vehicle_text,
             plant,
@@ -398,9 +414,9 @@ fn notes(src: &TomlSource, file: &ScenarioFile) -> Vec<String> {
         .collect()
 }
 
-fn source_hash(src: &TomlSource, vehicle_text: &str) -> String {
+fn source_hash(scenario_text: &str, vehicle_text: &str) -> String {
     let mut hasher = Sha256::new();
-    hasher.update(src.text.as_bytes());
+    hasher.update(scenario_text.as_bytes());
     hasher.update([0u8]);
     hasher.update(vehicle_text.as_bytes());
     hasher
