@@ -23,22 +23,10 @@ pub fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-/// A 2 s depth-PID scenario holding 10 m: the base of the single-run tests.
-pub const BASE: &str = r#"
-name = "t"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "constant", z = 10.0 }
-[timing]
-t_final = 2.0
-h = 0.01
-"#;
+/// A 2 s depth-PID scenario holding 10 m: the base of the single-run tests (shared with the
+/// scenario's unit tests in `crates/sim`; its first line is blank, so line numbers in the
+/// messages count from 2).
+pub const BASE: &str = include_str!("../../../sim/tests/data/short-depth-pid.toml");
 
 /// A 2 s depth-PID scenario on a sine reference: the base of the small sweeps the tests run.
 pub const SHORT_BASE: &str = r#"

@@ -6,22 +6,8 @@ use super::Scenario;
 use crate::toml_input::TomlSource;
 use std::path::Path;
 
-/// A 2 s depth-PID run on a constant reference.
-const BASE: &str = r#"
-name = "t"
-[vehicle]
-builtin = "remus100"
-[initial]
-z = 10.0
-u = 1.5
-[controller]
-kind = "depth-pid"
-[reference]
-depth = { kind = "constant", z = 10.0 }
-[timing]
-t_final = 2.0
-h = 0.01
-"#;
+/// A 2 s depth-PID run on a constant reference (also the CLI tests' base).
+const BASE: &str = include_str!("../../tests/data/short-depth-pid.toml");
 
 /// Each case: what it is, the text `from` in [`BASE`] and what replaces it, and the words the
 /// message must hold (besides the file name).
