@@ -325,68 +325,22 @@ impl Controller for PvsAutopilot {
         }
         let g = &self.gains;
         let s = self.state;
-        let (z, theta, psi) = (m.eta[2], m.eta[4], m.eta[5]);
-        let (w, q, r) = (m.nu[2], m.nu[4], m.nu[5]);
-        let z_ref = reference.z_d[0];
+        let (psi, r) = (m.eta[5], m.nu[5]);
         let psi_ref = reference.psi_d;
 
-        // Depth: low-pass reference (exact discretization), PI → θ_d, PID + heave feedback.
-        let (z_d, theta_ff) = match self.options.reference_filter {
-            ReferenceFilter::Peer => (
-                libm::exp(-h * g.omega_z) * s.z_d + (1.0 - libm::exp(-h * g.omega_z)) * z_ref,
-                0.0,
-            ),
-            ReferenceFilter::None => {
-                let u = libm::fmax(m.nu[0], FF_U_MIN);
-                let ff = -libm::asin(libm::fmax(-1.0, libm::fmin(1.0, reference.z_d[1] / u)));
-                (
-                    z_ref,
-                    libm::fmax(-FF_THETA_MAX, libm::fmin(FF_THETA_MAX, ff)),
-                )
-            }
-        };
-        let theta_d = match self.options.reference_filter {
-            // The peer's expression as it is (adding 0.0 would not change bits, but stay plain).
-            ReferenceFilter::Peer => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int),
-            ReferenceFilter::None => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int) + theta_ff,
-        };
-        let e_theta = ssa(theta - theta_d);
-        let delta_s = -g.kp_theta * e_theta - g.kd_theta * q - g.ki_theta * s.theta_int - g.k_w * w;
-        let z_int = s.z_int + h * (z - z_d);
-        let theta_int = s.theta_int + h * e_theta;
-
-        // Heading: integral SMC (errors with the pre-call ψ_d, r_d; e_ψ not wrapped).
-        let e_psi = psi - s.psi_d;
-        let e_r = r - s.r_d;
-        let lam = g.lambda;
-        let lam2 = lam * lam;
-        let ssa_e = ssa(e_psi);
-        let v_r_dot = s.a_d - 2.0 * lam * e_r - lam2 * ssa_e;
-        let v_r = s.r_d - 2.0 * lam * ssa_e - lam2 * s.e_psi_int;
-        let sigma = e_r + 2.0 * lam * ssa_e + lam2 * s.e_psi_int;
-        let switching = if libm::fabs(sigma / g.phi_b) > 1.0 {
-            sign(sigma)
-        } else {
-            sigma / g.phi_b
-        };
-        let delta_r =
-            (g.t_nomoto * v_r_dot + v_r - g.k_d * sigma - g.k_sigma * switching) / g.k_nomoto;
-        let e_psi_int = s.e_psi_int + h * ssa_e;
-
-        // Third-order reference model, forward Euler from the old states (PVS `refModel3`).
-        let wn = g.omega_psi;
-        let zeta2 = 2.0 * g.zeta_psi + 1.0;
-        let j_d = self.omega_psi_cubed * (psi_ref - s.psi_d)
-            - zeta2 * (wn * wn) * s.r_d
-            - zeta2 * wn * s.a_d;
-        let psi_d = s.psi_d + h * s.r_d;
-        let mut r_d = s.r_d + h * s.a_d;
-        let a_d = s.a_d + h * j_d;
-        if r_d > g.r_max {
-            r_d = g.r_max;
-        } else if r_d < -g.r_max {
-            r_d = -g.r_max;
-        }
+        let Depth {
+            z_d,
+            theta_d,
+            delta_s,
+            z_int,
+            theta_int,
+        } = self.depth_autopilot(m, reference, h);
+        let Heading {
+            delta_r,
+            sigma,
+            e_psi_int,
+        } = heading_autopilot(g, &s, psi, r, h);
+        let (psi_d, r_d, a_d) = self.ref_model3(psi_ref, h);
 
         // Exact when the signs are +1 (the peer's vehicle).
         let command = Actuators {
@@ -433,6 +387,105 @@ impl Controller for PvsAutopilot {
     fn reset(&mut self) {
         self.state = State::default();
         self.last = ControlOutput::default();
+    }
+}
+
+/// One step of the depth loop: the filtered reference, θ_d, the law's δs and the integrators.
+struct Depth {
+    z_d: f64,
+    theta_d: f64,
+    delta_s: f64,
+    z_int: f64,
+    theta_int: f64,
+}
+
+/// One step of the heading loop: δr, the sliding variable and the integrator.
+struct Heading {
+    delta_r: f64,
+    sigma: f64,
+    e_psi_int: f64,
+}
+
+impl PvsAutopilot {
+    /// Depth (PVS `depthAutopilot`): low-pass reference (exact discretization), PI → θ_d,
+    /// PID + heave feedback.
+    fn depth_autopilot(&self, m: &Measurement, reference: &Reference, h: f64) -> Depth {
+        let (g, s) = (&self.gains, &self.state);
+        let (z, theta) = (m.eta[2], m.eta[4]);
+        let (w, q) = (m.nu[2], m.nu[4]);
+        let z_ref = reference.z_d[0];
+        let (z_d, theta_ff) = match self.options.reference_filter {
+            ReferenceFilter::Peer => (
+                libm::exp(-h * g.omega_z) * s.z_d + (1.0 - libm::exp(-h * g.omega_z)) * z_ref,
+                0.0,
+            ),
+            ReferenceFilter::None => {
+                let u = libm::fmax(m.nu[0], FF_U_MIN);
+                let ff = -libm::asin(libm::fmax(-1.0, libm::fmin(1.0, reference.z_d[1] / u)));
+                (
+                    z_ref,
+                    libm::fmax(-FF_THETA_MAX, libm::fmin(FF_THETA_MAX, ff)),
+                )
+            }
+        };
+        let theta_d = match self.options.reference_filter {
+            // The peer's expression as it is (adding 0.0 would not change bits, but stay plain).
+            ReferenceFilter::Peer => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int),
+            ReferenceFilter::None => g.kp_z * ((z - z_d) + (1.0 / g.t_z) * s.z_int) + theta_ff,
+        };
+        let e_theta = ssa(theta - theta_d);
+        let delta_s = -g.kp_theta * e_theta - g.kd_theta * q - g.ki_theta * s.theta_int - g.k_w * w;
+        Depth {
+            z_d,
+            theta_d,
+            delta_s,
+            z_int: s.z_int + h * (z - z_d),
+            theta_int: s.theta_int + h * e_theta,
+        }
+    }
+
+    /// The third-order heading reference model, forward Euler from the old states (PVS
+    /// `refModel3`): the next (ψ_d, r_d, a_d).
+    fn ref_model3(&self, psi_ref: f64, h: f64) -> (f64, f64, f64) {
+        let (g, s) = (&self.gains, &self.state);
+        let wn = g.omega_psi;
+        let zeta2 = 2.0 * g.zeta_psi + 1.0;
+        let j_d = self.omega_psi_cubed * (psi_ref - s.psi_d)
+            - zeta2 * (wn * wn) * s.r_d
+            - zeta2 * wn * s.a_d;
+        let psi_d = s.psi_d + h * s.r_d;
+        let mut r_d = s.r_d + h * s.a_d;
+        let a_d = s.a_d + h * j_d;
+        if r_d > g.r_max {
+            r_d = g.r_max;
+        } else if r_d < -g.r_max {
+            r_d = -g.r_max;
+        }
+        (psi_d, r_d, a_d)
+    }
+}
+
+/// Heading (PVS `headingAutopilot`): integral SMC, errors with the pre-call ψ_d, r_d (e_ψ not
+/// wrapped).
+fn heading_autopilot(g: &PvsAutopilotGains, s: &State, psi: f64, r: f64, h: f64) -> Heading {
+    let e_psi = psi - s.psi_d;
+    let e_r = r - s.r_d;
+    let lam = g.lambda;
+    let lam2 = lam * lam;
+    let ssa_e = ssa(e_psi);
+    let v_r_dot = s.a_d - 2.0 * lam * e_r - lam2 * ssa_e;
+    let v_r = s.r_d - 2.0 * lam * ssa_e - lam2 * s.e_psi_int;
+    let sigma = e_r + 2.0 * lam * ssa_e + lam2 * s.e_psi_int;
+    let switching = if libm::fabs(sigma / g.phi_b) > 1.0 {
+        sign(sigma)
+    } else {
+        sigma / g.phi_b
+    };
+    let delta_r = (g.t_nomoto * v_r_dot + v_r - g.k_d * sigma - g.k_sigma * switching) / g.k_nomoto;
+    Heading {
+        delta_r,
+        sigma,
+        e_psi_int: s.e_psi_int + h * ssa_e,
     }
 }
 
