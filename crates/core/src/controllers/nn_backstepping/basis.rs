@@ -241,6 +241,19 @@ pub struct BasisInputs {
     pub b3: f64,
 }
 
+impl BasisInputs {
+    /// The inputs at ν, v̇, (roll φ, pitch θ) and b₃.
+    pub fn at(nu: [f64; 6], nu_dot: [f64; 6], (roll, theta): (f64, f64), b3: f64) -> Self {
+        Self {
+            nu,
+            nu_dot,
+            roll,
+            theta,
+            b3,
+        }
+    }
+}
+
 /// A basis: up to [`MAX_BLOCKS`] blocks with at most [`N_MAX`] entries in total.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Basis {

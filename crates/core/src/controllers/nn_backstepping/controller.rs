@@ -252,7 +252,6 @@ impl Controller for NnBackstepping {
         let g = self.gains;
         let opt = self.options;
         let st = &self.state;
-        let (roll, theta) = (m.eta[3], m.eta[4]);
         let u = m.nu[0];
         let nu: [f64; 6] = core::array::from_fn(|i| m.nu[i]);
         let nu_dot = self.nu_dot(m.t, &nu, dt);
@@ -264,16 +263,8 @@ impl Controller for NnBackstepping {
         // gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and the law (30) step
         // of Ŵ.
         let (w_hat, phi, w_next) = self.weights.back();
-        let n = opt.basis.eval(
-            &BasisInputs {
-                nu,
-                nu_dot,
-                roll,
-                theta,
-                b3,
-            },
-            phi,
-        );
+        let at = BasisInputs::at(nu, nu_dot, (m.eta[3], m.eta[4]), b3);
+        let n = opt.basis.eval(&at, phi);
         let WeightPass {
             w_phi,
             w_sq,
@@ -297,26 +288,20 @@ impl Controller for NnBackstepping {
         let next = adapt(st, &s, x3, phi_q, &sw, &g, dt);
         finite &= next.all_finite();
 
-        let diagnostics = NnBacksteppingDiagnostics {
-            x1: s.x1,
-            x2: s.x2,
-            x3,
-            alpha1: s.alpha1,
-            alpha2: s.alpha2,
-            b3,
-            tau_q: tau,
-            w_phi,
-            c_hat_z: st.c_hat_z,
-            c_hat_z2: st.c_hat_z2,
-            c_hat_b: st.c_hat_b,
-            c_hat_q: st.c_hat_q,
-            w_hat_norm: libm::sqrt(w_sq),
-            saturated: if saturated { 1.0 } else { 0.0 },
-            v_err: 0.5 * (s.x1 * s.x1 + s.x2 * s.x2 + x3 * x3),
-            phi_dz: s.phi_dz,
-            phi_q,
-            delta_s_unsat,
-        };
+        let diagnostics = diagnostics(
+            &s,
+            st,
+            &Step3 {
+                x3,
+                b3,
+                phi_q,
+                tau,
+                w_phi,
+                w_sq,
+                delta_s_unsat,
+                saturated,
+            },
+        );
         finite &= delta_s.is_finite() && diagnostics.all_finite();
         if !finite {
             // Overflow inside the law (finite but extreme inputs, or a runaway estimate):
@@ -429,6 +414,42 @@ fn weight_pass(
         w_phi,
         w_sq,
         finite,
+    }
+}
+
+/// What step 3 computed, for the diagnostics.
+struct Step3 {
+    x3: f64,
+    b3: f64,
+    phi_q: f64,
+    tau: f64,
+    w_phi: f64,
+    w_sq: f64,
+    delta_s_unsat: f64,
+    saturated: bool,
+}
+
+/// A step's diagnostics: its errors, estimates (as the command used them) and command.
+fn diagnostics(s: &eq::Stabilizers<f64>, st: &Adaptive, o: &Step3) -> NnBacksteppingDiagnostics {
+    NnBacksteppingDiagnostics {
+        x1: s.x1,
+        x2: s.x2,
+        x3: o.x3,
+        alpha1: s.alpha1,
+        alpha2: s.alpha2,
+        b3: o.b3,
+        tau_q: o.tau,
+        w_phi: o.w_phi,
+        c_hat_z: st.c_hat_z,
+        c_hat_z2: st.c_hat_z2,
+        c_hat_b: st.c_hat_b,
+        c_hat_q: st.c_hat_q,
+        w_hat_norm: libm::sqrt(o.w_sq),
+        saturated: if o.saturated { 1.0 } else { 0.0 },
+        v_err: 0.5 * (s.x1 * s.x1 + s.x2 * s.x2 + o.x3 * o.x3),
+        phi_dz: s.phi_dz,
+        phi_q: o.phi_q,
+        delta_s_unsat: o.delta_s_unsat,
     }
 }
 

@@ -114,6 +114,40 @@ fn d2phi_dtheta2(theta: f64, u: f64, u0: f64, bounding: Bounding) -> f64 {
     }
 }
 
+/// ∇α₂ (step 2) from ∇α₁, the known part of α̇₁ (`g_known`), ∇a and ∇φ of step 1.
+fn alpha2_gradient(
+    x: &StabilizerInputs<f64>,
+    s: &Stabilizers<f64>,
+    p: &StabilizerParams,
+    g_known: &Grad,
+    g_alpha1: &Grad,
+    g_a: &Grad,
+    g_phi: &Grad,
+) -> Grad {
+    let (u0, sz2) = (p.u0, p.sigma_z2);
+    let (phi, a, c2) = (s.phi_dz, s.dalpha1_dz, x.c_hat_z2);
+    let e_th = unit(Var::Theta);
+    let g_x1 = lin(1.0, &unit(Var::Z), -1.0, &unit(Var::Zd));
+    // x₂ = θ − α₁:  ∇x₂ = e_θ − ∇α₁.
+    let g_x2 = lin(1.0, &e_th, -1.0, g_alpha1);
+    // ψ = aφ:  ∇ψ = φ∇a + a∇φ.
+    let psi = s.psi;
+    let g_psi = lin(phi, g_a, a, g_phi);
+    // s₂ = x₂ψ/σ_z2, T₂ = tanh s₂:  ∇T₂ = (1 − T₂²)(ψ∇x₂ + x₂∇ψ)/σ_z2.
+    let e2 = s.x2;
+    let t2 = s.tanh_s2;
+    let g_t2 = scale((1.0 - t2 * t2) / sz2, &lin(psi, &g_x2, e2, &g_psi));
+    // α₂ = A − k₂x₂ + u₀x₁ − ĉ_z2ψT₂:
+    // ∇α₂ = ∇A − k₂∇x₂ + u₀∇x₁ − (ψT₂e_ĉz2 + ĉ_z2T₂∇ψ + ĉ_z2ψ∇T₂).
+    let g_c2 = unit(Var::CHatZ2);
+    let mut g_alpha2 = [0.0; NV];
+    for i in 0..NV {
+        g_alpha2[i] = g_known[i] - p.k2 * g_x2[i] + u0 * g_x1[i]
+            - (psi * t2 * g_c2[i] + c2 * t2 * g_psi[i] + c2 * psi * g_t2[i]);
+    }
+    g_alpha2
+}
+
 /// Step 1's values and gradients the complete α̇₁ terms need.
 struct Step1Gradients {
     s1: f64,
@@ -185,9 +219,9 @@ pub fn stabilizer_partials(
     mode: DerivativeMode,
     bounding: Bounding,
 ) -> StabilizerPartials {
-    let (u0, sz, sz2) = (p.u0, p.sigma_z, p.sigma_z2);
+    let (u0, sz) = (p.u0, p.sigma_z);
     let (phi, dphi) = (s.phi_dz, s.dphi_dz_dtheta);
-    let (c1, c2) = (x.c_hat_z, x.c_hat_z2);
+    let c1 = x.c_hat_z;
     let e1 = s.x1;
     let e_th = unit(Var::Theta);
     // x₁ = z − z_d.
@@ -245,23 +279,7 @@ pub fn stabilizer_partials(
             g_known[i] += e[i];
         }
     }
-    // x₂ = θ − α₁:  ∇x₂ = e_θ − ∇α₁.
-    let g_x2 = lin(1.0, &e_th, -1.0, &g_alpha1);
-    // ψ = aφ:  ∇ψ = φ∇a + a∇φ.
-    let psi = s.psi;
-    let g_psi = lin(phi, &g_a, a, &g_phi);
-    // s₂ = x₂ψ/σ_z2, T₂ = tanh s₂:  ∇T₂ = (1 − T₂²)(ψ∇x₂ + x₂∇ψ)/σ_z2.
-    let e2 = s.x2;
-    let t2 = s.tanh_s2;
-    let g_t2 = scale((1.0 - t2 * t2) / sz2, &lin(psi, &g_x2, e2, &g_psi));
-    // α₂ = A − k₂x₂ + u₀x₁ − ĉ_z2ψT₂:
-    // ∇α₂ = ∇A − k₂∇x₂ + u₀∇x₁ − (ψT₂e_ĉz2 + ĉ_z2T₂∇ψ + ĉ_z2ψ∇T₂).
-    let g_c2 = unit(Var::CHatZ2);
-    let mut g_alpha2 = [0.0; NV];
-    for i in 0..NV {
-        g_alpha2[i] = g_known[i] - p.k2 * g_x2[i] + u0 * g_x1[i]
-            - (psi * t2 * g_c2[i] + c2 * t2 * g_psi[i] + c2 * psi * g_t2[i]);
-    }
+    let g_alpha2 = alpha2_gradient(x, s, p, &g_known, &g_alpha1, &g_a, &g_phi);
     StabilizerPartials {
         alpha1: g_alpha1,
         alpha2: g_alpha2,

@@ -328,16 +328,8 @@ impl Update<'_> {
             _ => [0.0; 6],
         };
         let mut phi = [0.0; N_MAX];
-        let n = basis.eval(
-            &BasisInputs {
-                nu: mo.nu,
-                nu_dot,
-                roll: mo.roll,
-                theta: mo.theta,
-                b3: q_c_dot,
-            },
-            &mut phi,
-        );
+        let at = BasisInputs::at(mo.nu, nu_dot, (mo.roll, mo.theta), q_c_dot);
+        let n = basis.eval(&at, &mut phi);
         let w_phi = dot(&st.w_hat[..n], &phi[..n]);
         let phi_q = g.adaptation.phi_q0 + libm::fabs(mo.q);
         let sw = Step3Switching::new(v3, g.adaptation.phi_b, phi_q, p);
