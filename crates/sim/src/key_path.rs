@@ -31,9 +31,9 @@ impl KeyPath {
     /// when `scenario` (a file's TOML) has that controller; `full` keeps the key as written
     /// (runs.csv's column).
     pub fn resolve_flat_gains(mut self, scenario: &toml::Value) -> Self {
-        let robust = get(scenario, &["controller".into(), "kind".into()])
-            .and_then(toml::Value::as_str)
-            == Some("nn-backstepping-robust");
+        let robust = scenario
+            .get("controller")
+            .is_some_and(crate::scenario::controllers::is_robust_table);
         if robust
             && matches!(self.target, Target::Scenario)
             && let [c, g, name] = self.parts.as_slice()

@@ -165,7 +165,7 @@ pub fn set_reference(r: &mut Reference, slot: &Slot, v: f64) -> bool {
 pub fn controller_parameters(scenario: &Scenario) -> Vec<(String, f64)> {
     let mut out = Vec::new();
     if let Ok(mut value) = toml::Value::try_from(&scenario.file.controller) {
-        flat_robust_gains(&mut value);
+        merge_robust_gains_tables(&mut value);
         flatten("controller", &value, &mut out);
     }
     out
@@ -174,8 +174,8 @@ pub fn controller_parameters(scenario: &Scenario) -> Vec<(String, f64)> {
 /// The robust controller's gains as one flat table: its FMU parameters keep the names of the
 /// release before the gains' tables (`controller.gains.k1`); a value set goes into its table
 /// (`KeyPath::resolve_flat_gains`).
-fn flat_robust_gains(controller: &mut toml::Value) {
-    if controller.get("kind").and_then(toml::Value::as_str) != Some("nn-backstepping-robust") {
+fn merge_robust_gains_tables(controller: &mut toml::Value) {
+    if !auvdive_sim::scenario::controllers::is_robust_table(controller) {
         return;
     }
     let Some(gains) = controller
