@@ -9,8 +9,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use crate::data::{finite_range, pad_range, tick_label};
 use crate::encode::{Draw, Target, backend};
 use crate::figure::tick_width;
-use crate::frame::{text_height, titled_body, with_legend};
-use crate::legend::{LegendEntry, Sample, draw_placed};
+use crate::frame::{Chart, text_height, titled_body, with_legend};
+use crate::legend::{LegendEntry, Sample};
 use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, palette};
 use crate::{Bars, PlotError};
 
@@ -96,22 +96,8 @@ pub fn draw<DB: DrawingBackend>(b: &Bars, root: &DrawingArea<DB, Shift>) -> Resu
         .map_err(backend)?;
     draw_bars(&mut chart, b, (y0, y1))?;
     draw_categories(root, plot_area, &chart, b, y0, (&tick_font, text_h), &sz)?;
-    let (px, py) = chart.plotting_area().get_pixel_range();
-    draw_placed(
-        &framed.place,
-        &framed.right,
-        &framed.below,
-        &entries[0],
-        (px.start, py.start),
-        &sz,
-    )
+    framed.draw_legend(&entries[0], &chart, &sz)
 }
-
-type Chart<'a, DB> = ChartContext<
-    'a,
-    DB,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
 
 /// Each series' bars side by side in their category's slot, from 0 (clamped to the range), and
 /// the zero line when the range spans it.

@@ -59,6 +59,33 @@ pub(crate) struct Framed<DB: DrawingBackend> {
     pub below: DrawingArea<DB, Shift>,
 }
 
+/// The chart of a one-chart figure: numbers along both axes.
+pub(crate) type Chart<'a, DB> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+impl<DB: DrawingBackend> Framed<DB> {
+    /// The legend `entries` where [`with_legend`] placed them, against `chart`'s plotting area.
+    pub fn draw_legend(
+        &self,
+        entries: &[LegendEntry],
+        chart: &Chart<'_, DB>,
+        sz: &Sizes,
+    ) -> Result<(), PlotError> {
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        crate::legend::draw_placed(
+            &self.place,
+            &self.right,
+            &self.below,
+            entries,
+            (px.start, py.start),
+            sz,
+        )
+    }
+}
+
 /// Place `entries` beside or below a chart in `body` whose label areas take `x_area` and
 /// `y_area` pixels and whose margin is `margin`, and split `body` accordingly.
 pub(crate) fn with_legend<DB: DrawingBackend>(

@@ -1,15 +1,14 @@
 //! Counts of a sample in equal bins.
 
 use plotters::coord::Shift;
-use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::data::{finite_range, pad_range, tick_label, usable};
 use crate::encode::{Draw, Target, backend};
 use crate::figure::tick_width;
-use crate::frame::{text_height, titled_body, with_legend};
-use crate::legend::{LegendEntry, Sample, draw_placed};
+use crate::frame::{Chart, text_height, titled_body, with_legend};
+use crate::legend::{LegendEntry, Sample};
 use crate::style::{DESC_FONT, GRID_BOLD, Sizes, TICK_FONT, TITLE_FONT, palette};
 use crate::{Histogram, PlotError};
 
@@ -129,7 +128,7 @@ fn legend(
 
 /// The axes: numbers along x, whole counts up y, a grid of horizontal lines.
 fn draw_axes<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    chart: &mut Chart<'_, DB>,
     h: &Histogram,
     (x0, x1): (f64, f64),
     (tick_font, desc_font): (&TextStyle<'static>, &TextStyle<'static>),
@@ -166,7 +165,7 @@ fn draw_axes<DB: DrawingBackend>(
 
 /// The bars of `counts` over `lo..hi` (equal widths), white-outlined when `outlined`.
 fn draw_bars<DB: DrawingBackend>(
-    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    chart: &mut Chart<'_, DB>,
     ((lo, hi), counts): &((f64, f64), Vec<u64>),
     color: RGBColor,
     outlined: bool,
@@ -253,13 +252,5 @@ pub fn draw<DB: DrawingBackend>(
         draw_bars(&mut chart, binned, color, pw as usize >= 3 * h.bins)?;
     }
 
-    let (px, py) = chart.plotting_area().get_pixel_range();
-    draw_placed(
-        &framed.place,
-        &framed.right,
-        &framed.below,
-        &entries[0],
-        (px.start, py.start),
-        &sz,
-    )
+    framed.draw_legend(&entries[0], &chart, &sz)
 }
