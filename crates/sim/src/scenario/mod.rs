@@ -146,7 +146,8 @@ pub struct Scenario {
     /// The supervisor's fallbacks.
     pub fallbacks: crate::supervisor::FallbacksSection,
     /// What the file should say differently (deprecated keys, with the file's line), for the
-    /// user: `auvdive` prints each once as a `note:`.
+    /// user: `auvdive` prints each once as a `note:`. Only a scenario read from a user's text
+    /// (`from_source`, `from_arg`) has them.
     pub notes: Vec<String>,
 }
 
@@ -197,7 +198,14 @@ impl Scenario {
     /// Parse and validate scenario text; `dir` resolves relative vehicle files.
     pub fn from_source(src: &TomlSource, dir: &Path) -> Result<Self> {
         let file: ScenarioFile = parse_toml(src)?;
-        Self::from_file(src, dir, file)
+        Self::from_file(src, dir, file).map(|s| s.with_notes(src))
+    }
+
+    /// This scenario with the notes on `src`, the text a user wrote (a sweep's generated runs
+    /// need none, and a text rewritten by `--set` would give lines nobody can look up).
+    fn with_notes(mut self, src: &TomlSource) -> Self {
+        self.notes = notes(src, &self.file);
+        self
     }
 
     /// Validate a parsed scenario file (also used by sweeps after they set values).
@@ -252,7 +260,6 @@ impl Scenario {
         let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
         validate_sections(src, &file)?;
-        let notes = notes(src, &file);
         let scenario = Self {
             sensors: file.sensors,
             faults: file.faults.clone(),
@@ -271,7 +278,7 @@ impl Scenario {
             reference,
             environment,
             settings,
-            notes,
+            notes: Vec::new(),
         };
         scenario.check_recorded_size(src)?;
         Ok(scenario)

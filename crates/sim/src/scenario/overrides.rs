@@ -100,7 +100,7 @@ impl Scenario {
             Self::from_file_with_vehicle(src, dir, file, vehicle)
         };
         if overrides.is_empty() {
-            return load(src);
+            return load(src).map(|s| s.with_notes(src));
         }
         let table: toml::Table = parse_toml(src)?;
         let mut root = toml::Value::Table(table);
@@ -119,7 +119,7 @@ impl Scenario {
         let sets: Vec<&str> = overrides.iter().map(|o| o.text.as_str()).collect();
         let changed = TomlSource::new(format!("{} --set {}", src.name, sets.join(" --set ")), text);
         // A line and column of the re-encoded text would point nowhere the user can look.
-        load(&changed).map_err(|mut e| {
+        load(&changed).map(|s| s.with_notes(src)).map_err(|mut e| {
             if let Error::Parse { location, .. } | Error::Invalid { location, .. } = &mut e
                 && location.file == changed.name
             {

@@ -115,9 +115,7 @@ impl Plan {
             self.base.file.controller.law,
             crate::scenario::file::ControllerSection::NnBacksteppingRobust { .. }
         );
-        let robust = |v: &toml::Value| {
-            v.get("kind").and_then(toml::Value::as_str) == Some("nn-backstepping-robust")
-        };
+        let robust = crate::scenario::controllers::is_robust_table;
         for (a, axis) in self.axes.iter().enumerate() {
             for j in 0..axis.len() {
                 let value = axis.value(j);

@@ -235,6 +235,8 @@ fn flat_robust_gains_in_a_sweep_are_noted_once_each() {
         "{}",
         p.notes()[0]
     );
+    // Once for the sweep, not again in each run's scenario (nobody prints those).
+    assert!(p.scenario(0).unwrap().notes.is_empty());
     let text = "name = \"u\"\nbase = \"../../scenarios/robust/remus-paper-20deg.toml\"\n\
                 [[grid]]\nkey = \"controller.gains.k3\"\nvalues = [30.0, 40.0]\n\
                 [[grid]]\nkey = \"controller.gains.design.k1\"\nvalues = [0.4]\n";
