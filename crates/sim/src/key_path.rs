@@ -25,15 +25,20 @@ pub struct KeyPath {
     pub parts: Vec<String>,
 }
 
+/// Whether `controller` (a `[controller]` table as TOML) is the robust controller, whose gains
+/// are in tables.
+pub fn is_robust_table(controller: &toml::Value) -> bool {
+    let robust = auvdive_core::controllers::ControllerKind::NnBacksteppingRobust.name();
+    controller.get("kind").and_then(toml::Value::as_str) == Some(robust)
+}
+
 impl KeyPath {
     /// A flat gains key of the robust controller (`controller.gains.k3`, the form before its
     /// tables, deprecated) as the key of the field in its table (`controller.gains.design.k3`)
     /// when `scenario` (a file's TOML) has that controller; `full` keeps the key as written
     /// (runs.csv's column).
     pub fn resolve_flat_gains(mut self, scenario: &toml::Value) -> Self {
-        let robust = scenario
-            .get("controller")
-            .is_some_and(crate::scenario::controllers::is_robust_table);
+        let robust = scenario.get("controller").is_some_and(is_robust_table);
         if robust
             && matches!(self.target, Target::Scenario)
             && let [c, g, name] = self.parts.as_slice()

@@ -175,7 +175,7 @@ pub fn controller_parameters(scenario: &Scenario) -> Vec<(String, f64)> {
 /// release before the gains' tables (`controller.gains.k1`); a value set goes into its table
 /// (`KeyPath::resolve_flat_gains`).
 fn merge_robust_gains_tables(controller: &mut toml::Value) {
-    if !auvdive_sim::scenario::controllers::is_robust_table(controller) {
+    if !auvdive_sim::key_path::is_robust_table(controller) {
         return;
     }
     let Some(gains) = controller

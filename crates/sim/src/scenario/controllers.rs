@@ -266,13 +266,6 @@ fn robust_gains_table(src: &TomlSource, name: &str) -> String {
     }
 }
 
-/// Whether `controller` (a `[controller]` table as TOML) is the robust controller, whose gains
-/// are in tables.
-pub fn is_robust_table(controller: &toml::Value) -> bool {
-    let robust = auvdive_core::controllers::ControllerKind::NnBacksteppingRobust.name();
-    controller.get("kind").and_then(toml::Value::as_str) == Some(robust)
-}
-
 /// The gains of an `nn-backstepping-robust` controller written directly under
 /// `controller.gains` (the form before the tables, deprecated): each as written, and the key
 /// it is now (`controller.gains.k1` → `controller.gains.design.k1`).

@@ -115,7 +115,7 @@ impl Plan {
             self.base.file.controller.law,
             crate::scenario::file::ControllerSection::NnBacksteppingRobust { .. }
         );
-        let robust = crate::scenario::controllers::is_robust_table;
+        let robust = crate::key_path::is_robust_table;
         for (a, axis) in self.axes.iter().enumerate() {
             for j in 0..axis.len() {
                 let value = axis.value(j);
