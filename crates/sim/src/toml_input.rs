@@ -320,6 +320,16 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
     })
 }
 
+/// What [`parse_toml`] reads from `src`, deserialized from `value`, the parsed form of
+/// `src.text` (a sweep's run, whose values were set in the parsed base): the text is parsed
+/// only when `value` does not fit, so that the error is the text's, with its line.
+pub fn parse_toml_value<T: DeserializeOwned>(src: &TomlSource, value: toml::Value) -> Result<T> {
+    match value.try_into() {
+        Ok(t) if src.text.len() as u64 <= MAX_INPUT_BYTES => Ok(t),
+        _ => parse_toml(src),
+    }
+}
+
 /// Whether `text` holds only characters a TOML file may: none of the ASCII control
 /// characters but tab, line feed and carriage return (TOML allows them nowhere, not even
 /// in strings).

@@ -8,7 +8,7 @@ use crate::output::fmt_f64;
 use crate::scenario::Scenario;
 use crate::scenario::file::ScenarioFile;
 use crate::sweep::distribution::Distribution;
-use crate::toml_input::{TomlSource, parse_toml};
+use crate::toml_input::{TomlSource, parse_toml_value};
 use std::path::Path;
 
 /// A TOML scalar as a runs.csv cell. A string that a spreadsheet would run as a formula
@@ -160,7 +160,7 @@ impl Plan {
             format!("<scenario of sweep {} {label}>", self.name),
             encode(&scen, "scenario")?,
         );
-        let file: ScenarioFile = parse_toml(&src)?;
+        let file: ScenarioFile = parse_toml_value(&src, scen)?;
         let dir = &self.base_dir;
         match vsrc {
             Some(v) => Scenario::from_file_with_vehicle(&src, dir, file, Some(&v)),
