@@ -50,7 +50,7 @@ impl PySweepPlan {
     #[new]
     fn new(sweep: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (src, dir) = crate::sweep_source(sweep)?;
-        Self::from_parts(src.text, src.name, dir)
+        Self::from_parts(src.text().to_owned(), src.name, dir)
     }
 
     /// Rebuild from `(text, name, dir)` (what pickling stores).

@@ -5,6 +5,9 @@ use crate::error::{Error, Location, Result};
 use auvdive_core::vehicles::ParamError;
 use serde::de::DeserializeOwned;
 use std::path::Path;
+use std::sync::{Arc, OnceLock};
+
+mod borrowed;
 
 /// Largest input file accepted \[bytes\]; scenario and vehicle files are a few kB.
 pub const MAX_INPUT_BYTES: u64 = 4 * 1024 * 1024;
@@ -17,17 +20,47 @@ const MAX_QUOTED_CHARS: usize = 60;
 pub struct TomlSource {
     /// File path or `<built-in …>`.
     pub name: String,
-    /// The text.
-    pub text: String,
+    /// Shared by the clones (a scenario keeps its source for its hash).
+    content: Arc<Content>,
+}
+
+#[derive(Debug)]
+struct Content {
+    /// The text, encoded from `value` when first read if the source was made from one.
+    text: OnceLock<String>,
+    /// The parsed form of a generated source (a sweep's run), whose text is only needed for
+    /// an error's line or the scenario's hash, which most runs never ask for.
+    value: Option<toml::Value>,
 }
 
 impl TomlSource {
     /// A source from text.
     pub fn new(name: impl Into<String>, text: impl Into<String>) -> Self {
+        Self::of(name, OnceLock::from(text.into()), None)
+    }
+
+    /// A source whose text is `table` encoded as TOML, when first read.
+    pub fn encoded(name: impl Into<String>, table: toml::Table) -> Self {
+        Self::of(name, OnceLock::new(), Some(toml::Value::Table(table)))
+    }
+
+    fn of(name: impl Into<String>, text: OnceLock<String>, value: Option<toml::Value>) -> Self {
         Self {
             name: name.into(),
-            text: text.into(),
+            content: Arc::new(Content { text, value }),
         }
+    }
+
+    /// The text.
+    pub fn text(&self) -> &str {
+        let c = &*self.content;
+        c.text.get_or_init(|| {
+            // A table encodes whatever it holds (every TOML value has a form, non-finite
+            // floats and empty keys included); only a serializer's non-table root can fail.
+            c.value.as_ref().map_or_else(String::new, |v| {
+                toml::to_string(v).expect("a TOML table always encodes")
+            })
+        })
     }
 
     /// Read a file: missing, unreadable, too large or non-UTF-8 files are errors naming it.
@@ -89,11 +122,12 @@ impl TomlSource {
             message: format!("not valid UTF-8 (byte {})", e.utf8_error().valid_up_to()),
             quoted: None,
         })?;
-        Ok(Self { name, text })
+        Ok(Self::new(name, text))
     }
 
     fn line_col(&self, offset: usize) -> (usize, usize) {
-        let before = &self.text[..offset.min(self.text.len())];
+        let text = self.text();
+        let before = &text[..offset.min(text.len())];
         let line = before.matches('\n').count() + 1;
         let col = before
             .rfind('\n')
@@ -105,7 +139,7 @@ impl TomlSource {
     /// Line and column of a dotted key path (`timing.h`, `controller.schedule.2.t`), if the
     /// key is written in the file.
     pub fn locate(&self, key: &str) -> Option<(usize, usize)> {
-        let doc: toml_edit::Document<String> = self.text.parse().ok()?;
+        let doc: toml_edit::Document<String> = self.text().parse().ok()?;
         let mut node = Node::Item(doc.as_item());
         let mut span = None;
         for part in key.split('.') {
@@ -119,7 +153,7 @@ impl TomlSource {
     /// The keys written in the table (or inline table) at the dotted path `table`, in file
     /// order; empty when there is no such table.
     pub fn keys_of(&self, table: &str) -> Vec<String> {
-        let Ok(doc) = self.text.parse::<toml_edit::Document<String>>() else {
+        let Ok(doc) = self.text().parse::<toml_edit::Document<String>>() else {
             return Vec::new();
         };
         let mut node = Node::Item(doc.as_item());
@@ -263,10 +297,17 @@ impl<'a> Node<'a> {
 
 /// Deserialize `src` into `T`; schema errors carry the parser's line, column and message.
 pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
+    // A generated source is read from its value, which is what its text parses to: the text
+    // is only encoded (and parsed) to report an error with its line.
+    if let Some(value) = &src.content.value
+        && let Ok(t) = T::deserialize(borrowed::Borrowed(value))
+    {
+        return Ok(t);
+    }
     // Text handed over directly (the Python package, a sweep's generated scenarios, the
     // fuzzer) gets the same limit as a file: the TOML parser holds about 50 bytes per input
     // byte, so a 500 MB text would need 25 GB before any schema check could refuse it.
-    if src.text.len() as u64 > MAX_INPUT_BYTES {
+    if src.text().len() as u64 > MAX_INPUT_BYTES {
         return Err(Error::Parse {
             location: Location {
                 file: src.name.clone(),
@@ -274,25 +315,25 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             },
             message: format!(
                 "text is {} bytes; input files are limited to {MAX_INPUT_BYTES} bytes",
-                src.text.len()
+                src.text().len()
             ),
             quoted: None,
         });
     }
-    toml::from_str(&src.text).map_err(|e| {
+    toml::from_str(src.text()).map_err(|e| {
         let span = e.span();
         let line_col = span.as_ref().map(|s| src.line_col(s.start));
         // A file that is not TOML at all (a binary, /proc/self/environ, a credentials file)
         // may be anything: say so, and quote none of it.
-        let quoted = span.clone().and_then(|s| src.text.get(s)).map(token);
+        let quoted = span.clone().and_then(|s| src.text().get(s)).map(token);
         let token = || quoted.clone().filter(|t| !t.is_empty());
-        let (message, quoted) = if !looks_like_text(&src.text) {
+        let (message, quoted) = if !looks_like_text(src.text()) {
             (
                 "is not a TOML file (it holds control characters); its content is not quoted"
                     .into(),
                 None,
             )
-        } else if toml::from_str::<toml::Table>(&src.text).is_err() {
+        } else if toml::from_str::<toml::Table>(src.text()).is_err() {
             let m = format!(
                 "is not valid TOML ({})",
                 e.message().trim().replace('\n', "; ")
@@ -300,7 +341,7 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             // The token only where the lines before it are TOML (a duplicate key, say): a
             // file that is not TOML from its first line on may be anything.
             let start = span.map_or(0, |s| s.start);
-            if toml_before(&src.text, start) {
+            if toml_before(src.text(), start) {
                 (m, token())
             } else {
                 (format!("{m}; its content is not quoted"), None)
@@ -318,16 +359,6 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             quoted,
         }
     })
-}
-
-/// What [`parse_toml`] reads from `src`, deserialized from `value`, the parsed form of
-/// `src.text` (a sweep's run, whose values were set in the parsed base): the text is parsed
-/// only when `value` does not fit, so that the error is the text's, with its line.
-pub fn parse_toml_value<T: DeserializeOwned>(src: &TomlSource, value: toml::Value) -> Result<T> {
-    match value.try_into() {
-        Ok(t) if src.text.len() as u64 <= MAX_INPUT_BYTES => Ok(t),
-        _ => parse_toml(src),
-    }
 }
 
 /// Whether `text` holds only characters a TOML file may: none of the ASCII control

@@ -48,7 +48,7 @@ fn text_over_the_input_limit_is_refused_before_parsing() {
     assert!(
         e.contains("huge.toml")
             && e.contains("limited to")
-            && e.contains(&src.text.len().to_string()),
+            && e.contains(&src.text().len().to_string()),
         "{}",
         short(&e)
     );
@@ -56,7 +56,7 @@ fn text_over_the_input_limit_is_refused_before_parsing() {
     assert!(
         info.bytes_max < 1 << 20,
         "refusing a {} byte text allocated up to {} bytes",
-        src.text.len(),
+        src.text().len(),
         info.bytes_max
     );
     // The limit is the same as for files: just under it, the text is parsed (and fails on

@@ -67,19 +67,22 @@ fn a_scenario_from_its_texts_runs_the_same() {
 }
 
 /// A sweep's run is set in the base's parsed value and read from it, not from its text
-/// (`parse_toml_value`): both must give the same file, every committed scenario included.
+/// (`TomlSource::encoded`): both must give the same file and text, every committed scenario
+/// included.
 #[test]
 fn every_scenario_reads_the_same_from_its_value_as_from_its_text() {
     use auvdive_sim::scenario::file::ScenarioFile;
-    use auvdive_sim::toml_input::{parse_toml, parse_toml_value};
+    use auvdive_sim::toml_input::parse_toml;
     for path in scenario_files() {
         let s = Scenario::load(&path).unwrap();
-        let value = toml::Value::try_from(&s.file).unwrap();
-        let src = TomlSource::new("s", toml::to_string(&value).unwrap());
-        let from_text: ScenarioFile = parse_toml(&src).unwrap();
-        let from_value: ScenarioFile = parse_toml_value(&src, value).unwrap();
+        let value = toml::Table::try_from(&s.file).unwrap();
+        let text = TomlSource::new("s", toml::to_string(&value).unwrap());
+        let encoded = TomlSource::encoded("s", value);
+        let from_text: ScenarioFile = parse_toml(&text).unwrap();
+        let from_value: ScenarioFile = parse_toml(&encoded).unwrap();
         assert_eq!(from_value, from_text, "{}", path.display());
         assert_eq!(from_value, s.file, "{}", path.display());
+        assert_eq!(encoded.text(), text.text(), "{}", path.display());
     }
 }
 
@@ -87,14 +90,15 @@ fn every_scenario_reads_the_same_from_its_value_as_from_its_text() {
 #[test]
 fn a_value_that_does_not_fit_gives_the_texts_error() {
     use auvdive_sim::scenario::file::ScenarioFile;
-    use auvdive_sim::toml_input::{parse_toml, parse_toml_value};
+    use auvdive_sim::toml_input::parse_toml;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/faults/fin-stuck.toml");
     let s = Scenario::load(&path).unwrap();
-    let mut value = toml::Value::try_from(&s.file).unwrap();
+    let mut value = toml::Table::try_from(&s.file).unwrap();
     value["timing"]["t_final"] = toml::Value::String("long".into());
-    let src = TomlSource::new("s", toml::to_string(&value).unwrap());
-    let from_value = parse_toml_value::<ScenarioFile>(&src, value).unwrap_err();
-    let from_text = parse_toml::<ScenarioFile>(&src).unwrap_err();
+    let text = TomlSource::new("s", toml::to_string(&value).unwrap());
+    let encoded = TomlSource::encoded("s", value);
+    let from_value = parse_toml::<ScenarioFile>(&encoded).unwrap_err();
+    let from_text = parse_toml::<ScenarioFile>(&text).unwrap_err();
     assert_eq!(from_value.to_string(), from_text.to_string());
-    assert!(from_value.to_string().contains("s:"), "{from_value}");
+    assert!(from_value.to_string().starts_with("s:"), "{from_value}");
 }

@@ -113,8 +113,9 @@ pub struct Scenario {
     pub file: ScenarioFile,
     /// Where it came from.
     pub source: String,
-    /// The scenario text as read (what [`Self::hash`] covers with the vehicle text).
-    source_text: String,
+    /// The scenario text as read (what [`Self::hash`] covers with the vehicle text); a
+    /// sweep's run encodes it only if asked.
+    source_text: TomlSource,
     /// SHA-256 of the scenario text and the vehicle text (hex), computed when first asked for
     /// (a sweep builds thousands of scenarios and needs none of their hashes).
     hash: std::sync::OnceLock<String>,
@@ -156,7 +157,7 @@ impl Scenario {
     /// `scenario_hash`.
     pub fn hash(&self) -> &str {
         self.hash
-            .get_or_init(|| source_hash(&self.source_text, &self.vehicle_text))
+            .get_or_init(|| source_hash(self.source_text.text(), &self.vehicle_text))
     }
 
     /// Keep `hash` as this scenario's hash: a scenario rebuilt from its texts (a pickle, an
@@ -267,7 +268,7 @@ impl Scenario {
             fallbacks: file.fallbacks,
             file,
             source: src.name.clone(),
-            source_text: src.text.clone(),
+            source_text: src.clone(),
             hash: std::sync::OnceLock::new(),
             vehicle,
             vehicle_text,

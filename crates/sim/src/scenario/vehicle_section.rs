@@ -78,7 +78,7 @@ pub(super) fn vehicle(
         set.rudder.limit = f64::INFINITY;
     }
     vehicle.model.set_actuators(set);
-    Ok((vehicle, vsrc.text))
+    Ok((vehicle, vsrc.text().to_owned()))
 }
 
 /// The vehicle text a `[vehicle]` section names: `given` (a sweep's perturbed copy), a

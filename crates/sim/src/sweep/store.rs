@@ -149,7 +149,7 @@ fn set_key(doc: &mut toml_edit::DocumentMut, table: Option<&str>, key: &str, v: 
 pub fn stored_inputs(plan: &Plan) -> Result<Vec<(&'static str, String)>> {
     let edit = |src: &crate::toml_input::TomlSource, table: Option<&str>, key: &str, v: &str| {
         let mut doc: toml_edit::DocumentMut = src
-            .text
+            .text()
             .parse()
             .map_err(|e: toml_edit::TomlError| bad(Path::new(&src.name), &e.to_string()))?;
         set_key(&mut doc, table, key, v);
@@ -161,7 +161,7 @@ pub fn stored_inputs(plan: &Plan) -> Result<Vec<(&'static str, String)>> {
             BASE_FILE,
             edit(&plan.base_src, Some("vehicle"), "file", VEHICLE_FILE)?,
         ),
-        (VEHICLE_FILE, plan.vehicle_src.text.clone()),
+        (VEHICLE_FILE, plan.vehicle_src.text().to_owned()),
     ])
 }
 

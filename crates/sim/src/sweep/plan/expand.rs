@@ -8,7 +8,7 @@ use crate::output::fmt_f64;
 use crate::scenario::Scenario;
 use crate::scenario::file::ScenarioFile;
 use crate::sweep::distribution::Distribution;
-use crate::toml_input::{TomlSource, parse_toml_value};
+use crate::toml_input::{TomlSource, parse_toml};
 use std::path::Path;
 
 /// A TOML scalar as a runs.csv cell. A string that a spreadsheet would run as a formula
@@ -140,27 +140,24 @@ impl Plan {
                 message: m,
             })?;
         }
-        let encode = |v: &toml::Value, what: &str| {
-            toml::to_string(v).map_err(|e| Error::Invalid {
-                location: self.sweep_src.location(""),
-                key: what.into(),
-                value: label.into(),
-                message: format!("cannot be encoded: {e}"),
-            })
-        };
         let vehicle_varied = self.vary_vehicle(&mut scen, veh.is_some())?;
-        let vsrc = match veh {
-            Some(v) => Some(TomlSource::new(
-                format!("<vehicle of sweep {} {label}>", self.name),
-                encode(&v, "vehicle_file")?,
-            )),
-            None => None,
+        // A run is read from the values set here; its text is encoded only if an error or the
+        // hash asks for it.
+        let table = |v: toml::Value| match v {
+            toml::Value::Table(t) => t,
+            _ => unreachable!("a scenario or vehicle file serializes to a table"),
         };
-        let src = TomlSource::new(
+        let vsrc = veh.map(|v| {
+            TomlSource::encoded(
+                format!("<vehicle of sweep {} {label}>", self.name),
+                table(v),
+            )
+        });
+        let src = TomlSource::encoded(
             format!("<scenario of sweep {} {label}>", self.name),
-            encode(&scen, "scenario")?,
+            table(scen),
         );
-        let file: ScenarioFile = parse_toml_value(&src, scen)?;
+        let file: ScenarioFile = parse_toml(&src)?;
         let dir = &self.base_dir;
         match vsrc {
             Some(v) => Scenario::from_file_with_vehicle(&src, dir, file, Some(&v)),

@@ -271,7 +271,7 @@ fn runs_over_the_base_vehicle_build_what_its_text_builds() {
     );
     for i in 0..4 {
         let s = p.scenario(i).unwrap();
-        assert_eq!(s.vehicle_text, p.vehicle_src.text);
+        assert_eq!(s.vehicle_text, p.vehicle_src.text());
         let (text, vehicle) = s.to_texts().unwrap();
         let back = Scenario::from_texts(
             &TomlSource::new("back.toml", text.as_str()),
