@@ -128,7 +128,7 @@ pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdi
             width: 1100,
             height: 550,
         };
-        crate::sweep::save(dir, "sensitivity", bars.render_png(), bars.render_svg())?;
+        crate::sweep::plots::save(dir, "sensitivity", bars.render_png(), bars.render_svg())?;
     }
     let Some(p) = s.sobol_indices.as_ref().and_then(|x| x.points.first()) else {
         return Ok(());
@@ -164,5 +164,5 @@ pub fn write_figures(dir: &std::path::Path, s: &Sensitivity) -> Result<(), auvdi
         width: 1100,
         height: 550,
     };
-    crate::sweep::save(dir, "sobol_indices", bars.render_png(), bars.render_svg())
+    crate::sweep::plots::save(dir, "sobol_indices", bars.render_png(), bars.render_svg())
 }
