@@ -4,9 +4,15 @@ use nalgebra::{Vector3, Vector6};
 
 /// The additive pitch-acceleration disturbance Δq of the reduced diving model (eq. 2/40).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)
+)]
 pub enum PitchDisturbance {
-    /// No Δq.
+    /// No Δq (a scenario file says so by leaving the table out).
     #[default]
+    #[cfg_attr(feature = "serde", serde(skip))]
     None,
     /// Δq = gain·q·cos(ω·t) [rad/s²]; the paper's simulation (sec. 4.2) uses gain = 1, ω = 10.
     QCos {

@@ -172,19 +172,6 @@ pub struct ReferenceSection {
     pub rpm: f64,
 }
 
-/// Additive pitch-acceleration disturbance.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum PitchDisturbanceFile {
-    /// Δq = gain·q·cos(ω t) [rad/s²] (the paper: gain 1, ω 10 rad/s).
-    QCos {
-        /// Gain [1/s].
-        gain: f64,
-        /// ω [rad/s].
-        omega: f64,
-    },
-}
-
 /// Current and disturbances.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -199,7 +186,7 @@ pub struct EnvironmentSection {
     #[serde(deserialize_with = "crate::exact::array")]
     pub moment_body: [f64; 3],
     /// Additive Δq.
-    pub pitch_disturbance: Option<PitchDisturbanceFile>,
+    pub pitch_disturbance: Option<auvdive_core::environment::PitchDisturbance>,
 }
 
 /// The integration method.

@@ -39,9 +39,7 @@ use auvdive_core::math::deg2rad;
 use auvdive_core::nalgebra::{Vector3, Vector6};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::{DivingModel, SixDof};
-use file::{
-    ControllerSection, FinOverride, IntegratorKind, PitchDisturbanceFile, PlantKind, ScenarioFile,
-};
+use file::{ControllerSection, FinOverride, IntegratorKind, PlantKind, ScenarioFile};
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
 

@@ -75,9 +75,9 @@ pub(super) fn environment(src: &TomlSource, f: &ScenarioFile) -> Result<Environm
     }
     let force = vec3("force_body", e.force_body)?;
     let moment = vec3("moment_body", e.moment_body)?;
-    let pitch_disturbance = match e.pitch_disturbance {
-        None => PitchDisturbance::None,
-        Some(PitchDisturbanceFile::QCos { gain, omega }) => PitchDisturbance::QCos {
+    let pitch_disturbance = match e.pitch_disturbance.unwrap_or_default() {
+        PitchDisturbance::None => PitchDisturbance::None,
+        PitchDisturbance::QCos { gain, omega } => PitchDisturbance::QCos {
             gain: src.finite("environment.pitch_disturbance.gain", gain)?,
             omega: src.non_negative("environment.pitch_disturbance.omega", omega)?,
         },
