@@ -7,7 +7,7 @@ use serde::de::DeserializeOwned;
 use std::path::Path;
 use std::sync::{Arc, OnceLock};
 
-mod borrowed;
+pub mod borrowed;
 
 /// Largest input file accepted \[bytes\]; scenario and vehicle files are a few kB.
 pub const MAX_INPUT_BYTES: u64 = 4 * 1024 * 1024;
@@ -298,8 +298,10 @@ impl<'a> Node<'a> {
 /// Deserialize `src` into `T`; schema errors carry the parser's line, column and message.
 pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
     // A generated source is read from its value, which is what its text parses to: the text
-    // is only encoded (and parsed) to report an error with its line.
+    // is only written (and parsed) when the value is refused, or its text could exceed the
+    // limit below, so that the error is the text's, with its line.
     if let Some(value) = &src.content.value
+        && borrowed::text_bound(value) as u64 <= MAX_INPUT_BYTES
         && let Ok(t) = T::deserialize(borrowed::Borrowed(value))
     {
         return Ok(t);

@@ -102,3 +102,80 @@ fn a_value_that_does_not_fit_gives_the_texts_error() {
     assert_eq!(from_value.to_string(), from_text.to_string());
     assert!(from_value.to_string().starts_with("s:"), "{from_value}");
 }
+
+/// A run whose text would exceed the input limit is refused as that text is, even though it
+/// is read from its value.
+#[test]
+fn a_value_whose_text_is_over_the_limit_is_refused_as_its_text() {
+    use auvdive_sim::scenario::file::ScenarioFile;
+    use auvdive_sim::toml_input::{MAX_INPUT_BYTES, parse_toml};
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/faults/fin-stuck.toml");
+    let s = Scenario::load(&path).unwrap();
+    let mut value = toml::Table::try_from(&s.file).unwrap();
+    value.insert(
+        "description".into(),
+        toml::Value::String("x".repeat(MAX_INPUT_BYTES as usize - 200)),
+    );
+    let text = TomlSource::new("s", toml::to_string(&value).unwrap());
+    assert!(text.text().len() as u64 > MAX_INPUT_BYTES);
+    let encoded = TomlSource::encoded("s", value);
+    let from_value = parse_toml::<ScenarioFile>(&encoded).unwrap_err();
+    let from_text = parse_toml::<ScenarioFile>(&text).unwrap_err();
+    assert_eq!(from_value.to_string(), from_text.to_string());
+    assert!(
+        from_value.to_string().contains("input files are limited"),
+        "{from_value}"
+    );
+}
+
+/// The borrowed reader on its own (`parse_toml` would hide a refusal by reading the text).
+#[test]
+fn every_builtin_scenario_reads_from_its_borrowed_value_as_from_its_text() {
+    use auvdive_sim::scenario::BUILTIN_SCENARIOS;
+    use auvdive_sim::scenario::file::ScenarioFile;
+    use auvdive_sim::toml_input::borrowed::Borrowed;
+    use serde::Deserialize;
+    for (name, text) in BUILTIN_SCENARIOS {
+        let value: toml::Value = toml::from_str(text).unwrap();
+        let from_value = ScenarioFile::deserialize(Borrowed(&value)).unwrap();
+        let from_text: ScenarioFile = toml::from_str(text).unwrap();
+        assert_eq!(from_value, from_text, "{name}");
+    }
+}
+
+/// The bound on a value's text holds it, and stays near it (so no ordinary run is read from
+/// its text only because the bound is loose).
+#[test]
+fn the_text_bound_holds_the_text() {
+    use auvdive_sim::scenario::BUILTIN_SCENARIOS;
+    use auvdive_sim::toml_input::borrowed::text_bound;
+    for (name, text) in BUILTIN_SCENARIOS {
+        let value: toml::Value = toml::from_str(text).unwrap();
+        let written = toml::to_string(&value).unwrap();
+        let b = text_bound(&value);
+        assert!(b >= written.len(), "{name}: bound {b} < {}", written.len());
+        assert!(
+            b < 64 * written.len(),
+            "{name}: bound {b} for {}",
+            written.len()
+        );
+    }
+    let mut v: toml::Value = toml::from_str(BUILTIN_SCENARIOS[0].1).unwrap();
+    let t = v.as_table_mut().unwrap();
+    t.insert(
+        "description".into(),
+        toml::Value::String("\u{1}\"\\é".repeat(50)),
+    );
+    t.insert(
+        "extra".into(),
+        toml::Value::Array(vec![
+            toml::Value::Table(toml::Table::from_iter([(
+                "a b".to_owned(),
+                toml::Value::Float(-1.797_693_134_862_315_7e308),
+            )])),
+            toml::Value::Table(toml::Table::new()),
+        ]),
+    );
+    let written = toml::to_string(&v).unwrap();
+    assert!(text_bound(&v) >= written.len());
+}
