@@ -7,6 +7,8 @@ use auvdive_core::vehicles::Plant;
 use auvdive_sim::executor::{self, Observer, Row};
 use auvdive_sim::scenario::{Scenario, Stepping};
 use std::hint::black_box;
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::Instant;
 
 struct Discard;
@@ -43,6 +45,60 @@ fn scenario_rate(s: &Scenario, repeat: u32) -> (f64, f64, f64) {
     (rates[0], rates[rates.len() / 2], rates[rates.len() - 1])
 }
 
+/// One run of `s`, nothing observed: what the instruction count covers (not inlined, so
+/// callgrind can switch its count on and off at this function).
+#[inline(never)]
+fn whole_once(s: &Scenario) -> u64 {
+    executor::run(s, &mut Discard, &mut |_| {}).steps
+}
+
+/// Instructions per plant step of one run of `arg` (`None`: the default scenario), counted
+/// by callgrind in a child `bench --count-one-run`; or why there is no figure.
+fn instructions_per_step(arg: Option<&str>, steps: u64) -> Result<f64, String> {
+    let exe = std::env::current_exe().map_err(|e| format!("cannot find this binary: {e}"))?;
+    let out = std::env::temp_dir().join(format!("auvdive-bench-{}.callgrind", std::process::id()));
+    let mut cmd = Command::new("valgrind");
+    cmd.args([
+        "--tool=callgrind",
+        "--collect-atstart=no",
+        "--toggle-collect=*bench::whole_once*",
+    ])
+    .arg(format!("--callgrind-out-file={}", out.display()))
+    .arg(exe)
+    .arg("bench");
+    cmd.args(arg).arg("--count-one-run");
+    let status = cmd.stdout(Stdio::null()).stderr(Stdio::null()).status();
+    let total = match status {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err("valgrind is not installed".into());
+        }
+        Err(e) => return Err(format!("cannot start valgrind: {e}")),
+        Ok(s) if !s.success() => Err(format!("valgrind exited with {s}")),
+        Ok(_) => callgrind_total(&out),
+    };
+    let _ = std::fs::remove_file(&out);
+    Ok(total? as f64 / steps.max(1) as f64)
+}
+
+/// The instruction total of a callgrind output file.
+fn callgrind_total(path: &Path) -> Result<u64, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    text.lines()
+        .find_map(|l| {
+            l.strip_prefix("summary:")
+                .or_else(|| l.strip_prefix("totals:"))
+        })
+        .and_then(|v| v.trim().parse().ok())
+        .ok_or_else(|| format!("{}: no instruction total", path.display()))
+}
+
+fn print_instructions(label: &str, arg: Option<&str>, steps: u64) {
+    match instructions_per_step(arg, steps) {
+        Ok(n) => println!("  {label:<44} {n:>12.0} instructions per step (callgrind)"),
+        Err(why) => println!("  {label:<44} instructions per step: no figure ({why})"),
+    }
+}
+
 fn print_rate(label: &str, s: &Scenario, repeat: u32) {
     let (min, median, max) = scenario_rate(s, repeat);
     println!(
@@ -51,9 +107,18 @@ fn print_rate(label: &str, s: &Scenario, repeat: u32) {
     );
 }
 
-/// Run the benchmark; returns the exit code.
-pub fn bench(arg: Option<&str>, repeat: u32) -> Result<i32, auvdive_sim::Error> {
+/// Run the benchmark; returns the exit code. `count_one_run`: only run the scenario once,
+/// for [`instructions_per_step`]'s child under callgrind.
+pub fn bench(
+    arg: Option<&str>,
+    repeat: u32,
+    count_one_run: bool,
+) -> Result<i32, auvdive_sim::Error> {
     let scenario = crate::load_scenario(arg, &[])?;
+    if count_one_run {
+        black_box(whole_once(&scenario));
+        return Ok(0);
+    }
     let plant = &scenario.plant;
     let env = &scenario.environment;
     let mut x = scenario.initial;
@@ -90,6 +155,7 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> Result<i32, auvdive_sim::Error> 
         format!("controller step ({})", scenario.controller.kind())
     );
     print_rate("whole scenario", &scenario, repeat);
+    print_instructions("whole scenario", arg, scenario.settings.steps);
     if arg.is_none() {
         // The peer-equivalent work of issue #3: PVS REMUS 100 with its depth and heading
         // autopilots, forward Euler at 0.02 s in the peer's order, 10,000 steps; and RK4.
@@ -98,6 +164,11 @@ pub fn bench(arg: Option<&str>, repeat: u32) -> Result<i32, auvdive_sim::Error> 
                 "peer-equivalent work (PythonVehicleSimulator's bare loop: ~11,000 steps/s on these machines):"
             );
             print_rate("pvs-remus100-depth, peer Euler h = 0.02 s", &pvs, repeat);
+            print_instructions(
+                "pvs-remus100-depth, peer Euler h = 0.02 s",
+                Some("pvs-remus100-depth"),
+                pvs.settings.steps,
+            );
             let mut rk = pvs.clone();
             rk.settings.stepping = Stepping::Integrate(Integrator::Rk4);
             rk.settings.h = 0.01;

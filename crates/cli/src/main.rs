@@ -186,6 +186,9 @@ enum Command {
         /// Repetitions of the whole-scenario timing (at least 1: a median of none is no figure).
         #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
         repeat: u32,
+        /// Run the scenario once and print nothing: what `bench` counts under callgrind.
+        #[arg(long, hide = true)]
+        count_one_run: bool,
     },
 }
 
@@ -281,7 +284,11 @@ fn main() -> ExitCode {
             out,
             force,
         } => trim::linearize(&scenario, trim.request(), out, force),
-        Command::Bench { scenario, repeat } => bench::bench(scenario.as_deref(), repeat),
+        Command::Bench {
+            scenario,
+            repeat,
+            count_one_run,
+        } => bench::bench(scenario.as_deref(), repeat, count_one_run),
         Command::Fmu {
             scenario,
             what,

@@ -3,7 +3,7 @@
 //! output directory untouched).
 
 use std::path::PathBuf;
-use std::process::Output;
+use std::process::{Command, Output};
 
 mod common;
 use common::{BASE, auvdive, stderr};
@@ -490,4 +490,28 @@ fn the_paper_run_page_is_at_most_3_mb() {
         .filter(|c| c.trim_start_matches('-').replace('.', "").len() > 10)
         .count();
     assert!(long > 1000, "{long} long values in the CSV");
+}
+
+/// `bench` counts instructions per step with valgrind when there is one, and says why there
+/// is no figure when there is not (here: a PATH without it).
+#[test]
+fn bench_says_why_it_has_no_instruction_count() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_auvdive"))
+        .args(["bench", "--repeat", "1"])
+        .current_dir(dir.path())
+        .env("PATH", dir.path())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        out.contains("whole scenario")
+            && out.contains("instructions per step: no figure (valgrind is not installed)"),
+        "{out}"
+    );
+    // What the count runs under callgrind: the scenario once, nothing printed.
+    let once = auvdive(&["bench", "paper", "--count-one-run"], dir.path());
+    assert!(once.status.success(), "{}", stderr(&once));
+    assert!(once.stdout.is_empty());
 }
