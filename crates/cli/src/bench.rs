@@ -32,17 +32,25 @@ fn ns_per_call(n: u64, mut f: impl FnMut(u64)) -> f64 {
     best
 }
 
-/// Whole-scenario speed over `repeat` runs: (min, median, max) plant steps per second.
-fn scenario_rate(s: &Scenario, repeat: u32) -> (f64, f64, f64) {
+/// Whole-scenario speed over `repeat` runs: (min, median, max) plant steps per second, and
+/// the steps a run made (fewer than the scenario's when it stops early).
+fn scenario_rate(s: &Scenario, repeat: u32) -> (f64, f64, f64, u64) {
+    let mut steps = 0;
     let mut rates: Vec<f64> = (0..repeat.max(1))
         .map(|_| {
             let start = Instant::now();
             let report = executor::run(s, &mut Discard, &mut |_| {});
+            steps = report.steps;
             report.steps as f64 / start.elapsed().as_secs_f64()
         })
         .collect();
     rates.sort_by(f64::total_cmp);
-    (rates[0], rates[rates.len() / 2], rates[rates.len() - 1])
+    (
+        rates[0],
+        rates[rates.len() / 2],
+        rates[rates.len() - 1],
+        steps,
+    )
 }
 
 /// One run of `s`, nothing observed: what the instruction count covers (not inlined, so
@@ -53,10 +61,18 @@ fn whole_once(s: &Scenario) -> u64 {
 }
 
 /// Instructions per plant step of one run of `arg` (`None`: the default scenario), counted
-/// by callgrind in a child `bench --count-one-run`; or why there is no figure.
-fn instructions_per_step(arg: Option<&str>, steps: u64) -> Result<f64, String> {
+/// by callgrind in a child `bench --count-one-run` (which prints the steps it ran); or why
+/// there is no figure.
+fn instructions_per_step(arg: Option<&str>) -> Result<f64, String> {
     let exe = std::env::current_exe().map_err(|e| format!("cannot find this binary: {e}"))?;
-    let out = std::env::temp_dir().join(format!("auvdive-bench-{}.callgrind", std::process::id()));
+    // A directory of our own (creating it fails if the name is taken), so nobody else's file
+    // or link is written through.
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.subsec_nanos());
+    let dir = std::env::temp_dir().join(format!("auvdive-bench-{}-{nanos}", std::process::id()));
+    std::fs::create_dir(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let out = dir.join("callgrind.out");
     let mut cmd = Command::new("valgrind");
     cmd.args([
         "--tool=callgrind",
@@ -67,17 +83,36 @@ fn instructions_per_step(arg: Option<&str>, steps: u64) -> Result<f64, String> {
     .arg(exe)
     .arg("bench");
     cmd.args(arg).arg("--count-one-run");
-    let status = cmd.stdout(Stdio::null()).stderr(Stdio::null()).status();
-    let total = match status {
+    let result = match cmd.stdin(Stdio::null()).output() {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            return Err("valgrind is not installed".into());
+            Err("valgrind is not installed".to_owned())
         }
-        Err(e) => return Err(format!("cannot start valgrind: {e}")),
-        Ok(s) if !s.success() => Err(format!("valgrind exited with {s}")),
-        Ok(_) => callgrind_total(&out),
+        Err(e) => Err(format!("cannot start valgrind: {e}")),
+        Ok(o) if !o.status.success() => Err(format!(
+            "valgrind exited with {}: {}",
+            o.status,
+            String::from_utf8_lossy(&o.stderr)
+                .lines()
+                .last()
+                .unwrap_or("")
+        )),
+        Ok(o) => {
+            let steps: Result<u64, String> = String::from_utf8_lossy(&o.stdout)
+                .trim()
+                .parse()
+                .map_err(|_| "the counted run printed no step count".to_owned());
+            match (callgrind_total(&out), steps) {
+                (Ok(0), _) => Err("callgrind counted nothing (no symbol bench::whole_once: \
+                                   a stripped binary?)"
+                    .to_owned()),
+                (Ok(_), Ok(0)) => Err("the counted run made no step".to_owned()),
+                (Ok(total), Ok(steps)) => Ok(total as f64 / steps as f64),
+                (Err(e), _) | (_, Err(e)) => Err(e),
+            }
+        }
     };
-    let _ = std::fs::remove_file(&out);
-    Ok(total? as f64 / steps.max(1) as f64)
+    let _ = std::fs::remove_dir_all(&dir);
+    result
 }
 
 /// The instruction total of a callgrind output file.
@@ -92,31 +127,31 @@ fn callgrind_total(path: &Path) -> Result<u64, String> {
         .ok_or_else(|| format!("{}: no instruction total", path.display()))
 }
 
-fn print_instructions(label: &str, arg: Option<&str>, steps: u64) {
-    match instructions_per_step(arg, steps) {
+fn print_instructions(label: &str, arg: Option<&str>) {
+    match instructions_per_step(arg) {
         Ok(n) => println!("  {label:<44} {n:>12.0} instructions per step (callgrind)"),
         Err(why) => println!("  {label:<44} instructions per step: no figure ({why})"),
     }
 }
 
 fn print_rate(label: &str, s: &Scenario, repeat: u32) {
-    let (min, median, max) = scenario_rate(s, repeat);
+    let (min, median, max, steps) = scenario_rate(s, repeat);
     println!(
-        "  {label:<44} {median:>12.0} steps/s median ({min:.0} min, {max:.0} max, {repeat} runs of {} steps)",
-        s.settings.steps
+        "  {label:<44} {median:>12.0} steps/s median ({min:.0} min, {max:.0} max, {repeat} runs of {steps} steps)"
     );
 }
 
 /// Run the benchmark; returns the exit code. `count_one_run`: only run the scenario once,
-/// for [`instructions_per_step`]'s child under callgrind.
+/// for [`instructions_per_step`]'s child under callgrind; `instructions`: count them.
 pub fn bench(
     arg: Option<&str>,
     repeat: u32,
     count_one_run: bool,
+    instructions: bool,
 ) -> Result<i32, auvdive_sim::Error> {
     let scenario = crate::load_scenario(arg, &[])?;
     if count_one_run {
-        black_box(whole_once(&scenario));
+        println!("{}", whole_once(&scenario));
         return Ok(0);
     }
     let plant = &scenario.plant;
@@ -155,7 +190,9 @@ pub fn bench(
         format!("controller step ({})", scenario.controller.kind())
     );
     print_rate("whole scenario", &scenario, repeat);
-    print_instructions("whole scenario", arg, scenario.settings.steps);
+    if instructions {
+        print_instructions("whole scenario", arg);
+    }
     if arg.is_none() {
         // The peer-equivalent work of issue #3: PVS REMUS 100 with its depth and heading
         // autopilots, forward Euler at 0.02 s in the peer's order, 10,000 steps; and RK4.
@@ -164,11 +201,12 @@ pub fn bench(
                 "peer-equivalent work (PythonVehicleSimulator's bare loop: ~11,000 steps/s on these machines):"
             );
             print_rate("pvs-remus100-depth, peer Euler h = 0.02 s", &pvs, repeat);
-            print_instructions(
-                "pvs-remus100-depth, peer Euler h = 0.02 s",
-                Some("pvs-remus100-depth"),
-                pvs.settings.steps,
-            );
+            if instructions {
+                print_instructions(
+                    "pvs-remus100-depth, peer Euler h = 0.02 s",
+                    Some("pvs-remus100-depth"),
+                );
+            }
             let mut rk = pvs.clone();
             rk.settings.stepping = Stepping::Integrate(Integrator::Rk4);
             rk.settings.h = 0.01;

@@ -186,7 +186,10 @@ enum Command {
         /// Repetitions of the whole-scenario timing (at least 1: a median of none is no figure).
         #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
         repeat: u32,
-        /// Run the scenario once and print nothing: what `bench` counts under callgrind.
+        /// Skip the instruction count (one run under valgrind, about 50× slower than the run).
+        #[arg(long)]
+        no_instructions: bool,
+        /// Run the scenario once and print its steps: what `bench` counts under callgrind.
         #[arg(long, hide = true)]
         count_one_run: bool,
     },
@@ -287,8 +290,9 @@ fn main() -> ExitCode {
         Command::Bench {
             scenario,
             repeat,
+            no_instructions,
             count_one_run,
-        } => bench::bench(scenario.as_deref(), repeat, count_one_run),
+        } => bench::bench(scenario.as_deref(), repeat, count_one_run, !no_instructions),
         Command::Fmu {
             scenario,
             what,

@@ -510,8 +510,12 @@ fn bench_says_why_it_has_no_instruction_count() {
             && out.contains("instructions per step: no figure (valgrind is not installed)"),
         "{out}"
     );
-    // What the count runs under callgrind: the scenario once, nothing printed.
+    // What the count runs under callgrind: the scenario once, printing the steps it made
+    // (the paper's 200 s at h = 0.01 s).
     let once = auvdive(&["bench", "paper", "--count-one-run"], dir.path());
     assert!(once.status.success(), "{}", stderr(&once));
-    assert!(once.stdout.is_empty());
+    assert_eq!(String::from_utf8_lossy(&once.stdout).trim(), "20000");
+    let skipped = auvdive(&["bench", "--repeat", "1", "--no-instructions"], dir.path());
+    assert!(skipped.status.success(), "{}", stderr(&skipped));
+    assert!(!String::from_utf8_lossy(&skipped.stdout).contains("instructions"));
 }

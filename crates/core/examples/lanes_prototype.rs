@@ -15,7 +15,9 @@
 //! RUSTFLAGS="-C target-feature=+avx2" CARGO_TARGET_DIR=target/avx2 \
 //!     cargo run --release -p auvdive-core --example lanes_prototype
 //! ```
-//! (Not FMA: a fused multiply-add rounds once where the scalar code rounds twice.)
+//! (rustc never fuses a·b + c into one multiply-add on its own, with `+avx2` or `+fma`
+//! alike, so the lanes keep the scalar bits on either target.) Left out of the pass: the
+//! controller's per-weight finiteness check, the same in both forms.
 //! Figures are wall times on this machine: compare the ratios, not the nanoseconds.
 
 use std::hint::black_box;
@@ -28,9 +30,10 @@ const LANES: usize = 4;
 /// Weight passes timed per round.
 const STEPS: usize = 200_000;
 
-/// The law (30) gains and the controller period of the paper scenario.
-const GAMMA_W: f64 = 10.0;
-const A_W: f64 = 0.01;
+/// The law (30) gains (eq. (43)'s γ_W and a_W) and the controller period of the paper
+/// scenario.
+const GAMMA_W: f64 = 20.0;
+const A_W: f64 = 0.005;
 const DT: f64 = 0.01;
 
 /// One member's pass, as the controller's `weight_pass`.

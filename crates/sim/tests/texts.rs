@@ -179,3 +179,25 @@ fn the_text_bound_holds_the_text() {
     let written = toml::to_string(&v).unwrap();
     assert!(text_bound(&v) >= written.len());
 }
+
+/// Core's `PitchDisturbance::None`, set in code, is written as no disturbance (a file says
+/// none by leaving the table out; serde has no form for that variant).
+#[test]
+fn a_scenario_with_no_pitch_disturbance_set_in_code_writes_its_texts() {
+    use auvdive_core::environment::PitchDisturbance;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper.toml");
+    let mut s = Scenario::load(&path).unwrap();
+    s.file.environment.pitch_disturbance = PitchDisturbance::None;
+    let (text, vehicle) = s.to_texts().unwrap();
+    let back = Scenario::from_texts(
+        &TomlSource::new("s", text.as_str()),
+        &TomlSource::new("v", vehicle.as_str()),
+    )
+    .unwrap();
+    assert_eq!(
+        back.file.environment.pitch_disturbance,
+        PitchDisturbance::None
+    );
+    assert_eq!(back.environment.pitch_disturbance, PitchDisturbance::None);
+    assert!(!text.contains("pitch_disturbance"), "{text}");
+}

@@ -185,8 +185,13 @@ pub struct EnvironmentSection {
     /// Additive body-axis moment [N·m].
     #[serde(deserialize_with = "crate::exact::array")]
     pub moment_body: [f64; 3],
-    /// Additive Δq.
-    pub pitch_disturbance: Option<auvdive_core::environment::PitchDisturbance>,
+    /// Additive Δq; none when the table is left out (and then not written either).
+    #[serde(skip_serializing_if = "no_pitch_disturbance")]
+    pub pitch_disturbance: auvdive_core::environment::PitchDisturbance,
+}
+
+fn no_pitch_disturbance(p: &auvdive_core::environment::PitchDisturbance) -> bool {
+    *p == auvdive_core::environment::PitchDisturbance::None
 }
 
 /// The integration method.

@@ -75,7 +75,7 @@ pub(super) fn environment(src: &TomlSource, f: &ScenarioFile) -> Result<Environm
     }
     let force = vec3("force_body", e.force_body)?;
     let moment = vec3("moment_body", e.moment_body)?;
-    let pitch_disturbance = match e.pitch_disturbance.unwrap_or_default() {
+    let pitch_disturbance = match e.pitch_disturbance {
         PitchDisturbance::None => PitchDisturbance::None,
         PitchDisturbance::QCos { gain, omega } => PitchDisturbance::QCos {
             gain: src.finite("environment.pitch_disturbance.gain", gain)?,
