@@ -306,10 +306,11 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
     {
         return Ok(t);
     }
+    let text = src.text();
     // Text handed over directly (the Python package, a sweep's generated scenarios, the
     // fuzzer) gets the same limit as a file: the TOML parser holds about 50 bytes per input
     // byte, so a 500 MB text would need 25 GB before any schema check could refuse it.
-    if src.text().len() as u64 > MAX_INPUT_BYTES {
+    if text.len() as u64 > MAX_INPUT_BYTES {
         return Err(Error::Parse {
             location: Location {
                 file: src.name.clone(),
@@ -317,25 +318,25 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             },
             message: format!(
                 "text is {} bytes; input files are limited to {MAX_INPUT_BYTES} bytes",
-                src.text().len()
+                text.len()
             ),
             quoted: None,
         });
     }
-    toml::from_str(src.text()).map_err(|e| {
+    toml::from_str(text).map_err(|e| {
         let span = e.span();
         let line_col = span.as_ref().map(|s| src.line_col(s.start));
         // A file that is not TOML at all (a binary, /proc/self/environ, a credentials file)
         // may be anything: say so, and quote none of it.
-        let quoted = span.clone().and_then(|s| src.text().get(s)).map(token);
+        let quoted = span.clone().and_then(|s| text.get(s)).map(token);
         let token = || quoted.clone().filter(|t| !t.is_empty());
-        let (message, quoted) = if !looks_like_text(src.text()) {
+        let (message, quoted) = if !looks_like_text(text) {
             (
                 "is not a TOML file (it holds control characters); its content is not quoted"
                     .into(),
                 None,
             )
-        } else if toml::from_str::<toml::Table>(src.text()).is_err() {
+        } else if toml::from_str::<toml::Table>(text).is_err() {
             let m = format!(
                 "is not valid TOML ({})",
                 e.message().trim().replace('\n', "; ")
@@ -343,7 +344,7 @@ pub fn parse_toml<T: DeserializeOwned>(src: &TomlSource) -> Result<T> {
             // The token only where the lines before it are TOML (a duplicate key, say): a
             // file that is not TOML from its first line on may be anything.
             let start = span.map_or(0, |s| s.start);
-            if toml_before(src.text(), start) {
+            if toml_before(text, start) {
                 (m, token())
             } else {
                 (format!("{m}; its content is not quoted"), None)

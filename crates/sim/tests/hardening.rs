@@ -3,7 +3,7 @@
 
 use auvdive_sim::executor::{self, Observer, Outcome, Row, Violation};
 use auvdive_sim::recorder::TimeSeries;
-use auvdive_sim::scenario::Scenario;
+use auvdive_sim::scenario::{GivenVehicle, Scenario};
 use auvdive_sim::toml_input::TomlSource;
 use std::path::Path;
 
@@ -119,7 +119,12 @@ fn item1_non_finite_thrust_is_refused_or_ends_the_run_named() {
     let scenario_text = depth_pid(|t| t);
     let src = TomlSource::new("hostile.toml", scenario_text.as_str());
     let file = auvdive_sim::toml_input::parse_toml(&src).unwrap();
-    match Scenario::from_file_with_vehicle(&src, Path::new("."), file, Some(&vsrc)) {
+    match Scenario::from_file_with_vehicle(
+        &src,
+        Path::new("."),
+        file,
+        Some(GivenVehicle::Text(&vsrc)),
+    ) {
         Err(e) => assert!(e.to_string().contains("propeller_diameter"), "{e}"),
         Ok(s) => {
             let (report, series) = run(&s);
@@ -275,9 +280,14 @@ fn item15_vehicle_fin_limits_past_90_deg_are_refused() {
         let text = regex_replace_line(remus, "limit_deg", &format!("limit_deg = {limit}"));
         let vsrc = TomlSource::new("fins.toml", text);
         let file = auvdive_sim::toml_input::parse_toml(&src).unwrap();
-        let e = Scenario::from_file_with_vehicle(&src, Path::new("."), file, Some(&vsrc))
-            .expect_err(limit)
-            .to_string();
+        let e = Scenario::from_file_with_vehicle(
+            &src,
+            Path::new("."),
+            file,
+            Some(GivenVehicle::Text(&vsrc)),
+        )
+        .expect_err(limit)
+        .to_string();
         assert!(e.contains("limit_deg") && e.contains("90"), "{limit}: {e}");
     }
 }

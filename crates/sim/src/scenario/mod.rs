@@ -212,31 +212,11 @@ impl Scenario {
         Self::from_file_with_vehicle(src, dir, file, None)
     }
 
-    /// [`Self::from_file`] with the vehicle file's text given instead of read from the
-    /// scenario's `vehicle.builtin`/`vehicle.file` (sweeps that perturb vehicle coefficients).
+    /// [`Self::from_file`] with the vehicle given instead of read from the scenario's
+    /// `vehicle.builtin`/`vehicle.file`: a text (sweeps that perturb vehicle coefficients, an
+    /// FMU's resources), or a text already parsed (a sweep's runs over one vehicle read it
+    /// once).
     pub fn from_file_with_vehicle(
-        src: &TomlSource,
-        dir: &Path,
-        file: ScenarioFile,
-        vehicle_src: Option<&TomlSource>,
-    ) -> Result<Self> {
-        Self::from_file_given(src, dir, file, vehicle_src.map(GivenVehicle::Text))
-    }
-
-    /// [`Self::from_file_with_vehicle`] with the vehicle file already parsed (and valid on
-    /// its own): what a sweep's runs over one vehicle use, so it is read once.
-    pub fn from_file_with_parsed_vehicle(
-        src: &TomlSource,
-        dir: &Path,
-        file: ScenarioFile,
-        vehicle_src: &TomlSource,
-        vehicle_file: &crate::vehicle::VehicleFile,
-    ) -> Result<Self> {
-        let given = GivenVehicle::Parsed(vehicle_src, vehicle_file);
-        Self::from_file_given(src, dir, file, Some(given))
-    }
-
-    fn from_file_given(
         src: &TomlSource,
         dir: &Path,
         file: ScenarioFile,
@@ -399,7 +379,6 @@ fn validate_sections(src: &TomlSource, file: &ScenarioFile) -> Result<()> {
     Ok(())
 }
 
-/// SHA-256 of the scenario's text and its vehicle's, as hex.
 /// The file's deprecated keys, each with the key that replaces it.
 fn notes(src: &TomlSource, file: &ScenarioFile) -> Vec<String> {
     if !matches!(
@@ -420,6 +399,7 @@ fn notes(src: &TomlSource, file: &ScenarioFile) -> Vec<String> {
         .collect()
 }
 
+/// SHA-256 of the scenario's text and its vehicle's, as hex.
 fn source_hash(scenario_text: &str, vehicle_text: &str) -> String {
     let mut hasher = Sha256::new();
     hasher.update(scenario_text.as_bytes());

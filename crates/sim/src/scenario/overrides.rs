@@ -1,7 +1,7 @@
 //! `--set KEY=VALUE`: one value of a scenario changed on the command line, by the key paths
 //! sweeps use, then validated like the file.
 
-use super::Scenario;
+use super::{GivenVehicle, Scenario};
 use crate::error::{Error, Location, Result};
 use crate::key_path::{KeyPath, Target, set};
 use crate::toml_input::{TomlSource, parse_toml};
@@ -97,7 +97,7 @@ impl Scenario {
     ) -> Result<Self> {
         let load = |src: &TomlSource| {
             let file = parse_toml(src)?;
-            Self::from_file_with_vehicle(src, dir, file, vehicle)
+            Self::from_file_with_vehicle(src, dir, file, vehicle.map(GivenVehicle::Text))
         };
         if overrides.is_empty() {
             return load(src).map(|s| s.with_notes(src));

@@ -2,8 +2,8 @@
 //! written out (and any `--set` applied) and its vehicle. What an FMU carries as resources
 //! and what a pickled Python scenario holds.
 
-use super::Scenario;
 use super::file::ScenarioFile;
+use super::{GivenVehicle, Scenario};
 use crate::error::{Error, Location, Result};
 use crate::toml_input::{TomlSource, parse_toml};
 use std::path::Path;
@@ -68,6 +68,7 @@ impl Scenario {
     /// The scenario of `scenario` with the vehicle `vehicle` (whatever vehicle the text names).
     pub fn from_texts(scenario: &TomlSource, vehicle: &TomlSource) -> Result<Self> {
         let file: ScenarioFile = parse_toml(scenario)?;
-        Self::from_file_with_vehicle(scenario, Path::new("."), file, Some(vehicle))
+        let vehicle = Some(GivenVehicle::Text(vehicle));
+        Self::from_file_with_vehicle(scenario, Path::new("."), file, vehicle)
     }
 }

@@ -50,7 +50,10 @@ pub(super) fn vehicle(
     let (vsrc, mut vfile) = match given {
         Some(GivenVehicle::Parsed(vsrc, vfile)) => (vsrc.clone(), vfile.clone()),
         given => {
-            let text = given.map(|(GivenVehicle::Text(t) | GivenVehicle::Parsed(t, _))| t);
+            let text = match given {
+                Some(GivenVehicle::Text(t)) => Some(t),
+                _ => None,
+            };
             let vsrc = vehicle_source(src, dir, v, text)?;
             let vfile = VehicleFile::parse(&vsrc)?;
             // The vehicle file on its own first, so its errors name it rather than an override.

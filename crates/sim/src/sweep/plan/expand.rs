@@ -5,8 +5,8 @@ use super::{Assignments, Plan};
 use crate::error::{Error, Result};
 use crate::key_path::{Target, get, set};
 use crate::output::fmt_f64;
-use crate::scenario::Scenario;
 use crate::scenario::file::ScenarioFile;
+use crate::scenario::{GivenVehicle, Scenario};
 use crate::sweep::distribution::Distribution;
 use crate::toml_input::{TomlSource, parse_toml};
 use std::path::Path;
@@ -158,20 +158,14 @@ impl Plan {
             table(scen),
         );
         let file: ScenarioFile = parse_toml(&src)?;
-        let dir = &self.base_dir;
-        match vsrc {
-            Some(v) => Scenario::from_file_with_vehicle(&src, dir, file, Some(&v)),
+        let given = match &vsrc {
+            Some(v) => Some(GivenVehicle::Text(v)),
             // A varied vehicle is resolved from its name as `run` does (and validated there).
-            None if vehicle_varied => Scenario::from_file_with_vehicle(&src, dir, file, None),
+            None if vehicle_varied => None,
             // The base's vehicle, read once for the whole sweep.
-            None => Scenario::from_file_with_parsed_vehicle(
-                &src,
-                dir,
-                file,
-                &self.vehicle_src,
-                &self.vehicle_file,
-            ),
-        }
+            None => Some(GivenVehicle::Parsed(&self.vehicle_src, &self.vehicle_file)),
+        };
+        Scenario::from_file_with_vehicle(&src, &self.base_dir, file, given)
     }
 
     /// Whether the run's `vehicle.builtin` differs from the base's; a new builtin replaces
