@@ -380,7 +380,7 @@ impl NnBackstepping {
     }
 }
 
-/// What one pass over the N weights gives: ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot`
+/// What the pass over the N weights gives: ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot`
 /// does) and whether every next weight is finite.
 struct WeightPass {
     w_phi: f64,
@@ -388,7 +388,7 @@ struct WeightPass {
     finite: bool,
 }
 
-/// ŴᵀΦ, |Ŵ|² and the law (30) step of Ŵ into `w_next`, in one pass.
+/// ŴᵀΦ, |Ŵ|² and the law (30) step of Ŵ into `w_next`.
 fn weight_pass(
     w_next: &mut [f64],
     w_hat: &[f64],
@@ -398,8 +398,9 @@ fn weight_pass(
     g: &NnBacksteppingGains,
     dt: f64,
 ) -> WeightPass {
-    // Two passes: the weights' steps are independent of each other (the compiler can do
-    // several at once), the sums are not (each is summed in index order, as `math::dot` does).
+    // Two loops: the weights' steps are independent of each other (the compiler can do
+    // several at once), the sums are not (each is summed in index order, as `math::dot` does;
+    // both in one loop rather than two `dot`s, so that their two chains of additions overlap).
     let mut finite = true;
     for (((next_w, &w), &phi_i), &w0_i) in w_next.iter_mut().zip(w_hat).zip(phi).zip(w0) {
         *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, g), dt);

@@ -154,9 +154,9 @@ struct Step1Gradients {
     t1: f64,
     sech1: f64,
     /// ∇φ.
-    phi: Grad,
+    g_phi: Grad,
     /// ∇φ′.
-    dphi: Grad,
+    g_dphi: Grad,
     /// ∇s₁.
     g_s1: Grad,
     /// ∇T₁.
@@ -174,7 +174,7 @@ fn complete_terms(
     let (phi, dphi) = (s.phi_dz, s.dphi_dz_dtheta);
     let c1 = x.c_hat_z;
     let (s1, t1, sech1) = (g.s1, g.t1, g.sech1);
-    let (g_phi, g_dphi, g_s1, g_t1) = (g.phi, g.dphi, g.g_s1, g.g_t1);
+    let (g_phi, g_dphi, g_s1, g_t1) = (g.g_phi, g.g_dphi, g.g_s1, g.g_t1);
     let g_c1 = unit(Var::CHatZ);
     // E = −z̈_d/u₀ + m·ĉ̇_z + h·q, with
     //   m = ∂α₁/∂ĉ_z = φT₁/u₀:                ∇m = (T₁∇φ + φ∇T₁)/u₀,
@@ -269,8 +269,8 @@ pub fn stabilizer_partials(
             s1,
             t1,
             sech1,
-            phi: g_phi,
-            dphi: g_dphi,
+            g_phi,
+            g_dphi,
             g_s1,
             g_t1,
         };

@@ -39,104 +39,6 @@ mod hydro;
 mod params;
 mod peer;
 
-impl FossenParams {
-    /// Every number finite and in range; the error names the key.
-    pub fn validate(&self) -> Result<(), ParamError> {
-        let p = self;
-        ParamError::positive("length", p.length)?;
-        ParamError::positive("diameter", p.diameter)?;
-        if p.diameter >= p.length {
-            return Err(ParamError {
-                name: "diameter",
-                value: p.diameter,
-                requirement: "smaller than length (a prolate spheroid)",
-            });
-        }
-        for (name, v) in [
-            ("rho", p.rho),
-            ("gravity", p.gravity),
-            ("cd_hull", p.cd_hull),
-            ("lift_area_factor", p.lift_area_factor),
-            ("oswald_efficiency", p.oswald_efficiency),
-            ("propeller_diameter", p.propeller_diameter),
-            ("ja_max", p.ja_max),
-            ("roll_torque_divisor", p.roll_torque_divisor),
-            ("t_surge", p.t_surge),
-            ("t_sway", p.t_sway),
-            ("t_heave", p.t_heave),
-            ("t_yaw", p.t_yaw),
-            ("rudder_limit_deg", p.rudder_limit_deg),
-            ("stern_plane_limit_deg", p.stern_plane_limit_deg),
-            ("n_max", p.n_max),
-            ("fin_time_constant", p.fin_time_constant),
-            ("propeller_time_constant", p.propeller_time_constant),
-        ] {
-            ParamError::positive(name, v)?;
-        }
-        for (name, v) in [
-            ("r44", p.r44),
-            ("rudder_area", p.rudder_area),
-            ("stern_plane_area", p.stern_plane_area),
-            ("zeta_roll", p.zeta_roll),
-            ("zeta_pitch", p.zeta_pitch),
-            ("damping_fade_rate", p.damping_fade_rate),
-            ("advance_speed_factor", p.advance_speed_factor),
-        ] {
-            ParamError::non_negative(name, v)?;
-        }
-        for (name, v) in [
-            ("r_bg[0]", p.r_bg[0]),
-            ("r_bg[1]", p.r_bg[1]),
-            ("r_bg[2]", p.r_bg[2]),
-            ("r_bb[0]", p.r_bb[0]),
-            ("r_bb[1]", p.r_bb[1]),
-            ("r_bb[2]", p.r_bb[2]),
-            ("cl_rudder", p.cl_rudder),
-            ("cl_stern_plane", p.cl_stern_plane),
-            ("x_rudder", p.x_rudder),
-            ("x_stern_plane", p.x_stern_plane),
-            ("kt_0", p.kt_0),
-            ("kq_0", p.kq_0),
-            ("kt_max", p.kt_max),
-            ("kq_max", p.kq_max),
-        ] {
-            ParamError::finite(name, v)?;
-        }
-        p.validate_shape()
-    }
-
-    /// The values checked against fixed bounds of their own, and the stability condition.
-    fn validate_shape(&self) -> Result<(), ParamError> {
-        let p = self;
-        if !(p.lift_stall_blend.is_finite() && (0.0..=1.0).contains(&p.lift_stall_blend)) {
-            return Err(ParamError {
-                name: "lift_stall_blend",
-                value: p.lift_stall_blend,
-                requirement: "in [0, 1]",
-            });
-        }
-        if !(p.thrust_deduction.is_finite() && (0.0..1.0).contains(&p.thrust_deduction)) {
-            return Err(ParamError {
-                name: "thrust_deduction",
-                value: p.thrust_deduction,
-                requirement: "in [0, 1)",
-            });
-        }
-        // Bounded above too: the integral is evaluated four times per RK4 step, and 2³² strips
-        // would never finish a step (issue 14 item 8).
-        if !(1..=MAX_CROSSFLOW_STRIPS).contains(&p.crossflow_strips) {
-            return Err(ParamError {
-                name: "crossflow_strips",
-                value: f64::from(p.crossflow_strips),
-                requirement: "in [1, 1000]",
-            });
-        }
-        // CG not above the CB, so the roll and pitch natural frequencies are real.
-        ParamError::non_negative("r_bg[2] - r_bb[2]", p.r_bg[2] - p.r_bb[2])?;
-        Ok(())
-    }
-}
-
 /// The hull as a prolate spheroid (PVS `__init__`, Fossen 2021 sec. 8.4.2), in the peer's order
 /// of operations.
 #[derive(Debug, Clone, Copy)]
@@ -222,32 +124,29 @@ fn linear_damping(p: &FossenParams, m: &Matrix6<f64>, weight: f64, gm: f64) -> [
     ]
 }
 
-/// The fins' and the propeller's limits and lags, and the fin limits in radians.
-fn actuators(p: &FossenParams) -> (ActuatorSet, f64, f64) {
-    let delta_r_max = deg2rad(p.rudder_limit_deg);
-    let delta_s_max = deg2rad(p.stern_plane_limit_deg);
+/// The fins' and the propeller's limits and lags.
+fn actuators(p: &FossenParams) -> ActuatorSet {
     let fin = |limit| ActuatorParams {
         limit,
         rate_limit: None,
         time_constant: Some(p.fin_time_constant),
     };
-    let actuators = ActuatorSet {
-        stern_plane: fin(delta_s_max),
-        rudder: fin(delta_r_max),
+    ActuatorSet {
+        stern_plane: fin(deg2rad(p.stern_plane_limit_deg)),
+        rudder: fin(deg2rad(p.rudder_limit_deg)),
         propeller: ActuatorParams {
             limit: p.n_max,
             rate_limit: None,
             time_constant: Some(p.propeller_time_constant),
         },
-    };
-    (actuators, delta_r_max, delta_s_max)
+    }
 }
 
 #[cfg(test)]
 mod tests;
 
 pub use hydro::hoerner;
-pub use params::{FossenCurrent, FossenParams, MAX_CROSSFLOW_STRIPS};
+pub use params::{FossenCurrent, FossenParams};
 pub use peer::peer_attitude_euler;
 
 /// Python's `x**2` on a float (CPython calls C `pow(x, 2.0)`, which rounds like `x*x`).
@@ -331,7 +230,8 @@ impl Fossen {
 
         let d_lin = linear_damping(&p, &m, weight, gm);
         let cd_2d = hoerner(p.diameter, p.diameter);
-        let (actuators, delta_r_max, delta_s_max) = actuators(&p);
+        let actuators = actuators(&p);
+        let (delta_r_max, delta_s_max) = (actuators.rudder.limit, actuators.stern_plane.limit);
         Ok(Self {
             params,
             actuators,

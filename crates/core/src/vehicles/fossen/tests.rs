@@ -1,3 +1,4 @@
+use super::params::MAX_CROSSFLOW_STRIPS;
 use super::*;
 
 fn remus() -> Fossen {
