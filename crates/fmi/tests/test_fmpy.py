@@ -217,6 +217,13 @@ def test_a_bad_parameter_is_refused_with_its_key_and_value(tmp_path):
     assert any("controller.gains.k1" in m and "-1" in m for m in c.log), c.log
     with pytest.raises(FMICallException):
         c.set(**{"controller.gains.k1": math.nan})
+    # An integer gain (sat_order, in the robust gains' `design` table) takes a whole value and
+    # refuses a fraction, not rounding it away.
+    c.set(**{"controller.gains.sat_order": 4.0})
+    assert c.get("controller.gains.sat_order") == [4.0]
+    with pytest.raises(FMICallException):
+        c.set(**{"controller.gains.sat_order": 4.5})
+    assert c.get("controller.gains.sat_order") == [4.0]
     # A good value is taken and read back; the refused ones left no trace.
     c.set(**{"controller.gains.k1": 0.5})
     assert c.get("controller.gains.k1") == [0.5]

@@ -420,8 +420,10 @@ impl Instance {
                 "{key} is a fixed parameter: set it before fmi3ExitInitializationMode"
             ));
         }
-        // The file's integer keys take integers; the rest are floats.
-        let text = if self.parameter(key).fract() == 0.0 && is_integer_key(&self.scenario, key) {
+        // The file's integer keys take whole values as integers (any other value is written
+        // as it is, and refused by the key's check); the rest are floats.
+        let integer = crate::variables::is_integer_parameter(&self.scenario, key);
+        let text = if integer && value.fract() == 0.0 {
             format!("{key}={}", value as i64)
         } else {
             format!("{key}={value:?}")
@@ -444,19 +446,4 @@ impl Instance {
         self.scenario = scenario;
         Ok(())
     }
-}
-
-/// True when the scenario file writes `key` as an integer.
-fn is_integer_key(s: &Scenario, key: &str) -> bool {
-    let Ok(value) = toml::Value::try_from(&s.file.controller) else {
-        return false;
-    };
-    let mut v = &value;
-    for part in key.split('.').skip(1) {
-        match v.get(part) {
-            Some(next) => v = next,
-            None => return false,
-        }
-    }
-    v.is_integer()
 }

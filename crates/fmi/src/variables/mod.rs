@@ -164,11 +164,32 @@ pub fn set_reference(r: &mut Reference, slot: &Slot, v: f64) -> bool {
 /// and booleans are not parameters (they stay as exported).
 pub fn controller_parameters(scenario: &Scenario) -> Vec<(String, f64)> {
     let mut out = Vec::new();
-    if let Ok(mut value) = toml::Value::try_from(&scenario.file.controller) {
-        merge_robust_gains_tables(&mut value);
+    if let Some(value) = controller_table(scenario) {
         flatten("controller", &value, &mut out);
     }
     out
+}
+
+/// The scenario's `[controller]` table as its FMU parameters name it (robust gains flat).
+fn controller_table(scenario: &Scenario) -> Option<toml::Value> {
+    let mut value = toml::Value::try_from(&scenario.file.controller).ok()?;
+    merge_robust_gains_tables(&mut value);
+    Some(value)
+}
+
+/// True when the parameter `key` (`controller.…`) is written as an integer in the file.
+pub fn is_integer_parameter(scenario: &Scenario, key: &str) -> bool {
+    let Some(value) = controller_table(scenario) else {
+        return false;
+    };
+    let mut v = &value;
+    for part in key.split('.').skip(1) {
+        match v.get(part) {
+            Some(next) => v = next,
+            None => return false,
+        }
+    }
+    v.is_integer()
 }
 
 /// The robust controller's gains as one flat table: its FMU parameters keep the names of the
