@@ -79,7 +79,9 @@ fn sweep_options(
 }
 
 /// The summary `sweep_raw` returns: the plan, then the aggregate's fields at the top level and
-/// the sensitivity last, as in the CLI's summary.json.
+/// the sensitivity last, in the order of the CLI's summary.json. It is not that file: it has
+/// no version, shard, timing or sampling, names the dispersions by key only, and adds the
+/// base's source.
 fn summary_json(
     plan: &auvdive_sim::sweep::plan::Plan,
     agg: &auvdive_sim::sweep::aggregate::Aggregate,
@@ -113,7 +115,7 @@ fn summary_json(
 
 /// Run a sweep file with the CLI's runner (rayon workers, without the GIL) into `out` (or a
 /// temporary directory, removed afterwards). Returns a dict: `runs_csv` (the text of
-/// runs.csv), `aggregate` (JSON text of the summary the CLI writes), `ran`, `wall_time_s`,
+/// runs.csv), `summary` (JSON text of the summary above), `ran`, `wall_time_s`,
 /// `threads`, `dir` (None when temporary).
 #[pyfunction]
 #[pyo3(signature = (sweep, threads = None, out = None, force = false, keep = "none"))]

@@ -50,7 +50,10 @@ impl PySweepPlan {
     #[new]
     fn new(sweep: &Bound<'_, PyAny>) -> PyResult<Self> {
         let (src, dir) = crate::sweep_source(sweep)?;
-        Self::from_parts(src.text().to_owned(), src.name, dir)
+        let plan = Self::from_parts(src.text().to_owned(), src.name, dir)?;
+        // As `auvdive.sweep`: the user's sweep, not a rebuilt pickle, warns of its notes.
+        crate::scenario::warn_notes(sweep.py(), &plan.plan.notes())?;
+        Ok(plan)
     }
 
     /// Rebuild from `(text, name, dir)` (what pickling stores).

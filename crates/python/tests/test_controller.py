@@ -169,3 +169,16 @@ def test_flat_robust_gains_warn_and_step_as_their_tables():
              for _ in range(20)]
     assert all(a == b for a, b, _ in steps)
     assert any(a != c for a, _, c in steps), "k1 = 0.5 should differ from the default 0.4"
+
+
+def test_a_sweep_plan_warns_of_flat_robust_gain_keys_as_sweep_does():
+    # `auvdive.SweepPlan` (the path Dask takes) and `auvdive.sweep` warn alike.
+    base = SCENARIOS / "robust" / "remus-paper-20deg.toml"
+    text = (f'name = "flat-keys"\nbase = "{base}"\n\n'
+            '[[grid]]\nkey = "controller.gains.k3"\nvalues = [30.0, 40.0]\n')
+    with pytest.warns(DeprecationWarning) as caught:
+        plan = auvdive.SweepPlan(text)
+    assert len(plan) == 2
+    assert any("`controller.gains.k3`" in str(w.message)
+               and "`controller.gains.design.k3`" in str(w.message) for w in caught), \
+        [str(w.message) for w in caught]
