@@ -1,5 +1,5 @@
 //! The controller side of a run, as a vehicle computer would hold it: the depth law, the
-//! heading law beside it, the input guard and the supervisor's fallbacks, updated once per
+//! heading and speed laws beside it, the input guard and the supervisor's fallbacks, updated once per
 //! control period with a measurement. The executor drives it from the simulated sensors; the
 //! controller FMU (crate `auvdive-fmi`) drives it from an FMI master's inputs.
 
@@ -9,6 +9,7 @@ use crate::scenario::Scenario;
 use crate::supervisor::{Frame, Supervisor};
 use auvdive_core::controllers::guard::InputGuard;
 use auvdive_core::controllers::heading::HeadingController;
+use auvdive_core::controllers::speed::SpeedController;
 use auvdive_core::controllers::{Health, Measurement, Reference};
 use auvdive_core::state::{Actuators, PlantState};
 use auvdive_core::vehicles::Plant;
@@ -18,12 +19,15 @@ use auvdive_core::vehicles::Plant;
 pub struct ControlLoop {
     controller: AnyController,
     heading: Option<HeadingController>,
+    speed: Option<SpeedController>,
     guard: Option<InputGuard>,
     supervisor: Supervisor,
     names: Vec<&'static str>,
-    /// Depth diagnostics first (`n_depth` of them), then the heading law's.
+    /// Depth diagnostics first (`n_depth` of them), then the heading law's (`n_heading`), then
+    /// the speed law's.
     diagnostics: Vec<f64>,
     n_depth: usize,
+    n_heading: usize,
     command: Actuators,
     health: Health,
 }
@@ -35,8 +39,15 @@ impl ControlLoop {
         let names = scenario.diagnostic_names(&controller);
         let n_depth = controller.diagnostic_names().len();
         let stern_limit = scenario.plant.actuators().stern_plane.limit;
+        let heading = scenario.heading.for_controller(&controller);
         Self {
-            heading: scenario.heading.for_controller(&controller),
+            n_heading: if heading.is_some() {
+                auvdive_core::controllers::heading::HeadingDiagnostics::NAMES.len()
+            } else {
+                0
+            },
+            heading,
+            speed: scenario.speed,
             // Validated at load, so construction cannot fail; a failure would mean no guard.
             guard: InputGuard::new(scenario.guard, scenario.settings.ts).ok(),
             supervisor: Supervisor::new(scenario.fallbacks, stern_limit),
@@ -62,8 +73,10 @@ impl ControlLoop {
         ts: f64,
         events: &mut EventLog,
     ) -> Option<&'static str> {
-        let (controller, heading) = (&mut self.controller, &mut self.heading);
-        let (depth, heading_diag) = self.diagnostics.split_at_mut(self.n_depth);
+        let (controller, heading, speed) =
+            (&mut self.controller, &mut self.heading, &mut self.speed);
+        let (depth, others) = self.diagnostics.split_at_mut(self.n_depth);
+        let (heading_diag, speed_diag) = others.split_at_mut(self.n_heading);
         let frame = Frame {
             t,
             dt: ts,
@@ -77,18 +90,19 @@ impl ControlLoop {
             events,
             (self.command, self.health),
             |m| {
-                let (mut command, health) = controller.step(m, reference, ts, depth);
-                let Some(h) = heading.as_mut() else {
-                    return (command, health);
-                };
-                let out = h.step(m, reference, ts);
-                command.delta_r = out.delta_r;
-                heading_diag.copy_from_slice(&out.diagnostics.values());
-                let health = if health == Health::Ok {
-                    out.health
-                } else {
-                    health
-                };
+                let (mut command, mut health) = controller.step(m, reference, ts, depth);
+                if let Some(s) = speed.as_mut() {
+                    command.n = s.step(m.u_r, ts);
+                    speed_diag.copy_from_slice(&s.diagnostics().values());
+                }
+                if let Some(h) = heading.as_mut() {
+                    let out = h.step(m, reference, ts);
+                    command.delta_r = out.delta_r;
+                    heading_diag.copy_from_slice(&out.diagnostics.values());
+                    if health == Health::Ok {
+                        health = out.health;
+                    }
+                }
                 (command, health)
             },
         );

@@ -36,6 +36,7 @@ pub mod plant;
 pub mod recorder;
 pub mod scenario;
 pub mod sensors;
+pub mod speed;
 pub mod suggest;
 pub mod supervisor;
 pub mod sweep;

@@ -16,6 +16,7 @@ pub mod nn_backstepping_robust;
 mod open_loop;
 mod pvs_autopilot;
 mod sliding_mode;
+pub mod speed;
 
 pub use backstepping::{
     Backstepping, BacksteppingDiagnostics, BacksteppingGains, NominalPitchModel,

@@ -11,7 +11,9 @@ use crate::observer::{Observer, Row};
 use crate::reference::DepthTrajectory;
 use crate::scenario::Scenario;
 use auvdive_core::actuators::ActuatorParams;
-use auvdive_core::math::ssa;
+use auvdive_core::math::{EulerTrig, ssa};
+use auvdive_core::nalgebra::Vector3;
+use auvdive_core::vehicles::current_in_body;
 use serde::Serialize;
 
 /// |z − z_d| band of the settling time \[m\].
@@ -67,6 +69,13 @@ pub struct Metrics {
     /// y = ssa(ψ − ψ0) (radians from ψ0, so a step through ±180° is measured across it; a step
     /// must be under 180°); `None` otherwise.
     pub heading_step_info: Option<StepInfo>,
+    /// RMS of the speed error u_d − u_r (the speed through water) over t ≥ transient \[m/s\]
+    /// when a speed law holds `[reference] speed_mps`; left out of `summary.json` otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rms_speed_error: Option<f64>,
+    /// max |u_d − u_r| over t ≥ transient \[m/s\], likewise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_speed_error: Option<f64>,
 }
 
 /// The integral criteria IAE, ISE and ITAE of one error signal, by the trapezoidal rule.
@@ -120,6 +129,10 @@ pub struct MetricsAccumulator {
     step: Option<StepInfoAccumulator>,
     /// ψ0 \[rad\] of a heading step and its accumulator.
     heading_step: Option<(f64, StepInfoAccumulator)>,
+    /// u_d \[m/s\] and the current in NED \[m/s\] of a run with a speed law.
+    speed: Option<(f64, Vector3<f64>)>,
+    sum_u_e2: f64,
+    max_u_e: f64,
 }
 
 impl MetricsAccumulator {
@@ -143,6 +156,12 @@ impl MetricsAccumulator {
             };
             m.heading_step = Some((psi0, StepInfoAccumulator::new(turn)));
         }
+        m.speed = scenario
+            .file
+            .reference
+            .speed_mps
+            .filter(|_| scenario.speed.is_some())
+            .map(|u_d| (u_d, scenario.environment.current_ned));
         m
     }
 
@@ -173,6 +192,9 @@ impl MetricsAccumulator {
             heading_integrals: Integrals::default(),
             step: None,
             heading_step: None,
+            speed: None,
+            sum_u_e2: 0.0,
+            max_u_e: 0.0,
         }
     }
 
@@ -204,6 +226,10 @@ impl MetricsAccumulator {
             itae_heading: (self.n_err > 0).then_some(self.heading_integrals.itae),
             step_info: self.step.as_ref().and_then(StepInfoAccumulator::step_info),
             heading_step_info: self.heading_step.as_ref().and_then(|(_, s)| s.step_info()),
+            rms_speed_error: self
+                .speed
+                .and((self.n_err > 0).then(|| div(self.sum_u_e2, self.n_err).sqrt())),
+            max_speed_error: self.speed.and((self.n_err > 0).then_some(self.max_u_e)),
         }
     }
 }
@@ -220,6 +246,13 @@ impl Observer for MetricsAccumulator {
             self.max_psi_e = self.max_psi_e.max(e_psi.abs());
             self.depth_integrals.add(row.t - self.transient, e);
             self.heading_integrals.add(row.t - self.transient, e_psi);
+            if let Some((u_d, current_ned)) = self.speed {
+                let eta = &row.state.eta;
+                let attitude = EulerTrig::new(eta[3], eta[4], eta[5]);
+                let e_u = u_d - (row.state.nu[0] - current_in_body(&attitude, &current_ned)[0]);
+                self.sum_u_e2 += e_u * e_u;
+                self.max_u_e = self.max_u_e.max(e_u.abs());
+            }
         }
         if let Some(step) = &mut self.step {
             step.observe(row.t, row.state.eta[2]);

@@ -153,6 +153,9 @@ pub struct ControllerFile {
     /// `pid`, unless the controller steers by itself.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub heading: Option<crate::heading::HeadingSection>,
+    /// The propeller law that holds `[reference] speed_mps` (`crate::speed`); default `pi`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<crate::speed::SpeedSection>,
 }
 
 /// The desired trajectory.
@@ -170,6 +173,10 @@ pub struct ReferenceSection {
     /// Propeller speed command \[rpm\]. Default 0 (constant-thrust vehicles ignore it).
     #[serde(default)]
     pub rpm: f64,
+    /// Speed through water to hold \[m/s\]: the `[controller] speed` law then sets the rpm
+    /// (6-DOF plant, rpm propeller); not together with `rpm`. Default: none (the rpm holds).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mps: Option<f64>,
 }
 
 /// Current and disturbances.

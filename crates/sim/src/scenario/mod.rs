@@ -130,6 +130,8 @@ pub struct Scenario {
     pub controller: AnyController,
     /// The heading channel (its law is copied fresh for each run).
     pub heading: crate::heading::HeadingChannel,
+    /// The speed law that holds `[reference] speed_mps` (copied fresh for each run).
+    pub speed: Option<auvdive_core::controllers::speed::SpeedController>,
     /// Reference.
     pub reference: ReferenceSpec,
     /// Environment.
@@ -165,11 +167,15 @@ impl Scenario {
     }
 
     /// The diagnostic columns of a run of this scenario with `controller` (its own or another,
-    /// for comparisons): the controller's, then the heading channel's when one steers beside it.
+    /// for comparisons): the controller's, then the heading channel's when one steers beside it,
+    /// then the speed law's when one holds a speed.
     pub fn diagnostic_names(&self, controller: &AnyController) -> Vec<&'static str> {
         let mut names = controller.diagnostic_names().to_vec();
         if self.heading.for_controller(controller).is_some() {
             names.extend(auvdive_core::controllers::heading::HeadingDiagnostics::NAMES);
+        }
+        if self.speed.is_some() {
+            names.extend(auvdive_core::controllers::speed::SpeedDiagnostics::NAMES);
         }
         names
     }
@@ -236,6 +242,14 @@ impl Scenario {
             &plant,
             initial.nu[0],
         )?;
+        let speed = crate::speed::channel(
+            src,
+            file.controller.speed.as_ref(),
+            file.reference.speed_mps,
+            file.reference.rpm,
+            &plant,
+            file.vehicle.buoyancy_error_n,
+        )?;
         let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
         validate_sections(src, &file)?;
@@ -254,6 +268,7 @@ impl Scenario {
             initial,
             controller,
             heading,
+            speed,
             reference,
             environment,
             settings,

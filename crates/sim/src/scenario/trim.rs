@@ -40,7 +40,8 @@ impl Scenario {
         }
     }
 
-    /// Why a 6-DOF scenario has no steady flight at its initial speed with its buoyancy error —
+    /// Why a 6-DOF scenario has no steady flight at its initial speed (its speed demand, with a
+    /// speed law) with its buoyancy error —
     /// level, or at the reference's fastest climb or dive (sampled every second; for a depth
     /// step, the rate that reaches the new depth by the start of the metrics' window) — or `None`
     /// (also on the diving plant and below 0.3 m/s). A constant-thrust vehicle short of thrust
@@ -49,7 +50,8 @@ impl Scenario {
     /// at that speed, which is steady flight. The executor logs it as an event at t = 0, so
     /// a run that cannot hold its depth says why instead of drifting silently.
     pub fn no_trim_note(&self) -> Option<String> {
-        let u = self.initial.nu[0];
+        // A speed law flies at its demand, with the rpm trim solves for.
+        let u = self.file.reference.speed_mps.unwrap_or(self.initial.nu[0]);
         if !matches!(self.plant, AnyPlant::SixDof(_)) || u < MIN_TRIM_SPEED {
             return None;
         }
