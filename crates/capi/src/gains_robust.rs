@@ -111,9 +111,11 @@ pub struct AuvdiveNnBacksteppingRobustGains {
     /// q_lim = q_min + S(κ_q·|M_uuδs|·u_r²·δ_max/(J·k₂); q_max − q_min). Default 0.05.
     pub q_min: f64,
     /// κ_q > 0: the share of the fin's pitch acceleration the pitch-rate limit is sized for.
-    /// Default 0.5 (1 left a saturated pitch limit cycle at 1 m/s; 0.3 from the realistic Monte
-    /// Carlo's development seed until the heave filter of `heave_filter_tc` removed the cycle's
-    /// cause, after which 0.5 gave the lower tail).
+    /// Default 0.7, the share ρ the pitch limit spends (`pitch_limit_fin_fraction`). History:
+    /// 1 left a saturated pitch limit cycle at 1 m/s before the heave filter of
+    /// `heave_filter_tc`; 0.3, then 0.5, from the realistic Monte Carlo's development seed; 0.5
+    /// held the pitch rate below what the paper trajectory needs at 1 m/s (about 7°/s), which
+    /// the speed-held Monte Carlo's development seed showed as the robust form's only tail.
     pub q_limit_fin_fraction: f64,
     /// Exponent p (even, ≥ 2) of the smooth saturation x/(1 + (x/L)^p)^{1/p}. Default 6.
     pub sat_order: u32,

@@ -234,11 +234,15 @@ fn run_a_little(mut s: Scenario, text: &str) -> Result<(), TestCaseError> {
             "heading_step_info.SteadyStateValue",
             h.map(|i| i.steady_state_value),
         ),
+        ("rms_speed_error", m.rms_speed_error),
+        ("max_speed_error", m.max_speed_error),
     ];
-    // A metric added to summary.json must be added here too.
+    // A metric added to summary.json must be added here too. The speed metrics are left out of
+    // it when no speed law runs.
     let fields = serde_json::to_value(m).map_or(0, |v| v.as_object().map_or(0, |o| o.len()));
+    let left_out = if m.rms_speed_error.is_none() { 2 } else { 0 };
     prop_assert_eq!(
-        fields + 16,
+        fields + 16 + left_out,
         metrics.len(),
         "Metrics has fields this check skips"
     );
