@@ -141,3 +141,28 @@ fn bad_speed_input_is_refused_with_the_key() {
         assert!(e.contains(key), "{key}: {e}");
     }
 }
+
+#[test]
+fn twenty_runs_of_the_speed_held_monte_carlo_stay_bounded_and_draw_the_same_cases() {
+    // The committed speed-held sweep's first 20 cases: every run of the robust controller
+    // completes inside the envelope with the speed law on; the cases are those of
+    // realistic-mc.toml but for the propeller.
+    let sweeps = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let held =
+        auvdive_sim::sweep::plan::Plan::load(&sweeps.join("realistic-mc-speed.toml")).unwrap();
+    let constant = auvdive_sim::sweep::plan::Plan::load(&sweeps.join("realistic-mc.toml")).unwrap();
+    assert!(held.runs_per_point >= 1000 && held.paired);
+    for i in 0..20 {
+        let s = held.scenario(i).unwrap();
+        let c = constant.scenario(i).unwrap();
+        assert_eq!(s.controller.name(), "nn-backstepping-robust");
+        let u_d = s.file.reference.speed_mps.expect("a speed demand");
+        assert!(s.speed.is_some() && (1.0..=2.0).contains(&u_d));
+        assert_eq!(s.initial.nu[0], u_d, "u(0) drawn with the speed (linked)");
+        assert_eq!(s.initial.nu[0], c.initial.nu[0], "case {i}");
+        assert_eq!(s.reference.depth, c.reference.depth, "case {i}");
+        assert_eq!(s.environment, c.environment, "case {i}");
+        let (outcome, _, _) = run(&s);
+        assert_eq!(outcome, Outcome::Completed, "run {i}");
+    }
+}
