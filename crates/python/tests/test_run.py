@@ -155,3 +155,14 @@ def test_scenario_object() -> None:
     assert len(z_d) == 4 and z_d[0] == 7.0  # 5 + sin(0) + 2 cos(0)
     assert s.initial_state[2] == 7.0 and s.initial_state[6] == 1.5
     assert "paper" in auvdive.builtins()["scenarios"]
+
+
+def test_speed_law_runs_from_python_as_from_the_cli(cli, tmp_path: Path) -> None:
+    # The speed channel (docs/speed.md): its columns and metrics reach Python, bit for bit.
+    path = SCENARIOS / "robust" / "remus-paper-buoyancy-plus10-speed.toml"
+    code, columns, data, summary = cli_result(cli, str(path), tmp_path)
+    r = auvdive.run(str(path))
+    assert_same(r, columns, data, summary)
+    assert r.columns[-3:] == ["u_d", "speed_error", "n_integral"]
+    assert 0.0 < r.metrics["rms_speed_error"] < 0.15
+    assert r.metrics["rms_depth_error"] < 0.03
