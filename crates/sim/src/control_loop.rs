@@ -128,7 +128,7 @@ impl ControlLoop {
         &self.diagnostics
     }
 
-    /// The diagnostic names: the depth controller's, then the heading law's.
+    /// The diagnostic names: the depth controller's, then the heading law's, then the speed law's.
     pub fn names(&self) -> &[&'static str] {
         &self.names
     }

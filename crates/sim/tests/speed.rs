@@ -85,6 +85,41 @@ fn a_speed_change_is_flown_within_the_propeller_limit() {
 }
 
 #[test]
+fn the_speed_error_is_measured_through_the_water_a_current_step_included() {
+    // A 0.3 m/s head current from 60 s on: the law holds the speed through water, so the
+    // ground speed drops by 0.3 m/s and the speed metrics, of the true u_r, stay small.
+    let text = paper(0.0, 1.5, "speed_mps = 1.5").replace(
+        "[timing]",
+        "[[faults]]\nt_start = 60.0\nkind = \"current-step\"\ndelta_ned = [-0.3, 0.0, 0.0]\n[timing]",
+    );
+    let s = scenario(&text).unwrap();
+    let (outcome, m, p) = run(&s);
+    assert_eq!(outcome, Outcome::Completed);
+    let e_u = m.rms_speed_error.unwrap();
+    assert!(e_u < 0.05, "RMS speed error {e_u} m/s");
+    assert!((p.last_u - 1.2).abs() < 0.1, "ground u(200) = {}", p.last_u);
+}
+
+#[test]
+fn a_sweep_designs_the_speed_law_on_the_nominal_vehicle() {
+    // A run whose drag a sweep perturbed by 30 % gets the gains of the vehicle as named: a
+    // design knows the nominal model only.
+    let sweeps = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/sweeps");
+    let plan =
+        auvdive_sim::sweep::plan::Plan::load(&sweeps.join("realistic-mc-speed.toml")).unwrap();
+    let run0 = plan.scenario(0).unwrap();
+    // The same scenario file, its vehicle read from the file as named.
+    let nominal =
+        Scenario::from_file(&TomlSource::new("<test>", ""), &sweeps, run0.file.clone()).unwrap();
+    assert_ne!(
+        run0.vehicle.model, nominal.vehicle.model,
+        "the sweep perturbs the vehicle"
+    );
+    let gains = |s: &Scenario| s.speed.unwrap().gains();
+    assert_eq!(gains(&run0), gains(&nominal));
+}
+
+#[test]
 fn a_scenario_without_a_speed_demand_has_no_speed_columns() {
     let s = scenario(&paper(0.0, 1.5, "rpm = 1458.0")).unwrap();
     assert!(s.speed.is_none());
@@ -134,6 +169,11 @@ fn bad_speed_input_is_refused_with_the_key() {
                 "kind = \"nn-backstepping-robust\"\nspeed = { kind = \"pi\", omega = 1.0 }",
             ),
             "omega",
+        ),
+        // ω·Ts = 0.3 · 1 s: too fast a loop for its control period.
+        (
+            held("").replace("h = 0.01\n", "h = 0.01\nts = 1.0\n"),
+            "controller.speed.bandwidth",
         ),
     ];
     for (text, key) in cases {

@@ -52,7 +52,7 @@ impl YawModel {
             return Err(ParamError {
                 name: "n_uu_delta_r",
                 value: 0.0,
-                requirement: "must be non-zero (a rudder without yaw moment cannot steer)",
+                requirement: "non-zero (a rudder without yaw moment cannot steer)",
             });
         }
         ParamError::positive("rudder_limit", self.rudder_limit)?;

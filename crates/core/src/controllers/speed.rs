@@ -41,8 +41,8 @@ impl SurgeModel {
             return Err(ParamError {
                 name: "n_trim",
                 value: self.n_trim,
-                requirement: "must be within the propeller limit n_max (the demanded speed needs \
-                              more rpm than the propeller has)",
+                requirement: "within the propeller limit n_max (the demanded speed needs more rpm \
+                              than the propeller has)",
             });
         }
         Ok(())
@@ -58,8 +58,9 @@ impl SurgeModel {
 )]
 pub struct SpeedPiGains {
     /// Closed-loop natural frequency ω [rad/s]. Default 0.3 (REMUS 100's surge time constant
-    /// is about 6 s at 1.5 m/s: ω = 0.3 settles a speed error in about 15 s without driving the
-    /// propeller to its limit on a 0.5 m/s step).
+    /// is about 6 s at 1.5 m/s: ω = 0.3 settles a speed error in about 15 s, and follows the
+    /// thrust the paper trajectory's climbs and dives cost at +10 N within the propeller's
+    /// limit; a 0.5 m/s step in the demand still drives it to the limit at first).
     pub bandwidth: f64,
     /// Closed-loop damping ratio ζ [-]. Default 1.
     pub zeta: f64,
@@ -83,7 +84,8 @@ impl SpeedPiGains {
                 return Err(ParamError {
                     name,
                     value: v,
-                    requirement: "must be at most 10",
+                    requirement: "at most 10 (a faster loop than the surge itself only swings \
+                                  the propeller)",
                 });
             }
         }

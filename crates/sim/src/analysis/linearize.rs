@@ -19,6 +19,10 @@ pub const FULL_INPUTS: [&str; 3] = ["delta_s", "delta_r", "n"];
 pub const LONGITUDINAL: [usize; 4] = [8, 10, 2, 4];
 /// The input of the longitudinal model: index into [`FULL_INPUTS`].
 pub const LONGITUDINAL_INPUT: usize = 0;
+/// The surge speed u: index into [`FULL_STATES`].
+pub const SURGE_STATE: usize = 6;
+/// The propeller speed n: index into [`FULL_INPUTS`].
+pub const PROPELLER_INPUT: usize = 2;
 
 /// A linear model with named states and inputs.
 #[derive(Debug, Clone, PartialEq)]

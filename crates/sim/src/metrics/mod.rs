@@ -6,14 +6,15 @@ pub use step_info::{
     DepthStep, RISE_TIME_LIMITS, SETTLING_THRESHOLD, StepInfo, StepInfoAccumulator,
 };
 
+use crate::faults::{Fault, current_at};
 use crate::heading::HeadingReference;
 use crate::observer::{Observer, Row};
 use crate::reference::DepthTrajectory;
 use crate::scenario::Scenario;
+use crate::sensors::true_u_r;
 use auvdive_core::actuators::ActuatorParams;
-use auvdive_core::math::{EulerTrig, ssa};
-use auvdive_core::nalgebra::Vector3;
-use auvdive_core::vehicles::current_in_body;
+use auvdive_core::environment::Environment;
+use auvdive_core::math::ssa;
 use serde::Serialize;
 
 /// |z − z_d| band of the settling time \[m\].
@@ -129,8 +130,9 @@ pub struct MetricsAccumulator {
     step: Option<StepInfoAccumulator>,
     /// ψ0 \[rad\] of a heading step and its accumulator.
     heading_step: Option<(f64, StepInfoAccumulator)>,
-    /// u_d \[m/s\] and the current in NED \[m/s\] of a run with a speed law.
-    speed: Option<(f64, Vector3<f64>)>,
+    /// u_d \[m/s\] of a run with a speed law, and what sets the true speed through water: the
+    /// environment's current and the scheduled faults (a current step).
+    speed: Option<(f64, Environment, Vec<Fault>)>,
     sum_u_e2: f64,
     max_u_e: f64,
 }
@@ -161,7 +163,7 @@ impl MetricsAccumulator {
             .reference
             .speed_mps
             .filter(|_| scenario.speed.is_some())
-            .map(|u_d| (u_d, scenario.environment.current_ned));
+            .map(|u_d| (u_d, scenario.environment, scenario.faults.clone()));
         m
     }
 
@@ -228,8 +230,12 @@ impl MetricsAccumulator {
             heading_step_info: self.heading_step.as_ref().and_then(|(_, s)| s.step_info()),
             rms_speed_error: self
                 .speed
+                .as_ref()
                 .and((self.n_err > 0).then(|| div(self.sum_u_e2, self.n_err).sqrt())),
-            max_speed_error: self.speed.and((self.n_err > 0).then_some(self.max_u_e)),
+            max_speed_error: self
+                .speed
+                .as_ref()
+                .and((self.n_err > 0).then_some(self.max_u_e)),
         }
     }
 }
@@ -246,10 +252,8 @@ impl Observer for MetricsAccumulator {
             self.max_psi_e = self.max_psi_e.max(e_psi.abs());
             self.depth_integrals.add(row.t - self.transient, e);
             self.heading_integrals.add(row.t - self.transient, e_psi);
-            if let Some((u_d, current_ned)) = self.speed {
-                let eta = &row.state.eta;
-                let attitude = EulerTrig::new(eta[3], eta[4], eta[5]);
-                let e_u = u_d - (row.state.nu[0] - current_in_body(&attitude, &current_ned)[0]);
+            if let Some((u_d, env, faults)) = &self.speed {
+                let e_u = u_d - true_u_r(row.state, &current_at(faults, row.t, env));
                 self.sum_u_e2 += e_u * e_u;
                 self.max_u_e = self.max_u_e.max(e_u.abs());
             }

@@ -235,7 +235,8 @@ impl Scenario {
         check_peer_euler(src, &file, &settings, &vehicle, &plant)?;
         let initial = initial(src, &file, &settings.envelope)?;
         initial_fins_within_limits(src, &file, &initial, &vehicle)?;
-        let controller = controller_of(src, dir, &file, vehicle_src, &vehicle, &settings)?;
+        let nominal = nominal_vehicle(src, dir, &file, vehicle_src)?;
+        let controller = controller_of(src, &file, nominal.as_ref(), &vehicle, &settings)?;
         let heading = crate::heading::HeadingChannel::new(
             src,
             file.controller.heading.as_ref(),
@@ -244,11 +245,15 @@ impl Scenario {
         )?;
         let speed = crate::speed::channel(
             src,
-            file.controller.speed.as_ref(),
-            file.reference.speed_mps,
-            file.reference.rpm,
+            crate::speed::SpeedRequest {
+                section: file.controller.speed.as_ref(),
+                speed_mps: file.reference.speed_mps,
+                rpm: file.reference.rpm,
+            },
             &plant,
+            nominal.as_ref().unwrap_or(&vehicle.model),
             file.vehicle.buoyancy_error_n,
+            settings.ts,
         )?;
         let reference = reference(src, &file, &initial)?;
         let environment = environment(src, &file)?;
@@ -355,24 +360,35 @@ fn check_peer_euler(
 }
 
 /// The `[controller]` section's controller, designed where it needs the vehicle.
-fn controller_of(
+/// The vehicle as the scenario names it, when a sweep gave the run a vehicle of its own (which
+/// may carry perturbed coefficients) and a law designed from the model needs it: `lqr` and the
+/// speed law are designed on the nominal model, as a real design knows it; `None` otherwise
+/// (the run's vehicle is the nominal one).
+fn nominal_vehicle(
     src: &TomlSource,
     dir: &Path,
     file: &ScenarioFile,
     vehicle_src: Option<GivenVehicle<'_>>,
+) -> Result<Option<crate::vehicle::VehicleModel>> {
+    let designed = matches!(file.controller.law, ControllerSection::Lqr { .. })
+        || file.reference.speed_mps.is_some();
+    Ok(match vehicle_src {
+        Some(_) if designed => Some(self::vehicle(src, dir, file, None)?.0.model),
+        _ => None,
+    })
+}
+
+fn controller_of(
+    src: &TomlSource,
+    file: &ScenarioFile,
+    nominal: Option<&crate::vehicle::VehicleModel>,
     vehicle: &Vehicle,
     settings: &RunSettings,
 ) -> Result<AnyController> {
-    // `lqr` is designed on the vehicle as named, not as a sweep perturbed it (a design
-    // knows the nominal model only), and without the scenario's ballast error.
-    let nominal = match (&file.controller.law, vehicle_src) {
-        (ControllerSection::Lqr { .. }, Some(_)) => {
-            Some(self::vehicle(src, dir, file, None)?.0.model)
-        }
-        _ => None,
-    };
+    // `lqr` is designed on the nominal vehicle, without the scenario's ballast error.
+    let lqr = matches!(file.controller.law, ControllerSection::Lqr { .. });
     let context = ControllerContext {
-        vehicle: nominal.as_ref().unwrap_or(&vehicle.model),
+        vehicle: nominal.filter(|_| lqr).unwrap_or(&vehicle.model),
         buoyancy_delta: -file.vehicle.buoyancy_error_n,
         ts: settings.ts,
     };
