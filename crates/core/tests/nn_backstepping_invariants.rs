@@ -100,6 +100,53 @@ proptest! {
     }
 }
 
+/// Every output of a step, as bits.
+fn output_bits(c: &mut NnBackstepping, m: &Measurement, r: &Reference, dt: f64) -> Vec<u64> {
+    let o = c.step(m, r, dt);
+    let mut d = [0.0; 19];
+    auvdive_core::controllers::Diagnostics::write_values(&o.diagnostics, &mut d);
+    let a = o.command;
+    [a.delta_s, a.delta_r, a.n]
+        .iter()
+        .chain(&d)
+        .chain(c.w_hat())
+        .chain(c.phi())
+        .map(|v| v.to_bits())
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(20_000))]
+
+    /// In the longitudinal plane the weight pass visits the plane entries only: bit for bit
+    /// what the pass over every entry gives (forced by a −0 prior off the plane, which keeps
+    /// each weight there zero), frame after frame, also after a frame off the plane.
+    #[test]
+    fn the_plane_only_weight_pass_is_the_full_one(
+        choice in any::<u8>(),
+        k in 0.01..10.0f64,
+        sigma in 1e-4..10.0f64,
+        frames in proptest::collection::vec((frame(), any::<bool>(), 1e-4..1.0f64), 1..6),
+    ) {
+        let mut lean = controller(choice, k, sigma, None);
+        let mut w0 = vec![0.0; lean.basis_size()];
+        w0[1] = -0.0;
+        let mut full = lean.clone().with_w0(&w0).unwrap();
+        for ((mut m, r), in_plane, dt) in frames {
+            if in_plane {
+                for i in [1, 3, 5] {
+                    m.nu[i] = 0.0;
+                }
+                m.eta[3] = 0.0;
+            }
+            let (a, mut b) = (output_bits(&mut lean, &m, &r, dt), output_bits(&mut full, &m, &r, dt));
+            // The prior's −0 may stay or turn +0: that weight is zero either way.
+            b[22 + 1] = a[22 + 1];
+            prop_assert_eq!(a, b);
+        }
+    }
+}
+
 #[test]
 fn a_bad_field_holds_flags_and_does_not_poison() {
     let mut cases = 0;

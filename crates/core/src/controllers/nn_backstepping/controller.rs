@@ -6,6 +6,8 @@ use super::diagnostics::NnBacksteppingDiagnostics;
 use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
+use super::plane::{PlaneEntries, motion_in_plane};
+use super::weights::{WeightPass, Weights, weight_pass};
 use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
@@ -30,60 +32,6 @@ impl Adaptive {
     }
 }
 
-/// Ŵ and the Φ of the step that produced it, double-buffered: a step writes its Φ and the
-/// next Ŵ into the back pair and commits by flipping `front`, so no N_MAX-long array is
-/// copied per step and a held step leaves the committed pair as it was.
-#[derive(Debug, Clone)]
-struct Weights {
-    w_hat: [[f64; N_MAX]; 2],
-    phi: [[f64; N_MAX]; 2],
-    front: usize,
-}
-
-impl Weights {
-    /// Ŵ = `w0`, Φ = 0.
-    fn new(w0: &[f64; N_MAX]) -> Self {
-        Self {
-            w_hat: [*w0; 2],
-            phi: [[0.0; N_MAX]; 2],
-            front: 0,
-        }
-    }
-
-    /// The committed Ŵ.
-    fn w_hat(&self) -> &[f64; N_MAX] {
-        &self.w_hat[self.front]
-    }
-
-    /// The committed Φ.
-    fn phi(&self) -> &[f64; N_MAX] {
-        &self.phi[self.front]
-    }
-
-    /// (committed Ŵ, back Φ, back Ŵ) for a step to fill the back pair.
-    fn back(&mut self) -> (&[f64; N_MAX], &mut [f64; N_MAX], &mut [f64; N_MAX]) {
-        let [w_a, w_b] = &mut self.w_hat;
-        let (w_hat, w_next) = if self.front == 0 {
-            (&*w_a, w_b)
-        } else {
-            (&*w_b, w_a)
-        };
-        (w_hat, &mut self.phi[1 - self.front], w_next)
-    }
-
-    /// Make the back pair the committed one.
-    fn commit(&mut self) {
-        self.front = 1 - self.front;
-    }
-}
-
-/// Equal when the committed pairs are: the back pair is scratch.
-impl PartialEq for Weights {
-    fn eq(&self, other: &Self) -> bool {
-        self.w_hat() == other.w_hat() && self.phi() == other.phi()
-    }
-}
-
 /// The memory of the v̇ estimate.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 struct NuDotMemory {
@@ -101,6 +49,8 @@ pub struct NnBackstepping {
     options: NnBacksteppingOptions,
     params: StabilizerParams,
     w0: [f64; N_MAX],
+    /// The basis entries that can be nonzero in the longitudinal plane.
+    plane: PlaneEntries,
     state: Adaptive,
     weights: Weights,
     memory: NuDotMemory,
@@ -119,13 +69,14 @@ impl NnBackstepping {
             options,
             params: StabilizerParams::from(&gains),
             w0: [0.0; N_MAX],
+            plane: options.basis.plane_entries(),
             state: Adaptive {
                 c_hat_z: 0.0,
                 c_hat_z2: 0.0,
                 c_hat_b: 0.0,
                 c_hat_q: 0.0,
             },
-            weights: Weights::new(&[0.0; N_MAX]),
+            weights: Weights::new(&[0.0; N_MAX], &options.basis.plane_entries()),
             memory: NuDotMemory::default(),
             last: ControlOutput::default(),
         };
@@ -261,23 +212,21 @@ impl Controller for NnBackstepping {
 
         // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer; the weight pass
         // gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and the law (30) step
-        // of Ŵ.
+        // of Ŵ, on the plane entries only while the motion and the weights off them allow.
+        let plane = (self.weights).plane_only(motion_in_plane(&nu, &nu_dot, m.eta[3]));
         let (w_hat, phi, w_next) = self.weights.back();
         let at = BasisInputs::at(nu, nu_dot, (m.eta[3], m.eta[4]), b3);
         let n = opt.basis.eval(&at, phi);
+        let arrays = (w_next, w_hat, &*phi, &self.w0);
         let WeightPass {
             w_phi,
             w_sq,
             mut finite,
-        } = weight_pass(
-            &mut w_next[..n],
-            &w_hat[..n],
-            &phi[..n],
-            &self.w0[..n],
-            x3,
-            &g,
-            dt,
-        );
+        } = if plane {
+            weight_pass(self.plane.indices(), arrays, x3, &g, dt)
+        } else {
+            weight_pass(0..n, arrays, x3, &g, dt)
+        };
         let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
         let tau = eq::tau_q(
             s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
@@ -326,7 +275,7 @@ impl Controller for NnBackstepping {
             c_hat_b: self.gains.c_b0,
             c_hat_q: self.gains.c_q0,
         };
-        self.weights = Weights::new(&self.w0);
+        self.weights = Weights::new(&self.w0, &self.plane);
         self.memory = NuDotMemory::default();
         self.last = ControlOutput::default();
     }
@@ -377,44 +326,6 @@ impl NnBackstepping {
         let phi_q = eq::phi_q(parts.alpha2[Var::Z as usize], s.phi_dz, opt.bounding);
         let x3 = eq::x3(q, s.alpha2);
         Steps12 { s, b3, phi_q, x3 }
-    }
-}
-
-/// What the pass over the N weights gives: ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot`
-/// does) and whether every next weight is finite.
-struct WeightPass {
-    w_phi: f64,
-    w_sq: f64,
-    finite: bool,
-}
-
-/// ŴᵀΦ, |Ŵ|² and the law (30) step of Ŵ into `w_next`.
-fn weight_pass(
-    w_next: &mut [f64],
-    w_hat: &[f64],
-    phi: &[f64],
-    w0: &[f64],
-    x3: f64,
-    g: &NnBacksteppingGains,
-    dt: f64,
-) -> WeightPass {
-    // Two loops: the weights' steps are independent of each other (the compiler can do
-    // several at once), the sums are not (each is summed in index order, as `math::dot` does;
-    // both in one loop rather than two `dot`s, so that their two chains of additions overlap).
-    let mut finite = true;
-    for (((next_w, &w), &phi_i), &w0_i) in w_next.iter_mut().zip(w_hat).zip(phi).zip(w0) {
-        *next_w = eq::euler(w, eq::w_hat_dot(phi_i, x3, w, w0_i, g), dt);
-        finite &= next_w.is_finite();
-    }
-    let (mut w_phi, mut w_sq) = (0.0, 0.0);
-    for (&w, &phi_i) in w_hat.iter().zip(phi) {
-        w_phi += w * phi_i;
-        w_sq += w * w;
-    }
-    WeightPass {
-        w_phi,
-        w_sq,
-        finite,
     }
 }
 

@@ -59,7 +59,9 @@ mod equations;
 mod gains;
 pub mod lyapunov;
 mod partials;
+mod plane;
 mod scalar;
+mod weights;
 
 pub use basis::{Basis, BasisBlock, BasisInputs, BasisPreset, MAX_BLOCKS, N_MAX};
 pub use controller::NnBackstepping;
@@ -72,4 +74,5 @@ pub use equations::{
 };
 pub use gains::{Bounding, DerivativeMode, NnBacksteppingGains, NnBacksteppingOptions};
 pub use partials::{B3Rates, Grad, NV, StabilizerPartials, Var, b3, stabilizer_partials};
+pub use plane::{PlaneEntries, motion_in_plane};
 pub use scalar::Scalar;

@@ -1,0 +1,127 @@
+//! The longitudinal plane of a basis: the entries that can be nonzero when v = p = r = φ = 0
+//! and v̇ = ṗ = ṙ = 0, as on the reduced diving plant. Every other entry is a product with
+//! one of those, so exactly ±0 there, and the weight pass can leave it out (41 of the 69
+//! entries of `paper-69`).
+
+use super::basis::{Basis, BasisBlock, N_MAX};
+
+impl BasisBlock {
+    /// Whether entry `k` can be nonzero in the longitudinal plane.
+    pub const fn in_plane(self, k: usize) -> bool {
+        match self {
+            Self::V | Self::VDot => lon(k),
+            Self::VKronV => lon(k / 6) && lon(k % 6),
+            Self::VUnique => {
+                // Row i of the upper triangle starts at entry `first` and holds 6 − i entries.
+                let (mut i, mut first) = (0, 0);
+                while k >= first + 6 - i {
+                    first += 6 - i;
+                    i += 1;
+                }
+                lon(i) && lon(i + k - first)
+            }
+            // sinφ is entry 0 of G.
+            Self::G => k != 0,
+            Self::GKronG => k / 4 != 0 && !k.is_multiple_of(4),
+            _ => true,
+        }
+    }
+}
+
+/// Whether index `i` of ν is u, w or q (the even ones).
+const fn lon(i: usize) -> bool {
+    i.is_multiple_of(2)
+}
+
+/// The entries of a basis that can be nonzero in the longitudinal plane, ascending.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlaneEntries {
+    index: [u8; N_MAX],
+    len: usize,
+}
+
+impl PlaneEntries {
+    /// The entry indices, ascending.
+    pub fn indices(&self) -> impl Iterator<Item = usize> + Clone + '_ {
+        self.index[..self.len].iter().map(|&k| usize::from(k))
+    }
+
+    /// Whether entry `k` is one of them.
+    pub fn contains(&self, k: usize) -> bool {
+        self.indices().any(|i| i == k)
+    }
+}
+
+impl Basis {
+    /// The entries that can be nonzero in the longitudinal plane.
+    pub fn plane_entries(&self) -> PlaneEntries {
+        let mut p = PlaneEntries {
+            index: [0; N_MAX],
+            len: 0,
+        };
+        let mut k = 0u8;
+        for block in self.blocks() {
+            for j in 0..block.size() {
+                if block.in_plane(j) {
+                    p.index[p.len] = k;
+                    p.len += 1;
+                }
+                // At most N_MAX = 96 entries: k fits a u8.
+                k += 1;
+            }
+        }
+        p
+    }
+}
+
+/// Whether ν, v̇ and φ lie in the longitudinal plane (v = p = r = φ = 0, v̇ = ṗ = ṙ = 0),
+/// where the entries off [`Basis::plane_entries`] are ±0.
+pub fn motion_in_plane(nu: &[f64; 6], nu_dot: &[f64; 6], roll: f64) -> bool {
+    roll == 0.0 && [1, 3, 5].iter().all(|&i| nu[i] == 0.0 && nu_dot[i] == 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controllers::nn_backstepping::{BasisInputs, BasisPreset};
+
+    /// Off its plane entries every block is exactly zero on a pure-diving state, and on them
+    /// nonzero on that state; off the plane every entry is nonzero.
+    #[test]
+    fn plane_entries_are_the_ones_not_zero_in_pure_diving() {
+        let diving = BasisInputs {
+            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
+            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
+            roll: 0.0,
+            theta: 0.3,
+            b3: 0.7,
+        };
+        assert!(motion_in_plane(&diving.nu, &diving.nu_dot, diving.roll));
+        let generic = BasisInputs {
+            nu: [1.3, 0.1, 0.21, -0.05, -0.17, 0.02],
+            nu_dot: [0.01, 0.2, -0.3, 0.1, 0.4, -0.1],
+            roll: 0.1,
+            ..diving
+        };
+        assert!(!motion_in_plane(&generic.nu, &generic.nu_dot, generic.roll));
+        for block in BasisBlock::ALL {
+            let b = Basis::from_blocks(&[block]).unwrap();
+            let plane = b.plane_entries();
+            let (mut at_dive, mut at_generic) = ([0.0; N_MAX], [0.0; N_MAX]);
+            b.eval(&diving, &mut at_dive);
+            b.eval(&generic, &mut at_generic);
+            for k in 0..b.size() {
+                assert_eq!(plane.contains(k), at_dive[k] != 0.0, "{} {k}", block.name());
+                assert!(at_generic[k] != 0.0, "{} {k}", block.name());
+            }
+        }
+        let paper = Basis::preset(BasisPreset::Paper69).plane_entries();
+        assert_eq!(paper.indices().count(), 28);
+        assert!(
+            paper
+                .indices()
+                .zip(paper.indices().skip(1))
+                .all(|(a, b)| a < b)
+        );
+    }
+}
