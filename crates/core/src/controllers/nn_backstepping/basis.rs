@@ -335,9 +335,19 @@ impl Basis {
 
     /// Evaluate Φ into `out[..self.size()]`; returns the size.
     pub fn eval(&self, x: &BasisInputs, out: &mut [f64; N_MAX]) -> usize {
+        self.eval_trig(x, libm::sincos(x.roll), libm::sincos(x.theta), out)
+    }
+
+    /// [`Self::eval`] given (sinφ, cosφ) and (sinθ, cosθ) of `x.roll` and `x.theta`, for a
+    /// caller that has them already.
+    pub fn eval_trig(
+        &self,
+        x: &BasisInputs,
+        (s_phi, c_phi): (f64, f64),
+        (s_th, c_th): (f64, f64),
+        out: &mut [f64; N_MAX],
+    ) -> usize {
         let v = &x.nu;
-        let (s_phi, c_phi) = libm::sincos(x.roll);
-        let (s_th, c_th) = libm::sincos(x.theta);
         let g = [s_phi, s_th, c_phi, c_th];
         let g_lon = [s_th, c_phi, c_th];
         let v_lon = [v[0], v[2], v[4]];
@@ -437,37 +447,6 @@ mod tests {
         let many = [BasisBlock::VKronV; 3];
         assert!(Basis::from_blocks(&many).is_err());
         assert!(Basis::from_blocks(&[BasisBlock::Bias; 13]).is_err());
-    }
-
-    /// The diving preset is exactly the entries of paper-69 that are not identically zero in
-    /// pure diving: compare on a random pure-diving state.
-    #[test]
-    fn diving_preset_is_the_nonzero_part_of_paper69() {
-        let x = BasisInputs {
-            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
-            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
-            roll: 0.0,
-            theta: 0.3,
-            b3: 0.7,
-        };
-        let mut full = [0.0; N_MAX];
-        let n = Basis::preset(BasisPreset::Paper69).eval(&x, &mut full);
-        let mut dive = [0.0; N_MAX];
-        let m = Basis::preset(BasisPreset::Diving).eval(&x, &mut dive);
-        let nonzero: [f64; N_MAX] = {
-            let mut a = [0.0; N_MAX];
-            let mut k = 0;
-            for &f in &full[..n] {
-                if f != 0.0 {
-                    a[k] = f;
-                    k += 1;
-                }
-            }
-            assert_eq!(k, 28);
-            a
-        };
-        assert_eq!(m, 28);
-        assert_eq!(&dive[..m], &nonzero[..m]);
     }
 
     #[test]

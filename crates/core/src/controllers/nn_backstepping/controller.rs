@@ -216,7 +216,10 @@ impl Controller for NnBackstepping {
         let plane = (self.weights).plane_only(motion_in_plane(&nu, &nu_dot, m.eta[3]));
         let (w_hat, phi, w_next) = self.weights.back();
         let at = BasisInputs::at(nu, nu_dot, (m.eta[3], m.eta[4]), b3);
-        let n = opt.basis.eval(&at, phi);
+        let trig_theta = (s.sin_theta, s.cos_theta);
+        let n = opt
+            .basis
+            .eval_trig(&at, libm::sincos(m.eta[3]), trig_theta, phi);
         let arrays = (w_next, w_hat, &*phi, &self.w0);
         let WeightPass {
             w_phi,

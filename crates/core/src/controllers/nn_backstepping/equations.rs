@@ -79,6 +79,10 @@ pub struct StabilizerInputs<T> {
 /// Every intermediate of steps 1 and 2.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stabilizers<T> {
+    /// sinθ, computed once per step with cosθ: φ_Δz, its partials and Φ share them.
+    pub sin_theta: T,
+    /// cosθ.
+    pub cos_theta: T,
     /// φ_Δz.
     pub phi_dz: T,
     /// ∂φ_Δz/∂θ.
@@ -133,8 +137,9 @@ pub fn x3(q: f64, alpha2: f64) -> f64 {
 }
 
 /// φ_Δz (sec. 4.2): φ_Δz = u₀θ − u·sinθ; [`Bounding::Abs`]: |u₀θ − u·sinθ| [m/s].
-pub fn phi_dz<T: Scalar>(theta: T, u: T, u0: f64, bounding: Bounding) -> T {
-    let raw = T::cst(u0) * theta - u * theta.sin();
+/// `sin_theta` is sinθ (computed once per step, with the cosine).
+pub fn phi_dz<T: Scalar>(theta: T, sin_theta: T, u: T, u0: f64, bounding: Bounding) -> T {
+    let raw = T::cst(u0) * theta - u * sin_theta;
     match bounding {
         Bounding::Paper => raw,
         Bounding::Abs => raw.abs(),
@@ -142,12 +147,19 @@ pub fn phi_dz<T: Scalar>(theta: T, u: T, u0: f64, bounding: Bounding) -> T {
 }
 
 /// ∂φ_Δz/∂θ = u₀ − u·cosθ; [`Bounding::Abs`]: sign(u₀θ − u·sinθ)·(u₀ − u·cosθ).
-pub fn dphi_dz_dtheta<T: Scalar>(theta: T, u: T, u0: f64, bounding: Bounding) -> T {
-    let d = T::cst(u0) - u * theta.cos();
+/// `(sin_theta, cos_theta)` are sinθ and cosθ.
+pub fn dphi_dz_dtheta<T: Scalar>(
+    theta: T,
+    (sin_theta, cos_theta): (T, T),
+    u: T,
+    u0: f64,
+    bounding: Bounding,
+) -> T {
+    let d = T::cst(u0) - u * cos_theta;
     match bounding {
         Bounding::Paper => d,
         Bounding::Abs => {
-            if (T::cst(u0) * theta - u * theta.sin()).re() < 0.0 {
+            if (T::cst(u0) * theta - u * sin_theta).re() < 0.0 {
                 -d
             } else {
                 d
@@ -256,8 +268,9 @@ pub fn stabilizers<T: Scalar>(
     mode: DerivativeMode,
     bounding: Bounding,
 ) -> Stabilizers<T> {
-    let phi = phi_dz(x.theta, x.u, p.u0, bounding);
-    let dphi = dphi_dz_dtheta(x.theta, x.u, p.u0, bounding);
+    let (s_th, c_th) = x.theta.sin_cos();
+    let phi = phi_dz(x.theta, s_th, x.u, p.u0, bounding);
+    let dphi = dphi_dz_dtheta(x.theta, (s_th, c_th), x.u, p.u0, bounding);
     let e1 = x1(x.z, x.z_d);
     let t1 = switching(e1 * phi, p.sigma_z);
     let a1 = alpha1(e1, x.z_d1, x.c_hat_z, phi, t1, p);
@@ -272,6 +285,8 @@ pub fn stabilizers<T: Scalar>(
     let a2 = alpha2(known, e1, e2, x.c_hat_z2, psi, t2, p);
     let cz2_dot = c_hat_z2_dot(e2, psi, x.c_hat_z2, t2, p);
     Stabilizers {
+        sin_theta: s_th,
+        cos_theta: c_th,
         phi_dz: phi,
         dphi_dz_dtheta: dphi,
         x1: e1,

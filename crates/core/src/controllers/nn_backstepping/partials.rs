@@ -105,11 +105,11 @@ pub struct StabilizerPartials {
     pub alpha2: Grad,
 }
 
-/// ∂²φ_Δz/∂θ² = u·sinθ (Abs: sign(φ_raw)·u·sinθ).
-fn d2phi_dtheta2(theta: f64, u: f64, u0: f64, bounding: Bounding) -> f64 {
-    let d = u * libm::sin(theta);
+/// ∂²φ_Δz/∂θ² = u·sinθ (Abs: sign(φ_raw)·u·sinθ), with `sin_theta` = sinθ.
+fn d2phi_dtheta2(theta: f64, sin_theta: f64, u: f64, u0: f64, bounding: Bounding) -> f64 {
+    let d = u * sin_theta;
     match bounding {
-        Bounding::Abs if u0 * theta - u * libm::sin(theta) < 0.0 => -d,
+        Bounding::Abs if u0 * theta - u * sin_theta < 0.0 => -d,
         _ => d,
     }
 }
@@ -228,7 +228,10 @@ pub fn stabilizer_partials(
     let g_x1 = lin(1.0, &unit(Var::Z), -1.0, &unit(Var::Zd));
     // φ(θ): ∇φ = φ′·e_θ;  ∇φ′ = φ″·e_θ.
     let g_phi = scale(dphi, &e_th);
-    let g_dphi = scale(d2phi_dtheta2(x.theta, x.u, u0, bounding), &e_th);
+    let g_dphi = scale(
+        d2phi_dtheta2(x.theta, s.sin_theta, x.u, u0, bounding),
+        &e_th,
+    );
     // s₁ = x₁φ/σ_z:  ∇s₁ = (φ∇x₁ + x₁∇φ)/σ_z.
     let s1 = e1 * phi / sz;
     let g_s1 = lin(phi / sz, &g_x1, e1 / sz, &g_phi);

@@ -124,4 +124,35 @@ mod tests {
                 .all(|(a, b)| a < b)
         );
     }
+
+    /// The diving preset is exactly the entries of paper-69 that are not identically zero in
+    /// pure diving: compare on a random pure-diving state.
+    #[test]
+    fn diving_preset_is_the_nonzero_part_of_paper69() {
+        let x = BasisInputs {
+            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
+            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
+            roll: 0.0,
+            theta: 0.3,
+            b3: 0.7,
+        };
+        let mut full = [0.0; N_MAX];
+        let n = Basis::preset(BasisPreset::Paper69).eval(&x, &mut full);
+        let mut dive = [0.0; N_MAX];
+        let m = Basis::preset(BasisPreset::Diving).eval(&x, &mut dive);
+        let nonzero: [f64; N_MAX] = {
+            let mut a = [0.0; N_MAX];
+            let mut k = 0;
+            for &f in &full[..n] {
+                if f != 0.0 {
+                    a[k] = f;
+                    k += 1;
+                }
+            }
+            assert_eq!(k, 28);
+            a
+        };
+        assert_eq!(m, 28);
+        assert_eq!(&dive[..m], &nonzero[..m]);
+    }
 }
