@@ -26,11 +26,35 @@ pub enum PitchDisturbance {
 impl PitchDisturbance {
     /// Δq [rad/s²] at time `t` \[s\] and pitch rate `q` [rad/s].
     pub fn delta_q(&self, t: f64, q: f64) -> f64 {
+        self.delta_q_with(self.time_factor(t), q)
+    }
+
+    /// The factor of Δq that depends on time only: cos(ω·t) (0 without Δq).
+    pub fn time_factor(&self, t: f64) -> f64 {
         match *self {
             Self::None => 0.0,
-            Self::QCos { gain, omega } => gain * q * libm::cos(omega * t),
+            Self::QCos { omega, .. } => libm::cos(omega * t),
         }
     }
+
+    /// Δq [rad/s²] at pitch rate `q` [rad/s] with the [`Self::time_factor`] of its time.
+    pub fn delta_q_with(&self, time_factor: f64, q: f64) -> f64 {
+        match *self {
+            Self::None => 0.0,
+            Self::QCos { gain, .. } => gain * q * time_factor,
+        }
+    }
+}
+
+/// The part of an [`Environment`] that varies with time, at one time: what a plant's
+/// derivative needs besides the state. Computed once per distinct stage time of an
+/// integrator step (RK4's two mid-stages share theirs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnvironmentAt {
+    /// The time \[s\].
+    pub t: f64,
+    /// Δq's [`PitchDisturbance::time_factor`] at `t`.
+    pub pitch_factor: f64,
 }
 
 /// Everything outside the vehicle that acts on it.
@@ -49,6 +73,14 @@ pub struct Environment {
 }
 
 impl Environment {
+    /// The time-varying part of the environment at `t` \[s\].
+    pub fn at(&self, t: f64) -> EnvironmentAt {
+        EnvironmentAt {
+            t,
+            pitch_factor: self.pitch_disturbance.time_factor(t),
+        }
+    }
+
     /// The body-axis force of [`Self::buoyancy_delta`] at an attitude: Rᵀ(Θ)·[0, 0, −ΔB].
     pub fn buoyancy_force(&self, attitude: &crate::math::EulerTrig) -> Vector3<f64> {
         if self.buoyancy_delta == 0.0 {

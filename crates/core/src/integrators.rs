@@ -48,21 +48,34 @@ impl Integrator {
     where
         F: Fn(f64, &PlantState) -> StateDerivative,
     {
+        self.step_at(|tt| tt, |&tt, s| f(tt, s), t, x, h)
+    }
+
+    /// [`Self::step`] for ẋ = f(a(t), x) where a(t), the part that depends on time only, is
+    /// worth computing once per distinct stage time (RK4's stages 2 and 3 share theirs).
+    pub fn step_at<A, G, F>(&self, at: G, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
+    where
+        G: Fn(f64) -> A,
+        F: Fn(&A, &PlantState) -> StateDerivative,
+    {
         match self {
-            Self::Rk4 => run(&RK4, f, t, x, h),
-            Self::Euler => run(&EULER, f, t, x, h),
+            Self::Rk4 => run(&RK4, at, f, t, x, h),
+            Self::Euler => run(&EULER, at, f, t, x, h),
         }
     }
 }
 
-/// One step of `tab`. Inlined into each arm of [`Integrator::step`] so the tableau is a
-/// constant there: the stage loops unroll and the zero coefficients drop out.
+/// One step of `tab`. Inlined into each arm of [`Integrator::step_at`] so the tableau is a
+/// constant there: the stage loops unroll, the zero coefficients drop out and a stage at
+/// the time of the one before reuses its a(t).
 #[inline(always)]
-fn run<F>(tab: &Tableau, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
+fn run<A, G, F>(tab: &Tableau, at: G, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
 where
-    F: Fn(f64, &PlantState) -> StateDerivative,
+    G: Fn(f64) -> A,
+    F: Fn(&A, &PlantState) -> StateDerivative,
 {
     let mut k = [StateDerivative::default(); 4];
+    let mut a_t = at(t + tab.c[0] * h);
     for i in 0..tab.stages {
         let mut incr = StateDerivative::default();
         for (j, kj) in k.iter().enumerate().take(i) {
@@ -70,7 +83,10 @@ where
                 incr = incr + *kj * tab.a[i][j];
             }
         }
-        k[i] = f(t + tab.c[i] * h, &x.advanced(&incr, h));
+        if i > 0 && tab.c[i] != tab.c[i - 1] {
+            a_t = at(t + tab.c[i] * h);
+        }
+        k[i] = f(&a_t, &x.advanced(&incr, h));
     }
     let mut sum = StateDerivative::default();
     for (i, ki) in k.iter().enumerate().take(tab.stages) {

@@ -90,7 +90,8 @@ pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f
         Stepping::Integrate(integrator) if faults.is_empty() => {
             let mut x0 = *x;
             x0.actuators = plant.actuators().step(&x.actuators, command, h);
-            integrator.step(|tt, s| plant.derivative(tt, s, env), t, &x0, h)
+            let at = |tt| env.at(tt);
+            integrator.step_at(at, |a, s| plant.derivative_at(a, s, env), t, &x0, h)
         }
         Stepping::Integrate(integrator) => {
             // Faults act on the plant only (the controller sees their effect): on the

@@ -3,7 +3,7 @@
 
 use crate::vehicle::VehicleModel;
 use auvdive_core::actuators::ActuatorSet;
-use auvdive_core::environment::Environment;
+use auvdive_core::environment::{Environment, EnvironmentAt};
 use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
@@ -154,10 +154,15 @@ impl AnyPlant {
 }
 
 impl Plant for AnyPlant {
-    fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
+    fn derivative_at(
+        &self,
+        at: &EnvironmentAt,
+        x: &PlantState,
+        env: &Environment,
+    ) -> StateDerivative {
         match self {
-            Self::SixDof(p) => p.derivative(t, x, env),
-            Self::Diving(p) => p.derivative(t, x, env),
+            Self::SixDof(p) => p.derivative_at(at, x, env),
+            Self::Diving(p) => p.derivative_at(at, x, env),
         }
     }
 

@@ -9,7 +9,7 @@
 
 use super::{Plant, RigidBodyModel, current_in_body, current_rate_in_body};
 use crate::actuators::ActuatorSet;
-use crate::environment::Environment;
+use crate::environment::{Environment, EnvironmentAt};
 use crate::math::EulerTrig;
 use crate::state::{PlantState, StateDerivative};
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -130,7 +130,12 @@ impl<V: RigidBodyModel> DivingModel<V> {
 }
 
 impl<V: RigidBodyModel> Plant for DivingModel<V> {
-    fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
+    fn derivative_at(
+        &self,
+        at: &EnvironmentAt,
+        x: &PlantState,
+        env: &Environment,
+    ) -> StateDerivative {
         // The longitudinal plane: φ = ψ = 0 and v = p = r = 0 whatever the state holds.
         let nu = Vector6::new(x.nu[0], 0.0, x.nu[2], 0.0, x.nu[4], 0.0);
         let current = Vector3::new(env.current_ned.x, 0.0, env.current_ned.z);
@@ -158,7 +163,7 @@ impl<V: RigidBodyModel> Plant for DivingModel<V> {
         } else {
             0.0
         };
-        nu_dot[4] = acc.z + env.pitch_disturbance.delta_q(t, q);
+        nu_dot[4] = acc.z + env.pitch_disturbance.delta_q_with(at.pitch_factor, q);
         let z_dot = match self.options.kinematics {
             Kinematics::Paper => -u * sth,
             Kinematics::Full => -u * sth + w * cth,

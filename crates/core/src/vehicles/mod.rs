@@ -17,7 +17,7 @@ pub use prestero::{Prestero, PresteroParams, Propulsion};
 pub use six_dof::SixDof;
 
 use crate::actuators::ActuatorSet;
-use crate::environment::Environment;
+use crate::environment::{Environment, EnvironmentAt};
 use crate::math::EulerTrig;
 use crate::state::{Actuators, PlantState, StateDerivative};
 use nalgebra::{Matrix6, Vector3, Vector6};
@@ -69,7 +69,16 @@ pub trait RigidBodyModel {
 /// A plant: the equations of motion the executor integrates.
 pub trait Plant {
     /// ẋ = f(t, x) under `env`; actuator positions in `x` are inputs.
-    fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative;
+    fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
+        self.derivative_at(&env.at(t), x, env)
+    }
+    /// [`Self::derivative`] with the time-varying part of `env` evaluated already (`at`).
+    fn derivative_at(
+        &self,
+        at: &EnvironmentAt,
+        x: &PlantState,
+        env: &Environment,
+    ) -> StateDerivative;
     /// The actuators of the plant.
     fn actuators(&self) -> &ActuatorSet;
     /// Propeller thrust \[N\] in state `x` (for recording).

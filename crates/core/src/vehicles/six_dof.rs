@@ -2,7 +2,7 @@
 
 use super::{Plant, RigidBodyModel, current_in_body, current_rate_in_body};
 use crate::actuators::ActuatorSet;
-use crate::environment::Environment;
+use crate::environment::{Environment, EnvironmentAt};
 use crate::math::{EulerTrig, eta_dot_with};
 use crate::state::{PlantState, StateDerivative};
 
@@ -21,7 +21,12 @@ impl<V: RigidBodyModel> SixDof<V> {
 }
 
 impl<V: RigidBodyModel> Plant for SixDof<V> {
-    fn derivative(&self, t: f64, x: &PlantState, env: &Environment) -> StateDerivative {
+    fn derivative_at(
+        &self,
+        at: &EnvironmentAt,
+        x: &PlantState,
+        env: &Environment,
+    ) -> StateDerivative {
         let attitude = EulerTrig::of(&x.eta);
         let nu_c = current_in_body(&attitude, &env.current_ned);
         let nu_r = x.nu - nu_c;
@@ -34,7 +39,7 @@ impl<V: RigidBodyModel> Plant for SixDof<V> {
         f[1] += fb.y;
         f[2] += fb.z;
         let mut nu_dot = self.vehicle.mass_matrix_inv() * f + current_rate_in_body(&x.nu, &nu_c);
-        nu_dot[4] += env.pitch_disturbance.delta_q(t, x.nu[4]);
+        nu_dot[4] += env.pitch_disturbance.delta_q_with(at.pitch_factor, x.nu[4]);
         StateDerivative {
             eta_dot: eta_dot_with(&attitude, &x.nu),
             nu_dot,
