@@ -219,15 +219,19 @@ impl<'s> RunState<'s> {
             values: &[],
         };
         // Every recorded value (thrust, z_d, ... and any column added later) and the unrecorded
-        // reference derivatives, before anything is observed.
+        // reference derivatives, before anything is observed. The state and the diagnostics
+        // are known finite here, so when no observer wants the row, the command, the thrust and
+        // the reference finite mean the whole row is; only otherwise is it formed.
         self.recorded.clear();
-        crate::recorder::TimeSeries::values(&row, &mut self.recorded);
-        if let Some(variable) =
-            crate::finite::first_non_finite_column(&self.recorded, self.control.names())
-                .or_else(|| crate::finite::first_non_finite_reference(&reference))
-        {
-            self.outcome = Some(non_finite(variable));
-            return false;
+        if observer.wants_values() || !crate::finite::row_finite_given_state(&row) {
+            crate::recorder::TimeSeries::values(&row, &mut self.recorded);
+            if let Some(variable) =
+                crate::finite::first_non_finite_column(&self.recorded, self.control.names())
+                    .or_else(|| crate::finite::first_non_finite_reference(&reference))
+            {
+                self.outcome = Some(non_finite(variable));
+                return false;
+            }
         }
         self.events.record(t, health);
         row.values = &self.recorded;

@@ -1,6 +1,7 @@
 //! Finiteness of everything a run records: a non-finite value ends the run with a named
 //! outcome before any observer sees it, so no NaN or infinity is ever written in disguise.
 
+use crate::observer::Row;
 use crate::recorder::STATE_COLUMNS;
 use auvdive_core::controllers::{Health, Reference};
 
@@ -31,6 +32,19 @@ pub fn first_non_finite_reference(r: &Reference) -> Option<&'static str> {
         (r.n_d, "n_d"),
     ];
     named.iter().find(|(v, _)| !v.is_finite()).map(|(_, n)| *n)
+}
+
+/// Whether every value of `row` is finite, given that its state and diagnostics are (the
+/// executor has checked them): the rest are the time, the health code, the command, the
+/// thrust and the reference.
+pub fn row_finite_given_state(row: &Row<'_>) -> bool {
+    let (c, r) = (row.command, row.reference);
+    row.t.is_finite()
+        && c.delta_s.is_finite()
+        && c.delta_r.is_finite()
+        && c.n.is_finite()
+        && row.thrust().is_finite()
+        && first_non_finite_reference(r).is_none()
 }
 
 /// The column name of the first non-finite value of a recorded row (`values` in

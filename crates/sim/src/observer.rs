@@ -29,8 +29,9 @@ pub struct Row<'a> {
     /// The plant (for derived outputs such as [`Row::thrust`]).
     pub plant: &'a crate::plant::AnyPlant,
     /// Every recorded value of this step in `timeseries.csv` column order, as
-    /// [`crate::recorder::TimeSeries::values`] computes them (once per step, for the
-    /// executor's finiteness check; observers copy them instead of computing them again).
+    /// [`crate::recorder::TimeSeries::values`] computes them (once per step; observers copy
+    /// them instead of computing them again). Empty unless the observer asked for them
+    /// ([`Observer::wants_values`]).
     pub values: &'a [f64],
 }
 
@@ -46,11 +47,21 @@ impl Row<'_> {
 pub trait Observer {
     /// Called once per plant step, in order, with finite values only.
     fn observe(&mut self, row: &Row<'_>);
+
+    /// Whether [`Row::values`] must be filled: an observer that reads only the row's fields
+    /// says no, and a run seen by no other costs no recorded row between recorded steps.
+    fn wants_values(&self) -> bool {
+        true
+    }
 }
 
 impl<A: Observer, B: Observer> Observer for (A, B) {
     fn observe(&mut self, row: &Row<'_>) {
         self.0.observe(row);
         self.1.observe(row);
+    }
+
+    fn wants_values(&self) -> bool {
+        self.0.wants_values() || self.1.wants_values()
     }
 }

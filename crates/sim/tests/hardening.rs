@@ -43,6 +43,25 @@ fn run(s: &Scenario) -> (executor::RunReport, TimeSeries) {
     (report, obs.0)
 }
 
+/// Sees only a row's fields (no recorded values), as a sweep's metrics do.
+struct FieldsOnly;
+
+impl Observer for FieldsOnly {
+    fn observe(&mut self, _row: &Row<'_>) {}
+
+    fn wants_values(&self) -> bool {
+        false
+    }
+}
+
+/// `run`'s report, also with an observer that wants no recorded values: the executor then
+/// checks the row without forming it, and must end the run the same way.
+fn run_checked(s: &Scenario) -> (executor::RunReport, TimeSeries) {
+    let (report, series) = run(s);
+    assert_eq!(executor::run(s, &mut FieldsOnly, &mut |_| {}), report);
+    (report, series)
+}
+
 fn assert_all_finite(series: &TimeSeries) {
     for i in 0..series.rows() {
         for (j, v) in series.row(i).iter().enumerate() {
@@ -91,7 +110,7 @@ fn item1_non_finite_reference_ends_the_run_named() {
             phase: 0.0,
         }],
     };
-    let (report, series) = run(&s);
+    let (report, series) = run_checked(&s);
     assert_eq!(
         report.outcome,
         Outcome::EnvelopeViolated {
@@ -127,7 +146,7 @@ fn item1_non_finite_thrust_is_refused_or_ends_the_run_named() {
     ) {
         Err(e) => assert!(e.to_string().contains("propeller_diameter"), "{e}"),
         Ok(s) => {
-            let (report, series) = run(&s);
+            let (report, series) = run_checked(&s);
             assert_all_finite(&series);
             assert_eq!(
                 report.outcome,

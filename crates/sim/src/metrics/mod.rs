@@ -209,6 +209,10 @@ impl MetricsAccumulator {
 }
 
 impl Observer for MetricsAccumulator {
+    fn wants_values(&self) -> bool {
+        false
+    }
+
     fn observe(&mut self, row: &Row<'_>) {
         let e = row.state.eta[2] - row.reference.z_d[0];
         if row.t >= self.transient - 1e-12 {

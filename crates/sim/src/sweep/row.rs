@@ -250,6 +250,10 @@ impl<'a> ErrorSampler<'a> {
 }
 
 impl Observer for ErrorSampler<'_> {
+    fn wants_values(&self) -> bool {
+        false
+    }
+
     fn observe(&mut self, row: &Row<'_>) {
         let e = row.state.eta[2] - row.reference.z_d[0];
         while self.next < self.times.len() && row.t >= self.times[self.next] - self.half_h {
