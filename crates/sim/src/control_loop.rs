@@ -90,19 +90,21 @@ impl ControlLoop {
             events,
             (self.command, self.health),
             |m| {
-                let (mut command, mut health) = controller.step(m, reference, ts, depth);
+                let (mut command, health) = controller.step(m, reference, ts, depth);
                 if let Some(s) = speed.as_mut() {
-                    command.n = s.step(m.u_r, ts);
-                    speed_diag.copy_from_slice(&s.diagnostics().values());
+                    command.n = speed_step(s, m.u_r, ts, speed_diag);
                 }
-                if let Some(h) = heading.as_mut() {
-                    let out = h.step(m, reference, ts);
-                    command.delta_r = out.delta_r;
-                    heading_diag.copy_from_slice(&out.diagnostics.values());
-                    if health == Health::Ok {
-                        health = out.health;
-                    }
-                }
+                let Some(h) = heading.as_mut() else {
+                    return (command, health);
+                };
+                let out = h.step(m, reference, ts);
+                command.delta_r = out.delta_r;
+                heading_diag.copy_from_slice(&out.diagnostics.values());
+                let health = if health == Health::Ok {
+                    out.health
+                } else {
+                    health
+                };
                 (command, health)
             },
         );
@@ -137,4 +139,13 @@ impl ControlLoop {
     pub fn controller(&self) -> &AnyController {
         &self.controller
     }
+}
+
+/// The speed law's update and its diagnostics, out of line: inlined, it grew the supervisor's
+/// closure enough to cost every run about 40 instructions a step, a speed law or none.
+#[inline(never)]
+fn speed_step(s: &mut SpeedController, u_r: f64, ts: f64, diagnostics: &mut [f64]) -> f64 {
+    let n = s.step(u_r, ts);
+    diagnostics.copy_from_slice(&s.diagnostics().values());
+    n
 }
