@@ -41,11 +41,9 @@ impl ControlLoop {
         let stern_limit = scenario.plant.actuators().stern_plane.limit;
         let heading = scenario.heading.for_controller(&controller);
         Self {
-            n_heading: if heading.is_some() {
+            n_heading: heading.map_or(0, |_| {
                 auvdive_core::controllers::heading::HeadingDiagnostics::NAMES.len()
-            } else {
-                0
-            },
+            }),
             heading,
             speed: scenario.speed,
             // Validated at load, so construction cannot fail; a failure would mean no guard.

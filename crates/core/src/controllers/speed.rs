@@ -127,7 +127,8 @@ pub struct SpeedController {
     integral: f64,
     /// The last command \[rpm\], held over a bad update.
     n: f64,
-    diagnostics: SpeedDiagnostics,
+    /// The speed error e of the last update \[m/s\].
+    e: f64,
 }
 
 impl SpeedController {
@@ -146,11 +147,13 @@ impl SpeedController {
             k_i: w * w / model.b,
             integral: 0.0,
             n: model.n_trim,
-            diagnostics: SpeedDiagnostics {
-                u_d,
-                ..SpeedDiagnostics::default()
-            },
+            e: 0.0,
         })
+    }
+
+    /// The speed demand u_d \[m/s\].
+    pub fn u_d(&self) -> f64 {
+        self.u_d
     }
 
     /// (k_p [rpm per m/s], k_i [rpm per m]).
@@ -175,17 +178,17 @@ impl SpeedController {
             self.integral = integral;
         }
         self.n = sat(m.n_trim + self.k_p * e + self.k_i * self.integral, m.n_max);
-        self.diagnostics = SpeedDiagnostics {
-            u_d: self.u_d,
-            speed_error: e,
-            n_integral: self.k_i * self.integral,
-        };
+        self.e = e;
         self.n
     }
 
     /// The diagnostics of the last update.
-    pub fn diagnostics(&self) -> &SpeedDiagnostics {
-        &self.diagnostics
+    pub fn diagnostics(&self) -> SpeedDiagnostics {
+        SpeedDiagnostics {
+            u_d: self.u_d,
+            speed_error: self.e,
+            n_integral: self.k_i * self.integral,
+        }
     }
 }
 

@@ -159,11 +159,8 @@ impl MetricsAccumulator {
             m.heading_step = Some((psi0, StepInfoAccumulator::new(turn)));
         }
         m.speed = scenario
-            .file
-            .reference
-            .speed_mps
-            .filter(|_| scenario.speed.is_some())
-            .map(|u_d| (u_d, scenario.environment, scenario.faults.clone()));
+            .speed
+            .map(|s| (s.u_d(), scenario.environment, scenario.faults.clone()));
         m
     }
 

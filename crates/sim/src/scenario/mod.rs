@@ -359,7 +359,6 @@ fn check_peer_euler(
     Ok(())
 }
 
-/// The `[controller]` section's controller, designed where it needs the vehicle.
 /// The vehicle as the scenario names it, when a sweep gave the run a vehicle of its own (which
 /// may carry perturbed coefficients) and a law designed from the model needs it: `lqr` and the
 /// speed law are designed on the nominal model, as a real design knows it; `None` otherwise
@@ -378,6 +377,7 @@ fn nominal_vehicle(
     })
 }
 
+/// The `[controller]` section's controller, designed where it needs the vehicle.
 fn controller_of(
     src: &TomlSource,
     file: &ScenarioFile,

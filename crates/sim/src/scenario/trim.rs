@@ -51,7 +51,7 @@ impl Scenario {
     /// a run that cannot hold its depth says why instead of drifting silently.
     pub fn no_trim_note(&self) -> Option<String> {
         // A speed law flies at its demand, with the rpm trim solves for.
-        let u = self.file.reference.speed_mps.unwrap_or(self.initial.nu[0]);
+        let u = self.speed.map_or(self.initial.nu[0], |s| s.u_d());
         if !matches!(self.plant, AnyPlant::SixDof(_)) || u < MIN_TRIM_SPEED {
             return None;
         }
