@@ -63,6 +63,25 @@ impl Integrator {
             Self::Euler => run(&EULER, at, f, t, x, h),
         }
     }
+
+    /// The distinct stage times of a step from `t` \[s\] of size `h` \[s\], in stage order
+    /// (RK4: t, t + h/2, t + h): where [`Self::step_at`] asks for a(t), computed by the same
+    /// expression, so a table of a(t) at these times gives its bits.
+    pub fn stage_times(&self, t: f64, h: f64) -> impl Iterator<Item = f64> {
+        let tab = match self {
+            Self::Rk4 => &RK4,
+            Self::Euler => &EULER,
+        };
+        (0..tab.stages)
+            .filter(move |&i| i == 0 || tab.c[i] != tab.c[i - 1])
+            .map(move |i| stage_time(tab, i, t, h))
+    }
+}
+
+/// The time of stage `i` of a step of `tab` from `t` of size `h`.
+#[inline(always)]
+fn stage_time(tab: &Tableau, i: usize, t: f64, h: f64) -> f64 {
+    t + tab.c[i] * h
 }
 
 /// One step of `tab`. Inlined into each arm of [`Integrator::step_at`] so the tableau is a
@@ -75,7 +94,7 @@ where
     F: Fn(&A, &PlantState) -> StateDerivative,
 {
     let mut k = [StateDerivative::default(); 4];
-    let mut a_t = at(t + tab.c[0] * h);
+    let mut a_t = at(stage_time(tab, 0, t, h));
     for i in 0..tab.stages {
         let mut incr = StateDerivative::default();
         for (j, kj) in k.iter().enumerate().take(i) {
@@ -84,7 +103,7 @@ where
             }
         }
         if i > 0 && tab.c[i] != tab.c[i - 1] {
-            a_t = at(t + tab.c[i] * h);
+            a_t = at(stage_time(tab, i, t, h));
         }
         k[i] = f(&a_t, &x.advanced(&incr, h));
     }

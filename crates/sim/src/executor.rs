@@ -9,7 +9,7 @@ use crate::events::{EventLog, MAX_FEASIBLE_FIN};
 use crate::faults;
 pub use crate::observer::{Observer, Row};
 pub use crate::outcome::{Outcome, Violation};
-use crate::scenario::{Scenario, Stepping};
+use crate::scenario::{Scenario, Stepping, TimeTable};
 use crate::sensors::Sensors;
 use auvdive_core::controllers::{Health, Reference};
 use auvdive_core::state::{Actuators, PlantState};
@@ -84,13 +84,29 @@ fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outc
 
 /// Advance the plant of `scenario` one step h from `x` at time `t` under `command` held.
 pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f64) -> PlantState {
+    step_plant_tabulated(scenario, None, x, command, t)
+}
+
+/// [`step_plant`] for step `k` of a run whose environment is tabulated in `table` (one that
+/// fits `scenario`), as (k, t).
+fn step_plant_tabulated(
+    scenario: &Scenario,
+    table: Option<(&TimeTable, u64)>,
+    x: &PlantState,
+    command: &Actuators,
+    t: f64,
+) -> PlantState {
     let (plant, env, h) = (&scenario.plant, &scenario.environment, scenario.settings.h);
     let faults = &scenario.faults;
     match scenario.settings.stepping {
         Stepping::Integrate(integrator) if faults.is_empty() => {
             let mut x0 = *x;
             x0.actuators = plant.actuators().step(&x.actuators, command, h);
-            let at = |tt| env.at(tt);
+            let at = |tt| {
+                table
+                    .and_then(|(tab, k)| tab.environment_at(k, tt))
+                    .unwrap_or_else(|| env.at(tt))
+            };
             integrator.step_at(at, |a, s| plant.derivative_at(a, s, env), t, &x0, h)
         }
         Stepping::Integrate(integrator) => {
@@ -124,6 +140,8 @@ pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f
 pub struct RunState<'s> {
     scenario: &'s Scenario,
     control: ControlLoop,
+    /// The scenario's time table, if it fits it.
+    time_table: Option<&'s TimeTable>,
     guidance: Option<crate::heading::Guidance<'s>>,
     /// Stern-plane and rudder limits \[rad\] of a fin that can be commanded infeasibly.
     fin_limits: Option<(f64, f64)>,
@@ -158,6 +176,7 @@ impl<'s> RunState<'s> {
             Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + control.names().len());
         Self {
             scenario,
+            time_table: (scenario.time_table.as_deref()).filter(|t| t.fits(scenario)),
             guidance: scenario.reference.heading.guidance(),
             fin_limits,
             sensors: Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed),
@@ -183,7 +202,10 @@ impl<'s> RunState<'s> {
         let (scenario, st) = (self.scenario, &self.scenario.settings);
         let k = self.k;
         let t = k as f64 * st.h;
-        let mut reference = scenario.reference.sample(t);
+        let mut reference = match self.time_table.and_then(|tab| tab.reference(k)) {
+            Some(r) => *r,
+            None => scenario.reference.sample(t),
+        };
         if let Some(g) = &self.guidance {
             g.apply(&mut reference);
         }
@@ -283,8 +305,9 @@ impl<'s> RunState<'s> {
     /// Integrate the plant one step h under the held command (after a [`Self::visit`] that
     /// returned true).
     pub fn advance(&mut self) {
-        let t = self.k as f64 * self.scenario.settings.h;
-        self.x = step_plant(self.scenario, &self.x, self.control.command(), t);
+        let (k, t) = (self.k, self.k as f64 * self.scenario.settings.h);
+        let table = self.time_table.map(|tab| (tab, k));
+        self.x = step_plant_tabulated(self.scenario, table, &self.x, self.control.command(), t);
         self.k += 1;
     }
 

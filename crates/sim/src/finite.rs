@@ -21,6 +21,10 @@ const UNRECORDED_REFERENCE: [&str; 4] = ["z_d_ddot", "z_d_dddot", "r_d", "r_d_do
 
 /// The first non-finite value of `reference`, by name (a column name where it has one).
 pub fn first_non_finite_reference(r: &Reference) -> Option<&'static str> {
+    // Every step asks this of a reference that is almost always finite: answer that first.
+    if r.is_finite() {
+        return None;
+    }
     let named = [
         (r.z_d[0], "z_d"),
         (r.z_d[1], "z_d_dot"),

@@ -8,6 +8,7 @@ mod reference_spec;
 mod sections;
 mod settings;
 mod texts;
+mod time_table;
 mod trim;
 mod vehicle_section;
 
@@ -19,6 +20,7 @@ use sections::{environment, validate_faults};
 use settings::settings;
 pub use settings::{Envelope, MAX_H, MAX_RECORDED_BYTES, MAX_STEPS, RunSettings, Stepping};
 pub use texts::{STANDALONE_SCENARIO, STANDALONE_VEHICLE};
+pub use time_table::{MAX_TABLE_STEPS, SharedTimeTable, TimeTable};
 pub use vehicle_section::GivenVehicle;
 use vehicle_section::vehicle;
 
@@ -150,6 +152,9 @@ pub struct Scenario {
     /// user: `auvdive` prints each once as a `note:`. Only a scenario read from a user's text
     /// (`from_source`, `from_arg`) has them.
     pub notes: Vec<String>,
+    /// The reference and environment tabulated over time, shared with the other runs of a
+    /// sweep ([`SharedTimeTable::lend`]); a run reads it only if it still fits.
+    pub time_table: Option<std::sync::Arc<TimeTable>>,
 }
 
 impl Scenario {
@@ -278,6 +283,7 @@ impl Scenario {
             environment,
             settings,
             notes: Vec::new(),
+            time_table: None,
         };
         scenario.check_recorded_size(src)?;
         Ok(scenario)

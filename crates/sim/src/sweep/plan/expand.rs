@@ -122,7 +122,9 @@ impl Plan {
 
     /// The scenario of run `i`.
     pub fn scenario(&self, i: u64) -> Result<Scenario> {
-        self.build(self.assignments(i), &format!("run {i}"))
+        let mut s = self.build(self.assignments(i), &format!("run {i}"))?;
+        self.time_table.lend(&self.base, &mut s);
+        Ok(s)
     }
 
     pub(super) fn build(&self, assign: Assignments, label: &str) -> Result<Scenario> {

@@ -73,6 +73,8 @@ pub struct Plan {
     /// The base's vehicle file, parsed once for every run that does not perturb it.
     vehicle_file: VehicleFile,
     vehicle_value: toml::Value,
+    /// The base's reference and environment over time, for every run they fit.
+    time_table: crate::scenario::SharedTimeTable,
 }
 
 /// What one run sets: (key, value) pairs.
@@ -235,6 +237,7 @@ impl Plan {
             base_value,
             vehicle_value,
             vehicle_file: vfile,
+            time_table: Default::default(),
         };
         plan.check_upfront()?;
         Ok(plan)
