@@ -233,12 +233,44 @@ pub fn rad2deg(rad: f64) -> f64 {
 
 /// True when every entry is finite.
 pub fn all_finite<const N: usize>(v: &nalgebra::SVector<f64, N>) -> bool {
-    v.iter().all(|x| x.is_finite())
+    all_finite_values(v.iter())
+}
+
+/// True when every value is finite. x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the
+/// sum of the products is NaN exactly when a value is not finite: the checks every step makes
+/// of its state and inputs take one branch, not one per value.
+#[inline]
+pub fn all_finite_values<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool {
+    !values.into_iter().fold(0.0, |s, x| s + x * 0.0).is_nan()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn all_finite_values_sees_each_non_finite_value_wherever_it_is() {
+        let finite = [
+            0.0,
+            -0.0,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -1.5,
+        ];
+        assert!(all_finite_values(&finite));
+        assert!(all_finite_values(&[]));
+        for bad in [f64::NAN, -f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..finite.len() {
+                let mut v = finite;
+                v[i] = bad;
+                assert!(!all_finite_values(&v), "{bad} at {i}");
+            }
+        }
+        // Two infinities of opposite sign must not cancel into a finite sum.
+        assert!(!all_finite_values(&[f64::INFINITY, f64::NEG_INFINITY]));
+    }
 
     #[test]
     fn coriolis_force_equals_the_matrix_form() {

@@ -38,9 +38,13 @@ pub struct PlantState {
 impl PlantState {
     /// True when every entry is finite.
     pub fn is_finite(&self) -> bool {
-        crate::math::all_finite(&self.eta)
-            && crate::math::all_finite(&self.nu)
-            && self.actuators.is_finite()
+        let a = &self.actuators;
+        crate::math::all_finite_values(
+            self.eta
+                .iter()
+                .chain(self.nu.iter())
+                .chain([a.delta_s, a.delta_r, a.n].iter()),
+        )
     }
 }
 

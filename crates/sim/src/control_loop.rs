@@ -106,6 +106,9 @@ impl ControlLoop {
                 (command, health)
             },
         );
+        if auvdive_core::math::all_finite_values(&self.diagnostics) {
+            return None;
+        }
         self.diagnostics
             .iter()
             .zip(&self.names)

@@ -34,6 +34,9 @@ const NU_NAMES: [&str; 6] = ["u", "v", "w", "p", "q", "r"];
 
 /// The first non-finite state variable of `x`.
 fn first_non_finite_state(x: &PlantState) -> Option<&'static str> {
+    if x.is_finite() {
+        return None;
+    }
     for i in 0..6 {
         if !x.eta[i].is_finite() {
             return Some(ETA_NAMES[i]);

@@ -42,13 +42,9 @@ pub fn first_non_finite_reference(r: &Reference) -> Option<&'static str> {
 /// executor has checked them): the rest are the time, the health code, the command, the
 /// thrust and the reference.
 pub fn row_finite_given_state(row: &Row<'_>) -> bool {
-    let (c, r) = (row.command, row.reference);
-    row.t.is_finite()
-        && c.delta_s.is_finite()
-        && c.delta_r.is_finite()
-        && c.n.is_finite()
-        && row.thrust().is_finite()
-        && first_non_finite_reference(r).is_none()
+    let c = row.command;
+    auvdive_core::math::all_finite_values(&[row.t, c.delta_s, c.delta_r, c.n, row.thrust()])
+        && row.reference.is_finite()
 }
 
 /// The column name of the first non-finite value of a recorded row (`values` in

@@ -98,10 +98,12 @@ impl Measurement {
 
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
-        self.t.is_finite()
-            && crate::math::all_finite(&self.eta)
-            && crate::math::all_finite(&self.nu)
-            && self.u_r.is_finite()
+        crate::math::all_finite_values(
+            self.eta
+                .iter()
+                .chain(self.nu.iter())
+                .chain([self.t, self.u_r].iter()),
+        )
     }
 }
 
@@ -121,10 +123,12 @@ pub struct Reference {
 impl Reference {
     /// True when every field is finite.
     pub fn is_finite(&self) -> bool {
-        self.z_d.iter().all(|v| v.is_finite())
-            && self.psi_d.is_finite()
-            && self.r_d.iter().all(|v| v.is_finite())
-            && self.n_d.is_finite()
+        crate::math::all_finite_values(
+            self.z_d
+                .iter()
+                .chain(self.r_d.iter())
+                .chain([self.psi_d, self.n_d].iter()),
+        )
     }
 }
 
@@ -173,7 +177,7 @@ pub trait Diagnostics: Copy + Default {
         let mut values = [0.0; MAX_DIAGNOSTICS];
         let n = Self::NAMES.len();
         self.write_values(&mut values[..n]);
-        values[..n].iter().all(|v| v.is_finite())
+        crate::math::all_finite_values(&values[..n])
     }
 }
 

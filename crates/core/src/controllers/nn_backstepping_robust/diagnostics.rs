@@ -19,7 +19,7 @@ macro_rules! diagnostics {
             }
 
             fn all_finite(&self) -> bool {
-                self.values().iter().all(|v| v.is_finite())
+                crate::math::all_finite_values(&self.values())
             }
         }
 

@@ -97,17 +97,23 @@ impl Results {
     /// (The diagnostics `d` already hold z_r, ż_r and both command filters' x and v.)
     pub fn all_finite(&self, d: &NnBacksteppingRobustDiagnostics) -> bool {
         let ad = &self.ad;
-        self.s3.delta_s.is_finite()
-            && d.all_finite()
-            && ad.w_hat[..self.s3.n].iter().all(|x| x.is_finite())
-            && self.xi_next.iter().all(|x| x.is_finite())
-            && self.hv.heave.is_finite()
-            && self.sched.u_dot.is_finite()
-            && self.sched.u_cruise.is_finite()
-            && ad.c_hat_z.is_finite()
-            && ad.c_hat_b.is_finite()
-            && ad.c_hat_q.is_finite()
-            && ad.trim.is_finite()
+        let scalars = [
+            self.s3.delta_s,
+            self.hv.heave,
+            self.sched.u_dot,
+            self.sched.u_cruise,
+            ad.c_hat_z,
+            ad.c_hat_b,
+            ad.c_hat_q,
+            ad.trim,
+        ];
+        d.all_finite()
+            && crate::math::all_finite_values(
+                scalars
+                    .iter()
+                    .chain(&ad.w_hat[..self.s3.n])
+                    .chain(self.xi_next.iter()),
+            )
     }
 
     /// The state after the update with motion `mo` and speed through
