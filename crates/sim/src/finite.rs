@@ -53,6 +53,9 @@ pub fn first_non_finite_column(
     values: &[f64],
     diagnostic_names: &[&'static str],
 ) -> Option<&'static str> {
+    if auvdive_core::math::all_finite_values(values) {
+        return None;
+    }
     let j = values.iter().position(|v| !v.is_finite())?;
     Some(
         STATE_COLUMNS

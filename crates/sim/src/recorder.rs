@@ -92,24 +92,37 @@ impl TimeSeries {
     /// checks every one finite (so a new column is checked by being recorded) and hands them
     /// to the observers as [`Row::values`].
     pub fn values(row: &Row<'_>, out: &mut Vec<f64>) {
-        let s = row.state;
-        out.push(row.t);
-        out.extend(s.eta.iter());
-        out.extend(s.nu.iter());
-        out.extend([
-            row.command.delta_s,
+        let (s, c, r) = (row.state, row.command, row.reference);
+        let (eta, nu) = (&s.eta, &s.nu);
+        // One array and one copy: pushed one by one, each value would check the capacity.
+        let fixed: [f64; STATE_COLUMNS.len()] = [
+            row.t,
+            eta[0],
+            eta[1],
+            eta[2],
+            eta[3],
+            eta[4],
+            eta[5],
+            nu[0],
+            nu[1],
+            nu[2],
+            nu[3],
+            nu[4],
+            nu[5],
+            c.delta_s,
             s.actuators.delta_s,
-            row.command.delta_r,
+            c.delta_r,
             s.actuators.delta_r,
-            row.command.n,
+            c.n,
             s.actuators.n,
             row.thrust(),
-            row.reference.z_d[0],
-            row.reference.z_d[1],
+            r.z_d[0],
+            r.z_d[1],
             row.health.code(),
-            row.reference.psi_d,
-        ]);
-        out.extend(row.diagnostics.iter());
+            r.psi_d,
+        ];
+        out.extend_from_slice(&fixed);
+        out.extend_from_slice(row.diagnostics);
     }
 }
 
