@@ -7,7 +7,7 @@ use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
 use super::plane::{PlaneEntries, motion_in_plane};
-use super::weights::{WeightPass, Weights, weight_pass};
+use super::weights::{WeightPass, Weights, plane_pass, weight_pass};
 use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
@@ -226,9 +226,10 @@ impl Controller for NnBackstepping {
             w_sq,
             mut finite,
         } = if plane {
-            weight_pass(self.plane.indices(), arrays, x3, &g, dt)
+            plane_pass(&opt.basis, arrays, x3, &g, dt)
         } else {
-            weight_pass(0..n, arrays, x3, &g, dt)
+            // n ≤ N_MAX already; saying so lets the compiler drop the bounds checks.
+            weight_pass(0..n.min(N_MAX), arrays, x3, &g, dt)
         };
         let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
         let tau = eq::tau_q(

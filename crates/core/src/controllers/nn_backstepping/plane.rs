@@ -28,6 +28,26 @@ impl BasisBlock {
     }
 }
 
+impl BasisBlock {
+    /// The entries `k` of the block with [`Self::in_plane`], ascending, as constants: the
+    /// plane weight pass ([`super::weights::plane_pass`]) visits them without an index table.
+    pub(super) const fn plane_offsets(self) -> &'static [usize] {
+        match self {
+            Self::V | Self::VDot => &[0, 2, 4],
+            // Rows and columns u, w, q of the 6 × 6 square.
+            Self::VKronV => &[0, 2, 4, 12, 14, 16, 24, 26, 28],
+            // u², u·w, u·q, w², w·q, q² of the upper triangle.
+            Self::VUnique => &[0, 2, 4, 11, 13, 18],
+            Self::G => &[1, 2, 3],
+            // Rows and columns sinθ, cosφ, cosθ of the 4 × 4 square.
+            Self::GKronG => &[5, 6, 7, 9, 10, 11, 13, 14, 15],
+            Self::B3 | Self::Bias | Self::WAbsW | Self::QAbsQ => &[0],
+            Self::VLon | Self::VDotLon | Self::GLon => &[0, 1, 2],
+            Self::VLonKronVLon | Self::GLonKronGLon => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
+        }
+    }
+}
+
 /// Whether index `i` of ν is u, w or q (the even ones).
 const fn lon(i: usize) -> bool {
     i.is_multiple_of(2)
@@ -114,6 +134,13 @@ mod tests {
                 assert_eq!(plane.contains(k), at_dive[k] != 0.0, "{} {k}", block.name());
                 assert!(at_generic[k] != 0.0, "{} {k}", block.name());
             }
+        }
+        for block in BasisBlock::ALL {
+            let mut listed = block.plane_offsets().iter().copied();
+            for k in (0..block.size()).filter(|&k| block.in_plane(k)) {
+                assert_eq!(listed.next(), Some(k), "{}", block.name());
+            }
+            assert_eq!(listed.next(), None, "{}", block.name());
         }
         let paper = Basis::preset(BasisPreset::Paper69).plane_entries();
         assert_eq!(paper.indices().count(), 28);
