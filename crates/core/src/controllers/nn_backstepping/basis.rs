@@ -349,6 +349,39 @@ impl Basis {
     ) -> usize {
         let v = &x.nu;
         let g = [s_phi, s_th, c_phi, c_th];
+        if let [
+            BasisBlock::V,
+            BasisBlock::VDot,
+            BasisBlock::VKronV,
+            BasisBlock::G,
+            BasisBlock::GKronG,
+            BasisBlock::B3,
+        ] = self.blocks()
+        {
+            // paper-69, eq. (41), the default: straight-line code at fixed offsets. (The loop
+            // below forms every block's products before it, since they do not change from
+            // block to block, and keeps them on the stack: twice the instructions.)
+            out[..6].copy_from_slice(v);
+            out[6..12].copy_from_slice(&x.nu_dot);
+            out[12..48].copy_from_slice(&kron::<6, 36>(v, v));
+            out[48..52].copy_from_slice(&g);
+            out[52..68].copy_from_slice(&kron::<4, 16>(&g, &g));
+            out[68] = x.b3;
+            return 69;
+        }
+        self.eval_blocks(x, (s_phi, c_phi), (s_th, c_th), out)
+    }
+
+    /// [`Self::eval_trig`] block by block, for any basis.
+    fn eval_blocks(
+        &self,
+        x: &BasisInputs,
+        (s_phi, c_phi): (f64, f64),
+        (s_th, c_th): (f64, f64),
+        out: &mut [f64; N_MAX],
+    ) -> usize {
+        let v = &x.nu;
+        let g = [s_phi, s_th, c_phi, c_th];
         let g_lon = [s_th, c_phi, c_th];
         let v_lon = [v[0], v[2], v[4]];
         let mut k = 0;
@@ -447,6 +480,39 @@ mod tests {
         let many = [BasisBlock::VKronV; 3];
         assert!(Basis::from_blocks(&many).is_err());
         assert!(Basis::from_blocks(&[BasisBlock::Bias; 13]).is_err());
+    }
+
+    /// paper-69's straight-line evaluation is the block-by-block one bit for bit, at states
+    /// of every sign with exact ±0 in a sixth of the inputs.
+    #[test]
+    fn paper69_fast_path_is_the_block_by_block_evaluation() {
+        let basis = Basis::preset(BasisPreset::Paper69);
+        let mut state = 0x9e37_79b9_7f4a_7c15u64;
+        let mut value = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            match state % 12 {
+                0 => 0.0,
+                1 => -0.0,
+                _ => (u - 0.5) * 4.0,
+            }
+        };
+        for _ in 0..10_000 {
+            let x = BasisInputs {
+                nu: core::array::from_fn(|_| value()),
+                nu_dot: core::array::from_fn(|_| value()),
+                roll: value(),
+                theta: value(),
+                b3: value(),
+            };
+            let (mut fast, mut blocks) = ([0.0; N_MAX], [0.0; N_MAX]);
+            let trig = (libm::sincos(x.roll), libm::sincos(x.theta));
+            assert_eq!(basis.eval_trig(&x, trig.0, trig.1, &mut fast), 69);
+            assert_eq!(basis.eval_blocks(&x, trig.0, trig.1, &mut blocks), 69);
+            assert_eq!(fast.map(f64::to_bits), blocks.map(f64::to_bits), "{x:?}");
+        }
     }
 
     #[test]
