@@ -7,7 +7,7 @@ use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
 use super::plane::{PlaneEntries, motion_in_plane};
-use super::weights::{WeightPass, Weights, weight_pass};
+use super::weights::{WeightPass, Weights, plane_pass, weight_pass};
 use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
@@ -219,16 +219,17 @@ impl Controller for NnBackstepping {
         let trig_theta = (s.sin_theta, s.cos_theta);
         let n = opt
             .basis
-            .eval_trig(&at, libm::sincos(m.eta[3]), trig_theta, phi);
+            .eval_trig(&at, sincos_roll(m.eta[3]), trig_theta, phi);
         let arrays = (w_next, w_hat, &*phi, &self.w0);
         let WeightPass {
             w_phi,
             w_sq,
             mut finite,
         } = if plane {
-            weight_pass(self.plane.indices(), arrays, x3, &g, dt)
+            plane_pass(&opt.basis, arrays, x3, &g, dt)
         } else {
-            weight_pass(0..n, arrays, x3, &g, dt)
+            // n ≤ N_MAX already; saying so lets the compiler drop the bounds checks.
+            weight_pass(0..n.min(N_MAX), arrays, x3, &g, dt)
         };
         let sw = eq::Step3Switching::new(x3, g.phi_b, phi_q, &g);
         let tau = eq::tau_q(
@@ -368,6 +369,16 @@ fn diagnostics(s: &eq::Stabilizers<f64>, st: &Adaptive, o: &Step3) -> NnBackstep
     }
 }
 
+/// (sinφ, cosφ) = `libm::sincos(roll)` bit for bit, without the call at φ = ±0 (every step of
+/// a diving run), where libm returns (φ, 1).
+fn sincos_roll(roll: f64) -> (f64, f64) {
+    if roll == 0.0 {
+        (roll, 1.0)
+    } else {
+        libm::sincos(roll)
+    }
+}
+
 /// δs within the fin limit the design knows (none: unlimited), and whether it was cut.
 fn fin_limited(delta_s: f64, limit: Option<f64>) -> (f64, bool) {
     match limit {
@@ -400,5 +411,23 @@ fn adapt(
             eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, sw, g),
             dt,
         ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sincos_roll;
+
+    #[test]
+    fn sincos_roll_is_libm_sincos_at_zero_and_beyond() {
+        for roll in [0.0, -0.0, 5e-324, -1e-9, 0.3, -3.0] {
+            let (s, c) = sincos_roll(roll);
+            let (ls, lc) = libm::sincos(roll);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (ls.to_bits(), lc.to_bits()),
+                "{roll:e}"
+            );
+        }
     }
 }
