@@ -231,6 +231,13 @@ pub fn rad2deg(rad: f64) -> f64 {
     rad * (180.0 / core::f64::consts::PI)
 }
 
+/// `libm::sincos(x)` bit for bit, without the call at x = ±0, where libm returns (x, 1): the
+/// roll angle of every diving step.
+#[inline]
+pub fn sincos(x: f64) -> (f64, f64) {
+    if x == 0.0 { (x, 1.0) } else { libm::sincos(x) }
+}
+
 /// True when every entry is finite.
 pub fn all_finite<const N: usize>(v: &nalgebra::SVector<f64, N>) -> bool {
     all_finite_values(v.iter())
@@ -247,6 +254,29 @@ pub fn all_finite_values<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sincos_is_libm_sincos_at_zero_and_beyond() {
+        for x in [
+            0.0,
+            -0.0,
+            5e-324,
+            -1e-9,
+            0.3,
+            -3.0,
+            1e300,
+            f64::NAN,
+            f64::INFINITY,
+        ] {
+            let (s, c) = sincos(x);
+            let (ls, lc) = libm::sincos(x);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (ls.to_bits(), lc.to_bits()),
+                "{x:e}"
+            );
+        }
+    }
 
     #[test]
     fn all_finite_values_sees_each_non_finite_value_wherever_it_is() {

@@ -150,9 +150,10 @@ pub struct Supervisor {
 }
 
 fn depth_rate(m: &Measurement) -> f64 {
-    let (sphi, cphi) = libm::sincos(m.eta[3]);
-    let (sth, cth) = libm::sincos(m.eta[4]);
-    -m.nu[0] * sth + m.nu[1] * cth * sphi + m.nu[2] * cth * cphi
+    auvdive_core::controllers::guard::depth_rate(
+        [m.eta[3], m.eta[4], m.eta[5]],
+        [m.nu[0], m.nu[1], m.nu[2]],
+    )
 }
 
 /// Everything but the depth is finite (dead reckoning needs attitude and velocity).

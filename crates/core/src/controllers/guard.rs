@@ -139,16 +139,17 @@ impl Frozen {
 /// (φ̇, θ̇, ψ̇) of attitude `a` at body rates `w`; the cos θ of ψ̇ is kept off zero (the
 /// envelope ends a run long before |θ| = 90°).
 fn euler_rates(a: [f64; 3], w: [f64; 3]) -> [f64; 3] {
-    let (sphi, cphi) = libm::sincos(a[0]);
+    let (sphi, cphi) = crate::math::sincos(a[0]);
     let (sth, cth) = libm::sincos(a[1]);
     let cth = if libm::fabs(cth) < 1e-6 { 1e-6 } else { cth };
     let qr = w[1] * sphi + w[2] * cphi;
     [w[0] + qr * sth / cth, w[1] * cphi - w[2] * sphi, qr / cth]
 }
 
-/// ż of attitude `a` at body velocity `v`.
-fn depth_rate(a: [f64; 3], v: [f64; 3]) -> f64 {
-    let (sphi, cphi) = libm::sincos(a[0]);
+/// ż of attitude `a` = (φ, θ, ψ) at body velocity `v` = (u, v, w):
+/// −u·sinθ + v·cosθ·sinφ + w·cosθ·cosφ.
+pub fn depth_rate(a: [f64; 3], v: [f64; 3]) -> f64 {
+    let (sphi, cphi) = crate::math::sincos(a[0]);
     let (sth, cth) = libm::sincos(a[1]);
     -v[0] * sth + v[1] * cth * sphi + v[2] * cth * cphi
 }
@@ -292,10 +293,8 @@ impl InputGuard {
         let s = &self.settings;
         let z = m.eta[2];
         if z.to_bits() == self.last_depth.to_bits() {
-            // ż from the other sensors: −u·sinθ + v·cosθ·sinφ + w·cosθ·cosφ.
-            let (sphi, cphi) = libm::sincos(m.eta[3]);
-            let (sth, cth) = libm::sincos(m.eta[4]);
-            let z_dot = -m.nu[0] * sth + m.nu[1] * cth * sphi + m.nu[2] * cth * cphi;
+            // ż from the other sensors.
+            let z_dot = depth_rate([m.eta[3], m.eta[4], m.eta[5]], [m.nu[0], m.nu[1], m.nu[2]]);
             self.frozen_for += dt;
             self.expected_motion += libm::fabs(z_dot) * dt;
             if self.frozen_for >= s.frozen_depth_time

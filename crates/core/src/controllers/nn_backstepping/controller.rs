@@ -219,7 +219,7 @@ impl Controller for NnBackstepping {
         let trig_theta = (s.sin_theta, s.cos_theta);
         let n = opt
             .basis
-            .eval_trig(&at, sincos_roll(m.eta[3]), trig_theta, phi);
+            .eval_trig(&at, crate::math::sincos(m.eta[3]), trig_theta, phi);
         let arrays = (w_next, w_hat, &*phi, &self.w0);
         let WeightPass {
             w_phi,
@@ -369,16 +369,6 @@ fn diagnostics(s: &eq::Stabilizers<f64>, st: &Adaptive, o: &Step3) -> NnBackstep
     }
 }
 
-/// (sinφ, cosφ) = `libm::sincos(roll)` bit for bit, without the call at φ = ±0 (every step of
-/// a diving run), where libm returns (φ, 1).
-fn sincos_roll(roll: f64) -> (f64, f64) {
-    if roll == 0.0 {
-        (roll, 1.0)
-    } else {
-        libm::sincos(roll)
-    }
-}
-
 /// δs within the fin limit the design knows (none: unlimited), and whether it was cut.
 fn fin_limited(delta_s: f64, limit: Option<f64>) -> (f64, bool) {
     match limit {
@@ -411,23 +401,5 @@ fn adapt(
             eq::c_hat_q_dot(x3, phi_q, st.c_hat_q, sw, g),
             dt,
         ),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::sincos_roll;
-
-    #[test]
-    fn sincos_roll_is_libm_sincos_at_zero_and_beyond() {
-        for roll in [0.0, -0.0, 5e-324, -1e-9, 0.3, -3.0] {
-            let (s, c) = sincos_roll(roll);
-            let (ls, lc) = libm::sincos(roll);
-            assert_eq!(
-                (s.to_bits(), c.to_bits()),
-                (ls.to_bits(), lc.to_bits()),
-                "{roll:e}"
-            );
-        }
     }
 }
