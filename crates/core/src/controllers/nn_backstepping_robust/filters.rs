@@ -28,6 +28,22 @@ pub fn smooth_sat_slope(x: f64, limit: f64, p: u32) -> f64 {
     libm::pow(1.0 + rp, -(f64::from(p) + 1.0) / f64::from(p))
 }
 
+/// (S(x), S′(x)) = ([`smooth_sat`], [`smooth_sat_slope`]) bit for bit, sharing (x/L)^p when
+/// both need it: `libm::pow` is most of a step's instructions, and the limited α₁⁰ and α₂⁰ take
+/// both at the same x.
+pub fn smooth_sat_with_slope(x: f64, limit: f64, p: u32) -> (f64, f64) {
+    let a = (x / limit).abs();
+    // Both reach the power exactly when x is finite and |x/L| ≤ 1e6 (which excludes NaN).
+    if !(x.is_finite() && a <= 1e6) {
+        return (smooth_sat(x, limit, p), smooth_sat_slope(x, limit, p));
+    }
+    let one_rp = 1.0 + libm::pow(a, f64::from(p));
+    (
+        x / libm::pow(one_rp, 1.0 / f64::from(p)),
+        libm::pow(one_rp, -(f64::from(p) + 1.0) / f64::from(p)),
+    )
+}
+
 /// Speed-aware pitch limit θ_lim(u) = θ_min + (θ_max − θ_min)·s(r), r = (u − u_lo)/(u_hi − u_lo)
 /// clamped to [0, 1], s(r) = r²(3 − 2r) (C¹, so θ_c stays smooth while u changes). Below u_lo
 /// the fin has little authority (moment ∝ u²) and a pitched vehicle that is not neutrally
@@ -201,6 +217,44 @@ mod tests {
         assert_eq!(smooth_sat(f64::NAN, l, 6), 0.0);
         assert_eq!(smooth_sat(f64::INFINITY, l, 6), l);
         assert_eq!(smooth_sat(-1e300, l, 6), -l);
+    }
+
+    /// The shared evaluation is the two functions bit for bit, at ±0, tiny, huge and
+    /// non-finite x and limits, for several orders.
+    #[test]
+    fn smooth_sat_with_slope_is_smooth_sat_and_its_slope() {
+        let mut state = 0x853c_49e6_748f_ea9bu64;
+        let mut value = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            match state % 64 {
+                0 => 0.0,
+                1 => -0.0,
+                2 => f64::NAN,
+                3 => f64::INFINITY,
+                4 => f64::NEG_INFINITY,
+                5 => 1e300 * (u - 0.5),
+                6 => 1e-300 * (u - 0.5),
+                7 => 5e-324,
+                8..=15 => (u - 0.5) * 1e-2,
+                _ => (u - 0.5) * 4.0,
+            }
+        };
+        for i in 0..20_000 {
+            let (x, limit) = (value(), value());
+            let p = [2, 4, 6, 8][i % 4];
+            let (s, ds) = smooth_sat_with_slope(x, limit, p);
+            assert_eq!(
+                (s.to_bits(), ds.to_bits()),
+                (
+                    smooth_sat(x, limit, p).to_bits(),
+                    smooth_sat_slope(x, limit, p).to_bits()
+                ),
+                "x = {x:e}, L = {limit:e}, p = {p}"
+            );
+        }
     }
 
     #[test]

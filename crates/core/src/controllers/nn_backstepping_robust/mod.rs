@@ -34,7 +34,7 @@ pub use controller::NnBacksteppingRobust;
 pub use diagnostics::NnBacksteppingRobustDiagnostics;
 pub use filters::{
     CommandFilter, Prefilter, PrefilterGains, pitch_limit, pitch_limit_fin, smooth_sat,
-    smooth_sat_slope,
+    smooth_sat_slope, smooth_sat_with_slope,
 };
 pub use gains::{
     NnBacksteppingRobustGains, NnBacksteppingRobustOptions, PitchLimitSchedule,

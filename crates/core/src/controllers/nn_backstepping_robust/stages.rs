@@ -4,7 +4,7 @@
 //! a pure function of the update's [`Update`] (gains, previous state, measured motion) and of
 //! what the stages before it returned; none writes the state, so a bad frame commits nothing.
 
-use super::filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat, smooth_sat_slope};
+use super::filters::{CommandFilter, Prefilter, PrefilterGains, smooth_sat_with_slope};
 use super::gains::NnBacksteppingRobustGains;
 use super::schedule::SpeedSchedule;
 use super::state::State;
@@ -229,14 +229,14 @@ impl Update<'_> {
         let tanh_s1 = switching(v1 * hv.phi_dz, params.sigma_z);
         let alpha1_raw = alpha1(x1_r, pre.z_dot - hv.heave_ff, 0.0, hv.phi_dz, 0.0, params)
             + alpha1(v1, 0.0, st.c_hat_z, hv.phi_dz, tanh_s1, params_robust);
-        let alpha1_sat = smooth_sat(alpha1_raw, theta_lim, g.design.sat_order);
+        let (alpha1_sat, alpha1_slope) =
+            smooth_sat_with_slope(alpha1_raw, theta_lim, g.design.sat_order);
         // The known rate of α₁⁰ (ż measured; z̈_r and ŵ̇_z from their filters; the rates of ĉ_z
         // and u are left out), through the limit: α̇₁ˢ = S′(α₁⁰)·α̇₁⁰.
         let e1_dot = self.mo.z_dot - pre.z_dot;
         let alpha1_dot =
             (-pre.z_ddot + g.design.k1 * e1_dot + g.heave.heave_feedforward * hv.heave_dot) / u0;
-        let alpha1_sat_dot =
-            smooth_sat_slope(alpha1_raw, theta_lim, g.design.sat_order) * alpha1_dot;
+        let alpha1_sat_dot = alpha1_slope * alpha1_dot;
         let theta_filter = if self.first {
             CommandFilter::at(alpha1_sat, alpha1_sat_dot)
         } else {
@@ -282,8 +282,9 @@ impl Update<'_> {
         let alpha2_raw = theta_c_dot - g.design.k2 * x2 + u0 * s1.v1;
         let alpha2_dot = s1.theta_c_ddot - g.design.k2 * (self.mo.theta_dot - theta_c_dot)
             + u0 * (s1.e1_dot - s1.xi1_dot);
-        let alpha2_sat = smooth_sat(alpha2_raw, q_lim, g.design.sat_order);
-        let alpha2_sat_dot = smooth_sat_slope(alpha2_raw, q_lim, g.design.sat_order) * alpha2_dot;
+        let (alpha2_sat, alpha2_slope) =
+            smooth_sat_with_slope(alpha2_raw, q_lim, g.design.sat_order);
+        let alpha2_sat_dot = alpha2_slope * alpha2_dot;
         let q_filter = if self.first {
             CommandFilter::at(alpha2_sat, alpha2_sat_dot)
         } else {
