@@ -372,6 +372,43 @@ impl Basis {
         self.eval_blocks(x, (s_phi, c_phi), (s_th, c_th), out)
     }
 
+    /// Φ of the saturation-aware controller's default basis [(u, w, q), its Kronecker square,
+    /// (sinθ, cosφ, cosθ), w|w|, q|q|, b₃] (18 entries), bit for bit what [`Self::eval_trig`]
+    /// gives, in straight-line code; `None` for any other basis. It needs no v̇.
+    pub(crate) fn eval_trig_lon18(
+        &self,
+        x: &BasisInputs,
+        (_, c_phi): (f64, f64),
+        (s_th, c_th): (f64, f64),
+    ) -> Option<[f64; 18]> {
+        use BasisBlock::*;
+        if !matches!(self.blocks(), [VLon, VLonKronVLon, GLon, WAbsW, QAbsQ, B3]) {
+            return None;
+        }
+        let v = &x.nu;
+        let (u, w, q) = (v[0], v[2], v[4]);
+        Some([
+            u,
+            w,
+            q,
+            u * u,
+            u * w,
+            u * q,
+            w * u,
+            w * w,
+            w * q,
+            q * u,
+            q * w,
+            q * q,
+            s_th,
+            c_phi,
+            c_th,
+            w * w.abs(),
+            q * q.abs(),
+            x.b3,
+        ])
+    }
+
     /// [`Self::eval_trig`] block by block, for any basis.
     fn eval_blocks(
         &self,
@@ -512,6 +549,53 @@ mod tests {
             assert_eq!(basis.eval_trig(&x, trig.0, trig.1, &mut fast), 69);
             assert_eq!(basis.eval_blocks(&x, trig.0, trig.1, &mut blocks), 69);
             assert_eq!(fast.map(f64::to_bits), blocks.map(f64::to_bits), "{x:?}");
+        }
+    }
+
+    /// The robust default basis's straight-line evaluation is the block-by-block one bit for
+    /// bit, at states with exact ±0, huge and non-finite inputs; other bases get `None`.
+    #[test]
+    fn lon18_fast_path_is_the_block_by_block_evaluation() {
+        use BasisBlock::*;
+        let basis = Basis::from_blocks(&[VLon, VLonKronVLon, GLon, WAbsW, QAbsQ, B3]).unwrap();
+        for other in BasisPreset::ALL {
+            let x = BasisInputs::default();
+            let t = (libm::sincos(0.1), libm::sincos(0.2));
+            assert!(Basis::preset(other).eval_trig_lon18(&x, t.0, t.1).is_none());
+        }
+        let mut state = 0xd1b5_4a32_d192_ed03u64;
+        let mut value = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            match state % 40 {
+                0..=2 => 0.0,
+                3..=5 => -0.0,
+                6 => 1e200 * (u - 0.5),
+                7 => f64::NAN,
+                8 => f64::INFINITY,
+                9 => f64::NEG_INFINITY,
+                _ => (u - 0.5) * 4.0,
+            }
+        };
+        for _ in 0..10_000 {
+            let x = BasisInputs {
+                nu: core::array::from_fn(|_| value()),
+                nu_dot: core::array::from_fn(|_| value()),
+                roll: value(),
+                theta: value(),
+                b3: value(),
+            };
+            let trig = (libm::sincos(x.roll), libm::sincos(x.theta));
+            let fast = basis.eval_trig_lon18(&x, trig.0, trig.1).unwrap();
+            let mut blocks = [0.0; N_MAX];
+            assert_eq!(basis.eval_blocks(&x, trig.0, trig.1, &mut blocks), 18);
+            assert_eq!(
+                fast.map(f64::to_bits),
+                core::array::from_fn(|i| blocks[i].to_bits()),
+                "{x:?}"
+            );
         }
     }
 

@@ -224,9 +224,19 @@ impl Controller for NnBacksteppingRobust {
         };
         let s1 = up.step1((&params, &params_robust), &xi, &pre, &hv, sched.theta_lim);
         let s2 = up.step2(&xi, &s1, u0, sched.q_lim);
-        let s3 = up.step3(&self.options.basis, &self.paper, &xi, &s2, u_r);
+        // Ŵ⁺ of law (30), projected by `adapt`; past N it is never read.
+        let mut w_next = [0.0; N_MAX];
+        let basis = (&self.options.basis, &self.w0);
+        let s3 = up.step3(basis, &self.paper, &xi, &s2, u_r, &mut w_next);
         let xi_next = up.compensators(&xi, u0, &s1, &s2, &s3);
-        let ad = up.adapt((&self.paper, &params), &self.w0, &s1, hv.phi_dz, &s3, u_r);
+        let ad = up.adapt(
+            (&self.paper, &params),
+            &mut w_next,
+            &s1,
+            hv.phi_dz,
+            &s3,
+            u_r,
+        );
         let out = Results {
             sched,
             pre,
@@ -243,7 +253,7 @@ impl Controller for NnBacksteppingRobust {
             // Overflow inside the law (finite but extreme inputs): hold, commit nothing.
             return self.last.held(Health::HeldBadOutput);
         }
-        self.state = out.next_state(&mo, u_r);
+        out.commit(&mut self.state, &w_next, &mo, u_r);
         let ds = out.s3.delta_s;
         self.last = ControlOutput::depth(ds, r.n_d, diagnostics);
         self.last

@@ -13,7 +13,7 @@ use crate::controllers::nn_backstepping::{
     Basis, BasisInputs, N_MAX, NnBacksteppingGains, StabilizerParams, Step3Switching, alpha1,
     c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, delta_s, euler, switching, tau_q, w_hat_dot, x1,
 };
-use crate::math::{dot, sat};
+use crate::math::sat;
 
 /// What one update reads of the measurement, resolved once.
 #[derive(Debug, Clone, Copy)]
@@ -26,8 +26,12 @@ pub(super) struct Motion {
     pub roll: f64,
     /// θ \[rad\].
     pub theta: f64,
+    /// (sinφ, cosφ).
+    pub trig_roll: (f64, f64),
     /// sinθ.
     pub s_th: f64,
+    /// cosθ.
+    pub c_th: f64,
     /// Ground surge u [m/s].
     pub u: f64,
     /// q [rad/s].
@@ -47,7 +51,7 @@ impl Motion {
     pub fn new(m: &Measurement) -> Self {
         let (z, roll, theta) = (m.eta[2], m.eta[3], m.eta[4]);
         let (u, v, w, q) = (m.nu[0], m.nu[1], m.nu[2], m.nu[4]);
-        let (s_phi, c_phi) = libm::sincos(roll);
+        let (s_phi, c_phi) = sincos_roll(roll);
         let theta_dot = q * c_phi - m.nu[5] * s_phi;
         let (s_th, c_th) = libm::sincos(theta);
         let w_z = (v * s_phi + w * c_phi) * c_th;
@@ -56,7 +60,9 @@ impl Motion {
             z,
             roll,
             theta,
+            trig_roll: (s_phi, c_phi),
             s_th,
+            c_th,
             u,
             q,
             nu: core::array::from_fn(|i| m.nu[i]),
@@ -64,6 +70,16 @@ impl Motion {
             w_z,
             z_dot: -u * s_th + w_z,
         }
+    }
+}
+
+/// libm::sincos(φ), without the call at φ = ±0 (every step of a run in the vertical plane),
+/// where it is (φ, 1).
+fn sincos_roll(roll: f64) -> (f64, f64) {
+    if roll == 0.0 {
+        (roll, 1.0)
+    } else {
+        libm::sincos(roll)
     }
 }
 
@@ -110,11 +126,14 @@ pub(super) struct Step2 {
 pub(super) struct Step3 {
     pub x3: f64,
     pub v3: f64,
-    /// Φ (the first `n` entries).
-    pub phi: [f64; N_MAX],
+    /// N.
     pub n: usize,
     /// Ŵᵀ·Φ.
     pub w_phi: f64,
+    /// |Ŵ|² of the weights the command used.
+    pub w_sq: f64,
+    /// |Ŵ⁺|² of the law (30) step Ŵ⁺, before the projection.
+    pub w_next_sq: f64,
     /// φ_q = φ_q0 + |q|.
     pub phi_q: f64,
     pub sw: Step3Switching,
@@ -135,7 +154,8 @@ pub(super) struct Adaptation {
     pub c_hat_z: f64,
     pub c_hat_b: f64,
     pub c_hat_q: f64,
-    pub w_hat: [f64; N_MAX],
+    /// Every next weight is finite.
+    pub w_finite: bool,
     pub trim: f64,
     /// b̂_τ over its bound.
     pub trim_fraction: f64,
@@ -309,29 +329,38 @@ impl Update<'_> {
     /// Step 3: Φ with b₃ = q̇_c, τ_q⁰ (eq. 28 on compensated errors plus −k₃x̃₃ and the trim
     /// moment), δs by eq. 42 at the speed through water within the amplitude (and optional
     /// rate) limit the design knows.
+    /// The law (30) step of Ŵ goes into `w_next[..N]` (see [`weight_pass`]).
     pub fn step3(
         &self,
-        basis: &Basis,
+        (basis, w0): (&Basis, &[f64; N_MAX]),
         p: &NnBacksteppingGains,
         xi: &[f64; 3],
         s2: &Step2,
         u_r: f64,
+        w_next: &mut [f64; N_MAX],
     ) -> Step3 {
         let (g, st, mo) = (self.g, self.st, &self.mo);
         let (q_c, q_c_dot) = (s2.q_filter.x, s2.q_filter.v);
         let x3 = mo.theta_dot - q_c;
         let v3 = x3 - xi[2];
-        let nu_dot = match (basis.uses_nu_dot(), st.prev_nu) {
-            (true, Some((t0, nu0))) => {
-                let h = if mo.t - t0 > 0.0 { mo.t - t0 } else { self.dt };
-                core::array::from_fn(|i| (mo.nu[i] - nu0[i]) / h)
-            }
-            _ => [0.0; 6],
-        };
-        let mut phi = [0.0; N_MAX];
-        let at = BasisInputs::at(mo.nu, nu_dot, (mo.roll, mo.theta), q_c_dot);
-        let n = basis.eval(&at, &mut phi);
-        let w_phi = dot(&st.w_hat[..n], &phi[..n]);
+        let mut at = BasisInputs::at(mo.nu, [0.0; 6], (mo.roll, mo.theta), q_c_dot);
+        // libm::sincos of φ and θ, which `Basis::eval` would call again.
+        let trig_theta = (mo.s_th, mo.c_th);
+        let (n, (w_phi, w_sq, w_next_sq)) =
+            if let Some(phi) = basis.eval_trig_lon18(&at, mo.trig_roll, trig_theta) {
+                // The default basis: 18 entries, no v̇, no N_MAX-long Φ to clear.
+                let pass = weight_pass(&phi, &st.w_hat, w0, v3, p, self.dt, w_next);
+                (phi.len(), pass)
+            } else {
+                if let (true, Some((t0, nu0))) = (basis.uses_nu_dot(), st.prev_nu) {
+                    let h = if mo.t - t0 > 0.0 { mo.t - t0 } else { self.dt };
+                    at.nu_dot = core::array::from_fn(|i| (mo.nu[i] - nu0[i]) / h);
+                }
+                let mut phi = [0.0; N_MAX];
+                let n = basis.eval_trig(&at, mo.trig_roll, trig_theta, &mut phi);
+                let pass = weight_pass(&phi[..n], &st.w_hat, w0, v3, p, self.dt, w_next);
+                (n, pass)
+            };
         let phi_q = g.adaptation.phi_q0 + libm::fabs(mo.q);
         let sw = Step3Switching::new(v3, g.adaptation.phi_b, phi_q, p);
         let trim_used = if g.adaptation.trim_bias { st.trim } else { 0.0 };
@@ -358,9 +387,10 @@ impl Update<'_> {
         Step3 {
             x3,
             v3,
-            phi,
             n,
             w_phi,
+            w_sq,
+            w_next_sq,
             phi_q,
             sw,
             tau_raw,
@@ -425,10 +455,11 @@ impl Update<'_> {
 
     /// Bounded adaptation: the paper's laws (17), (30) on the compensated errors, one Euler
     /// step, then projection onto [0, c_max] and ‖Ŵ‖ ≤ W_max, and the trim moment.
+    /// `w_next[..N]` holds the law (30) step of Ŵ ([`Self::step3`]); it is projected in place.
     pub fn adapt(
         &self,
         (p, params): (&NnBacksteppingGains, &StabilizerParams),
-        w0: &[f64; N_MAX],
+        w_next: &mut [f64; N_MAX],
         s1: &Step1,
         phi_dz: f64,
         s3: &Step3,
@@ -471,30 +502,154 @@ impl Update<'_> {
             ),
             g.adaptation.c_q_max,
         );
-        let n = s3.n;
-        let mut w_hat = st.w_hat;
-        for i in 0..n {
-            w_hat[i] = euler(
-                st.w_hat[i],
-                w_hat_dot(s3.phi[i], s3.v3, st.w_hat[i], w0[i], p),
-                dt,
-            );
-        }
         let (trim, trim_fraction) = self.trim_moment(s3.v3, u_r);
-        let norm = libm::sqrt(dot(&w_hat[..n], &w_hat[..n]));
-        if norm > g.adaptation.w_max {
-            projected = true;
-            let k = g.adaptation.w_max / norm;
-            w_hat[..n].iter_mut().for_each(|w| *w *= k);
-        }
+        let (w_projected, w_finite) =
+            project_weights(&mut w_next[..s3.n], s3.w_next_sq, g.adaptation.w_max);
+        projected |= w_projected;
         Adaptation {
             c_hat_z,
             c_hat_b,
             c_hat_q,
-            w_hat,
+            w_finite,
             trim,
             trim_fraction,
             projected,
+        }
+    }
+}
+
+/// Law (30)'s step of each Ŵᵢ into `w_next[i]` (Ŵ = `w_hat`, Φ = `phi`, N = its length) and
+/// (ŴᵀΦ, |Ŵ|², |Ŵ⁺|²) in one loop, Ŵᵢ and Φᵢ loaded once for all of them; each sum is formed
+/// in index order from +0, as `math::dot` does.
+fn weight_pass(
+    phi: &[f64],
+    w_hat: &[f64; N_MAX],
+    w0: &[f64; N_MAX],
+    v3: f64,
+    p: &NnBacksteppingGains,
+    dt: f64,
+    w_next: &mut [f64; N_MAX],
+) -> (f64, f64, f64) {
+    let n = phi.len();
+    let (mut w_phi, mut w_sq, mut w_next_sq) = (0.0, 0.0, 0.0);
+    let (w_next, w_hat, w0) = (&mut w_next[..n], &w_hat[..n], &w0[..n]);
+    for i in 0..n {
+        let (w, phi_i) = (w_hat[i], phi[i]);
+        let next = euler(w, w_hat_dot(phi_i, v3, w, w0[i], p), dt);
+        w_next[i] = next;
+        w_phi += w * phi_i;
+        w_sq += w * w;
+        w_next_sq += next * next;
+    }
+    (w_phi, w_sq, w_next_sq)
+}
+
+/// ‖Ŵ‖ ≤ W_max on `w_hat` (|Ŵ|² = `w_sq`): (whether it acted, whether every weight is finite
+/// after it). A finite norm means finite weights, and scaling by 0 < W_max/‖Ŵ‖ < 1 keeps them
+/// so; only an infinite or NaN norm needs the weights looked at (finite weights whose squares
+/// overflow are projected onto zeros).
+fn project_weights(w_hat: &mut [f64], w_sq: f64, w_max: f64) -> (bool, bool) {
+    let norm = libm::sqrt(w_sq);
+    let projected = norm > w_max;
+    if projected {
+        let k = w_max / norm;
+        w_hat.iter_mut().for_each(|w| *w *= k);
+    }
+    (
+        projected,
+        norm.is_finite() || crate::math::all_finite_values(&*w_hat),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::{all_finite_values, dot};
+
+    /// A fixed xorshift stream of values with exact ±0, huge, overflowing and non-finite ones.
+    fn values(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            match state % 200 {
+                0..=9 => 0.0,
+                10..=19 => -0.0,
+                20 => 1e200 * (u - 0.5),
+                21 => f64::NAN,
+                22 => f64::INFINITY,
+                23 => f64::NEG_INFINITY,
+                _ => (u - 0.5) * 10.0,
+            }
+        }
+    }
+
+    /// The bits of `x`, every NaN as one: which NaN an operation returns depends on the order
+    /// the compiler gives its operands, and a NaN never reaches an output (the step is held).
+    fn bits(x: f64) -> u64 {
+        if x.is_nan() {
+            f64::NAN.to_bits()
+        } else {
+            x.to_bits()
+        }
+    }
+
+    #[test]
+    fn sincos_roll_is_libm_sincos() {
+        for roll in [0.0, -0.0, 5e-324, -1e-9, 0.3, -3.0, f64::NAN] {
+            let (s, c) = sincos_roll(roll);
+            let (ls, lc) = libm::sincos(roll);
+            assert_eq!((s.to_bits(), c.to_bits()), (ls.to_bits(), lc.to_bits()));
+        }
+    }
+
+    /// The fused pass is law (30) entry by entry and the three `dot`s, bit for bit.
+    #[test]
+    fn weight_pass_is_the_update_and_its_dots() {
+        let mut value = values(0x9e37_79b9_7f4a_7c15);
+        let p = NnBacksteppingGains::default();
+        for i in 0..4_000 {
+            let n = [18, 1, 69, N_MAX, 7][i % 5];
+            let w_hat: [f64; N_MAX] = core::array::from_fn(|_| value());
+            let w0: [f64; N_MAX] = core::array::from_fn(|_| value());
+            let phi: [f64; N_MAX] = core::array::from_fn(|_| value());
+            let (v3, dt) = (value(), 0.01);
+            let mut fused = [7.0; N_MAX];
+            let (w_phi, w_sq, w_next_sq) =
+                weight_pass(&phi[..n], &w_hat, &w0, v3, &p, dt, &mut fused);
+            let mut step = [7.0; N_MAX];
+            for k in 0..n {
+                step[k] = euler(w_hat[k], w_hat_dot(phi[k], v3, w_hat[k], w0[k], &p), dt);
+            }
+            assert_eq!(fused.map(bits), step.map(bits));
+            assert_eq!(bits(w_phi), bits(dot(&w_hat[..n], &phi[..n])));
+            assert_eq!(bits(w_sq), bits(dot(&w_hat[..n], &w_hat[..n])));
+            assert_eq!(bits(w_next_sq), bits(dot(&step[..n], &step[..n])));
+        }
+    }
+
+    /// The projection and its finiteness are those of scaling by W_max/‖Ŵ‖ and checking
+    /// every weight, also when the squares overflow or a weight is not finite.
+    #[test]
+    fn projected_weights_are_finite_exactly_when_checked_one_by_one() {
+        let mut value = values(0x2545_f491_4f6c_dd1d);
+        for i in 0..4_000 {
+            let n = [18, 1, 69][i % 3];
+            let w: [f64; N_MAX] = core::array::from_fn(|_| value());
+            let w_max = [0.5, 3.0, 1e3][i % 3];
+            let mut fast = w;
+            let (projected, finite) = project_weights(&mut fast[..n], dot(&w[..n], &w[..n]), w_max);
+            let mut each = w;
+            let norm = libm::sqrt(dot(&each[..n], &each[..n]));
+            if norm > w_max {
+                let k = w_max / norm;
+                each[..n].iter_mut().for_each(|x| *x *= k);
+            }
+            assert_eq!(fast.map(bits), each.map(bits));
+            assert_eq!(projected, norm > w_max);
+            assert_eq!(finite, all_finite_values(&each[..n]));
         }
     }
 }

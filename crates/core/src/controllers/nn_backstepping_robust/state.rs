@@ -7,7 +7,6 @@ use super::schedule::SpeedSchedule;
 use super::stages::{Adaptation, Heave, Motion, Step1, Step2, Step3};
 use crate::controllers::Diagnostics;
 use crate::controllers::nn_backstepping::N_MAX;
-use crate::math::dot;
 
 /// Everything that evolves between steps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,7 +55,6 @@ impl Results {
     /// are those of `st`, the ones the command used.
     pub fn diagnostics(&self, x1: f64, st: &State) -> NnBacksteppingRobustDiagnostics {
         let (s1, s2, s3, xi) = (&self.s1, &self.s2, &self.s3, &self.xi);
-        let n = s3.n;
         NnBacksteppingRobustDiagnostics {
             x1,
             z_r: self.pre.z,
@@ -83,7 +81,7 @@ impl Results {
             c_hat_z: st.c_hat_z,
             c_hat_b: st.c_hat_b,
             c_hat_q: st.c_hat_q,
-            w_hat_norm: libm::sqrt(dot(&st.w_hat[..n], &st.w_hat[..n])),
+            w_hat_norm: libm::sqrt(s3.w_sq),
             phi_dz: self.hv.phi_dz,
             heave_ff: self.hv.heave_ff,
             delta_s_unsat: s3.delta_s_unsat,
@@ -108,34 +106,30 @@ impl Results {
             ad.trim,
         ];
         d.all_finite()
-            && crate::math::all_finite_values(
-                scalars
-                    .iter()
-                    .chain(&ad.w_hat[..self.s3.n])
-                    .chain(self.xi_next.iter()),
-            )
+            && ad.w_finite
+            && crate::math::all_finite_values(scalars.iter().chain(self.xi_next.iter()))
     }
 
-    /// The state after the update with motion `mo` and speed through
-    /// water `u_r` [m/s].
-    pub fn next_state(&self, mo: &Motion, u_r: f64) -> State {
-        State {
-            started: true,
-            prefilter: self.pre,
-            heave: self.hv.heave,
-            theta_filter: self.s1.theta_filter,
-            q_filter: self.s2.q_filter,
-            xi: self.xi_next,
-            w_hat: self.ad.w_hat,
-            c_hat_z: self.ad.c_hat_z,
-            c_hat_b: self.ad.c_hat_b,
-            c_hat_q: self.ad.c_hat_q,
-            trim: self.ad.trim,
-            delta_s: self.s3.delta_s,
-            prev_nu: Some((mo.t, mo.nu)),
-            u_prev: u_r,
-            u_dot: self.sched.u_dot,
-            u_cruise: self.sched.u_cruise,
-        }
+    /// Make `state` the state after the update with motion `mo`, speed through water
+    /// `u_r` [m/s] and next weights `w_next[..N]` (the weights past N stay W₀ = 0, so only
+    /// N of them are copied).
+    pub fn commit(&self, state: &mut State, w_next: &[f64; N_MAX], mo: &Motion, u_r: f64) {
+        let n = self.s3.n;
+        state.started = true;
+        state.prefilter = self.pre;
+        state.heave = self.hv.heave;
+        state.theta_filter = self.s1.theta_filter;
+        state.q_filter = self.s2.q_filter;
+        state.xi = self.xi_next;
+        state.w_hat[..n].copy_from_slice(&w_next[..n]);
+        state.c_hat_z = self.ad.c_hat_z;
+        state.c_hat_b = self.ad.c_hat_b;
+        state.c_hat_q = self.ad.c_hat_q;
+        state.trim = self.ad.trim;
+        state.delta_s = self.s3.delta_s;
+        state.prev_nu = Some((mo.t, mo.nu));
+        state.u_prev = u_r;
+        state.u_dot = self.sched.u_dot;
+        state.u_cruise = self.sched.u_cruise;
     }
 }
