@@ -4,7 +4,7 @@
 use super::diagnostics::NnBacksteppingRobustDiagnostics;
 use super::filters::{CommandFilter, Prefilter};
 use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
-use super::schedule::SpeedSchedule;
+use super::schedule::{PitchLimitTop, SpeedSchedule};
 use super::stages::{Motion, Update};
 use super::state::{Results, State};
 use crate::controllers::nn_backstepping::{
@@ -26,6 +26,8 @@ pub struct NnBacksteppingRobust {
     params: StabilizerParams,
     params_robust: StabilizerParams,
     w0: [f64; N_MAX],
+    /// The pitch limit at the fin's full authority (of the gains it does not change with).
+    pitch_top: PitchLimitTop,
     state: State,
     last: ControlOutput<NnBacksteppingRobustDiagnostics>,
 }
@@ -73,6 +75,7 @@ impl NnBacksteppingRobust {
             params,
             params_robust: StabilizerParams { k1: 0.0, ..params },
             w0,
+            pitch_top: PitchLimitTop::new(&gains),
             state: State {
                 started: false,
                 prefilter: Prefilter::default(),
@@ -204,6 +207,7 @@ impl Controller for NnBacksteppingRobust {
         };
         let sched = SpeedSchedule::new(
             &g,
+            &self.pitch_top,
             (!first).then_some((st.u_prev, st.u_dot, st.u_cruise)),
             u_r,
             dt,

@@ -22,11 +22,37 @@ pub(super) struct SpeedSchedule {
     pub max_accel: f64,
 }
 
+/// The fin-authority pitch limit where the fin could hold any pitch (sin θ_fin ≥ 1, so
+/// θ_fin = π/2), θ_min + S(π/2; θ_max − θ_min), and sin(κ_v·θ_lim) there: constants of the
+/// gains, formed once instead of with two `pow` calls and a `sin` every update at speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct PitchLimitTop {
+    theta_lim: f64,
+    sin_dive: f64,
+}
+
+impl PitchLimitTop {
+    pub fn new(g: &NnBacksteppingRobustGains) -> Self {
+        let l = &g.limits;
+        let theta_lim = l.theta_min
+            + smooth_sat(
+                core::f64::consts::FRAC_PI_2,
+                l.theta_max - l.theta_min,
+                g.design.sat_order,
+            );
+        Self {
+            theta_lim,
+            sin_dive: libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim),
+        }
+    }
+}
+
 impl SpeedSchedule {
     /// The schedule at speed through water `u_r` \[m/s\] after a step of `dt` \[s\];
     /// `prev` = (u_r, u̇_r, ū) of the previous update (`None` on the first).
     pub fn new(
         g: &NnBacksteppingRobustGains,
+        top: &PitchLimitTop,
         prev: Option<(f64, f64, f64)>,
         u_r: f64,
         dt: f64,
@@ -44,26 +70,39 @@ impl SpeedSchedule {
         let speed_loss = if u_cruise > u_r { u_cruise - u_r } else { 0.0 };
         let u_sched = u_r + g.limits.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
             - g.limits.speed_keeping_gain * speed_loss;
-        let theta_lim = match g.limits.pitch_limit_schedule {
-            PitchLimitSchedule::FinAuthority => pitch_limit_fin(
-                u_sched,
-                g.design.fin_limit,
-                g.limits.fin_per_sin_pitch,
-                g.limits.pitch_limit_fin_fraction,
-                g.limits.theta_min,
-                g.limits.theta_max,
-                g.design.sat_order,
-            ),
-            PitchLimitSchedule::SpeedBand => pitch_limit(
-                u_sched,
-                g.limits.theta_min,
-                g.limits.theta_max,
-                g.limits.pitch_limit_u_low,
-                g.limits.pitch_limit_u_high,
-            ),
+        let l = &g.limits;
+        // sin θ_fin as `pitch_limit_fin` forms it: at or above 1 (finite) the limit is `top`.
+        let s_fin = l.pitch_limit_fin_fraction * g.design.fin_limit * u_sched * u_sched
+            / l.fin_per_sin_pitch;
+        let (theta_lim, sin_dive) = match l.pitch_limit_schedule {
+            PitchLimitSchedule::FinAuthority if s_fin >= 1.0 && s_fin.is_finite() => {
+                (top.theta_lim, top.sin_dive)
+            }
+            schedule => {
+                let theta_lim = match schedule {
+                    PitchLimitSchedule::FinAuthority => pitch_limit_fin(
+                        u_sched,
+                        g.design.fin_limit,
+                        l.fin_per_sin_pitch,
+                        l.pitch_limit_fin_fraction,
+                        l.theta_min,
+                        l.theta_max,
+                        g.design.sat_order,
+                    ),
+                    PitchLimitSchedule::SpeedBand => pitch_limit(
+                        u_sched,
+                        l.theta_min,
+                        l.theta_max,
+                        l.pitch_limit_u_low,
+                        l.pitch_limit_u_high,
+                    ),
+                };
+                let sin_dive = libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim);
+                (theta_lim, sin_dive)
+            }
         };
         let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
-        let dive_rate = u_pos * libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim);
+        let dive_rate = u_pos * sin_dive;
         let max_rate = if dive_rate < g.prefilter.prefilter_max_rate {
             dive_rate
         } else {
@@ -131,5 +170,58 @@ fn pitch_rate_limit(g: &NnBacksteppingRobustGains, u_pos: f64) -> (f64, f64) {
             )
         }
         PitchLimitSchedule::SpeedBand => (l.q_max, p.prefilter_max_accel),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// With the precomputed top, θ_lim and sin(κ_v·θ_lim) are what `pitch_limit_fin` and
+    /// `libm::sin` give, bit for bit, at speeds below, at and above the fin's full authority
+    /// (and non-finite ones), for the default gains and a stiffer fin.
+    #[test]
+    fn the_pitch_limit_top_is_the_fin_authority_limit() {
+        let default = NnBacksteppingRobustGains::default();
+        let mut stiff = default;
+        stiff.limits.fin_per_sin_pitch = 0.05;
+        for g in [default, stiff] {
+            let top = PitchLimitTop::new(&g);
+            let l = &g.limits;
+            let (mut at_top, mut below) = (0, 0);
+            for i in -50i32..=400 {
+                let u = match i.rem_euclid(13) {
+                    0 => f64::NAN,
+                    1 => f64::INFINITY,
+                    2 => 1e200,
+                    _ => i as f64 * 0.01,
+                };
+                let sched = SpeedSchedule::new(&g, &top, None, u, 0.01);
+                let theta_lim = pitch_limit_fin(
+                    u,
+                    g.design.fin_limit,
+                    l.fin_per_sin_pitch,
+                    l.pitch_limit_fin_fraction,
+                    l.theta_min,
+                    l.theta_max,
+                    g.design.sat_order,
+                );
+                assert_eq!(sched.theta_lim.to_bits(), theta_lim.to_bits(), "u = {u}");
+                if theta_lim == top.theta_lim {
+                    at_top += 1;
+                } else {
+                    below += 1;
+                }
+                let u_pos = if u > 0.0 { u } else { 0.0 };
+                let dive = u_pos * libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim);
+                let max_rate = if dive < g.prefilter.prefilter_max_rate {
+                    dive
+                } else {
+                    g.prefilter.prefilter_max_rate
+                };
+                assert_eq!(sched.max_rate.to_bits(), max_rate.to_bits(), "u = {u}");
+            }
+            assert!(at_top > 10 && below > 10, "{at_top} {below}");
+        }
     }
 }
