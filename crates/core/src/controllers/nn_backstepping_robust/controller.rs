@@ -4,7 +4,7 @@
 use super::diagnostics::NnBacksteppingRobustDiagnostics;
 use super::filters::{CommandFilter, Prefilter};
 use super::gains::{NnBacksteppingRobustGains, NnBacksteppingRobustOptions};
-use super::schedule::SpeedSchedule;
+use super::schedule::{PitchLimitTop, SpeedSchedule};
 use super::stages::{Motion, Update};
 use super::state::{Results, State};
 use crate::controllers::nn_backstepping::{
@@ -26,6 +26,8 @@ pub struct NnBacksteppingRobust {
     params: StabilizerParams,
     params_robust: StabilizerParams,
     w0: [f64; N_MAX],
+    /// The pitch limit at the fin's full authority (of the gains it does not change with).
+    pitch_top: PitchLimitTop,
     state: State,
     last: ControlOutput<NnBacksteppingRobustDiagnostics>,
 }
@@ -73,6 +75,7 @@ impl NnBacksteppingRobust {
             params,
             params_robust: StabilizerParams { k1: 0.0, ..params },
             w0,
+            pitch_top: PitchLimitTop::new(&gains),
             state: State {
                 started: false,
                 prefilter: Prefilter::default(),
@@ -204,6 +207,7 @@ impl Controller for NnBacksteppingRobust {
         };
         let sched = SpeedSchedule::new(
             &g,
+            &self.pitch_top,
             (!first).then_some((st.u_prev, st.u_dot, st.u_cruise)),
             u_r,
             dt,
@@ -224,9 +228,19 @@ impl Controller for NnBacksteppingRobust {
         };
         let s1 = up.step1((&params, &params_robust), &xi, &pre, &hv, sched.theta_lim);
         let s2 = up.step2(&xi, &s1, u0, sched.q_lim);
-        let s3 = up.step3(&self.options.basis, &self.paper, &xi, &s2, u_r);
+        // Ŵ⁺ of law (30), projected by `adapt`; past N it is never read.
+        let mut w_next = [0.0; N_MAX];
+        let basis = (&self.options.basis, &self.w0);
+        let s3 = up.step3(basis, &self.paper, &xi, &s2, u_r, &mut w_next);
         let xi_next = up.compensators(&xi, u0, &s1, &s2, &s3);
-        let ad = up.adapt((&self.paper, &params), &self.w0, &s1, hv.phi_dz, &s3, u_r);
+        let ad = up.adapt(
+            (&self.paper, &params),
+            &mut w_next,
+            &s1,
+            hv.phi_dz,
+            &s3,
+            u_r,
+        );
         let out = Results {
             sched,
             pre,
@@ -243,7 +257,7 @@ impl Controller for NnBacksteppingRobust {
             // Overflow inside the law (finite but extreme inputs): hold, commit nothing.
             return self.last.held(Health::HeldBadOutput);
         }
-        self.state = out.next_state(&mo, u_r);
+        out.commit(&mut self.state, &w_next, &mo, u_r);
         let ds = out.s3.delta_s;
         self.last = ControlOutput::depth(ds, r.n_d, diagnostics);
         self.last
