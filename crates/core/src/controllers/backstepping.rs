@@ -12,7 +12,7 @@
 //! α̇₂ ≈ −k₂(q − α̇₁) + u(ż − ż_d) use the measured ż; α̈₁, ẇ_z and u̇ are left out. No
 //! anti-windup, no adaptation: that is the point of the baseline.
 
-use super::nn_backstepping_robust::{smooth_sat, smooth_sat_slope};
+use super::nn_backstepping_robust::smooth_sat_with_slope;
 use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::sat;
 use crate::vehicles::ParamError;
@@ -249,8 +249,8 @@ impl Controller for Backstepping {
         let x1 = m.eta[2] - r.z_d[0];
         let e1_dot = z_dot - r.z_d[1];
         let a0 = (g.k1 * x1 - r.z_d[1] + w_z) / u;
-        let alpha1 = smooth_sat(a0, g.theta_max, 6);
-        let alpha1_dot = smooth_sat_slope(a0, g.theta_max, 6) * (g.k1 * e1_dot - r.z_d[2]) / u;
+        let (alpha1, slope) = smooth_sat_with_slope(a0, g.theta_max, 6);
+        let alpha1_dot = slope * (g.k1 * e1_dot - r.z_d[2]) / u;
         let x2 = theta - alpha1;
         let alpha2 = alpha1_dot - g.k2 * x2 + u * x1;
         let alpha2_dot = -g.k2 * (q - alpha1_dot) + u * e1_dot;

@@ -12,7 +12,7 @@
 //! error below J·η in pitch moment.
 
 use super::backstepping::{NominalPitchModel, depth_kinematics};
-use super::nn_backstepping_robust::{smooth_sat, smooth_sat_slope};
+use super::nn_backstepping_robust::smooth_sat_with_slope;
 use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
 use crate::math::sat;
 use crate::vehicles::ParamError;
@@ -148,9 +148,8 @@ impl Controller for SlidingMode {
         let (theta, q) = (m.eta[4], m.nu[4]);
         let x1 = m.eta[2] - r.z_d[0];
         let a0 = (g.k_z * x1 - r.z_d[1] + w_z) / u;
-        let theta_c = smooth_sat(a0, g.theta_max, 6);
-        let theta_c_dot =
-            smooth_sat_slope(a0, g.theta_max, 6) * (g.k_z * (z_dot - r.z_d[1]) - r.z_d[2]) / u;
+        let (theta_c, slope) = smooth_sat_with_slope(a0, g.theta_max, 6);
+        let theta_c_dot = slope * (g.k_z * (z_dot - r.z_d[1]) - r.z_d[2]) / u;
         let s = (q - theta_c_dot) + g.lambda * (theta - theta_c);
         let f_q = g.model.f_q(theta, m.u_r, m.nu[2], q);
         let tau = g.model.inertia
