@@ -251,6 +251,16 @@ pub fn all_finite_values<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool 
     !values.into_iter().fold(0.0, |s, x| s + x * 0.0).is_nan()
 }
 
+/// A test's fixed pseudo-random stream (xorshift64): advances `state` and returns a uniform
+/// value in [0, 1); the caller also reads `state` to pick special values.
+#[cfg(test)]
+pub(crate) fn xorshift(state: &mut u64) -> f64 {
+    *state ^= *state << 13;
+    *state ^= *state >> 7;
+    *state ^= *state << 17;
+    (*state >> 11) as f64 / (1u64 << 53) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

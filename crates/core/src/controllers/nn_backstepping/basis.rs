@@ -526,10 +526,7 @@ mod tests {
         let basis = Basis::preset(BasisPreset::Paper69);
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         let mut value = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             match state % 12 {
                 0 => 0.0,
                 1 => -0.0,
@@ -565,10 +562,7 @@ mod tests {
         }
         let mut state = 0xd1b5_4a32_d192_ed03u64;
         let mut value = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             match state % 40 {
                 0..=2 => 0.0,
                 3..=5 => -0.0,

@@ -115,10 +115,7 @@ mod tests {
         }
         let mut state = 0x9e37_79b9_7f4a_7c15u64;
         for i in 0..1_000_000 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             // Half the cases in the range a run sees, the rest any bit pattern.
             both(match i % 4 {
                 0 => (u - 0.5) * 2.0 * core::f64::consts::PI,

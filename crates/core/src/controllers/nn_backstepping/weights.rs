@@ -242,10 +242,7 @@ mod tests {
         let g = NnBacksteppingGains::default();
         let mut state = 0x2545_f491_4f6c_dd1du64;
         let mut value = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             match state % 400 {
                 0..=19 => 0.0,
                 20..=39 => -0.0,

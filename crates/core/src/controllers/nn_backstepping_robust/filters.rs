@@ -225,10 +225,7 @@ mod tests {
     fn smooth_sat_with_slope_is_smooth_sat_and_its_slope() {
         let mut state = 0x853c_49e6_748f_ea9bu64;
         let mut value = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             match state % 64 {
                 0 => 0.0,
                 1 => -0.0,

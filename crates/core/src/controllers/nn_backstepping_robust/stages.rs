@@ -570,10 +570,7 @@ mod tests {
     fn values(seed: u64) -> impl FnMut() -> f64 {
         let mut state = seed;
         move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let u = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let u = crate::math::xorshift(&mut state);
             match state % 200 {
                 0..=9 => 0.0,
                 10..=19 => -0.0,
