@@ -179,7 +179,7 @@ impl<'s> RunState<'s> {
             Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + control.names().len());
         Self {
             scenario,
-            time_table: (scenario.time_table.as_deref()).filter(|t| t.fits(scenario)),
+            time_table: scenario.time_table.as_deref().filter(|t| t.fits(scenario)),
             guidance: scenario.reference.heading.guidance(),
             fin_limits,
             sensors: Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed),
