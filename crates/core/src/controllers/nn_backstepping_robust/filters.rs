@@ -72,7 +72,18 @@ pub fn pitch_limit_fin(
     theta_max: f64,
     p: u32,
 ) -> f64 {
-    let s = fraction * fin_limit * u * u / fin_per_sin_pitch;
+    let s = fin_sin_pitch(u, fin_limit, fin_per_sin_pitch, fraction);
+    pitch_limit_of_fin_sin(s, theta_min, theta_max, p)
+}
+
+/// sin θ_fin = ρ·δ_max·u²/k_θ of [`pitch_limit_fin`], before it is capped at 1.
+pub fn fin_sin_pitch(u: f64, fin_limit: f64, fin_per_sin_pitch: f64, fraction: f64) -> f64 {
+    fraction * fin_limit * u * u / fin_per_sin_pitch
+}
+
+/// [`pitch_limit_fin`] from its sin θ_fin = `s` ([`fin_sin_pitch`]): θ_fin = π/2 from s = 1
+/// up, θ_min for a non-finite `s`.
+pub fn pitch_limit_of_fin_sin(s: f64, theta_min: f64, theta_max: f64, p: u32) -> f64 {
     if !s.is_finite() {
         return theta_min;
     }

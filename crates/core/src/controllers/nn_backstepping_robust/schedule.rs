@@ -2,7 +2,7 @@
 //! pitch limit θ_lim, the prefilter's dive-rate and acceleration limits and the pitch-rate
 //! limit q_lim, each derived from the fin's authority (∝ u_r²) or a speed band.
 
-use super::filters::{pitch_limit, pitch_limit_fin, smooth_sat};
+use super::filters::{fin_sin_pitch, pitch_limit, pitch_limit_of_fin_sin, smooth_sat};
 use super::gains::{NnBacksteppingRobustGains, PitchLimitSchedule};
 
 /// The limits of one control update, and the filtered speeds that carry over to the next.
@@ -34,17 +34,17 @@ pub(super) struct PitchLimitTop {
 impl PitchLimitTop {
     pub fn new(g: &NnBacksteppingRobustGains) -> Self {
         let l = &g.limits;
-        let theta_lim = l.theta_min
-            + smooth_sat(
-                core::f64::consts::FRAC_PI_2,
-                l.theta_max - l.theta_min,
-                g.design.sat_order,
-            );
+        let theta_lim = pitch_limit_of_fin_sin(1.0, l.theta_min, l.theta_max, g.design.sat_order);
         Self {
             theta_lim,
-            sin_dive: libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim),
+            sin_dive: dive_sine(g, theta_lim),
         }
     }
+}
+
+/// sin(κ_v·θ_lim): the prefilter dives no faster than u·sin(κ_v·θ_lim).
+fn dive_sine(g: &NnBacksteppingRobustGains, theta_lim: f64) -> f64 {
+    libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim)
 }
 
 impl SpeedSchedule {
@@ -71,34 +71,31 @@ impl SpeedSchedule {
         let u_sched = u_r + g.limits.pitch_limit_lookahead * if u_dot < 0.0 { u_dot } else { 0.0 }
             - g.limits.speed_keeping_gain * speed_loss;
         let l = &g.limits;
-        // sin θ_fin as `pitch_limit_fin` forms it: at or above 1 (finite) the limit is `top`.
-        let s_fin = l.pitch_limit_fin_fraction * g.design.fin_limit * u_sched * u_sched
-            / l.fin_per_sin_pitch;
         let (theta_lim, sin_dive) = match l.pitch_limit_schedule {
-            PitchLimitSchedule::FinAuthority if s_fin >= 1.0 && s_fin.is_finite() => {
-                (top.theta_lim, top.sin_dive)
+            PitchLimitSchedule::FinAuthority => {
+                let s_fin = fin_sin_pitch(
+                    u_sched,
+                    g.design.fin_limit,
+                    l.fin_per_sin_pitch,
+                    l.pitch_limit_fin_fraction,
+                );
+                if s_fin >= 1.0 && s_fin.is_finite() {
+                    (top.theta_lim, top.sin_dive)
+                } else {
+                    let theta_lim =
+                        pitch_limit_of_fin_sin(s_fin, l.theta_min, l.theta_max, g.design.sat_order);
+                    (theta_lim, dive_sine(g, theta_lim))
+                }
             }
-            schedule => {
-                let theta_lim = match schedule {
-                    PitchLimitSchedule::FinAuthority => pitch_limit_fin(
-                        u_sched,
-                        g.design.fin_limit,
-                        l.fin_per_sin_pitch,
-                        l.pitch_limit_fin_fraction,
-                        l.theta_min,
-                        l.theta_max,
-                        g.design.sat_order,
-                    ),
-                    PitchLimitSchedule::SpeedBand => pitch_limit(
-                        u_sched,
-                        l.theta_min,
-                        l.theta_max,
-                        l.pitch_limit_u_low,
-                        l.pitch_limit_u_high,
-                    ),
-                };
-                let sin_dive = libm::sin(g.prefilter.prefilter_pitch_fraction * theta_lim);
-                (theta_lim, sin_dive)
+            PitchLimitSchedule::SpeedBand => {
+                let theta_lim = pitch_limit(
+                    u_sched,
+                    l.theta_min,
+                    l.theta_max,
+                    l.pitch_limit_u_low,
+                    l.pitch_limit_u_high,
+                );
+                (theta_lim, dive_sine(g, theta_lim))
             }
         };
         let u_pos = if u_r > 0.0 { u_r } else { 0.0 };
@@ -175,6 +172,7 @@ fn pitch_rate_limit(g: &NnBacksteppingRobustGains, u_pos: f64) -> (f64, f64) {
 
 #[cfg(test)]
 mod tests {
+    use super::super::filters::pitch_limit_fin;
     use super::*;
 
     /// With the precomputed top, θ_lim and sin(κ_v·θ_lim) are what `pitch_limit_fin` and
