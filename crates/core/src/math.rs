@@ -243,12 +243,22 @@ pub fn all_finite<const N: usize>(v: &nalgebra::SVector<f64, N>) -> bool {
     all_finite_values(v.iter())
 }
 
-/// True when every value is finite. x·0 is ±0 for a finite x and NaN for ±∞ or NaN, so the
-/// sum of the products is NaN exactly when a value is not finite: the checks every step makes
-/// of its state and inputs take one branch, not one per value.
+/// True when every value is finite: the sum of their [`nan_unless_finite`] is NaN exactly
+/// when one is not, so the checks every step makes of its state and inputs take one branch,
+/// not one per value.
 #[inline]
 pub fn all_finite_values<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool {
-    !values.into_iter().fold(0.0, |s, x| s + x * 0.0).is_nan()
+    !values
+        .into_iter()
+        .fold(0.0, |s, &x| s + nan_unless_finite(x))
+        .is_nan()
+}
+
+/// x·0: ±0 for a finite x, NaN for ±∞ or NaN. Summed over many values it is NaN exactly when
+/// one of them is not finite.
+#[inline(always)]
+pub fn nan_unless_finite(x: f64) -> f64 {
+    x * 0.0
 }
 
 /// A test's fixed pseudo-random stream (xorshift64): advances `state` and returns a uniform

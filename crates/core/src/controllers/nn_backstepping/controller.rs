@@ -6,7 +6,7 @@ use super::diagnostics::NnBacksteppingDiagnostics;
 use super::equations::{self as eq, StabilizerInputs, StabilizerParams};
 use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
-use super::plane::{PlaneEntries, motion_in_plane};
+use super::plane::motion_in_plane;
 use super::weights::{WeightPass, Weights, plane_pass, weight_pass};
 use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
@@ -49,8 +49,6 @@ pub struct NnBackstepping {
     options: NnBacksteppingOptions,
     params: StabilizerParams,
     w0: [f64; N_MAX],
-    /// The basis entries that can be nonzero in the longitudinal plane.
-    plane: PlaneEntries,
     state: Adaptive,
     weights: Weights,
     memory: NuDotMemory,
@@ -69,14 +67,13 @@ impl NnBackstepping {
             options,
             params: StabilizerParams::from(&gains),
             w0: [0.0; N_MAX],
-            plane: options.basis.plane_entries(),
             state: Adaptive {
                 c_hat_z: 0.0,
                 c_hat_z2: 0.0,
                 c_hat_b: 0.0,
                 c_hat_q: 0.0,
             },
-            weights: Weights::new(&[0.0; N_MAX], &options.basis.plane_entries()),
+            weights: Weights::new(&[0.0; N_MAX], &options.basis),
             memory: NuDotMemory::default(),
             last: ControlOutput::default(),
         };
@@ -213,7 +210,9 @@ impl Controller for NnBackstepping {
         // Step 3: Φ, τ_q (28), δs (42). Φ goes straight into the back buffer; the weight pass
         // gives ŴᵀΦ, |Ŵ|² (summed in index order, as `math::dot` does) and the law (30) step
         // of Ŵ, on the plane entries only while the motion and the weights off them allow.
-        let plane = (self.weights).plane_only(motion_in_plane(&nu, &nu_dot, m.eta[3]));
+        let plane = self
+            .weights
+            .plane_only(motion_in_plane(&nu, &nu_dot, m.eta[3]));
         let (w_hat, phi, w_next) = self.weights.back();
         let at = BasisInputs::at(nu, nu_dot, (m.eta[3], m.eta[4]), b3);
         let trig_theta = (s.sin_theta, s.cos_theta);
@@ -279,7 +278,7 @@ impl Controller for NnBackstepping {
             c_hat_b: self.gains.c_b0,
             c_hat_q: self.gains.c_q0,
         };
-        self.weights = Weights::new(&self.w0, &self.plane);
+        self.weights = Weights::new(&self.w0, &self.options.basis);
         self.memory = NuDotMemory::default();
         self.last = ControlOutput::default();
     }

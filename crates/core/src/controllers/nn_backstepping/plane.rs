@@ -6,38 +6,18 @@
 use super::basis::{Basis, BasisBlock, N_MAX};
 
 impl BasisBlock {
-    /// Whether entry `k` can be nonzero in the longitudinal plane.
-    pub const fn in_plane(self, k: usize) -> bool {
-        match self {
-            Self::V | Self::VDot => lon(k),
-            Self::VKronV => lon(k / 6) && lon(k % 6),
-            Self::VUnique => {
-                // Row i of the upper triangle starts at entry `first` and holds 6 − i entries.
-                let (mut i, mut first) = (0, 0);
-                while k >= first + 6 - i {
-                    first += 6 - i;
-                    i += 1;
-                }
-                lon(i) && lon(i + k - first)
-            }
-            // sinφ is entry 0 of G.
-            Self::G => k != 0,
-            Self::GKronG => k / 4 != 0 && !k.is_multiple_of(4),
-            _ => true,
-        }
-    }
-}
-
-impl BasisBlock {
-    /// The entries `k` of the block with [`Self::in_plane`], ascending, as constants: the
-    /// plane weight pass ([`super::weights::plane_pass`]) visits them without an index table.
+    /// The entries `k` of the block that can be nonzero in the longitudinal plane, ascending,
+    /// as constants: the plane weight pass ([`super::weights::plane_pass`]) visits them
+    /// without an index table, and [`Basis::plane_entries`] lists them.
     pub(super) const fn plane_offsets(self) -> &'static [usize] {
         match self {
+            // u, w, q (the even entries of ν).
             Self::V | Self::VDot => &[0, 2, 4],
             // Rows and columns u, w, q of the 6 × 6 square.
             Self::VKronV => &[0, 2, 4, 12, 14, 16, 24, 26, 28],
             // u², u·w, u·q, w², w·q, q² of the upper triangle.
             Self::VUnique => &[0, 2, 4, 11, 13, 18],
+            // sinφ is entry 0 of G.
             Self::G => &[1, 2, 3],
             // Rows and columns sinθ, cosφ, cosθ of the 4 × 4 square.
             Self::GKronG => &[5, 6, 7, 9, 10, 11, 13, 14, 15],
@@ -46,11 +26,6 @@ impl BasisBlock {
             Self::VLonKronVLon | Self::GLonKronGLon => &[0, 1, 2, 3, 4, 5, 6, 7, 8],
         }
     }
-}
-
-/// Whether index `i` of ν is u, w or q (the even ones).
-const fn lon(i: usize) -> bool {
-    i.is_multiple_of(2)
 }
 
 /// The entries of a basis that can be nonzero in the longitudinal plane, ascending.
@@ -79,16 +54,14 @@ impl Basis {
             index: [0; N_MAX],
             len: 0,
         };
-        let mut k = 0u8;
+        let mut off = 0;
         for block in self.blocks() {
-            for j in 0..block.size() {
-                if block.in_plane(j) {
-                    p.index[p.len] = k;
-                    p.len += 1;
-                }
-                // At most N_MAX = 96 entries: k fits a u8.
-                k += 1;
+            for &j in block.plane_offsets() {
+                // At most N_MAX = 96 entries: an index fits a u8.
+                p.index[p.len] = (off + j) as u8;
+                p.len += 1;
             }
+            off += block.size();
         }
         p
     }
@@ -105,17 +78,20 @@ mod tests {
     use super::*;
     use crate::controllers::nn_backstepping::{BasisInputs, BasisPreset};
 
+    /// A pure-diving state (v = p = r = φ = 0) with every other input nonzero.
+    const DIVING: BasisInputs = BasisInputs {
+        nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
+        nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
+        roll: 0.0,
+        theta: 0.3,
+        b3: 0.7,
+    };
+
     /// Off its plane entries every block is exactly zero on a pure-diving state, and on them
     /// nonzero on that state; off the plane every entry is nonzero.
     #[test]
     fn plane_entries_are_the_ones_not_zero_in_pure_diving() {
-        let diving = BasisInputs {
-            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
-            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
-            roll: 0.0,
-            theta: 0.3,
-            b3: 0.7,
-        };
+        let diving = DIVING;
         assert!(motion_in_plane(&diving.nu, &diving.nu_dot, diving.roll));
         let generic = BasisInputs {
             nu: [1.3, 0.1, 0.21, -0.05, -0.17, 0.02],
@@ -135,12 +111,15 @@ mod tests {
                 assert!(at_generic[k] != 0.0, "{} {k}", block.name());
             }
         }
+        // The plane pass sums in index order only if each block's offsets ascend within it.
         for block in BasisBlock::ALL {
-            let mut listed = block.plane_offsets().iter().copied();
-            for k in (0..block.size()).filter(|&k| block.in_plane(k)) {
-                assert_eq!(listed.next(), Some(k), "{}", block.name());
-            }
-            assert_eq!(listed.next(), None, "{}", block.name());
+            let offsets = block.plane_offsets();
+            assert!(offsets.windows(2).all(|w| w[0] < w[1]), "{}", block.name());
+            assert!(
+                offsets.iter().all(|&k| k < block.size()),
+                "{}",
+                block.name()
+            );
         }
         let paper = Basis::preset(BasisPreset::Paper69).plane_entries();
         assert_eq!(paper.indices().count(), 28);
@@ -156,13 +135,7 @@ mod tests {
     /// pure diving: compare on a random pure-diving state.
     #[test]
     fn diving_preset_is_the_nonzero_part_of_paper69() {
-        let x = BasisInputs {
-            nu: [1.3, 0.0, 0.21, 0.0, -0.17, 0.0],
-            nu_dot: [0.01, 0.0, -0.3, 0.0, 0.4, 0.0],
-            roll: 0.0,
-            theta: 0.3,
-            b3: 0.7,
-        };
+        let x = DIVING;
         let mut full = [0.0; N_MAX];
         let n = Basis::preset(BasisPreset::Paper69).eval(&x, &mut full);
         let mut dive = [0.0; N_MAX];

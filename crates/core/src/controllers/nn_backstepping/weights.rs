@@ -3,7 +3,6 @@
 use super::basis::{Basis, BasisBlock, N_MAX};
 use super::equations as eq;
 use super::gains::NnBacksteppingGains;
-use super::plane::PlaneEntries;
 
 /// Ŵ and the Φ of the step that produced it, double-buffered: a step writes its Φ and the
 /// next Ŵ into the back pair and commits by flipping `front`, so no N_MAX-long array is
@@ -20,8 +19,9 @@ pub(super) struct Weights {
 }
 
 impl Weights {
-    /// Ŵ = `w0`, Φ = 0.
-    pub(super) fn new(w0: &[f64; N_MAX], plane: &PlaneEntries) -> Self {
+    /// Ŵ = `w0`, Φ = 0, for a network on `basis`.
+    pub(super) fn new(w0: &[f64; N_MAX], basis: &Basis) -> Self {
+        let plane = basis.plane_entries();
         Self {
             w_hat: [*w0; 2],
             phi: [[0.0; N_MAX]; 2],
@@ -87,9 +87,9 @@ pub(super) type PassArrays<'a> = (
     &'a [f64; N_MAX],
 );
 
-/// The running sums of a weight pass: ŴᵀΦ, |Ŵ|² and Σ(next − next). `next − next` is +0 for
-/// a finite next weight and NaN otherwise, so the +0-started sum is NaN exactly when some next
-/// weight is not finite: two float operations an entry instead of a bit test.
+/// The running sums of a weight pass: ŴᵀΦ, |Ŵ|² and the sum of the next weights'
+/// [`crate::math::nan_unless_finite`], NaN exactly when some next weight is not finite: two
+/// float operations an entry instead of a bit test.
 #[derive(Default)]
 struct Sums {
     w_phi: f64,
@@ -116,10 +116,7 @@ impl Sums {
         let (w, phi_k) = (w_hat[k], phi[k]);
         let next = eq::euler(w, eq::w_hat_dot(phi_k, x3, w, w0[k], g), dt);
         w_next[k] = next;
-        // x − x on purpose: +0 or NaN (see the type's doc).
-        #[allow(clippy::eq_op)]
-        let nan_unless_finite = next - next;
-        self.not_finite += nan_unless_finite;
+        self.not_finite += crate::math::nan_unless_finite(next);
         self.w_phi += w * phi_k;
         self.w_sq += w * w;
     }
@@ -128,7 +125,7 @@ impl Sums {
         WeightPass {
             w_phi: self.w_phi,
             w_sq: self.w_sq,
-            finite: self.not_finite == 0.0,
+            finite: !self.not_finite.is_nan(),
         }
     }
 }
