@@ -1,7 +1,7 @@
 //! Fixed-step integrators: classic RK4 and forward Euler as Butcher tableaus run by one code
 //! path, so the two can differ only in their coefficients.
 
-use crate::state::{PlantState, StateDerivative};
+use crate::state::{OdeState, PlantState, StateDerivative};
 
 /// The integration method of the plant.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,11 +52,13 @@ impl Integrator {
     }
 
     /// [`Self::step`] for ẋ = f(a(t), x) where a(t), the part that depends on time only, is
-    /// worth computing once per distinct stage time (RK4's stages 2 and 3 share theirs).
-    pub fn step_at<A, G, F>(&self, at: G, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
+    /// worth computing once per distinct stage time (RK4's stages 2 and 3 share theirs), and
+    /// for any [`OdeState`] (a plant's own reduced state among them).
+    pub fn step_at<S, A, G, F>(&self, at: G, f: F, t: f64, x: &S, h: f64) -> S
     where
+        S: OdeState,
         G: Fn(f64) -> A,
-        F: Fn(&A, &PlantState) -> StateDerivative,
+        F: Fn(&A, &S) -> S::Derivative,
     {
         match self {
             Self::Rk4 => run(&RK4, at, f, t, x, h),
@@ -88,15 +90,16 @@ fn stage_time(tab: &Tableau, i: usize, t: f64, h: f64) -> f64 {
 /// constant there: the stage loops unroll, the zero coefficients drop out and a stage at
 /// the time of the one before reuses its a(t).
 #[inline(always)]
-fn run<A, G, F>(tab: &Tableau, at: G, f: F, t: f64, x: &PlantState, h: f64) -> PlantState
+fn run<S, A, G, F>(tab: &Tableau, at: G, f: F, t: f64, x: &S, h: f64) -> S
 where
+    S: OdeState,
     G: Fn(f64) -> A,
-    F: Fn(&A, &PlantState) -> StateDerivative,
+    F: Fn(&A, &S) -> S::Derivative,
 {
-    let mut k = [StateDerivative::default(); 4];
+    let mut k = [S::Derivative::default(); 4];
     let mut a_t = at(stage_time(tab, 0, t, h));
     for i in 0..tab.stages {
-        let mut incr = StateDerivative::default();
+        let mut incr = S::Derivative::default();
         for (j, kj) in k.iter().enumerate().take(i) {
             if tab.a[i][j] != 0.0 {
                 incr = incr + *kj * tab.a[i][j];
@@ -107,7 +110,7 @@ where
         }
         k[i] = f(&a_t, &x.advanced(&incr, h));
     }
-    let mut sum = StateDerivative::default();
+    let mut sum = S::Derivative::default();
     for (i, ki) in k.iter().enumerate().take(tab.stages) {
         sum = sum + *ki * tab.b[i];
     }

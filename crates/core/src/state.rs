@@ -79,9 +79,23 @@ impl Mul<f64> for StateDerivative {
     }
 }
 
-impl PlantState {
-    /// x + h·ẋ for the continuous states; actuators unchanged.
-    pub fn advanced(&self, d: &StateDerivative, h: f64) -> Self {
+/// A state an integrator advances: its derivative, and x + h·ẋ. The integrators run every
+/// implementor through the same arithmetic, component by component, so a plant that moves only
+/// some of [`PlantState`]'s entries may integrate those alone and get the same bits for them.
+pub trait OdeState: Copy {
+    /// ẋ: zero by default, and added and scaled as the integrators combine their stages.
+    type Derivative: Copy
+        + Default
+        + Add<Output = Self::Derivative>
+        + Mul<f64, Output = Self::Derivative>;
+    /// x + h·ẋ for the continuous states.
+    fn advanced(&self, d: &Self::Derivative, h: f64) -> Self;
+}
+
+impl OdeState for PlantState {
+    type Derivative = StateDerivative;
+    /// Actuators are held: unchanged.
+    fn advanced(&self, d: &StateDerivative, h: f64) -> Self {
         Self {
             eta: self.eta + d.eta_dot * h,
             nu: self.nu + d.nu_dot * h,

@@ -110,7 +110,7 @@ fn step_plant_tabulated(
                     .and_then(|(tab, k)| tab.environment_at(k, tt))
                     .unwrap_or_else(|| env.at(tt))
             };
-            integrator.step_at(at, |a, s| plant.derivative_at(a, s, env), t, &x0, h)
+            plant.integrate_at(integrator, at, t, &x0, env, h)
         }
         Stepping::Integrate(integrator) => {
             // Faults act on the plant only (the controller sees their effect): on the

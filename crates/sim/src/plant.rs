@@ -4,10 +4,13 @@
 use crate::vehicle::VehicleModel;
 use auvdive_core::actuators::ActuatorSet;
 use auvdive_core::environment::{Environment, EnvironmentAt};
+use auvdive_core::integrators::Integrator;
 use auvdive_core::math::EulerTrig;
 use auvdive_core::nalgebra::{Matrix6, Vector6};
 use auvdive_core::state::{Actuators, PlantState, StateDerivative};
-use auvdive_core::vehicles::{DivingModel, FossenCurrent, Plant, RigidBodyModel, SixDof};
+use auvdive_core::vehicles::{
+    DivingModel, FossenCurrent, Longitudinal, Plant, RigidBodyModel, SixDof,
+};
 
 impl RigidBodyModel for VehicleModel {
     fn mass_matrix(&self) -> &Matrix6<f64> {
@@ -109,6 +112,35 @@ impl AnyPlant {
 }
 
 impl AnyPlant {
+    /// One step h \[s\] of `integrator` from `(t, x)` under `env`, with its part that varies
+    /// in time from `at`. The diving model's step integrates only the entries it moves
+    /// ([`Longitudinal`]): the same arithmetic on them as on the whole state, so the same bits,
+    /// on half the entries.
+    pub fn integrate_at<G>(
+        &self,
+        integrator: Integrator,
+        at: G,
+        t: f64,
+        x: &PlantState,
+        env: &Environment,
+        h: f64,
+    ) -> PlantState
+    where
+        G: Fn(f64) -> EnvironmentAt,
+    {
+        match self {
+            Self::SixDof(p) => integrator.step_at(at, |a, s| p.derivative_at(a, s, env), t, x, h),
+            Self::Diving(p) => {
+                let a = &x.actuators;
+                let f =
+                    |e: &EnvironmentAt, s: &Longitudinal| p.longitudinal_derivative(e, s, a, env);
+                integrator
+                    .step_at(at, f, t, &Longitudinal::of(x), h)
+                    .into_state(x)
+            }
+        }
+    }
+
     /// One step of Fossen's PythonVehicleSimulator in its own order of operations: ν and
     /// the actuator lags by forward Euler from the saturated actuator state, then η from the
     /// updated ν. `None` unless the plant is the six-dof `fossen` vehicle. The current is the

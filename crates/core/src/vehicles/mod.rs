@@ -10,7 +10,7 @@ mod mass_matrix;
 mod prestero;
 mod six_dof;
 
-pub use diving::{DivingModel, DivingOptions, HeaveMode, Kinematics, SurgeMode};
+pub use diving::{DivingModel, DivingOptions, HeaveMode, Kinematics, Longitudinal, SurgeMode};
 pub use error::ParamError;
 pub use fossen::{Fossen, FossenCurrent, FossenParams, hoerner, peer_attitude_euler};
 pub use prestero::{Prestero, PresteroParams, Propulsion};
