@@ -230,7 +230,14 @@ fn fallback_name(h: Health, stale: Option<StaleChannel>) -> String {
 impl EventLog {
     /// Fault starts and ends at `t`, logged before anything else at `t` (so a fallback a fault
     /// causes is listed after it).
+    #[inline]
     fn fault_edges(&mut self, t: f64) {
+        if !self.faults.is_empty() {
+            self.log_fault_edges(t);
+        }
+    }
+
+    fn log_fault_edges(&mut self, t: f64) {
         for (i, f) in self.faults.iter().enumerate() {
             let now = f.active(t);
             if now != self.active[i] {
@@ -244,21 +251,28 @@ impl EventLog {
         }
     }
 
-    /// Note the state of the run at time `t` with the controller's `health`.
+    /// Note the state of the run at time `t` with the controller's `health`. Called at every
+    /// step: inlined, so a run without faults whose health holds pays two comparisons.
+    #[inline]
     pub fn record(&mut self, t: f64, health: Health) {
         self.fault_edges(t);
         if health != self.health {
-            let what = if health == Health::Ok {
-                "controller recovered: fresh valid input".to_owned()
-            } else {
-                let name = fallback_name(health, self.stale);
-                if self.first_fallback.is_none() {
-                    self.first_fallback = Some((t, name.clone()));
-                }
-                format!("controller fallback engaged: {name}")
-            };
-            self.events.push(Event { t, what });
-            self.health = health;
+            self.health_changed(t, health);
         }
+    }
+
+    #[cold]
+    fn health_changed(&mut self, t: f64, health: Health) {
+        let what = if health == Health::Ok {
+            "controller recovered: fresh valid input".to_owned()
+        } else {
+            let name = fallback_name(health, self.stale);
+            if self.first_fallback.is_none() {
+                self.first_fallback = Some((t, name.clone()));
+            }
+            format!("controller fallback engaged: {name}")
+        };
+        self.events.push(Event { t, what });
+        self.health = health;
     }
 }
