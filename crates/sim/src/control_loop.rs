@@ -87,8 +87,12 @@ impl ControlLoop {
             self.guard.as_mut(),
             events,
             (self.command, self.health),
-            |m| {
-                let (mut command, health) = controller.step(m, reference, ts, depth);
+            |m, checked| {
+                let (mut command, health) = if checked {
+                    controller.step_checked(m, reference, ts, depth)
+                } else {
+                    controller.step(m, reference, ts, depth)
+                };
                 if let Some(s) = speed.as_mut() {
                     command.n = speed_step(s, m.u_r, ts, speed_diag);
                 }

@@ -179,8 +179,9 @@ impl Supervisor {
     }
 
     /// One control period `f`: the guard checks `m` (after any substitution), `step` runs
-    /// the controller on an accepted frame; returns the command and the health to record.
-    /// `last` is the command and health held so far.
+    /// the controller on an accepted frame, told whether its inputs pass
+    /// [`check_inputs`](auvdive_core::controllers::check_inputs) already; returns the command
+    /// and the health to record. `last` is the command and health held so far.
     pub fn control(
         &mut self,
         f: &Frame<'_>,
@@ -188,13 +189,13 @@ impl Supervisor {
         guard: Option<&mut InputGuard>,
         events: &mut EventLog,
         last: (Actuators, Health),
-        step: impl FnOnce(&Measurement) -> (Actuators, Health),
+        step: impl FnOnce(&Measurement, bool) -> (Actuators, Health),
     ) -> (Actuators, Health) {
         if let Some(c) = self.surfacing {
             return (c, last.1);
         }
         let Some(guard) = guard else {
-            return step(&m);
+            return step(&m, false);
         };
         if let Some(spec) = self.spec.depth_dead_reckoning {
             self.reckon(f, &mut m, guard, events, spec);
@@ -203,7 +204,9 @@ impl Supervisor {
         events.note_stale(guard.stale_channel());
         let out = match verdict {
             Some(h) => (last.0, h),
-            None => step(&m),
+            // The guard found m and r finite; every controller's dt band is the rest of
+            // check_inputs.
+            None => step(&m, auvdive_core::controllers::dt_in_band(f.dt)),
         };
         if let Some(spec) = self.spec.surface {
             return self.watch(f, events, spec, out);

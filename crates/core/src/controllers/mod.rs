@@ -263,6 +263,17 @@ pub trait Controller {
         reference: &Reference,
         dt: f64,
     ) -> ControlOutput<Self::Diagnostics>;
+    /// [`Self::step`] on inputs the caller has checked already: [`check_inputs`] returns
+    /// `None` for them (the simulator's guard checks every frame before a law sees it). A
+    /// controller whose step begins with that check skips it here; the default steps.
+    fn step_checked(
+        &mut self,
+        measurement: &Measurement,
+        reference: &Reference,
+        dt: f64,
+    ) -> ControlOutput<Self::Diagnostics> {
+        self.step(measurement, reference, dt)
+    }
     /// Back to the state right after construction.
     fn reset(&mut self);
 }

@@ -11,15 +11,20 @@ use super::{Controller, Diagnostics, Health, Measurement, Reference};
 use crate::state::Actuators;
 
 /// One step of a typed controller into a diagnostics slice (what every `AnyController` arm
-/// does).
+/// does); [`Controller::step_checked`] when `checked`.
 pub(crate) fn step_typed<C: Controller>(
     c: &mut C,
     m: &Measurement,
     r: &Reference,
     dt: f64,
+    checked: bool,
     diagnostics: &mut [f64],
 ) -> (Actuators, Health) {
-    let out = c.step(m, r, dt);
+    let out = if checked {
+        c.step_checked(m, r, dt)
+    } else {
+        c.step(m, r, dt)
+    };
     out.diagnostics.write_values(diagnostics);
     (out.command, out.health)
 }
@@ -132,10 +137,34 @@ macro_rules! controllers {
                 dt: f64,
                 diagnostics: &mut [f64],
             ) -> ($crate::state::Actuators, $crate::controllers::Health) {
+                self.step_any(m, r, dt, false, diagnostics)
+            }
+
+            /// [`Self::step`] on inputs already checked
+            /// ([`Controller::step_checked`](crate::controllers::Controller::step_checked)).
+            pub fn step_checked(
+                &mut self,
+                m: &$crate::controllers::Measurement,
+                r: &$crate::controllers::Reference,
+                dt: f64,
+                diagnostics: &mut [f64],
+            ) -> ($crate::state::Actuators, $crate::controllers::Health) {
+                self.step_any(m, r, dt, true, diagnostics)
+            }
+
+            #[inline(always)]
+            fn step_any(
+                &mut self,
+                m: &$crate::controllers::Measurement,
+                r: &$crate::controllers::Reference,
+                dt: f64,
+                checked: bool,
+                diagnostics: &mut [f64],
+            ) -> ($crate::state::Actuators, $crate::controllers::Health) {
                 match self {
-                    $(Self::$variant(c) => {
-                        $crate::controllers::registry::step_typed(c, m, r, dt, diagnostics)
-                    })*
+                    $(Self::$variant(c) => $crate::controllers::registry::step_typed(
+                        c, m, r, dt, checked, diagnostics,
+                    ),)*
                 }
             }
 

@@ -194,9 +194,18 @@ impl Controller for NnBackstepping {
         r: &Reference,
         dt: f64,
     ) -> ControlOutput<NnBacksteppingDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
+        match check_inputs(m, r, dt) {
+            Some(health) => self.last.held(health),
+            None => self.step_checked(m, r, dt),
         }
+    }
+
+    fn step_checked(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+    ) -> ControlOutput<NnBacksteppingDiagnostics> {
         let g = self.gains;
         let opt = self.options;
         let st = &self.state;

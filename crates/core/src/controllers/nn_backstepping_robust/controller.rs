@@ -179,9 +179,18 @@ impl Controller for NnBacksteppingRobust {
         r: &Reference,
         dt: f64,
     ) -> ControlOutput<NnBacksteppingRobustDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
+        match check_inputs(m, r, dt) {
+            Some(health) => self.last.held(health),
+            None => self.step_checked(m, r, dt),
         }
+    }
+
+    fn step_checked(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+    ) -> ControlOutput<NnBacksteppingRobustDiagnostics> {
         let g = self.gains;
         let st = &self.state;
         let mo = Motion::new(m);
