@@ -1,7 +1,7 @@
 //! `auvdive compare SCENARIO --controllers a,b,c`: the same scenario with each controller, a
 //! metrics table (CSV and Markdown) and overlay plots of depth error, pitch and fin angle.
 
-use crate::figures::{col, col_deg, fin_limit_lines, panel, stern_limit_deg, write_figure};
+use crate::figures::{Figures, col, col_deg, fin_limit_lines, panel, stern_limit_deg};
 use auvdive_core::controllers::ReferenceFilter;
 use auvdive_plot::{Marker, Panel, Series};
 use auvdive_sim::controller::{AnyController, ControllerKind};
@@ -152,7 +152,7 @@ pub fn compare(
         write_atomic(&dir.join("compare.csv"), compare_csv(&entries).as_bytes()),
         write_atomic(&dir.join("compare.md"), md.as_bytes()),
     ];
-    results.extend(write_overlays(&dir, &scenario, &entries));
+    results.push(write_overlays(&dir, &scenario, &entries));
     for e in &entries {
         let sub = dir.join(&e.kind);
         results.push(
@@ -310,7 +310,7 @@ fn write_overlays(
     dir: &Path,
     scenario: &Scenario,
     entries: &[Entry],
-) -> Vec<Result<(), auvdive_sim::Error>> {
+) -> Result<(), auvdive_sim::Error> {
     let overlay = |f: &dyn Fn(&TimeSeries) -> Vec<f64>| -> Vec<Series> {
         entries
             .iter()
@@ -352,25 +352,23 @@ fn write_overlays(
     if let Some(l) = stern_limit_deg(scenario) {
         fins.hlines = fin_limit_lines(l);
     }
-    vec![
-        write_figure(
-            dir,
-            "depth_error",
-            &format!("{name}: depth error"),
-            marked(panel("Depth error", "z − z_d [m]", overlay(&depth_err))),
-        ),
-        write_figure(
-            dir,
-            "pitch",
-            &format!("{name}: pitch"),
-            marked(panel(
-                "Pitch angle",
-                "θ [deg]",
-                overlay(&|s| col_deg(s, "theta")),
-            )),
-        ),
-        write_figure(dir, "fins", &format!("{name}: stern plane"), marked(fins)),
-    ]
+    let mut figures = Figures::default();
+    figures.add(
+        "depth_error",
+        &format!("{name}: depth error"),
+        marked(panel("Depth error", "z − z_d [m]", overlay(&depth_err))),
+    );
+    figures.add(
+        "pitch",
+        &format!("{name}: pitch"),
+        marked(panel(
+            "Pitch angle",
+            "θ [deg]",
+            overlay(&|s| col_deg(s, "theta")),
+        )),
+    );
+    figures.add("fins", &format!("{name}: stern plane"), marked(fins));
+    figures.write(dir)
 }
 
 /// The integral criteria of every controller and, for a step reference, its step response

@@ -64,33 +64,67 @@ pub fn outcome_marker(outcome: &Outcome) -> Option<(f64, String)> {
     }
 }
 
-/// Render `panels` stacked and write `dir/name.png`, `dir/name.svg` and, in a build with the
-/// `pdf` feature, `dir/name.pdf`.
-pub fn write_figure(
+/// Figures for one directory, each as `name.png`, `name.svg` and, in a build with the `pdf`
+/// feature, `name.pdf`. No figure's bytes depend on another's, so they are rendered in
+/// parallel; they are written in the order added once every one is rendered, so a figure
+/// that cannot be drawn leaves none of them written.
+#[derive(Debug, Default)]
+pub struct Figures(Vec<(&'static str, Figure)>);
+
+impl Figures {
+    /// `panels` stacked under `title`, as `name`.
+    pub fn add(&mut self, name: &'static str, title: &str, panels: Vec<Panel>) {
+        let height = PANEL_HEIGHT * panels.len() as u32 + 60;
+        let figure = Figure {
+            title: title.to_owned(),
+            panels,
+            width: WIDTH,
+            height,
+        };
+        self.0.push((name, figure));
+    }
+
+    /// Render every figure and write its files into `dir`.
+    pub fn write(self, dir: &Path) -> Result<(), auvdive_sim::Error> {
+        use rayon::prelude::*;
+        let rendered: Vec<_> = self
+            .0
+            .par_iter()
+            .map(|(name, figure)| render(dir, name, figure))
+            .collect();
+        // The first failure in the order added, whichever thread met it first.
+        for files in rendered.into_iter().collect::<Result<Vec<_>, _>>()? {
+            for (file, bytes) in files {
+                write_atomic(&dir.join(file), &bytes)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The files of one figure, named: PNG and SVG drawn side by side, then the PDF of the SVG.
+fn render(
     dir: &Path,
     name: &str,
-    title: &str,
-    panels: Vec<Panel>,
-) -> Result<(), auvdive_sim::Error> {
-    let height = PANEL_HEIGHT * panels.len() as u32 + 60;
-    let fig = Figure {
-        title: title.to_owned(),
-        panels,
-        width: WIDTH,
-        height,
-    };
+    figure: &Figure,
+) -> Result<Vec<(String, Vec<u8>)>, auvdive_sim::Error> {
     let to_io = |e: auvdive_plot::PlotError| {
         auvdive_sim::Error::io(dir.join(name), std::io::Error::other(e.to_string()))
     };
-    let png = fig.render_png().map_err(to_io)?;
-    let svg = fig.render_svg().map_err(to_io)?;
+    let (png, svg) = rayon::join(|| figure.render_png(), || figure.render_svg());
+    let (png, svg) = (png.map_err(to_io)?, svg.map_err(to_io)?);
     #[cfg(feature = "pdf")]
-    let pdf = auvdive_plot::svg_to_pdf(&svg).map_err(to_io)?;
-    write_atomic(&dir.join(format!("{name}.png")), &png)?;
-    write_atomic(&dir.join(format!("{name}.svg")), svg.as_bytes())?;
-    #[cfg(feature = "pdf")]
-    write_atomic(&dir.join(format!("{name}.pdf")), &pdf)?;
-    Ok(())
+    let pdf = Some((
+        format!("{name}.pdf"),
+        auvdive_plot::svg_to_pdf(&svg).map_err(to_io)?,
+    ));
+    #[cfg(not(feature = "pdf"))]
+    let pdf = None;
+    let files = [
+        (format!("{name}.png"), png),
+        (format!("{name}.svg"), svg.into_bytes()),
+    ];
+    Ok(files.into_iter().chain(pdf).collect())
 }
 
 /// The fin limit of the stern plane in degrees, if finite (for limit lines).
@@ -129,28 +163,26 @@ pub fn write_run_figures(
         panels
     };
     let name = scenario.name();
-    write_figure(
-        dir,
+    let mut figures = Figures::default();
+    figures.add(
         "depth",
         &format!("{name}: depth"),
         marked(depth_panels(series)),
-    )?;
-    write_figure(
-        dir,
+    );
+    figures.add(
         "pitch",
         &format!("{name}: pitch"),
         marked(pitch_panels(series)),
-    )?;
-    write_figure(
-        dir,
+    );
+    figures.add(
         "fins",
         &format!("{name}: fins"),
         marked(fin_panels(scenario, series)),
-    )?;
+    );
     if matches!(scenario.plant, auvdive_sim::plant::AnyPlant::SixDof(_)) {
-        write_horizontal_figures(dir, scenario, series, marked)?;
+        add_horizontal_figures(&mut figures, scenario, series, marked);
     }
-    Ok(())
+    figures.write(dir)
 }
 
 /// depth.png: the depth against its reference, and the depth error.
@@ -227,12 +259,12 @@ pub const HORIZONTAL_FIGURES: [&str; 2] = ["heading", "track"];
 
 /// `heading` (ψ and ψ_d; the heading error ssa(ψ − ψ_d)) and `track` (north x over east y,
 /// with the waypoints of a waypoint reference).
-fn write_horizontal_figures(
-    dir: &Path,
+fn add_horizontal_figures(
+    figures: &mut Figures,
     scenario: &Scenario,
     series: &TimeSeries,
     marked: impl Fn(Vec<Panel>) -> Vec<Panel>,
-) -> Result<(), auvdive_sim::Error> {
+) {
     let t = col(series, "t");
     let psi = col(series, "psi");
     let psi_d = col(series, "psi_d");
@@ -243,8 +275,7 @@ fn write_horizontal_figures(
         .collect();
     let deg = |v: Vec<f64>| -> Vec<f64> { v.into_iter().map(f64::to_degrees).collect() };
     let name = scenario.name();
-    write_figure(
-        dir,
+    figures.add(
         HORIZONTAL_FIGURES[0],
         &format!("{name}: heading"),
         marked(vec![
@@ -263,7 +294,7 @@ fn write_horizontal_figures(
                 vec![Series::line("ψ − ψ_d", t, e_psi)],
             ),
         ]),
-    )?;
+    );
     let mut track = vec![Series::line("track", col(series, "y"), col(series, "x"))];
     if let auvdive_sim::heading::HeadingReference::Waypoints(points, _) =
         &scenario.reference.heading
@@ -277,8 +308,7 @@ fn write_horizontal_figures(
             .with_style(SeriesStyle::Points),
         );
     }
-    write_figure(
-        dir,
+    figures.add(
         HORIZONTAL_FIGURES[1],
         &format!("{name}: track"),
         vec![Panel {
@@ -289,5 +319,5 @@ fn write_horizontal_figures(
             equal_axes: true,
             ..Panel::default()
         }],
-    )
+    );
 }

@@ -2,7 +2,7 @@
 //! made visible, the same controller on the full 6-DOF REMUS, and the basis-preset × derivative-
 //! mode comparison — with the data behind every figure and a `report.md`.
 
-use crate::figures::{col, panel, write_figure};
+use crate::figures::{Figures, col, panel};
 use crate::run::{RESULT_FILES, metrics_line, simulate, write_results};
 use auvdive_core::controllers::NnBacksteppingOptions;
 use auvdive_core::controllers::nn_backstepping::{Basis, BasisPreset, DerivativeMode};
@@ -108,8 +108,8 @@ fn paper_figures(
     basis: Option<&Basis>,
 ) -> Result<(), auvdive_sim::Error> {
     let t = s.t.clone();
-    write_figure(
-        dir,
+    let mut figures = Figures::default();
+    figures.add(
         "figure3",
         "Figure 3: functional approximation of the network",
         vec![panel(
@@ -120,9 +120,8 @@ fn paper_figures(
                 Series::line("Ŵᵀφ", t.clone(), s.w_phi.clone()).with_style(SeriesStyle::Dashed),
             ],
         )],
-    )?;
-    write_figure(
-        dir,
+    );
+    figures.add(
         "figure4",
         "Figure 4: tracking errors",
         vec![
@@ -142,9 +141,8 @@ fn paper_figures(
                 vec![Series::line("x₃", t.clone(), s.x[2].clone())],
             ),
         ],
-    )?;
-    write_figure(
-        dir,
+    );
+    figures.add(
         "figure5",
         "Figure 5: actual control input",
         vec![panel(
@@ -156,22 +154,20 @@ fn paper_figures(
                 crate::figures::col_deg(series, "delta_s"),
             )],
         )],
-    )?;
-    write_figure(
-        dir,
+    );
+    figures.add(
         "figure6",
         "Figure 6: network weight estimates",
         vec![figure6_panel(s, weights, basis)],
-    )?;
+    );
     if let Some(g) = g {
-        write_figure(
-            dir,
+        figures.add(
             "guarantee",
             "The theorem's bounds against the measured errors",
             guarantee_panels(s, g),
-        )?;
+        );
     }
-    Ok(())
+    figures.write(dir)
 }
 
 /// Figure 6: the weights largest at the end, named by their basis terms.
