@@ -41,6 +41,69 @@ pub fn hoerner(b: f64, t: f64) -> f64 {
     slope * (x - xp[j]) + fp[j]
 }
 
+/// The parameter-only factors of the force laws, evaluated once when the model is built: each
+/// is the start of the peer's left-to-right product or a quotient it forms from parameters
+/// alone, so the per-step products keep the peer's bits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct ForceFactors {
+    /// (K_Tmax − K_T0)/J_max and (K_Qmax − K_Q0)/J_max of the propeller law [-].
+    kt_slope: f64,
+    kq_slope: f64,
+    /// Lift slope CL_α = π·AR/(1 + √(1 + (AR/2)²)) with AR = D²/S [1/rad].
+    cl_alpha: f64,
+    /// π·e·AR of the induced drag CL²/(π·e·AR) [-].
+    induced_drag_divisor: f64,
+    /// The stall blend σ is ±0 (the peer's linear lift).
+    linear_lift: bool,
+    /// ½ρ and −½ρ [kg/m³].
+    half_rho: f64,
+    minus_half_rho: f64,
+    /// 1 − t of the thrust deduction [-].
+    one_minus_t: f64,
+    /// W − B \[N\] of the restoring forces.
+    w_minus_b: f64,
+    /// r_g,i·W − r_b,i·B [N·m] of the restoring moments.
+    moment_arms: [f64; 3],
+    /// The cross-flow integral's n + 1 points, the first x = −L/2 \[m\] and the strip width
+    /// dx = L/n \[m\].
+    strip_points: u32,
+    x_first_strip: f64,
+    strip_width: f64,
+    /// ½ρ·T·C_D of the cross-flow terms with T = D and the Hoerner C_D \[kg/m²\].
+    half_rho_t_cd: f64,
+}
+
+impl ForceFactors {
+    /// The factors of `p` with the hull's lift area `s_lift`, its weight (= buoyancy) `weight`
+    /// and its 2-D cross-flow drag coefficient `cd_2d`.
+    pub(super) fn of(p: &FossenParams, s_lift: f64, weight: f64, cd_2d: f64) -> Self {
+        let ar = sq(p.diameter) / s_lift;
+        let (w, b) = (weight, weight);
+        let (rg, rb) = (p.r_bg, p.r_bb);
+        Self {
+            kt_slope: (p.kt_max - p.kt_0) / p.ja_max,
+            kq_slope: (p.kq_max - p.kq_0) / p.ja_max,
+            cl_alpha: core::f64::consts::PI * ar / (1.0 + libm::sqrt(1.0 + sq(ar / 2.0))),
+            induced_drag_divisor: core::f64::consts::PI * p.oswald_efficiency * ar,
+            linear_lift: p.lift_stall_blend == 0.0,
+            half_rho: 1.0 / 2.0 * p.rho,
+            minus_half_rho: -0.5 * p.rho,
+            one_minus_t: 1.0 - p.thrust_deduction,
+            w_minus_b: w - b,
+            moment_arms: [
+                rg[0] * w - rb[0] * b,
+                rg[1] * w - rb[1] * b,
+                rg[2] * w - rb[2] * b,
+            ],
+            // `crossflow_strips` is validated in [1, 1000].
+            strip_points: p.crossflow_strips + 1,
+            x_first_strip: -p.length / 2.0,
+            strip_width: p.length / f64::from(p.crossflow_strips),
+            half_rho_t_cd: 0.5 * p.rho * p.diameter * cd_2d,
+        }
+    }
+}
+
 impl Fossen {
     /// Propeller force X_prop \[N\] and torque K_prop [N·m] (before the thrust deduction and the
     /// torque divisor) at propeller speed `n` \[rpm\] and advance speed V_a [m/s] (PVS `dynamics`):
@@ -48,14 +111,13 @@ impl Fossen {
     /// alike with ρD⁵ and K_Q; else (reverse, braking) X = ρD⁴K_T0·|n|n and K = ρD⁵K_Q0·|n|n.
     pub fn propeller(&self, n: f64, v_a: f64) -> (f64, f64) {
         let p = &self.params;
+        let c = &self.factors;
         let d = p.propeller_diameter;
         let n_rps = n / 60.0;
         let an = libm::fabs(n_rps);
         if n_rps > 0.0 {
-            let x = self.rho_d4
-                * (p.kt_0 * an * n_rps + (p.kt_max - p.kt_0) / p.ja_max * (v_a / d) * an);
-            let k = self.rho_d5
-                * (p.kq_0 * an * n_rps + (p.kq_max - p.kq_0) / p.ja_max * (v_a / d) * an);
+            let x = self.rho_d4 * (p.kt_0 * an * n_rps + c.kt_slope * (v_a / d) * an);
+            let k = self.rho_d5 * (p.kq_0 * an * n_rps + c.kq_slope * (v_a / d) * an);
             (x, k)
         } else {
             (
@@ -69,18 +131,22 @@ impl Fossen {
     /// 2012): AR = b²/S, CL_α = π·AR/(1 + √(1 + (AR/2)²)), CL = CL_α·α,
     /// CD = CD_0 + CL²/(π·e·AR), forces ½ρU_r²·S·(CD, CL) rotated from flow to body axes by α.
     pub fn lift_drag(&self, alpha: f64, u_r: f64) -> Vector6<f64> {
-        let p = &self.params;
-        let b = p.diameter;
+        let c = &self.factors;
         let s = self.s_lift;
-        let ar = sq(b) / s;
-        let cl_alpha = core::f64::consts::PI * ar / (1.0 + libm::sqrt(1.0 + sq(ar / 2.0)));
-        let cl_lin = cl_alpha * alpha;
-        let cd = self.cd_0 + sq(cl_lin) / (core::f64::consts::PI * p.oswald_efficiency * ar);
-        let sigma = p.lift_stall_blend;
+        let cl_lin = c.cl_alpha * alpha;
+        let cd = self.cd_0 + sq(cl_lin) / c.induced_drag_divisor;
         let (sa, ca) = libm::sincos(alpha);
-        let cl = (1.0 - sigma) * cl_lin + sigma * 2.0 * sign(alpha) * sq(sa) * ca;
-        let f_drag = 1.0 / 2.0 * p.rho * sq(u_r) * s * cd;
-        let f_lift = 1.0 / 2.0 * p.rho * sq(u_r) * s * cl;
+        let cl = if c.linear_lift && cl_lin != 0.0 {
+            // σ = ±0: (1 − σ)·CL_lin is CL_lin and the stall term σ·2·sign(α)·sin²α·cosα is
+            // ±0 (α from atan2 is finite or NaN, and NaN α makes CL_lin NaN), which leaves a
+            // nonzero CL_lin as it is.
+            cl_lin
+        } else {
+            let sigma = self.params.lift_stall_blend;
+            (1.0 - sigma) * cl_lin + sigma * 2.0 * sign(alpha) * sq(sa) * ca
+        };
+        let f_drag = c.half_rho * sq(u_r) * s * cd;
+        let f_lift = c.half_rho * sq(u_r) * s * cl;
         Vector6::new(
             ca * (-f_drag) - sa * (-f_lift),
             0.0,
@@ -95,19 +161,17 @@ impl Fossen {
     /// Y = −Σ ½ρ·T·C_D·|v_r + x·r|(v_r + x·r)·dx and N = −Σ ½ρ·T·C_D·x·|…|(…)·dx over the
     /// n + 1 points x = −L/2, −L/2 + dx, …, +L/2 with dx = L/n and T = D.
     pub fn cross_flow(&self, nu_r: &Vector6<f64>) -> Vector6<f64> {
-        let p = &self.params;
-        let t = p.diameter;
-        let n = p.crossflow_strips;
-        let dx = p.length / f64::from(n);
+        let c = &self.factors;
+        let (k, dx) = (c.half_rho_t_cd, c.strip_width);
         let (v_r, r) = (nu_r[1], nu_r[5]);
         let mut yh = 0.0;
         let mut nh = 0.0;
-        let mut x_l = -p.length / 2.0;
-        for _ in 0..=n {
+        let mut x_l = c.x_first_strip;
+        for _ in 0..c.strip_points {
             let vx = v_r + x_l * r;
             let ucf = libm::fabs(vx) * vx;
-            yh -= 0.5 * p.rho * t * self.cd_2d * ucf * dx;
-            nh -= 0.5 * p.rho * t * self.cd_2d * x_l * ucf * dx;
+            yh -= k * ucf * dx;
+            nh -= k * x_l * ucf * dx;
             x_l += dx;
         }
         Vector6::new(0.0, yh, 0.0, 0.0, 0.0, nh)
@@ -116,18 +180,16 @@ impl Fossen {
     /// Restoring forces g(η) about the CO (PVS `gnc.gvect(W, B, θ, φ, r_bg, r_bb)`, Fossen
     /// 2021 eq. 4.6); enters as −g(η).
     pub fn restoring(&self, attitude: &EulerTrig) -> Vector6<f64> {
-        let p = &self.params;
-        let (w, b) = (self.weight, self.weight);
+        let (w_b, m) = (self.factors.w_minus_b, self.factors.moment_arms);
         let (sth, cth) = (attitude.sth, attitude.cth);
         let (sphi, cphi) = (attitude.sphi, attitude.cphi);
-        let (rg, rb) = (p.r_bg, p.r_bb);
         Vector6::new(
-            (w - b) * sth,
-            -(w - b) * cth * sphi,
-            -(w - b) * cth * cphi,
-            -(rg[1] * w - rb[1] * b) * cth * cphi + (rg[2] * w - rb[2] * b) * cth * sphi,
-            (rg[2] * w - rb[2] * b) * sth + (rg[0] * w - rb[0] * b) * cth * cphi,
-            -(rg[0] * w - rb[0] * b) * cth * sphi - (rg[1] * w - rb[1] * b) * sth,
+            w_b * sth,
+            -w_b * cth * sphi,
+            -w_b * cth * cphi,
+            -m[1] * cth * cphi + m[2] * cth * sphi,
+            m[2] * sth + m[0] * cth * cphi,
+            -m[0] * cth * sphi - m[1] * sth,
         )
     }
 
@@ -146,18 +208,21 @@ impl Fossen {
         let alpha = libm::atan2(nu_r[2], nu_r[0]);
         let u_r = libm::sqrt(sq(nu_r[0]) + sq(nu_r[1]) + sq(nu_r[2]));
 
+        // The library calls first: what is computed before a call and used after it would
+        // wait on the stack (the terms are independent, so their order changes no bit).
+        let fade = libm::exp(-p.damping_fade_rate * u_r);
+        let tau_liftdrag = self.lift_drag(alpha, u_r);
+
         let (x_prop, k_prop) = self.propeller(n, p.advance_speed_factor * speed);
 
         let coriolis =
             coriolis_force(&self.m_rb_sym, nu_r) + self.added_mass_coriolis_without_munk(nu_r);
 
         // Linear damping; surge and sway fade out with exp(−k·U_r).
-        let fade = libm::exp(-p.damping_fade_rate * u_r);
         let mut damping = Vector6::from_fn(|i, _| self.d_lin[i] * nu_r[i]);
         damping[0] *= fade;
         damping[1] *= fade;
 
-        let tau_liftdrag = self.lift_drag(alpha, u_r);
         let tau_crossflow = self.cross_flow(nu_r);
         let g = self.restoring(attitude);
 
@@ -165,13 +230,14 @@ impl Fossen {
         // plane) relative speeds; drag −½ρU²·A·C_L·δ².
         let u_rh = libm::sqrt(sq(nu_r[0]) + sq(nu_r[1]));
         let u_rv = libm::sqrt(sq(nu_r[0]) + sq(nu_r[2]));
-        let x_r = -0.5 * p.rho * sq(u_rh) * p.rudder_area * p.cl_rudder * sq(delta_r);
-        let x_s = -0.5 * p.rho * sq(u_rv) * p.stern_plane_area * p.cl_stern_plane * sq(delta_s);
-        let y_r = -0.5 * p.rho * sq(u_rh) * p.rudder_area * p.cl_rudder * delta_r;
-        let z_s = -0.5 * p.rho * sq(u_rv) * p.stern_plane_area * p.cl_stern_plane * delta_s;
+        let c = &self.factors;
+        let x_r = c.minus_half_rho * sq(u_rh) * p.rudder_area * p.cl_rudder * sq(delta_r);
+        let x_s = c.minus_half_rho * sq(u_rv) * p.stern_plane_area * p.cl_stern_plane * sq(delta_s);
+        let y_r = c.minus_half_rho * sq(u_rh) * p.rudder_area * p.cl_rudder * delta_r;
+        let z_s = c.minus_half_rho * sq(u_rv) * p.stern_plane_area * p.cl_stern_plane * delta_s;
 
         let tau = Vector6::new(
-            (1.0 - p.thrust_deduction) * x_prop + x_r + x_s,
+            c.one_minus_t * x_prop + x_r + x_s,
             y_r,
             z_s,
             k_prop / p.roll_torque_divisor,

@@ -33,6 +33,7 @@ use super::{ParamError, RigidBodyModel};
 use crate::actuators::{ActuatorParams, ActuatorSet};
 use crate::math::{EulerTrig, coriolis_force, deg2rad, eta_dot_with, sign, skew, symmetric_part};
 use crate::state::Actuators;
+use hydro::ForceFactors;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 mod hydro;
@@ -143,6 +144,8 @@ fn actuators(p: &FossenParams) -> ActuatorSet {
 }
 
 #[cfg(test)]
+mod peer_reference;
+#[cfg(test)]
 mod tests;
 
 pub use hydro::hoerner;
@@ -193,8 +196,8 @@ pub struct Fossen {
     s_lift: f64,
     /// Parasitic drag CD_0 = C_d·π·b²/S [-].
     cd_0: f64,
-    /// 2-D cross-flow drag coefficient C_D = Hoerner(D, D) [-].
-    cd_2d: f64,
+    /// The force laws' parameter-only factors.
+    factors: ForceFactors,
     /// Rudder and stern-plane limits [rad].
     delta_r_max: f64,
     delta_s_max: f64,
@@ -248,7 +251,7 @@ impl Fossen {
             d_lin,
             s_lift,
             cd_0,
-            cd_2d,
+            factors: ForceFactors::of(&p, s_lift, weight, cd_2d),
             delta_r_max,
             delta_s_max,
         })
