@@ -201,6 +201,10 @@ pub struct Fossen {
     /// Rudder and stern-plane limits [rad].
     delta_r_max: f64,
     delta_s_max: f64,
+    /// Every limit of [`Self::saturate`] is > 0, so saturating a saturated state keeps every
+    /// bit (it is ±limit or inside the limits; NaN passes both). A fin limit that underflowed
+    /// to 0 rad would turn −0 into +0.
+    saturation_is_idempotent: bool,
 }
 
 impl Fossen {
@@ -254,6 +258,7 @@ impl Fossen {
             factors: ForceFactors::of(&p, s_lift, weight, cd_2d),
             delta_r_max,
             delta_s_max,
+            saturation_is_idempotent: delta_r_max > 0.0 && delta_s_max > 0.0 && p.n_max > 0.0,
         })
     }
 

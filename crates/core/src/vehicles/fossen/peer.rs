@@ -12,8 +12,13 @@ impl Fossen {
         nu: &Vector6<f64>,
         current: &FossenCurrent,
     ) -> (Vector6<f64>, Vector6<f64>) {
-        let u_c = current.speed * libm::cos(current.direction - eta[5]);
-        let v_c = current.speed * libm::sin(current.direction - eta[5]);
+        let beta = current.direction - eta[5];
+        let (u_c, v_c) = still_water_current(current.speed, beta).unwrap_or_else(|| {
+            (
+                current.speed * libm::cos(beta),
+                current.speed * libm::sin(beta),
+            )
+        });
         (
             Vector6::new(u_c, v_c, 0.0, 0.0, 0.0, 0.0),
             Vector6::new(nu[5] * v_c, -nu[5] * u_c, 0.0, 0.0, 0.0, 0.0),
@@ -31,23 +36,27 @@ impl Fossen {
         u_actual: &[f64; 3],
         current: &FossenCurrent,
     ) -> Vector6<f64> {
-        self.peer_nu_dot_at(&EulerTrig::of(eta), eta, nu, u_actual, current)
+        let sat = self.saturate(u_actual);
+        self.peer_nu_dot_at(&EulerTrig::of(eta), eta, nu, sat, current)
     }
 
-    /// [`Self::peer_nu_dot`] with the attitude's trigonometry already computed.
+    /// [`Self::peer_nu_dot`] with the attitude's trigonometry already computed and the
+    /// actuator state `sat` already saturated.
     fn peer_nu_dot_at(
         &self,
         attitude: &EulerTrig,
         eta: &Vector6<f64>,
         nu: &Vector6<f64>,
-        u_actual: &[f64; 3],
+        sat: [f64; 3],
         current: &FossenCurrent,
     ) -> Vector6<f64> {
         let (nu_c, dnu_c) = self.peer_current(eta, nu, current);
         let nu_r = nu - nu_c;
         let speed = libm::sqrt(sq(nu[0]) + sq(nu[1]) + sq(nu[2]));
-        let f = self.force(attitude, &nu_r, self.saturate(u_actual), speed);
-        dnu_c + self.m_inv * f
+        let f = self.force(attitude, &nu_r, sat, speed);
+        // M⁻¹ by reference: a copy of the 6×6 matrix was half the product's instructions.
+        let m_inv = &self.m_inv;
+        dnu_c + m_inv * f
     }
 
     /// One step of PVS `remus100.dynamics(eta, nu, u_actual, u_control, h)`:
@@ -72,7 +81,13 @@ impl Fossen {
         let p = &self.params;
         let attitude = EulerTrig::of(eta);
         let sat = self.saturate(u_actual);
-        let nu_dot = self.peer_nu_dot_at(&attitude, eta, nu, &sat, current);
+        // The peer's ν̇ saturates the saturated state once more; see `saturation_is_idempotent`.
+        let sat_again = if self.saturation_is_idempotent {
+            sat
+        } else {
+            self.saturate(&sat)
+        };
+        let nu_dot = self.peer_nu_dot_at(&attitude, eta, nu, sat_again, current);
         let nu_next = nu + nu_dot * h;
         let eta_next = peer_attitude_euler(&attitude, eta, &nu_next, h);
         let dr_dot = (u_control[0] - sat[0]) / p.fin_time_constant;
@@ -101,4 +116,24 @@ pub fn peer_attitude_euler(
         next[i] = eta[i] + h * d[i];
     }
     next
+}
+
+/// V_c·cos β and V_c·sin β for a current of speed V_c = ±0 (the still water of most runs)
+/// without the two calls, bit for bit: for finite β with |β| ≤ 1.5 or 1.65 ≤ |β| ≤ 3, cos β
+/// is a nonzero number of known sign (positive, negative) and sin β has the sign of β (it
+/// is β itself at ±0 and tiny β), so the products are the zeros V_c·(±1) and V_c·β. `None`
+/// otherwise (any other speed, β near ±π/2 or ±π, or not finite).
+#[inline]
+pub(super) fn still_water_current(speed: f64, beta: f64) -> Option<(f64, f64)> {
+    if speed != 0.0 {
+        return None;
+    }
+    let b = libm::fabs(beta);
+    if b <= 1.5 {
+        Some((speed, speed * beta))
+    } else if (1.65..=3.0).contains(&b) {
+        Some((-speed, speed * beta))
+    } else {
+        None
+    }
 }

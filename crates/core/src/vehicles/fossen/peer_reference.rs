@@ -231,6 +231,39 @@ fn vehicles() -> [Fossen; 5] {
 }
 
 #[test]
+fn still_water_current_is_the_peers_products() {
+    let mut value = values(0x9e37_79b9_7f4a_7c15);
+    let mut checked = 0;
+    for i in 0..200_000 {
+        let speed = if i % 2 == 0 { 0.0 } else { -0.0 };
+        // Headings over every quadrant and at the edges of the shortcut's ranges.
+        let beta = match i % 5 {
+            0 => value(),
+            1 => 8.0 * (value() - 0.5),
+            2 => 1.5 * (1.0 - 1e-16 * value()) * libm::copysign(1.0, value()),
+            3 => [1.5, 1.65, 3.0, -1.5, -1.65, -3.0, 1.6, 3.1][i % 8] + 1e-15 * value(),
+            _ => 1e-300 * value(),
+        };
+        if let Some((u_c, v_c)) = super::peer::still_water_current(speed, beta) {
+            checked += 1;
+            let (cu, cv) = (speed * libm::cos(beta), speed * libm::sin(beta));
+            assert_eq!(
+                (u_c.to_bits(), v_c.to_bits()),
+                (cu.to_bits(), cv.to_bits()),
+                "V_c {speed:e}, β {beta:e}"
+            );
+        }
+    }
+    assert!(checked > 100_000, "{checked}");
+}
+
+#[test]
+fn the_shortcuts_are_taken_where_they_apply() {
+    let [remus, _, _, _, no_fins] = vehicles();
+    assert!(remus.saturation_is_idempotent && !no_fins.saturation_is_idempotent);
+}
+
+#[test]
 fn peer_step_is_the_peer_step_as_first_written() {
     let mut random = values(0x2545_f491_4f6c_dd1d);
     let mut zeros = mostly_zeros(0x9e37_79b9_7f4a_7c15);
