@@ -321,3 +321,38 @@ fn add_horizontal_figures(
         }],
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_panel() -> Vec<Panel> {
+        vec![panel(
+            "p",
+            "y",
+            vec![Series::line("s", vec![0.0, 1.0], vec![1.0, 2.0])],
+        )]
+    }
+
+    #[test]
+    fn every_figure_is_written_in_order_or_none_is() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut figures = Figures::default();
+        figures.add("first", "first", one_panel());
+        figures.add("second", "second", one_panel());
+        figures.write(dir.path()).unwrap();
+        for name in ["first.png", "first.svg", "second.png", "second.svg"] {
+            assert!(dir.path().join(name).is_file(), "{name}");
+        }
+
+        // No panel: 60 px high, below the smallest side a figure may have.
+        let dir = tempfile::tempdir().unwrap();
+        let mut figures = Figures::default();
+        figures.add("good", "good", one_panel());
+        figures.add("bad", "bad", Vec::new());
+        figures.add("later", "later", one_panel());
+        let err = figures.write(dir.path()).unwrap_err().to_string();
+        assert!(err.contains("bad"), "{err}");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    }
+}
