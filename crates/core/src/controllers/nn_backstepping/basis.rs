@@ -519,6 +519,17 @@ mod tests {
         assert!(Basis::from_blocks(&[BasisBlock::Bias; 13]).is_err());
     }
 
+    /// Basis inputs drawn from `value`.
+    fn random_inputs(value: &mut impl FnMut() -> f64) -> BasisInputs {
+        BasisInputs {
+            nu: core::array::from_fn(|_| value()),
+            nu_dot: core::array::from_fn(|_| value()),
+            roll: value(),
+            theta: value(),
+            b3: value(),
+        }
+    }
+
     /// paper-69's straight-line evaluation is the block-by-block one bit for bit, at states
     /// of every sign with exact ±0 in a sixth of the inputs.
     #[test]
@@ -534,13 +545,7 @@ mod tests {
             }
         };
         for _ in 0..10_000 {
-            let x = BasisInputs {
-                nu: core::array::from_fn(|_| value()),
-                nu_dot: core::array::from_fn(|_| value()),
-                roll: value(),
-                theta: value(),
-                b3: value(),
-            };
+            let x = random_inputs(&mut value);
             let (mut fast, mut blocks) = ([0.0; N_MAX], [0.0; N_MAX]);
             let trig = (libm::sincos(x.roll), libm::sincos(x.theta));
             assert_eq!(basis.eval_trig(&x, trig.0, trig.1, &mut fast), 69);
@@ -574,13 +579,7 @@ mod tests {
             }
         };
         for _ in 0..10_000 {
-            let x = BasisInputs {
-                nu: core::array::from_fn(|_| value()),
-                nu_dot: core::array::from_fn(|_| value()),
-                roll: value(),
-                theta: value(),
-                b3: value(),
-            };
+            let x = random_inputs(&mut value);
             let trig = (libm::sincos(x.roll), libm::sincos(x.theta));
             let fast = basis.eval_trig_lon18(&x, trig.0, trig.1).unwrap();
             let mut blocks = [0.0; N_MAX];

@@ -46,6 +46,10 @@ pub fn hoerner(b: f64, t: f64) -> f64 {
 /// alone, so the per-step products keep the peer's bits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct ForceFactors {
+    /// ρ·D_prop⁴ and ρ·D_prop⁵ of the propeller law [kg/m, kg] (the peer's `rho * D_prop**4`
+    /// evaluated once: a `pow` per step was a fifth of the step's cost).
+    pub(super) rho_d4: f64,
+    pub(super) rho_d5: f64,
     /// (K_Tmax − K_T0)/J_max and (K_Qmax − K_Q0)/J_max of the propeller law [-].
     kt_slope: f64,
     kq_slope: f64,
@@ -53,8 +57,6 @@ pub(super) struct ForceFactors {
     cl_alpha: f64,
     /// π·e·AR of the induced drag CL²/(π·e·AR) [-].
     induced_drag_divisor: f64,
-    /// The stall blend σ is ±0 (the peer's linear lift).
-    linear_lift: bool,
     /// ½ρ and −½ρ [kg/m³].
     half_rho: f64,
     minus_half_rho: f64,
@@ -81,11 +83,12 @@ impl ForceFactors {
         let (w, b) = (weight, weight);
         let (rg, rb) = (p.r_bg, p.r_bb);
         Self {
+            rho_d4: p.rho * libm::pow(p.propeller_diameter, 4.0),
+            rho_d5: p.rho * libm::pow(p.propeller_diameter, 5.0),
             kt_slope: (p.kt_max - p.kt_0) / p.ja_max,
             kq_slope: (p.kq_max - p.kq_0) / p.ja_max,
             cl_alpha: core::f64::consts::PI * ar / (1.0 + libm::sqrt(1.0 + sq(ar / 2.0))),
             induced_drag_divisor: core::f64::consts::PI * p.oswald_efficiency * ar,
-            linear_lift: p.lift_stall_blend == 0.0,
             half_rho: 1.0 / 2.0 * p.rho,
             minus_half_rho: -0.5 * p.rho,
             one_minus_t: 1.0 - p.thrust_deduction,
@@ -116,13 +119,13 @@ impl Fossen {
         let n_rps = n / 60.0;
         let an = libm::fabs(n_rps);
         if n_rps > 0.0 {
-            let x = self.rho_d4 * (p.kt_0 * an * n_rps + c.kt_slope * (v_a / d) * an);
-            let k = self.rho_d5 * (p.kq_0 * an * n_rps + c.kq_slope * (v_a / d) * an);
+            let x = c.rho_d4 * (p.kt_0 * an * n_rps + c.kt_slope * (v_a / d) * an);
+            let k = c.rho_d5 * (p.kq_0 * an * n_rps + c.kq_slope * (v_a / d) * an);
             (x, k)
         } else {
             (
-                self.rho_d4 * p.kt_0 * an * n_rps,
-                self.rho_d5 * p.kq_0 * an * n_rps,
+                c.rho_d4 * p.kt_0 * an * n_rps,
+                c.rho_d5 * p.kq_0 * an * n_rps,
             )
         }
     }
@@ -136,13 +139,13 @@ impl Fossen {
         let cl_lin = c.cl_alpha * alpha;
         let cd = self.cd_0 + sq(cl_lin) / c.induced_drag_divisor;
         let (sa, ca) = libm::sincos(alpha);
-        let cl = if c.linear_lift && cl_lin != 0.0 {
+        let sigma = self.params.lift_stall_blend;
+        let cl = if sigma == 0.0 && cl_lin != 0.0 {
             // σ = ±0: (1 − σ)·CL_lin is CL_lin and the stall term σ·2·sign(α)·sin²α·cosα is
             // ±0 (α from atan2 is finite or NaN, and NaN α makes CL_lin NaN), which leaves a
             // nonzero CL_lin as it is.
             cl_lin
         } else {
-            let sigma = self.params.lift_stall_blend;
             (1.0 - sigma) * cl_lin + sigma * 2.0 * sign(alpha) * sq(sa) * ca
         };
         let f_drag = c.half_rho * sq(u_r) * s * cd;

@@ -186,10 +186,6 @@ pub struct Fossen {
     m_rb_sym: Matrix6<f64>,
     /// Diagonal of M_A (Lamb's added mass is diagonal) for C_A(ν)ν.
     m_a_diag: Vector6<f64>,
-    /// ρ·D_prop⁴ and ρ·D_prop⁵ of the propeller law [kg/m, kg] (the peer's `rho * D_prop**4`
-    /// evaluated once: a `pow` per step was a fifth of the step's cost).
-    rho_d4: f64,
-    rho_d5: f64,
     /// Linear damping D before the exp(−k·U_r) fade of D11 and D22.
     d_lin: [f64; 6],
     /// Lift/drag reference area S = k·L·D [m²].
@@ -201,10 +197,6 @@ pub struct Fossen {
     /// Rudder and stern-plane limits [rad].
     delta_r_max: f64,
     delta_s_max: f64,
-    /// Every limit of [`Self::saturate`] is > 0, so saturating a saturated state keeps every
-    /// bit (it is ±limit or inside the limits; NaN passes both). A fin limit that underflowed
-    /// to 0 rad would turn −0 into +0.
-    saturation_is_idempotent: bool,
 }
 
 impl Fossen {
@@ -250,15 +242,12 @@ impl Fossen {
             m_inv,
             m_rb_sym: symmetric_part(&m_rb),
             m_a_diag: m_a.diagonal(),
-            rho_d4: p.rho * libm::pow(p.propeller_diameter, 4.0),
-            rho_d5: p.rho * libm::pow(p.propeller_diameter, 5.0),
             d_lin,
             s_lift,
             cd_0,
             factors: ForceFactors::of(&p, s_lift, weight, cd_2d),
             delta_r_max,
             delta_s_max,
-            saturation_is_idempotent: delta_r_max > 0.0 && delta_s_max > 0.0 && p.n_max > 0.0,
         })
     }
 
@@ -306,6 +295,13 @@ impl Fossen {
             peer_saturate(u_actual[1], self.delta_s_max),
             peer_saturate(u_actual[2], self.params.n_max),
         ]
+    }
+
+    /// Every limit of [`Self::saturate`] is > 0, so saturating a saturated state keeps every
+    /// bit (it is ±limit or inside the limits; NaN passes both). A fin limit that underflowed
+    /// to 0 rad would turn −0 into +0.
+    pub(super) fn saturation_is_idempotent(&self) -> bool {
+        self.delta_r_max > 0.0 && self.delta_s_max > 0.0 && self.params.n_max > 0.0
     }
 }
 

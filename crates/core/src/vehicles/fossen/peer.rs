@@ -82,7 +82,7 @@ impl Fossen {
         let attitude = EulerTrig::of(eta);
         let sat = self.saturate(u_actual);
         // The peer's ν̇ saturates the saturated state once more; see `saturation_is_idempotent`.
-        let sat_again = if self.saturation_is_idempotent {
+        let sat_again = if self.saturation_is_idempotent() {
             sat
         } else {
             self.saturate(&sat)

@@ -62,13 +62,15 @@ fn force(
     let an = libm::fabs(n_rps);
     let (x_prop, k_prop) = if n_rps > 0.0 {
         (
-            v.rho_d4 * (p.kt_0 * an * n_rps + (p.kt_max - p.kt_0) / p.ja_max * (v_a / d) * an),
-            v.rho_d5 * (p.kq_0 * an * n_rps + (p.kq_max - p.kq_0) / p.ja_max * (v_a / d) * an),
+            v.factors.rho_d4
+                * (p.kt_0 * an * n_rps + (p.kt_max - p.kt_0) / p.ja_max * (v_a / d) * an),
+            v.factors.rho_d5
+                * (p.kq_0 * an * n_rps + (p.kq_max - p.kq_0) / p.ja_max * (v_a / d) * an),
         )
     } else {
         (
-            v.rho_d4 * p.kt_0 * an * n_rps,
-            v.rho_d5 * p.kq_0 * an * n_rps,
+            v.factors.rho_d4 * p.kt_0 * an * n_rps,
+            v.factors.rho_d5 * p.kq_0 * an * n_rps,
         )
     };
 
@@ -260,7 +262,7 @@ fn still_water_current_is_the_peers_products() {
 #[test]
 fn the_shortcuts_are_taken_where_they_apply() {
     let [remus, _, _, _, no_fins] = vehicles();
-    assert!(remus.saturation_is_idempotent && !no_fins.saturation_is_idempotent);
+    assert!(remus.saturation_is_idempotent() && !no_fins.saturation_is_idempotent());
 }
 
 #[test]
