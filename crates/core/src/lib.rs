@@ -5,7 +5,7 @@
 //! eq. 2/40), actuators, integrators and the controllers. Nothing here allocates, reads a file
 //! or knows about time series; the `auvdive-sim` crate drives it.
 //!
-//! Dependency rule: `math` ← `state` ← `actuators`, `environment` ← `vehicles` ← `integrators`;
+//! Dependency rule: `math`, `scalar` ← `state` ← `actuators`, `environment` ← `vehicles` ← `integrators`;
 //! `controllers` depend on `math` and `state` only (a controller never sees the plant);
 //! `guidance` (waypoints → desired heading) on `math` only.
 //!
@@ -48,6 +48,7 @@ pub mod environment;
 pub mod guidance;
 pub mod integrators;
 pub mod math;
+pub mod scalar;
 pub mod state;
 pub mod vehicles;
 

@@ -15,10 +15,13 @@ use auvdive_core::controllers::nn_backstepping::{
     StabilizerInputs, StabilizerParams,
 };
 use auvdive_core::controllers::{AnyController, Reference};
+use auvdive_core::environment::{Environment, EnvironmentAt};
 use auvdive_core::integrators::Integrator;
 use auvdive_core::math::sat;
 use auvdive_core::state::{Actuators, OdeState, PlantState};
-use auvdive_core::vehicles::{DivingModel, Longitudinal, Plant};
+use auvdive_core::vehicles::{
+    DivingModel, HeaveMode, Kinematics, Longitudinal, Plant, Prestero, SurgeMode,
+};
 use auvdive_sim::plant::AnyPlant;
 use auvdive_sim::scenario::{Scenario, Stepping};
 use auvdive_sim::vehicle::VehicleModel;
@@ -374,14 +377,23 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
             x.actuators = plant.actuators().step(&x.actuators, command, h);
         }
         let actuators: [Actuators; L] = core::array::from_fn(|l| x0[l].actuators);
-        let f = |a: &auvdive_core::environment::EnvironmentAt, s: &LonLanes<L>| {
-            let d: [Longitudinal; L] = core::array::from_fn(|l| {
-                plant.longitudinal_derivative(a, &s.lane(l), &actuators[l], env)
-            });
-            LonLanes::from_lanes(&d)
-        };
         let s0 = LonLanes::from_lanes(&core::array::from_fn(|l| Longitudinal::of(&x0[l])));
-        let s1 = self.integrator.step_at(|tt| env.at(tt), f, t, &s0, h);
+        let at = |tt| env.at(tt);
+        let s1 = match LaneForces::of(plant, env, &actuators) {
+            Some(forces) => {
+                let f = |a: &EnvironmentAt, s: &LonLanes<L>| forces.derivative(a, s);
+                self.integrator.step_at(at, f, t, &s0, h)
+            }
+            None => {
+                let f = |a: &EnvironmentAt, s: &LonLanes<L>| {
+                    let d: [Longitudinal; L] = core::array::from_fn(|l| {
+                        plant.longitudinal_derivative(a, &s.lane(l), &actuators[l], env)
+                    });
+                    LonLanes::from_lanes(&d)
+                };
+                self.integrator.step_at(at, f, t, &s0, h)
+            }
+        };
         for (l, (x, x0)) in self.x.iter_mut().zip(&x0).enumerate() {
             *x = s1.lane(l).into_state(x0);
         }
@@ -508,5 +520,75 @@ impl<const L: usize> OdeState for LonLanes<L> {
     type Derivative = Self;
     fn advanced(&self, d: &Self, h: f64) -> Self {
         *self + *d * h
+    }
+}
+
+/// The reduced diving plant's derivative on lanes (`DivingModel::longitudinal_derivative`,
+/// operation for operation) where the lanes can share it: a Prestero vehicle with surge and
+/// heave held, in still water with no added force. Otherwise the derivative runs lane by lane.
+struct LaneForces<'a, const L: usize> {
+    plant: &'a DivingModel<VehicleModel>,
+    vehicle: &'a Prestero,
+    env: &'a Environment,
+    delta_s: Lanes<L>,
+    x_prop: Lanes<L>,
+}
+
+impl<'a, const L: usize> LaneForces<'a, L> {
+    fn of(
+        plant: &'a DivingModel<VehicleModel>,
+        env: &'a Environment,
+        actuators: &[Actuators; L],
+    ) -> Option<Self> {
+        let VehicleModel::Prestero(vehicle) = &plant.vehicle else {
+            return None;
+        };
+        let o = &plant.options;
+        let still = env.current_ned.iter().all(|&c| c == 0.0)
+            && env.buoyancy_delta == 0.0
+            && env.tau_disturbance.iter().all(|&f| f.to_bits() == 0);
+        (still && o.surge == SurgeMode::Held && o.heave == HeaveMode::Held).then(|| Self {
+            plant,
+            vehicle,
+            env,
+            delta_s: Lanes::from_fn(|l| actuators[l].delta_s),
+            x_prop: Lanes::from_fn(|l| vehicle.propeller(actuators[l].n).0),
+        })
+    }
+
+    fn derivative(&self, at: &EnvironmentAt, s: &LonLanes<L>) -> LonLanes<L> {
+        let lanes = |a: [f64; L]| Lanes(a);
+        let (theta, u, w, q) = (lanes(s.theta), lanes(s.u), lanes(s.w), lanes(s.q));
+        let (sth, cth) = auvdive_core::scalar::Scalar::sin_cos(theta);
+        // ν_r = ν − ν_c with ν_c = +0 in still water: u − 0 is u, bit for bit.
+        let [fx, fz, fm] =
+            self.vehicle
+                .longitudinal_force_on((sth, cth), (u, w, q), self.delta_s, self.x_prop);
+        let (tau, zero) = (&self.env.tau_disturbance, Lanes::splat(0.0));
+        let f = [
+            fx + Lanes::splat(tau[0]) + zero,
+            fz + Lanes::splat(tau[2]) + zero,
+            fm + Lanes::splat(tau[4]),
+        ];
+        let m = self.plant.m_free_inv();
+        let acc_q =
+            Lanes::splat(m[(2, 0)]) * f[0] + Lanes::splat(m[(2, 1)]) * f[1] + Lanes::splat(m[(2, 2)]) * f[2];
+        let dq = Lanes::from_fn(|l| {
+            self.env
+                .pitch_disturbance
+                .delta_q_with(at.pitch_factor, q.0[l])
+        });
+        let z_dot = match self.plant.options.kinematics {
+            Kinematics::Paper => -u * sth,
+            Kinematics::Full => -u * sth + w * cth,
+        };
+        LonLanes {
+            x: (u * cth + w * sth).0,
+            z: z_dot.0,
+            theta: q.0,
+            u: [0.0; L],
+            w: [0.0; L],
+            q: (acc_q + dq).0,
+        }
     }
 }

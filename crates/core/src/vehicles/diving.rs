@@ -128,6 +128,12 @@ impl<V: RigidBodyModel> DivingModel<V> {
             m_free_inv,
         }
     }
+
+    /// The inverse of M's free sub-block over (u, w, q), zero in the rows and columns of a
+    /// held surge or heave: ν̇ of the free entries is this times the force.
+    pub fn m_free_inv(&self) -> &Matrix3<f64> {
+        &self.m_free_inv
+    }
 }
 
 /// The entries of [`PlantState`] the reduced model moves: η's x, z, θ and ν's u, w, q. The same

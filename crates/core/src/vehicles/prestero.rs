@@ -15,6 +15,7 @@ use super::mass_matrix::{Hints, Inverse, validated_inverse};
 use super::{ParamError, RigidBodyModel};
 use crate::actuators::ActuatorSet;
 use crate::math::{EulerTrig, coriolis_force, skew, symmetric_part};
+use crate::scalar::Scalar;
 use crate::state::Actuators;
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
@@ -231,35 +232,9 @@ impl RigidBodyModel for Prestero {
         q: f64,
         actuators: &Actuators,
     ) -> [f64; 3] {
-        let p = &self.params;
-        let l = &self.lift;
-        let mc = &self.m_coriolis;
-        let a_x = mc[(0, 0)] * u + mc[(0, 2)] * w + mc[(0, 4)] * q;
-        let a_z = mc[(2, 0)] * u + mc[(2, 2)] * w + mc[(2, 4)] * q;
         let (x_prop, _) = self.propeller(actuators.n);
-        let ab = libm::fabs;
-        let uu = u * u;
-        let ds = actuators.delta_s;
-        let (sth, cth) = (attitude.sth, attitude.cth);
-        let (w_, b) = (p.weight, p.buoyancy);
-        let (xg, zg) = (p.r_g[0], p.r_g[2]);
-        let (xb, zb) = (p.r_b[0], p.r_b[2]);
-        let x = p.x_uu * u * ab(u) + x_prop - a_z * q - (w_ - b) * sth;
-        let z = p.z_ww * w * ab(w)
-            + p.z_qq * q * ab(q)
-            + l.z_uw * u * w
-            + l.z_uq * u * q
-            + p.z_uu_ds * uu * ds
-            + a_x * q
-            + (w_ - b) * cth;
-        let m = p.m_ww * w * ab(w)
-            + p.m_qq * q * ab(q)
-            + l.m_uw * u * w
-            + l.m_uq * u * q
-            + p.m_uu_ds * uu * ds
-            - (a_x * w - a_z * u)
-            - ((zg * w_ - zb * b) * sth + (xg * w_ - xb * b) * cth);
-        [x, z, m]
+        let trig = (attitude.sth, attitude.cth);
+        self.longitudinal_force_on(trig, (u, w, q), actuators.delta_s, x_prop)
     }
 
     fn actuators(&self) -> &ActuatorSet {
@@ -276,6 +251,48 @@ impl RigidBodyModel for Prestero {
 
     fn n_uu_delta_r(&self) -> f64 {
         self.params.n_uu_dr
+    }
+}
+
+impl Prestero {
+    /// [`RigidBodyModel::longitudinal_force`] on any [`Scalar`] (the `auvdive-lanes`
+    /// prototype runs it on several runs at once), given (sinθ, cosθ), (u, w, q) [m/s, rad/s],
+    /// δs \[rad\] and the propeller's thrust X_prop \[N\]: the same operations, in the same
+    /// order, for each number.
+    pub fn longitudinal_force_on<T: Scalar>(
+        &self,
+        (sth, cth): (T, T),
+        (u, w, q): (T, T, T),
+        delta_s: T,
+        x_prop: T,
+    ) -> [T; 3] {
+        let c = T::cst;
+        let p = &self.params;
+        let l = &self.lift;
+        let mc = &self.m_coriolis;
+        let a_x = c(mc[(0, 0)]) * u + c(mc[(0, 2)]) * w + c(mc[(0, 4)]) * q;
+        let a_z = c(mc[(2, 0)]) * u + c(mc[(2, 2)]) * w + c(mc[(2, 4)]) * q;
+        let uu = u * u;
+        let ds = delta_s;
+        let (w_, b) = (p.weight, p.buoyancy);
+        let (xg, zg) = (p.r_g[0], p.r_g[2]);
+        let (xb, zb) = (p.r_b[0], p.r_b[2]);
+        let x = c(p.x_uu) * u * u.fabs() + x_prop - a_z * q - c(w_ - b) * sth;
+        let z = c(p.z_ww) * w * w.fabs()
+            + c(p.z_qq) * q * q.fabs()
+            + c(l.z_uw) * u * w
+            + c(l.z_uq) * u * q
+            + c(p.z_uu_ds) * uu * ds
+            + a_x * q
+            + c(w_ - b) * cth;
+        let m = c(p.m_ww) * w * w.fabs()
+            + c(p.m_qq) * q * q.fabs()
+            + c(l.m_uw) * u * w
+            + c(l.m_uq) * u * q
+            + c(p.m_uu_ds) * uu * ds
+            - (a_x * w - a_z * u)
+            - (c(zg * w_ - zb * b) * sth + c(xg * w_ - xb * b) * cth);
+        [x, z, m]
     }
 }
 

@@ -9,7 +9,7 @@
 //! ĉ̇_z2 share tanh s₂; τ_q, ĉ̇_b and ĉ̇_q share theirs): `tanh` was a fifth of a step.
 
 use super::gains::{Bounding, DerivativeMode, NnBacksteppingGains};
-use super::scalar::Scalar;
+use crate::scalar::Scalar;
 
 /// The `f64` constants of α₁, α₂ and the ĉ_z, ĉ_z2 laws (a view of [`NnBacksteppingGains`]).
 #[derive(Debug, Clone, Copy, PartialEq)]

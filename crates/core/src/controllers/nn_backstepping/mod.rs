@@ -60,7 +60,6 @@ mod gains;
 pub mod lyapunov;
 mod partials;
 mod plane;
-mod scalar;
 mod weights;
 
 pub use basis::{Basis, BasisBlock, BasisInputs, BasisPreset, MAX_BLOCKS, N_MAX};
@@ -75,4 +74,4 @@ pub use equations::{
 pub use gains::{Bounding, DerivativeMode, NnBacksteppingGains, NnBacksteppingOptions};
 pub use partials::{B3Rates, Grad, NV, StabilizerPartials, Var, b3, stabilizer_partials};
 pub use plane::{PlaneEntries, motion_in_plane};
-pub use scalar::Scalar;
+pub use crate::scalar::Scalar;

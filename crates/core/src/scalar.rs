@@ -1,7 +1,8 @@
-//! The number type the stabilizing functions are written over.
+//! The number type the stabilizing functions and the diving plant's forces are written over.
 //!
 //! α₁ (eq. 11) and α₂ (eq. 20) are written once, generically over [`Scalar`], and run on
-//! `f64` in the controller. Host tests implement [`Scalar`] for a newtype around a
+//! `f64` in the controller (and on several runs at once in the `auvdive-lanes` prototype, as
+//! is Prestero's longitudinal force). Host tests implement [`Scalar`] for a newtype around a
 //! forward-mode dual number and differentiate *the same code* to check the analytic partial
 //! derivatives of [`super::partials`]. Core itself implements the trait for `f64` only and
 //! does not depend on any dual-number crate.
@@ -35,6 +36,10 @@ pub trait Scalar:
     fn abs(self) -> Self {
         if self.re() < 0.0 { -self } else { self }
     }
+    /// libm's `fabs` (|−0| = +0), what the plant's drag terms use; [`Self::abs`] by default.
+    fn fabs(self) -> Self {
+        self.abs()
+    }
 }
 
 impl Scalar for f64 {
@@ -57,6 +62,9 @@ impl Scalar for f64 {
     /// as its `sin` and `cos`, so the bits are theirs (tested below).
     fn sin_cos(self) -> (Self, Self) {
         libm::sincos(self)
+    }
+    fn fabs(self) -> Self {
+        libm::fabs(self)
     }
 }
 
