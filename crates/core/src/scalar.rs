@@ -4,7 +4,7 @@
 //! `f64` in the controller (and on several runs at once in the `auvdive-lanes` prototype, as
 //! is Prestero's longitudinal force). Host tests implement [`Scalar`] for a newtype around a
 //! forward-mode dual number and differentiate *the same code* to check the analytic partial
-//! derivatives of [`super::partials`]. Core itself implements the trait for `f64` only and
+//! derivatives of [`crate::controllers::nn_backstepping::stabilizer_partials`]. Core itself implements the trait for `f64` only and
 //! does not depend on any dual-number crate.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};

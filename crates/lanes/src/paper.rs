@@ -23,7 +23,7 @@ use auvdive_core::vehicles::{
     DivingModel, HeaveMode, Kinematics, Longitudinal, Plant, Prestero, SurgeMode,
 };
 use auvdive_sim::plant::AnyPlant;
-use auvdive_sim::scenario::{Scenario, Stepping};
+use auvdive_sim::scenario::{Scenario, Stepping, TimeTable};
 use auvdive_sim::vehicle::VehicleModel;
 use core::ops::{Add, Mul};
 
@@ -40,6 +40,19 @@ impl core::fmt::Display for Unsupported {
     }
 }
 
+/// `base` once for each initial depth in `depths` \[m\]: the members of a sweep that disperses
+/// `initial.z` only, which lanes can run together.
+pub fn members(base: &Scenario, depths: &[f64]) -> Vec<Scenario> {
+    depths
+        .iter()
+        .map(|&z| {
+            let mut s = base.clone();
+            s.initial.eta[2] = z;
+            s
+        })
+        .collect()
+}
+
 /// The adaptive states of L runs.
 #[derive(Debug, Clone, Copy)]
 struct Adaptive<const L: usize> {
@@ -53,6 +66,8 @@ struct Adaptive<const L: usize> {
 #[derive(Debug, Clone)]
 pub struct PaperLanes<'s, const L: usize> {
     scenario: &'s Scenario,
+    /// The sweep's table of the reference and the environment, if it fits the scenario.
+    table: Option<&'s TimeTable>,
     plant: &'s DivingModel<VehicleModel>,
     integrator: Integrator,
     gains: NnBacksteppingGains,
@@ -114,6 +129,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let gains = *c.gains();
         Ok(Self {
             scenario,
+            table: scenario.time_table.as_deref().filter(|t| t.fits(scenario)),
             plant,
             integrator,
             gains,
@@ -162,7 +178,10 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let st = &self.scenario.settings;
         let t = self.k as f64 * st.h;
         if self.k.is_multiple_of(st.control_every) {
-            let r = self.scenario.reference.sample(t);
+            let r = match self.table.and_then(|tab| tab.reference(self.k)) {
+                Some(r) => *r,
+                None => self.scenario.reference.sample(t),
+            };
             self.control(t, &r, st.ts)?;
         }
         self.advance(t);
@@ -189,7 +208,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
             }
         }
 
-        // Steps 1 and 2 on lanes: the very `stabilizers` the scalar law runs.
+        // Steps 1 and 2 on lanes: the very `stabilizers` and partials the scalar law runs.
         let st = &self.state;
         let inputs = StabilizerInputs {
             z,
@@ -208,49 +227,30 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
             DerivativeMode::Paper,
             Bounding::Paper,
         );
-        // The partials are written for f64: lane by lane.
-        let mut b3 = Lanes::<L>::splat(0.0);
-        let mut phi_q = Lanes::<L>::splat(0.0);
-        for l in 0..L {
-            let x = StabilizerInputs {
-                z: z.0[l],
-                theta: theta.0[l],
-                q: q.0[l],
-                z_d: r.z_d[0],
-                z_d1: r.z_d[1],
-                z_d2: r.z_d[2],
-                c_hat_z: st.c_hat_z.0[l],
-                c_hat_z2: st.c_hat_z2.0[l],
-                u: u.0[l],
-            };
-            let sl = lane_of(&s, l);
-            let parts = nn::stabilizer_partials(
-                &x,
-                &sl,
-                &self.params,
-                DerivativeMode::Paper,
-                Bounding::Paper,
-            );
-            b3.0[l] = nn::b3(
-                &parts.alpha2,
-                &nn::B3Rates {
-                    theta: x.theta,
-                    q: x.q,
-                    z_d1: r.z_d[1],
-                    z_d2: r.z_d[2],
-                    z_d3: r.z_d[3],
-                    c_hat_z_dot: sl.c_hat_z_dot,
-                    c_hat_z2_dot: sl.c_hat_z2_dot,
-                },
-                g.u0,
-                DerivativeMode::Paper,
-            );
-            phi_q.0[l] = nn::phi_q(
-                parts.alpha2[nn::Var::Z as usize],
-                sl.phi_dz,
-                Bounding::Paper,
-            );
-        }
+        let parts = nn::stabilizer_partials(
+            &inputs,
+            &s,
+            &self.params,
+            DerivativeMode::Paper,
+            Bounding::Paper,
+        );
+        let b3 = nn::b3(
+            &parts.alpha2,
+            &nn::B3Rates {
+                theta,
+                q,
+                z_d1: inputs.z_d1,
+                z_d2: inputs.z_d2,
+                z_d3: Lanes::splat(r.z_d[3]),
+                c_hat_z_dot: s.c_hat_z_dot,
+                c_hat_z2_dot: s.c_hat_z2_dot,
+            },
+            g.u0,
+            DerivativeMode::Paper,
+        );
+        let dalpha2_dz = parts.alpha2[nn::Var::Z as usize];
+        let phi_q =
+            Lanes::<L>::from_fn(|l| nn::phi_q(dalpha2_dz.0[l], s.phi_dz.0[l], Bounding::Paper));
         let x3 = q - s.alpha2;
 
         // Step 3: Φ on the plane entries, the weight pass, τ_q (28), δs (42).
@@ -378,7 +378,12 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         }
         let actuators: [Actuators; L] = core::array::from_fn(|l| x0[l].actuators);
         let s0 = LonLanes::from_lanes(&core::array::from_fn(|l| Longitudinal::of(&x0[l])));
-        let at = |tt| env.at(tt);
+        let (table, k) = (self.table, self.k);
+        let at = |tt| {
+            table
+                .and_then(|tab| tab.environment_at(k, tt))
+                .unwrap_or_else(|| env.at(tt))
+        };
         let s1 = match LaneForces::of(plant, env, &actuators) {
             Some(forces) => {
                 let f = |a: &EnvironmentAt, s: &LonLanes<L>| forces.derivative(a, s);
@@ -397,29 +402,6 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         for (l, (x, x0)) in self.x.iter_mut().zip(&x0).enumerate() {
             *x = s1.lane(l).into_state(x0);
         }
-    }
-}
-
-/// The f64 intermediates of lane `l`.
-fn lane_of<const L: usize>(s: &nn::Stabilizers<Lanes<L>>, l: usize) -> nn::Stabilizers<f64> {
-    nn::Stabilizers {
-        sin_theta: s.sin_theta.0[l],
-        cos_theta: s.cos_theta.0[l],
-        phi_dz: s.phi_dz.0[l],
-        dphi_dz_dtheta: s.dphi_dz_dtheta.0[l],
-        x1: s.x1.0[l],
-        alpha1: s.alpha1.0[l],
-        dalpha1_dz: s.dalpha1_dz.0[l],
-        dalpha1_dtheta: s.dalpha1_dtheta.0[l],
-        dalpha1_dc_hat_z: s.dalpha1_dc_hat_z.0[l],
-        c_hat_z_dot: s.c_hat_z_dot.0[l],
-        alpha1_dot_known: s.alpha1_dot_known.0[l],
-        x2: s.x2.0[l],
-        psi: s.psi.0[l],
-        alpha2: s.alpha2.0[l],
-        c_hat_z2_dot: s.c_hat_z2_dot.0[l],
-        tanh_s1: s.tanh_s1.0[l],
-        tanh_s2: s.tanh_s2.0[l],
     }
 }
 
@@ -571,8 +553,9 @@ impl<'a, const L: usize> LaneForces<'a, L> {
             fm + Lanes::splat(tau[4]),
         ];
         let m = self.plant.m_free_inv();
-        let acc_q =
-            Lanes::splat(m[(2, 0)]) * f[0] + Lanes::splat(m[(2, 1)]) * f[1] + Lanes::splat(m[(2, 2)]) * f[2];
+        let acc_q = Lanes::splat(m[(2, 0)]) * f[0]
+            + Lanes::splat(m[(2, 1)]) * f[1]
+            + Lanes::splat(m[(2, 2)]) * f[2];
         let dq = Lanes::from_fn(|l| {
             self.env
                 .pitch_disturbance

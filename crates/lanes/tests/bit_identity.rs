@@ -1,11 +1,12 @@
 //! The lanes give every run the bits of its scalar run: the state at every step and every
 //! command, against the simulator's own `RunState` on the paper scenario (eq. 43) from four
-//! initial depths, for 2 and 4 lanes.
+//! initial depths, for 2 and 4 lanes, with and without the sweep's time table.
 
-use auvdive_lanes::paper::PaperLanes;
+use auvdive_lanes::paper::{PaperLanes, members};
 use auvdive_sim::executor::{Observer, Row, RunState};
-use auvdive_sim::scenario::Scenario;
+use auvdive_sim::scenario::{Scenario, TimeTable};
 use std::path::Path;
+use std::sync::Arc;
 
 struct Nothing;
 
@@ -31,16 +32,14 @@ fn bits(x: &auvdive_core::state::PlantState) -> Vec<u64> {
         .collect()
 }
 
-fn check<const L: usize>(depths: [f64; L], steps: u64) {
-    let base = paper();
-    let scenarios: Vec<Scenario> = depths
-        .iter()
-        .map(|&z| {
-            let mut s = base.clone();
-            s.initial.eta[2] = z;
-            s
-        })
-        .collect();
+/// `steps` steps of L runs from `depths`, with the sweep's time table or without.
+fn check<const L: usize>(depths: [f64; L], steps: u64, table: bool) {
+    let mut base = paper();
+    if table {
+        base.time_table = TimeTable::for_scenario(&base).map(Arc::new);
+        assert!(base.time_table.is_some());
+    }
+    let scenarios = members(&base, &depths);
     let mut runs: Vec<RunState<'_>> = scenarios
         .iter()
         .map(|s| RunState::new(s, s.controller.clone()))
@@ -71,7 +70,7 @@ fn check<const L: usize>(depths: [f64; L], steps: u64) {
 }
 
 #[test]
-fn four_lanes_are_four_scalar_runs_bit_for_bit() {
+fn four_lanes_are_four_scalar_runs_bit_for_bit_with_the_sweeps_time_table() {
     check(
         [
             6.881489413238261,
@@ -80,12 +79,13 @@ fn four_lanes_are_four_scalar_runs_bit_for_bit() {
             7.164188423945617,
         ],
         20_000,
+        true,
     );
 }
 
 #[test]
-fn two_lanes_are_two_scalar_runs_bit_for_bit() {
-    check([7.0, 6.845463954121742], 5_000);
+fn two_lanes_are_two_scalar_runs_bit_for_bit_without_a_time_table() {
+    check([7.0, 6.845463954121742], 5_000, false);
 }
 
 #[test]

@@ -62,6 +62,7 @@ mod partials;
 mod plane;
 mod weights;
 
+pub use crate::scalar::Scalar;
 pub use basis::{Basis, BasisBlock, BasisInputs, BasisPreset, MAX_BLOCKS, N_MAX};
 pub use controller::NnBackstepping;
 pub use diagnostics::NnBacksteppingDiagnostics;
@@ -74,4 +75,3 @@ pub use equations::{
 pub use gains::{Bounding, DerivativeMode, NnBacksteppingGains, NnBacksteppingOptions};
 pub use partials::{B3Rates, Grad, NV, StabilizerPartials, Var, b3, stabilizer_partials};
 pub use plane::{PlaneEntries, motion_in_plane};
-pub use crate::scalar::Scalar;
