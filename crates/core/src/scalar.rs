@@ -4,12 +4,13 @@
 //! `f64` in the controller (and on several runs at once in the `auvdive-lanes` prototype, as
 //! is Prestero's longitudinal force). Host tests implement [`Scalar`] for a newtype around a
 //! forward-mode dual number and differentiate *the same code* to check the analytic partial
-//! derivatives of [`crate::controllers::nn_backstepping::stabilizer_partials`]. Core itself implements the trait for `f64` only and
-//! does not depend on any dual-number crate.
+//! derivatives of [`crate::controllers::nn_backstepping::stabilizer_partials`]. Core itself
+//! implements the trait for `f64` only and does not depend on any dual-number crate.
 
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A real number with the few operations eqs. (11), (17), (20), (25) need.
+/// A real number with the few operations the stabilizers (eqs. 11–25), their partials and the
+/// diving plant's longitudinal force need.
 pub trait Scalar:
     Copy
     + Add<Output = Self>
@@ -36,7 +37,9 @@ pub trait Scalar:
     fn abs(self) -> Self {
         if self.re() < 0.0 { -self } else { self }
     }
-    /// libm's `fabs` (|−0| = +0), what the plant's drag terms use; [`Self::abs`] by default.
+    /// libm's `fabs` (|−0| = +0), what the plant's drag terms use. The default, [`Self::abs`],
+    /// keeps −0: enough for a type that only differentiates, not for one that must keep the
+    /// plant's bits (which overrides it).
     fn fabs(self) -> Self {
         self.abs()
     }

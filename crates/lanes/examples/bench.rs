@@ -156,10 +156,14 @@ fn main() {
         );
         return;
     }
+    assert!(
+        check.iter().all(|c| *c == check[0]),
+        "the six ways ended at different depths: {check:?}"
+    );
     let reference = median(&times[0]);
     println!(
-        "{MEMBERS} paper runs of {steps} steps, {rounds} interleaved rounds, median (every final depth the same in all six: {})",
-        check.iter().all(|c| *c == check[0])
+        "{MEMBERS} paper runs of {steps} steps, {rounds} interleaved rounds, median; \
+         the same final depths, bit for bit, all six ways"
     );
     for (name, t) in names.iter().zip(&times) {
         let m = median(t);

@@ -97,4 +97,9 @@ impl<const L: usize> Scalar for Lanes<L> {
     fn abs(self) -> Self {
         self.map(Scalar::abs)
     }
+    /// libm's `fabs` lane by lane (|−0| = +0), as `f64`'s.
+    #[inline(always)]
+    fn fabs(self) -> Self {
+        self.map(libm::fabs)
+    }
 }

@@ -10,20 +10,22 @@
 //! recorder of [`auvdive_sim::executor::RunState`] are not here.
 
 use crate::number::Lanes;
+use auvdive_core::controllers::Diagnostics;
 use auvdive_core::controllers::nn_backstepping::{
-    self as nn, Basis, BasisPreset, Bounding, DerivativeMode, NnBacksteppingGains,
-    StabilizerInputs, StabilizerParams,
+    self as nn, Basis, BasisPreset, Bounding, DerivativeMode, NnBacksteppingDiagnostics,
+    NnBacksteppingGains, StabilizerInputs, StabilizerParams,
 };
 use auvdive_core::controllers::{AnyController, Reference};
 use auvdive_core::environment::{Environment, EnvironmentAt};
 use auvdive_core::integrators::Integrator;
-use auvdive_core::math::sat;
+use auvdive_core::math::nan_unless_finite;
 use auvdive_core::state::{Actuators, OdeState, PlantState};
 use auvdive_core::vehicles::{
     DivingModel, HeaveMode, Kinematics, Longitudinal, Plant, Prestero, SurgeMode,
 };
 use auvdive_sim::plant::AnyPlant;
 use auvdive_sim::scenario::{Scenario, Stepping, TimeTable};
+use auvdive_sim::supervisor::FallbacksSection;
 use auvdive_sim::vehicle::VehicleModel;
 use core::ops::{Add, Mul};
 
@@ -104,6 +106,9 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         if !scenario.sensors.is_empty() {
             return Err(Unsupported("sensor models"));
         }
+        if scenario.fallbacks != FallbacksSection::default() {
+            return Err(Unsupported("supervisor fallbacks"));
+        }
         let heading = scenario.heading.for_controller(&scenario.controller);
         if heading.is_some() || scenario.speed.is_some() {
             return Err(Unsupported("a heading or speed channel"));
@@ -166,11 +171,6 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
     /// Whether lane `l`'s last controller step held its command.
     pub fn held(&self, l: usize) -> bool {
         self.held[l]
-    }
-
-    /// The step index k.
-    pub fn step_index(&self) -> u64 {
-        self.k
     }
 
     /// Step k: the controller when its period is due, then the plant one step h.
@@ -251,7 +251,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let dalpha2_dz = parts.alpha2[nn::Var::Z as usize];
         let phi_q =
             Lanes::<L>::from_fn(|l| nn::phi_q(dalpha2_dz.0[l], s.phi_dz.0[l], Bounding::Paper));
-        let x3 = q - s.alpha2;
+        let x3 = Lanes::<L>::from_fn(|l| nn::x3(q.0[l], s.alpha2.0[l]));
 
         // Step 3: Φ on the plane entries, the weight pass, τ_q (28), δs (42).
         let trig_roll: [(f64, f64); L] =
@@ -274,7 +274,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
                 )
             });
             w_next[e] = next;
-            not_finite = not_finite + next * Lanes::splat(0.0);
+            not_finite = not_finite + next.map(nan_unless_finite);
             w_phi = w_phi + w * p;
             w_sq = w_sq + w * w;
         }
@@ -287,10 +287,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
                 s.x2.0[l], x3.0[l], w_phi.0[l], c_b, c_q, g.phi_b, phi_q.0[l], &sw, &g,
             );
             let delta_s_unsat = nn::delta_s(tau, g.m_uu_delta_s, u.0[l], g.u_floor);
-            let (delta_s, saturated) = match g.fin_limit {
-                Some(limit) => (sat(delta_s_unsat, limit), delta_s_unsat.abs() > limit),
-                None => (delta_s_unsat, false),
-            };
+            let (delta_s, saturated) = nn::fin_limited(delta_s_unsat, g.fin_limit);
             let adapted = [
                 nn::euler(st.c_hat_z.0[l], s.c_hat_z_dot.0[l], dt),
                 nn::euler(st.c_hat_z2.0[l], s.c_hat_z2_dot.0[l], dt),
@@ -298,26 +295,31 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
                 nn::euler(c_q, nn::c_hat_q_dot(x3.0[l], phi_q.0[l], c_q, &sw, &g), dt),
             ];
             let (x1, x2, x3l) = (s.x1.0[l], s.x2.0[l], x3.0[l]);
-            let diagnostics = [
+            // The law's diagnostics, for its rule that a step is committed only if all are finite.
+            let diagnostics = NnBacksteppingDiagnostics {
                 x1,
                 x2,
-                x3l,
-                s.alpha1.0[l],
-                s.alpha2.0[l],
-                b3.0[l],
-                tau,
-                w_phi.0[l],
-                libm::sqrt(w_sq.0[l]),
-                0.5 * (x1 * x1 + x2 * x2 + x3l * x3l),
-                s.phi_dz.0[l],
-                phi_q.0[l],
+                x3: x3l,
+                alpha1: s.alpha1.0[l],
+                alpha2: s.alpha2.0[l],
+                b3: b3.0[l],
+                tau_q: tau,
+                w_phi: w_phi.0[l],
+                c_hat_z: st.c_hat_z.0[l],
+                c_hat_z2: st.c_hat_z2.0[l],
+                c_hat_b: c_b,
+                c_hat_q: c_q,
+                w_hat_norm: libm::sqrt(w_sq.0[l]),
+                saturated: if saturated { 1.0 } else { 0.0 },
+                v_err: 0.5 * (x1 * x1 + x2 * x2 + x3l * x3l),
+                phi_dz: s.phi_dz.0[l],
+                phi_q: phi_q.0[l],
                 delta_s_unsat,
-                if saturated { 1.0 } else { 0.0 },
-            ];
+            };
             let finite = !not_finite.0[l].is_nan()
                 && adapted.iter().all(|v| v.is_finite())
                 && delta_s.is_finite()
-                && diagnostics.iter().all(|v| v.is_finite());
+                && diagnostics.all_finite();
             self.held[l] = !finite;
             if !finite {
                 continue;
@@ -351,7 +353,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let tc = self.gains.nu_dot_filter_tc;
         let elapsed = Lanes::from_fn(|l| {
             let e = t - self.prev_t.0[l];
-            if e > 0.0 { t - self.prev_t.0[l] } else { dt }
+            if e > 0.0 { e } else { dt }
         });
         let blend = if tc > 0.0 {
             elapsed / (Lanes::splat(tc) + elapsed)
@@ -463,7 +465,8 @@ impl<const L: usize> LonLanes<L> {
         }
     }
 
-    fn each(self, o: &Self, f: impl Fn(f64, f64) -> f64) -> Self {
+    /// `f` of each pair of entries.
+    fn zip(self, o: &Self, f: impl Fn(f64, f64) -> f64) -> Self {
         let m = |a: [f64; L], b: [f64; L]| core::array::from_fn(|l| f(a[l], b[l]));
         Self {
             x: m(self.x, o.x),
@@ -473,6 +476,11 @@ impl<const L: usize> LonLanes<L> {
             w: m(self.w, o.w),
             q: m(self.q, o.q),
         }
+    }
+
+    /// `f` of each entry.
+    fn map(self, f: impl Fn(f64) -> f64) -> Self {
+        self.zip(&self, |a, _| f(a))
     }
 }
 
@@ -486,14 +494,14 @@ impl<const L: usize> Default for LonLanes<L> {
 impl<const L: usize> Add for LonLanes<L> {
     type Output = Self;
     fn add(self, o: Self) -> Self {
-        self.each(&o, |a, b| a + b)
+        self.zip(&o, |a, b| a + b)
     }
 }
 
 impl<const L: usize> Mul<f64> for LonLanes<L> {
     type Output = Self;
     fn mul(self, k: f64) -> Self {
-        self.each(&self, |a, _| a * k)
+        self.map(|a| a * k)
     }
 }
 
@@ -507,7 +515,7 @@ impl<const L: usize> OdeState for LonLanes<L> {
 
 /// The reduced diving plant's derivative on lanes (`DivingModel::longitudinal_derivative`,
 /// operation for operation) where the lanes can share it: a Prestero vehicle with surge and
-/// heave held, in still water with no added force. Otherwise the derivative runs lane by lane.
+/// heave held, in still water without a buoyancy error. Otherwise it runs lane by lane.
 struct LaneForces<'a, const L: usize> {
     plant: &'a DivingModel<VehicleModel>,
     vehicle: &'a Prestero,
@@ -526,9 +534,7 @@ impl<'a, const L: usize> LaneForces<'a, L> {
             return None;
         };
         let o = &plant.options;
-        let still = env.current_ned.iter().all(|&c| c == 0.0)
-            && env.buoyancy_delta == 0.0
-            && env.tau_disturbance.iter().all(|&f| f.to_bits() == 0);
+        let still = env.current_ned.iter().all(|&c| c == 0.0) && env.buoyancy_delta == 0.0;
         (still && o.surge == SurgeMode::Held && o.heave == HeaveMode::Held).then(|| Self {
             plant,
             vehicle,

@@ -11,7 +11,6 @@ use super::weights::{WeightPass, Weights, plane_pass, weight_pass};
 use crate::controllers::{
     ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
 };
-use crate::math::sat;
 use crate::vehicles::ParamError;
 
 /// The scalar adaptive states, integrated by forward Euler at the controller period.
@@ -244,7 +243,7 @@ impl Controller for NnBackstepping {
             s.x2, x3, w_phi, st.c_hat_b, st.c_hat_q, g.phi_b, phi_q, &sw, &g,
         );
         let delta_s_unsat = eq::delta_s(tau, g.m_uu_delta_s, u, g.u_floor);
-        let (delta_s, saturated) = fin_limited(delta_s_unsat, g.fin_limit);
+        let (delta_s, saturated) = eq::fin_limited(delta_s_unsat, g.fin_limit);
 
         let next = adapt(st, &s, x3, phi_q, &sw, &g, dt);
         finite &= next.all_finite();
@@ -374,14 +373,6 @@ fn diagnostics(s: &eq::Stabilizers<f64>, st: &Adaptive, o: &Step3) -> NnBackstep
         phi_dz: s.phi_dz,
         phi_q: o.phi_q,
         delta_s_unsat: o.delta_s_unsat,
-    }
-}
-
-/// δs within the fin limit the design knows (none: unlimited), and whether it was cut.
-fn fin_limited(delta_s: f64, limit: Option<f64>) -> (f64, bool) {
-    match limit {
-        Some(limit) => (sat(delta_s, limit), delta_s.abs() > limit),
-        None => (delta_s, false),
     }
 }
 

@@ -356,6 +356,15 @@ pub fn delta_s(tau_q: f64, m_uu_delta_s: f64, u: f64, u_floor: f64) -> f64 {
     tau_q / (m_uu_delta_s * u * u)
 }
 
+/// δs of eq. (42) within the fin limit the design knows (`None`: unlimited), and whether it
+/// was cut.
+pub fn fin_limited(delta_s: f64, limit: Option<f64>) -> (f64, bool) {
+    match limit {
+        Some(limit) => (crate::math::sat(delta_s, limit), delta_s.abs() > limit),
+        None => (delta_s, false),
+    }
+}
+
 /// Adaptation law of ĉ_b, eq. (30):
 /// ĉ̇_b = γ_b[½x₃²φ_b·tanh(x₃²φ_b/σ_b) − a_b(ĉ_b − c_b0)].
 pub fn c_hat_b_dot(
