@@ -7,10 +7,9 @@
 
 use auvdive_core::controllers::{AnyController, Controller, Measurement};
 use auvdive_core::state::Actuators;
-use auvdive_core::vehicles::Plant;
 use auvdive_lanes::paper::{PaperLanes, members};
-use auvdive_sim::executor::{Observer, Row, RunState};
-use auvdive_sim::scenario::{Scenario, Stepping, TimeTable};
+use auvdive_sim::executor::{Observer, Row, RunState, step_plant_tabulated};
+use auvdive_sim::scenario::{Scenario, TimeTable};
 use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
@@ -39,8 +38,8 @@ fn scalar(scenarios: &[Scenario]) -> Vec<u64> {
     depths
 }
 
-/// The scalar law and plant alone, as `RunState` calls them (the law's `step_checked`, the
-/// actuators, the plant's step over the time table), without the guard, the supervisor, the
+/// The scalar law and plant alone, as `RunState` calls them (the law's `step_checked`, then
+/// the executor's plant step over the time table), without the guard, the supervisor, the
 /// envelope and the event log around them.
 fn kernel(scenarios: &[Scenario]) -> Vec<u64> {
     let mut depths = Vec::new();
@@ -48,30 +47,15 @@ fn kernel(scenarios: &[Scenario]) -> Vec<u64> {
         let AnyController::NnBackstepping(mut c) = s.controller.clone() else {
             panic!("the paper scenario's controller is nn-backstepping");
         };
-        let Stepping::Integrate(integrator) = s.settings.stepping else {
-            panic!("the paper scenario integrates");
-        };
-        let (st, env) = (&s.settings, &s.environment);
-        let table = s.time_table.as_deref().filter(|t| t.fits(s));
+        let (st, table) = (&s.settings, s.fitting_time_table());
         let (mut x, mut command) = (s.initial, Actuators::default());
         for k in 0..st.steps {
             let t = k as f64 * st.h;
             if k.is_multiple_of(st.control_every) {
-                let r = match table.and_then(|tab| tab.reference(k)) {
-                    Some(r) => *r,
-                    None => s.reference.sample(t),
-                };
                 let m = Measurement::still_water(t, x.eta, x.nu);
-                command = c.step_checked(&m, &r, st.ts).command;
+                command = c.step_checked(&m, &s.reference_at(table, k), st.ts).command;
             }
-            let mut x0 = x;
-            x0.actuators = s.plant.actuators().step(&x.actuators, &command, st.h);
-            let at = |tt| {
-                table
-                    .and_then(|tab| tab.environment_at(k, tt))
-                    .unwrap_or_else(|| env.at(tt))
-            };
-            x = s.plant.integrate_at(integrator, at, t, &x0, env, st.h);
+            x = step_plant_tabulated(s, table, k, &x, &command, t);
         }
         depths.push(x.eta[2].to_bits());
     }

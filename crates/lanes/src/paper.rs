@@ -71,6 +71,8 @@ pub struct PaperLanes<'s, const L: usize> {
     /// The sweep's table of the reference and the environment, if it fits the scenario.
     table: Option<&'s TimeTable>,
     plant: &'s DivingModel<VehicleModel>,
+    /// The vehicle, when the plant's derivative can run on lanes ([`LaneForces`]).
+    lane_vehicle: Option<&'s Prestero>,
     integrator: Integrator,
     gains: NnBacksteppingGains,
     params: StabilizerParams,
@@ -134,8 +136,9 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let gains = *c.gains();
         Ok(Self {
             scenario,
-            table: scenario.time_table.as_deref().filter(|t| t.fits(scenario)),
+            table: scenario.fitting_time_table(),
             plant,
+            lane_vehicle: LaneForces::<L>::vehicle(plant, &scenario.environment),
             integrator,
             gains,
             params: StabilizerParams::from(&gains),
@@ -178,10 +181,7 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         let st = &self.scenario.settings;
         let t = self.k as f64 * st.h;
         if self.k.is_multiple_of(st.control_every) {
-            let r = match self.table.and_then(|tab| tab.reference(self.k)) {
-                Some(r) => *r,
-                None => self.scenario.reference.sample(t),
-            };
+            let r = self.scenario.reference_at(self.table, self.k);
             self.control(t, &r, st.ts)?;
         }
         self.advance(t);
@@ -192,13 +192,10 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
     /// One period of the law on every lane (`NnBackstepping::step_checked`).
     fn control(&mut self, t: f64, r: &Reference, dt: f64) -> Result<(), Unsupported> {
         let g = self.gains;
-        let lane = |f: &dyn Fn(&PlantState) -> f64| Lanes::<L>::from_fn(|l| f(&self.x[l]));
-        let nu: [Lanes<L>; 6] = core::array::from_fn(|i| lane(&|x| x.nu[i]));
-        let (z, theta, roll) = (
-            lane(&|x| x.eta[2]),
-            lane(&|x| x.eta[4]),
-            lane(&|x| x.eta[3]),
-        );
+        let x = &self.x;
+        let nu: [Lanes<L>; 6] = core::array::from_fn(|i| Lanes::from_fn(|l| x[l].nu[i]));
+        let eta = |i: usize| Lanes::<L>::from_fn(|l| x[l].eta[i]);
+        let (z, theta, roll) = (eta(2), eta(4), eta(3));
         let (u, q) = (nu[0], nu[4]);
         let nu_dot = self.nu_dot_estimate(t, &nu, dt);
         for l in 0..L {
@@ -350,19 +347,13 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
     /// v̇ of each lane: the one-step-old difference quotient of ν, through the optional
     /// low-pass (`NnBackstepping`'s).
     fn nu_dot_estimate(&self, t: f64, nu: &[Lanes<L>; 6], dt: f64) -> [Lanes<L>; 6] {
-        let tc = self.gains.nu_dot_filter_tc;
         let elapsed = Lanes::from_fn(|l| {
             let e = t - self.prev_t.0[l];
             if e > 0.0 { e } else { dt }
         });
-        let blend = if tc > 0.0 {
-            elapsed / (Lanes::splat(tc) + elapsed)
-        } else {
-            Lanes::splat(1.0)
-        };
+        let blend = nn::nu_dot_blend(elapsed, self.gains.nu_dot_filter_tc);
         core::array::from_fn(|i| {
-            let raw = (nu[i] - self.prev_nu[i]) / elapsed;
-            let out = self.nu_dot[i] + blend * (raw - self.nu_dot[i]);
+            let out = nn::nu_dot_entry(nu[i], self.prev_nu[i], self.nu_dot[i], elapsed, blend);
             Lanes::from_fn(|l| if self.has_prev[l] { out.0[l] } else { 0.0 })
         })
     }
@@ -380,14 +371,11 @@ impl<'s, const L: usize> PaperLanes<'s, L> {
         }
         let actuators: [Actuators; L] = core::array::from_fn(|l| x0[l].actuators);
         let s0 = LonLanes::from_lanes(&core::array::from_fn(|l| Longitudinal::of(&x0[l])));
-        let (table, k) = (self.table, self.k);
-        let at = |tt| {
-            table
-                .and_then(|tab| tab.environment_at(k, tt))
-                .unwrap_or_else(|| env.at(tt))
-        };
-        let s1 = match LaneForces::of(plant, env, &actuators) {
-            Some(forces) => {
+        let (scenario, table, k) = (self.scenario, self.table, self.k);
+        let at = |tt| scenario.environment_at(table, k, tt);
+        let s1 = match self.lane_vehicle {
+            Some(vehicle) => {
+                let forces = LaneForces::new(plant, vehicle, env, &actuators);
                 let f = |a: &EnvironmentAt, s: &LonLanes<L>| forces.derivative(a, s);
                 self.integrator.step_at(at, f, t, &s0, h)
             }
@@ -525,23 +513,30 @@ struct LaneForces<'a, const L: usize> {
 }
 
 impl<'a, const L: usize> LaneForces<'a, L> {
-    fn of(
-        plant: &'a DivingModel<VehicleModel>,
-        env: &'a Environment,
-        actuators: &[Actuators; L],
-    ) -> Option<Self> {
+    /// The vehicle of `plant` if its derivative can run on lanes in `env`.
+    fn vehicle(plant: &'a DivingModel<VehicleModel>, env: &Environment) -> Option<&'a Prestero> {
         let VehicleModel::Prestero(vehicle) = &plant.vehicle else {
             return None;
         };
         let o = &plant.options;
         let still = env.current_ned.iter().all(|&c| c == 0.0) && env.buoyancy_delta == 0.0;
-        (still && o.surge == SurgeMode::Held && o.heave == HeaveMode::Held).then(|| Self {
+        (still && o.surge == SurgeMode::Held && o.heave == HeaveMode::Held).then_some(vehicle)
+    }
+
+    /// The forces of one step under the actuator positions `actuators`.
+    fn new(
+        plant: &'a DivingModel<VehicleModel>,
+        vehicle: &'a Prestero,
+        env: &'a Environment,
+        actuators: &[Actuators; L],
+    ) -> Self {
+        Self {
             plant,
             vehicle,
             env,
             delta_s: Lanes::from_fn(|l| actuators[l].delta_s),
             x_prop: Lanes::from_fn(|l| vehicle.propeller(actuators[l].n).0),
-        })
+        }
     }
 
     fn derivative(&self, at: &EnvironmentAt, s: &LonLanes<L>) -> LonLanes<L> {

@@ -87,14 +87,15 @@ fn check_envelope(s: &Scenario, t: f64, x: &PlantState, z_d: f64) -> Option<Outc
 
 /// Advance the plant of `scenario` one step h from `x` at time `t` under `command` held.
 pub fn step_plant(scenario: &Scenario, x: &PlantState, command: &Actuators, t: f64) -> PlantState {
-    step_plant_tabulated(scenario, None, x, command, t)
+    step_plant_tabulated(scenario, None, 0, x, command, t)
 }
 
 /// [`step_plant`] for step `k` of a run whose environment is tabulated in `table` (one that
-/// fits `scenario`), as (k, t).
-fn step_plant_tabulated(
+/// fits `scenario`; `k` is read only with a table).
+pub fn step_plant_tabulated(
     scenario: &Scenario,
-    table: Option<(&TimeTable, u64)>,
+    table: Option<&TimeTable>,
+    k: u64,
     x: &PlantState,
     command: &Actuators,
     t: f64,
@@ -105,11 +106,7 @@ fn step_plant_tabulated(
         Stepping::Integrate(integrator) if faults.is_empty() => {
             let mut x0 = *x;
             x0.actuators = plant.actuators().step(&x.actuators, command, h);
-            let at = |tt| {
-                table
-                    .and_then(|(tab, k)| tab.environment_at(k, tt))
-                    .unwrap_or_else(|| env.at(tt))
-            };
+            let at = |tt| scenario.environment_at(table, k, tt);
             plant.integrate_at(integrator, at, t, &x0, env, h)
         }
         Stepping::Integrate(integrator) => {
@@ -179,7 +176,7 @@ impl<'s> RunState<'s> {
             Vec::with_capacity(crate::recorder::STATE_COLUMNS.len() + control.names().len());
         Self {
             scenario,
-            time_table: scenario.time_table.as_deref().filter(|t| t.fits(scenario)),
+            time_table: scenario.fitting_time_table(),
             guidance: scenario.reference.heading.guidance(),
             fin_limits,
             sensors: Sensors::new(&scenario.sensors, &scenario.faults, scenario.file.seed),
@@ -205,10 +202,7 @@ impl<'s> RunState<'s> {
         let (scenario, st) = (self.scenario, &self.scenario.settings);
         let k = self.k;
         let t = k as f64 * st.h;
-        let mut reference = match self.time_table.and_then(|tab| tab.reference(k)) {
-            Some(r) => *r,
-            None => scenario.reference.sample(t),
-        };
+        let mut reference = scenario.reference_at(self.time_table, k);
         if let Some(g) = &self.guidance {
             g.apply(&mut reference);
         }
@@ -309,8 +303,8 @@ impl<'s> RunState<'s> {
     /// returned true).
     pub fn advance(&mut self) {
         let (k, t) = (self.k, self.k as f64 * self.scenario.settings.h);
-        let table = self.time_table.map(|tab| (tab, k));
-        self.x = step_plant_tabulated(self.scenario, table, &self.x, self.control.command(), t);
+        let command = self.control.command();
+        self.x = step_plant_tabulated(self.scenario, self.time_table, k, &self.x, command, t);
         self.k += 1;
     }
 

@@ -102,6 +102,30 @@ impl TimeTable {
     }
 }
 
+/// What a run reads from its time table, and computes when it has none or the table lacks the
+/// entry: the one place runs (the executor, and the `auvdive-lanes` prototype) look it up.
+impl Scenario {
+    /// The scenario's time table, if it fits it (a run reads nothing from one that does not).
+    pub fn fitting_time_table(&self) -> Option<&TimeTable> {
+        self.time_table.as_deref().filter(|t| t.fits(self))
+    }
+
+    /// The reference at step `k` (t = k·h): `table`'s entry, else sampled.
+    pub fn reference_at(&self, table: Option<&TimeTable>, k: u64) -> Reference {
+        match table.and_then(|tab| tab.reference(k)) {
+            Some(r) => *r,
+            None => self.reference.sample(k as f64 * self.settings.h),
+        }
+    }
+
+    /// The environment at stage time `t` of step `k`: `table`'s entry, else computed.
+    pub fn environment_at(&self, table: Option<&TimeTable>, k: u64, t: f64) -> EnvironmentAt {
+        table
+            .and_then(|tab| tab.environment_at(k, t))
+            .unwrap_or_else(|| self.environment.at(t))
+    }
+}
+
 impl std::fmt::Debug for TimeTable {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("TimeTable")

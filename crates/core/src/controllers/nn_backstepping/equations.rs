@@ -398,6 +398,24 @@ pub fn w_hat_dot(phi_i: f64, x3: f64, w_hat_i: f64, w0_i: f64, g: &NnBacksteppin
     g.gamma_w * (phi_i * x3 - g.a_w * (w_hat_i - w0_i))
 }
 
+/// The weight of a new v̇ sample in the estimate (the basis's v̇, which the paper leaves open,
+/// docs/nn-backstepping.md, item 8): the first-order low-pass over `elapsed` \[s\] with time
+/// constant `tc` \[s\], or 1 without the filter (`tc` = 0).
+pub fn nu_dot_blend<T: Scalar>(elapsed: T, tc: f64) -> T {
+    if tc > 0.0 {
+        elapsed / (T::cst(tc) + elapsed)
+    } else {
+        T::cst(1.0)
+    }
+}
+
+/// One entry of the v̇ estimate: the difference quotient (ν − ν₀)/`elapsed` of the last two
+/// measurements, blended into the `last` estimate with weight `blend` ([`nu_dot_blend`]).
+pub fn nu_dot_entry<T: Scalar>(nu: T, nu0: T, last: T, elapsed: T, blend: T) -> T {
+    let raw = (nu - nu0) / elapsed;
+    last + blend * (raw - last)
+}
+
 /// One explicit (forward Euler) step of an adaptive state at the controller period:
 /// ĉ(t + dt) = ĉ(t) + dt·ĉ̇(t), with ĉ̇ evaluated on the same inputs as the command.
 pub fn euler(value: f64, rate: f64, dt: f64) -> f64 {

@@ -69,8 +69,8 @@ pub use diagnostics::NnBacksteppingDiagnostics;
 pub use equations::{
     StabilizerInputs, StabilizerParams, Stabilizers, Step3Switching, alpha1, alpha1_dot_known,
     alpha2, c_hat_b_dot, c_hat_q_dot, c_hat_z_dot, c_hat_z2_dot, dalpha1_dc_hat_z, dalpha1_dtheta,
-    dalpha1_dz, delta_s, dphi_dz_dtheta, euler, fin_limited, phi_dz, phi_q, stabilizers, switching,
-    tau_q, w_hat_dot, x1, x2, x3,
+    dalpha1_dz, delta_s, dphi_dz_dtheta, euler, fin_limited, nu_dot_blend, nu_dot_entry, phi_dz,
+    phi_q, stabilizers, switching, tau_q, w_hat_dot, x1, x2, x3,
 };
 pub use gains::{Bounding, DerivativeMode, NnBacksteppingGains, NnBacksteppingOptions};
 pub use partials::{B3Rates, Grad, NV, StabilizerPartials, Var, b3, stabilizer_partials};
