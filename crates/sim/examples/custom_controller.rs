@@ -7,9 +7,7 @@
 //! The controller is a cascaded P–PD law: the depth error commands a pitch, the pitch error
 //! and rate command the stern plane.
 
-use auvdive_core::controllers::{
-    ControlOutput, Controller, Measurement, NoDiagnostics, Reference, check_inputs,
-};
+use auvdive_core::controllers::{ControlOutput, Controller, Measurement, NoDiagnostics, Reference};
 use auvdive_core::math::sat;
 use auvdive_sim::executor::step_plant;
 use auvdive_sim::scenario::Scenario;
@@ -24,22 +22,34 @@ struct PitchPd {
     k_theta: f64,
     /// Pitch rate to stern plane [rad·s/rad].
     k_q: f64,
+    /// The last command, which a refused frame holds.
+    last: ControlOutput<NoDiagnostics>,
 }
 
 impl Controller for PitchPd {
     type Diagnostics = NoDiagnostics;
 
-    fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            // A real controller holds its last command; zero fins will do here.
-            return ControlOutput::depth(0.0, r.n_d, NoDiagnostics).held(health);
-        }
+    // The trait's `step` checks every frame first (`check_inputs`) and holds `last_output`
+    // on a bad one; the law sees good frames only.
+    fn step_checked(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        _dt: f64,
+    ) -> ControlOutput<NoDiagnostics> {
         let theta_c = sat(self.k_z * (m.eta[2] - r.z_d[0]), self.theta_max);
         let delta_s = self.k_theta * (m.eta[4] - theta_c) + self.k_q * m.nu[4];
-        ControlOutput::depth(delta_s, r.n_d, NoDiagnostics)
+        self.last = ControlOutput::depth(delta_s, r.n_d, NoDiagnostics);
+        self.last
     }
 
-    fn reset(&mut self) {}
+    fn last_output(&self) -> &ControlOutput<NoDiagnostics> {
+        &self.last
+    }
+
+    fn reset(&mut self) {
+        self.last = ControlOutput::default();
+    }
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -51,6 +61,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         theta_max: 0.4,
         k_theta: 1.5,
         k_q: 1.0,
+        last: ControlOutput::default(),
     };
     let (h, t_final) = (s.settings.h, s.settings.t_final);
     let mut x = s.initial;

@@ -13,7 +13,7 @@
 //! anti-windup, no adaptation: that is the point of the baseline.
 
 use super::nn_backstepping_robust::smooth_sat_with_slope;
-use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::math::sat;
 use crate::vehicles::ParamError;
 
@@ -234,15 +234,12 @@ impl Backstepping {
 impl Controller for Backstepping {
     type Diagnostics = BacksteppingDiagnostics;
 
-    fn step(
+    fn step_checked(
         &mut self,
         m: &Measurement,
         r: &Reference,
-        dt: f64,
+        _dt: f64,
     ) -> ControlOutput<BacksteppingDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
-        }
         let g = &self.gains;
         let (u, z_dot, w_z) = depth_kinematics(m, g.u_floor);
         let (theta, q) = (m.eta[4], m.nu[4]);
@@ -273,6 +270,10 @@ impl Controller for Backstepping {
         }
         self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<BacksteppingDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

@@ -2,7 +2,7 @@
 //! inner PD loop with pitch-rate damping turns pitch error into a stern-plane command. Both
 //! integrators are clamped (anti-windup by conditional integration). Heading: a PD on ψ.
 
-use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::math::{sat, ssa};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
@@ -104,15 +104,12 @@ impl DepthPid {
 impl Controller for DepthPid {
     type Diagnostics = DepthPidDiagnostics;
 
-    fn step(
+    fn step_checked(
         &mut self,
         m: &Measurement,
         r: &Reference,
         dt: f64,
     ) -> ControlOutput<DepthPidDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
-        }
         let g = &self.gains;
         let e_z = m.eta[2] - r.z_d[0];
         // A positive depth error (too deep) needs nose up (θ > 0).
@@ -151,6 +148,10 @@ impl Controller for DepthPid {
             health: Health::Ok,
         };
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<DepthPidDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

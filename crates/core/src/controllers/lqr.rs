@@ -11,7 +11,7 @@
 //! the design's pitch bound), δs is limited to ±`fin_limit`, and the integrator is protected
 //! against windup by conditional integration or back-calculation ([`AntiWindup`]).
 
-use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::math::sat;
 use crate::vehicles::ParamError;
 
@@ -260,10 +260,12 @@ impl Lqr {
 impl Controller for Lqr {
     type Diagnostics = LqrDiagnostics;
 
-    fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<LqrDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
-        }
+    fn step_checked(
+        &mut self,
+        m: &Measurement,
+        r: &Reference,
+        dt: f64,
+    ) -> ControlOutput<LqrDiagnostics> {
         let g = &self.gains;
         let p = g.at(m.u_r);
         let u_sched = m
@@ -334,6 +336,10 @@ impl Controller for Lqr {
         self.xi = xi;
         self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<LqrDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

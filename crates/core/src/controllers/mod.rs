@@ -225,24 +225,35 @@ impl<D: Copy> ControlOutput<D> {
 ///
 /// ```
 /// use auvdive_core::controllers::{
-///     check_inputs, ControlOutput, Controller, Health, Measurement, NoDiagnostics, Reference,
+///     ControlOutput, Controller, Health, Measurement, NoDiagnostics, Reference,
 /// };
 ///
 /// /// δs = k·(z_d − z): dive when too shallow (δs > 0 pitches nose down).
-/// struct Proportional(f64);
+/// struct Proportional {
+///     k: f64,
+///     last: ControlOutput<NoDiagnostics>,
+/// }
 ///
 /// impl Controller for Proportional {
 ///     type Diagnostics = NoDiagnostics;
-///     fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
-///         if let Some(health) = check_inputs(m, r, dt) {
-///             return ControlOutput::depth(0.0, r.n_d, NoDiagnostics).held(health);
-///         }
-///         ControlOutput::depth(self.0 * (r.z_d[0] - m.eta[2]), r.n_d, NoDiagnostics)
+///     fn step_checked(
+///         &mut self,
+///         m: &Measurement,
+///         r: &Reference,
+///         _dt: f64,
+///     ) -> ControlOutput<NoDiagnostics> {
+///         self.last = ControlOutput::depth(self.k * (r.z_d[0] - m.eta[2]), r.n_d, NoDiagnostics);
+///         self.last
 ///     }
-///     fn reset(&mut self) {}
+///     fn last_output(&self) -> &ControlOutput<NoDiagnostics> {
+///         &self.last
+///     }
+///     fn reset(&mut self) {
+///         self.last = ControlOutput::default();
+///     }
 /// }
 ///
-/// let mut c = Proportional(0.1);
+/// let mut c = Proportional { k: 0.1, last: ControlOutput::default() };
 /// let mut m = Measurement::default();
 /// m.eta[2] = 8.0;
 /// let r = Reference { z_d: [10.0, 0.0, 0.0, 0.0], n_d: 1500.0, ..Reference::default() };
@@ -256,24 +267,31 @@ impl<D: Copy> ControlOutput<D> {
 pub trait Controller {
     /// Its diagnostics.
     type Diagnostics: Diagnostics;
-    /// One control period of length `dt` \[s\].
+    /// One control period of length `dt` \[s\]: a frame [`check_inputs`] refuses holds
+    /// [`Self::last_output`] with the refusal as its health; any other is
+    /// [`Self::step_checked`].
     fn step(
         &mut self,
         measurement: &Measurement,
         reference: &Reference,
         dt: f64,
-    ) -> ControlOutput<Self::Diagnostics>;
-    /// [`Self::step`] on inputs the caller has checked already: [`check_inputs`] returns
-    /// `None` for them (the simulator's guard checks every frame before a law sees it). A
-    /// controller whose step begins with that check skips it here; the default steps.
+    ) -> ControlOutput<Self::Diagnostics> {
+        match check_inputs(measurement, reference, dt) {
+            Some(health) => self.last_output().held(health),
+            None => self.step_checked(measurement, reference, dt),
+        }
+    }
+    /// The law itself, on inputs [`check_inputs`] accepts: [`Self::step`] after its check, and
+    /// what the simulator calls once its guard has checked the frame.
     fn step_checked(
         &mut self,
         measurement: &Measurement,
         reference: &Reference,
         dt: f64,
-    ) -> ControlOutput<Self::Diagnostics> {
-        self.step(measurement, reference, dt)
-    }
+    ) -> ControlOutput<Self::Diagnostics>;
+    /// The output of the last step the law computed (the default output before the first):
+    /// what a refused frame holds.
+    fn last_output(&self) -> &ControlOutput<Self::Diagnostics>;
     /// Back to the state right after construction.
     fn reset(&mut self);
 }

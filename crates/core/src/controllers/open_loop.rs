@@ -20,7 +20,7 @@ pub struct OpenLoopSegment {
 pub struct OpenLoop {
     segments: [OpenLoopSegment; OPEN_LOOP_MAX_SEGMENTS],
     len: usize,
-    last: Actuators,
+    last: ControlOutput<NoDiagnostics>,
 }
 
 impl OpenLoop {
@@ -40,7 +40,7 @@ impl OpenLoop {
         Some(Self {
             segments: s,
             len: segments.len(),
-            last: Actuators::default(),
+            last: ControlOutput::default(),
         })
     }
 }
@@ -48,38 +48,45 @@ impl OpenLoop {
 impl Controller for OpenLoop {
     type Diagnostics = NoDiagnostics;
 
-    fn step(&mut self, m: &Measurement, _r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
+    /// The schedule needs the time only: a frame is refused for a bad dt or time, whatever
+    /// the rest of the measurement and the reference hold.
+    fn step(&mut self, m: &Measurement, r: &Reference, dt: f64) -> ControlOutput<NoDiagnostics> {
         // The schedule plays by time, not dt, but a bad dt is reported like every controller's.
-        let bad = if !super::dt_in_band(dt) {
-            Some(Health::HeldBadDt)
+        if !super::dt_in_band(dt) {
+            self.last.held(Health::HeldBadDt)
         } else if !m.t.is_finite() {
-            Some(Health::HeldBadInput)
+            self.last.held(Health::HeldBadInput)
         } else {
-            None
-        };
-        if let Some(health) = bad {
-            return ControlOutput {
-                command: self.last,
-                diagnostics: NoDiagnostics,
-                health,
-            };
-        }
-        let mut cmd = Actuators::default();
-        for s in &self.segments[..self.len] {
-            if m.t >= s.t_start {
-                cmd = s.command;
-            }
-        }
-        self.last = cmd;
-        ControlOutput {
-            command: cmd,
-            diagnostics: NoDiagnostics,
-            health: Health::Ok,
+            self.step_checked(m, r, dt)
         }
     }
 
+    fn step_checked(
+        &mut self,
+        m: &Measurement,
+        _r: &Reference,
+        _dt: f64,
+    ) -> ControlOutput<NoDiagnostics> {
+        let mut command = Actuators::default();
+        for s in &self.segments[..self.len] {
+            if m.t >= s.t_start {
+                command = s.command;
+            }
+        }
+        self.last = ControlOutput {
+            command,
+            diagnostics: NoDiagnostics,
+            health: Health::Ok,
+        };
+        self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<NoDiagnostics> {
+        &self.last
+    }
+
     fn reset(&mut self) {
-        self.last = Actuators::default();
+        self.last = ControlOutput::default();
     }
 }
 

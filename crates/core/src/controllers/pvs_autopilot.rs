@@ -43,7 +43,7 @@
 //! | `wn_d`, `zeta_d`, `r_max` | `omega_psi`, `zeta_psi`, `r_max` | rad/s, -, rad/s |
 //! | `K_d`, `K_sigma`, `lam`, `phi_b` | `k_d`, `k_sigma`, `lambda`, `phi_b` | 1/s, rad/s², 1/s, rad/s |
 
-use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::math::{sign, ssa};
 use crate::state::Actuators;
 use crate::vehicles::ParamError;
@@ -314,15 +314,12 @@ impl PvsAutopilot {
 impl Controller for PvsAutopilot {
     type Diagnostics = PvsAutopilotDiagnostics;
 
-    fn step(
+    fn step_checked(
         &mut self,
         m: &Measurement,
         reference: &Reference,
         h: f64,
     ) -> ControlOutput<PvsAutopilotDiagnostics> {
-        if let Some(health) = check_inputs(m, reference, h) {
-            return self.last.held(health);
-        }
         let g = &self.gains;
         let s = self.state;
         let (psi, r) = (m.eta[5], m.nu[5]);
@@ -382,6 +379,10 @@ impl Controller for PvsAutopilot {
             health: Health::Ok,
         };
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<PvsAutopilotDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

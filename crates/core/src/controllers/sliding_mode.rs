@@ -13,7 +13,7 @@
 
 use super::backstepping::{NominalPitchModel, depth_kinematics};
 use super::nn_backstepping_robust::smooth_sat_with_slope;
-use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs};
+use super::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::math::sat;
 use crate::vehicles::ParamError;
 
@@ -134,15 +134,12 @@ impl SlidingMode {
 impl Controller for SlidingMode {
     type Diagnostics = SlidingModeDiagnostics;
 
-    fn step(
+    fn step_checked(
         &mut self,
         m: &Measurement,
         r: &Reference,
-        dt: f64,
+        _dt: f64,
     ) -> ControlOutput<SlidingModeDiagnostics> {
-        if let Some(health) = check_inputs(m, r, dt) {
-            return self.last.held(health);
-        }
         let g = &self.gains;
         let (u, z_dot, w_z) = depth_kinematics(m, g.u_floor);
         let (theta, q) = (m.eta[4], m.nu[4]);
@@ -171,6 +168,10 @@ impl Controller for SlidingMode {
         }
         self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<SlidingModeDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

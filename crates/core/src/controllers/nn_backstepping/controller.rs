@@ -8,9 +8,7 @@ use super::gains::{NnBacksteppingGains, NnBacksteppingOptions};
 use super::partials::{self, B3Rates, Var};
 use super::plane::motion_in_plane;
 use super::weights::{WeightPass, Weights, plane_pass, weight_pass};
-use crate::controllers::{
-    ControlOutput, Controller, Diagnostics, Health, Measurement, Reference, check_inputs,
-};
+use crate::controllers::{ControlOutput, Controller, Diagnostics, Health, Measurement, Reference};
 use crate::vehicles::ParamError;
 
 /// The scalar adaptive states, integrated by forward Euler at the controller period.
@@ -154,11 +152,6 @@ impl NnBackstepping {
         self.memory.nu_dot
     }
 
-    /// The last output (what a bad frame holds).
-    pub fn last_output(&self) -> &ControlOutput<NnBacksteppingDiagnostics> {
-        &self.last
-    }
-
     /// v̇ from the one-step-old difference quotient of ν over the timestamps (dt when the
     /// timestamps do not advance), through the optional first-order low-pass.
     fn nu_dot(&self, t: f64, nu: &[f64; 6], dt: f64) -> [f64; 6] {
@@ -169,35 +162,14 @@ impl NnBackstepping {
             return [0.0; 6];
         };
         let elapsed = if t - t0 > 0.0 { t - t0 } else { dt };
-        let tc = self.gains.nu_dot_filter_tc;
-        let blend = if tc > 0.0 {
-            elapsed / (tc + elapsed)
-        } else {
-            1.0
-        };
-        let mut out = [0.0; 6];
-        for i in 0..6 {
-            let raw = (nu[i] - nu0[i]) / elapsed;
-            out[i] = self.memory.nu_dot[i] + blend * (raw - self.memory.nu_dot[i]);
-        }
-        out
+        let blend = eq::nu_dot_blend(elapsed, self.gains.nu_dot_filter_tc);
+        let last = &self.memory.nu_dot;
+        core::array::from_fn(|i| eq::nu_dot_entry(nu[i], nu0[i], last[i], elapsed, blend))
     }
 }
 
 impl Controller for NnBackstepping {
     type Diagnostics = NnBacksteppingDiagnostics;
-
-    fn step(
-        &mut self,
-        m: &Measurement,
-        r: &Reference,
-        dt: f64,
-    ) -> ControlOutput<NnBacksteppingDiagnostics> {
-        match check_inputs(m, r, dt) {
-            Some(health) => self.last.held(health),
-            None => self.step_checked(m, r, dt),
-        }
-    }
 
     fn step_checked(
         &mut self,
@@ -277,6 +249,10 @@ impl Controller for NnBackstepping {
         };
         self.last = ControlOutput::depth(delta_s, r.n_d, diagnostics);
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<NnBacksteppingDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {

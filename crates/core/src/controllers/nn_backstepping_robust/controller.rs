@@ -10,7 +10,7 @@ use super::state::{Results, State};
 use crate::controllers::nn_backstepping::{
     BasisBlock, N_MAX, NnBacksteppingGains, StabilizerParams,
 };
-use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference, check_inputs};
+use crate::controllers::{ControlOutput, Controller, Health, Measurement, Reference};
 use crate::vehicles::ParamError;
 
 /// The saturation-aware neural-network adaptive backstepping depth controller: the design
@@ -163,27 +163,10 @@ impl NnBacksteppingRobust {
     pub fn xi(&self) -> [f64; 3] {
         self.state.xi
     }
-
-    /// The last output (what a bad frame holds).
-    pub fn last_output(&self) -> &ControlOutput<NnBacksteppingRobustDiagnostics> {
-        &self.last
-    }
 }
 
 impl Controller for NnBacksteppingRobust {
     type Diagnostics = NnBacksteppingRobustDiagnostics;
-
-    fn step(
-        &mut self,
-        m: &Measurement,
-        r: &Reference,
-        dt: f64,
-    ) -> ControlOutput<NnBacksteppingRobustDiagnostics> {
-        match check_inputs(m, r, dt) {
-            Some(health) => self.last.held(health),
-            None => self.step_checked(m, r, dt),
-        }
-    }
 
     fn step_checked(
         &mut self,
@@ -270,6 +253,10 @@ impl Controller for NnBacksteppingRobust {
         let ds = out.s3.delta_s;
         self.last = ControlOutput::depth(ds, r.n_d, diagnostics);
         self.last
+    }
+
+    fn last_output(&self) -> &ControlOutput<NnBacksteppingRobustDiagnostics> {
+        &self.last
     }
 
     fn reset(&mut self) {
